@@ -1,0 +1,85 @@
+//! A descriptor set of whole buffers with its own layout and pool: enough for passes that bind
+//! a fixed set of uniform and storage buffers.
+
+use super::buffer::Buffer;
+use super::context::Context;
+use super::deferred::Retired;
+use crate::error::{Result, VkContext};
+use ash::vk;
+
+pub struct BufferBinding<'a> {
+    pub binding: u32,
+    pub kind: vk::DescriptorType,
+    pub stages: vk::ShaderStageFlags,
+    pub buffer: &'a Buffer,
+}
+
+pub struct DescriptorSet {
+    ctx: Context,
+    pub layout: vk::DescriptorSetLayout,
+    pool: vk::DescriptorPool,
+    pub set: vk::DescriptorSet,
+}
+
+impl DescriptorSet {
+    pub fn new(ctx: &Context, name: &str, bindings: &[BufferBinding]) -> Result<DescriptorSet> {
+        let device = ctx.device();
+        let layout_bindings: Vec<_> = bindings
+            .iter()
+            .map(|b| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(b.binding)
+                    .descriptor_type(b.kind)
+                    .descriptor_count(1)
+                    .stage_flags(b.stages)
+            })
+            .collect();
+        let layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
+        // SAFETY: valid device; create infos point at locals.
+        let layout = unsafe { device.create_descriptor_set_layout(&layout_info, None) }.vk("vkCreateDescriptorSetLayout")?;
+        ctx.set_name(layout, &format!("{name} layout"));
+        let sizes: Vec<_> =
+            bindings.iter().map(|b| vk::DescriptorPoolSize { ty: b.kind, descriptor_count: 1 }).collect();
+        let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+        // SAFETY: as above.
+        let pool = match unsafe { device.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool") {
+            Ok(p) => p,
+            Err(e) => {
+                ctx.retire(Retired::DescriptorSetLayout(layout));
+                return Err(e);
+            }
+        };
+        let mut this = DescriptorSet { ctx: ctx.clone(), layout, pool, set: vk::DescriptorSet::null() };
+        ctx.set_name(pool, &format!("{name} pool"));
+        let layouts = [layout];
+        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+        // SAFETY: the pool has room for exactly this set.
+        this.set = unsafe { device.allocate_descriptor_sets(&alloc) }.vk("vkAllocateDescriptorSets")?[0];
+        ctx.set_name(this.set, name);
+        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
+            .iter()
+            .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(vk::WHOLE_SIZE)])
+            .collect();
+        let writes: Vec<_> = bindings
+            .iter()
+            .zip(&infos)
+            .map(|(b, info)| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(this.set)
+                    .dst_binding(b.binding)
+                    .descriptor_type(b.kind)
+                    .buffer_info(info)
+            })
+            .collect();
+        // SAFETY: the set and buffers are alive; no command buffer uses the set yet.
+        unsafe { device.update_descriptor_sets(&writes, &[]) };
+        Ok(this)
+    }
+}
+
+impl Drop for DescriptorSet {
+    fn drop(&mut self) {
+        self.ctx.retire(Retired::DescriptorPool(self.pool));
+        self.ctx.retire(Retired::DescriptorSetLayout(self.layout));
+    }
+}

@@ -1,0 +1,147 @@
+//! 2D images: RAII over a vk::Image, its view and its named allocation. The image remembers
+//! its last declared use so that barriers can be derived (see barriers.rs).
+
+use super::barriers::ImageUse;
+use super::context::Context;
+use super::deferred::Retired;
+use crate::error::{Result, VkContext};
+use ash::vk;
+use gpu_allocator::vulkan::Allocation;
+use gpu_allocator::MemoryLocation;
+use std::cell::Cell;
+
+pub struct ImageDesc<'a> {
+    pub name: &'a str,
+    pub format: vk::Format,
+    pub width: u32,
+    pub height: u32,
+    pub usage: vk::ImageUsageFlags,
+}
+
+pub struct Image {
+    ctx: Context,
+    raw: vk::Image,
+    view: vk::ImageView,
+    allocation: Option<Allocation>,
+    format: vk::Format,
+    extent: vk::Extent2D,
+    aspect: vk::ImageAspectFlags,
+    name: String,
+    last_use: Cell<ImageUse>,
+}
+
+impl Image {
+    pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Image> {
+        let device = ctx.device();
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
+        // SAFETY: image just created on this device.
+        let requirements = unsafe { device.get_image_memory_requirements(raw) };
+        let allocation = match ctx.allocate(desc.name, requirements, MemoryLocation::GpuOnly, false) {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: never used.
+                unsafe { device.destroy_image(raw, None) };
+                return Err(e);
+            }
+        };
+        // SAFETY: fresh allocation, bound once.
+        let bound = unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
+        let aspect = aspect_of(desc.format);
+        let mut image = Image {
+            ctx: ctx.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: Some(allocation),
+            format: desc.format,
+            extent: vk::Extent2D { width: desc.width, height: desc.height },
+            aspect,
+            name: desc.name.to_string(),
+            last_use: Cell::new(ImageUse::Undefined),
+        };
+        bound.vk("vkBindImageMemory")?;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(image.full_range());
+        // SAFETY: the image is bound to memory.
+        image.view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        ctx.set_name(raw, desc.name);
+        ctx.set_name(image.view, &format!("{} view", desc.name));
+        Ok(image)
+    }
+
+    pub fn raw(&self) -> vk::Image {
+        self.raw
+    }
+
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
+
+    pub fn format(&self) -> vk::Format {
+        self.format
+    }
+
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn aspect(&self) -> vk::ImageAspectFlags {
+        self.aspect
+    }
+
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(1).layer_count(1)
+    }
+
+    pub fn last_use(&self) -> ImageUse {
+        self.last_use.get()
+    }
+
+    pub(crate) fn set_last_use(&self, next: ImageUse) {
+        self.last_use.set(next);
+    }
+
+    /// Bytes of device memory backing the image.
+    pub fn memory_size(&self) -> u64 {
+        self.allocation.as_ref().map(|a| a.size()).unwrap_or(0)
+    }
+}
+
+fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D32_SFLOAT | vk::Format::D16_UNORM => vk::ImageAspectFlags::DEPTH,
+        vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT => {
+            vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+        }
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        if self.view != vk::ImageView::null() {
+            self.ctx.retire(Retired::ImageView(self.view));
+        }
+        if let Some(allocation) = self.allocation.take() {
+            self.ctx.retire(Retired::Image(self.raw, allocation));
+        }
+    }
+}

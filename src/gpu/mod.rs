@@ -1,0 +1,23 @@
+//! The Vulkan layer over ash. It knows no scene and no pass: devices, memory, resources,
+//! commands, barriers, queries and debug names.
+
+pub mod barriers;
+pub mod buffer;
+pub mod context;
+pub mod deferred;
+pub mod descriptors;
+pub mod device_select;
+pub mod image;
+pub mod instance;
+pub mod labels;
+pub mod pipeline;
+pub mod queries;
+pub mod readback;
+pub mod shader;
+pub mod validation;
+
+pub use barriers::{BarrierBatch, ImageUse};
+pub use buffer::Buffer;
+pub use context::{Context, ContextOptions, DeviceInfo};
+pub use image::{Image, ImageDesc};
+pub use validation::ValidationCounts;

@@ -1,0 +1,161 @@
+//! Pipeline layouts and pipelines (graphics with dynamic rendering, and compute), with
+//! specialization constants for feature variants.
+
+use super::context::Context;
+use super::deferred::Retired;
+use super::shader::ShaderModule;
+use crate::error::{Result, VkContext};
+use ash::vk;
+
+pub struct PipelineLayout {
+    ctx: Context,
+    pub raw: vk::PipelineLayout,
+}
+
+impl PipelineLayout {
+    pub fn new(ctx: &Context, name: &str, sets: &[vk::DescriptorSetLayout], push_bytes: u32) -> Result<PipelineLayout> {
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE)
+            .size(push_bytes)];
+        let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets);
+        if push_bytes > 0 {
+            info = info.push_constant_ranges(&ranges);
+        }
+        // SAFETY: valid device and layouts.
+        let raw = unsafe { ctx.device().create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+        ctx.set_name(raw, name);
+        Ok(PipelineLayout { ctx: ctx.clone(), raw })
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        self.ctx.retire(Retired::PipelineLayout(self.raw));
+    }
+}
+
+pub struct Pipeline {
+    ctx: Context,
+    pub raw: vk::Pipeline,
+    pub name: String,
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        self.ctx.retire(Retired::Pipeline(self.raw));
+    }
+}
+
+/// 32-bit specialization constants with ids 0, 1, 2, ... in order.
+pub struct Specialization {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl Specialization {
+    pub fn new(values: &[u32]) -> Specialization {
+        let entries = (0..values.len() as u32)
+            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+            .collect();
+        Specialization { entries, data: bytemuck::cast_slice(values).to_vec() }
+    }
+
+    fn info(&self) -> vk::SpecializationInfo<'_> {
+        vk::SpecializationInfo::default().map_entries(&self.entries).data(&self.data)
+    }
+}
+
+pub struct GraphicsDesc<'a> {
+    pub name: &'a str,
+    pub vertex: &'a ShaderModule,
+    pub fragment: &'a ShaderModule,
+    pub specialization: &'a Specialization,
+    pub layout: &'a PipelineLayout,
+    pub color_format: vk::Format,
+    pub depth_format: vk::Format,
+    pub cull_mode: vk::CullModeFlags,
+    pub front_face: vk::FrontFace,
+    pub depth_compare: vk::CompareOp,
+}
+
+impl Pipeline {
+    pub fn graphics(ctx: &Context, desc: &GraphicsDesc) -> Result<Pipeline> {
+        let spec = desc.specialization.info();
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(desc.vertex.raw)
+                .name(c"main")
+                .specialization_info(&spec),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(desc.fragment.raw)
+                .name(c"main")
+                .specialization_info(&spec),
+        ];
+        // Vertices are pulled from storage buffers in the shader: no vertex input state.
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
+        let assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(desc.cull_mode)
+            .front_face(desc.front_face)
+            .line_width(1.0);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(true)
+            .depth_write_enable(true)
+            .depth_compare_op(desc.depth_compare);
+        let attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let color_formats = [desc.color_format];
+        let mut rendering = vk::PipelineRenderingCreateInfo::default()
+            .color_attachment_formats(&color_formats)
+            .depth_attachment_format(desc.depth_format);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(desc.layout.raw)
+            .push_next(&mut rendering);
+        // SAFETY: every pointer in `info` refers to locals alive for the call.
+        let raw = unsafe { ctx.device().create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateGraphicsPipelines")?[0];
+        ctx.set_name(raw, desc.name);
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: desc.name.to_string() })
+    }
+
+    pub fn compute(
+        ctx: &Context,
+        name: &str,
+        module: &ShaderModule,
+        layout: &PipelineLayout,
+        specialization: &Specialization,
+    ) -> Result<Pipeline> {
+        let spec = specialization.info();
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main")
+            .specialization_info(&spec);
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
+        // SAFETY: as for graphics pipelines.
+        let raw = unsafe { ctx.device().create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateComputePipelines")?[0];
+        ctx.set_name(raw, name);
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: name.to_string() })
+    }
+}

@@ -1,0 +1,82 @@
+//! Reading a colour image back to the CPU as linear RGBA f32.
+
+use super::barriers::{BarrierBatch, ImageUse};
+use super::buffer::Buffer;
+use super::context::Context;
+use super::image::Image;
+use crate::error::{Error, Result};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+pub struct Readback {
+    buffer: Buffer,
+    format: vk::Format,
+    width: u32,
+    height: u32,
+}
+
+fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
+    match format {
+        vk::Format::R16G16B16A16_SFLOAT => Ok(8),
+        vk::Format::R32G32B32A32_SFLOAT => Ok(16),
+        other => Err(Error::Unsupported(format!("readback of {other:?}"))),
+    }
+}
+
+impl Readback {
+    pub fn new(ctx: &Context, image: &Image) -> Result<Readback> {
+        let extent = image.extent();
+        let size = bytes_per_pixel(image.format())? * u64::from(extent.width) * u64::from(extent.height);
+        let buffer = Buffer::new(
+            ctx,
+            &format!("{} readback", image.name()),
+            size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height })
+    }
+
+    /// Records the transition to a copy source, the copy, and the barrier that makes the copy
+    /// visible to the host once the submission has completed.
+    pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
+        let mut batch = BarrierBatch::default();
+        batch.use_image(image, ImageUse::TransferSrc, false);
+        batch.record(ctx, cmd);
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(image.aspect()).layer_count(1))
+            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
+        let to_host = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COPY)
+            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        // SAFETY: the image is in TRANSFER_SRC_OPTIMAL after the batch; the buffer fits it.
+        unsafe {
+            ctx.device().cmd_copy_image_to_buffer(
+                cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                self.buffer.raw(),
+                &region,
+            );
+            ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+        }
+    }
+
+    /// The pixels, row-major from the top-left, RGBA linear f32.
+    pub fn rgba_f32(&self) -> Result<Vec<f32>> {
+        let bytes = self.buffer.read_bytes()?;
+        Ok(match self.format {
+            vk::Format::R16G16B16A16_SFLOAT => bytes
+                .chunks_exact(2)
+                .map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32())
+                .collect(),
+            _ => bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect(),
+        })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}

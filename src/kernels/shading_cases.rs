@@ -1,0 +1,97 @@
+//! Runs shaders/shading_cases.comp: the Blinn-Phong code of the forward pass, one light term
+//! per case, on inputs chosen by the caller (hard cases included).
+
+use crate::error::Result;
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
+use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::{Buffer, Context};
+use crate::renderer::layout::{GpuLight, GpuMaterial};
+use crate::scene::{Light, Material};
+use crate::shaders;
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use gpu_allocator::MemoryLocation;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct ShadingCase {
+    pub position: [f32; 4],
+    pub normal: [f32; 4],
+    pub eye: [f32; 4],
+    pub light: GpuLight,
+    pub material: GpuMaterial,
+}
+
+const _: () = assert!(size_of::<ShadingCase>() == 144);
+
+impl ShadingCase {
+    pub fn new(position: Vec3, normal: Vec3, eye: Vec3, light: &Light, material: &Material) -> ShadingCase {
+        let v = |v: Vec3| [v.x, v.y, v.z, 0.0];
+        ShadingCase {
+            position: v(position),
+            normal: v(normal),
+            eye: v(eye),
+            light: GpuLight::new(light),
+            material: GpuMaterial::new(material),
+        }
+    }
+}
+
+const WORKGROUP: u32 = 64;
+
+/// The diffuse + specular term of each case as the GPU computes it.
+pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
+    if cases.is_empty() {
+        return Ok(Vec::new());
+    }
+    let input = Buffer::upload(ctx, "shading cases", bytemuck::cast_slice(cases), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+    let output = Buffer::new(
+        ctx,
+        "shading results",
+        (cases.len() * 16) as u64,
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        MemoryLocation::GpuToCpu,
+    )?;
+    let stage = vk::ShaderStageFlags::COMPUTE;
+    let ssbo = vk::DescriptorType::STORAGE_BUFFER;
+    let set = DescriptorSet::new(
+        ctx,
+        "shading cases",
+        &[
+            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
+            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
+        ],
+    )?;
+    let layout = PipelineLayout::new(ctx, "shading cases layout", &[set.layout], 16)?;
+    let module = ShaderModule::new(ctx, "shading_cases.comp", shaders::SHADING_CASES_COMP)?;
+    let pipeline = Pipeline::compute(ctx, "shading cases", &module, &layout, &Specialization::new(&[]))?;
+    let count = cases.len() as u32;
+    ctx.submit_and_wait("shading cases", |cmd| {
+        let device = ctx.device();
+        let push = [count, 0, 0, 0];
+        let to_host = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
+            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        // SAFETY: every object is alive until the submission completes (it is waited on).
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
+            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
+            device.cmd_push_constants(
+                cmd,
+                layout.raw,
+                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::cast_slice(&push),
+            );
+            device.cmd_dispatch(cmd, count.div_ceil(WORKGROUP), 1, 1);
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+        }
+        Ok(())
+    })?;
+    let floats: &[f32] = bytemuck::cast_slice(output.read_bytes()?);
+    Ok(floats.chunks_exact(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
+}

@@ -1,0 +1,295 @@
+//! The blinn command line. Every subcommand is a thin call into the library.
+
+use anyhow::Context as _;
+use blinn::gpu::{Context, ContextOptions};
+use blinn::output::{self, OutputFormat};
+use blinn::renderer::Renderer;
+use blinn::scene::{builtin, Camera, Scene};
+use blinn::settings::{Settings, Shading, TargetFormat, Tonemap};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use glam::Vec3;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "blinn",
+    version,
+    about = "An explicit Vulkan 1.3 renderer: Blinn-Phong, deterministic offscreen renders, measured accuracy",
+    after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:sphere --shading gouraud -o sphere.exr --timings\n  blinn info\n\nEnvironment:\n  BLINN_VALIDATION=1  Khronos validation + synchronization validation; any message fails the run\n  BLINN_DEVICE=NAME   force a device by (part of) its name or its index, like --device"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene offscreen to a PNG (8-bit sRGB) or an EXR (linear float32).
+    #[command(after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins")]
+    Render(RenderArgs),
+    /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
+    #[command(after_help = "Example:\n  blinn info\n  BLINN_DEVICE=llvmpipe blinn info")]
+    Info(DeviceArgs),
+}
+
+#[derive(Args)]
+struct DeviceArgs {
+    /// Use the device whose name contains NAME (or with this index); default: a real GPU
+    /// when present, else lavapipe. Also BLINN_DEVICE.
+    #[arg(long, value_name = "NAME")]
+    device: Option<String>,
+    /// Enable Khronos validation with synchronization validation (also BLINN_VALIDATION=1).
+    #[arg(long)]
+    validation: bool,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// builtin:NAME (see --list-builtins); default builtin:default.
+    scene: Option<String>,
+    /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Camera position, overriding the scene's camera.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    eye: Option<Vec3>,
+    /// Point the camera looks at (with --eye).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    target: Option<Vec3>,
+    /// Camera up vector.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    up: Option<Vec3>,
+    /// Vertical field of view in degrees.
+    #[arg(long, value_name = "DEG")]
+    fov: Option<f32>,
+    /// Shading frequency: one normal per face, lighting per vertex, or lighting per pixel.
+    #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
+    shading: ShadingArg,
+    /// Ambient light Ia, overriding the scene's.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
+    ambient: Option<Vec3>,
+    /// Exposure in stops: output = radiance * 2^EV.
+    #[arg(long, value_name = "EV", default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+    /// Tone mapping for PNG output (EXR stays linear).
+    #[arg(long, value_enum, default_value_t = TonemapArg::None)]
+    tonemap: TonemapArg,
+    /// Precision of the HDR colour target.
+    #[arg(long, value_enum, default_value_t = HdrFormatArg::Rgba16f)]
+    hdr_format: HdrFormatArg,
+    /// Print where the time went: device setup, upload, pipelines, GPU time per pass, readback, encode.
+    #[arg(long)]
+    timings: bool,
+    /// List the built-in scenes and exit.
+    #[arg(long)]
+    list_builtins: bool,
+    #[command(flatten)]
+    device: DeviceArgs,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TonemapArg {
+    None,
+    Reinhard,
+    Aces,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum HdrFormatArg {
+    Rgba16f,
+    Rgba32f,
+}
+
+fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!("expected three comma-separated numbers like 1,2.5,-3, got '{s}'"));
+    };
+    let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or(format!("'{t}' is not a finite number"));
+    Ok(Vec3::new(num(x)?, num(y)?, num(z)?))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+        Command::Info(args) => info(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("blinn: {err:#}");
+            let code = err.downcast_ref::<blinn::Error>().map(blinn::Error::exit_code).unwrap_or(1);
+            ExitCode::from(code as u8)
+        }
+    }
+}
+
+fn context_options(args: &DeviceArgs) -> ContextOptions {
+    let mut options = ContextOptions::from_env();
+    options.validation |= args.validation;
+    if args.device.is_some() {
+        options.device = args.device.clone();
+    }
+    options
+}
+
+fn load_scene(name: &str) -> blinn::Result<Scene> {
+    if let Some(builtin_name) = name.strip_prefix("builtin:") {
+        return builtin::load(builtin_name);
+    }
+    let path = Path::new(name);
+    if !path.exists() {
+        return Err(blinn::Error::bad_input(path, "no such file"));
+    }
+    Err(blinn::Error::bad_input(
+        path,
+        "loading glTF files is not available yet in this version; use a built-in scene (blinn render --list-builtins)",
+    ))
+}
+
+fn settings_from(args: &RenderArgs, scene: &Scene) -> blinn::Result<Settings> {
+    let mut settings = Settings {
+        width: args.width,
+        height: args.height,
+        shading: match args.shading {
+            ShadingArg::Flat => Shading::Flat,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        },
+        ambient: args.ambient,
+        exposure: args.exposure,
+        tonemap: match args.tonemap {
+            TonemapArg::None => Tonemap::None,
+            TonemapArg::Reinhard => Tonemap::Reinhard,
+            TonemapArg::Aces => Tonemap::Aces,
+        },
+        target_format: match args.hdr_format {
+            HdrFormatArg::Rgba16f => TargetFormat::Rgba16F,
+            HdrFormatArg::Rgba32f => TargetFormat::Rgba32F,
+        },
+        ..Settings::default()
+    };
+    if args.eye.is_some() || args.target.is_some() || args.up.is_some() || args.fov.is_some() {
+        let base = scene.camera_or_default();
+        settings.camera = Some(Camera {
+            eye: args.eye.unwrap_or(base.eye),
+            target: args.target.unwrap_or(base.target),
+            up: args.up.unwrap_or(base.up),
+            yfov_degrees: args.fov.unwrap_or(base.yfov_degrees),
+            ..base
+        });
+    }
+    settings.validate()?;
+    Ok(settings)
+}
+
+fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    if args.list_builtins {
+        for (name, description) in builtin::BUILTINS {
+            println!("builtin:{name:<10} {description}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let total = Instant::now();
+    let format = OutputFormat::from_path(&args.output)?;
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let scene = load_scene(&scene_name)?;
+    let settings = settings_from(&args, &scene)?;
+
+    let start = Instant::now();
+    let ctx = Context::new(&context_options(&args.device))?;
+    let device_ms = ms(start);
+    let mut renderer = Renderer::new(&ctx, &scene, &settings)?;
+    let start = Instant::now();
+    let frame = renderer.render()?;
+    let frame_ms = ms(start);
+    let start = Instant::now();
+    let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
+    output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
+    let encode_ms = ms(start);
+
+    println!(
+        "wrote {} ({}x{}, {}, {} shading, {})",
+        args.output.display(),
+        frame.width,
+        frame.height,
+        scene.name,
+        settings.shading.name(),
+        ctx.info().name
+    );
+    if args.timings {
+        println!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
+        let row = |name: &str, v: f64, note: String| println!("  {name:<22} {v:>9.2} ms  {note}");
+        row("device setup", device_ms, String::new());
+        row("scene upload", renderer.setup.upload_ms, format!("{:.1} MiB", renderer.setup.upload_bytes as f64 / 1048576.0));
+        row("pipeline creation", renderer.setup.pipelines_ms, String::new());
+        for (pass, gpu) in &frame.pass_gpu_ms {
+            row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());
+        }
+        row("frame submit+readback", frame_ms, "(record, submit, wait, copy to host)".into());
+        row(&format!("encode+write {}", if format == OutputFormat::Png { "png" } else { "exr" }), encode_ms, String::new());
+        row("total", ms(total), String::new());
+    }
+    Ok(validation_verdict(&ctx))
+}
+
+/// With validation on, any error or warning makes the run fail (exit code 1).
+fn validation_verdict(ctx: &Context) -> ExitCode {
+    match ctx.validation_counts() {
+        Some(counts) if !counts.is_clean() => {
+            eprintln!("blinn: validation reported {} error(s) and {} warning(s)", counts.errors, counts.warnings);
+            ExitCode::from(1)
+        }
+        _ => ExitCode::SUCCESS,
+    }
+}
+
+fn ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
+    let options = context_options(&args);
+    let instance = blinn::gpu::instance::Instance::new(false)?;
+    // SAFETY: plain queries on a loaded entry.
+    let version = unsafe { instance.entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(0);
+    let layers = unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
+    let has_validation = layers
+        .iter()
+        .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation"));
+    println!(
+        "Vulkan loader {}.{}.{}",
+        ash::vk::api_version_major(version),
+        ash::vk::api_version_minor(version),
+        ash::vk::api_version_patch(version)
+    );
+    println!(
+        "validation layer: {}",
+        if has_validation { "VK_LAYER_KHRONOS_validation available" } else { "not installed (apt-get install vulkan-validationlayers)" }
+    );
+    let devices = blinn::gpu::context::list_devices(&instance)?;
+    println!("devices:");
+    for (i, d) in devices.iter().enumerate() {
+        println!("  {i}: {}", d.describe());
+    }
+    drop(instance);
+    let ctx = Context::new(&options)?;
+    let info = ctx.info();
+    println!("chosen: {} ({}; {} {})", info.name, info.kind.name(), info.driver_name, info.driver_info);
+    println!("  timestamps: {} valid bits, {} ns per tick", info.timestamp_valid_bits, info.timestamp_period);
+    Ok(validation_verdict(&ctx))
+}

@@ -1,0 +1,117 @@
+//! Writing frames: `.exr` as linear float32 RGBA (the format for numeric checks), `.png` as
+//! 8-bit sRGB after exposure and tone mapping. Files are written to a temporary name in the
+//! same folder and renamed into place, so a failed write never leaves a half-written image.
+
+use crate::error::{Error, Result};
+use crate::settings::Tonemap;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputFormat {
+    Png,
+    Exr,
+}
+
+impl OutputFormat {
+    pub fn from_path(path: &Path) -> Result<OutputFormat> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("png") => Ok(OutputFormat::Png),
+            Some("exr") => Ok(OutputFormat::Exr),
+            _ => Err(Error::Usage(format!("{}: output must end in .png or .exr", path.display()))),
+        }
+    }
+}
+
+/// Maps linear radiance (already scaled by exposure) into [0, 1].
+pub fn tonemap(c: f32, op: Tonemap) -> f32 {
+    // NaN maps to black; +Inf and huge values saturate (the bound keeps ACES from Inf/Inf).
+    let c = if c.is_nan() { 0.0 } else { c.clamp(0.0, 1e6) };
+    match op {
+        Tonemap::None => c.min(1.0),
+        Tonemap::Reinhard => c / (1.0 + c),
+        // Krzysztof Narkowicz, "ACES Filmic Tone Mapping Curve" (2015).
+        Tonemap::Aces => ((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14)).clamp(0.0, 1.0),
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to an 8-bit code.
+pub fn linear_to_srgb8(x: f32) -> u8 {
+    let x = x.clamp(0.0, 1.0);
+    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0 + 0.5).floor() as u8
+}
+
+/// Encodes the frame to bytes in memory (PNG or EXR).
+pub fn encode(rgba: &[f32], width: u32, height: u32, format: OutputFormat, exposure: f32, op: Tonemap) -> Result<Vec<u8>> {
+    let scale = exposure.exp2();
+    let mut bytes = Vec::new();
+    let mut cursor = std::io::Cursor::new(&mut bytes);
+    let result = match format {
+        OutputFormat::Png => {
+            let rgb: Vec<u8> =
+                rgba.chunks_exact(4).flat_map(|p| [0, 1, 2].map(|k| linear_to_srgb8(tonemap(p[k] * scale, op)))).collect();
+            image::RgbImage::from_raw(width, height, rgb)
+                .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
+                .write_to(&mut cursor, image::ImageFormat::Png)
+        }
+        OutputFormat::Exr => {
+            let scaled: Vec<f32> =
+                rgba.chunks_exact(4).flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]]).collect();
+            image::Rgba32FImage::from_raw(width, height, scaled)
+                .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
+                .write_to(&mut cursor, image::ImageFormat::OpenExr)
+        }
+    };
+    result.map_err(|e| Error::Unsupported(format!("encoding the image failed: {e}")))?;
+    Ok(bytes)
+}
+
+/// Writes `bytes` to `path` atomically: temporary file in the same folder, then rename.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        return Err(Error::Usage(format!("{}: the folder {} does not exist", path.display(), dir.display())));
+    }
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_endpoints_and_midpoint() {
+        assert_eq!(linear_to_srgb8(0.0), 0);
+        assert_eq!(linear_to_srgb8(1.0), 255);
+        // Linear 0.18 (mid grey) is sRGB 0.4614, code 118.
+        assert_eq!(linear_to_srgb8(0.18), 118);
+    }
+
+    #[test]
+    fn tonemaps_are_bounded_and_nan_safe() {
+        for op in [Tonemap::None, Tonemap::Reinhard, Tonemap::Aces] {
+            for c in [0.0, 0.5, 1.0, 10.0, 1e30, f32::INFINITY, f32::NAN, -1.0] {
+                let t = tonemap(c, op);
+                assert!(c.is_nan() || c <= 0.0 || t > 0.0, "{op:?}({c}) = {t}");
+                assert!((0.0..=1.0).contains(&t), "{op:?}({c}) = {t}");
+            }
+        }
+        assert_eq!(tonemap(1.0, Tonemap::Reinhard), 0.5);
+    }
+
+    #[test]
+    fn output_format_comes_from_the_extension() {
+        assert_eq!(OutputFormat::from_path(Path::new("a.PNG")).unwrap(), OutputFormat::Png);
+        assert_eq!(OutputFormat::from_path(Path::new("a.exr")).unwrap(), OutputFormat::Exr);
+        assert_eq!(OutputFormat::from_path(Path::new("a.jpg")).unwrap_err().exit_code(), 2);
+    }
+}

@@ -1,0 +1,154 @@
+//! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
+//! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
+
+use super::{FrameResources, Pass};
+use crate::error::Result;
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
+use crate::plan::PassKind;
+use crate::renderer::layout::PushConstants;
+use crate::settings::Shading;
+use crate::shaders;
+use ash::vk;
+
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// Linear-space background; alpha 0 marks pixels no geometry covered.
+pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
+
+pub struct ForwardPass {
+    shading: Shading,
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+    depth: Image,
+}
+
+impl ForwardPass {
+    pub fn new(
+        ctx: &Context,
+        shading: Shading,
+        scene_layout: vk::DescriptorSetLayout,
+        color_format: vk::Format,
+        extent: vk::Extent2D,
+    ) -> Result<ForwardPass> {
+        let layout = PipelineLayout::new(ctx, "forward layout", &[scene_layout], size_of::<PushConstants>() as u32)?;
+        let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
+        let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
+        let specialization = Specialization::new(&[shading.shader_id()]);
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsDesc {
+                name: &format!("forward {}", shading.name()),
+                vertex: &vertex,
+                fragment: &fragment,
+                specialization: &specialization,
+                layout: &layout,
+                color_format,
+                depth_format: DEPTH_FORMAT,
+                cull_mode: vk::CullModeFlags::BACK,
+                // glTF triangles are counter-clockwise; the projection's Y flip keeps them so
+                // in Vulkan's framebuffer orientation.
+                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                // Reverse-Z: nearer is larger.
+                depth_compare: vk::CompareOp::GREATER,
+            },
+        )?;
+        let depth = Image::new(
+            ctx,
+            &ImageDesc {
+                name: "depth",
+                format: DEPTH_FORMAT,
+                width: extent.width,
+                height: extent.height,
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            },
+        )?;
+        Ok(ForwardPass { shading, layout, pipeline, depth })
+    }
+
+    pub fn pipeline_name(&self) -> &str {
+        &self.pipeline.name
+    }
+}
+
+impl Pass for ForwardPass {
+    fn kind(&self) -> PassKind {
+        PassKind::Forward
+    }
+
+    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
+        // Both attachments are cleared: their old contents are not needed.
+        batch.use_image(frame.color, ImageUse::ColorAttachment, true);
+        batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
+    }
+
+    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+        let device = ctx.device();
+        let extent = frame.color.extent();
+        let color = [vk::RenderingAttachmentInfo::default()
+            .image_view(frame.color.view())
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(self.depth.view())
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let rendering = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&color)
+            .depth_attachment(&depth);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let scene = frame.scene;
+        // SAFETY: the barrier batch put both attachments in the layouts used here; every bound
+        // object outlives the submission, which the renderer waits for.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
+            device.cmd_set_viewport(cmd, 0, &[viewport]);
+            device.cmd_set_scissor(cmd, 0, &[area]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw,
+                0,
+                &[scene.descriptors.set],
+                &[],
+            );
+            device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
+            for range in &scene.ranges {
+                let push = PushConstants {
+                    draw_index: range.draw_index,
+                    first_index: range.first_index,
+                    base_vertex: range.base_vertex,
+                    pad: 0,
+                };
+                device.cmd_push_constants(
+                    cmd,
+                    self.layout.raw,
+                    vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
+                match self.shading {
+                    // Flat shading pulls whole triangles itself: a non-indexed draw.
+                    Shading::Flat => device.cmd_draw(cmd, range.index_count, 1, 0, 0),
+                    _ => device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0),
+                }
+            }
+            device.cmd_end_rendering(cmd);
+        }
+    }
+}

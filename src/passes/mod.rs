@@ -1,0 +1,22 @@
+//! One file per pass. A pass declares how it uses images (the renderer derives the barriers)
+//! and records its commands; the renderer wraps it in a label and a timestamp pair.
+
+pub mod forward;
+
+use crate::gpu::{BarrierBatch, Context, Image};
+use crate::plan::PassKind;
+use crate::renderer::gpu_scene::GpuScene;
+use ash::vk;
+
+/// What a pass may read or write during a frame.
+pub struct FrameResources<'a> {
+    pub scene: &'a GpuScene,
+    pub color: &'a Image,
+}
+
+pub trait Pass {
+    fn kind(&self) -> PassKind;
+    /// Declares every image use of the pass, before it records anything.
+    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch);
+    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
+}

@@ -1,0 +1,68 @@
+//! Camera rays and analytic ray-sphere intersection in f64, for comparing renders of
+//! builtin:sphere with exact geometry.
+
+use crate::scene::Camera;
+use glam::DVec3;
+
+/// The ray through the centre of pixel (x, y) of a `width` x `height` image (y down), built
+/// from the camera's field of view directly rather than from the renderer's matrices.
+pub fn pixel_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
+    let eye = camera.eye.as_dvec3();
+    let forward = (camera.target.as_dvec3() - eye).normalize();
+    let right = forward.cross(camera.up.as_dvec3()).normalize();
+    let up = right.cross(forward);
+    let tan_half = (f64::from(camera.yfov_degrees).to_radians() * 0.5).tan();
+    let aspect = f64::from(width) / f64::from(height);
+    let ndc_x = (f64::from(x) + 0.5) / f64::from(width) * 2.0 - 1.0;
+    let ndc_y = 1.0 - (f64::from(y) + 0.5) / f64::from(height) * 2.0;
+    let dir = forward + right * (ndc_x * tan_half * aspect) + up * (ndc_y * tan_half);
+    (eye, dir.normalize())
+}
+
+/// Nearest hit of the ray with the sphere (centre, radius) at t > 0, if any.
+pub fn intersect_sphere(origin: DVec3, dir: DVec3, center: DVec3, radius: f64) -> Option<f64> {
+    let oc = origin - center;
+    let b = oc.dot(dir);
+    let c = oc.length_squared() - radius * radius;
+    let disc = b * b - c;
+    if disc < 0.0 {
+        return None;
+    }
+    let sq = disc.sqrt();
+    // The numerically stable root: avoid subtracting nearly equal numbers.
+    let q = if b > 0.0 { -b - sq } else { -b + sq };
+    let (t0, t1) = if q != 0.0 { (c / q, q) } else { (0.0, 0.0) };
+    let (near, far) = if t0 < t1 { (t0, t1) } else { (t1, t0) };
+    if near > 0.0 {
+        Some(near)
+    } else if far > 0.0 {
+        Some(far)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn centre_pixel_ray_hits_the_front_of_the_sphere() {
+        let camera = Camera { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::ZERO, up: Vec3::Y, yfov_degrees: 40.0, znear: 0.1, zfar: None };
+        let (o, d) = pixel_ray(&camera, 101, 101, 50, 50);
+        let t = intersect_sphere(o, d, DVec3::ZERO, 1.0).unwrap();
+        assert!((t - 2.0).abs() < 1e-12);
+        // The top row is world-up.
+        let (_, top) = pixel_ray(&camera, 101, 101, 50, 0);
+        assert!(top.y > 0.0);
+    }
+
+    #[test]
+    fn far_away_sphere_is_stable() {
+        let o = DVec3::new(0.0, 0.0, 1e7);
+        let t = intersect_sphere(o, -DVec3::Z, DVec3::ZERO, 1.0).unwrap();
+        assert!((t - (1e7 - 1.0)).abs() < 1e-6);
+        assert!(intersect_sphere(o, DVec3::Z, DVec3::ZERO, 1.0).is_none());
+    }
+}

@@ -1,0 +1,147 @@
+//! The renderer owns the GPU copy of a scene and executes a frame plan into an offscreen
+//! target. It knows no window and no capture: it runs the plan's passes in order, each wrapped
+//! in a debug label and a timestamp pair, with the barriers the passes declared.
+
+pub mod gpu_scene;
+pub mod layout;
+
+use crate::error::Result;
+use crate::gpu::queries::Timestamps;
+use crate::gpu::readback::Readback;
+use crate::gpu::{labels, BarrierBatch, Context, Image, ImageDesc};
+use crate::passes::forward::ForwardPass;
+use crate::passes::{FrameResources, Pass};
+use crate::plan::{FramePlan, PassKind};
+use crate::scene::Scene;
+use crate::settings::{Settings, TargetFormat};
+use ash::vk;
+use gpu_scene::GpuScene;
+use std::time::Instant;
+
+/// One rendered frame, read back: linear RGBA f32, row-major from the top-left.
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<f32>,
+    /// GPU time per pass from timestamps, in milliseconds (empty if the device has none).
+    pub pass_gpu_ms: Vec<(String, f64)>,
+    /// The passes actually recorded, in order.
+    pub recorded: Vec<PassKind>,
+}
+
+/// Wall-clock time of the set-up steps, for `--timings`.
+#[derive(Clone, Debug, Default)]
+pub struct SetupTimings {
+    pub upload_ms: f64,
+    pub upload_bytes: u64,
+    pub pipelines_ms: f64,
+}
+
+pub struct Renderer {
+    ctx: Context,
+    plan: FramePlan,
+    scene: GpuScene,
+    color: Image,
+    passes: Vec<Box<dyn Pass>>,
+    readback: Readback,
+    timestamps: Option<Timestamps>,
+    pub setup: SetupTimings,
+}
+
+pub fn color_format(format: TargetFormat) -> vk::Format {
+    match format {
+        TargetFormat::Rgba16F => vk::Format::R16G16B16A16_SFLOAT,
+        TargetFormat::Rgba32F => vk::Format::R32G32B32A32_SFLOAT,
+    }
+}
+
+impl Renderer {
+    pub fn new(ctx: &Context, scene: &Scene, settings: &Settings) -> Result<Renderer> {
+        settings.validate()?;
+        let plan = FramePlan::build(scene, settings);
+        let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+        let ambient = settings.ambient.unwrap_or(scene.ambient);
+        let aspect = settings.width as f32 / settings.height as f32;
+
+        let start = Instant::now();
+        let gpu_scene = GpuScene::upload(ctx, scene, &camera, ambient, aspect)?;
+        let setup_upload = start.elapsed();
+
+        let format = color_format(settings.target_format);
+        let color = Image::new(
+            ctx,
+            &ImageDesc {
+                name: "hdr colour",
+                format,
+                width: settings.width,
+                height: settings.height,
+                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            },
+        )?;
+        let start = Instant::now();
+        let mut passes: Vec<Box<dyn Pass>> = Vec::new();
+        for planned in &plan.passes {
+            match planned.kind {
+                PassKind::Forward => passes.push(Box::new(ForwardPass::new(
+                    ctx,
+                    settings.shading,
+                    gpu_scene.descriptors.layout,
+                    format,
+                    color.extent(),
+                )?)),
+            }
+        }
+        let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
+        let readback = Readback::new(ctx, &color)?;
+        let timestamps = Timestamps::new(ctx, plan.passes.len() as u32)?;
+        let setup = SetupTimings {
+            upload_ms: setup_upload.as_secs_f64() * 1e3,
+            upload_bytes: gpu_scene.uploaded_bytes,
+            pipelines_ms,
+        };
+        Ok(Renderer { ctx: ctx.clone(), plan, scene: gpu_scene, color, passes, readback, timestamps, setup })
+    }
+
+    pub fn plan(&self) -> &FramePlan {
+        &self.plan
+    }
+
+    /// Records every planned pass and the readback, submits, waits, and returns the pixels.
+    pub fn render(&mut self) -> Result<Frame> {
+        let ctx = self.ctx.clone();
+        let resources = FrameResources { scene: &self.scene, color: &self.color };
+        let mut recorded = Vec::new();
+        let passes = &self.passes;
+        let timestamps = &mut self.timestamps;
+        let readback = &self.readback;
+        ctx.submit_and_wait("frame", |cmd| {
+            if let Some(ts) = timestamps.as_mut() {
+                ts.reset(cmd);
+            }
+            for pass in passes {
+                let name = pass.kind().name();
+                labels::begin(&ctx, cmd, name);
+                let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, name));
+                let mut batch = BarrierBatch::default();
+                pass.declare(&resources, &mut batch);
+                batch.record(&ctx, cmd);
+                pass.record(&ctx, cmd, &resources);
+                if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
+                    ts.end(cmd, span);
+                }
+                labels::end(&ctx, cmd);
+                recorded.push(pass.kind());
+            }
+            labels::begin(&ctx, cmd, "readback");
+            readback.record(&ctx, cmd, resources.color);
+            labels::end(&ctx, cmd);
+            Ok(())
+        })?;
+        let pass_gpu_ms = match &self.timestamps {
+            Some(ts) => ts.read_ms()?,
+            None => Vec::new(),
+        };
+        let (width, height) = self.readback.size();
+        Ok(Frame { width, height, rgba: self.readback.rgba_f32()?, pass_gpu_ms, recorded })
+    }
+}

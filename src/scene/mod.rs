@@ -1,0 +1,124 @@
+//! The CPU-side scene model: meshes, Blinn-Phong materials, lights and a camera. It never
+//! touches Vulkan, so it is built, validated and tested without a device.
+
+pub mod builtin;
+pub mod normals;
+pub mod shapes;
+
+use glam::{Mat4, Vec3};
+
+/// Triangle mesh in object space; `indices` has three entries per triangle.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// Blinn-Phong coefficients in linear RGB, and the specular exponent p.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    pub ka: Vec3,
+    pub kd: Vec3,
+    pub ks: Vec3,
+    pub shininess: f32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Falls off as I/r^2 from `position`.
+    Point { position: Vec3 },
+    /// No falloff; `direction` is the direction the light travels (glTF: the node's -Z).
+    Directional { direction: Vec3 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    pub name: String,
+    pub kind: LightKind,
+    /// Linear RGB colour; I = color * intensity.
+    pub color: Vec3,
+    pub intensity: f32,
+}
+
+impl Light {
+    pub fn radiance(&self) -> Vec3 {
+        self.color * self.intensity
+    }
+}
+
+/// A perspective camera, glTF style: right-handed, looking from `eye` toward `target`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view in degrees.
+    pub yfov_degrees: f32,
+    pub znear: f32,
+    /// `None` for an infinite far plane.
+    pub zfar: Option<f32>,
+}
+
+/// One mesh drawn with one material and an object-to-world transform.
+#[derive(Clone, Debug)]
+pub struct MeshInstance {
+    pub mesh: usize,
+    pub material: usize,
+    pub transform: Mat4,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    pub name: String,
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Material>,
+    pub instances: Vec<MeshInstance>,
+    pub lights: Vec<Light>,
+    pub camera: Option<Camera>,
+    /// Ia, the ambient light.
+    pub ambient: Vec3,
+}
+
+impl Scene {
+    pub fn triangle_count(&self) -> usize {
+        self.instances.iter().map(|i| self.meshes[i.mesh].triangle_count()).sum()
+    }
+
+    /// The scene's camera, or one that frames its bounding box from the front.
+    pub fn camera_or_default(&self) -> Camera {
+        self.camera.unwrap_or_else(|| {
+            let (lo, hi) = self.bounds().unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
+            let center = (lo + hi) * 0.5;
+            let radius = ((hi - lo).length() * 0.5).max(1e-3);
+            let yfov = 45.0f32;
+            let distance = radius / (yfov.to_radians() * 0.5).sin();
+            Camera {
+                eye: center + Vec3::new(0.0, 0.0, distance),
+                target: center,
+                up: Vec3::Y,
+                yfov_degrees: yfov,
+                znear: (distance - radius).max(distance * 1e-3),
+                zfar: None,
+            }
+        })
+    }
+
+    /// World-space bounding box of every instance, if there is any geometry.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut points = self
+            .instances
+            .iter()
+            .flat_map(|i| self.meshes[i.mesh].positions.iter().map(move |p| i.transform.transform_point3(*p)));
+        let first = points.next()?;
+        Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+    }
+}

@@ -1,0 +1,89 @@
+//! Procedural meshes for the built-in scenes, with analytic normals.
+
+use super::Mesh;
+use glam::Vec3;
+use std::f32::consts::PI;
+
+/// A unit UV sphere centred at the origin: `segments` around, `rings` from pole to pole.
+/// Counter-clockwise triangles seen from outside.
+pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
+    let segments = segments.max(3);
+    let rings = rings.max(2);
+    let mut positions = Vec::new();
+    for ring in 0..=rings {
+        let theta = PI * ring as f32 / rings as f32; // 0 at +Y
+        for seg in 0..=segments {
+            let phi = 2.0 * PI * seg as f32 / segments as f32;
+            positions.push(Vec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos()));
+        }
+    }
+    let row = segments + 1;
+    let mut indices = Vec::new();
+    for ring in 0..rings {
+        for seg in 0..segments {
+            let a = ring * row + seg;
+            let b = a + row;
+            // Skip the zero-area triangles at the poles.
+            if ring != 0 {
+                indices.extend_from_slice(&[a, b, a + 1]);
+            }
+            if ring != rings - 1 {
+                indices.extend_from_slice(&[a + 1, b, b + 1]);
+            }
+        }
+    }
+    let normals = positions.clone();
+    Mesh { name: name.to_string(), positions, normals, indices }
+}
+
+/// A square in the XZ plane, facing +Y, `size` wide, split into `cells` x `cells` quads so that
+/// per-vertex (Gouraud) lighting has vertices to work with.
+pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
+    let cells = cells.max(1);
+    let mut positions = Vec::new();
+    for z in 0..=cells {
+        for x in 0..=cells {
+            let u = x as f32 / cells as f32 - 0.5;
+            let v = z as f32 / cells as f32 - 0.5;
+            positions.push(Vec3::new(u * size, 0.0, v * size));
+        }
+    }
+    let row = cells + 1;
+    let mut indices = Vec::new();
+    for z in 0..cells {
+        for x in 0..cells {
+            let a = z * row + x;
+            let b = a + row;
+            indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    let normals = vec![Vec3::Y; positions.len()];
+    Mesh { name: name.to_string(), positions, normals, indices }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::normals::face_normal;
+
+    #[test]
+    fn sphere_triangles_face_outward() {
+        let mesh = uv_sphere("s", 16, 8);
+        for tri in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[tri[k] as usize]);
+            let n = face_normal(a, b, c);
+            assert!(n.dot((a + b + c) / 3.0) > 0.0, "inward triangle {tri:?}");
+        }
+        assert!(mesh.positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
+    }
+
+    #[test]
+    fn plane_faces_up() {
+        let mesh = ground_plane("g", 4.0, 3);
+        assert_eq!(mesh.triangle_count(), 18);
+        for tri in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[tri[k] as usize]);
+            assert!(face_normal(a, b, c).y > 0.99);
+        }
+    }
+}

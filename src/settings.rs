@@ -1,0 +1,125 @@
+//! Render settings: what the user asked for on the command line, independent of Vulkan.
+
+use crate::error::{Error, Result};
+use crate::scene::Camera;
+use glam::Vec3;
+
+/// The shading frequencies of the lecture notes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// One face normal per triangle; lit once per triangle.
+    Flat,
+    /// Lit per vertex, colour interpolated.
+    Gouraud,
+    /// Normal interpolated, lit per pixel.
+    #[default]
+    Phong,
+}
+
+impl Shading {
+    pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+
+    /// The specialization constant value the shaders read.
+    pub fn shader_id(self) -> u32 {
+        match self {
+            Shading::Flat => 0,
+            Shading::Gouraud => 1,
+            Shading::Phong => 2,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tonemap {
+    /// Clamp to [0, 1].
+    #[default]
+    None,
+    /// c / (1 + c) per channel.
+    Reinhard,
+    /// Narkowicz's fit of the ACES filmic curve.
+    Aces,
+}
+
+/// Precision of the HDR colour target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TargetFormat {
+    #[default]
+    Rgba16F,
+    Rgba32F,
+}
+
+#[derive(Clone, Debug)]
+pub struct Settings {
+    pub width: u32,
+    pub height: u32,
+    pub shading: Shading,
+    /// Overrides the scene's Ia.
+    pub ambient: Option<Vec3>,
+    /// Overrides the scene's camera.
+    pub camera: Option<Camera>,
+    /// Exposure in stops: colours are scaled by 2^exposure before output.
+    pub exposure: f32,
+    pub tonemap: Tonemap,
+    pub target_format: TargetFormat,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            width: 1280,
+            height: 720,
+            shading: Shading::Phong,
+            ambient: None,
+            camera: None,
+            exposure: 0.0,
+            tonemap: Tonemap::None,
+            target_format: TargetFormat::Rgba16F,
+        }
+    }
+}
+
+/// The largest image side blinn renders; beyond it memory use is a mistake, not a wish.
+pub const MAX_DIMENSION: u32 = 16384;
+
+impl Settings {
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [("--width", self.width), ("--height", self.height)] {
+            if v == 0 || v > MAX_DIMENSION {
+                return Err(Error::Usage(format!("{name} must be between 1 and {MAX_DIMENSION}, got {v}")));
+            }
+        }
+        if !self.exposure.is_finite() {
+            return Err(Error::Usage("--exposure must be a finite number".into()));
+        }
+        if let Some(a) = self.ambient {
+            if !a.is_finite() || a.min_element() < 0.0 {
+                return Err(Error::Usage(format!("--ambient must be finite and non-negative, got {a}")));
+            }
+        }
+        if let Some(c) = &self.camera {
+            validate_camera(c)?;
+        }
+        Ok(())
+    }
+}
+
+pub fn validate_camera(c: &Camera) -> Result<()> {
+    if !(c.eye.is_finite() && c.target.is_finite() && c.up.is_finite()) {
+        return Err(Error::Usage("camera eye, target and up must be finite".into()));
+    }
+    if (c.target - c.eye).length_squared() < 1e-12 {
+        return Err(Error::Usage("camera eye and target must differ".into()));
+    }
+    if !(c.yfov_degrees > 0.0 && c.yfov_degrees < 180.0) {
+        return Err(Error::Usage(format!("--fov must be between 0 and 180 degrees, got {}", c.yfov_degrees)));
+    }
+    Ok(())
+}
