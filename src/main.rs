@@ -27,7 +27,9 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene offscreen to a PNG (8-bit sRGB) or an EXR (linear float32).
-    #[command(after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins")]
+    #[command(
+        after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
+    )]
     Render(RenderArgs),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
     #[command(after_help = "Example:\n  blinn info\n  BLINN_DEVICE=llvmpipe blinn info")]
@@ -75,7 +77,12 @@ struct RenderArgs {
     #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
     ambient: Option<Vec3>,
     /// Exposure in stops: output = radiance * 2^EV.
-    #[arg(long, value_name = "EV", default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "EV",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     exposure: f32,
     /// Tone mapping for PNG output (EXR stays linear).
     #[arg(long, value_enum, default_value_t = TonemapArg::None)]
@@ -116,9 +123,16 @@ enum HdrFormatArg {
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let [x, y, z] = parts.as_slice() else {
-        return Err(format!("expected three comma-separated numbers like 1,2.5,-3, got '{s}'"));
+        return Err(format!(
+            "expected three comma-separated numbers like 1,2.5,-3, got '{s}'"
+        ));
     };
-    let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or(format!("'{t}' is not a finite number"));
+    let num = |t: &str| {
+        t.parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or(format!("'{t}' is not a finite number"))
+    };
     Ok(Vec3::new(num(x)?, num(y)?, num(z)?))
 }
 
@@ -132,7 +146,10 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(err) => {
             eprintln!("blinn: {err:#}");
-            let code = err.downcast_ref::<blinn::Error>().map(blinn::Error::exit_code).unwrap_or(1);
+            let code = err
+                .downcast_ref::<blinn::Error>()
+                .map(blinn::Error::exit_code)
+                .unwrap_or(1);
             ExitCode::from(code as u8)
         }
     }
@@ -206,7 +223,11 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let total = Instant::now();
     let format = OutputFormat::from_path(&args.output)?;
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    output::destination_folder(&args.output)?;
+    let scene_name = args
+        .scene
+        .clone()
+        .unwrap_or_else(|| "builtin:default".into());
     let scene = load_scene(&scene_name)?;
     let settings = settings_from(&args, &scene)?;
 
@@ -218,7 +239,14 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let frame = renderer.render()?;
     let frame_ms = ms(start);
     let start = Instant::now();
-    let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
+    let bytes = output::encode(
+        &frame.rgba,
+        frame.width,
+        frame.height,
+        format,
+        settings.exposure,
+        settings.tonemap,
+    )?;
     output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
     let encode_ms = ms(start);
 
@@ -232,26 +260,60 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         ctx.info().name
     );
     if args.timings {
-        println!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
+        println!(
+            "timings on {} ({}):",
+            ctx.info().name,
+            ctx.info().driver_info
+        );
         let row = |name: &str, v: f64, note: String| println!("  {name:<22} {v:>9.2} ms  {note}");
         row("device setup", device_ms, String::new());
-        row("scene upload", renderer.setup.upload_ms, format!("{:.1} MiB", renderer.setup.upload_bytes as f64 / 1048576.0));
-        row("pipeline creation", renderer.setup.pipelines_ms, String::new());
+        row(
+            "scene upload",
+            renderer.setup.upload_ms,
+            format!("{:.1} MiB", renderer.setup.upload_bytes as f64 / 1048576.0),
+        );
+        row(
+            "pipeline creation",
+            renderer.setup.pipelines_ms,
+            String::new(),
+        );
         for (pass, gpu) in &frame.pass_gpu_ms {
             row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());
         }
-        row("frame submit+readback", frame_ms, "(record, submit, wait, copy to host)".into());
-        row(&format!("encode+write {}", if format == OutputFormat::Png { "png" } else { "exr" }), encode_ms, String::new());
+        row(
+            "frame submit+readback",
+            frame_ms,
+            "(record, submit, wait, copy to host)".into(),
+        );
+        row(
+            &format!(
+                "encode+write {}",
+                if format == OutputFormat::Png {
+                    "png"
+                } else {
+                    "exr"
+                }
+            ),
+            encode_ms,
+            String::new(),
+        );
         row("total", ms(total), String::new());
     }
-    Ok(validation_verdict(&ctx))
+    Ok(validation_verdict(ctx, renderer))
 }
 
-/// With validation on, any error or warning makes the run fail (exit code 1).
-fn validation_verdict(ctx: &Context) -> ExitCode {
-    match ctx.validation_counts() {
+/// With validation on, any error or warning makes the run fail (exit code 1). The verdict is
+/// taken after everything is destroyed, so leaks reported at vkDestroyDevice count too.
+fn validation_verdict<T>(ctx: Context, owner_of_gpu_objects: T) -> ExitCode {
+    let log = ctx.validation_log();
+    drop(owner_of_gpu_objects);
+    drop(ctx);
+    match log.map(|log| log.counts()) {
         Some(counts) if !counts.is_clean() => {
-            eprintln!("blinn: validation reported {} error(s) and {} warning(s)", counts.errors, counts.warnings);
+            eprintln!(
+                "blinn: validation reported {} error(s) and {} warning(s)",
+                counts.errors, counts.warnings
+            );
             ExitCode::from(1)
         }
         _ => ExitCode::SUCCESS,
@@ -266,11 +328,16 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     let options = context_options(&args);
     let instance = blinn::gpu::instance::Instance::new(false)?;
     // SAFETY: plain queries on a loaded entry.
-    let version = unsafe { instance.entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(0);
-    let layers = unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
-    let has_validation = layers
-        .iter()
-        .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation"));
+    let version = unsafe { instance.entry.try_enumerate_instance_version() }
+        .ok()
+        .flatten()
+        .unwrap_or(0);
+    let layers =
+        unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
+    let has_validation = layers.iter().any(|l| {
+        l.layer_name_as_c_str()
+            .is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation")
+    });
     println!(
         "Vulkan loader {}.{}.{}",
         ash::vk::api_version_major(version),
@@ -279,7 +346,11 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     );
     println!(
         "validation layer: {}",
-        if has_validation { "VK_LAYER_KHRONOS_validation available" } else { "not installed (apt-get install vulkan-validationlayers)" }
+        if has_validation {
+            "VK_LAYER_KHRONOS_validation available"
+        } else {
+            "not installed (apt-get install vulkan-validationlayers)"
+        }
     );
     let devices = blinn::gpu::context::list_devices(&instance)?;
     println!("devices:");
@@ -289,7 +360,16 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     drop(instance);
     let ctx = Context::new(&options)?;
     let info = ctx.info();
-    println!("chosen: {} ({}; {} {})", info.name, info.kind.name(), info.driver_name, info.driver_info);
-    println!("  timestamps: {} valid bits, {} ns per tick", info.timestamp_valid_bits, info.timestamp_period);
-    Ok(validation_verdict(&ctx))
+    println!(
+        "chosen: {} ({}; {} {})",
+        info.name,
+        info.kind.name(),
+        info.driver_name,
+        info.driver_info
+    );
+    println!(
+        "  timestamps: {} valid bits, {} ns per tick",
+        info.timestamp_valid_bits, info.timestamp_period
+    );
+    Ok(validation_verdict(ctx, ()))
 }

@@ -14,10 +14,18 @@ pub enum OutputFormat {
 
 impl OutputFormat {
     pub fn from_path(path: &Path) -> Result<OutputFormat> {
-        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
             Some("png") => Ok(OutputFormat::Png),
             Some("exr") => Ok(OutputFormat::Exr),
-            _ => Err(Error::Usage(format!("{}: output must end in .png or .exr", path.display()))),
+            _ => Err(Error::Usage(format!(
+                "{}: output must end in .png or .exr",
+                path.display()
+            ))),
         }
     }
 }
@@ -37,26 +45,41 @@ pub fn tonemap(c: f32, op: Tonemap) -> f32 {
 /// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to an 8-bit code.
 pub fn linear_to_srgb8(x: f32) -> u8 {
     let x = x.clamp(0.0, 1.0);
-    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    let s = if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    };
     (s * 255.0 + 0.5).floor() as u8
 }
 
 /// Encodes the frame to bytes in memory (PNG or EXR).
-pub fn encode(rgba: &[f32], width: u32, height: u32, format: OutputFormat, exposure: f32, op: Tonemap) -> Result<Vec<u8>> {
+pub fn encode(
+    rgba: &[f32],
+    width: u32,
+    height: u32,
+    format: OutputFormat,
+    exposure: f32,
+    op: Tonemap,
+) -> Result<Vec<u8>> {
     let scale = exposure.exp2();
     let mut bytes = Vec::new();
     let mut cursor = std::io::Cursor::new(&mut bytes);
     let result = match format {
         OutputFormat::Png => {
-            let rgb: Vec<u8> =
-                rgba.chunks_exact(4).flat_map(|p| [0, 1, 2].map(|k| linear_to_srgb8(tonemap(p[k] * scale, op)))).collect();
+            let rgb: Vec<u8> = rgba
+                .chunks_exact(4)
+                .flat_map(|p| [0, 1, 2].map(|k| linear_to_srgb8(tonemap(p[k] * scale, op))))
+                .collect();
             image::RgbImage::from_raw(width, height, rgb)
                 .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
                 .write_to(&mut cursor, image::ImageFormat::Png)
         }
         OutputFormat::Exr => {
-            let scaled: Vec<f32> =
-                rgba.chunks_exact(4).flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]]).collect();
+            let scaled: Vec<f32> = rgba
+                .chunks_exact(4)
+                .flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]])
+                .collect();
             image::Rgba32FImage::from_raw(width, height, scaled)
                 .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
                 .write_to(&mut cursor, image::ImageFormat::OpenExr)
@@ -66,16 +89,37 @@ pub fn encode(rgba: &[f32], width: u32, height: u32, format: OutputFormat, expos
     Ok(bytes)
 }
 
-/// Writes `bytes` to `path` atomically: temporary file in the same folder, then rename.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+/// The folder `path` will be written into, or a usage error if it does not exist; called
+/// before rendering so that a typo in `-o` fails at once rather than after the frame.
+pub fn destination_folder(path: &Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
-        return Err(Error::Usage(format!("{}: the folder {} does not exist", path.display(), dir.display())));
+        return Err(Error::Usage(format!(
+            "{}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
     }
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    if path.is_dir() {
+        return Err(Error::Usage(format!(
+            "{} is a folder; give a file name ending in .png or .exr",
+            path.display()
+        )));
+    }
+    Ok(dir)
+}
+
+/// Writes `bytes` to `path` atomically: temporary file in the same folder, then rename, so a
+/// reader never sees half an image and a failed run leaves any earlier file as it was.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = destination_folder(path)?;
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
@@ -110,8 +154,19 @@ mod tests {
 
     #[test]
     fn output_format_comes_from_the_extension() {
-        assert_eq!(OutputFormat::from_path(Path::new("a.PNG")).unwrap(), OutputFormat::Png);
-        assert_eq!(OutputFormat::from_path(Path::new("a.exr")).unwrap(), OutputFormat::Exr);
-        assert_eq!(OutputFormat::from_path(Path::new("a.jpg")).unwrap_err().exit_code(), 2);
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a.PNG")).unwrap(),
+            OutputFormat::Png
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a.exr")).unwrap(),
+            OutputFormat::Exr
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a.jpg"))
+                .unwrap_err()
+                .exit_code(),
+            2
+        );
     }
 }

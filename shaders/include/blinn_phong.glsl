@@ -34,6 +34,23 @@ void light_incidence(Light light, vec3 p, out vec3 l, out vec3 irradiance) {
     }
 }
 
+// max(0, n.h)^p for unit n and h, p > 0. Computed from d = 1 - n.h = |n - h|^2 / 2 instead of
+// from n.h: near the highlight centre n.h rounds to within one f32 ulp (6e-8) of 1, and pow
+// amplifies that by p (6% at p = 1e6). |n - h|^2 carries the rounding of n and h as a
+// relative error in d, so the factor exp(p*log(1 - d)) stays accurate for any p.
+float specular_factor(vec3 n, vec3 h, float p) {
+    vec3 n_minus_h = n - h;
+    float d = 0.5 * dot(n_minus_h, n_minus_h);
+    if (!(d < 1.0)) {
+        return 0.0; // n.h <= 0
+    }
+    // log2(1 - d) without losing d to rounding: log2(u) * (-d) / (u - 1), u = 1 - d, is exact
+    // up to the error of log2 itself (Goldberg's log1p), and -d/ln 2 where u rounds to 1.
+    float u = 1.0 - d;
+    float log2_u = u == 1.0 ? -d * 1.4426950408889634 : log2(u) * (-d / (u - 1.0));
+    return exp2(p * log2_u);
+}
+
 // kd*(I/r^2)*max(0, n.l) + ks*(I/r^2)*max(0, n.h)^p for one light; n, v, l unit (or zero).
 vec3 blinn_phong_light(vec3 n, vec3 v, vec3 l, vec3 irradiance, Material m) {
     float n_dot_l = dot(n, l);
@@ -46,12 +63,7 @@ vec3 blinn_phong_light(vec3 n, vec3 v, vec3 l, vec3 irradiance, Material m) {
     float p = m.ks_shininess.w;
     float spec = 0.0;
     if (len2 > HALF_VECTOR_EPS2) {
-        float n_dot_h = dot(n, v_plus_l * inversesqrt(len2));
-        if (p == 0.0) {
-            spec = 1.0;
-        } else if (n_dot_h > 0.0) {
-            spec = pow(n_dot_h, p);
-        }
+        spec = p == 0.0 ? 1.0 : specular_factor(n, v_plus_l * inversesqrt(len2), p);
     }
     return diffuse + m.ks_shininess.rgb * irradiance * spec;
 }

@@ -36,7 +36,11 @@ impl ValidationLog {
         ValidationCounts {
             errors: self.errors.load(Ordering::SeqCst),
             warnings: self.warnings.load(Ordering::SeqCst),
-            first_messages: self.first_messages.lock().map(|m| m.clone()).unwrap_or_default(),
+            first_messages: self
+                .first_messages
+                .lock()
+                .map(|m| m.clone())
+                .unwrap_or_default(),
         }
     }
 
@@ -67,7 +71,10 @@ fn severity_name(severity: vk::DebugUtilsMessageSeverityFlagsEXT) -> &'static st
 /// Errors and warnings only: info and verbose messages are not problems.
 pub fn messenger_info(log: &ValidationLog) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
     vk::DebugUtilsMessengerCreateInfoEXT::default()
-        .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
+        .message_severity(
+            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+                | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+        )
         .message_type(
             vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
                 | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION

@@ -99,7 +99,16 @@ impl Renderer {
             upload_bytes: gpu_scene.uploaded_bytes,
             pipelines_ms,
         };
-        Ok(Renderer { ctx: ctx.clone(), plan, scene: gpu_scene, color, passes, readback, timestamps, setup })
+        Ok(Renderer {
+            ctx: ctx.clone(),
+            plan,
+            scene: gpu_scene,
+            color,
+            passes,
+            readback,
+            timestamps,
+            setup,
+        })
     }
 
     pub fn plan(&self) -> &FramePlan {
@@ -109,7 +118,10 @@ impl Renderer {
     /// Records every planned pass and the readback, submits, waits, and returns the pixels.
     pub fn render(&mut self) -> Result<Frame> {
         let ctx = self.ctx.clone();
-        let resources = FrameResources { scene: &self.scene, color: &self.color };
+        let resources = FrameResources {
+            scene: &self.scene,
+            color: &self.color,
+        };
         let mut recorded = Vec::new();
         let passes = &self.passes;
         let timestamps = &mut self.timestamps;
@@ -142,6 +154,12 @@ impl Renderer {
             None => Vec::new(),
         };
         let (width, height) = self.readback.size();
-        Ok(Frame { width, height, rgba: self.readback.rgba_f32()?, pass_gpu_ms, recorded })
+        Ok(Frame {
+            width,
+            height,
+            rgba: self.readback.rgba_f32()?,
+            pass_gpu_ms,
+            recorded,
+        })
     }
 }
