@@ -42,6 +42,40 @@ pub fn intersect_sphere(origin: DVec3, dir: DVec3, center: DVec3, radius: f64) -
     }
 }
 
+/// Where a ray meets a triangle: distance t along the ray and the barycentric weights of the
+/// three vertices at the hit point.
+#[derive(Clone, Copy, Debug)]
+pub struct TriangleHit {
+    pub t: f64,
+    pub barycentric: [f64; 3],
+}
+
+/// Ray-triangle intersection (Moller-Trumbore), either facing; `None` for a miss, a hit
+/// behind the origin, or a ray parallel to the triangle's plane. The weights are those of
+/// the 3D hit point, so they are the perspective-correct interpolation weights of a render.
+pub fn intersect_triangle(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3]) -> Option<TriangleHit> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let u = s.dot(p) * inv;
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    let t = e2.dot(q) * inv;
+    if u < 0.0 || v < 0.0 || u + v > 1.0 || t <= 0.0 {
+        return None;
+    }
+    Some(TriangleHit {
+        t,
+        barycentric: [1.0 - u - v, u, v],
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -71,5 +105,28 @@ mod tests {
         let t = intersect_sphere(o, -DVec3::Z, DVec3::ZERO, 1.0).unwrap();
         assert!((t - (1e7 - 1.0)).abs() < 1e-6);
         assert!(intersect_sphere(o, DVec3::Z, DVec3::ZERO, 1.0).is_none());
+    }
+
+    #[test]
+    fn triangle_hit_weights_reproduce_the_hit_point() {
+        let tri = [
+            DVec3::new(-1.0, -1.0, 0.0),
+            DVec3::new(2.0, -1.0, 0.5),
+            DVec3::new(0.0, 1.5, -0.5),
+        ];
+        let origin = DVec3::new(0.1, 0.2, 4.0);
+        let dir = (DVec3::new(0.2, 0.1, 0.0) - origin).normalize();
+        let hit = intersect_triangle(origin, dir, tri).unwrap();
+        let [w0, w1, w2] = hit.barycentric;
+        let from_weights = tri[0] * w0 + tri[1] * w1 + tri[2] * w2;
+        assert!((from_weights - (origin + dir * hit.t)).length() < 1e-12);
+        assert!(
+            intersect_triangle(origin, -dir, tri).is_none(),
+            "hit behind the origin"
+        );
+        assert!(
+            intersect_triangle(DVec3::new(5.0, 0.0, 4.0), DVec3::NEG_Z, tri).is_none(),
+            "miss"
+        );
     }
 }
