@@ -59,13 +59,13 @@ struct RenderArgs {
     #[arg(long, default_value_t = 720)]
     height: u32,
     /// Camera position, overriding the scene's camera.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     eye: Option<Vec3>,
     /// Point the camera looks at (with --eye).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     target: Option<Vec3>,
     /// Camera up vector.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     up: Option<Vec3>,
     /// Vertical field of view in degrees.
     #[arg(long, value_name = "DEG")]
@@ -74,7 +74,7 @@ struct RenderArgs {
     #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
     shading: ShadingArg,
     /// Ambient light Ia, overriding the scene's.
-    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_vec3, allow_hyphen_values = true)]
     ambient: Option<Vec3>,
     /// Exposure in stops: output = radiance * 2^EV.
     #[arg(

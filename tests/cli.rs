@@ -1,0 +1,222 @@
+//! The command line contract: help with examples, built-in scenes, clear errors with exit
+//! code 2 for bad input, and images written atomically.
+
+mod common;
+
+use common::{blinn, scratch_dir};
+use std::process::Output;
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn help_lists_every_subcommand_with_examples() {
+    let out = blinn(&["--help"]);
+    assert!(out.status.success());
+    let text = stdout(&out);
+    for needle in ["render", "info", "Examples:", "BLINN_VALIDATION"] {
+        assert!(text.contains(needle), "--help lacks '{needle}':\n{text}");
+    }
+    let out = blinn(&["render", "--help"]);
+    assert!(out.status.success());
+    let text = stdout(&out);
+    for needle in [
+        "--shading",
+        "--timings",
+        "--exposure",
+        "--tonemap",
+        "--list-builtins",
+        "Examples:",
+    ] {
+        assert!(
+            text.contains(needle),
+            "render --help lacks '{needle}':\n{text}"
+        );
+    }
+}
+
+#[test]
+fn list_builtins_names_every_builtin_scene() {
+    let out = blinn(&["render", "--list-builtins"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    for (name, _) in blinn::scene::builtin::BUILTINS {
+        assert!(
+            text.contains(&format!("builtin:{name}")),
+            "{name} missing:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
+    let dir = scratch_dir("cli-bad-args");
+    let out_png = dir.join("out.png");
+    let out_png = out_png.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["render", "--shading", "smooth", "-o", out_png], "smooth"),
+        (&["render", "--width", "0", "-o", out_png], "--width"),
+        (&["render", "--height", "100000", "-o", out_png], "--height"),
+        (&["render", "--width", "abc", "-o", out_png], "abc"),
+        (&["render", "--eye", "1,2", "-o", out_png], "three"),
+        (
+            &[
+                "render", "--eye", "0,0,0", "--target", "0,0,0", "-o", out_png,
+            ],
+            "differ",
+        ),
+        (&["render", "--fov", "0", "-o", out_png], "fov"),
+        (&["render", "--fov", "180", "-o", out_png], "fov"),
+        (&["render", "--exposure", "nan", "-o", out_png], "exposure"),
+        (&["render", "--ambient", "-1,0,0", "-o", out_png], "ambient"),
+        (&["render", "-o", "picture.jpg"], "jpg"),
+        (
+            &["render", "-o", "/no/such/folder/out.png"],
+            "does not exist",
+        ),
+        (
+            &["render", "builtin:nope", "-o", out_png],
+            "builtin:default",
+        ),
+        (
+            &["render", "/no/such/scene.gltf", "-o", out_png],
+            "no such file",
+        ),
+        (
+            &["render", "--device", "no-such-gpu", "-o", out_png],
+            "no-such-gpu",
+        ),
+        (&["render", "--frobnicate"], "frobnicate"),
+    ];
+    for (args, needle) in cases {
+        let out = blinn(args);
+        let err = stderr(&out);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "blinn {args:?} should exit 2; stderr:\n{err}"
+        );
+        assert!(
+            err.contains(needle),
+            "blinn {args:?}: the message should mention '{needle}':\n{err}"
+        );
+        assert!(!err.contains("panicked"), "blinn {args:?} panicked:\n{err}");
+    }
+    assert!(!dir.join("out.png").exists(), "a failed run wrote an image");
+}
+
+#[test]
+fn vector_flags_accept_negative_components() {
+    let dir = scratch_dir("cli-negative");
+    let path = dir.join("side.png");
+    let out = blinn(&[
+        "render",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--eye",
+        "-6,2.5,-3",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn render_writes_a_png_atomically_and_keeps_the_old_file_on_failure() {
+    let dir = scratch_dir("cli-atomic");
+    let path = dir.join("frame.png");
+    let p = path.to_str().unwrap();
+    let out = blinn(&[
+        "render",
+        "--width",
+        "96",
+        "--height",
+        "64",
+        "-o",
+        p,
+        "--timings",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    for needle in [
+        "device setup",
+        "scene upload",
+        "pipeline creation",
+        "gpu: forward pass",
+        "readback",
+        "encode",
+    ] {
+        assert!(text.contains(needle), "--timings lacks '{needle}':\n{text}");
+    }
+    let image = image::open(&path).expect("the PNG decodes");
+    assert_eq!((image.width(), image.height()), (96, 64));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        leftovers.len(),
+        1,
+        "temporary files left behind: {leftovers:?}"
+    );
+
+    // A run that fails keeps the earlier image as it was.
+    let before = std::fs::read(&path).unwrap();
+    let out = blinn(&["render", "--width", "0", "-o", p]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+}
+
+#[test]
+fn exr_output_is_linear_and_exposure_scales_it() {
+    let dir = scratch_dir("cli-exr");
+    let plain = dir.join("plain.exr");
+    let brighter = dir.join("brighter.exr");
+    let args = |path: &std::path::Path, ev: &'static str| {
+        let out = blinn(&[
+            "render",
+            "builtin:sphere",
+            "--width",
+            "48",
+            "--height",
+            "48",
+            "--hdr-format",
+            "rgba32f",
+            "--exposure",
+            ev,
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        image::open(path).unwrap().into_rgba32f().into_raw()
+    };
+    let a = args(&plain, "0");
+    let b = args(&brighter, "1");
+    common::assert_all_finite(&a, "plain.exr");
+    let centre = (24 * 48 + 24) * 4;
+    assert!(a[centre] > 0.0);
+    for c in 0..3 {
+        assert!(
+            (b[centre + c] - 2.0 * a[centre + c]).abs() <= 1e-6 * b[centre + c],
+            "EV +1 must double"
+        );
+    }
+}
+
+#[test]
+fn info_names_the_chosen_device() {
+    let out = blinn(&["info"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.contains("chosen:") && text.contains("VK_LAYER_KHRONOS_validation available"),
+        "{text}"
+    );
+}
