@@ -169,9 +169,8 @@ fn triangle_error(shading: Shading) -> (f64, usize) {
             }
             let want = expected(&scene, shading, hit.barycentric, origin).to_array();
             let i = ((y * SIZE + x) * 4) as usize;
-            for c in 0..3 {
-                let err = (f64::from(frame.rgba[i + c]) - want[c]).abs() / want[c].max(1e-2);
-                worst = worst.max(err);
+            for (got, want) in frame.rgba[i..i + 3].iter().zip(want) {
+                worst = worst.max((f64::from(*got) - want).abs() / want.max(1e-2));
             }
             pixels += 1;
         }
