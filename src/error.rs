@@ -22,15 +22,9 @@ pub enum Error {
     #[error("the Vulkan device was lost during {0}")]
     DeviceLost(String),
     #[error("Vulkan call {call} failed: {result}")]
-    Vulkan {
-        call: &'static str,
-        result: ash::vk::Result,
-    },
+    Vulkan { call: &'static str, result: ash::vk::Result },
     #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -45,17 +39,11 @@ impl Error {
     }
 
     pub fn bad_input(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
-        Error::BadInput {
-            path: path.into(),
-            reason: reason.into(),
-        }
+        Error::BadInput { path: path.into(), reason: reason.into() }
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            source,
-        }
+        Error::Io { path: path.into(), source }
     }
 }
 
@@ -68,11 +56,9 @@ impl<T> VkContext<T> for std::result::Result<T, ash::vk::Result> {
     fn vk(self, call: &'static str) -> Result<T> {
         self.map_err(|result| match result {
             ash::vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost(call.to_string()),
-            ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY
-            | ash::vk::Result::ERROR_OUT_OF_HOST_MEMORY => Error::OutOfMemory {
-                what: call.to_string(),
-                detail: result.to_string(),
-            },
+            ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY | ash::vk::Result::ERROR_OUT_OF_HOST_MEMORY => {
+                Error::OutOfMemory { what: call.to_string(), detail: result.to_string() }
+            }
             _ => Error::Vulkan { call, result },
         })
     }

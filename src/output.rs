@@ -14,18 +14,10 @@ pub enum OutputFormat {
 
 impl OutputFormat {
     pub fn from_path(path: &Path) -> Result<OutputFormat> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("png") => Ok(OutputFormat::Png),
             Some("exr") => Ok(OutputFormat::Exr),
-            _ => Err(Error::Usage(format!(
-                "{}: output must end in .png or .exr",
-                path.display()
-            ))),
+            _ => Err(Error::Usage(format!("{}: output must end in .png or .exr", path.display()))),
         }
     }
 }
@@ -45,11 +37,7 @@ pub fn tonemap(c: f32, op: Tonemap) -> f32 {
 /// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to an 8-bit code.
 pub fn linear_to_srgb8(x: f32) -> u8 {
     let x = x.clamp(0.0, 1.0);
-    let s = if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    };
+    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
     (s * 255.0 + 0.5).floor() as u8
 }
 
@@ -76,10 +64,8 @@ pub fn encode(
                 .write_to(&mut cursor, image::ImageFormat::Png)
         }
         OutputFormat::Exr => {
-            let scaled: Vec<f32> = rgba
-                .chunks_exact(4)
-                .flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]])
-                .collect();
+            let scaled: Vec<f32> =
+                rgba.chunks_exact(4).flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]]).collect();
             image::Rgba32FImage::from_raw(width, height, scaled)
                 .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
                 .write_to(&mut cursor, image::ImageFormat::OpenExr)
@@ -97,17 +83,10 @@ pub fn destination_folder(path: &Path) -> Result<PathBuf> {
         _ => PathBuf::from("."),
     };
     if !dir.is_dir() {
-        return Err(Error::Usage(format!(
-            "{}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        )));
+        return Err(Error::Usage(format!("{}: the folder {} does not exist", path.display(), dir.display())));
     }
     if path.is_dir() {
-        return Err(Error::Usage(format!(
-            "{} is a folder; give a file name ending in .png or .exr",
-            path.display()
-        )));
+        return Err(Error::Usage(format!("{} is a folder; give a file name ending in .png or .exr", path.display())));
     }
     Ok(dir)
 }
@@ -116,10 +95,7 @@ pub fn destination_folder(path: &Path) -> Result<PathBuf> {
 /// reader never sees half an image and a failed run leaves any earlier file as it was.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = destination_folder(path)?;
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
@@ -154,19 +130,8 @@ mod tests {
 
     #[test]
     fn output_format_comes_from_the_extension() {
-        assert_eq!(
-            OutputFormat::from_path(Path::new("a.PNG")).unwrap(),
-            OutputFormat::Png
-        );
-        assert_eq!(
-            OutputFormat::from_path(Path::new("a.exr")).unwrap(),
-            OutputFormat::Exr
-        );
-        assert_eq!(
-            OutputFormat::from_path(Path::new("a.jpg"))
-                .unwrap_err()
-                .exit_code(),
-            2
-        );
+        assert_eq!(OutputFormat::from_path(Path::new("a.PNG")).unwrap(), OutputFormat::Png);
+        assert_eq!(OutputFormat::from_path(Path::new("a.exr")).unwrap(), OutputFormat::Exr);
+        assert_eq!(OutputFormat::from_path(Path::new("a.jpg")).unwrap_err().exit_code(), 2);
     }
 }

@@ -67,10 +67,7 @@ impl FramePlan {
                 reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
             });
         }
-        FramePlan {
-            passes: vec![forward],
-            skipped,
-        }
+        FramePlan { passes: vec![forward], skipped }
     }
 
     pub fn has(&self, kind: PassKind) -> bool {
@@ -88,11 +85,7 @@ mod tests {
         let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
         assert_eq!(plan.passes.len(), 1);
         assert!(plan.has(PassKind::Forward));
-        assert!(
-            plan.passes[0].reason.contains("phong"),
-            "{}",
-            plan.passes[0].reason
-        );
+        assert!(plan.passes[0].reason.contains("phong"), "{}", plan.passes[0].reason);
         assert!(plan.skipped.is_empty());
     }
 

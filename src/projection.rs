@@ -51,14 +51,7 @@ mod tests {
     use super::*;
 
     fn camera(zfar: Option<f32>) -> Camera {
-        Camera {
-            eye: Vec3::ZERO,
-            target: -Vec3::Z,
-            up: Vec3::Y,
-            yfov_degrees: 90.0,
-            znear: 0.5,
-            zfar,
-        }
+        Camera { eye: Vec3::ZERO, target: -Vec3::Z, up: Vec3::Y, yfov_degrees: 90.0, znear: 0.5, zfar }
     }
 
     fn depth(m: Mat4, z: f32) -> f32 {
@@ -80,10 +73,7 @@ mod tests {
     fn world_up_is_screen_up_after_the_flip() {
         let m = view_projection(&camera(None), 1.0);
         let c = m * Vec4::new(0.0, 1.0, -2.0, 1.0);
-        assert!(
-            c.y / c.w < 0.0,
-            "Vulkan NDC y is down, so world up must map to negative y"
-        );
+        assert!(c.y / c.w < 0.0, "Vulkan NDC y is down, so world up must map to negative y");
     }
 
     #[test]

@@ -93,9 +93,7 @@ impl Settings {
     pub fn validate(&self) -> Result<()> {
         for (name, v) in [("--width", self.width), ("--height", self.height)] {
             if v == 0 || v > MAX_DIMENSION {
-                return Err(Error::Usage(format!(
-                    "{name} must be between 1 and {MAX_DIMENSION}, got {v}"
-                )));
+                return Err(Error::Usage(format!("{name} must be between 1 and {MAX_DIMENSION}, got {v}")));
             }
         }
         if !self.exposure.is_finite() {
@@ -103,9 +101,7 @@ impl Settings {
         }
         if let Some(a) = self.ambient {
             if !a.is_finite() || a.min_element() < 0.0 {
-                return Err(Error::Usage(format!(
-                    "--ambient must be finite and non-negative, got {a}"
-                )));
+                return Err(Error::Usage(format!("--ambient must be finite and non-negative, got {a}")));
             }
         }
         if let Some(c) = &self.camera {
@@ -117,18 +113,13 @@ impl Settings {
 
 pub fn validate_camera(c: &Camera) -> Result<()> {
     if !(c.eye.is_finite() && c.target.is_finite() && c.up.is_finite()) {
-        return Err(Error::Usage(
-            "camera eye, target and up must be finite".into(),
-        ));
+        return Err(Error::Usage("camera eye, target and up must be finite".into()));
     }
     if (c.target - c.eye).length_squared() < 1e-12 {
         return Err(Error::Usage("camera eye and target must differ".into()));
     }
     if !(c.yfov_degrees > 0.0 && c.yfov_degrees < 180.0) {
-        return Err(Error::Usage(format!(
-            "--fov must be between 0 and 180 degrees, got {}",
-            c.yfov_degrees
-        )));
+        return Err(Error::Usage(format!("--fov must be between 0 and 180 degrees, got {}", c.yfov_degrees)));
     }
     Ok(())
 }

@@ -25,18 +25,8 @@ fn help_lists_every_subcommand_with_examples() {
     let out = blinn(&["render", "--help"]);
     assert!(out.status.success());
     let text = stdout(&out);
-    for needle in [
-        "--shading",
-        "--timings",
-        "--exposure",
-        "--tonemap",
-        "--list-builtins",
-        "Examples:",
-    ] {
-        assert!(
-            text.contains(needle),
-            "render --help lacks '{needle}':\n{text}"
-        );
+    for needle in ["--shading", "--timings", "--exposure", "--tonemap", "--list-builtins", "Examples:"] {
+        assert!(text.contains(needle), "render --help lacks '{needle}':\n{text}");
     }
 }
 
@@ -46,10 +36,7 @@ fn list_builtins_names_every_builtin_scene() {
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
     for (name, _) in blinn::scene::builtin::BUILTINS {
-        assert!(
-            text.contains(&format!("builtin:{name}")),
-            "{name} missing:\n{text}"
-        );
+        assert!(text.contains(&format!("builtin:{name}")), "{name} missing:\n{text}");
     }
 }
 
@@ -64,47 +51,23 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "--height", "100000", "-o", out_png], "--height"),
         (&["render", "--width", "abc", "-o", out_png], "abc"),
         (&["render", "--eye", "1,2", "-o", out_png], "three"),
-        (
-            &[
-                "render", "--eye", "0,0,0", "--target", "0,0,0", "-o", out_png,
-            ],
-            "differ",
-        ),
+        (&["render", "--eye", "0,0,0", "--target", "0,0,0", "-o", out_png], "differ"),
         (&["render", "--fov", "0", "-o", out_png], "fov"),
         (&["render", "--fov", "180", "-o", out_png], "fov"),
         (&["render", "--exposure", "nan", "-o", out_png], "exposure"),
         (&["render", "--ambient", "-1,0,0", "-o", out_png], "ambient"),
         (&["render", "-o", "picture.jpg"], "jpg"),
-        (
-            &["render", "-o", "/no/such/folder/out.png"],
-            "does not exist",
-        ),
-        (
-            &["render", "builtin:nope", "-o", out_png],
-            "builtin:default",
-        ),
-        (
-            &["render", "/no/such/scene.gltf", "-o", out_png],
-            "no such file",
-        ),
-        (
-            &["render", "--device", "no-such-gpu", "-o", out_png],
-            "no-such-gpu",
-        ),
+        (&["render", "-o", "/no/such/folder/out.png"], "does not exist"),
+        (&["render", "builtin:nope", "-o", out_png], "builtin:default"),
+        (&["render", "/no/such/scene.gltf", "-o", out_png], "no such file"),
+        (&["render", "--device", "no-such-gpu", "-o", out_png], "no-such-gpu"),
         (&["render", "--frobnicate"], "frobnicate"),
     ];
     for (args, needle) in cases {
         let out = blinn(args);
         let err = stderr(&out);
-        assert_eq!(
-            out.status.code(),
-            Some(2),
-            "blinn {args:?} should exit 2; stderr:\n{err}"
-        );
-        assert!(
-            err.contains(needle),
-            "blinn {args:?}: the message should mention '{needle}':\n{err}"
-        );
+        assert_eq!(out.status.code(), Some(2), "blinn {args:?} should exit 2; stderr:\n{err}");
+        assert!(err.contains(needle), "blinn {args:?}: the message should mention '{needle}':\n{err}");
         assert!(!err.contains("panicked"), "blinn {args:?} panicked:\n{err}");
     }
     assert!(!dir.join("out.png").exists(), "a failed run wrote an image");
@@ -114,17 +77,7 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
 fn vector_flags_accept_negative_components() {
     let dir = scratch_dir("cli-negative");
     let path = dir.join("side.png");
-    let out = blinn(&[
-        "render",
-        "--width",
-        "32",
-        "--height",
-        "32",
-        "--eye",
-        "-6,2.5,-3",
-        "-o",
-        path.to_str().unwrap(),
-    ]);
+    let out = blinn(&["render", "--width", "32", "--height", "32", "--eye", "-6,2.5,-3", "-o", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", stderr(&out));
 }
 
@@ -133,39 +86,16 @@ fn render_writes_a_png_atomically_and_keeps_the_old_file_on_failure() {
     let dir = scratch_dir("cli-atomic");
     let path = dir.join("frame.png");
     let p = path.to_str().unwrap();
-    let out = blinn(&[
-        "render",
-        "--width",
-        "96",
-        "--height",
-        "64",
-        "-o",
-        p,
-        "--timings",
-    ]);
+    let out = blinn(&["render", "--width", "96", "--height", "64", "-o", p, "--timings"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
-    for needle in [
-        "device setup",
-        "scene upload",
-        "pipeline creation",
-        "gpu: forward pass",
-        "readback",
-        "encode",
-    ] {
+    for needle in ["device setup", "scene upload", "pipeline creation", "gpu: forward pass", "readback", "encode"] {
         assert!(text.contains(needle), "--timings lacks '{needle}':\n{text}");
     }
     let image = image::open(&path).expect("the PNG decodes");
     assert_eq!((image.width(), image.height()), (96, 64));
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    assert_eq!(
-        leftovers.len(),
-        1,
-        "temporary files left behind: {leftovers:?}"
-    );
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers.len(), 1, "temporary files left behind: {leftovers:?}");
 
     // A run that fails keeps the earlier image as it was.
     let before = std::fs::read(&path).unwrap();
@@ -203,10 +133,7 @@ fn exr_output_is_linear_and_exposure_scales_it() {
     let centre = (24 * 48 + 24) * 4;
     assert!(a[centre] > 0.0);
     for c in 0..3 {
-        assert!(
-            (b[centre + c] - 2.0 * a[centre + c]).abs() <= 1e-6 * b[centre + c],
-            "EV +1 must double"
-        );
+        assert!((b[centre + c] - 2.0 * a[centre + c]).abs() <= 1e-6 * b[centre + c], "EV +1 must double");
     }
 }
 
@@ -215,8 +142,5 @@ fn info_names_the_chosen_device() {
     let out = blinn(&["info"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
-    assert!(
-        text.contains("chosen:") && text.contains("VK_LAYER_KHRONOS_validation available"),
-        "{text}"
-    );
+    assert!(text.contains("chosen:") && text.contains("VK_LAYER_KHRONOS_validation available"), "{text}");
 }

@@ -20,52 +20,24 @@ const HEIGHT: u32 = 180;
 const THRESHOLD: f32 = 0.003;
 
 fn golden_path(shading: Shading) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/golden")
-        .join(format!("default-{}.png", shading.name()))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(format!("default-{}.png", shading.name()))
 }
 
 /// builtin:default as the PNG `blinn render` would write, decoded to RGB8.
 fn render_rgb8(shading: Shading) -> Vec<u8> {
     let scene = builtin::load("default").unwrap();
-    let settings = Settings {
-        width: WIDTH,
-        height: HEIGHT,
-        shading,
-        ..Settings::default()
-    };
+    let settings = Settings { width: WIDTH, height: HEIGHT, shading, ..Settings::default() };
     let frame = common::render(&scene, &settings);
-    let png = encode(
-        &frame.rgba,
-        WIDTH,
-        HEIGHT,
-        OutputFormat::Png,
-        0.0,
-        Tonemap::None,
-    )
-    .unwrap();
-    image::load_from_memory(&png)
-        .unwrap()
-        .into_rgb8()
-        .into_raw()
+    let png = encode(&frame.rgba, WIDTH, HEIGHT, OutputFormat::Png, 0.0, Tonemap::None).unwrap();
+    image::load_from_memory(&png).unwrap().into_rgb8().into_raw()
 }
 
 fn load_golden(shading: Shading) -> Vec<u8> {
     let path = golden_path(shading);
     let image = image::open(&path)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e}; generate goldens with scripts/update-goldens",
-                path.display()
-            )
-        })
+        .unwrap_or_else(|e| panic!("{}: {e}; generate goldens with scripts/update-goldens", path.display()))
         .into_rgb8();
-    assert_eq!(
-        image.dimensions(),
-        (WIDTH, HEIGHT),
-        "{}: wrong size",
-        path.display()
-    );
+    assert_eq!(image.dimensions(), (WIDTH, HEIGHT), "{}: wrong size", path.display());
     image.into_raw()
 }
 
@@ -79,22 +51,12 @@ fn mean_flip(reference: &[u8], test: &[u8]) -> f32 {
 fn check_golden(shading: Shading) {
     let rendered = render_rgb8(shading);
     if std::env::var("BLINN_UPDATE_GOLDENS").is_ok_and(|v| v == "1") {
-        image::RgbImage::from_raw(WIDTH, HEIGHT, rendered.clone())
-            .unwrap()
-            .save(golden_path(shading))
-            .unwrap();
+        image::RgbImage::from_raw(WIDTH, HEIGHT, rendered.clone()).unwrap().save(golden_path(shading)).unwrap();
         println!("updated {}", golden_path(shading).display());
     }
     let error = mean_flip(&load_golden(shading), &rendered);
-    println!(
-        "{}: mean FLIP {error:.5} (threshold {THRESHOLD})",
-        shading.name()
-    );
-    assert!(
-        error < THRESHOLD,
-        "{}: mean FLIP {error} >= {THRESHOLD}",
-        shading.name()
-    );
+    println!("{}: mean FLIP {error:.5} (threshold {THRESHOLD})", shading.name());
+    assert!(error < THRESHOLD, "{}: mean FLIP {error} >= {THRESHOLD}", shading.name());
 }
 
 #[test]
@@ -117,14 +79,7 @@ fn the_threshold_tells_the_frequencies_apart() {
     let phong = load_golden(Shading::Phong);
     for other in [Shading::Flat, Shading::Gouraud] {
         let error = mean_flip(&phong, &load_golden(other));
-        println!(
-            "{} golden vs phong golden: mean FLIP {error:.5}",
-            other.name()
-        );
-        assert!(
-            error > THRESHOLD,
-            "{} vs phong: {error} is within the threshold",
-            other.name()
-        );
+        println!("{} golden vs phong golden: mean FLIP {error:.5}", other.name());
+        assert!(error > THRESHOLD, "{} vs phong: {error} is within the threshold", other.name());
     }
 }

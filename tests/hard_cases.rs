@@ -5,9 +5,7 @@
 mod common;
 
 use blinn::kernels::shading_cases::{evaluate, ShadingCase};
-use blinn::reference::blinn_phong::{
-    incidence, light_term, safe_normalize, RefLight, RefMaterial, R2_MIN,
-};
+use blinn::reference::blinn_phong::{incidence, light_term, safe_normalize, RefLight, RefMaterial, R2_MIN};
 use blinn::scene::{Light, LightKind, Material};
 use glam::{DVec3, Vec3};
 
@@ -22,21 +20,11 @@ fn material(shininess: f32) -> Material {
 }
 
 fn point(position: Vec3, intensity: f32) -> Light {
-    Light {
-        name: "point".into(),
-        kind: LightKind::Point { position },
-        color: Vec3::ONE,
-        intensity,
-    }
+    Light { name: "point".into(), kind: LightKind::Point { position }, color: Vec3::ONE, intensity }
 }
 
 fn directional(direction: Vec3) -> Light {
-    Light {
-        name: "sun".into(),
-        kind: LightKind::Directional { direction },
-        color: Vec3::ONE,
-        intensity: 2.0,
-    }
+    Light { name: "sun".into(), kind: LightKind::Directional { direction }, color: Vec3::ONE, intensity: 2.0 }
 }
 
 struct Case {
@@ -67,11 +55,7 @@ fn reference(case: &Case) -> (DVec3, DVec3, f64) {
     let v = safe_normalize(case.eye.as_dvec3() - p);
     let light = RefLight::from(&case.light);
     let (l, e) = incidence(&light, p);
-    (
-        light_term(n, v, l, e, &RefMaterial::from(&case.material)),
-        e,
-        n.dot(l),
-    )
+    (light_term(n, v, l, e, &RefMaterial::from(&case.material)), e, n.dot(l))
 }
 
 fn cases() -> Vec<Case> {
@@ -89,15 +73,7 @@ fn cases() -> Vec<Case> {
         tolerance: 1e-4,
     };
     vec![
-        c(
-            "light behind the surface (n.l < 0)",
-            o,
-            up,
-            eye,
-            point(Vec3::new(0.5, -2.0, 0.0), 10.0),
-            32.0,
-            Expect::Zero,
-        ),
+        c("light behind the surface (n.l < 0)", o, up, eye, point(Vec3::new(0.5, -2.0, 0.0), 10.0), 32.0, Expect::Zero),
         c(
             "light in the tangent plane (n.l = 0)",
             o,
@@ -107,15 +83,7 @@ fn cases() -> Vec<Case> {
             32.0,
             Expect::Zero,
         ),
-        c(
-            "directional light from below",
-            o,
-            up,
-            eye,
-            directional(Vec3::new(0.0, 1.0, 0.0)),
-            32.0,
-            Expect::Zero,
-        ),
+        c("directional light from below", o, up, eye, directional(Vec3::new(0.0, 1.0, 0.0)), 32.0, Expect::Zero),
         c(
             "viewer exactly opposite the light (v = -l, |v+l| = 0)",
             o,
@@ -125,15 +93,7 @@ fn cases() -> Vec<Case> {
             32.0,
             Expect::DiffuseOnly,
         ),
-        c(
-            "p = 0",
-            o,
-            up,
-            eye,
-            point(Vec3::new(1.0, 1.0, 0.5), 10.0),
-            0.0,
-            Expect::SpecularFactorOne,
-        ),
+        c("p = 0", o, up, eye, point(Vec3::new(1.0, 1.0, 0.5), 10.0), 0.0, Expect::SpecularFactorOne),
         c(
             "p = 0 with n.h < 0 (viewer below the surface)",
             o,
@@ -143,15 +103,7 @@ fn cases() -> Vec<Case> {
             0.0,
             Expect::SpecularFactorOne,
         ),
-        c(
-            "light at the shaded point (r = 0)",
-            o,
-            up,
-            eye,
-            point(o, 10.0),
-            32.0,
-            Expect::Zero,
-        ),
+        c("light at the shaded point (r = 0)", o, up, eye, point(o, 10.0), 32.0, Expect::Zero),
         c(
             "light 1e-5 above the point (r^2 clamped)",
             o,
@@ -161,15 +113,7 @@ fn cases() -> Vec<Case> {
             32.0,
             Expect::Positive,
         ),
-        c(
-            "zero normal",
-            o,
-            Vec3::ZERO,
-            eye,
-            point(Vec3::new(0.0, 2.0, 0.0), 10.0),
-            32.0,
-            Expect::Zero,
-        ),
+        c("zero normal", o, Vec3::ZERO, eye, point(Vec3::new(0.0, 2.0, 0.0), 10.0), 32.0, Expect::Zero),
         c(
             "grazing light (n.l = 1e-4)",
             o,
@@ -227,10 +171,8 @@ fn cases() -> Vec<Case> {
 #[test]
 fn hard_cases_follow_the_documented_rules_on_the_gpu() {
     let cases = cases();
-    let gpu_cases: Vec<ShadingCase> = cases
-        .iter()
-        .map(|c| ShadingCase::new(c.position, c.normal, c.eye, &c.light, &c.material))
-        .collect();
+    let gpu_cases: Vec<ShadingCase> =
+        cases.iter().map(|c| ShadingCase::new(c.position, c.normal, c.eye, &c.light, &c.material)).collect();
     let ctx = common::validated_context();
     let results = evaluate(&ctx, &gpu_cases).expect("running the shading kernel");
     common::assert_validation_clean(ctx);
@@ -247,19 +189,11 @@ fn hard_cases_follow_the_documented_rules_on_the_gpu() {
             Expect::Zero => assert_eq!(got, DVec3::ZERO, "{}", case.name),
             Expect::DiffuseOnly => {
                 let diffuse = kd * irradiance * n_dot_l;
-                assert!(
-                    (want - diffuse).length() < 1e-12 * diffuse.length(),
-                    "{}: reference {want}",
-                    case.name
-                )
+                assert!((want - diffuse).length() < 1e-12 * diffuse.length(), "{}: reference {want}", case.name)
             }
             Expect::SpecularFactorOne => {
                 let expected = kd * irradiance * n_dot_l + ks * irradiance;
-                assert!(
-                    (want - expected).length() < 1e-12 * expected.length(),
-                    "{}: reference {want}",
-                    case.name
-                )
+                assert!((want - expected).length() < 1e-12 * expected.length(), "{}: reference {want}", case.name)
             }
             Expect::Positive => {
                 assert!(want.min_element() > 0.0, "{}: reference {want}", case.name)
@@ -267,16 +201,9 @@ fn hard_cases_follow_the_documented_rules_on_the_gpu() {
         }
         // GPU against f64: relative, with dark channels judged against 1e-2.
         let err = (got - want).abs() / want.abs().max(DVec3::splat(1e-2));
-        assert!(
-            err.max_element() < case.tolerance,
-            "{}: GPU {got} vs f64 {want} (relative {err})",
-            case.name
-        );
+        assert!(err.max_element() < case.tolerance, "{}: GPU {got} vs f64 {want} (relative {err})", case.name);
     }
     // The clamp case really hit the clamp: E = 1 / R2_MIN.
-    let clamp = cases
-        .iter()
-        .position(|c| c.name.contains("clamped"))
-        .unwrap();
+    let clamp = cases.iter().position(|c| c.name.contains("clamped")).unwrap();
     assert!((reference(&cases[clamp]).1.x - 1.0 / R2_MIN).abs() < 1e-6 / R2_MIN);
 }

@@ -56,14 +56,8 @@ fn rgba32f_exr_matches_the_f64_reference_within_1e_3() {
         "-o",
         exr.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "blinn render failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let image = image::open(&exr)
-        .expect("reading the EXR back")
-        .into_rgba32f();
+    assert!(out.status.success(), "blinn render failed: {}", String::from_utf8_lossy(&out.stderr));
+    let image = image::open(&exr).expect("reading the EXR back").into_rgba32f();
     assert_eq!(image.dimensions(), (SIZE, SIZE));
     common::assert_all_finite(image.as_raw(), "sphere.exr");
     let result = compare_with_reference(image.as_raw());
@@ -75,12 +69,7 @@ fn rgba32f_exr_matches_the_f64_reference_within_1e_3() {
 #[test]
 fn rgba16f_target_matches_the_f64_reference_within_2e_3() {
     let scene = builtin::load("sphere").unwrap();
-    let settings = Settings {
-        width: SIZE,
-        height: SIZE,
-        target_format: TargetFormat::Rgba16F,
-        ..Settings::default()
-    };
+    let settings = Settings { width: SIZE, height: SIZE, target_format: TargetFormat::Rgba16F, ..Settings::default() };
     let frame = common::render(&scene, &settings);
     let result = compare_with_reference(&frame.rgba);
     println!("rgba16f vs f64 reference: {result:?}");

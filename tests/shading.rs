@@ -13,34 +13,15 @@ use blinn::settings::{Settings, Shading, TargetFormat};
 use glam::{DVec3, Mat3, Mat4, Vec3};
 
 fn camera(eye: Vec3) -> Camera {
-    Camera {
-        eye,
-        target: Vec3::ZERO,
-        up: Vec3::Y,
-        yfov_degrees: 45.0,
-        znear: 0.1,
-        zfar: None,
-    }
+    Camera { eye, target: Vec3::ZERO, up: Vec3::Y, yfov_degrees: 45.0, znear: 0.1, zfar: None }
 }
 
 fn settings(size: u32, shading: Shading) -> Settings {
-    Settings {
-        width: size,
-        height: size,
-        shading,
-        target_format: TargetFormat::Rgba32F,
-        ..Settings::default()
-    }
+    Settings { width: size, height: size, shading, target_format: TargetFormat::Rgba32F, ..Settings::default() }
 }
 
 fn shiny(kd: Vec3, shininess: f32) -> Material {
-    Material {
-        name: "shiny".into(),
-        ka: kd,
-        kd,
-        ks: Vec3::splat(0.4),
-        shininess,
-    }
+    Material { name: "shiny".into(), ka: kd, kd, ks: Vec3::splat(0.4), shininess }
 }
 
 /// One triangle, tilted away from the camera so that interpolation must be perspective
@@ -48,11 +29,7 @@ fn shiny(kd: Vec3, shininess: f32) -> Material {
 fn triangle_scene() -> Scene {
     let mesh = Mesh {
         name: "triangle".into(),
-        positions: vec![
-            Vec3::new(-1.2, -1.0, 0.0),
-            Vec3::new(1.2, -1.0, 0.0),
-            Vec3::new(0.0, 1.2, 0.0),
-        ],
+        positions: vec![Vec3::new(-1.2, -1.0, 0.0), Vec3::new(1.2, -1.0, 0.0), Vec3::new(0.0, 1.2, 0.0)],
         normals: vec![
             Vec3::new(-0.5, -0.3, 1.0).normalize(),
             Vec3::new(0.6, -0.2, 1.0).normalize(),
@@ -65,25 +42,17 @@ fn triangle_scene() -> Scene {
         name: "triangle".into(),
         meshes: vec![mesh],
         materials: vec![shiny(Vec3::new(0.6, 0.4, 0.3), 24.0)],
-        instances: vec![MeshInstance {
-            mesh: 0,
-            material: 0,
-            transform,
-        }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform }],
         lights: vec![
             Light {
                 name: "key".into(),
-                kind: LightKind::Point {
-                    position: Vec3::new(0.4, 0.8, 1.5),
-                },
+                kind: LightKind::Point { position: Vec3::new(0.4, 0.8, 1.5) },
                 color: Vec3::new(1.0, 0.9, 0.8),
                 intensity: 3.0,
             },
             Light {
                 name: "sun".into(),
-                kind: LightKind::Directional {
-                    direction: Vec3::new(0.3, -0.5, -1.0).normalize(),
-                },
+                kind: LightKind::Directional { direction: Vec3::new(0.3, -0.5, -1.0).normalize() },
                 color: Vec3::new(0.3, 0.4, 0.6),
                 intensity: 1.0,
             },
@@ -98,20 +67,9 @@ fn expected(scene: &Scene, shading: Shading, weights: [f64; 3], eye: DVec3) -> D
     let instance = &scene.instances[0];
     let mesh = &scene.meshes[0];
     let model = instance.transform.as_dmat4();
-    let normal_matrix = Mat3::from_mat4(instance.transform)
-        .inverse()
-        .transpose()
-        .as_dmat3();
-    let p: Vec<DVec3> = mesh
-        .positions
-        .iter()
-        .map(|p| model.transform_point3(p.as_dvec3()))
-        .collect();
-    let n: Vec<DVec3> = mesh
-        .normals
-        .iter()
-        .map(|n| (normal_matrix * n.as_dvec3()).normalize())
-        .collect();
+    let normal_matrix = Mat3::from_mat4(instance.transform).inverse().transpose().as_dmat3();
+    let p: Vec<DVec3> = mesh.positions.iter().map(|p| model.transform_point3(p.as_dvec3())).collect();
+    let n: Vec<DVec3> = mesh.normals.iter().map(|n| (normal_matrix * n.as_dvec3()).normalize()).collect();
     let material = RefMaterial::from(&scene.materials[0]);
     let lights: Vec<RefLight> = scene.lights.iter().map(RefLight::from).collect();
     let ambient = scene.ambient.as_dvec3();
@@ -119,19 +77,10 @@ fn expected(scene: &Scene, shading: Shading, weights: [f64; 3], eye: DVec3) -> D
     match shading {
         Shading::Flat => {
             let face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
-            shade(
-                (p[0] + p[1] + p[2]) / 3.0,
-                face_normal,
-                eye,
-                &material,
-                ambient,
-                &lights,
-            )
+            shade((p[0] + p[1] + p[2]) / 3.0, face_normal, eye, &material, ambient, &lights)
         }
         Shading::Gouraud => {
-            let colours: Vec<DVec3> = (0..3)
-                .map(|i| shade(p[i], n[i], eye, &material, ambient, &lights))
-                .collect();
+            let colours: Vec<DVec3> = (0..3).map(|i| shade(p[i], n[i], eye, &material, ambient, &lights)).collect();
             at(&colours)
         }
         Shading::Phong => shade(at(&p), at(&n), eye, &material, ambient, &lights),
@@ -149,12 +98,7 @@ fn triangle_error(shading: Shading) -> (f64, usize) {
     let world: Vec<DVec3> = scene.meshes[0]
         .positions
         .iter()
-        .map(|p| {
-            scene.instances[0]
-                .transform
-                .as_dmat4()
-                .transform_point3(p.as_dvec3())
-        })
+        .map(|p| scene.instances[0].transform.as_dmat4().transform_point3(p.as_dvec3()))
         .collect();
     let mut worst = 0.0f64;
     let mut pixels = 0;
@@ -207,14 +151,8 @@ fn many_lights() -> Vec<Light> {
         let height = if i % 2 == 0 { 1.5 } else { -0.8 };
         lights.push(Light {
             name: format!("point {i}"),
-            kind: LightKind::Point {
-                position: Vec3::new(2.6 * a.cos(), height, 2.6 * a.sin() + 0.8),
-            },
-            color: Vec3::new(
-                0.5 + 0.5 * a.cos(),
-                0.5 + 0.5 * (a + 2.1).cos(),
-                0.5 + 0.5 * (a + 4.2).cos(),
-            ),
+            kind: LightKind::Point { position: Vec3::new(2.6 * a.cos(), height, 2.6 * a.sin() + 0.8) },
+            color: Vec3::new(0.5 + 0.5 * a.cos(), 0.5 + 0.5 * (a + 2.1).cos(), 0.5 + 0.5 * (a + 4.2).cos()),
             intensity: 1.5 + 0.25 * i as f32,
         });
     }
@@ -222,9 +160,7 @@ fn many_lights() -> Vec<Light> {
         let a = i as f32 * 1.3;
         lights.push(Light {
             name: format!("directional {i}"),
-            kind: LightKind::Directional {
-                direction: -Vec3::new(a.cos(), 0.6 - 0.3 * i as f32, a.sin()).normalize(),
-            },
+            kind: LightKind::Directional { direction: -Vec3::new(a.cos(), 0.6 - 0.3 * i as f32, a.sin()).normalize() },
             color: Vec3::new(0.2 + 0.15 * i as f32, 0.5, 0.9 - 0.15 * i as f32),
             intensity: 0.35,
         });
@@ -239,11 +175,7 @@ fn seventeen_mixed_lights_match_the_f64_reference() {
         name: "sphere under 17 lights".into(),
         meshes: vec![uv_sphere("sphere", 768, 384)],
         materials: vec![shiny(Vec3::new(0.5, 0.5, 0.5), 40.0)],
-        instances: vec![MeshInstance {
-            mesh: 0,
-            material: 0,
-            transform: Mat4::IDENTITY,
-        }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
         lights: many_lights(),
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.2))),
         ambient: Vec3::splat(0.02),
@@ -270,16 +202,8 @@ fn seventeen_mixed_lights_match_the_f64_reference() {
     // Each light matters: dropping the last one changes the picture beyond the tolerance.
     scene.lights.pop();
     let fewer = common::render(&scene, &settings(SIZE, Shading::Phong));
-    let changed = frame
-        .rgba
-        .iter()
-        .zip(&fewer.rgba)
-        .filter(|(a, b)| (*a - *b).abs() > 1e-3 * a.abs())
-        .count();
-    assert!(
-        changed > 1000,
-        "removing a light changed only {changed} values"
-    );
+    let changed = frame.rgba.iter().zip(&fewer.rgba).filter(|(a, b)| (*a - *b).abs() > 1e-3 * a.abs()).count();
+    assert!(changed > 1000, "removing a light changed only {changed} values");
 }
 
 #[test]
@@ -299,23 +223,12 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
     assert!(normals.iter().all(|n| n.is_finite()));
     let scene = Scene {
         name: "degenerate".into(),
-        meshes: vec![Mesh {
-            name: "degenerate".into(),
-            positions,
-            normals,
-            indices,
-        }],
+        meshes: vec![Mesh { name: "degenerate".into(), positions, normals, indices }],
         materials: vec![shiny(Vec3::splat(0.7), 0.0)],
-        instances: vec![MeshInstance {
-            mesh: 0,
-            material: 0,
-            transform: Mat4::IDENTITY,
-        }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
         lights: vec![Light {
             name: "on the surface".into(),
-            kind: LightKind::Point {
-                position: Vec3::new(0.0, 0.0, 0.0),
-            },
+            kind: LightKind::Point { position: Vec3::new(0.0, 0.0, 0.0) },
             color: Vec3::ONE,
             intensity: 1.0,
         }],
@@ -326,10 +239,6 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
         let frame = common::render(&scene, &settings(64, shading));
         // The good triangle is drawn: the centre pixel is not the clear colour.
         let centre = ((32 * 64 + 32) * 4) as usize;
-        assert_eq!(
-            frame.rgba[centre + 3],
-            1.0,
-            "{shading:?}: the triangle is missing"
-        );
+        assert_eq!(frame.rgba[centre + 3], 1.0, "{shading:?}: the triangle is missing");
     }
 }

@@ -28,9 +28,7 @@ impl ImageUse {
             ImageUse::DepthAttachment => vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             ImageUse::TransferSrc => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             ImageUse::TransferDst => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            ImageUse::SampledByFragment | ImageUse::SampledByCompute => {
-                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
-            }
+            ImageUse::SampledByFragment | ImageUse::SampledByCompute => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             ImageUse::StorageCompute => vk::ImageLayout::GENERAL,
         }
     }
@@ -52,9 +50,7 @@ impl ImageUse {
         match self {
             ImageUse::Undefined => A::NONE,
             ImageUse::ColorAttachment => A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
-            ImageUse::DepthAttachment => {
-                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE
-            }
+            ImageUse::DepthAttachment => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ImageUse::TransferSrc => A::TRANSFER_READ,
             ImageUse::TransferDst => A::TRANSFER_WRITE,
             ImageUse::SampledByFragment | ImageUse::SampledByCompute => A::SHADER_SAMPLED_READ,
@@ -65,10 +61,7 @@ impl ImageUse {
     pub fn writes(self) -> bool {
         matches!(
             self,
-            ImageUse::ColorAttachment
-                | ImageUse::DepthAttachment
-                | ImageUse::TransferDst
-                | ImageUse::StorageCompute
+            ImageUse::ColorAttachment | ImageUse::DepthAttachment | ImageUse::TransferDst | ImageUse::StorageCompute
         )
     }
 }
@@ -98,11 +91,7 @@ impl<'a> BarrierBatch<'a> {
         if prev == next && !next.writes() {
             return;
         }
-        let old_layout = if discard {
-            vk::ImageLayout::UNDEFINED
-        } else {
-            prev.layout()
-        };
+        let old_layout = if discard { vk::ImageLayout::UNDEFINED } else { prev.layout() };
         self.images.push(
             vk::ImageMemoryBarrier2::default()
                 .src_stage_mask(prev.stages())
@@ -116,11 +105,7 @@ impl<'a> BarrierBatch<'a> {
                 .image(image.raw())
                 .subresource_range(image.full_range()),
         );
-        self.records.push(TransitionRecord {
-            image: image.name().to_string(),
-            from: prev,
-            to: next,
-        });
+        self.records.push(TransitionRecord { image: image.name().to_string(), from: prev, to: next });
     }
 
     pub fn is_empty(&self) -> bool {
@@ -142,10 +127,7 @@ impl<'a> BarrierBatch<'a> {
 fn write_bits(prev: ImageUse) -> vk::AccessFlags2 {
     use vk::AccessFlags2 as A;
     if prev.writes() {
-        A::COLOR_ATTACHMENT_WRITE
-            | A::DEPTH_STENCIL_ATTACHMENT_WRITE
-            | A::TRANSFER_WRITE
-            | A::SHADER_STORAGE_WRITE
+        A::COLOR_ATTACHMENT_WRITE | A::DEPTH_STENCIL_ATTACHMENT_WRITE | A::TRANSFER_WRITE | A::SHADER_STORAGE_WRITE
     } else {
         A::NONE
     }

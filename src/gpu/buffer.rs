@@ -24,10 +24,8 @@ impl Buffer {
         location: MemoryLocation,
     ) -> Result<Buffer> {
         let device = ctx.device();
-        let info = vk::BufferCreateInfo::default()
-            .size(size.max(4))
-            .usage(usage)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let info =
+            vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info.
         let raw = unsafe { device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         // SAFETY: buffer just created on this device.
@@ -40,35 +38,17 @@ impl Buffer {
                 return Err(e);
             }
         };
-        let buffer = Buffer {
-            ctx: ctx.clone(),
-            raw,
-            allocation: Some(allocation),
-            size,
-            name: name.to_string(),
-        };
+        let buffer = Buffer { ctx: ctx.clone(), raw, allocation: Some(allocation), size, name: name.to_string() };
         // SAFETY: memory from the allocator, bound once at its offset.
-        unsafe { device.bind_buffer_memory(raw, buffer.memory(), buffer.offset()) }
-            .vk("vkBindBufferMemory")?;
+        unsafe { device.bind_buffer_memory(raw, buffer.memory(), buffer.offset()) }.vk("vkBindBufferMemory")?;
         ctx.set_name(raw, name);
         Ok(buffer)
     }
 
     /// A device-local buffer filled through a staging buffer.
-    pub fn upload(
-        ctx: &Context,
-        name: &str,
-        data: &[u8],
-        usage: vk::BufferUsageFlags,
-    ) -> Result<Buffer> {
+    pub fn upload(ctx: &Context, name: &str, data: &[u8], usage: vk::BufferUsageFlags) -> Result<Buffer> {
         let size = data.len() as u64;
-        let buffer = Buffer::new(
-            ctx,
-            name,
-            size,
-            usage | vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuOnly,
-        )?;
+        let buffer = Buffer::new(ctx, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
         if data.is_empty() {
             return Ok(buffer);
         }
@@ -83,10 +63,7 @@ impl Buffer {
         ctx.submit_and_wait(&format!("upload {name}"), |cmd| {
             let region = [vk::BufferCopy::default().size(size)];
             // SAFETY: both buffers are alive for the submission, which is waited on.
-            unsafe {
-                ctx.device()
-                    .cmd_copy_buffer(cmd, staging.raw, buffer.raw, &region)
-            };
+            unsafe { ctx.device().cmd_copy_buffer(cmd, staging.raw, buffer.raw, &region) };
             // Make the copy visible to whatever reads the buffer in later submissions.
             let barrier = [vk::MemoryBarrier2::default()
                 .src_stage_mask(vk::PipelineStageFlags2::COPY)
@@ -115,10 +92,7 @@ impl Buffer {
 
     fn memory(&self) -> vk::DeviceMemory {
         // SAFETY: the allocation is only taken in Drop.
-        self.allocation
-            .as_ref()
-            .map(|a| unsafe { a.memory() })
-            .unwrap_or_default()
+        self.allocation.as_ref().map(|a| unsafe { a.memory() }).unwrap_or_default()
     }
 
     fn offset(&self) -> u64 {
@@ -150,9 +124,7 @@ impl Buffer {
             .as_ref()
             .and_then(|a| a.mapped_slice())
             .map(|s| &s[..self.size as usize])
-            .ok_or_else(|| {
-                Error::Unsupported(format!("buffer '{}' is not host visible", self.name))
-            })
+            .ok_or_else(|| Error::Unsupported(format!("buffer '{}' is not host visible", self.name)))
     }
 }
 

@@ -8,9 +8,7 @@ use super::instance::Instance;
 use super::validation::ValidationCounts;
 use crate::error::{Error, Result, VkContext};
 use ash::{ext, vk};
-use gpu_allocator::vulkan::{
-    Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc,
-};
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc};
 use gpu_allocator::MemoryLocation;
 use std::mem::ManuallyDrop;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -77,14 +75,12 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 impl Context {
     pub fn new(options: &ContextOptions) -> Result<Context> {
         let instance = Instance::new(options.validation)?;
-        let (physical, candidate, queue_family) =
-            pick_physical_device(&instance, options.device.as_deref())?;
+        let (physical, candidate, queue_family) = pick_physical_device(&instance, options.device.as_deref())?;
         let info = read_device_info(&instance.raw, physical, &candidate);
 
         let priorities = [1.0f32];
-        let queue_info = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
+        let queue_info =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // SAFETY: plain feature query on a valid physical device.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
         let features = vk::PhysicalDeviceFeatures::default()
@@ -103,14 +99,10 @@ impl Context {
             .push_next(&mut features12)
             .push_next(&mut features13);
         // SAFETY: the create info only points at locals; the physical device is valid.
-        let device = unsafe { instance.raw.create_device(physical, &device_info, None) }
-            .vk("vkCreateDevice")?;
+        let device = unsafe { instance.raw.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: family and index were requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let debug_utils = instance
-            .debug_utils
-            .as_ref()
-            .map(|_| ext::debug_utils::Device::new(&instance.raw, &device));
+        let debug_utils = instance.debug_utils.as_ref().map(|_| ext::debug_utils::Device::new(&instance.raw, &device));
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
@@ -122,26 +114,17 @@ impl Context {
         })
         .map_err(|e| Error::Unsupported(format!("gpu-allocator: {e}")))?;
 
-        let mut timeline_type = vk::SemaphoreTypeCreateInfo::default()
-            .semaphore_type(vk::SemaphoreType::TIMELINE)
-            .initial_value(0);
+        let mut timeline_type =
+            vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
         // SAFETY: valid device, local create infos.
-        let timeline = unsafe {
-            device.create_semaphore(
-                &vk::SemaphoreCreateInfo::default().push_next(&mut timeline_type),
-                None,
-            )
-        }
-        .vk("vkCreateSemaphore")?;
+        let timeline =
+            unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut timeline_type), None) }
+                .vk("vkCreateSemaphore")?;
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
-            .flags(
-                vk::CommandPoolCreateFlags::TRANSIENT
-                    | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER,
-            );
+            .flags(vk::CommandPoolCreateFlags::TRANSIENT | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: as above.
-        let command_pool =
-            unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let command_pool = unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
 
         let ctx = Context {
             shared: Arc::new(Shared {
@@ -182,11 +165,7 @@ impl Context {
 
     /// Validation messages so far; `None` when validation is off.
     pub fn validation_counts(&self) -> Option<ValidationCounts> {
-        self.shared
-            .instance
-            .validation
-            .as_ref()
-            .map(|log| log.counts())
+        self.shared.instance.validation.as_ref().map(|log| log.counts())
     }
 
     /// The validation log itself, which outlives the context: messages reported while the
@@ -203,9 +182,7 @@ impl Context {
         let Ok(name) = std::ffi::CString::new(name.replace('\0', " ")) else {
             return;
         };
-        let info = vk::DebugUtilsObjectNameInfoEXT::default()
-            .object_handle(handle)
-            .object_name(&name);
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
         // SAFETY: the handle belongs to this device; naming is best effort.
         let _ = unsafe { du.set_debug_utils_object_name(&info) };
     }
@@ -224,15 +201,12 @@ impl Context {
             linear,
             allocation_scheme: AllocationScheme::GpuAllocatorManaged,
         };
-        lock(&self.shared.allocator)
-            .allocate(&desc)
-            .map_err(|e| match e {
-                gpu_allocator::AllocationError::OutOfMemory => Error::OutOfMemory {
-                    what: name.to_string(),
-                    detail: format!("{} bytes", requirements.size),
-                },
-                other => Error::Unsupported(format!("allocating {name}: {other}")),
-            })
+        lock(&self.shared.allocator).allocate(&desc).map_err(|e| match e {
+            gpu_allocator::AllocationError::OutOfMemory => {
+                Error::OutOfMemory { what: name.to_string(), detail: format!("{} bytes", requirements.size) }
+            }
+            other => Error::Unsupported(format!("allocating {name}: {other}")),
+        })
     }
 
     /// Total bytes in live allocations, and the allocator's report for listings.
@@ -248,11 +222,7 @@ impl Context {
     /// Records commands with `record`, submits them, waits for completion, and frees what
     /// became unused. Offscreen rendering is one submission at a time, so waiting here is the
     /// simple and correct choice.
-    pub fn submit_and_wait(
-        &self,
-        name: &str,
-        record: impl FnOnce(vk::CommandBuffer) -> Result<()>,
-    ) -> Result<()> {
+    pub fn submit_and_wait(&self, name: &str, record: impl FnOnce(vk::CommandBuffer) -> Result<()>) -> Result<()> {
         let device = &self.shared.device;
         let pool = lock(&self.shared.command_pool);
         let alloc_info = vk::CommandBufferAllocateInfo::default()
@@ -260,12 +230,10 @@ impl Context {
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         // SAFETY: the pool is externally synchronised by the mutex held for this whole call.
-        let cmd = unsafe { device.allocate_command_buffers(&alloc_info) }
-            .vk("vkAllocateCommandBuffers")?[0];
+        let cmd = unsafe { device.allocate_command_buffers(&alloc_info) }.vk("vkAllocateCommandBuffers")?[0];
         self.set_name(cmd, name);
         let result = (|| {
-            let begin = vk::CommandBufferBeginInfo::default()
-                .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+            let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
             // SAFETY: fresh command buffer from our pool.
             unsafe { device.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
             record(cmd)?;
@@ -281,12 +249,9 @@ impl Context {
                 .semaphore(self.shared.timeline)
                 .value(value)
                 .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
-            let submit = [vk::SubmitInfo2::default()
-                .command_buffer_infos(&cmd_info)
-                .signal_semaphore_infos(&signal)];
+            let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmd_info).signal_semaphore_infos(&signal)];
             // SAFETY: single queue, used only under the command-pool lock held here.
-            unsafe { device.queue_submit2(self.shared.queue, &submit, vk::Fence::null()) }
-                .vk("vkQueueSubmit2")?;
+            unsafe { device.queue_submit2(self.shared.queue, &submit, vk::Fence::null()) }.vk("vkQueueSubmit2")?;
             self.wait_for(value)
         })();
         // SAFETY: either the submission finished (waited above) or it never reached the queue.
@@ -299,9 +264,7 @@ impl Context {
     fn wait_for(&self, value: u64) -> Result<()> {
         let semaphores = [self.shared.timeline];
         let values = [value];
-        let wait = vk::SemaphoreWaitInfo::default()
-            .semaphores(&semaphores)
-            .values(&values);
+        let wait = vk::SemaphoreWaitInfo::default().semaphores(&semaphores).values(&values);
         // SAFETY: the timeline belongs to this device.
         unsafe { self.shared.device.wait_semaphores(&wait, u64::MAX) }.vk("vkWaitSemaphores")
     }
@@ -325,8 +288,7 @@ impl Shared {
 
     fn collect_garbage(&self) {
         // SAFETY: the timeline belongs to this device.
-        let completed =
-            unsafe { self.device.get_semaphore_counter_value(self.timeline) }.unwrap_or(0);
+        let completed = unsafe { self.device.get_semaphore_counter_value(self.timeline) }.unwrap_or(0);
         let mut allocator = lock(&self.allocator);
         lock(&self.deferred).collect(completed, &self.device, &mut allocator);
     }
@@ -342,8 +304,7 @@ impl Drop for Shared {
                 let mut allocator = lock(&self.allocator);
                 lock(&self.deferred).collect(u64::MAX, &self.device, &mut allocator);
             }
-            self.device
-                .destroy_command_pool(*lock(&self.command_pool), None);
+            self.device.destroy_command_pool(*lock(&self.command_pool), None);
             self.device.destroy_semaphore(self.timeline, None);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
@@ -356,30 +317,18 @@ fn pick_physical_device(
     wanted: Option<&str>,
 ) -> Result<(vk::PhysicalDevice, DeviceCandidate, u32)> {
     // SAFETY: plain enumeration on a valid instance.
-    let physicals =
-        unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
-    let described: Vec<_> = physicals
-        .iter()
-        .map(|&pd| describe(&instance.raw, pd))
-        .collect();
+    let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let described: Vec<_> = physicals.iter().map(|&pd| describe(&instance.raw, pd)).collect();
     let candidates: Vec<_> = described.iter().map(|(c, _)| c.clone()).collect();
     let index = device_select::choose(&candidates, wanted)?;
-    Ok((
-        physicals[index],
-        candidates[index].clone(),
-        described[index].1.unwrap_or(0),
-    ))
+    Ok((physicals[index], candidates[index].clone(), described[index].1.unwrap_or(0)))
 }
 
 /// All physical devices, for `blinn info`.
 pub fn list_devices(instance: &Instance) -> Result<Vec<DeviceCandidate>> {
     // SAFETY: plain enumeration on a valid instance.
-    let physicals =
-        unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
-    Ok(physicals
-        .iter()
-        .map(|&pd| describe(&instance.raw, pd).0)
-        .collect())
+    let physicals = unsafe { instance.raw.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    Ok(physicals.iter().map(|&pd| describe(&instance.raw, pd).0).collect())
 }
 
 /// The device as a selection candidate, and its first graphics+compute queue family.
@@ -389,10 +338,7 @@ fn describe(instance: &ash::Instance, pd: vk::PhysicalDevice) -> (DeviceCandidat
     let queues = unsafe { instance.get_physical_device_queue_family_properties(pd) };
     let family = queues
         .iter()
-        .position(|q| {
-            q.queue_flags
-                .contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
-        })
+        .position(|q| q.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE))
         .map(|f| f as u32);
     let kind = match props.device_type {
         vk::PhysicalDeviceType::DISCRETE_GPU => DeviceKind::Discrete,
@@ -401,26 +347,11 @@ fn describe(instance: &ash::Instance, pd: vk::PhysicalDevice) -> (DeviceCandidat
         vk::PhysicalDeviceType::CPU => DeviceKind::Cpu,
         _ => DeviceKind::Other,
     };
-    let name = props
-        .device_name_as_c_str()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    (
-        DeviceCandidate {
-            name,
-            kind,
-            api_version: props.api_version,
-            has_graphics_queue: family.is_some(),
-        },
-        family,
-    )
+    let name = props.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    (DeviceCandidate { name, kind, api_version: props.api_version, has_graphics_queue: family.is_some() }, family)
 }
 
-fn read_device_info(
-    instance: &ash::Instance,
-    pd: vk::PhysicalDevice,
-    candidate: &DeviceCandidate,
-) -> DeviceInfo {
+fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate: &DeviceCandidate) -> DeviceInfo {
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
     let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
     // SAFETY: valid physical device; Vulkan 1.1+ query.
@@ -436,14 +367,8 @@ fn read_device_info(
         name: candidate.name.clone(),
         kind: candidate.kind,
         api_version: candidate.api_version,
-        driver_name: driver
-            .driver_name_as_c_str()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        driver_info: driver
-            .driver_info_as_c_str()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
+        driver_name: driver.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        driver_info: driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
         timestamp_period: limits.timestamp_period,
         timestamp_valid_bits: valid_bits,
         max_anisotropy: limits.max_sampler_anisotropy,

@@ -37,8 +37,7 @@ impl DeferredQueue {
 
     /// Destroys every object whose submission has completed (`completed` from the timeline).
     pub fn collect(&mut self, completed: u64, device: &ash::Device, allocator: &mut Allocator) {
-        let (ready, waiting): (Vec<_>, Vec<_>) =
-            self.pending.drain(..).partition(|(v, _)| *v <= completed);
+        let (ready, waiting): (Vec<_>, Vec<_>) = self.pending.drain(..).partition(|(v, _)| *v <= completed);
         self.pending = waiting;
         for (_, object) in ready {
             destroy(object, device, allocator);

@@ -36,52 +36,30 @@ impl DescriptorSet {
             .collect();
         let layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
         // SAFETY: valid device; create infos point at locals.
-        let layout = unsafe { device.create_descriptor_set_layout(&layout_info, None) }
-            .vk("vkCreateDescriptorSetLayout")?;
+        let layout =
+            unsafe { device.create_descriptor_set_layout(&layout_info, None) }.vk("vkCreateDescriptorSetLayout")?;
         ctx.set_name(layout, &format!("{name} layout"));
-        let sizes: Vec<_> = bindings
-            .iter()
-            .map(|b| vk::DescriptorPoolSize {
-                ty: b.kind,
-                descriptor_count: 1,
-            })
-            .collect();
-        let pool_info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
-            .pool_sizes(&sizes);
+        let sizes: Vec<_> =
+            bindings.iter().map(|b| vk::DescriptorPoolSize { ty: b.kind, descriptor_count: 1 }).collect();
+        let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: as above.
-        let pool = match unsafe { device.create_descriptor_pool(&pool_info, None) }
-            .vk("vkCreateDescriptorPool")
-        {
+        let pool = match unsafe { device.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool") {
             Ok(p) => p,
             Err(e) => {
                 ctx.retire(Retired::DescriptorSetLayout(layout));
                 return Err(e);
             }
         };
-        let mut this = DescriptorSet {
-            ctx: ctx.clone(),
-            layout,
-            pool,
-            set: vk::DescriptorSet::null(),
-        };
+        let mut this = DescriptorSet { ctx: ctx.clone(), layout, pool, set: vk::DescriptorSet::null() };
         ctx.set_name(pool, &format!("{name} pool"));
         let layouts = [layout];
-        let alloc = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(pool)
-            .set_layouts(&layouts);
+        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
         // SAFETY: the pool has room for exactly this set.
-        this.set =
-            unsafe { device.allocate_descriptor_sets(&alloc) }.vk("vkAllocateDescriptorSets")?[0];
+        this.set = unsafe { device.allocate_descriptor_sets(&alloc) }.vk("vkAllocateDescriptorSets")?[0];
         ctx.set_name(this.set, name);
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
             .iter()
-            .map(|b| {
-                [vk::DescriptorBufferInfo::default()
-                    .buffer(b.buffer.raw())
-                    .offset(0)
-                    .range(vk::WHOLE_SIZE)]
-            })
+            .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(vk::WHOLE_SIZE)])
             .collect();
         let writes: Vec<_> = bindings
             .iter()

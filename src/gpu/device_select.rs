@@ -70,29 +70,14 @@ pub fn choose(candidates: &[DeviceCandidate], wanted: Option<&str>) -> Result<us
         return Err(Error::NoDevice(NO_DEVICE_HELP.to_string()));
     }
     let list = || {
-        candidates
-            .iter()
-            .enumerate()
-            .map(|(i, c)| format!("  {i}: {}", c.describe()))
-            .collect::<Vec<_>>()
-            .join("\n")
+        candidates.iter().enumerate().map(|(i, c)| format!("  {i}: {}", c.describe())).collect::<Vec<_>>().join("\n")
     };
     if let Some(wanted) = wanted.map(str::trim).filter(|w| !w.is_empty()) {
-        let by_index = wanted
-            .parse::<usize>()
-            .ok()
-            .filter(|&i| i < candidates.len());
+        let by_index = wanted.parse::<usize>().ok().filter(|&i| i < candidates.len());
         let lower = wanted.to_lowercase();
-        let found = by_index.or_else(|| {
-            candidates
-                .iter()
-                .position(|c| c.name.to_lowercase().contains(&lower))
-        });
+        let found = by_index.or_else(|| candidates.iter().position(|c| c.name.to_lowercase().contains(&lower)));
         let Some(index) = found else {
-            return Err(Error::Usage(format!(
-                "no Vulkan device matches '{wanted}'; devices:\n{}",
-                list()
-            )));
+            return Err(Error::Usage(format!("no Vulkan device matches '{wanted}'; devices:\n{}", list())));
         };
         if !candidates[index].usable() {
             return Err(Error::Unsupported(format!(
@@ -108,16 +93,10 @@ pub fn choose(candidates: &[DeviceCandidate], wanted: Option<&str>) -> Result<us
         .filter(|(_, c)| c.usable())
         .min_by_key(|(i, c)| (c.kind.preference(), *i))
         .map(|(i, _)| i)
-        .ok_or_else(|| {
-            Error::NoDevice(format!(
-                "no device supports Vulkan 1.3 with a graphics queue:\n{}",
-                list()
-            ))
-        })
+        .ok_or_else(|| Error::NoDevice(format!("no device supports Vulkan 1.3 with a graphics queue:\n{}", list())))
 }
 
-pub const NO_DEVICE_HELP: &str =
-    "no Vulkan device found. On Debian/Ubuntu install the software driver \
+pub const NO_DEVICE_HELP: &str = "no Vulkan device found. On Debian/Ubuntu install the software driver \
 (lavapipe) and the loader with `scripts/install-deps` (or `apt-get install mesa-vulkan-drivers \
 libvulkan1`), then check with `vulkaninfo --summary`";
 
@@ -126,20 +105,12 @@ mod tests {
     use super::*;
 
     fn dev(name: &str, kind: DeviceKind) -> DeviceCandidate {
-        DeviceCandidate {
-            name: name.into(),
-            kind,
-            api_version: REQUIRED_API,
-            has_graphics_queue: true,
-        }
+        DeviceCandidate { name: name.into(), kind, api_version: REQUIRED_API, has_graphics_queue: true }
     }
 
     #[test]
     fn prefers_a_real_gpu_over_lavapipe() {
-        let devices = [
-            dev("llvmpipe (LLVM 15)", DeviceKind::Cpu),
-            dev("NVIDIA H100", DeviceKind::Discrete),
-        ];
+        let devices = [dev("llvmpipe (LLVM 15)", DeviceKind::Cpu), dev("NVIDIA H100", DeviceKind::Discrete)];
         assert_eq!(choose(&devices, None).unwrap(), 1);
     }
 
@@ -151,10 +122,7 @@ mod tests {
 
     #[test]
     fn forced_by_name_or_index() {
-        let devices = [
-            dev("NVIDIA H100", DeviceKind::Discrete),
-            dev("llvmpipe (LLVM 15)", DeviceKind::Cpu),
-        ];
+        let devices = [dev("NVIDIA H100", DeviceKind::Discrete), dev("llvmpipe (LLVM 15)", DeviceKind::Cpu)];
         assert_eq!(choose(&devices, Some("LLVMPIPE")).unwrap(), 1);
         assert_eq!(choose(&devices, Some("1")).unwrap(), 1);
         let err = choose(&devices, Some("radeon")).unwrap_err();
@@ -168,10 +136,7 @@ mod tests {
         old.api_version = ash::vk::API_VERSION_1_2;
         let devices = [old, dev("llvmpipe", DeviceKind::Cpu)];
         assert_eq!(choose(&devices, None).unwrap(), 1);
-        assert!(matches!(
-            choose(&devices, Some("old")),
-            Err(Error::Unsupported(_))
-        ));
+        assert!(matches!(choose(&devices, Some("old")), Err(Error::Unsupported(_))));
     }
 
     #[test]

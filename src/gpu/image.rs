@@ -36,11 +36,7 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
-            .extent(vk::Extent3D {
-                width: desc.width,
-                height: desc.height,
-                depth: 1,
-            })
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -52,8 +48,7 @@ impl Image {
         let raw = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
         // SAFETY: image just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
-        let allocation = match ctx.allocate(desc.name, requirements, MemoryLocation::GpuOnly, false)
-        {
+        let allocation = match ctx.allocate(desc.name, requirements, MemoryLocation::GpuOnly, false) {
             Ok(a) => a,
             Err(e) => {
                 // SAFETY: never used.
@@ -62,8 +57,7 @@ impl Image {
             }
         };
         // SAFETY: fresh allocation, bound once.
-        let bound =
-            unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
+        let bound = unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
         let aspect = aspect_of(desc.format);
         let mut image = Image {
             ctx: ctx.clone(),
@@ -71,10 +65,7 @@ impl Image {
             view: vk::ImageView::null(),
             allocation: Some(allocation),
             format: desc.format,
-            extent: vk::Extent2D {
-                width: desc.width,
-                height: desc.height,
-            },
+            extent: vk::Extent2D { width: desc.width, height: desc.height },
             aspect,
             name: desc.name.to_string(),
             last_use: Cell::new(ImageUse::Undefined),
@@ -86,8 +77,7 @@ impl Image {
             .format(desc.format)
             .subresource_range(image.full_range());
         // SAFETY: the image is bound to memory.
-        image.view =
-            unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        image.view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         ctx.set_name(raw, desc.name);
         ctx.set_name(image.view, &format!("{} view", desc.name));
         Ok(image)
@@ -118,10 +108,7 @@ impl Image {
     }
 
     pub fn full_range(&self) -> vk::ImageSubresourceRange {
-        vk::ImageSubresourceRange::default()
-            .aspect_mask(self.aspect)
-            .level_count(1)
-            .layer_count(1)
+        vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(1).layer_count(1)
     }
 
     pub fn last_use(&self) -> ImageUse {

@@ -31,18 +31,13 @@ impl Instance {
         // SAFETY: plain queries on a loaded entry.
         let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
             .vk("vkEnumerateInstanceExtensionProperties")?;
-        let has_debug_utils = extensions.iter().any(|e| {
-            e.extension_name_as_c_str()
-                .is_ok_and(|n| n == ext::debug_utils::NAME)
-        });
+        let has_debug_utils =
+            extensions.iter().any(|e| e.extension_name_as_c_str().is_ok_and(|n| n == ext::debug_utils::NAME));
         if validation {
             // SAFETY: plain query.
-            let layers = unsafe { entry.enumerate_instance_layer_properties() }
-                .vk("vkEnumerateInstanceLayerProperties")?;
-            if !layers
-                .iter()
-                .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER))
-            {
+            let layers =
+                unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
+            if !layers.iter().any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER)) {
                 return Err(Error::NoDevice(
                     "validation was requested (BLINN_VALIDATION=1 or a test) but VK_LAYER_KHRONOS_validation \
                      is not installed: run scripts/install-deps or `apt-get install vulkan-validationlayers`"
@@ -50,9 +45,7 @@ impl Instance {
                 ));
             }
             if !has_debug_utils {
-                return Err(Error::Unsupported(
-                    "validation needs VK_EXT_debug_utils, which the loader lacks".into(),
-                ));
+                return Err(Error::Unsupported("validation needs VK_EXT_debug_utils, which the loader lacks".into()));
             }
         }
 
@@ -64,15 +57,10 @@ impl Instance {
         if has_debug_utils {
             ext_names.push(ext::debug_utils::NAME.as_ptr());
         }
-        let layer_names = if validation {
-            vec![VALIDATION_LAYER.as_ptr()]
-        } else {
-            Vec::new()
-        };
+        let layer_names = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { Vec::new() };
         let log = validation.then(|| Arc::new(ValidationLog::default()));
         let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
-        let mut features =
-            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
+        let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let mut instance_messenger = log.as_deref().map(messenger_info);
         let mut info = vk::InstanceCreateInfo::default()
             .application_info(&app)
@@ -84,13 +72,8 @@ impl Instance {
         }
         // SAFETY: every pointer in `info` refers to locals that outlive the call.
         let raw = unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
-            vk::Result::ERROR_INCOMPATIBLE_DRIVER => {
-                Error::NoDevice(super::device_select::NO_DEVICE_HELP.into())
-            }
-            other => Error::Vulkan {
-                call: "vkCreateInstance",
-                result: other,
-            },
+            vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice(super::device_select::NO_DEVICE_HELP.into()),
+            other => Error::Vulkan { call: "vkCreateInstance", result: other },
         })?;
         let debug_utils = has_debug_utils.then(|| ext::debug_utils::Instance::new(&entry, &raw));
         let messenger = match (&debug_utils, log.as_deref()) {
@@ -101,13 +84,7 @@ impl Instance {
             }
             _ => vk::DebugUtilsMessengerEXT::null(),
         };
-        Ok(Instance {
-            entry,
-            raw,
-            debug_utils,
-            messenger,
-            validation: log,
-        })
+        Ok(Instance { entry, raw, debug_utils, messenger, validation: log })
     }
 }
 

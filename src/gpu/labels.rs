@@ -12,9 +12,7 @@ pub fn begin(ctx: &Context, cmd: vk::CommandBuffer, name: &str) {
     let Ok(name) = std::ffi::CString::new(name.replace('\0', " ")) else {
         return;
     };
-    let label = vk::DebugUtilsLabelEXT::default()
-        .label_name(&name)
-        .color([0.4, 0.7, 1.0, 1.0]);
+    let label = vk::DebugUtilsLabelEXT::default().label_name(&name).color([0.4, 0.7, 1.0, 1.0]);
     // SAFETY: recording into a valid command buffer.
     unsafe { du.cmd_begin_debug_utils_label(cmd, &label) };
 }

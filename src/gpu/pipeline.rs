@@ -13,12 +13,7 @@ pub struct PipelineLayout {
 }
 
 impl PipelineLayout {
-    pub fn new(
-        ctx: &Context,
-        name: &str,
-        sets: &[vk::DescriptorSetLayout],
-        push_bytes: u32,
-    ) -> Result<PipelineLayout> {
+    pub fn new(ctx: &Context, name: &str, sets: &[vk::DescriptorSetLayout], push_bytes: u32) -> Result<PipelineLayout> {
         let ranges = [vk::PushConstantRange::default()
             .stage_flags(vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE)
             .size(push_bytes)];
@@ -27,13 +22,9 @@ impl PipelineLayout {
             info = info.push_constant_ranges(&ranges);
         }
         // SAFETY: valid device and layouts.
-        let raw = unsafe { ctx.device().create_pipeline_layout(&info, None) }
-            .vk("vkCreatePipelineLayout")?;
+        let raw = unsafe { ctx.device().create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
         ctx.set_name(raw, name);
-        Ok(PipelineLayout {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(PipelineLayout { ctx: ctx.clone(), raw })
     }
 }
 
@@ -64,22 +55,13 @@ pub struct Specialization {
 impl Specialization {
     pub fn new(values: &[u32]) -> Specialization {
         let entries = (0..values.len() as u32)
-            .map(|i| vk::SpecializationMapEntry {
-                constant_id: i,
-                offset: i * 4,
-                size: 4,
-            })
+            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
             .collect();
-        Specialization {
-            entries,
-            data: bytemuck::cast_slice(values).to_vec(),
-        }
+        Specialization { entries, data: bytemuck::cast_slice(values).to_vec() }
     }
 
     fn info(&self) -> vk::SpecializationInfo<'_> {
-        vk::SpecializationInfo::default()
-            .map_entries(&self.entries)
-            .data(&self.data)
+        vk::SpecializationInfo::default().map_entries(&self.entries).data(&self.data)
     }
 }
 
@@ -113,24 +95,22 @@ impl Pipeline {
         ];
         // Vertices are pulled from storage buffers in the shader: no vertex input state.
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
-        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        let viewport = vk::PipelineViewportStateCreateInfo::default()
-            .viewport_count(1)
-            .scissor_count(1);
+        let assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
             .cull_mode(desc.cull_mode)
             .front_face(desc.front_face)
             .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(true)
             .depth_write_enable(true)
             .depth_compare_op(desc.depth_compare);
-        let attachments = [vk::PipelineColorBlendAttachmentState::default()
-            .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let attachments =
+            [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -151,18 +131,11 @@ impl Pipeline {
             .layout(desc.layout.raw)
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` refers to locals alive for the call.
-        let raw = unsafe {
-            ctx.device()
-                .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
-        }
-        .map_err(|(_, e)| e)
-        .vk("vkCreateGraphicsPipelines")?[0];
+        let raw = unsafe { ctx.device().create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateGraphicsPipelines")?[0];
         ctx.set_name(raw, desc.name);
-        Ok(Pipeline {
-            ctx: ctx.clone(),
-            raw,
-            name: desc.name.to_string(),
-        })
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: desc.name.to_string() })
     }
 
     pub fn compute(
@@ -178,21 +151,12 @@ impl Pipeline {
             .module(module.raw)
             .name(c"main")
             .specialization_info(&spec);
-        let info = vk::ComputePipelineCreateInfo::default()
-            .stage(stage)
-            .layout(layout.raw);
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
         // SAFETY: as for graphics pipelines.
-        let raw = unsafe {
-            ctx.device()
-                .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
-        }
-        .map_err(|(_, e)| e)
-        .vk("vkCreateComputePipelines")?[0];
+        let raw = unsafe { ctx.device().create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, e)| e)
+            .vk("vkCreateComputePipelines")?[0];
         ctx.set_name(raw, name);
-        Ok(Pipeline {
-            ctx: ctx.clone(),
-            raw,
-            name: name.to_string(),
-        })
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: name.to_string() })
     }
 }

@@ -19,30 +19,18 @@ impl Timestamps {
             return Ok(None);
         }
         let capacity = max_spans * 2;
-        let info = vk::QueryPoolCreateInfo::default()
-            .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(capacity);
+        let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(capacity);
         // SAFETY: valid device and create info.
-        let pool =
-            unsafe { ctx.device().create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+        let pool = unsafe { ctx.device().create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
         ctx.set_name(pool, "timestamps");
-        Ok(Some(Timestamps {
-            ctx: ctx.clone(),
-            pool,
-            capacity,
-            labels: Vec::new(),
-        }))
+        Ok(Some(Timestamps { ctx: ctx.clone(), pool, capacity, labels: Vec::new() }))
     }
 
     /// Resets the pool; must be recorded before the first span of the frame.
     pub fn reset(&mut self, cmd: vk::CommandBuffer) {
         self.labels.clear();
         // SAFETY: our pool, recorded outside any render pass.
-        unsafe {
-            self.ctx
-                .device()
-                .cmd_reset_query_pool(cmd, self.pool, 0, self.capacity)
-        };
+        unsafe { self.ctx.device().cmd_reset_query_pool(cmd, self.pool, 0, self.capacity) };
     }
 
     /// Starts a span; returns its index, or `None` when the pool is full.
@@ -54,12 +42,7 @@ impl Timestamps {
         self.labels.push(label.to_string());
         // SAFETY: the query was reset in this command buffer and is written once.
         unsafe {
-            self.ctx.device().cmd_write_timestamp2(
-                cmd,
-                vk::PipelineStageFlags2::ALL_COMMANDS,
-                self.pool,
-                span * 2,
-            )
+            self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::ALL_COMMANDS, self.pool, span * 2)
         };
         Some(span)
     }
@@ -67,12 +50,7 @@ impl Timestamps {
     pub fn end(&mut self, cmd: vk::CommandBuffer, span: u32) {
         // SAFETY: as in begin.
         unsafe {
-            self.ctx.device().cmd_write_timestamp2(
-                cmd,
-                vk::PipelineStageFlags2::ALL_COMMANDS,
-                self.pool,
-                span * 2 + 1,
-            )
+            self.ctx.device().cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::ALL_COMMANDS, self.pool, span * 2 + 1)
         };
     }
 
@@ -94,11 +72,7 @@ impl Timestamps {
         }
         .vk("vkGetQueryPoolResults")?;
         let bits = self.ctx.info().timestamp_valid_bits;
-        let mask = if bits >= 64 {
-            u64::MAX
-        } else {
-            (1u64 << bits) - 1
-        };
+        let mask = if bits >= 64 { u64::MAX } else { (1u64 << bits) - 1 };
         let period_ns = f64::from(self.ctx.info().timestamp_period);
         Ok(self
             .labels

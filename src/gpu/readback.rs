@@ -26,8 +26,7 @@ fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
 impl Readback {
     pub fn new(ctx: &Context, image: &Image) -> Result<Readback> {
         let extent = image.extent();
-        let size =
-            bytes_per_pixel(image.format())? * u64::from(extent.width) * u64::from(extent.height);
+        let size = bytes_per_pixel(image.format())? * u64::from(extent.width) * u64::from(extent.height);
         let buffer = Buffer::new(
             ctx,
             &format!("{} readback", image.name()),
@@ -35,12 +34,7 @@ impl Readback {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        Ok(Readback {
-            buffer,
-            format: image.format(),
-            width: extent.width,
-            height: extent.height,
-        })
+        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height })
     }
 
     /// Records the transition to a copy source, the copy, and the barrier that makes the copy
@@ -50,16 +44,8 @@ impl Readback {
         batch.use_image(image, ImageUse::TransferSrc, false);
         batch.record(ctx, cmd);
         let region = [vk::BufferImageCopy::default()
-            .image_subresource(
-                vk::ImageSubresourceLayers::default()
-                    .aspect_mask(image.aspect())
-                    .layer_count(1),
-            )
-            .image_extent(vk::Extent3D {
-                width: self.width,
-                height: self.height,
-                depth: 1,
-            })];
+            .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(image.aspect()).layer_count(1))
+            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
         let to_host = [vk::MemoryBarrier2::default()
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
             .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
@@ -74,10 +60,7 @@ impl Readback {
                 self.buffer.raw(),
                 &region,
             );
-            ctx.device().cmd_pipeline_barrier2(
-                cmd,
-                &vk::DependencyInfo::default().memory_barriers(&to_host),
-            );
+            ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
     }
 
@@ -85,14 +68,10 @@ impl Readback {
     pub fn rgba_f32(&self) -> Result<Vec<f32>> {
         let bytes = self.buffer.read_bytes()?;
         Ok(match self.format {
-            vk::Format::R16G16B16A16_SFLOAT => bytes
-                .chunks_exact(2)
-                .map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32())
-                .collect(),
-            _ => bytes
-                .chunks_exact(4)
-                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-                .collect(),
+            vk::Format::R16G16B16A16_SFLOAT => {
+                bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()).collect()
+            }
+            _ => bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect(),
         })
     }
 

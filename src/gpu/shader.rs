@@ -12,18 +12,13 @@ pub struct ShaderModule {
 
 impl ShaderModule {
     pub fn new(ctx: &Context, name: &str, spirv: &[u8]) -> Result<ShaderModule> {
-        let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).map_err(|e| {
-            Error::Unsupported(format!("embedded SPIR-V for {name} is malformed: {e}"))
-        })?;
+        let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv))
+            .map_err(|e| Error::Unsupported(format!("embedded SPIR-V for {name} is malformed: {e}")))?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         // SAFETY: valid SPIR-V words produced by glslang at build time.
-        let raw =
-            unsafe { ctx.device().create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
+        let raw = unsafe { ctx.device().create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
         ctx.set_name(raw, name);
-        Ok(ShaderModule {
-            ctx: ctx.clone(),
-            raw,
-        })
+        Ok(ShaderModule { ctx: ctx.clone(), raw })
     }
 }
 

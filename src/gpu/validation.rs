@@ -36,20 +36,13 @@ impl ValidationLog {
         ValidationCounts {
             errors: self.errors.load(Ordering::SeqCst),
             warnings: self.warnings.load(Ordering::SeqCst),
-            first_messages: self
-                .first_messages
-                .lock()
-                .map(|m| m.clone())
-                .unwrap_or_default(),
+            first_messages: self.first_messages.lock().map(|m| m.clone()).unwrap_or_default(),
         }
     }
 
     fn record(&self, severity: vk::DebugUtilsMessageSeverityFlagsEXT, text: String) {
-        let counter = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-            &self.errors
-        } else {
-            &self.warnings
-        };
+        let counter =
+            if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) { &self.errors } else { &self.warnings };
         counter.fetch_add(1, Ordering::SeqCst);
         eprintln!("[vulkan {}] {text}", severity_name(severity));
         if let Ok(mut kept) = self.first_messages.lock() {
@@ -71,10 +64,7 @@ fn severity_name(severity: vk::DebugUtilsMessageSeverityFlagsEXT) -> &'static st
 /// Errors and warnings only: info and verbose messages are not problems.
 pub fn messenger_info(log: &ValidationLog) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
     vk::DebugUtilsMessengerCreateInfoEXT::default()
-        .message_severity(
-            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
-                | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
-        )
+        .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
         .message_type(
             vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
                 | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION

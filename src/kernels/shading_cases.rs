@@ -27,13 +27,7 @@ pub struct ShadingCase {
 const _: () = assert!(size_of::<ShadingCase>() == 144);
 
 impl ShadingCase {
-    pub fn new(
-        position: Vec3,
-        normal: Vec3,
-        eye: Vec3,
-        light: &Light,
-        material: &Material,
-    ) -> ShadingCase {
+    pub fn new(position: Vec3, normal: Vec3, eye: Vec3, light: &Light, material: &Material) -> ShadingCase {
         let v = |v: Vec3| [v.x, v.y, v.z, 0.0];
         ShadingCase {
             position: v(position),
@@ -52,12 +46,8 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
     if cases.is_empty() {
         return Ok(Vec::new());
     }
-    let input = Buffer::upload(
-        ctx,
-        "shading cases",
-        bytemuck::cast_slice(cases),
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-    )?;
+    let input =
+        Buffer::upload(ctx, "shading cases", bytemuck::cast_slice(cases), vk::BufferUsageFlags::STORAGE_BUFFER)?;
     let output = Buffer::new(
         ctx,
         "shading results",
@@ -71,29 +61,13 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         ctx,
         "shading cases",
         &[
-            BufferBinding {
-                binding: 0,
-                kind: ssbo,
-                stages: stage,
-                buffer: &input,
-            },
-            BufferBinding {
-                binding: 1,
-                kind: ssbo,
-                stages: stage,
-                buffer: &output,
-            },
+            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
+            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
         ],
     )?;
     let layout = PipelineLayout::new(ctx, "shading cases layout", &[set.layout], 16)?;
     let module = ShaderModule::new(ctx, "shading_cases.comp", shaders::SHADING_CASES_COMP)?;
-    let pipeline = Pipeline::compute(
-        ctx,
-        "shading cases",
-        &module,
-        &layout,
-        &Specialization::new(&[]),
-    )?;
+    let pipeline = Pipeline::compute(ctx, "shading cases", &module, &layout, &Specialization::new(&[]))?;
     let count = cases.len() as u32;
     ctx.submit_and_wait("shading cases", |cmd| {
         let device = ctx.device();
@@ -106,14 +80,7 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         // SAFETY: every object is alive until the submission completes (it is waited on).
         unsafe {
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                layout.raw,
-                0,
-                &[set.set],
-                &[],
-            );
+            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
             device.cmd_push_constants(
                 cmd,
                 layout.raw,
@@ -122,16 +89,10 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
                 bytemuck::cast_slice(&push),
             );
             device.cmd_dispatch(cmd, count.div_ceil(WORKGROUP), 1, 1);
-            device.cmd_pipeline_barrier2(
-                cmd,
-                &vk::DependencyInfo::default().memory_barriers(&to_host),
-            );
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
         Ok(())
     })?;
     let floats: &[f32] = bytemuck::cast_slice(output.read_bytes()?);
-    Ok(floats
-        .chunks_exact(4)
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect())
+    Ok(floats.chunks_exact(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
 }

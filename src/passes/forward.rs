@@ -31,12 +31,7 @@ impl ForwardPass {
         color_format: vk::Format,
         extent: vk::Extent2D,
     ) -> Result<ForwardPass> {
-        let layout = PipelineLayout::new(
-            ctx,
-            "forward layout",
-            &[scene_layout],
-            size_of::<PushConstants>() as u32,
-        )?;
+        let layout = PipelineLayout::new(ctx, "forward layout", &[scene_layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
         let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
         let specialization = Specialization::new(&[shading.shader_id()]);
@@ -68,12 +63,7 @@ impl ForwardPass {
                 usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             },
         )?;
-        Ok(ForwardPass {
-            shading,
-            layout,
-            pipeline,
-            depth,
-        })
+        Ok(ForwardPass { shading, layout, pipeline, depth })
     }
 
     pub fn pipeline_name(&self) -> &str {
@@ -100,26 +90,14 @@ impl Pass for ForwardPass {
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue {
-                color: vk::ClearColorValue {
-                    float32: CLEAR_COLOR,
-                },
-            })];
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(self.depth.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .clear_value(vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 0.0,
-                    stencil: 0,
-                },
-            });
-        let area = vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent,
-        };
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default()
             .render_area(area)
             .layer_count(1)
@@ -167,14 +145,7 @@ impl Pass for ForwardPass {
                 match self.shading {
                     // Flat shading pulls whole triangles itself: a non-indexed draw.
                     Shading::Flat => device.cmd_draw(cmd, range.index_count, 1, 0, 0),
-                    _ => device.cmd_draw_indexed(
-                        cmd,
-                        range.index_count,
-                        1,
-                        range.first_index,
-                        range.base_vertex,
-                        0,
-                    ),
+                    _ => device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0),
                 }
             }
             device.cmd_end_rendering(cmd);

@@ -19,12 +19,7 @@ pub struct RefMaterial {
 
 impl From<&Material> for RefMaterial {
     fn from(m: &Material) -> Self {
-        RefMaterial {
-            ka: m.ka.as_dvec3(),
-            kd: m.kd.as_dvec3(),
-            ks: m.ks.as_dvec3(),
-            p: f64::from(m.shininess),
-        }
+        RefMaterial { ka: m.ka.as_dvec3(), kd: m.kd.as_dvec3(), ks: m.ks.as_dvec3(), p: f64::from(m.shininess) }
     }
 }
 
@@ -86,14 +81,7 @@ pub fn light_term(n: DVec3, v: DVec3, l: DVec3, irradiance: DVec3, m: &RefMateri
 }
 
 /// L = ka*Ia + sum over lights at point `p` with normal `n`, seen from `eye`.
-pub fn shade(
-    p: DVec3,
-    n: DVec3,
-    eye: DVec3,
-    m: &RefMaterial,
-    ambient: DVec3,
-    lights: &[RefLight],
-) -> DVec3 {
+pub fn shade(p: DVec3, n: DVec3, eye: DVec3, m: &RefMaterial, ambient: DVec3, lights: &[RefLight]) -> DVec3 {
     let n = safe_normalize(n);
     let v = safe_normalize(eye - p);
     lights.iter().fold(m.ka * ambient, |sum, light| {
@@ -107,46 +95,21 @@ mod tests {
     use super::*;
 
     fn mat(p: f64) -> RefMaterial {
-        RefMaterial {
-            ka: DVec3::splat(0.1),
-            kd: DVec3::splat(0.5),
-            ks: DVec3::splat(0.25),
-            p,
-        }
+        RefMaterial { ka: DVec3::splat(0.1), kd: DVec3::splat(0.5), ks: DVec3::splat(0.25), p }
     }
 
     #[test]
     fn head_on_light_and_eye_give_diffuse_plus_full_specular() {
         // Light and eye straight above the point: n.l = n.h = 1, I/r^2 = 4/4 = 1.
-        let lights = [RefLight::Point(
-            DVec3::new(0.0, 2.0, 0.0),
-            DVec3::splat(4.0),
-        )];
-        let l = shade(
-            DVec3::ZERO,
-            DVec3::Y,
-            DVec3::new(0.0, 5.0, 0.0),
-            &mat(32.0),
-            DVec3::ONE,
-            &lights,
-        );
+        let lights = [RefLight::Point(DVec3::new(0.0, 2.0, 0.0), DVec3::splat(4.0))];
+        let l = shade(DVec3::ZERO, DVec3::Y, DVec3::new(0.0, 5.0, 0.0), &mat(32.0), DVec3::ONE, &lights);
         assert!((l - DVec3::splat(0.1 + 0.5 + 0.25)).length() < 1e-12, "{l}");
     }
 
     #[test]
     fn light_behind_the_surface_adds_nothing() {
-        let lights = [RefLight::Point(
-            DVec3::new(0.0, -2.0, 0.0),
-            DVec3::splat(4.0),
-        )];
-        let l = shade(
-            DVec3::ZERO,
-            DVec3::Y,
-            DVec3::new(0.0, -5.0, 0.0),
-            &mat(32.0),
-            DVec3::ZERO,
-            &lights,
-        );
+        let lights = [RefLight::Point(DVec3::new(0.0, -2.0, 0.0), DVec3::splat(4.0))];
+        let l = shade(DVec3::ZERO, DVec3::Y, DVec3::new(0.0, -5.0, 0.0), &mat(32.0), DVec3::ZERO, &lights);
         assert_eq!(l, DVec3::ZERO);
     }
 
@@ -171,18 +134,9 @@ mod tests {
 
     #[test]
     fn coincident_light_is_finite() {
-        let lights = [
-            RefLight::Point(DVec3::ZERO, DVec3::ONE),
-            RefLight::Point(DVec3::new(0.0, 1e-6, 0.0), DVec3::ONE),
-        ];
-        let l = shade(
-            DVec3::ZERO,
-            DVec3::Y,
-            DVec3::Y,
-            &mat(8.0),
-            DVec3::ZERO,
-            &lights,
-        );
+        let lights =
+            [RefLight::Point(DVec3::ZERO, DVec3::ONE), RefLight::Point(DVec3::new(0.0, 1e-6, 0.0), DVec3::ONE)];
+        let l = shade(DVec3::ZERO, DVec3::Y, DVec3::Y, &mat(8.0), DVec3::ZERO, &lights);
         assert!(l.is_finite());
         // The second light is 1e-6 away: r^2 = 1e-12 is clamped to 1e-8.
         assert!((l - (mat(8.0).kd + mat(8.0).ks) / R2_MIN).length() < 1e-3 * l.length());

@@ -70,10 +70,7 @@ pub fn intersect_triangle(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3]) -> O
     if u < 0.0 || v < 0.0 || u + v > 1.0 || t <= 0.0 {
         return None;
     }
-    Some(TriangleHit {
-        t,
-        barycentric: [1.0 - u - v, u, v],
-    })
+    Some(TriangleHit { t, barycentric: [1.0 - u - v, u, v] })
 }
 
 #[cfg(test)]
@@ -109,24 +106,14 @@ mod tests {
 
     #[test]
     fn triangle_hit_weights_reproduce_the_hit_point() {
-        let tri = [
-            DVec3::new(-1.0, -1.0, 0.0),
-            DVec3::new(2.0, -1.0, 0.5),
-            DVec3::new(0.0, 1.5, -0.5),
-        ];
+        let tri = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(2.0, -1.0, 0.5), DVec3::new(0.0, 1.5, -0.5)];
         let origin = DVec3::new(0.1, 0.2, 4.0);
         let dir = (DVec3::new(0.2, 0.1, 0.0) - origin).normalize();
         let hit = intersect_triangle(origin, dir, tri).unwrap();
         let [w0, w1, w2] = hit.barycentric;
         let from_weights = tri[0] * w0 + tri[1] * w1 + tri[2] * w2;
         assert!((from_weights - (origin + dir * hit.t)).length() < 1e-12);
-        assert!(
-            intersect_triangle(origin, -dir, tri).is_none(),
-            "hit behind the origin"
-        );
-        assert!(
-            intersect_triangle(DVec3::new(5.0, 0.0, 4.0), DVec3::NEG_Z, tri).is_none(),
-            "miss"
-        );
+        assert!(intersect_triangle(origin, -dir, tri).is_none(), "hit behind the origin");
+        assert!(intersect_triangle(DVec3::new(5.0, 0.0, 4.0), DVec3::NEG_Z, tri).is_none(), "miss");
     }
 }

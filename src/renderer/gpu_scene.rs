@@ -32,44 +32,21 @@ pub struct GpuScene {
 }
 
 impl GpuScene {
-    pub fn upload(
-        ctx: &Context,
-        scene: &Scene,
-        camera: &Camera,
-        ambient: Vec3,
-        aspect: f32,
-    ) -> Result<GpuScene> {
+    pub fn upload(ctx: &Context, scene: &Scene, camera: &Camera, ambient: Vec3, aspect: f32) -> Result<GpuScene> {
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut mesh_ranges = Vec::new();
         for mesh in &scene.meshes {
-            mesh_ranges.push((
-                indices.len() as u32,
-                mesh.indices.len() as u32,
-                vertices.len() as i32,
-            ));
-            vertices.extend(
-                mesh.positions
-                    .iter()
-                    .zip(&mesh.normals)
-                    .map(|(p, n)| GpuVertex::new(*p, *n)),
-            );
+            mesh_ranges.push((indices.len() as u32, mesh.indices.len() as u32, vertices.len() as i32));
+            vertices.extend(mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| GpuVertex::new(*p, *n)));
             indices.extend_from_slice(&mesh.indices);
         }
         let mut draws = Vec::new();
         let mut ranges = Vec::new();
         for (i, inst) in scene.instances.iter().enumerate() {
-            draws.push(GpuDraw::new(
-                inst.transform,
-                &scene.materials[inst.material],
-            ));
+            draws.push(GpuDraw::new(inst.transform, &scene.materials[inst.material]));
             let (first_index, index_count, base_vertex) = mesh_ranges[inst.mesh];
-            ranges.push(DrawRange {
-                draw_index: i as u32,
-                first_index,
-                index_count,
-                base_vertex,
-            });
+            ranges.push(DrawRange { draw_index: i as u32, first_index, index_count, base_vertex });
         }
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
         let light_count = lights.len() as u32;
@@ -86,12 +63,7 @@ impl GpuScene {
         };
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let vertices = Buffer::upload(
-            ctx,
-            "scene vertices",
-            bytemuck::cast_slice(&vertices),
-            storage,
-        )?;
+        let vertices = Buffer::upload(ctx, "scene vertices", bytemuck::cast_slice(&vertices), storage)?;
         let indices = Buffer::upload(
             ctx,
             "scene indices",
@@ -100,14 +72,9 @@ impl GpuScene {
         )?;
         let draws = Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draws), storage)?;
         let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), storage)?;
-        let frame = Buffer::upload(
-            ctx,
-            "frame constants",
-            bytemuck::bytes_of(&frame),
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-        )?;
-        let uploaded_bytes =
-            vertices.size() + indices.size() + draws.size() + lights.size() + frame.size();
+        let frame =
+            Buffer::upload(ctx, "frame constants", bytemuck::bytes_of(&frame), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
+        let uploaded_bytes = vertices.size() + indices.size() + draws.size() + lights.size() + frame.size();
 
         let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
@@ -115,48 +82,14 @@ impl GpuScene {
             ctx,
             "scene descriptors",
             &[
-                BufferBinding {
-                    binding: 0,
-                    kind: vk::DescriptorType::UNIFORM_BUFFER,
-                    stages: all,
-                    buffer: &frame,
-                },
-                BufferBinding {
-                    binding: 1,
-                    kind: ssbo,
-                    stages: all,
-                    buffer: &lights,
-                },
-                BufferBinding {
-                    binding: 2,
-                    kind: ssbo,
-                    stages: all,
-                    buffer: &draws,
-                },
-                BufferBinding {
-                    binding: 3,
-                    kind: ssbo,
-                    stages: vk::ShaderStageFlags::VERTEX,
-                    buffer: &vertices,
-                },
-                BufferBinding {
-                    binding: 4,
-                    kind: ssbo,
-                    stages: vk::ShaderStageFlags::VERTEX,
-                    buffer: &indices,
-                },
+                BufferBinding { binding: 0, kind: vk::DescriptorType::UNIFORM_BUFFER, stages: all, buffer: &frame },
+                BufferBinding { binding: 1, kind: ssbo, stages: all, buffer: &lights },
+                BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws },
+                BufferBinding { binding: 3, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &vertices },
+                BufferBinding { binding: 4, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &indices },
             ],
         )?;
-        Ok(GpuScene {
-            vertices,
-            indices,
-            draws,
-            lights,
-            frame,
-            descriptors,
-            ranges,
-            uploaded_bytes,
-        })
+        Ok(GpuScene { vertices, indices, draws, lights, frame, descriptors, ranges, uploaded_bytes })
     }
 }
 

@@ -80,25 +80,15 @@ impl GpuLight {
         let (position, kind) = match light.kind {
             LightKind::Point { position } => (position, LIGHT_POINT),
             // The shader wants the unit direction toward the light.
-            LightKind::Directional { direction } => {
-                (-direction.normalize_or_zero(), LIGHT_DIRECTIONAL)
-            }
+            LightKind::Directional { direction } => (-direction.normalize_or_zero(), LIGHT_DIRECTIONAL),
         };
-        GpuLight {
-            position: v4(position, 1.0),
-            radiance: v4(light.radiance(), 0.0),
-            kind: [kind, 0, 0, 0],
-        }
+        GpuLight { position: v4(position, 1.0), radiance: v4(light.radiance(), 0.0), kind: [kind, 0, 0, 0] }
     }
 }
 
 impl GpuMaterial {
     pub fn new(m: &Material) -> GpuMaterial {
-        GpuMaterial {
-            ka: v4(m.ka, 0.0),
-            kd: v4(m.kd, 0.0),
-            ks_shininess: v4(m.ks, m.shininess),
-        }
+        GpuMaterial { ka: v4(m.ka, 0.0), kd: v4(m.kd, 0.0), ks_shininess: v4(m.ks, m.shininess) }
     }
 }
 
@@ -106,11 +96,7 @@ impl GpuDraw {
     pub fn new(model: Mat4, material: &Material) -> GpuDraw {
         // Normals transform by the inverse transpose; a singular transform (zero scale) would
         // give Inf, so it falls back to the identity and the draw is degenerate anyway.
-        let normal = if model.determinant().abs() > 1e-30 {
-            model.inverse().transpose()
-        } else {
-            Mat4::IDENTITY
-        };
+        let normal = if model.determinant().abs() > 1e-30 { model.inverse().transpose() } else { Mat4::IDENTITY };
         GpuDraw {
             model: model.to_cols_array_2d(),
             normal_matrix: normal.to_cols_array_2d(),
@@ -121,9 +107,6 @@ impl GpuDraw {
 
 impl GpuVertex {
     pub fn new(position: Vec3, normal: Vec3) -> GpuVertex {
-        GpuVertex {
-            position: v4(position, 1.0),
-            normal: v4(normal, 0.0),
-        }
+        GpuVertex { position: v4(position, 1.0), normal: v4(normal, 0.0) }
     }
 }

@@ -7,14 +7,8 @@ use glam::{Mat4, Vec3};
 
 /// Name and one-line description of every built-in scene.
 pub const BUILTINS: &[(&str, &str)] = &[
-    (
-        "default",
-        "five spheres of rising shininess on a ground plane under a warm and a cool light",
-    ),
-    (
-        "sphere",
-        "one finely tessellated unit sphere and one point light, for analytic tests",
-    ),
+    ("default", "five spheres of rising shininess on a ground plane under a warm and a cool light"),
+    ("sphere", "one finely tessellated unit sphere and one point light, for analytic tests"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -24,23 +18,13 @@ pub fn load(name: &str) -> Result<Scene> {
         "sphere" => Ok(sphere_scene()),
         _ => Err(Error::Usage(format!(
             "unknown built-in scene 'builtin:{name}'; available: {}",
-            BUILTINS
-                .iter()
-                .map(|(n, _)| format!("builtin:{n}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            BUILTINS.iter().map(|(n, _)| format!("builtin:{n}")).collect::<Vec<_>>().join(", ")
         ))),
     }
 }
 
 fn material(name: &str, kd: Vec3, ks: f32, shininess: f32) -> Material {
-    Material {
-        name: name.to_string(),
-        ka: kd,
-        kd,
-        ks: Vec3::splat(ks),
-        shininess,
-    }
+    Material { name: name.to_string(), ka: kd, kd, ks: Vec3::splat(ks), shininess }
 }
 
 fn add_mesh(scene: &mut Scene, mesh: Mesh) -> usize {
@@ -55,71 +39,45 @@ fn add_material(scene: &mut Scene, m: Material) -> usize {
 
 /// The first picture a newcomer sees: spheres whose highlights tighten from left to right.
 pub fn default_scene() -> Scene {
-    let mut scene = Scene {
-        name: "builtin:default".into(),
-        ambient: Vec3::new(0.05, 0.055, 0.07),
-        ..Default::default()
-    };
+    let mut scene =
+        Scene { name: "builtin:default".into(), ambient: Vec3::new(0.05, 0.055, 0.07), ..Default::default() };
     let ground = add_mesh(&mut scene, ground_plane("ground", 40.0, 80));
     let sphere = add_mesh(&mut scene, uv_sphere("sphere", 64, 32));
-    let floor = add_material(
-        &mut scene,
-        material("floor", Vec3::new(0.30, 0.30, 0.32), 0.05, 8.0),
-    );
-    scene.instances.push(MeshInstance {
-        mesh: ground,
-        material: floor,
-        transform: Mat4::IDENTITY,
-    });
+    let floor = add_material(&mut scene, material("floor", Vec3::new(0.30, 0.30, 0.32), 0.05, 8.0));
+    scene.instances.push(MeshInstance { mesh: ground, material: floor, transform: Mat4::IDENTITY });
 
     let colours = [
         ("matte red", Vec3::new(0.75, 0.12, 0.10), 0.10, 4.0),
         ("satin amber", Vec3::new(0.80, 0.50, 0.10), 0.25, 16.0),
         ("glossy green", Vec3::new(0.15, 0.60, 0.25), 0.45, 64.0),
         ("polished blue", Vec3::new(0.12, 0.28, 0.80), 0.60, 256.0),
-        (
-            "lacquered violet",
-            Vec3::new(0.50, 0.18, 0.65),
-            0.80,
-            1024.0,
-        ),
+        ("lacquered violet", Vec3::new(0.50, 0.18, 0.65), 0.80, 1024.0),
     ];
     let radius = 0.62;
     for (i, (name, kd, ks, p)) in colours.into_iter().enumerate() {
         let m = add_material(&mut scene, material(name, kd, ks, p));
         let x = (i as f32 - 2.0) * 1.55;
         let z = -0.35 * (i as f32 - 2.0).powi(2);
-        let transform =
-            Mat4::from_translation(Vec3::new(x, radius, z)) * Mat4::from_scale(Vec3::splat(radius));
-        scene.instances.push(MeshInstance {
-            mesh: sphere,
-            material: m,
-            transform,
-        });
+        let transform = Mat4::from_translation(Vec3::new(x, radius, z)) * Mat4::from_scale(Vec3::splat(radius));
+        scene.instances.push(MeshInstance { mesh: sphere, material: m, transform });
     }
 
     scene.lights = vec![
         Light {
             name: "warm key".into(),
-            kind: LightKind::Point {
-                position: Vec3::new(-4.0, 6.0, 3.5),
-            },
+            kind: LightKind::Point { position: Vec3::new(-4.0, 6.0, 3.5) },
             color: Vec3::new(1.0, 0.82, 0.62),
             intensity: 50.0,
         },
         Light {
             name: "cool rim".into(),
-            kind: LightKind::Point {
-                position: Vec3::new(4.5, 3.0, -2.5),
-            },
+            kind: LightKind::Point { position: Vec3::new(4.5, 3.0, -2.5) },
             color: Vec3::new(0.45, 0.65, 1.0),
             intensity: 22.0,
         },
         Light {
             name: "sky fill".into(),
-            kind: LightKind::Directional {
-                direction: Vec3::new(0.2, -1.0, -0.3).normalize(),
-            },
+            kind: LightKind::Directional { direction: Vec3::new(0.2, -1.0, -0.3).normalize() },
             color: Vec3::new(0.8, 0.9, 1.0),
             intensity: 0.12,
         },
@@ -138,11 +96,7 @@ pub fn default_scene() -> Scene {
 /// The unit sphere for analytic tests: the reference intersects the exact sphere, so the mesh
 /// is fine enough that its flat facets stay well below the test's tolerance.
 pub fn sphere_scene() -> Scene {
-    let mut scene = Scene {
-        name: "builtin:sphere".into(),
-        ambient: Vec3::splat(0.03),
-        ..Default::default()
-    };
+    let mut scene = Scene { name: "builtin:sphere".into(), ambient: Vec3::splat(0.03), ..Default::default() };
     let mesh = add_mesh(&mut scene, uv_sphere("unit sphere", 1024, 512));
     let m = add_material(
         &mut scene,
@@ -154,16 +108,10 @@ pub fn sphere_scene() -> Scene {
             shininess: 32.0,
         },
     );
-    scene.instances.push(MeshInstance {
-        mesh,
-        material: m,
-        transform: Mat4::IDENTITY,
-    });
+    scene.instances.push(MeshInstance { mesh, material: m, transform: Mat4::IDENTITY });
     scene.lights.push(Light {
         name: "key".into(),
-        kind: LightKind::Point {
-            position: Vec3::new(2.0, 3.0, 4.0),
-        },
+        kind: LightKind::Point { position: Vec3::new(2.0, 3.0, 4.0) },
         color: Vec3::ONE,
         intensity: 25.0,
     });
@@ -186,16 +134,10 @@ mod tests {
     fn every_builtin_loads_and_is_well_formed() {
         for (name, _) in BUILTINS {
             let scene = load(name).unwrap();
-            assert!(
-                !scene.instances.is_empty() && !scene.lights.is_empty(),
-                "{name}"
-            );
+            assert!(!scene.instances.is_empty() && !scene.lights.is_empty(), "{name}");
             for mesh in &scene.meshes {
                 assert_eq!(mesh.positions.len(), mesh.normals.len());
-                assert!(mesh
-                    .indices
-                    .iter()
-                    .all(|&i| (i as usize) < mesh.positions.len()));
+                assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.positions.len()));
             }
         }
         assert!(load("nope").is_err());

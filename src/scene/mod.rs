@@ -90,18 +90,13 @@ pub struct Scene {
 
 impl Scene {
     pub fn triangle_count(&self) -> usize {
-        self.instances
-            .iter()
-            .map(|i| self.meshes[i.mesh].triangle_count())
-            .sum()
+        self.instances.iter().map(|i| self.meshes[i.mesh].triangle_count()).sum()
     }
 
     /// The scene's camera, or one that frames its bounding box from the front.
     pub fn camera_or_default(&self) -> Camera {
         self.camera.unwrap_or_else(|| {
-            let (lo, hi) = self
-                .bounds()
-                .unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
+            let (lo, hi) = self.bounds().unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
             let center = (lo + hi) * 0.5;
             let radius = ((hi - lo).length() * 0.5).max(1e-3);
             let yfov = 45.0f32;
@@ -119,12 +114,10 @@ impl Scene {
 
     /// World-space bounding box of every instance, if there is any geometry.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        let mut points = self.instances.iter().flat_map(|i| {
-            self.meshes[i.mesh]
-                .positions
-                .iter()
-                .map(move |p| i.transform.transform_point3(*p))
-        });
+        let mut points = self
+            .instances
+            .iter()
+            .flat_map(|i| self.meshes[i.mesh].positions.iter().map(move |p| i.transform.transform_point3(*p)));
         let first = points.next()?;
         Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
     }

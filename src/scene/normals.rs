@@ -23,9 +23,7 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
             sums[v] += n;
         }
     }
-    sums.into_iter()
-        .map(|s| s.try_normalize().unwrap_or(Vec3::Y))
-        .collect()
+    sums.into_iter().map(|s| s.try_normalize().unwrap_or(Vec3::Y)).collect()
 }
 
 #[cfg(test)]
@@ -53,12 +51,7 @@ mod tests {
     #[test]
     fn shared_vertex_of_two_faces_gets_their_bisector() {
         // Two faces at a right angle, sharing the edge (0,0,0)-(1,0,0).
-        let positions = [
-            Vec3::ZERO,
-            Vec3::X,
-            Vec3::new(0.0, 0.0, -1.0),
-            Vec3::new(0.0, -1.0, 0.0),
-        ];
+        let positions = [Vec3::ZERO, Vec3::X, Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, -1.0, 0.0)];
         let indices = [0, 1, 2, 0, 3, 1];
         let n = vertex_normals(&positions, &indices);
         let expected = Vec3::new(0.0, 1.0, 1.0).normalize();
@@ -70,9 +63,7 @@ mod tests {
     fn degenerate_faces_give_no_nan() {
         let positions = [Vec3::ZERO, Vec3::ZERO, Vec3::ZERO];
         let n = vertex_normals(&positions, &[0, 1, 2]);
-        assert!(n
-            .iter()
-            .all(|v| v.is_finite() && (v.length() - 1.0).abs() < 1e-6));
+        assert!(n.iter().all(|v| v.is_finite() && (v.length() - 1.0).abs() < 1e-6));
         assert_eq!(face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
     }
 }

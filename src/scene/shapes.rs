@@ -14,11 +14,7 @@ pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
         let theta = PI * ring as f32 / rings as f32; // 0 at +Y
         for seg in 0..=segments {
             let phi = 2.0 * PI * seg as f32 / segments as f32;
-            positions.push(Vec3::new(
-                theta.sin() * phi.sin(),
-                theta.cos(),
-                theta.sin() * phi.cos(),
-            ));
+            positions.push(Vec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos()));
         }
     }
     let row = segments + 1;
@@ -37,12 +33,7 @@ pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
         }
     }
     let normals = positions.clone();
-    Mesh {
-        name: name.to_string(),
-        positions,
-        normals,
-        indices,
-    }
+    Mesh { name: name.to_string(), positions, normals, indices }
 }
 
 /// A square in the XZ plane, facing +Y, `size` wide, split into `cells` x `cells` quads so that
@@ -67,12 +58,7 @@ pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
         }
     }
     let normals = vec![Vec3::Y; positions.len()];
-    Mesh {
-        name: name.to_string(),
-        positions,
-        normals,
-        indices,
-    }
+    Mesh { name: name.to_string(), positions, normals, indices }
 }
 
 #[cfg(test)]
@@ -88,10 +74,7 @@ mod tests {
             let n = face_normal(a, b, c);
             assert!(n.dot((a + b + c) / 3.0) > 0.0, "inward triangle {tri:?}");
         }
-        assert!(mesh
-            .positions
-            .iter()
-            .all(|p| (p.length() - 1.0).abs() < 1e-6));
+        assert!(mesh.positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
     }
 
     #[test]

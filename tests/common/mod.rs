@@ -16,10 +16,7 @@ use std::process::{Command, Output};
 /// Vulkan device or without the validation layer fails the test with what to install.
 pub fn validated_context() -> Context {
     std::env::set_var("XDG_RUNTIME_DIR", runtime_dir());
-    let options = ContextOptions {
-        validation: true,
-        device: std::env::var("BLINN_DEVICE").ok(),
-    };
+    let options = ContextOptions { validation: true, device: std::env::var("BLINN_DEVICE").ok() };
     match Context::new(&options) {
         Ok(ctx) => ctx,
         Err(e) => panic!(
@@ -32,9 +29,7 @@ pub fn validated_context() -> Context {
 /// Destroys the context (and so every object it owns) and fails if validation reported any
 /// error or warning at any point, destruction included.
 pub fn assert_validation_clean(ctx: Context) {
-    let log = ctx
-        .validation_log()
-        .expect("validated_context() always enables validation");
+    let log = ctx.validation_log().expect("validated_context() always enables validation");
     drop(ctx);
     let counts = log.counts();
     assert!(
@@ -67,10 +62,7 @@ pub fn render(scene: &Scene, settings: &Settings) -> Frame {
 /// No test output may contain NaN or Inf.
 pub fn assert_all_finite(values: &[f32], what: &str) {
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-        panic!(
-            "{what}: value {i} is {} (NaN and Inf are never acceptable output)",
-            values[i]
-        );
+        panic!("{what}: value {i} is {} (NaN and Inf are never acceptable output)", values[i]);
     }
 }
 
@@ -138,15 +130,9 @@ pub fn compare_sphere(
             }
             let expected = shade(p, n, origin, material, ambient, lights);
             let i = ((y * width + x) * 4) as usize;
-            let got = [
-                f64::from(rgba[i]),
-                f64::from(rgba[i + 1]),
-                f64::from(rgba[i + 2]),
-            ];
+            let got = [f64::from(rgba[i]), f64::from(rgba[i + 1]), f64::from(rgba[i + 2])];
             let want = expected.to_array();
-            let err = (0..3)
-                .map(|c| (got[c] - want[c]).abs() / want[c].max(floor))
-                .fold(0.0, f64::max);
+            let err = (0..3).map(|c| (got[c] - want[c]).abs() / want[c].max(floor)).fold(0.0, f64::max);
             if err > max_relative {
                 max_relative = err;
                 worst = (x, y, got, want);
@@ -154,15 +140,7 @@ pub fn compare_sphere(
             errors.push(err);
         }
     }
-    assert!(
-        !errors.is_empty(),
-        "no pixel of the image hits the sphere: the camera or the test is wrong"
-    );
+    assert!(!errors.is_empty(), "no pixel of the image hits the sphere: the camera or the test is wrong");
     errors.sort_by(f64::total_cmp);
-    SphereComparison {
-        pixels: errors.len(),
-        max_relative,
-        median_relative: errors[errors.len() / 2],
-        worst,
-    }
+    SphereComparison { pixels: errors.len(), max_relative, median_relative: errors[errors.len() / 2], worst }
 }
