@@ -77,12 +77,7 @@ struct RenderArgs {
     #[arg(long, value_name = "R,G,B", value_parser = parse_vec3, allow_hyphen_values = true)]
     ambient: Option<Vec3>,
     /// Exposure in stops: output = radiance * 2^EV.
-    #[arg(
-        long,
-        value_name = "EV",
-        default_value_t = 0.0,
-        allow_negative_numbers = true
-    )]
+    #[arg(long, value_name = "EV", default_value_t = 0.0, allow_negative_numbers = true)]
     exposure: f32,
     /// Tone mapping for PNG output (EXR stays linear).
     #[arg(long, value_enum, default_value_t = TonemapArg::None)]
@@ -123,16 +118,9 @@ enum HdrFormatArg {
 fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let [x, y, z] = parts.as_slice() else {
-        return Err(format!(
-            "expected three comma-separated numbers like 1,2.5,-3, got '{s}'"
-        ));
+        return Err(format!("expected three comma-separated numbers like 1,2.5,-3, got '{s}'"));
     };
-    let num = |t: &str| {
-        t.parse::<f32>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or(format!("'{t}' is not a finite number"))
-    };
+    let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or(format!("'{t}' is not a finite number"));
     Ok(Vec3::new(num(x)?, num(y)?, num(z)?))
 }
 
@@ -146,10 +134,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(err) => {
             eprintln!("blinn: {err:#}");
-            let code = err
-                .downcast_ref::<blinn::Error>()
-                .map(blinn::Error::exit_code)
-                .unwrap_or(1);
+            let code = err.downcast_ref::<blinn::Error>().map(blinn::Error::exit_code).unwrap_or(1);
             ExitCode::from(code as u8)
         }
     }
@@ -224,10 +209,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let total = Instant::now();
     let format = OutputFormat::from_path(&args.output)?;
     output::destination_folder(&args.output)?;
-    let scene_name = args
-        .scene
-        .clone()
-        .unwrap_or_else(|| "builtin:default".into());
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
     let scene = load_scene(&scene_name)?;
     let settings = settings_from(&args, &scene)?;
 
@@ -239,14 +221,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let frame = renderer.render()?;
     let frame_ms = ms(start);
     let start = Instant::now();
-    let bytes = output::encode(
-        &frame.rgba,
-        frame.width,
-        frame.height,
-        format,
-        settings.exposure,
-        settings.tonemap,
-    )?;
+    let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
     output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
     let encode_ms = ms(start);
 
@@ -260,11 +235,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         ctx.info().name
     );
     if args.timings {
-        println!(
-            "timings on {} ({}):",
-            ctx.info().name,
-            ctx.info().driver_info
-        );
+        println!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
         let row = |name: &str, v: f64, note: String| println!("  {name:<22} {v:>9.2} ms  {note}");
         row("device setup", device_ms, String::new());
         row(
@@ -272,28 +243,17 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
             renderer.setup.upload_ms,
             format!("{:.1} MiB", renderer.setup.upload_bytes as f64 / 1048576.0),
         );
-        row(
-            "pipeline creation",
-            renderer.setup.pipelines_ms,
-            String::new(),
-        );
+        row("pipeline creation", renderer.setup.pipelines_ms, String::new());
         for (pass, gpu) in &frame.pass_gpu_ms {
             row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());
         }
+        if let Some(gpu) = frame.readback_gpu_ms {
+            row("gpu: readback copy", gpu, "(timestamps)".into());
+        }
+        row("frame submit+wait", frame_ms - frame.host_readback_ms, "(record, submit, wait for the GPU)".into());
+        row("readback to host", frame.host_readback_ms, "(mapped buffer to f32 pixels)".into());
         row(
-            "frame submit+readback",
-            frame_ms,
-            "(record, submit, wait, copy to host)".into(),
-        );
-        row(
-            &format!(
-                "encode+write {}",
-                if format == OutputFormat::Png {
-                    "png"
-                } else {
-                    "exr"
-                }
-            ),
+            &format!("encode+write {}", if format == OutputFormat::Png { "png" } else { "exr" }),
             encode_ms,
             String::new(),
         );
@@ -310,10 +270,7 @@ fn validation_verdict<T>(ctx: Context, owner_of_gpu_objects: T) -> ExitCode {
     drop(ctx);
     match log.map(|log| log.counts()) {
         Some(counts) if !counts.is_clean() => {
-            eprintln!(
-                "blinn: validation reported {} error(s) and {} warning(s)",
-                counts.errors, counts.warnings
-            );
+            eprintln!("blinn: validation reported {} error(s) and {} warning(s)", counts.errors, counts.warnings);
             ExitCode::from(1)
         }
         _ => ExitCode::SUCCESS,
@@ -328,16 +285,10 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     let options = context_options(&args);
     let instance = blinn::gpu::instance::Instance::new(false)?;
     // SAFETY: plain queries on a loaded entry.
-    let version = unsafe { instance.entry.try_enumerate_instance_version() }
-        .ok()
-        .flatten()
-        .unwrap_or(0);
-    let layers =
-        unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
-    let has_validation = layers.iter().any(|l| {
-        l.layer_name_as_c_str()
-            .is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation")
-    });
+    let version = unsafe { instance.entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(0);
+    let layers = unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
+    let has_validation =
+        layers.iter().any(|l| l.layer_name_as_c_str().is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation"));
     println!(
         "Vulkan loader {}.{}.{}",
         ash::vk::api_version_major(version),
@@ -360,16 +311,7 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     drop(instance);
     let ctx = Context::new(&options)?;
     let info = ctx.info();
-    println!(
-        "chosen: {} ({}; {} {})",
-        info.name,
-        info.kind.name(),
-        info.driver_name,
-        info.driver_info
-    );
-    println!(
-        "  timestamps: {} valid bits, {} ns per tick",
-        info.timestamp_valid_bits, info.timestamp_period
-    );
+    println!("chosen: {} ({}; {} {})", info.name, info.kind.name(), info.driver_name, info.driver_info);
+    println!("  timestamps: {} valid bits, {} ns per tick", info.timestamp_valid_bits, info.timestamp_period);
     Ok(validation_verdict(ctx, ()))
 }

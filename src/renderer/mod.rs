@@ -25,6 +25,10 @@ pub struct Frame {
     pub rgba: Vec<f32>,
     /// GPU time per pass from timestamps, in milliseconds (empty if the device has none).
     pub pass_gpu_ms: Vec<(String, f64)>,
+    /// GPU time of the copy from the colour target into the host-visible buffer.
+    pub readback_gpu_ms: Option<f64>,
+    /// CPU time to convert the mapped buffer into `rgba`.
+    pub host_readback_ms: f64,
     /// The passes actually recorded, in order.
     pub recorded: Vec<PassKind>,
 }
@@ -36,6 +40,8 @@ pub struct SetupTimings {
     pub upload_bytes: u64,
     pub pipelines_ms: f64,
 }
+
+const READBACK_SPAN: &str = "readback";
 
 pub struct Renderer {
     ctx: Context,
@@ -93,22 +99,14 @@ impl Renderer {
         }
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
         let readback = Readback::new(ctx, &color)?;
-        let timestamps = Timestamps::new(ctx, plan.passes.len() as u32)?;
+        // One span per pass, and one for the readback copy.
+        let timestamps = Timestamps::new(ctx, plan.passes.len() as u32 + 1)?;
         let setup = SetupTimings {
             upload_ms: setup_upload.as_secs_f64() * 1e3,
             upload_bytes: gpu_scene.uploaded_bytes,
             pipelines_ms,
         };
-        Ok(Renderer {
-            ctx: ctx.clone(),
-            plan,
-            scene: gpu_scene,
-            color,
-            passes,
-            readback,
-            timestamps,
-            setup,
-        })
+        Ok(Renderer { ctx: ctx.clone(), plan, scene: gpu_scene, color, passes, readback, timestamps, setup })
     }
 
     pub fn plan(&self) -> &FramePlan {
@@ -118,10 +116,7 @@ impl Renderer {
     /// Records every planned pass and the readback, submits, waits, and returns the pixels.
     pub fn render(&mut self) -> Result<Frame> {
         let ctx = self.ctx.clone();
-        let resources = FrameResources {
-            scene: &self.scene,
-            color: &self.color,
-        };
+        let resources = FrameResources { scene: &self.scene, color: &self.color };
         let mut recorded = Vec::new();
         let passes = &self.passes;
         let timestamps = &mut self.timestamps;
@@ -144,22 +139,27 @@ impl Renderer {
                 labels::end(&ctx, cmd);
                 recorded.push(pass.kind());
             }
-            labels::begin(&ctx, cmd, "readback");
+            labels::begin(&ctx, cmd, READBACK_SPAN);
+            let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, READBACK_SPAN));
             readback.record(&ctx, cmd, resources.color);
+            if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
+                ts.end(cmd, span);
+            }
             labels::end(&ctx, cmd);
             Ok(())
         })?;
-        let pass_gpu_ms = match &self.timestamps {
+        let mut pass_gpu_ms = match &self.timestamps {
             Some(ts) => ts.read_ms()?,
             None => Vec::new(),
         };
+        let readback_gpu_ms = match pass_gpu_ms.last() {
+            Some((label, _)) if label == READBACK_SPAN => pass_gpu_ms.pop().map(|(_, ms)| ms),
+            _ => None,
+        };
         let (width, height) = self.readback.size();
-        Ok(Frame {
-            width,
-            height,
-            rgba: self.readback.rgba_f32()?,
-            pass_gpu_ms,
-            recorded,
-        })
+        let start = Instant::now();
+        let rgba = self.readback.rgba_f32()?;
+        let host_readback_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }
 }
