@@ -27,6 +27,24 @@ fn a_deliberate_api_misuse_is_counted_as_a_validation_error() {
 }
 
 #[test]
+fn validation_messages_name_the_objects_involved() {
+    let ctx = common::validated_context();
+    let buffer =
+        Buffer::new(&ctx, "named scratch", 64, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuOnly).unwrap();
+    // Filling a buffer created without TRANSFER_DST breaks VUID-vkCmdFillBuffer-dstBuffer-00029;
+    // the fill stays inside the buffer, so what the driver does with it is harmless.
+    ctx.submit_and_wait("misaligned fill", |cmd| {
+        // SAFETY: the buffer outlives the submission, which is waited on.
+        unsafe { ctx.device().cmd_fill_buffer(cmd, buffer.raw(), 0, 4, 0) };
+        Ok(())
+    })
+    .unwrap();
+    let counts = ctx.validation_counts().unwrap();
+    assert!(counts.errors >= 1, "the misuse went unnoticed: {counts:?}");
+    assert!(counts.first_messages.iter().any(|m| m.contains("named scratch")), "{counts:?}");
+}
+
+#[test]
 fn dropped_buffers_wait_in_the_deferred_queue_until_collected() {
     let ctx = common::validated_context();
     let buffer =

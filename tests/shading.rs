@@ -143,6 +143,39 @@ fn phong_interpolates_normals_and_lights_every_pixel() {
     assert!(pixels > 2000 && err < 1e-4, "{pixels} pixels, error {err}");
 }
 
+#[test]
+fn back_faces_are_culled() {
+    let mut scene = triangle_scene();
+    scene.meshes[0].indices = vec![0, 2, 1]; // clockwise as the camera sees it
+    for shading in Shading::ALL {
+        let frame = common::render(&scene, &settings(64, shading));
+        let covered = frame.rgba.chunks_exact(4).filter(|p| p[3] != 0.0).count();
+        assert_eq!(covered, 0, "{shading:?}: a back face was drawn");
+    }
+}
+
+#[test]
+fn the_nearest_surface_wins_whatever_the_draw_order() {
+    // A second, larger triangle 0.5 behind the first, in another colour.
+    let mut scene = triangle_scene();
+    let mut back = scene.meshes[0].clone();
+    back.positions = back.positions.iter().map(|p| *p * 1.6).collect();
+    scene.meshes.push(back);
+    scene.materials.push(shiny(Vec3::new(0.1, 0.7, 0.2), 24.0));
+    let behind = Mat4::from_translation(Vec3::new(0.0, 0.0, -0.5)) * scene.instances[0].transform;
+    let front = scene.instances[0].clone();
+    let back = MeshInstance { mesh: 1, material: 1, transform: behind };
+    let only_front = common::render(&triangle_scene(), &settings(64, Shading::Phong));
+    for order in [vec![front.clone(), back.clone()], vec![back, front]] {
+        scene.instances = order;
+        let frame = common::render(&scene, &settings(64, Shading::Phong));
+        let centre = ((34 * 64 + 32) * 4) as usize;
+        assert_eq!(frame.rgba[centre..centre + 4], only_front.rgba[centre..centre + 4]);
+        let back_only = frame.rgba.chunks_exact(4).zip(only_front.rgba.chunks_exact(4)).filter(|(a, b)| a != b).count();
+        assert!(back_only > 100, "the back triangle should show around the front one");
+    }
+}
+
 /// 12 coloured point lights around the sphere and 5 directional lights: 17 in all.
 fn many_lights() -> Vec<Light> {
     let mut lights = Vec::new();
