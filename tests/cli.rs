@@ -144,3 +144,17 @@ fn info_names_the_chosen_device() {
     let text = stdout(&out);
     assert!(text.contains("chosen:") && text.contains("VK_LAYER_KHRONOS_validation available"), "{text}");
 }
+
+#[test]
+fn a_machine_without_a_vulkan_driver_gets_install_help() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_blinn"))
+        .args(["render", "-o", "never-written.png"])
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(err.contains("no Vulkan device") && err.contains("scripts/install-deps"), "{err}");
+    assert!(!std::path::Path::new("never-written.png").exists());
+}
