@@ -36,6 +36,7 @@ fn triangle_scene() -> Scene {
             Vec3::new(0.0, 0.7, 1.0).normalize(),
         ],
         indices: vec![0, 1, 2],
+        ..Mesh::default()
     };
     let transform = Mat4::from_translation(Vec3::new(0.0, -0.1, 0.0)) * Mat4::from_rotation_x(-0.7);
     Scene {
@@ -256,7 +257,7 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
     assert!(normals.iter().all(|n| n.is_finite()));
     let scene = Scene {
         name: "degenerate".into(),
-        meshes: vec![Mesh { name: "degenerate".into(), positions, normals, indices }],
+        meshes: vec![Mesh { name: "degenerate".into(), positions, normals, indices, ..Mesh::default() }],
         materials: vec![shiny(Vec3::splat(0.7), 0.0)],
         instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
         lights: vec![Light {

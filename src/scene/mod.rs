@@ -5,14 +5,22 @@ pub mod builtin;
 pub mod normals;
 pub mod shapes;
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// Triangle mesh in object space; `indices` has three entries per triangle.
+/// Triangle mesh in object space; `indices` has three entries per triangle. The optional
+/// attributes are either empty or as long as `positions`.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
     pub name: String,
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
+    /// xyz unit tangent, w = +1 or -1 the handedness of the bitangent (glTF TANGENT).
+    pub tangents: Vec<Vec4>,
+    /// TEXCOORD_0 and TEXCOORD_1.
+    pub uv0: Vec<Vec2>,
+    pub uv1: Vec<Vec2>,
+    /// COLOR_0 as linear RGBA.
+    pub colors: Vec<Vec4>,
     pub indices: Vec<u32>,
 }
 

@@ -33,7 +33,7 @@ pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
         }
     }
     let normals = positions.clone();
-    Mesh { name: name.to_string(), positions, normals, indices }
+    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
 }
 
 /// A square in the XZ plane, facing +Y, `size` wide, split into `cells` x `cells` quads so that
@@ -58,7 +58,7 @@ pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
         }
     }
     let normals = vec![Vec3::Y; positions.len()];
-    Mesh { name: name.to_string(), positions, normals, indices }
+    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
 }
 
 #[cfg(test)]
