@@ -1,16 +1,27 @@
 #version 460
 // Forward pass vertex shader. SHADING selects the shading frequency of the lecture notes:
-//   0 flat:    one face normal per triangle, lit once at the centroid (non-indexed draw);
-//   1 gouraud: lit per vertex, colour interpolated;
+//   0 flat:    one face normal per triangle, lit once at the face centre (non-indexed draw);
+//   1 gouraud: lit per vertex, the light sums interpolated;
 //   2 phong:   position and normal interpolated, lit per pixel in forward.frag.
+// Flat and Gouraud compute the light sums here (for both faces of double-sided materials);
+// the fragment shader multiplies them by the textured kd and ks.
 #include "scene.glsl"
 
 layout(constant_id = 0) const uint SHADING = 2u;
 
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_normal;
-layout(location = 2) out vec3 out_gouraud;
-layout(location = 3) flat out vec3 out_flat;
+layout(location = 2) out vec4 out_tangent;
+layout(location = 3) out vec4 out_uv;
+layout(location = 4) out vec4 out_color;
+layout(location = 5) out vec3 out_diffuse_front;
+layout(location = 6) out vec3 out_specular_front;
+layout(location = 7) out vec3 out_diffuse_back;
+layout(location = 8) out vec3 out_specular_back;
+layout(location = 9) flat out vec3 out_flat_diffuse_front;
+layout(location = 10) flat out vec3 out_flat_specular_front;
+layout(location = 11) flat out vec3 out_flat_diffuse_back;
+layout(location = 12) flat out vec3 out_flat_specular_back;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -22,26 +33,54 @@ vec3 normal_to_world(Draw d, vec3 n) {
 
 void main() {
     Draw d = draws[push.draw_index];
+    Material m = materials[d.info.x];
+    bool two_sided = m.flags.z != 0u;
+    float shininess = factor_coefficients(m).ks_shininess.w;
+    LightSums none = LightSums(vec3(0.0), vec3(0.0));
     uint vertex_id;
+    LightSums flat_front = none;
+    LightSums flat_back = none;
     if (SHADING == 0u) {
         // Non-indexed draw over 3 * triangles: fetch this vertex's triangle from the index buffer.
         uint first = push.first_index + (uint(gl_VertexIndex) / 3u) * 3u;
-        Vertex a = vertices[int(indices[first]) + push.base_vertex];
-        Vertex b = vertices[int(indices[first + 1u]) + push.base_vertex];
-        Vertex c = vertices[int(indices[first + 2u]) + push.base_vertex];
+        vec3 a = vertices[int(indices[first]) + push.base_vertex].position.xyz;
+        vec3 b = vertices[int(indices[first + 1u]) + push.base_vertex].position.xyz;
+        vec3 c = vertices[int(indices[first + 2u]) + push.base_vertex].position.xyz;
         vertex_id = uint(int(indices[push.first_index + uint(gl_VertexIndex)]) + push.base_vertex);
-        vec3 face_n = normal_to_world(d, cross(b.position.xyz - a.position.xyz, c.position.xyz - a.position.xyz));
-        vec3 face_center = to_world(d, (a.position.xyz + b.position.xyz + c.position.xyz) / 3.0);
-        out_flat = shade(face_center, face_n, d.material);
+        // The normal matrix maps the object-space face normal to the world-space normal of
+        // the front face, mirrored transforms included (their front faces are clockwise).
+        vec3 face_n = normal_to_world(d, cross(b - a, c - a));
+        vec3 face_center = to_world(d, (a + b + c) / 3.0);
+        flat_front = light_sums(face_center, face_n, shininess);
+        flat_back = two_sided ? light_sums(face_center, -face_n, shininess) : none;
     } else {
         vertex_id = uint(gl_VertexIndex);
-        out_flat = vec3(0.0);
     }
+    out_flat_diffuse_front = flat_front.diffuse;
+    out_flat_specular_front = flat_front.specular;
+    out_flat_diffuse_back = flat_back.diffuse;
+    out_flat_specular_back = flat_back.specular;
+
     Vertex vtx = vertices[vertex_id];
     vec3 world = to_world(d, vtx.position.xyz);
     vec3 n = normal_to_world(d, vtx.normal.xyz);
     out_world_pos = world;
     out_normal = n;
-    out_gouraud = SHADING == 1u ? shade(world, n, d.material) : vec3(0.0);
+    // A mirroring transform flips the bitangent's handedness.
+    float mirror = d.info.y != 0u ? -1.0 : 1.0;
+    out_tangent = vec4(safe_normalize(mat3(d.model) * vtx.tangent.xyz), vtx.tangent.w * mirror);
+    out_uv = vtx.uv;
+    out_color = vtx.color;
+
+    LightSums front = none;
+    LightSums back = none;
+    if (SHADING == 1u) {
+        front = light_sums(world, n, shininess);
+        back = two_sided ? light_sums(world, -n, shininess) : none;
+    }
+    out_diffuse_front = front.diffuse;
+    out_specular_front = front.specular;
+    out_diffuse_back = back.diffuse;
+    out_specular_back = back.specular;
     gl_Position = frame.view_proj * vec4(world, 1.0);
 }

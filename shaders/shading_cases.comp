@@ -11,7 +11,7 @@ struct ShadingCase {
     vec4 normal;
     vec4 eye;
     Light light;
-    Material material;
+    BlinnPhong material;
 };
 
 layout(set = 0, binding = 0, std430) readonly buffer Cases { ShadingCase cases[]; };

@@ -4,8 +4,10 @@ use anyhow::Context as _;
 use blinn::gpu::{Context, ContextOptions};
 use blinn::output::{self, OutputFormat};
 use blinn::renderer::Renderer;
+use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
+use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
-use blinn::settings::{Settings, Shading, TargetFormat, Tonemap};
+use blinn::settings::{FilterOverride, Settings, Shading, TargetFormat, Tonemap};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -30,7 +32,7 @@ enum Command {
     #[command(
         after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
     )]
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
     #[command(after_help = "Example:\n  blinn info\n  BLINN_DEVICE=llvmpipe blinn info")]
     Info(DeviceArgs),
@@ -49,15 +51,30 @@ struct DeviceArgs {
 
 #[derive(Args)]
 struct RenderArgs {
-    /// builtin:NAME (see --list-builtins); default builtin:default.
+    /// A .gltf or .glb file, or builtin:NAME (see --list-builtins); default builtin:default.
     scene: Option<String>,
+    /// Which scene of a glTF file to render (default: its default scene).
+    #[arg(long = "scene", value_name = "N")]
+    scene_index: Option<usize>,
+    /// Render from the file's camera N (default: its first camera, else one framing the scene).
+    #[arg(long, value_name = "N")]
+    camera: Option<usize>,
+    /// How vertex normals are built where a glTF mesh has none.
+    #[arg(long, value_enum, default_value_t = NormalsArg::Angle)]
+    normals: NormalsArg,
+    /// Texture filtering for every texture, replacing the file's samplers:
+    /// nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16.
+    #[arg(long, value_name = "MODE")]
+    filter: Option<String>,
     /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    #[arg(long, default_value_t = 720)]
-    height: u32,
+    /// Image width (default 1280, or 720 times the camera's aspect ratio).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height (default 720).
+    #[arg(long)]
+    height: Option<u32>,
     /// Camera position, overriding the scene's camera.
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
     eye: Option<Vec3>,
@@ -103,6 +120,13 @@ enum ShadingArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum NormalsArg {
+    Plain,
+    Area,
+    Angle,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum TonemapArg {
     None,
     Reinhard,
@@ -127,7 +151,7 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => render(args),
+        Command::Render(args) => render(*args),
         Command::Info(args) => info(args),
     };
     match result {
@@ -149,24 +173,59 @@ fn context_options(args: &DeviceArgs) -> ContextOptions {
     options
 }
 
-fn load_scene(name: &str) -> blinn::Result<Scene> {
+/// A loaded scene, with what the user should be told and how long loading took.
+struct LoadedScene {
+    scene: Scene,
+    warnings: Vec<String>,
+    load_timings: Option<LoadTimings>,
+}
+
+fn load_scene(name: &str, args: &RenderArgs) -> blinn::Result<LoadedScene> {
     if let Some(builtin_name) = name.strip_prefix("builtin:") {
-        return builtin::load(builtin_name);
+        if args.scene_index.is_some() {
+            return Err(blinn::Error::Usage("--scene selects a scene of a glTF file, not of a built-in".into()));
+        }
+        let scene = builtin::load(builtin_name)?;
+        return Ok(LoadedScene { scene, warnings: Vec::new(), load_timings: None });
     }
     let path = Path::new(name);
     if !path.exists() {
         return Err(blinn::Error::bad_input(path, "no such file"));
     }
-    Err(blinn::Error::bad_input(
-        path,
-        "loading glTF files is not available yet in this version; use a built-in scene (blinn render --list-builtins)",
-    ))
+    let options = LoadOptions {
+        scene: args.scene_index,
+        normals: match args.normals {
+            NormalsArg::Plain => NormalWeighting::Plain,
+            NormalsArg::Area => NormalWeighting::Area,
+            NormalsArg::Angle => NormalWeighting::Angle,
+        },
+    };
+    let loaded = gltf::load(path, &options)?;
+    Ok(LoadedScene { scene: loaded.scene, warnings: loaded.warnings, load_timings: Some(loaded.timings) })
 }
 
-fn settings_from(args: &RenderArgs, scene: &Scene) -> blinn::Result<Settings> {
+fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings> {
+    if let Some(n) = args.camera {
+        let Some(camera) = scene.cameras.get(n) else {
+            return Err(blinn::Error::Usage(format!(
+                "--camera {n}: the scene has {} camera(s){}",
+                scene.cameras.len(),
+                if scene.cameras.is_empty() { "" } else { ", numbered from 0" }
+            )));
+        };
+        scene.camera = Some(*camera);
+    }
+    // A camera's aspect ratio sets the default width; the render size always sets the aspect.
+    let aspect = scene.camera.and_then(|c| c.aspect_ratio).filter(|a| a.is_finite() && *a > 0.0);
+    let height = args.height.unwrap_or(720);
+    let width = args.width.unwrap_or_else(|| match (aspect, args.height) {
+        (Some(a), _) => ((height as f32 * a).round() as u32).clamp(1, blinn::settings::MAX_DIMENSION),
+        (None, _) => 1280,
+    });
     let mut settings = Settings {
-        width: args.width,
-        height: args.height,
+        width,
+        height,
+        filter: args.filter.as_deref().map(FilterOverride::parse).transpose()?,
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,
             ShadingArg::Gouraud => Shading::Gouraud,
@@ -210,13 +269,19 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let format = OutputFormat::from_path(&args.output)?;
     output::destination_folder(&args.output)?;
     let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let scene = load_scene(&scene_name)?;
-    let settings = settings_from(&args, &scene)?;
+    let LoadedScene { mut scene, warnings, load_timings } = load_scene(&scene_name, &args)?;
+    let settings = settings_from(&args, &mut scene)?;
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
 
     let start = Instant::now();
     let ctx = Context::new(&context_options(&args.device))?;
     let device_ms = ms(start);
     let mut renderer = Renderer::new(&ctx, &scene, &settings)?;
+    for warning in renderer.warnings() {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
     let start = Instant::now();
     let frame = renderer.render()?;
     let frame_ms = ms(start);
@@ -237,6 +302,11 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     if args.timings {
         println!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
         let row = |name: &str, v: f64, note: String| println!("  {name:<22} {v:>9.2} ms  {note}");
+        if let Some(t) = &load_timings {
+            row("load: parse + buffers", t.parse_ms, String::new());
+            row("load: geometry", t.geometry_ms, "(accessors, normals, tangents)".into());
+            row("load: decode images", t.decode_ms, String::new());
+        }
         row("device setup", device_ms, String::new());
         row(
             "scene upload",

@@ -25,8 +25,21 @@ fn safe_up(camera: &Camera) -> Vec3 {
     }
 }
 
-/// Reverse-Z perspective projection into Vulkan clip space (Y down).
+/// Reverse-Z projection into Vulkan clip space (Y down): perspective, or orthographic when the
+/// camera has half-extents (the height is ymag; the width follows the render's aspect).
 pub fn projection_matrix(camera: &Camera, aspect: f32) -> Mat4 {
+    if let Some(mag) = camera.orthographic {
+        let n = camera.znear;
+        let far = camera.zfar.filter(|f| *f > n).unwrap_or(n + 1000.0);
+        let half_height = mag.y.abs().max(1e-6);
+        // depth = (z_view + far) / (far - near): 1 at the near plane, 0 at the far plane.
+        return Mat4::from_cols(
+            Vec4::new(1.0 / (half_height * aspect), 0.0, 0.0, 0.0),
+            Vec4::new(0.0, -1.0 / half_height, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, 1.0 / (far - n), 0.0),
+            Vec4::new(0.0, 0.0, far / (far - n), 1.0),
+        );
+    }
     let f = 1.0 / (camera.yfov_degrees.to_radians() * 0.5).tan();
     let n = camera.znear;
     // depth = z_clip / w_clip with w_clip = -z_view: 1 at the near plane, 0 at the far plane.
@@ -51,7 +64,16 @@ mod tests {
     use super::*;
 
     fn camera(zfar: Option<f32>) -> Camera {
-        Camera { eye: Vec3::ZERO, target: -Vec3::Z, up: Vec3::Y, yfov_degrees: 90.0, znear: 0.5, zfar }
+        Camera {
+            eye: Vec3::ZERO,
+            target: -Vec3::Z,
+            up: Vec3::Y,
+            yfov_degrees: 90.0,
+            znear: 0.5,
+            zfar,
+            orthographic: None,
+            aspect_ratio: None,
+        }
     }
 
     fn depth(m: Mat4, z: f32) -> f32 {
@@ -81,5 +103,17 @@ mod tests {
         let mut cam = camera(None);
         cam.up = -Vec3::Z; // parallel to the view direction
         assert!(view_matrix(&cam).is_finite());
+    }
+
+    #[test]
+    fn orthographic_maps_near_to_one_and_far_to_zero() {
+        let mut c = camera(Some(10.0));
+        c.orthographic = Some(glam::Vec2::new(2.0, 1.0));
+        let p = projection_matrix(&c, 2.0);
+        let near = p * Vec4::new(2.0, 1.0, -0.5, 1.0);
+        let far = p * Vec4::new(0.0, 0.0, -10.0, 1.0);
+        assert!((near.z - 1.0).abs() < 1e-6 && far.z.abs() < 1e-6);
+        // x = 2 at aspect 2 and ymag 1 is the right edge; y = 1 the top (clip y = -1).
+        assert!((near.x - 1.0).abs() < 1e-6 && (near.y + 1.0).abs() < 1e-6);
     }
 }

@@ -1,6 +1,7 @@
 //! Render settings: what the user asked for on the command line, independent of Vulkan.
 
 use crate::error::{Error, Result};
+use crate::scene::texture::{Filter, SamplerDesc};
 use crate::scene::Camera;
 use glam::Vec3;
 
@@ -56,6 +57,46 @@ pub enum TargetFormat {
     Rgba32F,
 }
 
+/// `--filter`: replaces the filtering of every glTF sampler (wrap modes stay the file's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterOverride {
+    Nearest,
+    Bilinear,
+    Trilinear,
+    /// Trilinear with this many anisotropic samples (2..16).
+    Anisotropic(u32),
+}
+
+impl FilterOverride {
+    pub fn parse(s: &str) -> Result<FilterOverride> {
+        let parsed = match s {
+            "nearest" => Some(FilterOverride::Nearest),
+            "bilinear" => Some(FilterOverride::Bilinear),
+            "trilinear" => Some(FilterOverride::Trilinear),
+            _ => s
+                .strip_prefix("aniso")
+                .and_then(|n| n.parse::<u32>().ok())
+                .filter(|n| [2, 4, 8, 16].contains(n))
+                .map(FilterOverride::Anisotropic),
+        };
+        parsed.ok_or_else(|| {
+            Error::Usage(format!(
+                "--filter must be nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16, got '{s}'"
+            ))
+        })
+    }
+
+    pub fn apply(self, sampler: SamplerDesc) -> SamplerDesc {
+        let (filter, mipmap, max_anisotropy) = match self {
+            FilterOverride::Nearest => (Filter::Nearest, Some(Filter::Nearest), 1),
+            FilterOverride::Bilinear => (Filter::Linear, Some(Filter::Nearest), 1),
+            FilterOverride::Trilinear => (Filter::Linear, Some(Filter::Linear), 1),
+            FilterOverride::Anisotropic(n) => (Filter::Linear, Some(Filter::Linear), n),
+        };
+        SamplerDesc { mag: filter, min: filter, mipmap, max_anisotropy, ..sampler }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Settings {
     pub width: u32,
@@ -69,6 +110,8 @@ pub struct Settings {
     pub exposure: f32,
     pub tonemap: Tonemap,
     pub target_format: TargetFormat,
+    /// Overrides every texture sampler's filtering.
+    pub filter: Option<FilterOverride>,
 }
 
 impl Default for Settings {
@@ -82,6 +125,7 @@ impl Default for Settings {
             exposure: 0.0,
             tonemap: Tonemap::None,
             target_format: TargetFormat::Rgba16F,
+            filter: None,
         }
     }
 }

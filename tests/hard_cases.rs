@@ -10,21 +10,21 @@ use blinn::scene::{Light, LightKind, Material};
 use glam::{DVec3, Vec3};
 
 fn material(shininess: f32) -> Material {
-    Material {
-        name: "test".into(),
-        ka: Vec3::splat(0.1),
-        kd: Vec3::new(0.6, 0.5, 0.4),
-        ks: Vec3::new(0.3, 0.3, 0.35),
-        shininess,
-    }
+    Material::blinn_phong("test", Vec3::splat(0.1), Vec3::new(0.6, 0.5, 0.4), Vec3::new(0.3, 0.3, 0.35), shininess)
 }
 
 fn point(position: Vec3, intensity: f32) -> Light {
-    Light { name: "point".into(), kind: LightKind::Point { position }, color: Vec3::ONE, intensity }
+    Light { name: "point".into(), kind: LightKind::Point { position }, color: Vec3::ONE, intensity, range: None }
 }
 
 fn directional(direction: Vec3) -> Light {
-    Light { name: "sun".into(), kind: LightKind::Directional { direction }, color: Vec3::ONE, intensity: 2.0 }
+    Light {
+        name: "sun".into(),
+        kind: LightKind::Directional { direction },
+        color: Vec3::ONE,
+        intensity: 2.0,
+        range: None,
+    }
 }
 
 struct Case {

@@ -13,7 +13,16 @@ use blinn::settings::{Settings, Shading, TargetFormat};
 use glam::{DVec3, Mat3, Mat4, Vec3};
 
 fn camera(eye: Vec3) -> Camera {
-    Camera { eye, target: Vec3::ZERO, up: Vec3::Y, yfov_degrees: 45.0, znear: 0.1, zfar: None }
+    Camera {
+        eye,
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        yfov_degrees: 45.0,
+        znear: 0.1,
+        zfar: None,
+        orthographic: None,
+        aspect_ratio: None,
+    }
 }
 
 fn settings(size: u32, shading: Shading) -> Settings {
@@ -21,7 +30,7 @@ fn settings(size: u32, shading: Shading) -> Settings {
 }
 
 fn shiny(kd: Vec3, shininess: f32) -> Material {
-    Material { name: "shiny".into(), ka: kd, kd, ks: Vec3::splat(0.4), shininess }
+    Material::blinn_phong("shiny", kd, kd, Vec3::splat(0.4), shininess)
 }
 
 /// One triangle, tilted away from the camera so that interpolation must be perspective
@@ -50,16 +59,19 @@ fn triangle_scene() -> Scene {
                 kind: LightKind::Point { position: Vec3::new(0.4, 0.8, 1.5) },
                 color: Vec3::new(1.0, 0.9, 0.8),
                 intensity: 3.0,
+                range: None,
             },
             Light {
                 name: "sun".into(),
                 kind: LightKind::Directional { direction: Vec3::new(0.3, -0.5, -1.0).normalize() },
                 color: Vec3::new(0.3, 0.4, 0.6),
                 intensity: 1.0,
+                range: None,
             },
         ],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
         ambient: Vec3::splat(0.05),
+        ..Scene::default()
     }
 }
 
@@ -188,6 +200,7 @@ fn many_lights() -> Vec<Light> {
             kind: LightKind::Point { position: Vec3::new(2.6 * a.cos(), height, 2.6 * a.sin() + 0.8) },
             color: Vec3::new(0.5 + 0.5 * a.cos(), 0.5 + 0.5 * (a + 2.1).cos(), 0.5 + 0.5 * (a + 4.2).cos()),
             intensity: 1.5 + 0.25 * i as f32,
+            range: None,
         });
     }
     for i in 0..5 {
@@ -197,6 +210,7 @@ fn many_lights() -> Vec<Light> {
             kind: LightKind::Directional { direction: -Vec3::new(a.cos(), 0.6 - 0.3 * i as f32, a.sin()).normalize() },
             color: Vec3::new(0.2 + 0.15 * i as f32, 0.5, 0.9 - 0.15 * i as f32),
             intensity: 0.35,
+            range: None,
         });
     }
     lights
@@ -213,6 +227,7 @@ fn seventeen_mixed_lights_match_the_f64_reference() {
         lights: many_lights(),
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.2))),
         ambient: Vec3::splat(0.02),
+        ..Scene::default()
     };
     assert!(scene.lights.len() >= 16);
     let frame = common::render(&scene, &settings(SIZE, Shading::Phong));
@@ -265,9 +280,11 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
             kind: LightKind::Point { position: Vec3::new(0.0, 0.0, 0.0) },
             color: Vec3::ONE,
             intensity: 1.0,
+            range: None,
         }],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
         ambient: Vec3::splat(0.1),
+        ..Scene::default()
     };
     for shading in Shading::ALL {
         let frame = common::render(&scene, &settings(64, shading));

@@ -1,4 +1,4 @@
-// Set and binding numbers and the struct layouts shared with src/gpu_scene/layout.rs.
+// Set and binding numbers and the struct layouts shared with src/renderer/layout.rs.
 // The host side asserts the same sizes and offsets at compile time.
 #ifndef BLINN_BINDINGS_GLSL
 #define BLINN_BINDINGS_GLSL
@@ -9,43 +9,79 @@
 #define BINDING_DRAWS 2
 #define BINDING_VERTICES 3
 #define BINDING_INDICES 4
+#define BINDING_MATERIALS 5
+#define BINDING_TEXTURES 6
 
 #define LIGHT_POINT 0u
 #define LIGHT_DIRECTIONAL 1u
+#define LIGHT_SPOT 2u
 
-// One light. For a point light `position.xyz` is its position; for a directional light it
-// is the unit direction *toward* the light. `radiance.rgb` is I = colour * intensity.
+// One light; `radiance.rgb` is I = colour * intensity.
 struct Light {
-    vec4 position;
+    vec4 position;  // xyz: position (point, spot); w: glTF range, 0 for none
+    vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;
-    uvec4 kind; // x: LIGHT_POINT or LIGHT_DIRECTIONAL
+    vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual)
+    uvec4 kind;     // x: LIGHT_*
 };
 
 // Blinn-Phong coefficients; ks_shininess.w is the exponent p.
-struct Material {
+struct BlinnPhong {
     vec4 ka;
     vec4 kd;
     vec4 ks_shininess;
 };
 
-// One draw: object-to-world transform, its inverse transpose for normals, and the material.
+#define NO_TEXTURE 0xffffffffu
+
+// A material's use of a texture: index into textures[], UV set, KHR_texture_transform rows.
+struct TextureSlot {
+    uvec4 index_uv; // x: texture index or NO_TEXTURE, y: 0 for TEXCOORD_0, 1 for TEXCOORD_1
+    vec4 row0;      // uv' = (dot(row0.xyz, vec3(uv, 1)), dot(row1.xyz, vec3(uv, 1)))
+    vec4 row1;
+};
+
+#define MODEL_EXPLICIT 0u
+#define MODEL_METAL_ROUGH 1u
+#define ALPHA_OPAQUE 0u
+#define ALPHA_MASK 1u
+#define ALPHA_BLEND 2u
+
+struct Material {
+    BlinnPhong coefficients;     // MODEL_EXPLICIT: used as given (kd times the base texture)
+    vec4 base_color;             // linear RGBA factor
+    vec4 emissive_normal_scale;  // rgb: emitted radiance; w: normal texture scale
+    vec4 params;                 // x: metallic, y: roughness, z: occlusion strength, w: alpha cutoff
+    uvec4 flags;                 // x: MODEL_*, y: ALPHA_*, z: double-sided
+    TextureSlot base_color_tex;
+    TextureSlot metal_rough_tex;
+    TextureSlot normal_tex;
+    TextureSlot occlusion_tex;
+    TextureSlot emissive_tex;
+};
+
+// One draw: object-to-world transform, its inverse transpose for normals.
 struct Draw {
     mat4 model;
     mat4 normal_matrix;
-    Material material;
+    uvec4 info; // x: material index; y: 1 when the transform mirrors (negative determinant)
 };
 
 // Vertices are pulled from a storage buffer (flat shading needs whole triangles).
 struct Vertex {
-    vec4 position; // xyz, w unused
-    vec4 normal;   // xyz, w unused
+    vec4 position; // xyz
+    vec4 normal;   // xyz
+    vec4 tangent;  // xyz, w: bitangent sign (zero when the mesh has none)
+    vec4 uv;       // xy: TEXCOORD_0, zw: TEXCOORD_1
+    vec4 color;    // COLOR_0, linear RGBA (1 when absent)
 };
 
 struct Frame {
     mat4 view_proj;
-    vec4 eye;      // xyz: camera position in world space
+    vec4 eye;      // xyz: camera position in world space; w: 1 perspective, 0 orthographic
     vec4 ambient;  // rgb: Ia
     uvec4 counts;  // x: number of lights
+    vec4 view_dir; // xyz: the direction an orthographic camera looks
 };
 
 #endif

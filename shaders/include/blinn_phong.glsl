@@ -21,17 +21,29 @@ vec3 safe_normalize(vec3 x) {
     return len2 > 1e-30 ? x * inversesqrt(len2) : vec3(0.0);
 }
 
-// The unit direction toward the light, l, and the light's I/r^2 at point p.
+// The unit direction toward the light, l, and the light's I/r^2 at point p, with the
+// KHR_lights_punctual range window (1 - (r/range)^4, clamped) and spot cone (t clamped,
+// squared) where the light has them.
 void light_incidence(Light light, vec3 p, out vec3 l, out vec3 irradiance) {
     if (light.kind.x == LIGHT_DIRECTIONAL) {
-        l = light.position.xyz;
+        l = light.direction.xyz;
         irradiance = light.radiance.rgb;
-    } else {
-        vec3 d = light.position.xyz - p;
-        float r2 = dot(d, d);
-        l = safe_normalize(d);
-        irradiance = light.radiance.rgb / max(r2, R2_MIN);
+        return;
     }
+    vec3 d = light.position.xyz - p;
+    float r2 = dot(d, d);
+    l = safe_normalize(d);
+    float falloff = 1.0 / max(r2, R2_MIN);
+    float range = light.position.w;
+    if (range > 0.0) {
+        float x = r2 / (range * range); // (r/range)^2
+        falloff *= clamp(1.0 - x * x, 0.0, 1.0);
+    }
+    if (light.kind.x == LIGHT_SPOT) {
+        float t = clamp(dot(light.direction.xyz, -l) * light.spot.x + light.spot.y, 0.0, 1.0);
+        falloff *= t * t;
+    }
+    irradiance = light.radiance.rgb * falloff;
 }
 
 // max(0, n.h)^p for unit n and h, p > 0. Computed from d = 1 - n.h = |n - h|^2 / 2 instead of
@@ -51,21 +63,26 @@ float specular_factor(vec3 n, vec3 h, float p) {
     return exp2(p * log2_u);
 }
 
-// kd*(I/r^2)*max(0, n.l) + ks*(I/r^2)*max(0, n.h)^p for one light; n, v, l unit (or zero).
-vec3 blinn_phong_light(vec3 n, vec3 v, vec3 l, vec3 irradiance, Material m) {
+// The two factors of one light's term: x = max(0, n.l), y = max(0, n.h)^p, both zero where
+// n.l <= 0, y zero where |v+l|^2 <= HALF_VECTOR_EPS2 and one where p = 0.
+vec2 light_factors(vec3 n, vec3 v, vec3 l, float p) {
     float n_dot_l = dot(n, l);
     if (!(n_dot_l > 0.0)) {
-        return vec3(0.0);
+        return vec2(0.0);
     }
-    vec3 diffuse = m.kd.rgb * irradiance * n_dot_l;
     vec3 v_plus_l = v + l;
     float len2 = dot(v_plus_l, v_plus_l);
-    float p = m.ks_shininess.w;
     float spec = 0.0;
     if (len2 > HALF_VECTOR_EPS2) {
         spec = p == 0.0 ? 1.0 : specular_factor(n, v_plus_l * inversesqrt(len2), p);
     }
-    return diffuse + m.ks_shininess.rgb * irradiance * spec;
+    return vec2(n_dot_l, spec);
+}
+
+// kd*(I/r^2)*max(0, n.l) + ks*(I/r^2)*max(0, n.h)^p for one light; n, v, l unit (or zero).
+vec3 blinn_phong_light(vec3 n, vec3 v, vec3 l, vec3 irradiance, BlinnPhong m) {
+    vec2 f = light_factors(n, v, l, m.ks_shininess.w);
+    return m.kd.rgb * irradiance * f.x + m.ks_shininess.rgb * irradiance * f.y;
 }
 
 #endif

@@ -1,4 +1,4 @@
-// The scene's descriptor set, and the full shading sum over every light.
+// The scene's descriptor set, and the Blinn-Phong sum over every light.
 #ifndef BLINN_SCENE_GLSL
 #define BLINN_SCENE_GLSL
 
@@ -10,6 +10,7 @@ layout(set = SET_SCENE, binding = BINDING_LIGHTS, std430) readonly buffer LightB
 layout(set = SET_SCENE, binding = BINDING_DRAWS, std430) readonly buffer DrawBlock { Draw draws[]; };
 layout(set = SET_SCENE, binding = BINDING_VERTICES, std430) readonly buffer VertexBlock { Vertex vertices[]; };
 layout(set = SET_SCENE, binding = BINDING_INDICES, std430) readonly buffer IndexBlock { uint indices[]; };
+layout(set = SET_SCENE, binding = BINDING_MATERIALS, std430) readonly buffer MaterialBlock { Material materials[]; };
 
 layout(push_constant) uniform PushBlock {
     uint draw_index;
@@ -18,17 +19,58 @@ layout(push_constant) uniform PushBlock {
     uint pad;
 } push;
 
-// L at world position p with unit normal n (or zero) for the given material.
-vec3 shade(vec3 p, vec3 n, Material m) {
-    vec3 v = safe_normalize(frame.eye.xyz - p);
-    vec3 radiance = m.ka.rgb * frame.ambient.rgb;
+// Unit vector from p toward the viewer: toward the eye for a perspective camera, against the
+// viewing direction for an orthographic one.
+vec3 view_vector(vec3 p) {
+    return frame.eye.w > 0.5 ? safe_normalize(frame.eye.xyz - p) : -frame.view_dir.xyz;
+}
+
+// The light-dependent parts of the equation, summed over every light:
+// diffuse = sum I/r^2 * max(0, n.l) and specular = sum I/r^2 * max(0, n.h)^p. The material's
+// kd and ks multiply them afterwards, which is the same sum because kd and ks are the same
+// for every light; it lets Gouraud and flat shading apply textures per pixel.
+struct LightSums {
+    vec3 diffuse;
+    vec3 specular;
+};
+
+LightSums light_sums(vec3 p, vec3 n, float shininess) {
+    vec3 v = view_vector(p);
+    LightSums sums = LightSums(vec3(0.0), vec3(0.0));
     for (uint i = 0u; i < frame.counts.x; ++i) {
         vec3 l;
         vec3 irradiance;
         light_incidence(lights[i], p, l, irradiance);
-        radiance += blinn_phong_light(n, v, l, irradiance, m);
+        vec2 f = light_factors(n, v, l, shininess);
+        sums.diffuse += irradiance * f.x;
+        sums.specular += irradiance * f.y;
     }
-    return radiance;
+    return sums;
+}
+
+// L = ka*Ia*occlusion + kd*diffuse + ks*specular.
+vec3 combine(BlinnPhong c, LightSums s, float occlusion) {
+    return c.ka.rgb * frame.ambient.rgb * occlusion + c.kd.rgb * s.diffuse + c.ks_shininess.rgb * s.specular;
+}
+
+// The metallic-roughness to Blinn-Phong rule of src/scene/material.rs.
+const float MAX_SHININESS = 8192.0;
+BlinnPhong from_metal_rough(vec3 base, float metallic, float roughness) {
+    metallic = clamp(metallic, 0.0, 1.0);
+    float alpha = clamp(roughness, 0.0, 1.0);
+    alpha *= alpha;
+    float p = alpha > 0.0 ? 2.0 / (alpha * alpha) - 2.0 : MAX_SHININESS;
+    vec3 ks = mix(vec3(0.04), base, metallic);
+    return BlinnPhong(vec4(base, 0.0), vec4(base * (1.0 - metallic), 0.0), vec4(ks, clamp(p, 1.0, MAX_SHININESS)));
+}
+
+// The material's coefficients from its factors alone (no texture): what flat and Gouraud
+// shading use for the exponent p, which they need before any texture is sampled.
+BlinnPhong factor_coefficients(Material m) {
+    if (m.flags.x == MODEL_METAL_ROUGH) {
+        return from_metal_rough(m.base_color.rgb, m.params.x, m.params.y);
+    }
+    return m.coefficients;
 }
 
 #endif

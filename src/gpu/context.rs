@@ -43,6 +43,9 @@ pub struct DeviceInfo {
     pub timestamp_period: f32,
     pub timestamp_valid_bits: u32,
     pub max_anisotropy: f32,
+    pub max_image_dimension_2d: u32,
+    /// The samplerAnisotropy feature (enabled when present).
+    pub sampler_anisotropy: bool,
 }
 
 pub struct Shared {
@@ -76,13 +79,14 @@ impl Context {
     pub fn new(options: &ContextOptions) -> Result<Context> {
         let instance = Instance::new(options.validation)?;
         let (physical, candidate, queue_family) = pick_physical_device(&instance, options.device.as_deref())?;
-        let info = read_device_info(&instance.raw, physical, &candidate);
+        let mut info = read_device_info(&instance.raw, physical, &candidate);
 
         let priorities = [1.0f32];
         let queue_info =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         // SAFETY: plain feature query on a valid physical device.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
+        info.sampler_anisotropy = supported.sampler_anisotropy == vk::TRUE;
         let features = vk::PhysicalDeviceFeatures::default()
             .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
             .pipeline_statistics_query(supported.pipeline_statistics_query == vk::TRUE);
@@ -372,5 +376,7 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
         timestamp_period: limits.timestamp_period,
         timestamp_valid_bits: valid_bits,
         max_anisotropy: limits.max_sampler_anisotropy,
+        max_image_dimension_2d: limits.max_image_dimension2_d,
+        sampler_anisotropy: false,
     }
 }

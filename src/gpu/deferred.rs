@@ -15,6 +15,7 @@ pub enum Retired {
     DescriptorPool(vk::DescriptorPool),
     ShaderModule(vk::ShaderModule),
     QueryPool(vk::QueryPool),
+    Sampler(vk::Sampler),
 }
 
 #[derive(Default)]
@@ -65,6 +66,7 @@ fn destroy(object: Retired, device: &ash::Device, allocator: &mut Allocator) {
             Retired::DescriptorPool(p) => device.destroy_descriptor_pool(p, None),
             Retired::ShaderModule(m) => device.destroy_shader_module(m, None),
             Retired::QueryPool(q) => device.destroy_query_pool(q, None),
+            Retired::Sampler(x) => device.destroy_sampler(x, None),
         }
     }
 }

@@ -1,5 +1,5 @@
-//! A descriptor set of whole buffers with its own layout and pool: enough for passes that bind
-//! a fixed set of uniform and storage buffers.
+//! A descriptor set with its own layout and pool: whole uniform and storage buffers, and
+//! arrays of combined image samplers.
 
 use super::buffer::Buffer;
 use super::context::Context;
@@ -14,6 +14,14 @@ pub struct BufferBinding<'a> {
     pub buffer: &'a Buffer,
 }
 
+/// An array of sampled images, each with its sampler, in one binding.
+pub struct SampledImagesBinding {
+    pub binding: u32,
+    pub stages: vk::ShaderStageFlags,
+    /// (image view in SHADER_READ_ONLY_OPTIMAL, sampler); at least one.
+    pub images: Vec<(vk::ImageView, vk::Sampler)>,
+}
+
 pub struct DescriptorSet {
     ctx: Context,
     pub layout: vk::DescriptorSetLayout,
@@ -22,9 +30,15 @@ pub struct DescriptorSet {
 }
 
 impl DescriptorSet {
-    pub fn new(ctx: &Context, name: &str, bindings: &[BufferBinding]) -> Result<DescriptorSet> {
+    pub fn new(
+        ctx: &Context,
+        name: &str,
+        bindings: &[BufferBinding],
+        images: &[SampledImagesBinding],
+    ) -> Result<DescriptorSet> {
         let device = ctx.device();
-        let layout_bindings: Vec<_> = bindings
+        let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
+        let mut layout_bindings: Vec<_> = bindings
             .iter()
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
@@ -34,13 +48,23 @@ impl DescriptorSet {
                     .stage_flags(b.stages)
             })
             .collect();
+        layout_bindings.extend(images.iter().map(|b| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(b.binding)
+                .descriptor_type(sampled)
+                .descriptor_count(b.images.len() as u32)
+                .stage_flags(b.stages)
+        }));
         let layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
         // SAFETY: valid device; create infos point at locals.
         let layout =
             unsafe { device.create_descriptor_set_layout(&layout_info, None) }.vk("vkCreateDescriptorSetLayout")?;
         ctx.set_name(layout, &format!("{name} layout"));
-        let sizes: Vec<_> =
+        let mut sizes: Vec<_> =
             bindings.iter().map(|b| vk::DescriptorPoolSize { ty: b.kind, descriptor_count: 1 }).collect();
+        sizes.extend(
+            images.iter().map(|b| vk::DescriptorPoolSize { ty: sampled, descriptor_count: b.images.len() as u32 }),
+        );
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: as above.
         let pool = match unsafe { device.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool") {
@@ -61,7 +85,21 @@ impl DescriptorSet {
             .iter()
             .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(vk::WHOLE_SIZE)])
             .collect();
-        let writes: Vec<_> = bindings
+        let image_infos: Vec<Vec<vk::DescriptorImageInfo>> = images
+            .iter()
+            .map(|b| {
+                b.images
+                    .iter()
+                    .map(|&(view, sampler)| {
+                        vk::DescriptorImageInfo::default()
+                            .image_view(view)
+                            .sampler(sampler)
+                            .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut writes: Vec<_> = bindings
             .iter()
             .zip(&infos)
             .map(|(b, info)| {
@@ -72,6 +110,13 @@ impl DescriptorSet {
                     .buffer_info(info)
             })
             .collect();
+        writes.extend(images.iter().zip(&image_infos).filter(|(_, infos)| !infos.is_empty()).map(|(b, infos)| {
+            vk::WriteDescriptorSet::default()
+                .dst_set(this.set)
+                .dst_binding(b.binding)
+                .descriptor_type(sampled)
+                .image_info(infos)
+        }));
         // SAFETY: the set and buffers are alive; no command buffer uses the set yet.
         unsafe { device.update_descriptor_sets(&writes, &[]) };
         Ok(this)

@@ -16,6 +16,13 @@ pub struct ImageDesc<'a> {
     pub width: u32,
     pub height: u32,
     pub usage: vk::ImageUsageFlags,
+    /// 1 for a plain image; `mip_count(width, height)` for a full chain.
+    pub mip_levels: u32,
+}
+
+/// Levels in a full mip chain down to 1x1.
+pub fn mip_count(width: u32, height: u32) -> u32 {
+    32 - width.max(height).max(1).leading_zeros()
 }
 
 pub struct Image {
@@ -26,6 +33,7 @@ pub struct Image {
     format: vk::Format,
     extent: vk::Extent2D,
     aspect: vk::ImageAspectFlags,
+    mip_levels: u32,
     name: String,
     last_use: Cell<ImageUse>,
 }
@@ -37,7 +45,7 @@ impl Image {
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(desc.mip_levels.max(1))
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -67,6 +75,7 @@ impl Image {
             format: desc.format,
             extent: vk::Extent2D { width: desc.width, height: desc.height },
             aspect,
+            mip_levels: desc.mip_levels.max(1),
             name: desc.name.to_string(),
             last_use: Cell::new(ImageUse::Undefined),
         };
@@ -108,7 +117,11 @@ impl Image {
     }
 
     pub fn full_range(&self) -> vk::ImageSubresourceRange {
-        vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(1).layer_count(1)
+        vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(self.mip_levels).layer_count(1)
+    }
+
+    pub fn mip_levels(&self) -> u32 {
+        self.mip_levels
     }
 
     pub fn last_use(&self) -> ImageUse {
@@ -143,5 +156,16 @@ impl Drop for Image {
         if let Some(allocation) = self.allocation.take() {
             self.ctx.retire(Retired::Image(self.raw, allocation));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn mip_count_reaches_one_by_one() {
+        assert_eq!(super::mip_count(1, 1), 1);
+        assert_eq!(super::mip_count(256, 256), 9);
+        assert_eq!(super::mip_count(211, 211), 8);
+        assert_eq!(super::mip_count(2048, 1), 12);
     }
 }

@@ -13,7 +13,9 @@ pub mod labels;
 pub mod pipeline;
 pub mod queries;
 pub mod readback;
+pub mod sampler;
 pub mod shader;
+pub mod texture;
 pub mod validation;
 
 pub use barriers::{BarrierBatch, ImageUse};

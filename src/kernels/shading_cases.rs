@@ -6,7 +6,7 @@ use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Buffer, Context};
-use crate::renderer::layout::{GpuLight, GpuMaterial};
+use crate::renderer::layout::{GpuBlinnPhong, GpuLight};
 use crate::scene::{Light, Material};
 use crate::shaders;
 use ash::vk;
@@ -21,10 +21,10 @@ pub struct ShadingCase {
     pub normal: [f32; 4],
     pub eye: [f32; 4],
     pub light: GpuLight,
-    pub material: GpuMaterial,
+    pub material: GpuBlinnPhong,
 }
 
-const _: () = assert!(size_of::<ShadingCase>() == 144);
+const _: () = assert!(size_of::<ShadingCase>() == 176);
 
 impl ShadingCase {
     pub fn new(position: Vec3, normal: Vec3, eye: Vec3, light: &Light, material: &Material) -> ShadingCase {
@@ -34,7 +34,7 @@ impl ShadingCase {
             normal: v(normal),
             eye: v(eye),
             light: GpuLight::new(light),
-            material: GpuMaterial::new(material),
+            material: GpuBlinnPhong::of(material),
         }
     }
 }
@@ -64,6 +64,7 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
             BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
             BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
         ],
+        &[],
     )?;
     let layout = PipelineLayout::new(ctx, "shading cases layout", &[set.layout], 16)?;
     let module = ShaderModule::new(ctx, "shading_cases.comp", shaders::SHADING_CASES_COMP)?;

@@ -7,6 +7,7 @@ use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specializatio
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
 use crate::plan::PassKind;
+use crate::renderer::gpu_scene::GpuScene;
 use crate::renderer::layout::PushConstants;
 use crate::settings::Shading;
 use crate::shaders;
@@ -19,7 +20,9 @@ pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
 pub struct ForwardPass {
     shading: Shading,
     layout: PipelineLayout,
-    pipeline: Pipeline,
+    opaque: Pipeline,
+    /// Only when the scene has blended materials.
+    blend: Option<Pipeline>,
     depth: Image,
 }
 
@@ -27,32 +30,38 @@ impl ForwardPass {
     pub fn new(
         ctx: &Context,
         shading: Shading,
-        scene_layout: vk::DescriptorSetLayout,
+        scene: &GpuScene,
         color_format: vk::Format,
         extent: vk::Extent2D,
     ) -> Result<ForwardPass> {
-        let layout = PipelineLayout::new(ctx, "forward layout", &[scene_layout], size_of::<PushConstants>() as u32)?;
+        let layout =
+            PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
         let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
-        let specialization = Specialization::new(&[shading.shader_id()]);
-        let pipeline = Pipeline::graphics(
-            ctx,
-            &GraphicsDesc {
-                name: &format!("forward {}", shading.name()),
-                vertex: &vertex,
-                fragment: &fragment,
-                specialization: &specialization,
-                layout: &layout,
-                color_format,
-                depth_format: DEPTH_FORMAT,
-                cull_mode: vk::CullModeFlags::BACK,
-                // glTF triangles are counter-clockwise; the projection's Y flip keeps them so
-                // in Vulkan's framebuffer orientation.
-                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                // Reverse-Z: nearer is larger.
-                depth_compare: vk::CompareOp::GREATER,
-            },
-        )?;
+        let specialization = Specialization::new(&[shading.shader_id(), scene.texture_count]);
+        let pipeline = |name: &str, blend: bool| {
+            Pipeline::graphics(
+                ctx,
+                &GraphicsDesc {
+                    name,
+                    vertex: &vertex,
+                    fragment: &fragment,
+                    specialization: &specialization,
+                    layout: &layout,
+                    color_format,
+                    depth_format: DEPTH_FORMAT,
+                    // Reverse-Z: nearer is larger.
+                    depth_compare: vk::CompareOp::GREATER,
+                    blend,
+                },
+            )
+        };
+        let opaque = pipeline(&format!("forward {}", shading.name()), false)?;
+        let blend = if scene.ranges.iter().any(|r| r.blend) {
+            Some(pipeline(&format!("forward {} blended", shading.name()), true)?)
+        } else {
+            None
+        };
         let depth = Image::new(
             ctx,
             &ImageDesc {
@@ -61,13 +70,14 @@ impl ForwardPass {
                 width: extent.width,
                 height: extent.height,
                 usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                mip_levels: 1,
             },
         )?;
-        Ok(ForwardPass { shading, layout, pipeline, depth })
+        Ok(ForwardPass { shading, layout, opaque, blend, depth })
     }
 
     pub fn pipeline_name(&self) -> &str {
-        &self.pipeline.name
+        &self.opaque.name
     }
 }
 
@@ -116,7 +126,6 @@ impl Pass for ForwardPass {
         // object outlives the submission, which the renderer waits for.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
             device.cmd_bind_descriptor_sets(
@@ -128,7 +137,24 @@ impl Pass for ForwardPass {
                 &[],
             );
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
+            // The ranges come opaque first, then blended back to front (see GpuScene).
+            let mut bound = None;
             for range in &scene.ranges {
+                let pipeline = match (&self.blend, range.blend) {
+                    (Some(blend), true) => blend,
+                    _ => &self.opaque,
+                };
+                if bound != Some(pipeline.raw) {
+                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                    bound = Some(pipeline.raw);
+                }
+                let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
+                device.cmd_set_cull_mode(cmd, cull);
+                // glTF: a transform with a negative determinant makes the front faces clockwise.
+                // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
+                // projection flips Y.
+                let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+                device.cmd_set_front_face(cmd, front);
                 let push = PushConstants {
                     draw_index: range.draw_index,
                     first_index: range.first_index,

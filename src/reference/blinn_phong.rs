@@ -24,21 +24,62 @@ impl From<&Material> for RefMaterial {
 }
 
 #[derive(Clone, Copy, Debug)]
-pub enum RefLight {
-    /// Position and I.
-    Point(DVec3, DVec3),
-    /// Unit direction the light travels, and I.
-    Directional(DVec3, DVec3),
+pub enum RefLightKind {
+    Point(DVec3),
+    /// Unit direction the light travels.
+    Directional(DVec3),
+    /// Position, unit direction it shines, cos of the inner and outer half-angles.
+    Spot {
+        position: DVec3,
+        direction: DVec3,
+        cos_inner: f64,
+        cos_outer: f64,
+    },
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct RefLight {
+    pub kind: RefLightKind,
+    /// I = colour * intensity.
+    pub radiance: DVec3,
+    pub range: Option<f64>,
+}
+
+impl RefLight {
+    pub fn point(position: DVec3, radiance: DVec3) -> RefLight {
+        RefLight { kind: RefLightKind::Point(position), radiance, range: None }
+    }
 }
 
 impl From<&Light> for RefLight {
     fn from(l: &Light) -> Self {
-        let i = l.color.as_dvec3() * f64::from(l.intensity);
-        match l.kind {
-            LightKind::Point { position } => RefLight::Point(position.as_dvec3(), i),
-            LightKind::Directional { direction } => RefLight::Directional(direction.as_dvec3(), i),
-        }
+        let kind = match l.kind {
+            LightKind::Point { position } => RefLightKind::Point(position.as_dvec3()),
+            LightKind::Directional { direction } => RefLightKind::Directional(direction.as_dvec3()),
+            LightKind::Spot { position, direction, inner_cone, outer_cone } => RefLightKind::Spot {
+                position: position.as_dvec3(),
+                direction: direction.as_dvec3(),
+                cos_inner: f64::from(inner_cone).cos(),
+                cos_outer: f64::from(outer_cone).cos(),
+            },
+        };
+        RefLight { kind, radiance: l.color.as_dvec3() * f64::from(l.intensity), range: l.range.map(f64::from) }
     }
+}
+
+/// KHR_lights_punctual's range window: 1 - (r / range)^4, clamped to [0, 1].
+pub fn range_window(r: f64, range: Option<f64>) -> f64 {
+    match range {
+        Some(range) if range > 0.0 => (1.0 - (r / range).powi(4)).clamp(0.0, 1.0),
+        _ => 1.0,
+    }
+}
+
+/// KHR_lights_punctual's spot cone: t = (cos_angle - cos_outer) / (cos_inner - cos_outer)
+/// clamped to [0, 1], squared; the difference of cosines is at least 1e-3.
+pub fn spot_attenuation(cos_angle: f64, cos_inner: f64, cos_outer: f64) -> f64 {
+    let t = (cos_angle - cos_outer) / (cos_inner - cos_outer).max(1e-3);
+    t.clamp(0.0, 1.0).powi(2)
 }
 
 pub fn safe_normalize(x: DVec3) -> DVec3 {
@@ -50,13 +91,20 @@ pub fn safe_normalize(x: DVec3) -> DVec3 {
     }
 }
 
-/// Unit direction toward the light and I/r^2 at `p`.
+/// Unit direction toward the light and I/r^2 at `p` (times the range window and spot cone).
 pub fn incidence(light: &RefLight, p: DVec3) -> (DVec3, DVec3) {
-    match *light {
-        RefLight::Directional(dir, i) => (safe_normalize(-dir), i),
-        RefLight::Point(pos, i) => {
-            let d = pos - p;
-            (safe_normalize(d), i / d.length_squared().max(R2_MIN))
+    let toward = |position: DVec3| {
+        let d = position - p;
+        let r2 = d.length_squared();
+        let falloff = range_window(r2.sqrt(), light.range) / r2.max(R2_MIN);
+        (safe_normalize(d), light.radiance * falloff)
+    };
+    match light.kind {
+        RefLightKind::Directional(dir) => (safe_normalize(-dir), light.radiance),
+        RefLightKind::Point(position) => toward(position),
+        RefLightKind::Spot { position, direction, cos_inner, cos_outer } => {
+            let (l, e) = toward(position);
+            (l, e * spot_attenuation(safe_normalize(direction).dot(-l), cos_inner, cos_outer))
         }
     }
 }
@@ -101,14 +149,14 @@ mod tests {
     #[test]
     fn head_on_light_and_eye_give_diffuse_plus_full_specular() {
         // Light and eye straight above the point: n.l = n.h = 1, I/r^2 = 4/4 = 1.
-        let lights = [RefLight::Point(DVec3::new(0.0, 2.0, 0.0), DVec3::splat(4.0))];
+        let lights = [RefLight::point(DVec3::new(0.0, 2.0, 0.0), DVec3::splat(4.0))];
         let l = shade(DVec3::ZERO, DVec3::Y, DVec3::new(0.0, 5.0, 0.0), &mat(32.0), DVec3::ONE, &lights);
         assert!((l - DVec3::splat(0.1 + 0.5 + 0.25)).length() < 1e-12, "{l}");
     }
 
     #[test]
     fn light_behind_the_surface_adds_nothing() {
-        let lights = [RefLight::Point(DVec3::new(0.0, -2.0, 0.0), DVec3::splat(4.0))];
+        let lights = [RefLight::point(DVec3::new(0.0, -2.0, 0.0), DVec3::splat(4.0))];
         let l = shade(DVec3::ZERO, DVec3::Y, DVec3::new(0.0, -5.0, 0.0), &mat(32.0), DVec3::ZERO, &lights);
         assert_eq!(l, DVec3::ZERO);
     }
@@ -135,7 +183,7 @@ mod tests {
     #[test]
     fn coincident_light_is_finite() {
         let lights =
-            [RefLight::Point(DVec3::ZERO, DVec3::ONE), RefLight::Point(DVec3::new(0.0, 1e-6, 0.0), DVec3::ONE)];
+            [RefLight::point(DVec3::ZERO, DVec3::ONE), RefLight::point(DVec3::new(0.0, 1e-6, 0.0), DVec3::ONE)];
         let l = shade(DVec3::ZERO, DVec3::Y, DVec3::Y, &mat(8.0), DVec3::ZERO, &lights);
         assert!(l.is_finite());
         // The second light is 1e-6 away: r^2 = 1e-12 is clamped to 1e-8.

@@ -80,14 +80,7 @@ mod tests {
 
     #[test]
     fn centre_pixel_ray_hits_the_front_of_the_sphere() {
-        let camera = Camera {
-            eye: Vec3::new(0.0, 0.0, 3.0),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            yfov_degrees: 40.0,
-            znear: 0.1,
-            zfar: None,
-        };
+        let camera = Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 40.0, 0.1);
         let (o, d) = pixel_ray(&camera, 101, 101, 50, 50);
         let t = intersect_sphere(o, d, DVec3::ZERO, 1.0).unwrap();
         assert!((t - 2.0).abs() < 1e-12);

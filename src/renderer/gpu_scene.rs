@@ -1,14 +1,20 @@
-//! The GPU copy of a scene: one vertex and one index buffer for all meshes, the draw, light and
-//! frame buffers, and the descriptor set that binds them (layout in bindings.glsl).
+//! The GPU copy of a scene: one vertex and one index buffer for all meshes, the draw, material,
+//! light and frame buffers, the textures with their samplers, and the descriptor set that binds
+//! them (layout in shaders/include/bindings.glsl).
 
-use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuVertex};
+use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
 use crate::error::Result;
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
-use crate::gpu::{Buffer, Context};
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
+use crate::gpu::sampler::Sampler;
+use crate::gpu::texture::{upload_textures, TextureUpload};
+use crate::gpu::{Buffer, Context, Image};
 use crate::projection::view_projection;
-use crate::scene::{Camera, Scene};
+use crate::scene::texture::ImageData;
+use crate::scene::{AlphaMode, Camera, Mesh, SamplerDesc, Scene};
+use crate::settings::FilterOverride;
 use ash::vk;
-use glam::Vec3;
+use glam::{Vec2, Vec3, Vec4};
+use std::collections::HashMap;
 
 /// Where one mesh instance lives in the shared buffers.
 #[derive(Clone, Copy, Debug)]
@@ -17,49 +23,109 @@ pub struct DrawRange {
     pub first_index: u32,
     pub index_count: u32,
     pub base_vertex: i32,
+    /// Drawn without culling, back faces shaded with the normal flipped.
+    pub double_sided: bool,
+    /// The transform's determinant is negative: front faces are clockwise.
+    pub mirrored: bool,
+    /// Alpha-blended: drawn after the opaque ranges, back to front.
+    pub blend: bool,
 }
 
 pub struct GpuScene {
     pub vertices: Buffer,
     pub indices: Buffer,
     pub draws: Buffer,
+    pub materials: Buffer,
     pub lights: Buffer,
     pub frame: Buffer,
+    pub textures: Vec<Image>,
+    pub samplers: Vec<Sampler>,
     pub descriptors: DescriptorSet,
     pub ranges: Vec<DrawRange>,
+    /// Entries of the shader's texture array (at least one: a white texel when none).
+    pub texture_count: u32,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
+    /// Things the user should know (textures downscaled to the device's limit).
+    pub warnings: Vec<String>,
+}
+
+/// What the upload needs beyond the scene.
+pub struct UploadParams<'a> {
+    pub camera: &'a Camera,
+    pub ambient: Vec3,
+    pub aspect: f32,
+    pub filter: Option<FilterOverride>,
+}
+
+fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
+    let at = |v: &Vec<Vec2>, i: usize| v.get(i).copied().unwrap_or(Vec2::ZERO);
+    (0..mesh.positions.len()).map(move |i| {
+        GpuVertex::new(
+            mesh.positions[i],
+            mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
+            mesh.tangents.get(i).copied().unwrap_or(Vec4::ZERO),
+            at(&mesh.uv0, i),
+            at(&mesh.uv1, i),
+            mesh.colors.get(i).copied().unwrap_or(Vec4::ONE),
+        )
+    })
 }
 
 impl GpuScene {
-    pub fn upload(ctx: &Context, scene: &Scene, camera: &Camera, ambient: Vec3, aspect: f32) -> Result<GpuScene> {
+    pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams) -> Result<GpuScene> {
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut mesh_ranges = Vec::new();
         for mesh in &scene.meshes {
             mesh_ranges.push((indices.len() as u32, mesh.indices.len() as u32, vertices.len() as i32));
-            vertices.extend(mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| GpuVertex::new(*p, *n)));
+            vertices.extend(mesh_vertices(mesh));
             indices.extend_from_slice(&mesh.indices);
         }
         let mut draws = Vec::new();
         let mut ranges = Vec::new();
+        let camera = params.camera;
+        let forward = (camera.target - camera.eye).normalize_or_zero();
+        // Blended instances are sorted back to front by the depth of their bounds' centre.
+        let mut depths = Vec::new();
         for (i, inst) in scene.instances.iter().enumerate() {
-            draws.push(GpuDraw::new(inst.transform, &scene.materials[inst.material]));
+            draws.push(GpuDraw::new(inst.transform, inst.material as u32));
             let (first_index, index_count, base_vertex) = mesh_ranges[inst.mesh];
-            ranges.push(DrawRange { draw_index: i as u32, first_index, index_count, base_vertex });
+            let material = &scene.materials[inst.material];
+            ranges.push(DrawRange {
+                draw_index: i as u32,
+                first_index,
+                index_count,
+                base_vertex,
+                double_sided: material.double_sided,
+                mirrored: inst.transform.determinant() < 0.0,
+                blend: material.alpha_mode == AlphaMode::Blend,
+            });
+            let centre = inst.transform.transform_point3(mesh_centre(&scene.meshes[inst.mesh]));
+            depths.push((centre - camera.eye).dot(forward));
         }
+        let mut order: Vec<usize> = (0..ranges.len()).collect();
+        // Stable: opaque ranges keep the scene's order; blended go last, farthest first.
+        order.sort_by(|&a, &b| match (ranges[a].blend, ranges[b].blend) {
+            (true, true) => depths[b].total_cmp(&depths[a]),
+            (x, y) => x.cmp(&y),
+        });
+        let ranges: Vec<DrawRange> = order.into_iter().map(|i| ranges[i]).collect();
+        let mut materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::new).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
         let light_count = lights.len() as u32;
         // Storage buffers cannot be empty: pad with one unused element.
         pad_one(&mut vertices);
         pad_one(&mut indices);
         pad_one(&mut draws);
+        pad_one(&mut materials);
         pad_one(&mut lights);
         let frame = GpuFrame {
-            view_proj: view_projection(camera, aspect).to_cols_array_2d(),
-            eye: [camera.eye.x, camera.eye.y, camera.eye.z, 1.0],
-            ambient: [ambient.x, ambient.y, ambient.z, 0.0],
+            view_proj: view_projection(camera, params.aspect).to_cols_array_2d(),
+            eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
+            ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
             counts: [light_count, 0, 0, 0],
+            view_dir: [forward.x, forward.y, forward.z, 0.0],
         };
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -71,11 +137,15 @@ impl GpuScene {
             storage | vk::BufferUsageFlags::INDEX_BUFFER,
         )?;
         let draws = Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draws), storage)?;
+        let materials = Buffer::upload(ctx, "scene materials", bytemuck::cast_slice(&materials), storage)?;
         let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), storage)?;
         let frame =
             Buffer::upload(ctx, "frame constants", bytemuck::bytes_of(&frame), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
-        let uploaded_bytes = vertices.size() + indices.size() + draws.size() + lights.size() + frame.size();
+        let mut uploaded_bytes =
+            vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
+        let set = TextureSet::upload(ctx, scene, params.filter)?;
+        uploaded_bytes += set.bytes;
         let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         let descriptors = DescriptorSet::new(
@@ -87,10 +157,120 @@ impl GpuScene {
                 BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws },
                 BufferBinding { binding: 3, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &vertices },
                 BufferBinding { binding: 4, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &indices },
+                BufferBinding { binding: 5, kind: ssbo, stages: all, buffer: &materials },
             ],
+            &[SampledImagesBinding {
+                binding: 6,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+                images: set.bindings.clone(),
+            }],
         )?;
-        Ok(GpuScene { vertices, indices, draws, lights, frame, descriptors, ranges, uploaded_bytes })
+        Ok(GpuScene {
+            vertices,
+            indices,
+            draws,
+            materials,
+            lights,
+            frame,
+            texture_count: set.bindings.len() as u32,
+            textures: set.images,
+            samplers: set.samplers,
+            descriptors,
+            ranges,
+            uploaded_bytes,
+            warnings: set.warnings,
+        })
     }
+}
+
+/// The scene's textures on the GPU: one image per (scene image, colour space), one sampler per
+/// distinct sampler description, and the (view, sampler) pair of each texture slot.
+struct TextureSet {
+    images: Vec<Image>,
+    samplers: Vec<Sampler>,
+    bindings: Vec<(vk::ImageView, vk::Sampler)>,
+    bytes: u64,
+    warnings: Vec<String>,
+}
+
+impl TextureSet {
+    fn upload(ctx: &Context, scene: &Scene, filter: Option<FilterOverride>) -> Result<TextureSet> {
+        let white = ImageData { name: "white".into(), width: 1, height: 1, rgba8: vec![255; 4] };
+        let limit = ctx.info().max_image_dimension_2d;
+        let mut warnings = Vec::new();
+        // Images over the device's limit are downscaled once, up front.
+        let fitted: Vec<std::borrow::Cow<ImageData>> = scene
+            .images
+            .iter()
+            .map(|img| {
+                if img.width <= limit && img.height <= limit {
+                    return std::borrow::Cow::Borrowed(img);
+                }
+                let scaled = downscale_to(img, limit);
+                warnings.push(format!(
+                    "image '{}' is {}x{}, over this device's limit of {limit}: downscaled to {}x{}",
+                    img.name, img.width, img.height, scaled.width, scaled.height
+                ));
+                std::borrow::Cow::Owned(scaled)
+            })
+            .collect();
+
+        let mut image_keys: HashMap<(usize, bool), usize> = HashMap::new();
+        let mut uploads = Vec::new();
+        let mut sampler_keys: HashMap<SamplerDesc, usize> = HashMap::new();
+        let mut sampler_descs = Vec::new();
+        let mut slots = Vec::new();
+        for texture in &scene.textures {
+            let desc = filter.map_or(texture.sampler, |f| f.apply(texture.sampler));
+            let image = *image_keys.entry((texture.image, texture.srgb)).or_insert_with(|| {
+                uploads.push(TextureUpload {
+                    name: format!("{} ({})", fitted[texture.image].name, if texture.srgb { "sRGB" } else { "linear" }),
+                    data: &fitted[texture.image],
+                    srgb: texture.srgb,
+                    mipmapped: true,
+                });
+                uploads.len() - 1
+            });
+            let sampler = *sampler_keys.entry(desc).or_insert_with(|| {
+                sampler_descs.push(desc);
+                sampler_descs.len() - 1
+            });
+            slots.push((image, sampler));
+        }
+        if slots.is_empty() {
+            uploads.push(TextureUpload { name: "white".into(), data: &white, srgb: false, mipmapped: false });
+            sampler_descs.push(SamplerDesc::default());
+            slots.push((0, 0));
+        }
+        let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
+        let images = upload_textures(ctx, &uploads)?;
+        let samplers = sampler_descs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| Sampler::new(ctx, &format!("sampler {i}"), d))
+            .collect::<Result<Vec<_>>>()?;
+        let bindings = slots.iter().map(|&(i, s)| (images[i].view(), samplers[s].raw)).collect();
+        Ok(TextureSet { images, samplers, bindings, bytes, warnings })
+    }
+}
+
+/// The image scaled so that neither side exceeds `limit`, keeping the aspect ratio.
+fn downscale_to(img: &ImageData, limit: u32) -> ImageData {
+    let scale = f64::from(limit) / f64::from(img.width.max(img.height));
+    let w = ((f64::from(img.width) * scale).floor() as u32).clamp(1, limit);
+    let h = ((f64::from(img.height) * scale).floor() as u32).clamp(1, limit);
+    let Some(source) = image::RgbaImage::from_raw(img.width, img.height, img.rgba8.clone()) else {
+        return img.clone(); // malformed: upload_textures reports it
+    };
+    let scaled = image::imageops::resize(&source, w, h, image::imageops::FilterType::Triangle);
+    ImageData { name: img.name.clone(), width: w, height: h, rgba8: scaled.into_raw() }
+}
+
+fn mesh_centre(mesh: &Mesh) -> Vec3 {
+    let mut points = mesh.positions.iter();
+    let Some(&first) = points.next() else { return Vec3::ZERO };
+    let (lo, hi) = points.fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    (lo + hi) * 0.5
 }
 
 fn pad_one<T: bytemuck::Zeroable>(v: &mut Vec<T>) {

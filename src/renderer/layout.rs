@@ -1,25 +1,34 @@
 //! Host mirrors of the GLSL structs in shaders/include/bindings.glsl. Every field is a vec4 or
 //! mat4 so that std140 and std430 agree with #[repr(C)]; the asserts below keep it that way.
 
-use crate::scene::{Light, LightKind, Material};
+use crate::scene::{AlphaMode, Light, LightKind, Material, TextureRef};
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::mem::{offset_of, size_of};
 
 pub const LIGHT_POINT: u32 = 0;
 pub const LIGHT_DIRECTIONAL: u32 = 1;
+pub const LIGHT_SPOT: u32 = 2;
+pub const NO_TEXTURE: u32 = u32::MAX;
+pub const MODEL_EXPLICIT: u32 = 0;
+pub const MODEL_METAL_ROUGH: u32 = 1;
+pub const ALPHA_OPAQUE: u32 = 0;
+pub const ALPHA_MASK: u32 = 1;
+pub const ALPHA_BLEND: u32 = 2;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuLight {
     pub position: [f32; 4],
+    pub direction: [f32; 4],
     pub radiance: [f32; 4],
+    pub spot: [f32; 4],
     pub kind: [u32; 4],
 }
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct GpuMaterial {
+pub struct GpuBlinnPhong {
     pub ka: [f32; 4],
     pub kd: [f32; 4],
     pub ks_shininess: [f32; 4],
@@ -27,10 +36,33 @@ pub struct GpuMaterial {
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuTextureSlot {
+    pub index_uv: [u32; 4],
+    pub row0: [f32; 4],
+    pub row1: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub coefficients: GpuBlinnPhong,
+    pub base_color: [f32; 4],
+    pub emissive_normal_scale: [f32; 4],
+    pub params: [f32; 4],
+    pub flags: [u32; 4],
+    pub base_color_tex: GpuTextureSlot,
+    pub metal_rough_tex: GpuTextureSlot,
+    pub normal_tex: GpuTextureSlot,
+    pub occlusion_tex: GpuTextureSlot,
+    pub emissive_tex: GpuTextureSlot,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuDraw {
     pub model: [[f32; 4]; 4],
     pub normal_matrix: [[f32; 4]; 4],
-    pub material: GpuMaterial,
+    pub info: [u32; 4],
 }
 
 #[repr(C)]
@@ -38,6 +70,9 @@ pub struct GpuDraw {
 pub struct GpuVertex {
     pub position: [f32; 4],
     pub normal: [f32; 4],
+    pub tangent: [f32; 4],
+    pub uv: [f32; 4],
+    pub color: [f32; 4],
 }
 
 #[repr(C)]
@@ -47,6 +82,7 @@ pub struct GpuFrame {
     pub eye: [f32; 4],
     pub ambient: [f32; 4],
     pub counts: [u32; 4],
+    pub view_dir: [f32; 4],
 }
 
 #[repr(C)]
@@ -59,13 +95,16 @@ pub struct PushConstants {
 }
 
 const _: () = {
-    assert!(size_of::<GpuLight>() == 48);
-    assert!(size_of::<GpuMaterial>() == 48);
-    assert!(size_of::<GpuDraw>() == 176);
-    assert!(offset_of!(GpuDraw, normal_matrix) == 64);
-    assert!(offset_of!(GpuDraw, material) == 128);
-    assert!(size_of::<GpuVertex>() == 32);
-    assert!(size_of::<GpuFrame>() == 112);
+    assert!(size_of::<GpuLight>() == 80);
+    assert!(size_of::<GpuBlinnPhong>() == 48);
+    assert!(size_of::<GpuTextureSlot>() == 48);
+    assert!(size_of::<GpuMaterial>() == 352);
+    assert!(offset_of!(GpuMaterial, flags) == 96);
+    assert!(offset_of!(GpuMaterial, emissive_tex) == 304);
+    assert!(size_of::<GpuDraw>() == 144);
+    assert!(offset_of!(GpuDraw, info) == 128);
+    assert!(size_of::<GpuVertex>() == 80);
+    assert!(size_of::<GpuFrame>() == 128);
     assert!(offset_of!(GpuFrame, eye) == 64);
     assert!(offset_of!(GpuFrame, counts) == 96);
     assert!(size_of::<PushConstants>() == 16);
@@ -77,36 +116,115 @@ fn v4(v: Vec3, w: f32) -> [f32; 4] {
 
 impl GpuLight {
     pub fn new(light: &Light) -> GpuLight {
-        let (position, kind) = match light.kind {
-            LightKind::Point { position } => (position, LIGHT_POINT),
-            // The shader wants the unit direction toward the light.
-            LightKind::Directional { direction } => (-direction.normalize_or_zero(), LIGHT_DIRECTIONAL),
+        let mut gpu = GpuLight {
+            position: [0.0; 4],
+            direction: [0.0; 4],
+            radiance: v4(light.radiance(), 0.0),
+            spot: [0.0; 4],
+            kind: [LIGHT_POINT, 0, 0, 0],
         };
-        GpuLight { position: v4(position, 1.0), radiance: v4(light.radiance(), 0.0), kind: [kind, 0, 0, 0] }
+        let range = light.range.filter(|r| *r > 0.0).unwrap_or(0.0);
+        match light.kind {
+            LightKind::Point { position } => gpu.position = v4(position, range),
+            LightKind::Directional { direction } => {
+                // The shader wants the unit direction toward the light.
+                gpu.direction = v4(-direction.normalize_or_zero(), 0.0);
+                gpu.kind[0] = LIGHT_DIRECTIONAL;
+            }
+            LightKind::Spot { position, direction, inner_cone, outer_cone } => {
+                gpu.position = v4(position, range);
+                gpu.direction = v4(direction.normalize_or_zero(), 0.0);
+                // KHR_lights_punctual: t = cos_angle * scale + offset, the difference of the
+                // cosines at least 1e-3.
+                let (cos_inner, cos_outer) = (inner_cone.cos(), outer_cone.cos());
+                let scale = 1.0 / (cos_inner - cos_outer).max(1e-3);
+                gpu.spot = [scale, -cos_outer * scale, 0.0, 0.0];
+                gpu.kind[0] = LIGHT_SPOT;
+            }
+        }
+        gpu
+    }
+}
+
+impl GpuBlinnPhong {
+    pub fn new(ka: Vec3, kd: Vec3, ks: Vec3, shininess: f32) -> GpuBlinnPhong {
+        GpuBlinnPhong { ka: v4(ka, 0.0), kd: v4(kd, 0.0), ks_shininess: v4(ks, shininess) }
+    }
+
+    pub fn of(m: &Material) -> GpuBlinnPhong {
+        GpuBlinnPhong::new(m.ka, m.kd, m.ks, m.shininess)
+    }
+}
+
+impl GpuTextureSlot {
+    pub fn new(slot: Option<&TextureRef>) -> GpuTextureSlot {
+        match slot {
+            None => GpuTextureSlot {
+                index_uv: [NO_TEXTURE, 0, 0, 0],
+                row0: [1.0, 0.0, 0.0, 0.0],
+                row1: [0.0, 1.0, 0.0, 0.0],
+            },
+            Some(t) => {
+                // Rows of the 3x3 UV transform (glam stores columns).
+                let m = t.transform;
+                GpuTextureSlot {
+                    index_uv: [t.texture as u32, t.texcoord.min(1), 0, 0],
+                    row0: [m.x_axis.x, m.y_axis.x, m.z_axis.x, 0.0],
+                    row1: [m.x_axis.y, m.y_axis.y, m.z_axis.y, 0.0],
+                }
+            }
+        }
     }
 }
 
 impl GpuMaterial {
     pub fn new(m: &Material) -> GpuMaterial {
-        GpuMaterial { ka: v4(m.ka, 0.0), kd: v4(m.kd, 0.0), ks_shininess: v4(m.ks, m.shininess) }
+        let (model, metallic, roughness, mr_texture) = match &m.metal_rough {
+            Some(mr) => (MODEL_METAL_ROUGH, mr.metallic, mr.roughness, mr.texture.as_ref()),
+            None => (MODEL_EXPLICIT, 0.0, 1.0, None),
+        };
+        let (alpha, cutoff) = match m.alpha_mode {
+            AlphaMode::Opaque => (ALPHA_OPAQUE, 0.0),
+            AlphaMode::Mask { cutoff } => (ALPHA_MASK, cutoff),
+            AlphaMode::Blend => (ALPHA_BLEND, 0.0),
+        };
+        GpuMaterial {
+            coefficients: GpuBlinnPhong::of(m),
+            base_color: m.base_color.to_array(),
+            emissive_normal_scale: v4(m.emissive, m.normal_scale),
+            params: [metallic, roughness, m.occlusion_strength, cutoff],
+            flags: [model, alpha, u32::from(m.double_sided), 0],
+            base_color_tex: GpuTextureSlot::new(m.base_color_texture.as_ref()),
+            metal_rough_tex: GpuTextureSlot::new(mr_texture),
+            normal_tex: GpuTextureSlot::new(m.normal_texture.as_ref()),
+            occlusion_tex: GpuTextureSlot::new(m.occlusion_texture.as_ref()),
+            emissive_tex: GpuTextureSlot::new(m.emissive_texture.as_ref()),
+        }
     }
 }
 
 impl GpuDraw {
-    pub fn new(model: Mat4, material: &Material) -> GpuDraw {
+    pub fn new(model: Mat4, material_index: u32) -> GpuDraw {
         // Normals transform by the inverse transpose; a singular transform (zero scale) would
         // give Inf, so it falls back to the identity and the draw is degenerate anyway.
-        let normal = if model.determinant().abs() > 1e-30 { model.inverse().transpose() } else { Mat4::IDENTITY };
+        let det = model.determinant();
+        let normal = if det.abs() > 1e-30 { model.inverse().transpose() } else { Mat4::IDENTITY };
         GpuDraw {
             model: model.to_cols_array_2d(),
             normal_matrix: normal.to_cols_array_2d(),
-            material: GpuMaterial::new(material),
+            info: [material_index, u32::from(det < 0.0), 0, 0],
         }
     }
 }
 
 impl GpuVertex {
-    pub fn new(position: Vec3, normal: Vec3) -> GpuVertex {
-        GpuVertex { position: v4(position, 1.0), normal: v4(normal, 0.0) }
+    pub fn new(position: Vec3, normal: Vec3, tangent: Vec4, uv0: Vec2, uv1: Vec2, color: Vec4) -> GpuVertex {
+        GpuVertex {
+            position: v4(position, 1.0),
+            normal: v4(normal, 0.0),
+            tangent: tangent.to_array(),
+            uv: [uv0.x, uv0.y, uv1.x, uv1.y],
+            color: color.to_array(),
+        }
     }
 }

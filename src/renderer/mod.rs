@@ -15,7 +15,7 @@ use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use ash::vk;
-use gpu_scene::GpuScene;
+use gpu_scene::{GpuScene, UploadParams};
 use std::time::Instant;
 
 /// One rendered frame, read back: linear RGBA f32, row-major from the top-left.
@@ -70,7 +70,8 @@ impl Renderer {
         let aspect = settings.width as f32 / settings.height as f32;
 
         let start = Instant::now();
-        let gpu_scene = GpuScene::upload(ctx, scene, &camera, ambient, aspect)?;
+        let params = UploadParams { camera: &camera, ambient, aspect, filter: settings.filter };
+        let gpu_scene = GpuScene::upload(ctx, scene, &params)?;
         let setup_upload = start.elapsed();
 
         let format = color_format(settings.target_format);
@@ -82,19 +83,16 @@ impl Renderer {
                 width: settings.width,
                 height: settings.height,
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                mip_levels: 1,
             },
         )?;
         let start = Instant::now();
         let mut passes: Vec<Box<dyn Pass>> = Vec::new();
         for planned in &plan.passes {
             match planned.kind {
-                PassKind::Forward => passes.push(Box::new(ForwardPass::new(
-                    ctx,
-                    settings.shading,
-                    gpu_scene.descriptors.layout,
-                    format,
-                    color.extent(),
-                )?)),
+                PassKind::Forward => {
+                    passes.push(Box::new(ForwardPass::new(ctx, settings.shading, &gpu_scene, format, color.extent())?))
+                }
             }
         }
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -107,6 +105,11 @@ impl Renderer {
             pipelines_ms,
         };
         Ok(Renderer { ctx: ctx.clone(), plan, scene: gpu_scene, color, passes, readback, timestamps, setup })
+    }
+
+    /// Things the user should know about the upload (downscaled textures).
+    pub fn warnings(&self) -> &[String] {
+        &self.scene.warnings
     }
 
     pub fn plan(&self) -> &FramePlan {

@@ -24,7 +24,7 @@ pub fn load(name: &str) -> Result<Scene> {
 }
 
 fn material(name: &str, kd: Vec3, ks: f32, shininess: f32) -> Material {
-    Material { name: name.to_string(), ka: kd, kd, ks: Vec3::splat(ks), shininess }
+    Material::blinn_phong(name, kd, kd, Vec3::splat(ks), shininess)
 }
 
 fn add_mesh(scene: &mut Scene, mesh: Mesh) -> usize {
@@ -68,18 +68,21 @@ pub fn default_scene() -> Scene {
             kind: LightKind::Point { position: Vec3::new(-4.0, 6.0, 3.5) },
             color: Vec3::new(1.0, 0.82, 0.62),
             intensity: 50.0,
+            range: None,
         },
         Light {
             name: "cool rim".into(),
             kind: LightKind::Point { position: Vec3::new(4.5, 3.0, -2.5) },
             color: Vec3::new(0.45, 0.65, 1.0),
             intensity: 22.0,
+            range: None,
         },
         Light {
             name: "sky fill".into(),
             kind: LightKind::Directional { direction: Vec3::new(0.2, -1.0, -0.3).normalize() },
             color: Vec3::new(0.8, 0.9, 1.0),
             intensity: 0.12,
+            range: None,
         },
     ];
     scene.camera = Some(Camera {
@@ -89,6 +92,8 @@ pub fn default_scene() -> Scene {
         yfov_degrees: 40.0,
         znear: 0.1,
         zfar: None,
+        orthographic: None,
+        aspect_ratio: None,
     });
     scene
 }
@@ -100,13 +105,7 @@ pub fn sphere_scene() -> Scene {
     let mesh = add_mesh(&mut scene, uv_sphere("unit sphere", 1024, 512));
     let m = add_material(
         &mut scene,
-        Material {
-            name: "clay".into(),
-            ka: Vec3::new(0.7, 0.45, 0.3),
-            kd: Vec3::new(0.7, 0.45, 0.3),
-            ks: Vec3::splat(0.5),
-            shininess: 32.0,
-        },
+        Material::blinn_phong("clay", Vec3::new(0.7, 0.45, 0.3), Vec3::new(0.7, 0.45, 0.3), Vec3::splat(0.5), 32.0),
     );
     scene.instances.push(MeshInstance { mesh, material: m, transform: Mat4::IDENTITY });
     scene.lights.push(Light {
@@ -114,6 +113,7 @@ pub fn sphere_scene() -> Scene {
         kind: LightKind::Point { position: Vec3::new(2.0, 3.0, 4.0) },
         color: Vec3::ONE,
         intensity: 25.0,
+        range: None,
     });
     scene.camera = Some(Camera {
         eye: Vec3::new(0.0, 0.0, 3.5),
@@ -122,6 +122,8 @@ pub fn sphere_scene() -> Scene {
         yfov_degrees: 40.0,
         znear: 0.1,
         zfar: None,
+        orthographic: None,
+        aspect_ratio: None,
     });
     scene
 }

@@ -2,8 +2,15 @@
 //! touches Vulkan, so it is built, validated and tested without a device.
 
 pub mod builtin;
+pub mod gltf;
+pub mod material;
 pub mod normals;
 pub mod shapes;
+pub mod tangents;
+pub mod texture;
+
+pub use material::{AlphaMode, Material, MetalRough};
+pub use texture::{ImageData, SamplerDesc, Texture, TextureRef};
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
@@ -30,22 +37,16 @@ impl Mesh {
     }
 }
 
-/// Blinn-Phong coefficients in linear RGB, and the specular exponent p.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Material {
-    pub name: String,
-    pub ka: Vec3,
-    pub kd: Vec3,
-    pub ks: Vec3,
-    pub shininess: f32,
-}
-
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
     /// Falls off as I/r^2 from `position`.
     Point { position: Vec3 },
     /// No falloff; `direction` is the direction the light travels (glTF: the node's -Z).
     Directional { direction: Vec3 },
+    /// A point light restricted to a cone around `direction` (the direction it shines):
+    /// full intensity inside `inner_cone`, none outside `outer_cone` (half-angles, radians),
+    /// a smooth falloff between.
+    Spot { position: Vec3, direction: Vec3, inner_cone: f32, outer_cone: f32 },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +56,9 @@ pub struct Light {
     /// Linear RGB colour; I = color * intensity.
     pub color: Vec3,
     pub intensity: f32,
+    /// glTF `range`: beyond it the light adds nothing, with a smooth window before it.
+    /// `None`: pure 1/r^2.
+    pub range: Option<f32>,
 }
 
 impl Light {
@@ -74,6 +78,17 @@ pub struct Camera {
     pub znear: f32,
     /// `None` for an infinite far plane.
     pub zfar: Option<f32>,
+    /// Orthographic half-extents (glTF xmag, ymag); `None` for a perspective camera.
+    pub orthographic: Option<Vec2>,
+    /// The camera's own aspect ratio, which only sets the default render size.
+    pub aspect_ratio: Option<f32>,
+}
+
+impl Camera {
+    /// A perspective camera with an infinite far plane.
+    pub fn look_at(eye: Vec3, target: Vec3, yfov_degrees: f32, znear: f32) -> Camera {
+        Camera { eye, target, up: Vec3::Y, yfov_degrees, znear, zfar: None, orthographic: None, aspect_ratio: None }
+    }
 }
 
 /// One mesh drawn with one material and an object-to-world transform.
@@ -92,8 +107,12 @@ pub struct Scene {
     pub instances: Vec<MeshInstance>,
     pub lights: Vec<Light>,
     pub camera: Option<Camera>,
+    /// Every camera the file defines (`--camera N`); `camera` is the one in use.
+    pub cameras: Vec<Camera>,
     /// Ia, the ambient light.
     pub ambient: Vec3,
+    pub images: Vec<ImageData>,
+    pub textures: Vec<Texture>,
 }
 
 impl Scene {
@@ -109,14 +128,12 @@ impl Scene {
             let radius = ((hi - lo).length() * 0.5).max(1e-3);
             let yfov = 45.0f32;
             let distance = radius / (yfov.to_radians() * 0.5).sin();
-            Camera {
-                eye: center + Vec3::new(0.0, 0.0, distance),
-                target: center,
-                up: Vec3::Y,
-                yfov_degrees: yfov,
-                znear: (distance - radius).max(distance * 1e-3),
-                zfar: None,
-            }
+            Camera::look_at(
+                center + Vec3::new(0.0, 0.0, distance),
+                center,
+                yfov,
+                (distance - radius).max(distance * 1e-3),
+            )
         })
     }
 

@@ -1,0 +1,59 @@
+// Fragment-stage material evaluation: samples the material's textures and returns the
+// Blinn-Phong coefficients, coverage, emission and occlusion at one pixel.
+#ifndef BLINN_SURFACE_GLSL
+#define BLINN_SURFACE_GLSL
+
+#include "scene.glsl"
+
+// The number of textures is a specialization constant, so the array is exactly the scene's.
+layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
+layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
+
+vec2 slot_uv(TextureSlot s, vec4 uvs) {
+    vec3 uv = vec3(s.index_uv.y == 1u ? uvs.zw : uvs.xy, 1.0);
+    return vec2(dot(s.row0.xyz, uv), dot(s.row1.xyz, uv));
+}
+
+vec4 sample_slot(TextureSlot s, vec4 uvs, vec4 fallback) {
+    // The index comes from the draw's material, so it is dynamically uniform.
+    return s.index_uv.x == NO_TEXTURE ? fallback : texture(textures[s.index_uv.x], slot_uv(s, uvs));
+}
+
+struct Surface {
+    BlinnPhong coefficients;
+    float alpha;
+    vec3 emission;
+    float occlusion;
+};
+
+Surface evaluate_surface(Material m, vec4 uvs, vec4 vertex_color) {
+    Surface s;
+    vec4 base_tex = sample_slot(m.base_color_tex, uvs, vec4(1.0)) * vertex_color;
+    if (m.flags.x == MODEL_METAL_ROUGH) {
+        vec4 mr = sample_slot(m.metal_rough_tex, uvs, vec4(1.0));
+        s.coefficients = from_metal_rough(m.base_color.rgb * base_tex.rgb, m.params.x * mr.b, m.params.y * mr.g);
+    } else {
+        s.coefficients = m.coefficients;
+        s.coefficients.kd.rgb *= base_tex.rgb;
+    }
+    s.alpha = m.base_color.a * base_tex.a;
+    s.emission = m.emissive_normal_scale.rgb * sample_slot(m.emissive_tex, uvs, vec4(1.0)).rgb;
+    float ao = sample_slot(m.occlusion_tex, uvs, vec4(1.0)).r;
+    s.occlusion = 1.0 + m.params.z * (ao - 1.0);
+    return s;
+}
+
+// The shading normal with the normal texture applied (glTF: tangent-space, scaled in xy).
+// n, t unit; t.w the bitangent sign. Without a texture or a tangent, n itself.
+vec3 apply_normal_texture(Material m, vec4 uvs, vec3 n, vec4 t) {
+    if (m.normal_tex.index_uv.x == NO_TEXTURE || dot(t.xyz, t.xyz) == 0.0) {
+        return n;
+    }
+    vec3 tangent = safe_normalize(t.xyz - n * dot(n, t.xyz));
+    vec3 bitangent = cross(n, tangent) * (t.w < 0.0 ? -1.0 : 1.0);
+    vec3 tn = sample_slot(m.normal_tex, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+    tn.xy *= m.emissive_normal_scale.w;
+    return safe_normalize(tangent * tn.x + bitangent * tn.y + n * tn.z);
+}
+
+#endif

@@ -1,0 +1,171 @@
+//! Texture upload: RGBA8 pixels into a sampled image, with the mip chain generated on the GPU
+//! by successive linear blits (each level filtered from the one above; sRGB images are
+//! filtered in linear space, as vkCmdBlitImage does for sRGB formats).
+
+use super::barriers::ImageUse;
+use super::buffer::Buffer;
+use super::context::Context;
+use super::image::{mip_count, Image, ImageDesc};
+use crate::error::{Error, Result};
+use crate::scene::texture::ImageData;
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+/// One image to upload.
+pub struct TextureUpload<'a> {
+    pub name: String,
+    pub data: &'a ImageData,
+    pub srgb: bool,
+    pub mipmapped: bool,
+}
+
+pub fn format_for(srgb: bool) -> vk::Format {
+    if srgb {
+        vk::Format::R8G8B8A8_SRGB
+    } else {
+        vk::Format::R8G8B8A8_UNORM
+    }
+}
+
+/// Uploads every texture in one submission and leaves each in SHADER_READ_ONLY_OPTIMAL.
+pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload]) -> Result<Vec<Image>> {
+    let mut images = Vec::with_capacity(uploads.len());
+    let mut staging = Vec::with_capacity(uploads.len());
+    for up in uploads {
+        let (w, h) = (up.data.width, up.data.height);
+        if up.data.rgba8.len() != (w as usize) * (h as usize) * 4 || w == 0 || h == 0 {
+            return Err(Error::Unsupported(format!("texture {}: {w}x{h} does not match its pixels", up.name)));
+        }
+        let format = format_for(up.srgb);
+        let mipmapped = up.mipmapped && supports_linear_blit(ctx, format);
+        let image = Image::new(
+            ctx,
+            &ImageDesc {
+                name: &up.name,
+                format,
+                width: w,
+                height: h,
+                usage: vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_DST
+                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                mip_levels: if mipmapped { mip_count(w, h) } else { 1 },
+            },
+        )?;
+        let mut buffer = Buffer::new(
+            ctx,
+            &format!("{} (staging)", up.name),
+            up.data.rgba8.len() as u64,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        buffer.write_bytes(&up.data.rgba8)?;
+        images.push(image);
+        staging.push(buffer);
+    }
+    if images.is_empty() {
+        return Ok(images);
+    }
+    ctx.submit_and_wait("texture upload", |cmd| {
+        for (image, buffer) in images.iter().zip(&staging) {
+            record_upload(ctx, cmd, image, buffer);
+        }
+        Ok(())
+    })?;
+    for image in &images {
+        image.set_last_use(ImageUse::SampledByFragment);
+    }
+    Ok(images)
+}
+
+fn supports_linear_blit(ctx: &Context, format: vk::Format) -> bool {
+    // SAFETY: plain query on the context's physical device.
+    let props = unsafe { ctx.instance().get_physical_device_format_properties(ctx.physical_device(), format) };
+    let needed = vk::FormatFeatureFlags::BLIT_SRC
+        | vk::FormatFeatureFlags::BLIT_DST
+        | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
+    props.optimal_tiling_features.contains(needed)
+}
+
+fn level_barrier<'a>(
+    image: &Image,
+    levels: std::ops::Range<u32>,
+    (src_stage, src_access, old): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    (dst_stage, dst_access, new): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+) -> vk::ImageMemoryBarrier2<'a> {
+    vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(src_stage)
+        .src_access_mask(src_access)
+        .dst_stage_mask(dst_stage)
+        .dst_access_mask(dst_access)
+        .old_layout(old)
+        .new_layout(new)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .image(image.raw())
+        .subresource_range(
+            vk::ImageSubresourceRange::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .base_mip_level(levels.start)
+                .level_count(levels.end - levels.start)
+                .layer_count(1),
+        )
+}
+
+fn barrier(ctx: &Context, cmd: vk::CommandBuffer, barriers: &[vk::ImageMemoryBarrier2]) {
+    // SAFETY: the barriers refer to images alive for the whole submission.
+    unsafe { ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(barriers)) };
+}
+
+fn record_upload(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, staging: &Buffer) {
+    use vk::AccessFlags2 as A;
+    use vk::ImageLayout as L;
+    use vk::PipelineStageFlags2 as S;
+    let levels = image.mip_levels();
+    let transfer_dst = (S::ALL_TRANSFER, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL);
+    let transfer_src = (S::ALL_TRANSFER, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL);
+    let sampled = (S::FRAGMENT_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL);
+    barrier(ctx, cmd, &[level_barrier(image, 0..levels, (S::NONE, A::NONE, L::UNDEFINED), transfer_dst)]);
+    let extent = image.extent();
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(
+            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+        )
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    // SAFETY: the staging buffer holds width * height * 4 bytes (checked by the caller).
+    unsafe {
+        ctx.device().cmd_copy_buffer_to_image(cmd, staging.raw(), image.raw(), L::TRANSFER_DST_OPTIMAL, &[region])
+    };
+    let size = |level: u32| {
+        let w = (extent.width >> level).max(1) as i32;
+        let h = (extent.height >> level).max(1) as i32;
+        [vk::Offset3D::default(), vk::Offset3D { x: w, y: h, z: 1 }]
+    };
+    for level in 1..levels {
+        // Level - 1 is complete: make it the blit source.
+        barrier(ctx, cmd, &[level_barrier(image, level - 1..level, transfer_dst, transfer_src)]);
+        let layers = |mip| {
+            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).mip_level(mip).layer_count(1)
+        };
+        let blit = vk::ImageBlit2::default()
+            .src_subresource(layers(level - 1))
+            .src_offsets(size(level - 1))
+            .dst_subresource(layers(level))
+            .dst_offsets(size(level));
+        let blits = [blit];
+        let info = vk::BlitImageInfo2::default()
+            .src_image(image.raw())
+            .src_image_layout(L::TRANSFER_SRC_OPTIMAL)
+            .dst_image(image.raw())
+            .dst_image_layout(L::TRANSFER_DST_OPTIMAL)
+            .regions(&blits)
+            .filter(vk::Filter::LINEAR);
+        // SAFETY: source and destination are different levels of the same live image.
+        unsafe { ctx.device().cmd_blit_image2(cmd, &info) };
+    }
+    // Levels 0..n-1 are blit sources now, the last is still a transfer destination.
+    let mut to_sampled = vec![level_barrier(image, levels - 1..levels, transfer_dst, sampled)];
+    if levels > 1 {
+        to_sampled.push(level_barrier(image, 0..levels - 1, transfer_src, sampled));
+    }
+    barrier(ctx, cmd, &to_sampled);
+}

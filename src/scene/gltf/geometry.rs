@@ -1,0 +1,183 @@
+//! glTF mesh primitives to blinn meshes: every triangle mode as a triangle list, attributes
+//! read and checked, indices validated, NaN/Inf triangles dropped, normals and tangents
+//! generated where the file has none.
+
+use super::accessor::{read_floats, read_indices, Floats};
+use crate::scene::normals::{vertex_normals_weighted, NormalWeighting};
+use crate::scene::tangents::generate_tangents;
+use crate::scene::Mesh;
+use glam::{Vec2, Vec3, Vec4};
+use gltf::mesh::Mode;
+
+/// What the conversion noticed, reported once per file.
+#[derive(Default)]
+pub struct GeometryNotes {
+    pub skipped_points: usize,
+    pub skipped_lines: usize,
+    pub dropped_nonfinite_triangles: usize,
+    pub generated_normals: usize,
+    pub generated_tangents: usize,
+}
+
+/// One converted primitive and the glTF material it uses (`None`: the default material).
+pub struct Primitive {
+    pub mesh: Mesh,
+    pub material: Option<usize>,
+}
+
+type ElementError = (String, String);
+
+fn attribute(
+    prim: &gltf::Primitive,
+    semantic: gltf::Semantic,
+    buffers: &[Vec<u8>],
+    element: &str,
+    vertex_count: Option<usize>,
+) -> Result<Option<Floats>, ElementError> {
+    let Some(accessor) = prim.get(&semantic) else { return Ok(None) };
+    let name = format!("{element}.attributes.{}", semantic.to_string());
+    let floats = read_floats(&accessor, buffers).map_err(|e| (name.clone(), e))?;
+    if let Some(n) = vertex_count {
+        if floats.count() != n {
+            return Err((name, format!("has {} elements but POSITION has {n}", floats.count())));
+        }
+    }
+    Ok(Some(floats))
+}
+
+/// Triangle-list indices for `mode` over `indices`; `None` for points and lines.
+pub fn triangulate(mode: Mode, indices: &[u32]) -> Option<Vec<u32>> {
+    match mode {
+        Mode::Triangles => Some(indices[..indices.len() / 3 * 3].to_vec()),
+        // glTF: triangle i of a strip is (v_i, v_{i+1+i%2}, v_{i+2-i%2}), so every triangle
+        // keeps the strip's winding.
+        Mode::TriangleStrip => Some(
+            (0..indices.len().saturating_sub(2))
+                .flat_map(|i| [indices[i], indices[i + 1 + i % 2], indices[i + 2 - i % 2]])
+                .collect(),
+        ),
+        // Fan triangle i is (v_{i+1}, v_{i+2}, v_0).
+        Mode::TriangleFan => Some(
+            (0..indices.len().saturating_sub(2)).flat_map(|i| [indices[i + 1], indices[i + 2], indices[0]]).collect(),
+        ),
+        Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip => None,
+    }
+}
+
+fn vec3s(f: &Floats) -> Vec<Vec3> {
+    (0..f.count()).map(|i| Vec3::from_slice(&f.element(i)[..3])).collect()
+}
+
+fn finite_or<T: Copy>(values: Vec<T>, ok: impl Fn(&T) -> bool, default: T) -> Vec<T> {
+    values.into_iter().map(|v| if ok(&v) { v } else { default }).collect()
+}
+
+/// Converts primitive `p` of mesh `m`; `Ok(None)` when it is skipped (points, lines).
+pub fn convert_primitive(
+    mesh: &gltf::Mesh,
+    prim: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    weighting: NormalWeighting,
+    needs_tangents: bool,
+    notes: &mut GeometryNotes,
+) -> Result<Option<Primitive>, ElementError> {
+    let element = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+    match prim.mode() {
+        Mode::Points => {
+            notes.skipped_points += 1;
+            return Ok(None);
+        }
+        Mode::Lines | Mode::LineLoop | Mode::LineStrip => {
+            notes.skipped_lines += 1;
+            return Ok(None);
+        }
+        _ => {}
+    }
+    let positions = attribute(prim, gltf::Semantic::Positions, buffers, &element, None)?
+        .ok_or_else(|| (element.clone(), "has no POSITION attribute".to_string()))?;
+    if positions.components != 3 {
+        return Err((format!("{element}.attributes.POSITION"), "must be VEC3".into()));
+    }
+    let n = positions.count();
+    let positions = vec3s(&positions);
+    let raw_indices = match prim.indices() {
+        Some(accessor) => {
+            let name = format!("{element}.indices");
+            let indices = read_indices(&accessor, buffers).map_err(|e| (name.clone(), e))?;
+            if let Some((k, &bad)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= n) {
+                return Err((name, format!("index {bad} (at {k}) is not below the vertex count {n}")));
+            }
+            indices
+        }
+        None => (0..n as u32).collect(),
+    };
+    let mut indices = triangulate(prim.mode(), &raw_indices).unwrap_or_default();
+    // Triangles touching a NaN or Inf position are dropped; the rest of the mesh stays.
+    let before = indices.len() / 3;
+    indices = indices
+        .chunks_exact(3)
+        .filter(|t| t.iter().all(|&i| positions[i as usize].is_finite()))
+        .flatten()
+        .copied()
+        .collect();
+    notes.dropped_nonfinite_triangles += before - indices.len() / 3;
+    let positions: Vec<Vec3> = finite_or(positions, |p| p.is_finite(), Vec3::ZERO);
+
+    let normals = match attribute(prim, gltf::Semantic::Normals, buffers, &element, Some(n))? {
+        Some(f) if f.components == 3 => finite_or(vec3s(&f), |v| v.is_finite(), Vec3::Y),
+        _ => {
+            notes.generated_normals += 1;
+            vertex_normals_weighted(&positions, &indices, weighting)
+        }
+    };
+    let uv = |set: u32| -> Result<Vec<Vec2>, ElementError> {
+        Ok(match attribute(prim, gltf::Semantic::TexCoords(set), buffers, &element, Some(n))? {
+            Some(f) if f.components == 2 => {
+                finite_or((0..n).map(|i| Vec2::from_slice(f.element(i))).collect(), |v| v.is_finite(), Vec2::ZERO)
+            }
+            _ => Vec::new(),
+        })
+    };
+    let uv0 = uv(0)?;
+    let uv1 = uv(1)?;
+    let colors = match attribute(prim, gltf::Semantic::Colors(0), buffers, &element, Some(n))? {
+        Some(f) if f.components == 3 || f.components == 4 => (0..n)
+            .map(|i| {
+                let e = f.element(i);
+                Vec4::new(e[0], e[1], e[2], if f.components == 4 { e[3] } else { 1.0 })
+            })
+            .map(|c| if c.is_finite() { c } else { Vec4::ONE })
+            .collect(),
+        _ => Vec::new(),
+    };
+    let mut tangents = match attribute(prim, gltf::Semantic::Tangents, buffers, &element, Some(n))? {
+        Some(f) if f.components == 4 => {
+            finite_or((0..n).map(|i| Vec4::from_slice(f.element(i))).collect(), |v| v.is_finite(), Vec4::ZERO)
+        }
+        _ => Vec::new(),
+    };
+    if tangents.is_empty() && needs_tangents && !uv0.is_empty() {
+        notes.generated_tangents += 1;
+        tangents = generate_tangents(&positions, &normals, &uv0, &indices);
+    }
+    let name = mesh.name().map_or_else(|| element.clone(), |m| format!("{m}[{}]", prim.index()));
+    Ok(Some(Primitive {
+        mesh: Mesh { name, positions, normals, tangents, uv0, uv1, colors, indices },
+        material: prim.material().index(),
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_and_fans_keep_their_winding() {
+        // A strip 0-1-2-3 is the triangles (0,1,2) and (1,3,2), both with the first one's winding.
+        assert_eq!(triangulate(Mode::TriangleStrip, &[0, 1, 2, 3]).unwrap(), [0, 1, 2, 1, 3, 2]);
+        // A fan around 0: (1,2,0), (2,3,0).
+        assert_eq!(triangulate(Mode::TriangleFan, &[0, 1, 2, 3]).unwrap(), [1, 2, 0, 2, 3, 0]);
+        assert!(triangulate(Mode::Lines, &[0, 1]).is_none());
+        assert_eq!(triangulate(Mode::Triangles, &[0, 1, 2, 3]).unwrap(), [0, 1, 2]);
+    }
+}

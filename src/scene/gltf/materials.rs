@@ -1,0 +1,195 @@
+//! glTF materials to blinn materials: metallic-roughness kept for the shader's mapping rule,
+//! or `extras.blinn_phong` taken exactly; textures with their samplers, colour spaces, UV
+//! sets and KHR_texture_transform.
+
+use crate::scene::material::{AlphaMode, Material, MetalRough};
+use crate::scene::texture::{texture_transform, Filter, SamplerDesc, Texture, TextureRef, Wrap};
+use glam::{Vec2, Vec3, Vec4};
+use std::collections::HashMap;
+
+/// Builds the scene's textures as materials ask for them: one per (glTF texture, colour space).
+#[derive(Default)]
+pub struct TextureTable {
+    pub textures: Vec<Texture>,
+    keys: HashMap<(usize, bool), usize>,
+}
+
+impl TextureTable {
+    fn get(&mut self, texture: &gltf::Texture, srgb: bool) -> usize {
+        let key = (texture.index(), srgb);
+        if let Some(&i) = self.keys.get(&key) {
+            return i;
+        }
+        let image = texture.source().index();
+        self.textures.push(Texture {
+            name: texture.name().map_or_else(|| format!("textures[{}]", texture.index()), str::to_string),
+            image,
+            srgb,
+            sampler: sampler_desc(&texture.sampler()),
+        });
+        self.keys.insert(key, self.textures.len() - 1);
+        self.textures.len() - 1
+    }
+}
+
+fn wrap(w: gltf::texture::WrappingMode) -> Wrap {
+    match w {
+        gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
+        gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    }
+}
+
+fn sampler_desc(s: &gltf::texture::Sampler) -> SamplerDesc {
+    use gltf::texture::{MagFilter, MinFilter};
+    let default = SamplerDesc::default();
+    let mag = match s.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        Some(MagFilter::Linear) => Filter::Linear,
+        None => default.mag,
+    };
+    let (min, mipmap) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) => (Filter::Linear, Some(Filter::Linear)),
+        None => (default.min, default.mipmap),
+    };
+    SamplerDesc { wrap_s: wrap(s.wrap_s()), wrap_t: wrap(s.wrap_t()), mag, min, mipmap, max_anisotropy: 1 }
+}
+
+/// KHR_texture_transform from its JSON (for the texture infos the gltf crate gives no
+/// accessor for): the matrix and the texCoord override.
+fn transform_from_json(ext: Option<&serde_json::Value>) -> (glam::Mat3, Option<u32>) {
+    let Some(ext) = ext else { return (glam::Mat3::IDENTITY, None) };
+    let pair = |key: &str, default: f32| {
+        let v = ext.get(key).and_then(|v| v.as_array());
+        let at = |i: usize| v.and_then(|a| a.get(i)).and_then(|x| x.as_f64()).map_or(default, |x| x as f32);
+        Vec2::new(at(0), at(1))
+    };
+    let rotation = ext.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32;
+    let tex_coord = ext.get("texCoord").and_then(|t| t.as_u64()).map(|t| t as u32);
+    (texture_transform(pair("offset", 0.0), rotation, pair("scale", 1.0)), tex_coord)
+}
+
+fn info_ref(table: &mut TextureTable, info: &gltf::texture::Info, srgb: bool) -> TextureRef {
+    let index = table.get(&info.texture(), srgb);
+    match info.texture_transform() {
+        Some(t) => TextureRef {
+            texture: index,
+            texcoord: t.tex_coord().unwrap_or(info.tex_coord()),
+            transform: texture_transform(Vec2::from(t.offset()), t.rotation(), Vec2::from(t.scale())),
+        },
+        None => TextureRef::new(index, info.tex_coord()),
+    }
+}
+
+fn json_ref(
+    table: &mut TextureTable,
+    texture: &gltf::Texture,
+    tex_coord: u32,
+    ext: Option<&serde_json::Value>,
+) -> TextureRef {
+    let index = table.get(texture, false);
+    let (transform, override_coord) = transform_from_json(ext);
+    TextureRef { texture: index, texcoord: override_coord.unwrap_or(tex_coord), transform }
+}
+
+/// `material.extras.blinn_phong = {ka, kd, ks: [r, g, b], shininess: p}`, if present.
+fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3, Vec3, f32)>, String> {
+    let Some(raw) = extras else { return Ok(None) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    let Some(bp) = value.get("blinn_phong") else { return Ok(None) };
+    let colour = |key: &str| -> Result<Vec3, String> {
+        let v = bp.get(key).ok_or_else(|| format!("extras.blinn_phong.{key} is missing"))?;
+        let a: Option<Vec<f32>> = v.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect());
+        match a {
+            Some(a) if a.len() == 3 && a.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Vec3::from_slice(&a)),
+            _ => Err(format!("extras.blinn_phong.{key} must be three non-negative numbers [r, g, b]")),
+        }
+    };
+    let p = bp
+        .get("shininess")
+        .and_then(|p| p.as_f64())
+        .filter(|p| p.is_finite() && *p >= 0.0)
+        .ok_or("extras.blinn_phong.shininess must be a non-negative number")?;
+    Ok(Some((colour("ka")?, colour("kd")?, colour("ks")?, p as f32)))
+}
+
+/// Converts glTF material `m`; the error is (element, reason).
+pub fn convert(m: &gltf::Material, table: &mut TextureTable) -> Result<Material, (String, String)> {
+    let element = match m.index() {
+        Some(i) => format!("materials[{i}]"),
+        None => "the default material".to_string(),
+    };
+    let pbr = m.pbr_metallic_roughness();
+    let base = Vec4::from(pbr.base_color_factor());
+    let mut material = Material {
+        name: m.name().map_or_else(|| element.clone(), str::to_string),
+        base_color: base,
+        base_color_texture: pbr.base_color_texture().map(|i| info_ref(table, &i, true)),
+        emissive: Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0),
+        emissive_texture: m.emissive_texture().map(|i| info_ref(table, &i, true)),
+        alpha_mode: match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) },
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+        },
+        double_sided: m.double_sided(),
+        ..Material::default()
+    };
+    if let Some(n) = m.normal_texture() {
+        material.normal_texture =
+            Some(json_ref(table, &n.texture(), n.tex_coord(), n.extension_value("KHR_texture_transform")));
+        material.normal_scale = n.scale();
+    }
+    if let Some(o) = m.occlusion_texture() {
+        material.occlusion_texture =
+            Some(json_ref(table, &o.texture(), o.tex_coord(), o.extension_value("KHR_texture_transform")));
+        material.occlusion_strength = o.strength();
+    }
+    match blinn_phong_extras(m.extras()).map_err(|e| (element.clone(), e))? {
+        Some((ka, kd, ks, p)) => {
+            material.ka = ka;
+            material.kd = kd;
+            material.ks = ks;
+            material.shininess = p;
+        }
+        None => {
+            material.metal_rough = Some(MetalRough {
+                metallic: pbr.metallic_factor(),
+                roughness: pbr.roughness_factor(),
+                texture: pbr.metallic_roughness_texture().map(|i| info_ref(table, &i, false)),
+            });
+            // The factor-only coefficients, for anything on the CPU that wants them.
+            let (ka, kd, ks, p) = crate::scene::material::blinn_phong_from_metal_rough(
+                base.truncate(),
+                pbr.metallic_factor(),
+                pbr.roughness_factor(),
+            );
+            (material.ka, material.kd, material.ks, material.shininess) = (ka, kd, ks, p);
+        }
+    }
+    let finite = material.base_color.is_finite() && material.emissive.is_finite() && material.normal_scale.is_finite();
+    if !finite {
+        return Err((element, "has a non-finite factor (NaN or Inf)".into()));
+    }
+    Ok(material)
+}
+
+/// glTF's default material, for primitives without one: base colour 1, metallic 1,
+/// roughness 1.
+pub fn gltf_default_material() -> Material {
+    let (ka, kd, ks, shininess) = crate::scene::material::blinn_phong_from_metal_rough(Vec3::ONE, 1.0, 1.0);
+    Material {
+        name: "glTF default material".into(),
+        ka,
+        kd,
+        ks,
+        shininess,
+        metal_rough: Some(MetalRough { metallic: 1.0, roughness: 1.0, texture: None }),
+        ..Material::default()
+    }
+}

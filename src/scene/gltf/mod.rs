@@ -1,0 +1,227 @@
+//! glTF 2.0 import (.gltf with external or data: URI buffers and images, and .glb). The file is
+//! taken as it is where glTF allows it, and refused with the file, the element and the reason
+//! where it is broken.
+
+mod accessor;
+mod geometry;
+mod images;
+mod materials;
+mod nodes;
+mod source;
+
+pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
+
+use crate::error::{Error, Result};
+use crate::scene::normals::NormalWeighting;
+use crate::scene::{Light, LightKind, Material, MeshInstance, Scene};
+use glam::Vec3;
+use std::collections::HashMap;
+use std::path::Path;
+use std::time::Instant;
+
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// `--scene N`; default: the file's default scene, else its first.
+    pub scene: Option<usize>,
+    pub normals: NormalWeighting,
+}
+
+/// Where the load time went, for `--timings`.
+#[derive(Clone, Debug, Default)]
+pub struct LoadTimings {
+    pub parse_ms: f64,
+    pub geometry_ms: f64,
+    pub decode_ms: f64,
+}
+
+pub struct Loaded {
+    pub scene: Scene,
+    /// Things the user should know that did not stop the load.
+    pub warnings: Vec<String>,
+    pub timings: LoadTimings,
+}
+
+/// Ambient light Ia when the file sets none (`scenes[i].extras.blinn.ambient`).
+pub const DEFAULT_AMBIENT: Vec3 = Vec3::splat(0.1);
+
+fn ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
+    let bad = |element: &str, reason: &str| {
+        let reason = if element.is_empty() { reason.to_string() } else { format!("{element}: {reason}") };
+        Error::bad_input(path, reason)
+    };
+    let start = Instant::now();
+    let (document, blob) = source::parse(path).map_err(|e| bad("", &e))?;
+    let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let buffers = source::load_buffers(&document, blob, &base).map_err(|(el, e)| bad(&el, &e))?;
+    let parse_ms = ms(start);
+
+    let start = Instant::now();
+    let gltf_scene = match options.scene {
+        Some(n) => Some(document.scenes().nth(n).ok_or_else(|| {
+            Error::Usage(format!("--scene {n}: {} has {} scene(s)", path.display(), document.scenes().len()))
+        })?),
+        None => document.default_scene().or_else(|| document.scenes().next()),
+    };
+    let roots: Vec<gltf::Node> = match &gltf_scene {
+        Some(s) => s.nodes().collect(),
+        // No scenes: every node that is nobody's child.
+        None => {
+            let children: std::collections::HashSet<usize> =
+                document.nodes().flat_map(|n| n.children().map(|c| c.index())).collect();
+            document.nodes().filter(|n| !children.contains(&n.index())).collect()
+        }
+    };
+    let flat = nodes::flatten(&document, &roots).map_err(|(el, e)| bad(&el, &e))?;
+
+    let mut table = materials::TextureTable::default();
+    let mut scene_materials: Vec<Material> = Vec::new();
+    for m in document.materials() {
+        scene_materials.push(materials::convert(&m, &mut table).map_err(|(el, e)| bad(&el, &e))?);
+    }
+
+    let mut scene = Scene {
+        name: path.display().to_string(),
+        ambient: ambient_of(gltf_scene.as_ref())
+            .map_err(|e| bad(&format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index())), &e))?
+            .unwrap_or(DEFAULT_AMBIENT),
+        ..Scene::default()
+    };
+    let mut meshes = MeshTable {
+        buffers: &buffers,
+        weighting: options.normals,
+        materials: scene_materials,
+        default_material: None,
+        meshes: Vec::new(),
+        notes: geometry::GeometryNotes::default(),
+        converted: HashMap::new(),
+    };
+    for node in &flat.meshes {
+        let Some(mesh) = document.meshes().nth(node.mesh) else { continue };
+        for (mesh, material) in meshes.parts_of(&mesh).map_err(|(el, e)| bad(&el, &e))? {
+            scene.instances.push(MeshInstance { mesh, material, transform: node.transform });
+        }
+    }
+    let MeshTable { materials: scene_materials, meshes: scene_meshes, notes, .. } = meshes;
+    scene.meshes = scene_meshes;
+    scene.materials = scene_materials;
+    let geometry_ms = ms(start);
+
+    // Only the images some texture uses are decoded.
+    let start = Instant::now();
+    let mut wanted: Vec<usize> = table.textures.iter().map(|t| t.image).collect();
+    wanted.sort_unstable();
+    wanted.dedup();
+    let decoded = images::decode_all(&document, &wanted, &buffers, &base).map_err(|(el, e)| bad(&el, &e))?;
+    let image_slot: HashMap<usize, usize> = wanted.iter().enumerate().map(|(slot, &img)| (img, slot)).collect();
+    scene.images = decoded;
+    scene.textures = table.textures;
+    for t in &mut scene.textures {
+        t.image = image_slot[&t.image];
+    }
+    let decode_ms = ms(start);
+
+    scene.cameras = flat.cameras;
+    scene.camera = scene.cameras.first().copied();
+    scene.lights = flat.lights;
+    let mut warnings = notes_to_warnings(&notes);
+    if scene.lights.is_empty() {
+        scene.lights.push(default_light(&scene));
+        warnings.push("the scene has no lights: added a default directional light from above the camera's left".into());
+    }
+    Ok(Loaded { scene, warnings, timings: LoadTimings { parse_ms, geometry_ms, decode_ms } })
+}
+
+/// Converts each glTF mesh once, however many nodes use it.
+struct MeshTable<'a> {
+    buffers: &'a [Vec<u8>],
+    weighting: NormalWeighting,
+    materials: Vec<Material>,
+    /// Index of glTF's default material in `materials`, added when a primitive needs it.
+    default_material: Option<usize>,
+    meshes: Vec<crate::scene::Mesh>,
+    notes: geometry::GeometryNotes,
+    /// glTF mesh index -> [(scene mesh, scene material)].
+    converted: HashMap<usize, Vec<(usize, usize)>>,
+}
+
+impl MeshTable<'_> {
+    fn parts_of(&mut self, mesh: &gltf::Mesh) -> std::result::Result<Vec<(usize, usize)>, (String, String)> {
+        if let Some(parts) = self.converted.get(&mesh.index()) {
+            return Ok(parts.clone());
+        }
+        if mesh.primitives().len() == 0 {
+            return Err((format!("meshes[{}]", mesh.index()), "has no primitives".into()));
+        }
+        let mut parts = Vec::new();
+        for prim in mesh.primitives() {
+            let needs_tangents =
+                prim.material().index().and_then(|i| self.materials.get(i)).is_some_and(|m| m.normal_texture.is_some());
+            let converted = geometry::convert_primitive(
+                mesh,
+                &prim,
+                self.buffers,
+                self.weighting,
+                needs_tangents,
+                &mut self.notes,
+            )?;
+            let Some(p) = converted else { continue };
+            let material = match p.material {
+                Some(i) => i,
+                None => *self.default_material.get_or_insert_with(|| {
+                    self.materials.push(materials::gltf_default_material());
+                    self.materials.len() - 1
+                }),
+            };
+            self.meshes.push(p.mesh);
+            parts.push((self.meshes.len() - 1, material));
+        }
+        self.converted.insert(mesh.index(), parts.clone());
+        Ok(parts)
+    }
+}
+
+/// `scenes[i].extras.blinn.ambient = [r, g, b]`.
+fn ambient_of(scene: Option<&gltf::Scene>) -> std::result::Result<Option<Vec3>, String> {
+    let Some(raw) = scene.and_then(|s| s.extras().as_ref()) else { return Ok(None) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    let Some(ambient) = value.get("blinn").and_then(|b| b.get("ambient")) else { return Ok(None) };
+    let rgb: Option<Vec<f32>> =
+        ambient.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect());
+    match rgb {
+        Some(v) if v.len() == 3 && v.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Some(Vec3::from_slice(&v))),
+        _ => Err("extras.blinn.ambient must be three non-negative numbers [r, g, b]".into()),
+    }
+}
+
+/// A white directional light coming from above and to the left of the camera's view.
+fn default_light(scene: &Scene) -> Light {
+    let camera = scene.camera_or_default();
+    let forward = (camera.target - camera.eye).normalize_or(-Vec3::Z);
+    let right = forward.cross(camera.up).normalize_or(Vec3::X);
+    let up = right.cross(forward);
+    Light {
+        name: "default light".into(),
+        kind: LightKind::Directional { direction: (forward - up * 0.8 + right * 0.5).normalize() },
+        color: Vec3::ONE,
+        intensity: 3.0,
+        range: None,
+    }
+}
+
+fn notes_to_warnings(n: &geometry::GeometryNotes) -> Vec<String> {
+    let mut w = Vec::new();
+    if n.skipped_points > 0 {
+        w.push(format!("skipped {} primitive(s) of points: blinn draws triangles only", n.skipped_points));
+    }
+    if n.skipped_lines > 0 {
+        w.push(format!("skipped {} primitive(s) of lines: blinn draws triangles only", n.skipped_lines));
+    }
+    if n.dropped_nonfinite_triangles > 0 {
+        w.push(format!("dropped {} triangle(s) with NaN or Inf positions", n.dropped_nonfinite_triangles));
+    }
+    w
+}

@@ -1,0 +1,133 @@
+//! The node hierarchy: world transforms (TRS or matrix), mesh instances, cameras and
+//! KHR_lights_punctual lights, with cycles refused instead of followed forever.
+
+use crate::scene::{Camera, Light, LightKind};
+use glam::{Mat4, Vec2, Vec3};
+
+/// A node that draws a mesh, with its world transform.
+pub struct MeshNode {
+    pub mesh: usize,
+    pub transform: Mat4,
+}
+
+#[derive(Default)]
+pub struct Flattened {
+    pub meshes: Vec<MeshNode>,
+    pub cameras: Vec<Camera>,
+    pub lights: Vec<Light>,
+}
+
+type ElementError = (String, String);
+
+const MAX_VISITS: usize = 4_000_000;
+
+/// Walks the hierarchy below `roots` depth first.
+pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flattened, ElementError> {
+    let mut out = Flattened::default();
+    let node_count = document.nodes().len();
+    // (node, parent world transform, depth); `on_path[i]` marks the ancestors of the node being
+    // visited, so a child that is its own ancestor is a cycle.
+    let mut on_path = vec![false; node_count];
+    let mut stack: Vec<(gltf::Node, Mat4, bool)> =
+        roots.iter().rev().map(|n| (n.clone(), Mat4::IDENTITY, false)).collect();
+    let mut path: Vec<usize> = Vec::new();
+    let mut visited = 0usize;
+    while let Some((node, parent, leaving)) = stack.pop() {
+        let i = node.index();
+        visited += 1;
+        // Nodes shared by several parents are instanced once per path; a file that nests
+        // sharing deeply could expand without end.
+        if visited > MAX_VISITS {
+            return Err(("nodes".into(), format!("the hierarchy expands to more than {MAX_VISITS} node visits")));
+        }
+        if leaving {
+            on_path[i] = false;
+            path.pop();
+            continue;
+        }
+        if on_path[i] {
+            let cycle: Vec<String> = path.iter().skip_while(|&&p| p != i).map(|p| format!("nodes[{p}]")).collect();
+            return Err((
+                format!("nodes[{i}]"),
+                format!("the node hierarchy has a cycle: {} -> nodes[{i}]", cycle.join(" -> ")),
+            ));
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !local.is_finite() {
+            return Err((format!("nodes[{i}]"), "its transform is not finite (NaN or Inf)".into()));
+        }
+        let world = parent * local;
+        if let Some(mesh) = node.mesh() {
+            out.meshes.push(MeshNode { mesh: mesh.index(), transform: world });
+        }
+        if let Some(camera) = node.camera() {
+            out.cameras.push(camera_at(&camera, world));
+        }
+        if let Some(light) = node.light() {
+            out.lights.push(light_at(&light, world));
+        }
+        on_path[i] = true;
+        path.push(i);
+        stack.push((node.clone(), parent, true));
+        for child in node.children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((child, world, false));
+        }
+    }
+    Ok(out)
+}
+
+/// Position, viewing direction (-Z) and up (+Y) of a node's world transform.
+fn frame_of(world: Mat4) -> (Vec3, Vec3, Vec3) {
+    let eye = world.transform_point3(Vec3::ZERO);
+    let forward = world.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z);
+    let up = world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+    (eye, forward, up)
+}
+
+fn camera_at(camera: &gltf::Camera, world: Mat4) -> Camera {
+    let (eye, forward, up) = frame_of(world);
+    let base = Camera {
+        eye,
+        target: eye + forward,
+        up,
+        yfov_degrees: 45.0,
+        znear: 0.1,
+        zfar: None,
+        orthographic: None,
+        aspect_ratio: None,
+    };
+    match camera.projection() {
+        gltf::camera::Projection::Perspective(p) => Camera {
+            yfov_degrees: p.yfov().to_degrees(),
+            znear: p.znear(),
+            zfar: p.zfar(),
+            aspect_ratio: p.aspect_ratio(),
+            ..base
+        },
+        gltf::camera::Projection::Orthographic(o) => Camera {
+            znear: o.znear(),
+            zfar: Some(o.zfar()),
+            orthographic: Some(Vec2::new(o.xmag(), o.ymag())),
+            aspect_ratio: (o.ymag() != 0.0).then(|| o.xmag() / o.ymag()),
+            ..base
+        },
+    }
+}
+
+fn light_at(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
+    let (position, direction, _) = frame_of(world);
+    let kind = match light.kind() {
+        gltf::khr_lights_punctual::Kind::Directional => LightKind::Directional { direction },
+        gltf::khr_lights_punctual::Kind::Point => LightKind::Point { position },
+        gltf::khr_lights_punctual::Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            LightKind::Spot { position, direction, inner_cone: inner_cone_angle, outer_cone: outer_cone_angle }
+        }
+    };
+    Light {
+        name: light.name().map_or_else(|| format!("lights[{}]", light.index()), str::to_string),
+        kind,
+        color: Vec3::from(light.color()),
+        intensity: light.intensity(),
+        range: light.range(),
+    }
+}
