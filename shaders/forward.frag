@@ -22,8 +22,9 @@ layout(location = 12) flat in vec3 in_flat_specular_back;
 layout(location = 0) out vec4 out_color;
 
 void main() {
+    Uvs uvs = uvs_at(in_uv);
     Material m = materials[draws[push.draw_index].info.x];
-    Surface s = evaluate_surface(m, in_uv, in_color);
+    Surface s = evaluate_surface(m, uvs, in_color);
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;
     }
@@ -43,7 +44,7 @@ void main() {
             n = -n;
             t = -t; // tangent and bitangent flip with the normal
         }
-        n = apply_normal_texture(m, in_uv, n, t);
+        n = apply_normal_texture(m, uvs, n, t);
         sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
     }
     vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;

@@ -9,14 +9,34 @@
 layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 
-vec2 slot_uv(TextureSlot s, vec4 uvs) {
-    vec3 uv = vec3(s.index_uv.y == 1u ? uvs.zw : uvs.xy, 1.0);
-    return vec2(dot(s.row0.xyz, uv), dot(s.row1.xyz, uv));
+// Both UV sets at this pixel with their screen-space derivatives. The derivatives are taken
+// from the interpolated inputs at the top of main(), in uniform control flow, and carried
+// through the texture transform by hand: the transform comes from a storage buffer, and
+// llvmpipe's helper invocations do not load it, so derivatives of transformed UVs would be
+// garbage along triangle edges (every 2x2 quad on an edge sampled the smallest mip).
+struct Uvs {
+    vec4 uv;  // xy: TEXCOORD_0, zw: TEXCOORD_1
+    vec4 ddx;
+    vec4 ddy;
+};
+
+Uvs uvs_at(vec4 uv) {
+    return Uvs(uv, dFdx(uv), dFdy(uv));
 }
 
-vec4 sample_slot(TextureSlot s, vec4 uvs, vec4 fallback) {
+vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
-    return s.index_uv.x == NO_TEXTURE ? fallback : texture(textures[s.index_uv.x], slot_uv(s, uvs));
+    if (s.index_uv.x == NO_TEXTURE) {
+        return fallback;
+    }
+    bool second = s.index_uv.y == 1u;
+    vec2 uv = second ? uvs.uv.zw : uvs.uv.xy;
+    vec2 ddx = second ? uvs.ddx.zw : uvs.ddx.xy;
+    vec2 ddy = second ? uvs.ddy.zw : uvs.ddy.xy;
+    // uv' = A * uv + t with A the 2x2 part of the KHR_texture_transform matrix.
+    mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
+    vec2 t = vec2(s.row0.z, s.row1.z);
+    return textureGrad(textures[s.index_uv.x], a * uv + t, a * ddx, a * ddy);
 }
 
 struct Surface {
@@ -26,7 +46,7 @@ struct Surface {
     float occlusion;
 };
 
-Surface evaluate_surface(Material m, vec4 uvs, vec4 vertex_color) {
+Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     Surface s;
     vec4 base_tex = sample_slot(m.base_color_tex, uvs, vec4(1.0)) * vertex_color;
     if (m.flags.x == MODEL_METAL_ROUGH) {
@@ -45,7 +65,7 @@ Surface evaluate_surface(Material m, vec4 uvs, vec4 vertex_color) {
 
 // The shading normal with the normal texture applied (glTF: tangent-space, scaled in xy).
 // n, t unit; t.w the bitangent sign. Without a texture or a tangent, n itself.
-vec3 apply_normal_texture(Material m, vec4 uvs, vec3 n, vec4 t) {
+vec3 apply_normal_texture(Material m, Uvs uvs, vec3 n, vec4 t) {
     if (m.normal_tex.index_uv.x == NO_TEXTURE || dot(t.xyz, t.xyz) == 0.0) {
         return n;
     }

@@ -207,7 +207,8 @@ fn default_light(scene: &Scene) -> Light {
         name: "default light".into(),
         kind: LightKind::Directional { direction: (forward - up * 0.8 + right * 0.5).normalize() },
         color: Vec3::ONE,
-        intensity: 3.0,
+        // With kd up to 1 and Ia = 0.1, a surface facing the light reaches about 1.1.
+        intensity: 1.0,
         range: None,
     }
 }
