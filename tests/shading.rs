@@ -103,9 +103,15 @@ fn expected(scene: &Scene, shading: Shading, weights: [f64; 3], eye: DVec3) -> D
 /// Max relative error (floor 1e-2) over the pixels whose centre ray hits the triangle with
 /// every barycentric weight above 1% (edge pixels follow the rasterizer's tie rules).
 fn triangle_error(shading: Shading) -> (f64, usize) {
-    const SIZE: u32 = 128;
     let scene = triangle_scene();
-    let frame = common::render(&scene, &settings(SIZE, shading));
+    triangle_error_of(&scene, &scene, shading)
+}
+
+/// As triangle_error, rendering `rendered` and comparing with f64 values computed from `reference`.
+fn triangle_error_of(rendered: &Scene, reference: &Scene, shading: Shading) -> (f64, usize) {
+    const SIZE: u32 = 128;
+    let scene = reference;
+    let frame = common::render(rendered, &settings(SIZE, shading));
     assert_eq!(frame.recorded, vec![PassKind::Forward]);
     let cam = scene.camera.unwrap();
     let world: Vec<DVec3> = scene.meshes[0]
@@ -124,7 +130,7 @@ fn triangle_error(shading: Shading) -> (f64, usize) {
             if hit.barycentric.iter().any(|&w| w < 0.01) {
                 continue;
             }
-            let want = expected(&scene, shading, hit.barycentric, origin).to_array();
+            let want = expected(scene, shading, hit.barycentric, origin).to_array();
             let i = ((y * SIZE + x) * 4) as usize;
             for (got, want) in frame.rgba[i..i + 3].iter().zip(want) {
                 worst = worst.max((f64::from(*got) - want).abs() / want.max(1e-2));
@@ -164,6 +170,38 @@ fn back_faces_are_culled() {
         let frame = common::render(&scene, &settings(64, shading));
         let covered = frame.rgba.chunks_exact(4).filter(|p| p[3] != 0.0).count();
         assert_eq!(covered, 0, "{shading:?}: a back face was drawn");
+    }
+}
+
+/// glTF: a transform with a negative determinant makes clockwise triangles front-facing. A
+/// mirrored copy of the triangle is drawn, and its mirrored back face is culled.
+#[test]
+fn mirrored_transforms_flip_which_faces_are_culled() {
+    let covered = |indices: Vec<u32>| {
+        let mut scene = triangle_scene();
+        scene.meshes[0].indices = indices;
+        scene.instances[0].transform = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * scene.instances[0].transform;
+        let frame = common::render(&scene, &settings(64, Shading::Phong));
+        frame.rgba.chunks_exact(4).filter(|p| p[3] != 0.0).count()
+    };
+    assert!(covered(vec![0, 1, 2]) > 500, "the mirrored front face was culled");
+    assert_eq!(covered(vec![0, 2, 1]), 0, "the mirrored back face was drawn");
+}
+
+/// A double-sided material draws the back face too, shaded with the normal flipped: the
+/// render of the clockwise (back-facing) triangle must equal the f64 shading of the same
+/// triangle with every vertex normal negated.
+#[test]
+fn double_sided_back_faces_are_shaded_with_the_flipped_normal() {
+    let mut rendered = triangle_scene();
+    rendered.meshes[0].indices = vec![0, 2, 1];
+    rendered.materials[0].double_sided = true;
+    let mut reference = rendered.clone();
+    reference.meshes[0].normals.iter_mut().for_each(|n| *n = -*n);
+    for shading in Shading::ALL {
+        let (err, pixels) = triangle_error_of(&rendered, &reference, shading);
+        println!("{shading:?} back face: {pixels} pixels, max relative error {err:.3e}");
+        assert!(pixels > 2000 && err < 1e-4, "{shading:?}: {pixels} pixels, error {err}");
     }
 }
 
