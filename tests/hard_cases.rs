@@ -17,6 +17,20 @@ fn point(position: Vec3, intensity: f32) -> Light {
     Light { name: "point".into(), kind: LightKind::Point { position }, color: Vec3::ONE, intensity, range: None }
 }
 
+fn spot(position: Vec3, direction: Vec3) -> Light {
+    Light {
+        name: "spot".into(),
+        kind: LightKind::Spot { position, direction: direction.normalize(), inner_cone: 0.2, outer_cone: 0.5 },
+        color: Vec3::ONE,
+        intensity: 10.0,
+        range: None,
+    }
+}
+
+fn ranged(position: Vec3, range: f32) -> Light {
+    Light { range: Some(range), ..point(position, 10.0) }
+}
+
 fn directional(direction: Vec3) -> Light {
     Light {
         name: "sun".into(),
