@@ -6,6 +6,8 @@ mod common;
 use common::{blinn, scratch_dir};
 use std::process::Output;
 
+const BOX: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/gltf-samples/Box/glTF/Box.gltf");
+
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
@@ -62,6 +64,11 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "/no/such/scene.gltf", "-o", out_png], "no such file"),
         (&["render", "--device", "no-such-gpu", "-o", out_png], "no-such-gpu"),
         (&["render", "--frobnicate"], "frobnicate"),
+        (&["render", BOX, "--camera", "2", "-o", out_png], "--camera 2"),
+        (&["render", BOX, "--scene", "3", "-o", out_png], "--scene 3"),
+        (&["render", "builtin:sphere", "--scene", "0", "-o", out_png], "--scene"),
+        (&["render", BOX, "--filter", "blurry", "-o", out_png], "--filter"),
+        (&["render", BOX, "--normals", "magic", "-o", out_png], "magic"),
     ];
     for (args, needle) in cases {
         let out = blinn(args);
@@ -157,4 +164,20 @@ fn a_machine_without_a_vulkan_driver_gets_install_help() {
     let err = stderr(&out);
     assert!(err.contains("no Vulkan device") && err.contains("scripts/install-deps"), "{err}");
     assert!(!std::path::Path::new("never-written.png").exists());
+}
+
+#[test]
+fn gltf_flags_render_and_the_default_light_is_announced() {
+    let dir = scratch_dir("cli-gltf");
+    let path = dir.join("box.png");
+    let p = path.to_str().unwrap();
+    let out =
+        blinn(&["render", BOX, "--width", "48", "--height", "48", "--filter", "aniso4", "--normals", "area", "-o", p]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("no lights"), "the default light must be announced: {}", stderr(&out));
+    let duck = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/gltf-samples/Duck/glTF/Duck.gltf");
+    // The Duck's camera has aspect ratio 1.5: it sets the default width for the given height.
+    let out = blinn(&["render", duck, "--camera", "0", "--height", "40", "-o", p]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(image::open(&path).unwrap().width(), 60);
 }

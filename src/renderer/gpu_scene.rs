@@ -278,3 +278,17 @@ fn pad_one<T: bytemuck::Zeroable>(v: &mut Vec<T>) {
         v.push(T::zeroed());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn images_over_the_device_limit_shrink_to_fit_keeping_their_aspect() {
+        let img = ImageData { name: "wide".into(), width: 40, height: 20, rgba8: vec![200; 40 * 20 * 4] };
+        let small = downscale_to(&img, 16);
+        assert_eq!((small.width, small.height), (16, 8));
+        assert_eq!(small.rgba8.len(), 16 * 8 * 4);
+        assert!(small.rgba8.iter().all(|&v| v == 200), "a flat image stays flat");
+    }
+}
