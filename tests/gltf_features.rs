@@ -1,0 +1,254 @@
+//! glTF features checked on small files written by the test: data: URI buffers, .glb,
+//! `extras.blinn_phong` taken exactly, KHR_lights_punctual with range, scene ambient extras,
+//! perspective and orthographic cameras, triangle strips, non-indexed and sparse geometry.
+//! Pixels are compared with the f64 reference where the value is known exactly.
+
+mod common;
+
+use blinn::reference::blinn_phong::{shade, RefLight, RefMaterial};
+use blinn::reference::raycast::{intersect_triangle, pixel_ray};
+use blinn::scene::gltf::{load, LoadOptions};
+use blinn::scene::Scene;
+use blinn::settings::{Settings, TargetFormat};
+use glam::{DVec3, Vec3};
+use serde_json::{json, Value};
+use std::path::Path;
+
+const SIZE: u32 = 96;
+
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ALPHABET[((n >> (18 - 6 * i)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+fn floats(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// A 2x2 quad at z = 0 facing +Z as 4 vertices (positions then normals), indices 0 1 2 0 2 3.
+fn quad_buffer() -> Vec<u8> {
+    let positions = [-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0];
+    let normals = [0.0, 0.0, 1.0].repeat(4);
+    let mut bytes = floats(&positions);
+    bytes.extend(floats(&normals));
+    bytes.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    bytes
+}
+
+/// The document: the quad, a Blinn-Phong material in extras, a point light with a range 3
+/// above and in front of it, a camera node at z = 3 (perspective or orthographic).
+fn quad_document(buffer_uri: Option<String>, camera: Value) -> Value {
+    let mut buffer = json!({ "byteLength": 108 });
+    if let Some(uri) = buffer_uri {
+        buffer["uri"] = json!(uri);
+    }
+    json!({
+        "asset": { "version": "2.0" },
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": { "KHR_lights_punctual": { "lights": [
+            { "type": "point", "color": [1.0, 0.9, 0.8], "intensity": 6.0, "range": 5.0 }
+        ] } },
+        "scene": 0,
+        "scenes": [{ "nodes": [0, 1, 2], "extras": { "blinn": { "ambient": [0.05, 0.04, 0.03] } } }],
+        "nodes": [
+            { "mesh": 0 },
+            { "translation": [0.3, 0.6, 1.2], "extensions": { "KHR_lights_punctual": { "light": 0 } } },
+            { "translation": [0.0, 0.0, 3.0], "camera": 0 }
+        ],
+        "cameras": [camera],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "NORMAL": 1 }, "indices": 2, "material": 0 }] }],
+        "materials": [{
+            "pbrMetallicRoughness": { "baseColorFactor": [0.1, 0.9, 0.1, 1.0], "metallicFactor": 1.0 },
+            "extras": { "blinn_phong": { "ka": [0.3, 0.2, 0.1], "kd": [0.6, 0.4, 0.2], "ks": [0.5, 0.5, 0.5], "shininess": 24.0 } }
+        }],
+        "buffers": [buffer],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 48, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 96, "byteLength": 12 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] },
+            { "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR" }
+        ]
+    })
+}
+
+fn perspective() -> Value {
+    json!({ "type": "perspective", "perspective": { "yfov": 0.8, "znear": 0.1 } })
+}
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+/// A .glb holding `doc` (without a buffer URI) and `bin`.
+fn glb(doc: &Value, bin: &[u8]) -> Vec<u8> {
+    let mut json = serde_json::to_vec(doc).unwrap();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let mut bin = bin.to_vec();
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::new();
+    out.extend(b"glTF");
+    out.extend(2u32.to_le_bytes());
+    out.extend((total as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(bin);
+    out
+}
+
+fn render(path: &Path) -> (Scene, Vec<f32>) {
+    let loaded = load(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let settings = Settings { width: SIZE, height: SIZE, target_format: TargetFormat::Rgba32F, ..Settings::default() };
+    let frame = common::render(&loaded.scene, &settings);
+    (loaded.scene, frame.rgba)
+}
+
+/// Max relative error of the quad's interior pixels against f64 Blinn-Phong with the
+/// material, light, ambient and camera exactly as the file states them.
+fn quad_error(rgba: &[f32], scene: &Scene) -> (f64, usize) {
+    let material =
+        RefMaterial { ka: DVec3::new(0.3, 0.2, 0.1), kd: DVec3::new(0.6, 0.4, 0.2), ks: DVec3::splat(0.5), p: 24.0 };
+    let light = RefLight {
+        kind: blinn::reference::blinn_phong::RefLightKind::Point(DVec3::new(0.3, 0.6, 1.2)),
+        radiance: DVec3::new(1.0, 0.9, 0.8) * 6.0,
+        range: Some(5.0),
+    };
+    let ambient = DVec3::new(0.05, 0.04, 0.03);
+    let camera = scene.camera.expect("the file's camera");
+    assert_eq!(camera.eye, Vec3::new(0.0, 0.0, 3.0));
+    let corners = [
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(1.0, -1.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(-1.0, 1.0, 0.0),
+    ];
+    let (mut worst, mut pixels) = (0.0f64, 0);
+    for y in 0..SIZE {
+        for x in 0..SIZE {
+            let (origin, dir) = pixel_ray(&camera, SIZE, SIZE, x, y);
+            for tri in [[0, 1, 2], [0, 2, 3]] {
+                let Some(hit) = intersect_triangle(origin, dir, tri.map(|i| corners[i])) else { continue };
+                if hit.barycentric.iter().any(|&w| w < 0.01) {
+                    continue;
+                }
+                let p = origin + dir * hit.t;
+                let want = shade(p, DVec3::Z, origin, &material, ambient, &[light]).to_array();
+                let i = ((y * SIZE + x) * 4) as usize;
+                for c in 0..3 {
+                    worst = worst.max((f64::from(rgba[i + c]) - want[c]).abs() / want[c].max(1e-2));
+                }
+                pixels += 1;
+            }
+        }
+    }
+    (worst, pixels)
+}
+
+#[test]
+fn data_uri_gltf_takes_extras_light_range_ambient_and_camera_exactly() {
+    let dir = common::scratch_dir("gltf-data-uri");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let doc = quad_document(Some(uri), perspective());
+    let path = write(&dir, "quad.gltf", &serde_json::to_vec_pretty(&doc).unwrap());
+    let (scene, rgba) = render(&path);
+    let (err, pixels) = quad_error(&rgba, &scene);
+    println!("data-URI quad: {pixels} pixels, max relative error {err:.3e}");
+    assert!(pixels > 1000 && err < 1e-4, "{pixels} pixels, error {err}");
+}
+
+#[test]
+fn glb_and_external_bin_give_the_same_pixels_as_the_data_uri() {
+    let dir = common::scratch_dir("gltf-glb");
+    let bin = quad_buffer();
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&bin));
+    let (_, from_uri) =
+        render(&write(&dir, "a.gltf", &serde_json::to_vec(&quad_document(Some(uri), perspective())).unwrap()));
+    write(&dir, "quad data.bin", &bin);
+    let external = quad_document(Some("quad%20data.bin".into()), perspective());
+    let (_, from_file) = render(&write(&dir, "b.gltf", &serde_json::to_vec(&external).unwrap()));
+    let (_, from_glb) = render(&write(&dir, "c.glb", &glb(&quad_document(None, perspective()), &bin)));
+    assert_eq!(from_uri, from_file);
+    assert_eq!(from_uri, from_glb);
+}
+
+#[test]
+fn an_orthographic_camera_shows_the_quad_at_its_true_size() {
+    // xmag = ymag = 2: the view is 4 units wide, so the 2-unit quad covers the middle half.
+    let dir = common::scratch_dir("gltf-ortho");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let camera =
+        json!({ "type": "orthographic", "orthographic": { "xmag": 2.0, "ymag": 2.0, "znear": 0.1, "zfar": 10.0 } });
+    let (_, rgba) = render(&write(&dir, "ortho.gltf", &serde_json::to_vec(&quad_document(Some(uri), camera)).unwrap()));
+    let covered = |x: u32, y: u32| rgba[((y * SIZE + x) * 4 + 3) as usize] > 0.0;
+    let row: Vec<u32> = (0..SIZE).filter(|&x| covered(x, SIZE / 2)).collect();
+    let column: Vec<u32> = (0..SIZE).filter(|&y| covered(SIZE / 2, y)).collect();
+    assert_eq!((row.first(), row.last()), (Some(&(SIZE / 4)), Some(&(3 * SIZE / 4 - 1))), "{row:?}");
+    assert_eq!((column.first(), column.last()), (Some(&(SIZE / 4)), Some(&(3 * SIZE / 4 - 1))), "{column:?}");
+}
+
+/// The same quad as a triangle strip without indices, and as a sparse accessor over zeros:
+/// both must cover exactly the pixels of the indexed triangle list.
+#[test]
+fn strips_non_indexed_and_sparse_geometry_match_the_indexed_quad() {
+    let dir = common::scratch_dir("gltf-strip-sparse");
+    let coverage = |rgba: &[f32]| rgba.chunks_exact(4).map(|p| p[3] > 0.0).collect::<Vec<_>>();
+    let bin = quad_buffer();
+    let uri = |b: &[u8]| format!("data:application/octet-stream;base64,{}", base64(b));
+    let (_, reference) =
+        render(&write(&dir, "list.gltf", &serde_json::to_vec(&quad_document(Some(uri(&bin)), perspective())).unwrap()));
+
+    // Vertices in strip order (bottom-left, bottom-right, top-left, top-right): glTF builds
+    // the triangles (0,1,2) and (1,3,2), both counter-clockwise.
+    let strip_positions = floats(&[-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, -1.0, 1.0, 0.0, 1.0, 1.0, 0.0]);
+    let mut strip_bin = strip_positions.clone();
+    strip_bin.extend(floats(&[0.0, 0.0, 1.0].repeat(4)));
+    strip_bin.extend([0u8; 12]);
+    let mut strip = quad_document(Some(uri(&strip_bin)), perspective());
+    strip["meshes"][0]["primitives"][0] =
+        json!({ "attributes": { "POSITION": 0, "NORMAL": 1 }, "mode": 5, "material": 0 });
+    let (_, from_strip) = render(&write(&dir, "strip.gltf", &serde_json::to_vec(&strip).unwrap()));
+    assert_eq!(coverage(&from_strip), coverage(&reference), "the strip covers different pixels");
+
+    // Positions as a sparse accessor with no buffer view: zeros, then all four replaced.
+    let mut sparse_bin = bin.clone();
+    let indices_offset = sparse_bin.len();
+    sparse_bin.extend([0u8, 1, 2, 3]);
+    let mut sparse = quad_document(Some(uri(&sparse_bin)), perspective());
+    sparse["buffers"][0]["byteLength"] = json!(sparse_bin.len());
+    sparse["bufferViews"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "buffer": 0, "byteOffset": indices_offset, "byteLength": 4 }));
+    sparse["accessors"][0] = json!({
+        "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0],
+        "sparse": { "count": 4, "indices": { "bufferView": 3, "componentType": 5121 }, "values": { "bufferView": 0 } }
+    });
+    let (_, from_sparse) = render(&write(&dir, "sparse.gltf", &serde_json::to_vec(&sparse).unwrap()));
+    assert_eq!(from_sparse, reference, "the sparse accessor gives different pixels");
+}
