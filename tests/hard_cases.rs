@@ -27,6 +27,11 @@ fn spot(position: Vec3, direction: Vec3) -> Light {
     }
 }
 
+/// A spot 2 above the origin whose axis is tilted `angle` away from the origin.
+fn spot_off_axis(angle: f32) -> Light {
+    spot(Vec3::new(0.0, 2.0, 0.0), Vec3::new(angle.tan(), -1.0, 0.0))
+}
+
 fn ranged(position: Vec3, range: f32) -> Light {
     Light { range: Some(range), ..point(position, 10.0) }
 }
@@ -161,6 +166,14 @@ fn cases() -> Vec<Case> {
             1e6,
             Expect::Positive,
         ),
+        // The point sits 0, 0.1, 0.35 and 0.7 rad off the axis of a spot 2 above it
+        // (inner cone 0.2, outer 0.5).
+        c("spot: on its axis", o, up, eye, spot(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y), 16.0, Expect::Positive),
+        c("spot: inside the inner cone", o, up, eye, spot_off_axis(0.1), 16.0, Expect::Positive),
+        c("spot: in the falloff band", o, up, eye, spot_off_axis(0.35), 16.0, Expect::Positive),
+        c("spot: outside the outer cone", o, up, eye, spot_off_axis(0.7), 16.0, Expect::Zero),
+        c("point light within its range", o, up, eye, ranged(Vec3::new(0.0, 2.0, 0.0), 3.0), 16.0, Expect::Positive),
+        c("point light beyond its range", o, up, eye, ranged(Vec3::new(0.0, 2.0, 0.0), 1.9), 16.0, Expect::Zero),
         c(
             "unnormalised normal",
             o,
@@ -217,6 +230,10 @@ fn hard_cases_follow_the_documented_rules_on_the_gpu() {
         let err = (got - want).abs() / want.abs().max(DVec3::splat(1e-2));
         assert!(err.max_element() < case.tolerance, "{}: GPU {got} vs f64 {want} (relative {err})", case.name);
     }
+    // The falloff case really is partial: between 0 and the full cone's irradiance.
+    let on_axis = reference(&cases[cases.iter().position(|c| c.name == "spot: inside the inner cone").unwrap()]).1.x;
+    let band = reference(&cases[cases.iter().position(|c| c.name == "spot: in the falloff band").unwrap()]).1.x;
+    assert!(band > 0.1 * on_axis && band < 0.9 * on_axis, "falloff {band} vs full {on_axis}");
     // The clamp case really hit the clamp: E = 1 / R2_MIN.
     let clamp = cases.iter().position(|c| c.name.contains("clamped")).unwrap();
     assert!((reference(&cases[clamp]).1.x - 1.0 / R2_MIN).abs() < 1e-6 / R2_MIN);
