@@ -87,9 +87,12 @@ fn view_bytes<'b>(view: &gltf::buffer::View, buffers: &'b [Vec<u8>]) -> Result<&
     }
 }
 
-/// `count` elements of `elem_size` bytes every `stride` bytes from `offset` fit in `bytes`.
+/// `count` elements of `elem_size` bytes every `stride` bytes from `offset` fit in `bytes`,
+/// the data of bufferViews[`view`]. The error gives the numbers, so the user can see which one
+/// is wrong.
 fn check_fits(
     what: &str,
+    view: usize,
     bytes: &[u8],
     offset: usize,
     stride: usize,
@@ -101,9 +104,11 @@ fn check_fits(
     }
     let needed =
         stride.checked_mul(count - 1).and_then(|x| x.checked_add(offset)).and_then(|x| x.checked_add(elem_size));
+    let layout = format!("byteOffset {offset}, count {count}, {elem_size}-byte elements every {stride} bytes");
     match needed {
         Some(n) if n <= bytes.len() => Ok(()),
-        _ => Err(format!("{what} needs bytes beyond the end of its buffer view ({} bytes)", bytes.len())),
+        Some(n) => Err(format!("{what} needs {n} bytes but bufferViews[{view}] has {} ({layout})", bytes.len())),
+        None => Err(format!("{what} needs more bytes than can be addressed ({layout})")),
     }
 }
 
@@ -125,7 +130,7 @@ pub fn read_floats(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Flo
         if stride < elem_size {
             return Err(format!("{name}: byteStride {stride} is smaller than one element ({elem_size} bytes)"));
         }
-        check_fits(&name, bytes, accessor.offset(), stride, count, elem_size)?;
+        check_fits(&name, view.index(), bytes, accessor.offset(), stride, count, elem_size)?;
         for i in 0..count {
             let at = accessor.offset() + i * stride;
             for c in 0..comps {
@@ -146,10 +151,26 @@ pub fn read_floats(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Flo
             gltf::accessor::sparse::IndexType::U32 => 4,
         };
         let idx_bytes = view_bytes(&idx.view(), buffers)?;
-        check_fits(&format!("{name}.sparse.indices"), idx_bytes, idx.offset(), idx_size, n, idx_size)?;
+        check_fits(
+            &format!("{name}.sparse.indices"),
+            idx.view().index(),
+            idx_bytes,
+            idx.offset(),
+            idx_size,
+            n,
+            idx_size,
+        )?;
         let val = sparse.values();
         let val_bytes = view_bytes(&val.view(), buffers)?;
-        check_fits(&format!("{name}.sparse.values"), val_bytes, val.offset(), elem_size, n, elem_size)?;
+        check_fits(
+            &format!("{name}.sparse.values"),
+            val.view().index(),
+            val_bytes,
+            val.offset(),
+            elem_size,
+            n,
+            elem_size,
+        )?;
         for k in 0..n {
             let at = idx.offset() + k * idx_size;
             let target = read_index(&idx_bytes[at..at + idx_size], idx_size) as usize;
@@ -190,7 +211,15 @@ pub fn read_indices(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Ve
     if let Some(view) = accessor.view() {
         let bytes = view_bytes(&view, buffers)?;
         let stride = view.stride().unwrap_or(4).max(4);
-        check_fits(&format!("accessors[{}]", accessor.index()), bytes, accessor.offset(), stride, count, 4)?;
+        check_fits(
+            &format!("accessors[{}]", accessor.index()),
+            view.index(),
+            bytes,
+            accessor.offset(),
+            stride,
+            count,
+            4,
+        )?;
         for (i, v) in out.iter_mut().enumerate() {
             let at = accessor.offset() + i * stride;
             *v = read_index(&bytes[at..at + 4], 4);

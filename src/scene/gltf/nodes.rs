@@ -23,6 +23,10 @@ const MAX_VISITS: usize = 4_000_000;
 
 /// Walks the hierarchy below `roots` depth first.
 pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flattened, ElementError> {
+    // Every node, not only those below `roots`: a cycle no scene reaches still makes the file
+    // invalid (glTF nodes are disjoint trees), and in a file without scenes the nodes of a
+    // cycle are nobody's root, so the walk below would silently skip them.
+    check_acyclic(document)?;
     let mut out = Flattened::default();
     let node_count = document.nodes().len();
     // (node, parent world transform, depth); `on_path[i]` marks the ancestors of the node being
@@ -74,6 +78,53 @@ pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flatte
         }
     }
     Ok(out)
+}
+
+/// Refuses a node that is its own ancestor anywhere in the document: an iterative depth-first
+/// search over all nodes (O(nodes + children), no recursion for a hostile depth). Nodes with
+/// several parents are not a cycle and stay allowed (`flatten` instances them per path).
+fn check_acyclic(document: &gltf::Document) -> Result<(), ElementError> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum State {
+        New,
+        OnPath,
+        Done,
+    }
+    let children: Vec<Vec<usize>> = document.nodes().map(|n| n.children().map(|c| c.index()).collect()).collect();
+    let mut state = vec![State::New; children.len()];
+    for root in 0..children.len() {
+        if state[root] != State::New {
+            continue;
+        }
+        // (node, how many of its children were visited); the stack is the current path.
+        let mut stack = vec![(root, 0usize)];
+        state[root] = State::OnPath;
+        while let Some(&mut (node, ref mut next)) = stack.last_mut() {
+            let Some(&child) = children[node].get(*next) else {
+                state[node] = State::Done;
+                stack.pop();
+                continue;
+            };
+            *next += 1;
+            match state.get(child) {
+                Some(State::New) => {
+                    state[child] = State::OnPath;
+                    stack.push((child, 0));
+                }
+                Some(State::OnPath) => {
+                    let cycle: Vec<String> =
+                        stack.iter().skip_while(|&&(n, _)| n != child).map(|&(n, _)| format!("nodes[{n}]")).collect();
+                    return Err((
+                        format!("nodes[{child}]"),
+                        format!("the node hierarchy has a cycle: {} -> nodes[{child}]", cycle.join(" -> ")),
+                    ));
+                }
+                // Done, or an index the validator would already have refused.
+                _ => {}
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Position, viewing direction (-Z) and up (+Y) of a node's world transform.

@@ -10,19 +10,132 @@ pub const MAX_FILE_BYTES: u64 = 2 << 30;
 pub type ElementError = (String, String);
 
 fn read_file(path: &Path) -> Result<Vec<u8>, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read '{}': {e}", path.display()))?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(format!("'{}' is {} bytes, more than blinn reads ({MAX_FILE_BYTES})", path.display(), meta.len()));
+    use std::io::Read;
+    let cannot = |e: std::io::Error| format!("cannot read '{}': {e}", path.display());
+    let meta = std::fs::metadata(path).map_err(cannot)?;
+    // Regular files only: a URI naming /dev/zero, /dev/stdin or a FIFO has length 0 in its
+    // metadata and would be read forever (or block), and a folder cannot be read at all.
+    if !meta.is_file() {
+        return Err(format!("'{}' is not a regular file", path.display()));
     }
-    std::fs::read(path).map_err(|e| format!("cannot read '{}': {e}", path.display()))
+    let too_big = |len: u64| format!("'{}' is {len} bytes, more than blinn reads ({MAX_FILE_BYTES})", path.display());
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    // The file may grow after the metadata was read: never read past the limit.
+    let mut data = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path).map_err(cannot)?.take(MAX_FILE_BYTES + 1).read_to_end(&mut data).map_err(cannot)?;
+    if data.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_big(data.len() as u64));
+    }
+    Ok(data)
 }
 
 /// Parses the file (JSON or GLB). Errors are the whole-file kind: unreadable, truncated,
 /// not JSON, or invalid glTF with the paths the validator reports.
 pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
     let bytes = read_file(path)?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(describe_gltf_error)?;
-    Ok((gltf.document, gltf.blob))
+    if bytes.starts_with(b"glTF") {
+        check_glb(&bytes)?;
+    }
+    // Not `Gltf::from_slice`: its validation panics on a POSITION index past the accessors,
+    // and `gltf` unwraps some fields its validation lets through. `check_what_gltf_assumes`
+    // refuses those first, then the document is validated as `from_slice` would.
+    let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe_gltf_error)?;
+    let root = gltf.document.into_json();
+    check_what_gltf_assumes(&root)?;
+    let document = gltf::Document::from_json(root).map_err(describe_gltf_error)?;
+    Ok((document, gltf.blob))
+}
+
+/// What gltf 1.4.1 assumes without checking, each found by fuzz/ as a panic:
+/// - its validation hook for primitives reads `accessors[POSITION]` (for the min/max rule)
+///   before the index is checked;
+/// - `Image::source` unwraps `mimeType` when there is a `bufferView`, and `uri` when not;
+/// - `Camera::projection` unwraps the object its `type` names (the validation only checks
+///   that one of `perspective` and `orthographic` is there).
+fn check_what_gltf_assumes(root: &gltf::json::Root) -> Result<(), String> {
+    use gltf::json::validation::Checked;
+    let positions = Checked::Valid(gltf::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            if let Some(index) = prim.attributes.get(&positions) {
+                if index.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist (the file has {})",
+                        index.value(),
+                        root.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    for (i, image) in root.images.iter().enumerate() {
+        match (&image.buffer_view, &image.mime_type, &image.uri) {
+            (Some(_), None, _) => {
+                return Err(format!("images[{i}]: has a bufferView but no mimeType, which glTF requires with it"))
+            }
+            (None, _, None) => return Err(format!("images[{i}]: has neither a uri nor a bufferView")),
+            _ => {}
+        }
+    }
+    for (i, camera) in root.cameras.iter().enumerate() {
+        let missing = match camera.type_ {
+            Checked::Valid(gltf::json::camera::Type::Perspective) if camera.perspective.is_none() => "perspective",
+            Checked::Valid(gltf::json::camera::Type::Orthographic) if camera.orthographic.is_none() => "orthographic",
+            _ => continue,
+        };
+        return Err(format!("cameras[{i}]: its type is \"{missing}\" but it has no \"{missing}\" object"));
+    }
+    Ok(())
+}
+
+const GLB_HEADER: usize = 12;
+const GLB_CHUNK_HEADER: usize = 8;
+
+/// Checks the GLB header and chunk lengths before `gltf` reads them, for two reasons: gltf 1.4
+/// subtracts the header size from the declared length unchecked (a panic on a length below
+/// 12), and it reports every truncation as "could not completely read the object", without
+/// saying which chunk is cut. Chunk types and everything else are left to `gltf`.
+fn check_glb(bytes: &[u8]) -> Result<(), String> {
+    let len = bytes.len();
+    if len < GLB_HEADER {
+        return Err(format!("GLB header: the file has only {len} bytes of the 12-byte header (truncated file?)"));
+    }
+    let u32_at = |at: usize| u32::from_le_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]) as usize;
+    let version = u32_at(4);
+    if version != 2 {
+        return Err(format!("GLB header: version {version}; blinn reads glTF 2.0 (GLB version 2)"));
+    }
+    let declared = u32_at(8);
+    if declared < GLB_HEADER {
+        return Err(format!("GLB header: length {declared} is smaller than the 12-byte header itself"));
+    }
+    // The JSON chunk must be there; a BIN chunk follows if there are bytes after it.
+    let mut at = GLB_HEADER;
+    for name in ["JSON", "BIN"] {
+        if name == "BIN" && at >= len {
+            break;
+        }
+        let element = format!("GLB {name} chunk");
+        if at + GLB_CHUNK_HEADER > len {
+            return Err(format!(
+                "{element}: its 8-byte header at byte {at} is cut off; the file ends at byte {len} (truncated file?)"
+            ));
+        }
+        let length = u32_at(at);
+        let start = at + GLB_CHUNK_HEADER;
+        if length > len - start {
+            return Err(format!(
+                "{element}: declares {length} bytes from byte {start}, but the file ends at byte {len} (truncated file?)"
+            ));
+        }
+        at = start + length;
+    }
+    if len < declared {
+        return Err(format!("GLB header: length {declared}, but the file has only {len} bytes (truncated file?)"));
+    }
+    Ok(())
 }
 
 fn describe_gltf_error(e: gltf::Error) -> String {
@@ -30,7 +143,22 @@ fn describe_gltf_error(e: gltf::Error) -> String {
         gltf::Error::Binary(b) => format!("not a valid binary glTF (.glb): {b}"),
         gltf::Error::Deserialize(j) => format!("not valid glTF JSON: {j}"),
         gltf::Error::Validation(list) => {
-            let items: Vec<String> = list.iter().take(8).map(|(path, err)| format!("{path}: {err}")).collect();
+            let items: Vec<String> = list
+                .iter()
+                .take(8)
+                .map(|(path, err)| match err {
+                    // gltf says only "Unsupported extension": say that the file needs it to be
+                    // read at all, and what blinn does support.
+                    gltf::json::validation::Error::Unsupported if path.as_str().starts_with("extensionsRequired") => {
+                        format!(
+                            "{path}: the file requires this extension and blinn does not support it \
+                             (supported: {})",
+                            gltf::json::extensions::ENABLED_EXTENSIONS.join(", ")
+                        )
+                    }
+                    _ => format!("{path}: {err}"),
+                })
+                .collect();
             let more = if list.len() > 8 { format!(" (and {} more)", list.len() - 8) } else { String::new() };
             format!("invalid glTF: {}{more}", items.join("; "))
         }
@@ -60,6 +188,10 @@ pub fn load_buffers(
                 format!("byteLength is {} but only {} bytes are there (truncated file?)", buffer.length(), data.len()),
             ));
         }
+        // The buffer is byteLength bytes; more in the file (GLB padding, a longer .bin) is not
+        // part of it, so a buffer view reaching there is out of bounds, as glTF defines.
+        let mut data = data;
+        data.truncate(buffer.length());
         buffers.push(data);
     }
     Ok(buffers)
