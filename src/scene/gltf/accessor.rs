@@ -7,6 +7,11 @@ use gltf::accessor::{DataType, Dimensions};
 /// More elements than this in one accessor is a broken or hostile file, not a model.
 pub const MAX_ELEMENTS: usize = 1 << 26;
 
+/// An accessor without a buffer view (all zeros, perhaps with sparse values) costs nothing to
+/// declare, so a 500-byte file could ask for gigabytes; such accessors are held to fewer
+/// elements than those backed by bytes in the file.
+pub const MAX_UNBACKED_ELEMENTS: usize = 1 << 22;
+
 /// The scalars of an accessor, `components` per element, as f32 (normalized integers mapped
 /// to [0, 1] or [-1, 1] as glTF defines; other integers converted as they are).
 pub struct Floats {
@@ -122,6 +127,11 @@ pub fn read_floats(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Flo
     let count = accessor.count();
     if count > MAX_ELEMENTS {
         return Err(format!("{name} has {count} elements, more than blinn accepts ({MAX_ELEMENTS})"));
+    }
+    if accessor.view().is_none() && count > MAX_UNBACKED_ELEMENTS {
+        return Err(format!(
+            "{name} has no bufferView and {count} elements; blinn accepts up to {MAX_UNBACKED_ELEMENTS} without one"
+        ));
     }
     let mut values = vec![0.0f32; count * comps];
     if let Some(view) = accessor.view() {

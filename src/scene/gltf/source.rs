@@ -48,10 +48,11 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
     Ok((document, gltf.blob))
 }
 
-/// What gltf 1.4.1 assumes without checking, each found by fuzz/ as a panic:
+/// What gltf 1.4.1 assumes without checking, each a panic on a file its validation accepts
+/// (the first two found by fuzz/, the rest by reading gltf's unwraps next to them):
 /// - its validation hook for primitives reads `accessors[POSITION]` (for the min/max rule)
 ///   before the index is checked;
-/// - `Image::source` unwraps `mimeType` when there is a `bufferView`, and `uri` when not;
+/// - `Image::source` unwraps `uri` when there is no `bufferView`, and `mimeType` when there is;
 /// - `Camera::projection` unwraps the object its `type` names (the validation only checks
 ///   that one of `perspective` and `orthographic` is there).
 fn check_what_gltf_assumes(root: &gltf::json::Root) -> Result<(), String> {
