@@ -14,6 +14,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// println! that ignores a closed stdout (`blinn render --timings | head` must not panic).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "blinn",
@@ -261,7 +269,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     if args.list_builtins {
         for (name, description) in builtin::BUILTINS {
-            println!("builtin:{name:<10} {description}");
+            say!("builtin:{name:<10} {description}");
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -290,7 +298,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
     let encode_ms = ms(start);
 
-    println!(
+    say!(
         "wrote {} ({}x{}, {}, {} shading, {})",
         args.output.display(),
         frame.width,
@@ -300,8 +308,8 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         ctx.info().name
     );
     if args.timings {
-        println!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
-        let row = |name: &str, v: f64, note: String| println!("  {name:<22} {v:>9.2} ms  {note}");
+        say!("timings on {} ({}):", ctx.info().name, ctx.info().driver_info);
+        let row = |name: &str, v: f64, note: String| say!("  {name:<22} {v:>9.2} ms  {note}");
         if let Some(t) = &load_timings {
             row("load: parse + buffers", t.parse_ms, String::new());
             row("load: geometry", t.geometry_ms, "(accessors, normals, tangents)".into());
@@ -359,13 +367,13 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     let layers = unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();
     let has_validation =
         layers.iter().any(|l| l.layer_name_as_c_str().is_ok_and(|n| n.to_bytes() == b"VK_LAYER_KHRONOS_validation"));
-    println!(
+    say!(
         "Vulkan loader {}.{}.{}",
         ash::vk::api_version_major(version),
         ash::vk::api_version_minor(version),
         ash::vk::api_version_patch(version)
     );
-    println!(
+    say!(
         "validation layer: {}",
         if has_validation {
             "VK_LAYER_KHRONOS_validation available"
@@ -374,14 +382,14 @@ fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
         }
     );
     let devices = blinn::gpu::context::list_devices(&instance)?;
-    println!("devices:");
+    say!("devices:");
     for (i, d) in devices.iter().enumerate() {
-        println!("  {i}: {}", d.describe());
+        say!("  {i}: {}", d.describe());
     }
     drop(instance);
     let ctx = Context::new(&options)?;
     let info = ctx.info();
-    println!("chosen: {} ({}; {} {})", info.name, info.kind.name(), info.driver_name, info.driver_info);
-    println!("  timestamps: {} valid bits, {} ns per tick", info.timestamp_valid_bits, info.timestamp_period);
+    say!("chosen: {} ({}; {} {})", info.name, info.kind.name(), info.driver_name, info.driver_info);
+    say!("  timestamps: {} valid bits, {} ns per tick", info.timestamp_valid_bits, info.timestamp_period);
     Ok(validation_verdict(ctx, ()))
 }

@@ -181,3 +181,21 @@ fn gltf_flags_render_and_the_default_light_is_announced() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(image::open(&path).unwrap().width(), 60);
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    // As in `blinn render --timings | head -1`: the reader goes away before blinn prints.
+    let dir = scratch_dir("cli-closed-stdout");
+    let path = dir.join("x.png");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_blinn"))
+        .args(["render", "--width", "16", "--height", "16", "--timings", "-o", path.to_str().unwrap()])
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+    assert!(out.status.success());
+}
