@@ -7,6 +7,9 @@
 
 // The number of textures is a specialization constant, so the array is exactly the scene's.
 layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
+// False when no material of the scene has a texture: the sampling code is compiled out
+// (on llvmpipe it cost a third of the forward pass even with every slot empty).
+layout(constant_id = 2) const bool TEXTURED = true;
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 
 // Both UV sets at this pixel with their screen-space derivatives. The derivatives are taken
@@ -21,12 +24,12 @@ struct Uvs {
 };
 
 Uvs uvs_at(vec4 uv) {
-    return Uvs(uv, dFdx(uv), dFdy(uv));
+    return TEXTURED ? Uvs(uv, dFdx(uv), dFdy(uv)) : Uvs(uv, vec4(0.0), vec4(0.0));
 }
 
 vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
-    if (s.index_uv.x == NO_TEXTURE) {
+    if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
         return fallback;
     }
     bool second = s.index_uv.y == 1u;

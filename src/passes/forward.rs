@@ -38,7 +38,8 @@ impl ForwardPass {
             PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
         let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
-        let specialization = Specialization::new(&[shading.shader_id(), scene.texture_count]);
+        let specialization =
+            Specialization::new(&[shading.shader_id(), scene.texture_count, u32::from(scene.textured)]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(
                 ctx,

@@ -44,6 +44,8 @@ pub struct GpuScene {
     pub ranges: Vec<DrawRange>,
     /// Entries of the shader's texture array (at least one: a white texel when none).
     pub texture_count: u32,
+    /// Whether any material samples a texture (else the shaders compile sampling out).
+    pub textured: bool,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
     /// Things the user should know (textures downscaled to the device's limit).
@@ -173,6 +175,7 @@ impl GpuScene {
             lights,
             frame,
             texture_count: set.bindings.len() as u32,
+            textured: !scene.textures.is_empty(),
             textures: set.images,
             samplers: set.samplers,
             descriptors,
