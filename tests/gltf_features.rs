@@ -252,3 +252,65 @@ fn strips_non_indexed_and_sparse_geometry_match_the_indexed_quad() {
     let (_, from_sparse) = render(&write(&dir, "sparse.gltf", &serde_json::to_vec(&sparse).unwrap()));
     assert_eq!(from_sparse, reference, "the sparse accessor gives different pixels");
 }
+
+#[test]
+fn points_and_lines_are_skipped_with_one_warning_each() {
+    let dir = common::scratch_dir("gltf-points-lines");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    let triangles = doc["meshes"][0]["primitives"][0].clone();
+    let mut points = triangles.clone();
+    points["mode"] = json!(0);
+    let mut lines = triangles.clone();
+    lines["mode"] = json!(1);
+    doc["meshes"][0]["primitives"] = json!([triangles, points.clone(), points, lines]);
+    let path = write(&dir, "mixed.gltf", &serde_json::to_vec(&doc).unwrap());
+    let loaded = load(&path, &LoadOptions::default()).unwrap();
+    assert_eq!(loaded.scene.instances.len(), 1, "only the triangles are drawn");
+    let about = |what: &str| loaded.warnings.iter().filter(|w| w.contains(what)).count();
+    assert_eq!((about("2 primitive(s) of points"), about("1 primitive(s) of lines")), (1, 1), "{:?}", loaded.warnings);
+}
+
+#[test]
+fn emission_is_factor_times_emissive_strength() {
+    let dir = common::scratch_dir("gltf-emissive");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    doc["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_emissive_strength"]);
+    doc["materials"][0] = json!({
+        "emissiveFactor": [0.25, 0.5, 0.125],
+        "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 4.0 } },
+        "extras": { "blinn_phong": { "ka": [0, 0, 0], "kd": [0, 0, 0], "ks": [0, 0, 0], "shininess": 1.0 } }
+    });
+    let (_, rgba) = render(&write(&dir, "glow.gltf", &serde_json::to_vec(&doc).unwrap()));
+    let centre = ((SIZE / 2 * SIZE + SIZE / 2) * 4) as usize;
+    assert_eq!(rgba[centre..centre + 3], [1.0, 2.0, 0.5]);
+}
+
+#[test]
+fn spot_lights_take_position_direction_and_cones_from_their_node() {
+    let dir = common::scratch_dir("gltf-spot");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    doc["extensions"]["KHR_lights_punctual"]["lights"][0] = json!({
+        "type": "spot", "intensity": 5.0, "spot": { "innerConeAngle": 0.3, "outerConeAngle": 0.6 }
+    });
+    // Rotated 90 degrees about X: the node's -Z (where a spot shines) becomes -Y.
+    let half = std::f32::consts::FRAC_PI_4;
+    doc["nodes"][1] = json!({
+        "translation": [0.0, 2.0, 0.0], "rotation": [-half.sin(), 0.0, 0.0, half.cos()],
+        "extensions": { "KHR_lights_punctual": { "light": 0 } }
+    });
+    let path = write(&dir, "spot.gltf", &serde_json::to_vec(&doc).unwrap());
+    let scene = load(&path, &LoadOptions::default()).unwrap().scene;
+    let blinn::scene::LightKind::Spot { position, direction, inner_cone, outer_cone } = scene.lights[0].kind else {
+        panic!("not a spot: {:?}", scene.lights[0].kind)
+    };
+    assert!((position - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-6, "{position}");
+    assert!(
+        (direction - Vec3::new(0.0, 0.0, 1.0)).length() < 1e-6 || (direction + Vec3::Y).length() < 1e-6,
+        "{direction}"
+    );
+    assert!((direction + Vec3::Y).length() < 1e-6, "the spot should shine down: {direction}");
+    assert_eq!((inner_cone, outer_cone), (0.3, 0.6));
+}
