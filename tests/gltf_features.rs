@@ -307,10 +307,6 @@ fn spot_lights_take_position_direction_and_cones_from_their_node() {
         panic!("not a spot: {:?}", scene.lights[0].kind)
     };
     assert!((position - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-6, "{position}");
-    assert!(
-        (direction - Vec3::new(0.0, 0.0, 1.0)).length() < 1e-6 || (direction + Vec3::Y).length() < 1e-6,
-        "{direction}"
-    );
     assert!((direction + Vec3::Y).length() < 1e-6, "the spot should shine down: {direction}");
     assert_eq!((inner_cone, outer_cone), (0.3, 0.6));
 }
