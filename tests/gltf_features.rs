@@ -132,8 +132,13 @@ fn render(path: &Path) -> (Scene, Vec<f32>) {
 /// Max relative error of the quad's interior pixels against f64 Blinn-Phong with the
 /// material, light, ambient and camera exactly as the file states them.
 fn quad_error(rgba: &[f32], scene: &Scene) -> (f64, usize) {
-    let material =
+    let extras =
         RefMaterial { ka: DVec3::new(0.3, 0.2, 0.1), kd: DVec3::new(0.6, 0.4, 0.2), ks: DVec3::splat(0.5), p: 24.0 };
+    quad_error_with(rgba, scene, &extras)
+}
+
+/// As quad_error, for the given material.
+fn quad_error_with(rgba: &[f32], scene: &Scene, material: &RefMaterial) -> (f64, usize) {
     let light = RefLight {
         kind: blinn::reference::blinn_phong::RefLightKind::Point(DVec3::new(0.3, 0.6, 1.2)),
         radiance: DVec3::new(1.0, 0.9, 0.8) * 6.0,
@@ -158,7 +163,7 @@ fn quad_error(rgba: &[f32], scene: &Scene) -> (f64, usize) {
                     continue;
                 }
                 let p = origin + dir * hit.t;
-                let want = shade(p, DVec3::Z, origin, &material, ambient, &[light]).to_array();
+                let want = shade(p, DVec3::Z, origin, material, ambient, &[light]).to_array();
                 let i = ((y * SIZE + x) * 4) as usize;
                 for c in 0..3 {
                     worst = worst.max((f64::from(rgba[i + c]) - want[c]).abs() / want[c].max(1e-2));
@@ -309,4 +314,23 @@ fn spot_lights_take_position_direction_and_cones_from_their_node() {
     assert!((position - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-6, "{position}");
     assert!((direction + Vec3::Y).length() < 1e-6, "the spot should shine down: {direction}");
     assert_eq!((inner_cone, outer_cone), (0.3, 0.6));
+}
+
+/// Without extras, the metallic-roughness factors go through the shader's mapping rule; the
+/// f64 reference applies the rule as src/scene/material.rs writes it.
+#[test]
+fn metallic_roughness_maps_to_blinn_phong_by_the_documented_rule() {
+    let dir = common::scratch_dir("gltf-metal-rough");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    let (base, metallic, roughness) = (Vec3::new(0.8, 0.5, 0.2), 0.3, 0.45);
+    doc["materials"][0] = json!({
+        "pbrMetallicRoughness": { "baseColorFactor": [base.x, base.y, base.z, 1.0], "metallicFactor": metallic, "roughnessFactor": roughness }
+    });
+    let (scene, rgba) = render(&write(&dir, "mr.gltf", &serde_json::to_vec(&doc).unwrap()));
+    let (ka, kd, ks, p) = blinn::scene::material::blinn_phong_from_metal_rough(base, metallic, roughness);
+    let reference = RefMaterial { ka: ka.as_dvec3(), kd: kd.as_dvec3(), ks: ks.as_dvec3(), p: f64::from(p) };
+    let (err, pixels) = quad_error_with(&rgba, &scene, &reference);
+    println!("metallic-roughness quad (p = {p}): {pixels} pixels, max relative error {err:.3e}");
+    assert!(pixels > 1000 && err < 1e-4, "{pixels} pixels, error {err}");
 }
