@@ -74,6 +74,10 @@ struct RenderArgs {
     /// nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16.
     #[arg(long, value_name = "MODE")]
     filter: Option<String>,
+    /// Samples per pixel: N jittered sub-pixel samples (stratified when N is a square),
+    /// averaged in float32; `--spp 512 --filter bilinear` is the texture-filtering reference.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    spp: u32,
     /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
@@ -234,6 +238,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         width,
         height,
         filter: args.filter.as_deref().map(FilterOverride::parse).transpose()?,
+        spp: args.spp,
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,
             ShadingArg::Gouraud => Shading::Gouraud,
@@ -321,6 +326,16 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
             renderer.setup.upload_ms,
             format!("{:.1} MiB", renderer.setup.upload_bytes as f64 / 1048576.0),
         );
+        let (with_mips, base) = renderer.texture_memory();
+        if base > 0 {
+            let mib = |b: u64| b as f64 / 1048576.0;
+            say!(
+                "  textures: {:.1} MiB with mip chains, {:.1} MiB for the base levels alone (ratio {:.3})",
+                mib(with_mips),
+                mib(base),
+                with_mips as f64 / base as f64
+            );
+        }
         row("pipeline creation", renderer.setup.pipelines_ms, String::new());
         for (pass, gpu) in &frame.pass_gpu_ms {
             row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());

@@ -88,8 +88,9 @@ impl FilterOverride {
 
     pub fn apply(self, sampler: SamplerDesc) -> SamplerDesc {
         let (filter, mipmap, max_anisotropy) = match self {
-            FilterOverride::Nearest => (Filter::Nearest, Some(Filter::Nearest), 1),
-            FilterOverride::Bilinear => (Filter::Linear, Some(Filter::Nearest), 1),
+            // The notes' point sampling and bilinear filtering read the base level only.
+            FilterOverride::Nearest => (Filter::Nearest, None, 1),
+            FilterOverride::Bilinear => (Filter::Linear, None, 1),
             FilterOverride::Trilinear => (Filter::Linear, Some(Filter::Linear), 1),
             FilterOverride::Anisotropic(n) => (Filter::Linear, Some(Filter::Linear), n),
         };
@@ -112,6 +113,8 @@ pub struct Settings {
     pub target_format: TargetFormat,
     /// Overrides every texture sampler's filtering.
     pub filter: Option<FilterOverride>,
+    /// Samples per pixel (jittered, averaged in f32); 1 for none.
+    pub spp: u32,
 }
 
 impl Default for Settings {
@@ -126,9 +129,13 @@ impl Default for Settings {
             tonemap: Tonemap::None,
             target_format: TargetFormat::Rgba16F,
             filter: None,
+            spp: 1,
         }
     }
 }
+
+/// The most samples per pixel `--spp` takes.
+pub const MAX_SPP: u32 = 4096;
 
 /// The largest image side blinn renders; beyond it memory use is a mistake, not a wish.
 pub const MAX_DIMENSION: u32 = 16384;
@@ -139,6 +146,9 @@ impl Settings {
             if v == 0 || v > MAX_DIMENSION {
                 return Err(Error::Usage(format!("{name} must be between 1 and {MAX_DIMENSION}, got {v}")));
             }
+        }
+        if self.spp == 0 || self.spp > MAX_SPP {
+            return Err(Error::Usage(format!("--spp must be between 1 and {MAX_SPP}, got {}", self.spp)));
         }
         if !self.exposure.is_finite() {
             return Err(Error::Usage("--exposure must be a finite number".into()));

@@ -38,6 +38,8 @@ pub struct GpuScene {
     pub materials: Buffer,
     pub lights: Buffer,
     pub frame: Buffer,
+    /// The frame constants as uploaded without jitter; `set_jitter` rewrites `frame`.
+    frame_constants: GpuFrame,
     pub textures: Vec<Image>,
     pub samplers: Vec<Sampler>,
     pub descriptors: DescriptorSet,
@@ -141,8 +143,16 @@ impl GpuScene {
         let draws = Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draws), storage)?;
         let materials = Buffer::upload(ctx, "scene materials", bytemuck::cast_slice(&materials), storage)?;
         let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), storage)?;
-        let frame =
-            Buffer::upload(ctx, "frame constants", bytemuck::bytes_of(&frame), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
+        let frame_constants = frame;
+        // Host-visible: supersampling rewrites the projection's jitter between submissions.
+        let mut frame = Buffer::new(
+            ctx,
+            "frame constants",
+            size_of::<GpuFrame>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            gpu_allocator::MemoryLocation::CpuToGpu,
+        )?;
+        frame.write_bytes(bytemuck::bytes_of(&frame_constants))?;
         let mut uploaded_bytes =
             vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
@@ -174,6 +184,7 @@ impl GpuScene {
             materials,
             lights,
             frame,
+            frame_constants,
             texture_count: set.bindings.len() as u32,
             textured: !scene.textures.is_empty(),
             textures: set.images,
@@ -267,6 +278,25 @@ fn downscale_to(img: &ImageData, limit: u32) -> ImageData {
     };
     let scaled = image::imageops::resize(&source, w, h, image::imageops::FilterType::Triangle);
     ImageData { name: img.name.clone(), width: w, height: h, rgba8: scaled.into_raw() }
+}
+
+impl GpuScene {
+    /// Shifts the image by (dx, dy) pixels for one supersample. Only call between
+    /// submissions (the renderer waits for each frame).
+    pub fn set_jitter(&mut self, dx: f32, dy: f32, width: u32, height: u32) -> Result<()> {
+        let mut constants = self.frame_constants;
+        // Clip space spans 2 units over the image; x right and y down, as pixels go.
+        let shift = glam::Mat4::from_translation(Vec3::new(2.0 * dx / width as f32, 2.0 * dy / height as f32, 0.0));
+        constants.view_proj = (shift * glam::Mat4::from_cols_array_2d(&constants.view_proj)).to_cols_array_2d();
+        self.frame.write_bytes(bytemuck::bytes_of(&constants))
+    }
+
+    /// Bytes of device memory the textures use, and what their base levels alone would need.
+    pub fn texture_memory(&self) -> (u64, u64) {
+        let with_mips = self.textures.iter().map(|t| t.memory_size()).sum();
+        let base = self.textures.iter().map(|t| u64::from(t.extent().width) * u64::from(t.extent().height) * 4).sum();
+        (with_mips, base)
+    }
 }
 
 fn mesh_centre(mesh: &Mesh) -> Vec3 {

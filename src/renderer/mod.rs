@@ -4,6 +4,7 @@
 
 pub mod gpu_scene;
 pub mod layout;
+pub mod supersample;
 
 use crate::error::Result;
 use crate::gpu::queries::Timestamps;
@@ -51,6 +52,7 @@ pub struct Renderer {
     passes: Vec<Box<dyn Pass>>,
     readback: Readback,
     timestamps: Option<Timestamps>,
+    spp: u32,
     pub setup: SetupTimings,
 }
 
@@ -104,7 +106,17 @@ impl Renderer {
             upload_bytes: gpu_scene.uploaded_bytes,
             pipelines_ms,
         };
-        Ok(Renderer { ctx: ctx.clone(), plan, scene: gpu_scene, color, passes, readback, timestamps, setup })
+        Ok(Renderer {
+            ctx: ctx.clone(),
+            plan,
+            scene: gpu_scene,
+            color,
+            passes,
+            readback,
+            timestamps,
+            spp: settings.spp,
+            setup,
+        })
     }
 
     /// Things the user should know about the upload (downscaled textures).
@@ -116,8 +128,48 @@ impl Renderer {
         &self.plan
     }
 
-    /// Records every planned pass and the readback, submits, waits, and returns the pixels.
+    /// Renders `spp` jittered samples per pixel (settings) and returns their mean; GPU times
+    /// are summed over the samples.
     pub fn render(&mut self) -> Result<Frame> {
+        let offsets = supersample::offsets(self.spp);
+        if offsets.len() == 1 {
+            return self.render_once();
+        }
+        let (width, height) = self.readback.size();
+        let mut sum: Option<Frame> = None;
+        let mut accumulated = vec![0.0f32; (width * height * 4) as usize];
+        for &[dx, dy] in &offsets {
+            self.scene.set_jitter(dx, dy, width, height)?;
+            let frame = self.render_once()?;
+            for (a, v) in accumulated.iter_mut().zip(&frame.rgba) {
+                *a += v;
+            }
+            sum = Some(match sum {
+                None => frame,
+                Some(mut total) => {
+                    for ((_, t), (_, f)) in total.pass_gpu_ms.iter_mut().zip(&frame.pass_gpu_ms) {
+                        *t += f;
+                    }
+                    total.readback_gpu_ms = total.readback_gpu_ms.zip(frame.readback_gpu_ms).map(|(a, b)| a + b);
+                    total.host_readback_ms += frame.host_readback_ms;
+                    total
+                }
+            });
+        }
+        self.scene.set_jitter(0.0, 0.0, width, height)?;
+        let n = offsets.len() as f32;
+        let mut frame = sum.expect("at least one sample");
+        frame.rgba = accumulated.into_iter().map(|v| v / n).collect();
+        Ok(frame)
+    }
+
+    /// Textures' device memory with mips, and without (base levels only).
+    pub fn texture_memory(&self) -> (u64, u64) {
+        self.scene.texture_memory()
+    }
+
+    /// Records every planned pass and the readback, submits, waits, and returns the pixels.
+    fn render_once(&mut self) -> Result<Frame> {
         let ctx = self.ctx.clone();
         let resources = FrameResources { scene: &self.scene, color: &self.color };
         let mut recorded = Vec::new();
