@@ -4,6 +4,7 @@
 #include "surface.glsl"
 
 layout(constant_id = 0) const uint SHADING = 2u;
+layout(constant_id = 3) const uint DEBUG = 0u;
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 1) in vec3 in_normal;
@@ -18,12 +19,49 @@ layout(location = 9) flat in vec3 in_flat_diffuse_front;
 layout(location = 10) flat in vec3 in_flat_specular_front;
 layout(location = 11) flat in vec3 in_flat_diffuse_back;
 layout(location = 12) flat in vec3 in_flat_specular_back;
+layout(location = 13) in vec3 in_barycentric;
 
 layout(location = 0) out vec4 out_color;
+
+// A continuous ramp for the mip level D: blue at 0 through cyan, green, yellow to red at 8.
+vec3 level_colour(float d) {
+    float t = clamp(d / 8.0, 0.0, 1.0);
+    return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
+}
+
+// The debug views: colour from one quantity instead of the shading.
+vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
+    if (DEBUG == DEBUG_UV) {
+        return vec3(fract(uvs.uv.xy), 0.0);
+    }
+    if (DEBUG == DEBUG_NORMALS) {
+        return n * 0.5 + 0.5;
+    }
+    if (DEBUG == DEBUG_BARYCENTRIC) {
+        return in_barycentric;
+    }
+    // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
+    // L from the screen-space derivatives); grey where there is no texture.
+    TextureSlot s = m.base_color_tex;
+    if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
+        return vec3(0.5);
+    }
+    vec2 size = vec2(textureSize(textures[s.index_uv.x], 0));
+    bool second = s.index_uv.y == 1u;
+    mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
+    vec2 dx = a * (second ? uvs.ddx.zw : uvs.ddx.xy) * size;
+    vec2 dy = a * (second ? uvs.ddy.zw : uvs.ddy.xy) * size;
+    float l = max(length(dx), length(dy));
+    return level_colour(log2(max(l, 1e-6)));
+}
 
 void main() {
     Uvs uvs = uvs_at(in_uv);
     Material m = materials[draws[push.draw_index].info.x];
+    if (DEBUG != DEBUG_NONE) {
+        out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
+        return;
+    }
     Surface s = evaluate_surface(m, uvs, in_color);
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;

@@ -8,6 +8,8 @@
 #include "scene.glsl"
 
 layout(constant_id = 0) const uint SHADING = 2u;
+// Debug view (DEBUG_* in bindings.glsl); the barycentric view pulls whole triangles like flat.
+layout(constant_id = 3) const uint DEBUG = 0u;
 
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_normal;
@@ -22,6 +24,7 @@ layout(location = 9) flat out vec3 out_flat_diffuse_front;
 layout(location = 10) flat out vec3 out_flat_specular_front;
 layout(location = 11) flat out vec3 out_flat_diffuse_back;
 layout(location = 12) flat out vec3 out_flat_specular_back;
+layout(location = 13) out vec3 out_barycentric;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -40,7 +43,10 @@ void main() {
     uint vertex_id;
     LightSums flat_front = none;
     LightSums flat_back = none;
-    if (SHADING == 0u) {
+    // The corner of the triangle this vertex is, for the barycentric view: (1,0,0), (0,1,0), (0,0,1).
+    uint corner = uint(gl_VertexIndex) % 3u;
+    out_barycentric = vec3(corner == 0u, corner == 1u, corner == 2u);
+    if (SHADING == 0u || DEBUG == DEBUG_BARYCENTRIC) {
         // Non-indexed draw over 3 * triangles: fetch this vertex's triangle from the index buffer.
         uint first = push.first_index + (uint(gl_VertexIndex) / 3u) * 3u;
         vec3 a = vertices[int(indices[first]) + push.base_vertex].position.xyz;

@@ -7,7 +7,7 @@ use blinn::renderer::Renderer;
 use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
-use blinn::settings::{FilterOverride, Settings, Shading, TargetFormat, Tonemap};
+use blinn::settings::{DebugView, FilterOverride, Settings, Shading, TargetFormat, Tonemap};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -78,6 +78,9 @@ struct RenderArgs {
     /// averaged in float32; `--spp 512 --filter bilinear` is the texture-filtering reference.
     #[arg(long, value_name = "N", default_value_t = 1)]
     spp: u32,
+    /// Show one quantity instead of the shading.
+    #[arg(long, value_enum, value_name = "VIEW")]
+    debug: Option<DebugArg>,
     /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
@@ -129,6 +132,14 @@ enum ShadingArg {
     Flat,
     Gouraud,
     Phong,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DebugArg {
+    MipLevel,
+    Uv,
+    Normals,
+    Barycentric,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -239,6 +250,13 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         height,
         filter: args.filter.as_deref().map(FilterOverride::parse).transpose()?,
         spp: args.spp,
+        debug: match args.debug {
+            None => DebugView::None,
+            Some(DebugArg::MipLevel) => DebugView::MipLevel,
+            Some(DebugArg::Uv) => DebugView::Uv,
+            Some(DebugArg::Normals) => DebugView::Normals,
+            Some(DebugArg::Barycentric) => DebugView::Barycentric,
+        },
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,
             ShadingArg::Gouraud => Shading::Gouraud,

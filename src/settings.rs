@@ -57,6 +57,34 @@ pub enum TargetFormat {
     Rgba32F,
 }
 
+/// `--debug`: shows one quantity instead of the shading.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DebugView {
+    #[default]
+    None,
+    /// The mip level D = log2 L of the base-colour texture, as a colour ramp (0 blue .. 8 red).
+    MipLevel,
+    /// TEXCOORD_0 as red and green (fractional part).
+    Uv,
+    /// The interpolated normal, n * 0.5 + 0.5.
+    Normals,
+    /// Each triangle's barycentric coordinates as RGB.
+    Barycentric,
+}
+
+impl DebugView {
+    /// The DEBUG_* specialization constant of the forward shaders.
+    pub fn shader_id(self) -> u32 {
+        match self {
+            DebugView::None => 0,
+            DebugView::MipLevel => 1,
+            DebugView::Uv => 2,
+            DebugView::Normals => 3,
+            DebugView::Barycentric => 4,
+        }
+    }
+}
+
 /// `--filter`: replaces the filtering of every glTF sampler (wrap modes stay the file's).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FilterOverride {
@@ -65,6 +93,9 @@ pub enum FilterOverride {
     Trilinear,
     /// Trilinear with this many anisotropic samples (2..16).
     Anisotropic(u32),
+    /// Heckbert's elliptical weighted average over the mip pyramid, in the shader
+    /// (shaders/include/ewa.glsl); the sampler is not used.
+    Ewa,
 }
 
 impl FilterOverride {
@@ -73,6 +104,7 @@ impl FilterOverride {
             "nearest" => Some(FilterOverride::Nearest),
             "bilinear" => Some(FilterOverride::Bilinear),
             "trilinear" => Some(FilterOverride::Trilinear),
+            "ewa" => Some(FilterOverride::Ewa),
             _ => s
                 .strip_prefix("aniso")
                 .and_then(|n| n.parse::<u32>().ok())
@@ -81,7 +113,7 @@ impl FilterOverride {
         };
         parsed.ok_or_else(|| {
             Error::Usage(format!(
-                "--filter must be nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16, got '{s}'"
+                "--filter must be nearest, bilinear, trilinear, aniso2, aniso4, aniso8, aniso16 or ewa, got '{s}'"
             ))
         })
     }
@@ -93,6 +125,8 @@ impl FilterOverride {
             FilterOverride::Bilinear => (Filter::Linear, None, 1),
             FilterOverride::Trilinear => (Filter::Linear, Some(Filter::Linear), 1),
             FilterOverride::Anisotropic(n) => (Filter::Linear, Some(Filter::Linear), n),
+            // EWA fetches texels itself; the sampler only has to allow every level.
+            FilterOverride::Ewa => (Filter::Nearest, Some(Filter::Nearest), 1),
         };
         SamplerDesc { mag: filter, min: filter, mipmap, max_anisotropy, ..sampler }
     }
@@ -115,6 +149,7 @@ pub struct Settings {
     pub filter: Option<FilterOverride>,
     /// Samples per pixel (jittered, averaged in f32); 1 for none.
     pub spp: u32,
+    pub debug: DebugView,
 }
 
 impl Default for Settings {
@@ -130,6 +165,7 @@ impl Default for Settings {
             target_format: TargetFormat::Rgba16F,
             filter: None,
             spp: 1,
+            debug: DebugView::None,
         }
     }
 }

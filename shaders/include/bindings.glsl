@@ -41,6 +41,13 @@ struct TextureSlot {
     vec4 row1;
 };
 
+// --debug views.
+#define DEBUG_NONE 0u
+#define DEBUG_MIP_LEVEL 1u
+#define DEBUG_UV 2u
+#define DEBUG_NORMALS 3u
+#define DEBUG_BARYCENTRIC 4u
+
 #define MODEL_EXPLICIT 0u
 #define MODEL_METAL_ROUGH 1u
 #define ALPHA_OPAQUE 0u

@@ -4,12 +4,15 @@
 #define BLINN_SURFACE_GLSL
 
 #include "scene.glsl"
+#include "ewa.glsl"
 
 // The number of textures is a specialization constant, so the array is exactly the scene's.
 layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
 // False when no material of the scene has a texture: the sampling code is compiled out
 // (on llvmpipe it cost a third of the forward pass even with every slot empty).
 layout(constant_id = 2) const bool TEXTURED = true;
+// --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
+layout(constant_id = 4) const bool EWA = false;
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 
 // Both UV sets at this pixel with their screen-space derivatives. The derivatives are taken
@@ -39,6 +42,9 @@ vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
     // uv' = A * uv + t with A the 2x2 part of the KHR_texture_transform matrix.
     mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
     vec2 t = vec2(s.row0.z, s.row1.z);
+    if (EWA) {
+        return ewa_sample(textures[s.index_uv.x], a * uv + t, a * ddx, a * ddy, s.index_uv.zw);
+    }
     return textureGrad(textures[s.index_uv.x], a * uv + t, a * ddx, a * ddy);
 }
 

@@ -9,7 +9,7 @@ use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
 use crate::renderer::layout::PushConstants;
-use crate::settings::Shading;
+use crate::settings::{DebugView, Shading};
 use crate::shaders;
 use ash::vk;
 
@@ -18,7 +18,8 @@ pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
 
 pub struct ForwardPass {
-    shading: Shading,
+    /// Flat shading and the barycentric view draw non-indexed and pull whole triangles.
+    pulls_triangles: bool,
     layout: PipelineLayout,
     opaque: Pipeline,
     /// Only when the scene has blended materials.
@@ -30,6 +31,8 @@ impl ForwardPass {
     pub fn new(
         ctx: &Context,
         shading: Shading,
+        debug: DebugView,
+        ewa: bool,
         scene: &GpuScene,
         color_format: vk::Format,
         extent: vk::Extent2D,
@@ -38,8 +41,13 @@ impl ForwardPass {
             PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
         let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
-        let specialization =
-            Specialization::new(&[shading.shader_id(), scene.texture_count, u32::from(scene.textured)]);
+        let specialization = Specialization::new(&[
+            shading.shader_id(),
+            scene.texture_count,
+            u32::from(scene.textured),
+            debug.shader_id(),
+            u32::from(ewa),
+        ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(
                 ctx,
@@ -74,7 +82,8 @@ impl ForwardPass {
                 mip_levels: 1,
             },
         )?;
-        Ok(ForwardPass { shading, layout, opaque, blend, depth })
+        let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
+        Ok(ForwardPass { pulls_triangles, layout, opaque, blend, depth })
     }
 
     pub fn pipeline_name(&self) -> &str {
@@ -169,10 +178,11 @@ impl Pass for ForwardPass {
                     0,
                     bytemuck::bytes_of(&push),
                 );
-                match self.shading {
-                    // Flat shading pulls whole triangles itself: a non-indexed draw.
-                    Shading::Flat => device.cmd_draw(cmd, range.index_count, 1, 0, 0),
-                    _ => device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0),
+                if self.pulls_triangles {
+                    // The vertex shader fetches whole triangles itself: a non-indexed draw.
+                    device.cmd_draw(cmd, range.index_count, 1, 0, 0);
+                } else {
+                    device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
                 }
             }
             device.cmd_end_rendering(cmd);

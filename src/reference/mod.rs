@@ -2,4 +2,5 @@
 //! shaders and the renderer it judges (it uses only the scene model's plain data).
 
 pub mod blinn_phong;
+pub mod ewa;
 pub mod raycast;

@@ -115,7 +115,8 @@ impl GpuScene {
             (x, y) => x.cmp(&y),
         });
         let ranges: Vec<DrawRange> = order.into_iter().map(|i| ranges[i]).collect();
-        let mut materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::new).collect();
+        let mut materials: Vec<GpuMaterial> =
+            scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
         let light_count = lights.len() as u32;
         // Storage buffers cannot be empty: pad with one unused element.

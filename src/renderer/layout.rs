@@ -1,7 +1,8 @@
 //! Host mirrors of the GLSL structs in shaders/include/bindings.glsl. Every field is a vec4 or
 //! mat4 so that std140 and std430 agree with #[repr(C)]; the asserts below keep it that way.
 
-use crate::scene::{AlphaMode, Light, LightKind, Material, TextureRef};
+use crate::scene::texture::Wrap;
+use crate::scene::{AlphaMode, Light, LightKind, Material, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::mem::{offset_of, size_of};
@@ -156,8 +157,18 @@ impl GpuBlinnPhong {
     }
 }
 
+fn wrap_code(w: Wrap) -> u32 {
+    // EWA_WRAP_* in shaders/include/ewa.glsl.
+    match w {
+        Wrap::Repeat => 0,
+        Wrap::MirroredRepeat => 1,
+        Wrap::ClampToEdge => 2,
+    }
+}
+
 impl GpuTextureSlot {
-    pub fn new(slot: Option<&TextureRef>) -> GpuTextureSlot {
+    /// `textures` gives the wrap modes, which the EWA filter applies itself.
+    pub fn new(slot: Option<&TextureRef>, textures: &[Texture]) -> GpuTextureSlot {
         match slot {
             None => GpuTextureSlot {
                 index_uv: [NO_TEXTURE, 0, 0, 0],
@@ -167,8 +178,14 @@ impl GpuTextureSlot {
             Some(t) => {
                 // Rows of the 3x3 UV transform (glam stores columns).
                 let m = t.transform;
+                let sampler = textures.get(t.texture).map(|t| t.sampler).unwrap_or_default();
                 GpuTextureSlot {
-                    index_uv: [t.texture as u32, t.texcoord.min(1), 0, 0],
+                    index_uv: [
+                        t.texture as u32,
+                        t.texcoord.min(1),
+                        wrap_code(sampler.wrap_s),
+                        wrap_code(sampler.wrap_t),
+                    ],
                     row0: [m.x_axis.x, m.y_axis.x, m.z_axis.x, 0.0],
                     row1: [m.x_axis.y, m.y_axis.y, m.z_axis.y, 0.0],
                 }
@@ -178,7 +195,7 @@ impl GpuTextureSlot {
 }
 
 impl GpuMaterial {
-    pub fn new(m: &Material) -> GpuMaterial {
+    pub fn new(m: &Material, textures: &[Texture]) -> GpuMaterial {
         let (model, metallic, roughness, mr_texture) = match &m.metal_rough {
             Some(mr) => (MODEL_METAL_ROUGH, mr.metallic, mr.roughness, mr.texture.as_ref()),
             None => (MODEL_EXPLICIT, 0.0, 1.0, None),
@@ -194,11 +211,11 @@ impl GpuMaterial {
             emissive_normal_scale: v4(m.emissive, m.normal_scale),
             params: [metallic, roughness, m.occlusion_strength, cutoff],
             flags: [model, alpha, u32::from(m.double_sided), 0],
-            base_color_tex: GpuTextureSlot::new(m.base_color_texture.as_ref()),
-            metal_rough_tex: GpuTextureSlot::new(mr_texture),
-            normal_tex: GpuTextureSlot::new(m.normal_texture.as_ref()),
-            occlusion_tex: GpuTextureSlot::new(m.occlusion_texture.as_ref()),
-            emissive_tex: GpuTextureSlot::new(m.emissive_texture.as_ref()),
+            base_color_tex: GpuTextureSlot::new(m.base_color_texture.as_ref(), textures),
+            metal_rough_tex: GpuTextureSlot::new(mr_texture, textures),
+            normal_tex: GpuTextureSlot::new(m.normal_texture.as_ref(), textures),
+            occlusion_tex: GpuTextureSlot::new(m.occlusion_texture.as_ref(), textures),
+            emissive_tex: GpuTextureSlot::new(m.emissive_texture.as_ref(), textures),
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::passes::forward::ForwardPass;
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
-use crate::settings::{Settings, TargetFormat};
+use crate::settings::{FilterOverride, Settings, TargetFormat};
 use ash::vk;
 use gpu_scene::{GpuScene, UploadParams};
 use std::time::Instant;
@@ -92,9 +92,15 @@ impl Renderer {
         let mut passes: Vec<Box<dyn Pass>> = Vec::new();
         for planned in &plan.passes {
             match planned.kind {
-                PassKind::Forward => {
-                    passes.push(Box::new(ForwardPass::new(ctx, settings.shading, &gpu_scene, format, color.extent())?))
-                }
+                PassKind::Forward => passes.push(Box::new(ForwardPass::new(
+                    ctx,
+                    settings.shading,
+                    settings.debug,
+                    settings.filter == Some(FilterOverride::Ewa),
+                    &gpu_scene,
+                    format,
+                    color.extent(),
+                )?)),
             }
         }
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;

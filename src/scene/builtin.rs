@@ -1,14 +1,16 @@
 //! Built-in scenes, generated in code so that no file is needed at run time.
 
 use super::shapes::{ground_plane, uv_sphere};
+use super::texture::{ImageData, SamplerDesc, Texture, TextureRef};
 use super::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
 use crate::error::{Error, Result};
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 /// Name and one-line description of every built-in scene.
 pub const BUILTINS: &[(&str, &str)] = &[
     ("default", "five spheres of rising shininess on a ground plane under a warm and a cool light"),
     ("sphere", "one finely tessellated unit sphere and one point light, for analytic tests"),
+    ("checkerboard", "a checkered plane receding to the horizon: the moire picture of texture filtering"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -16,6 +18,7 @@ pub fn load(name: &str) -> Result<Scene> {
     match name {
         "default" => Ok(default_scene()),
         "sphere" => Ok(sphere_scene()),
+        "checkerboard" => Ok(checkerboard_scene()),
         _ => Err(Error::Usage(format!(
             "unknown built-in scene 'builtin:{name}'; available: {}",
             BUILTINS.iter().map(|(n, _)| format!("builtin:{n}")).collect::<Vec<_>>().join(", ")
@@ -125,6 +128,70 @@ pub fn sphere_scene() -> Scene {
         orthographic: None,
         aspect_ratio: None,
     });
+    scene
+}
+
+/// Texels per checker square and squares per texture side of builtin:checkerboard.
+pub const CHECKER_SQUARE: u32 = 8;
+pub const CHECKER_SQUARES: u32 = 64;
+/// Texture repeats across the plane (so 64 * 64 = 4096 squares per side).
+pub const CHECKER_REPEATS: f32 = 64.0;
+
+/// A black-and-white checker texture, sRGB.
+fn checker_image() -> ImageData {
+    let side = CHECKER_SQUARE * CHECKER_SQUARES;
+    let mut rgba8 = Vec::with_capacity((side * side * 4) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let white = (x / CHECKER_SQUARE + y / CHECKER_SQUARE) % 2 == 0;
+            let v = if white { 235 } else { 20 };
+            rgba8.extend([v, v, v, 255]);
+        }
+    }
+    ImageData { name: "checker".into(), width: side, height: side, rgba8 }
+}
+
+/// The notes' moire picture: a plane textured with a fine checker, seen at a grazing angle
+/// so that the squares shrink toward the horizon far below a pixel. Lit straight from above
+/// with no ambient, so that a pixel's value is exactly the filtered texture.
+pub fn checkerboard_scene() -> Scene {
+    let mut scene = Scene { name: "builtin:checkerboard".into(), ambient: Vec3::ZERO, ..Default::default() };
+    let half = 500.0;
+    let plane = Mesh {
+        name: "checkered plane".into(),
+        positions: vec![
+            Vec3::new(-half, 0.0, half),
+            Vec3::new(half, 0.0, half),
+            Vec3::new(half, 0.0, -half),
+            Vec3::new(-half, 0.0, -half),
+        ],
+        normals: vec![Vec3::Y; 4],
+        uv0: vec![
+            Vec2::new(0.0, CHECKER_REPEATS),
+            Vec2::new(CHECKER_REPEATS, CHECKER_REPEATS),
+            Vec2::new(CHECKER_REPEATS, 0.0),
+            Vec2::new(0.0, 0.0),
+        ],
+        indices: vec![0, 1, 2, 0, 2, 3],
+        ..Mesh::default()
+    };
+    let mesh = add_mesh(&mut scene, plane);
+    scene.images.push(checker_image());
+    scene.textures.push(Texture { name: "checker".into(), image: 0, srgb: true, sampler: SamplerDesc::default() });
+    let material = Material {
+        base_color_texture: Some(TextureRef::new(0, 0)),
+        ..Material::blinn_phong("checker", Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0)
+    };
+    let m = add_material(&mut scene, material);
+    scene.instances.push(MeshInstance { mesh, material: m, transform: Mat4::IDENTITY });
+    scene.lights.push(Light {
+        name: "overhead".into(),
+        kind: LightKind::Directional { direction: -Vec3::Y },
+        color: Vec3::ONE,
+        intensity: 1.0,
+        range: None,
+    });
+    scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 0.0, -6.0), 60.0, 0.05));
     scene
 }
 

@@ -1,0 +1,207 @@
+//! Runs shaders/ewa_cases.comp: the EWA filter of shaders/include/ewa.glsl (the code behind
+//! `--filter ewa`), one lookup per case, against one texture uploaded with its full mip chain
+//! exactly as the renderer uploads textures (linear UNORM, levels by GPU blits).
+
+use crate::error::{Error, Result};
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
+use crate::gpu::image::mip_count;
+use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::sampler::Sampler;
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::texture::{upload_textures, TextureUpload};
+use crate::gpu::{Buffer, Context};
+use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
+use crate::shaders;
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec2, Vec4};
+use gpu_allocator::MemoryLocation;
+
+/// One lookup: uv, ddx, ddy in normalized texture coordinates, the wrap modes of s and t.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct EwaCase {
+    pub uv: [f32; 2],
+    pub ddx: [f32; 2],
+    pub ddy: [f32; 2],
+    /// 0 repeat, 1 mirrored repeat, 2 clamp to edge (`wrap_code`).
+    pub wrap: [u32; 2],
+}
+
+const _: () = assert!(size_of::<EwaCase>() == 32);
+
+/// The shader's code for a wrap mode.
+pub fn wrap_code(w: Wrap) -> u32 {
+    match w {
+        Wrap::Repeat => 0,
+        Wrap::MirroredRepeat => 1,
+        Wrap::ClampToEdge => 2,
+    }
+}
+
+impl EwaCase {
+    pub fn new(uv: Vec2, ddx: Vec2, ddy: Vec2, wrap: [Wrap; 2]) -> EwaCase {
+        EwaCase { uv: uv.into(), ddx: ddx.into(), ddy: ddy.into(), wrap: [wrap_code(wrap[0]), wrap_code(wrap[1])] }
+    }
+}
+
+/// What one lookup returned, with what it did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EwaResult {
+    pub color: Vec4,
+    /// texelFetch calls made (at most MAX_EWA_TAPS).
+    pub taps: u32,
+    /// The finer of the two levels blended (the last level when only the 1x1 level was read).
+    pub level: u32,
+    /// The level position: floor is `level`, fract the weight of the next coarser level.
+    pub lod: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct GpuResult {
+    color: [f32; 4],
+    info: [u32; 2],
+    lod: f32,
+    pad: f32,
+}
+
+const _: () = assert!(size_of::<GpuResult>() == 32);
+
+const WORKGROUP: u32 = 64;
+
+/// The filtered colour of each case as the GPU computes it.
+pub fn evaluate(ctx: &Context, image: &ImageData, cases: &[EwaCase]) -> Result<Vec<Vec4>> {
+    Ok(evaluate_detailed(ctx, image, cases)?.into_iter().map(|r| r.color).collect())
+}
+
+/// As `evaluate`, with the tap count and the level of each lookup.
+pub fn evaluate_detailed(ctx: &Context, image: &ImageData, cases: &[EwaCase]) -> Result<Vec<EwaResult>> {
+    run(ctx, image, cases, Mode::Filter)
+}
+
+/// One mip level as the GPU stored it: RGBA in [0, 1], row-major from the top-left.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredLevel {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<Vec4>,
+}
+
+/// Every level of `image` after the same upload `evaluate` does, read back texel by texel
+/// with texelFetch: the exact data the filter sees (the levels come from the driver's blits).
+pub fn stored_levels(ctx: &Context, image: &ImageData) -> Result<Vec<StoredLevel>> {
+    let sizes: Vec<(u32, u32)> = (0..mip_count(image.width, image.height))
+        .map(|k| ((image.width >> k).max(1), (image.height >> k).max(1)))
+        .collect();
+    let mut cases = Vec::new();
+    for (k, &(w, h)) in sizes.iter().enumerate() {
+        for y in 0..h {
+            for x in 0..w {
+                let texel = [x as f32 + 0.5, y as f32 + 0.5];
+                cases.push(EwaCase { uv: texel, ddx: [0.0; 2], ddy: [0.0; 2], wrap: [k as u32, 0] });
+            }
+        }
+    }
+    let mut texels = run(ctx, image, &cases, Mode::Fetch)?.into_iter().map(|r| r.color);
+    Ok(sizes
+        .iter()
+        .map(|&(width, height)| StoredLevel {
+            width,
+            height,
+            texels: texels.by_ref().take((width * height) as usize).collect(),
+        })
+        .collect())
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    Filter = 0,
+    Fetch = 1,
+}
+
+fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Result<Vec<EwaResult>> {
+    if cases.is_empty() {
+        return Ok(Vec::new());
+    }
+    let textures = upload_textures(
+        ctx,
+        &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
+    )?;
+    let texture = &textures[0];
+    if texture.mip_levels() != mip_count(image.width, image.height) {
+        return Err(Error::Unsupported(format!(
+            "the EWA kernel needs a full mip chain; {} has {} of {} levels (no linear blits for RGBA8?)",
+            image.name,
+            texture.mip_levels(),
+            mip_count(image.width, image.height)
+        )));
+    }
+    // The kernel reads texels with texelFetch; the sampler's filter and wrap are unused.
+    let sampler = Sampler::new(
+        ctx,
+        "ewa cases sampler",
+        &SamplerDesc {
+            wrap_s: Wrap::ClampToEdge,
+            wrap_t: Wrap::ClampToEdge,
+            mag: Filter::Nearest,
+            min: Filter::Nearest,
+            mipmap: Some(Filter::Nearest),
+            max_anisotropy: 1,
+        },
+    )?;
+    let input = Buffer::upload(ctx, "ewa cases", bytemuck::cast_slice(cases), vk::BufferUsageFlags::STORAGE_BUFFER)?;
+    let output = Buffer::new(
+        ctx,
+        "ewa results",
+        (cases.len() * size_of::<GpuResult>()) as u64,
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        MemoryLocation::GpuToCpu,
+    )?;
+    let stage = vk::ShaderStageFlags::COMPUTE;
+    let ssbo = vk::DescriptorType::STORAGE_BUFFER;
+    let set = DescriptorSet::new(
+        ctx,
+        "ewa cases",
+        &[
+            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
+            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
+        ],
+        &[SampledImagesBinding { binding: 2, stages: stage, images: vec![(texture.view(), sampler.raw)] }],
+    )?;
+    let layout = PipelineLayout::new(ctx, "ewa cases layout", &[set.layout], 16)?;
+    let module = ShaderModule::new(ctx, "ewa_cases.comp", shaders::EWA_CASES_COMP)?;
+    let pipeline = Pipeline::compute(ctx, "ewa cases", &module, &layout, &Specialization::new(&[]))?;
+    let count = cases.len() as u32;
+    // The upload's submission was waited on and left the image in SHADER_READ_ONLY_OPTIMAL, so
+    // the compute reads need no image barrier.
+    ctx.submit_and_wait("ewa cases", |cmd| {
+        let device = ctx.device();
+        let push = [count, mode as u32, 0, 0];
+        let to_host = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
+            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        // SAFETY: every object is alive until the submission completes (it is waited on).
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
+            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
+            device.cmd_push_constants(
+                cmd,
+                layout.raw,
+                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::cast_slice(&push),
+            );
+            device.cmd_dispatch(cmd, count.div_ceil(WORKGROUP), 1, 1);
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+        }
+        Ok(())
+    })?;
+    let results: &[GpuResult] = bytemuck::cast_slice(output.read_bytes()?);
+    Ok(results
+        .iter()
+        .map(|r| EwaResult { color: Vec4::from_array(r.color), taps: r.info[0], level: r.info[1], lod: r.lod })
+        .collect())
+}
