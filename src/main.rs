@@ -41,6 +41,11 @@ enum Command {
         after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
     )]
     Render(Box<RenderArgs>),
+    /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
+    #[command(
+        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
+    )]
+    Study(StudyArgs),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
     #[command(after_help = "Example:\n  blinn info\n  BLINN_DEVICE=llvmpipe blinn info")]
     Info(DeviceArgs),
@@ -134,6 +139,33 @@ enum ShadingArg {
     Phong,
 }
 
+#[derive(Args)]
+struct StudyArgs {
+    /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
+    /// shading (flat/Gouraud/Phong against tessellation), or all.
+    #[arg(value_enum)]
+    which: StudyKind,
+    /// Folder for the tables and plots (created if missing).
+    #[arg(short, long, default_value = "study")]
+    output: PathBuf,
+    #[arg(long, default_value_t = 320)]
+    width: u32,
+    #[arg(long, default_value_t = 180)]
+    height: u32,
+    /// The glTF scene of the filtering study.
+    #[arg(long, default_value = "assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf")]
+    gltf: PathBuf,
+    #[command(flatten)]
+    device: DeviceArgs,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum StudyKind {
+    Filtering,
+    Shading,
+    All,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum DebugArg {
     MipLevel,
@@ -176,6 +208,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(*args),
         Command::Info(args) => info(args),
+        Command::Study(args) => study(args),
     };
     match result {
         Ok(code) => code,
@@ -386,6 +419,42 @@ fn validation_verdict<T>(ctx: Context, owner_of_gpu_objects: T) -> ExitCode {
         }
         _ => ExitCode::SUCCESS,
     }
+}
+
+fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
+    use blinn::study::{self, report};
+    let settings = Settings { width: args.width, height: args.height, ..Settings::default() };
+    settings.validate()?;
+    report::ensure_folder(&args.output)?;
+    let gltf_scene = if matches!(args.which, StudyKind::Filtering | StudyKind::All) {
+        if !args.gltf.exists() {
+            return Err(blinn::Error::bad_input(&args.gltf, "no such file (give another with --gltf)").into());
+        }
+        Some(gltf::load(&args.gltf, &LoadOptions::default())?.scene)
+    } else {
+        None
+    };
+    let ctx = Context::new(&context_options(&args.device))?;
+    let machine = study::machine_description(ctx.info());
+    let mut written = Vec::new();
+    if let Some(gltf_scene) = &gltf_scene {
+        let stem = args.gltf.file_stem().map_or("gltf".into(), |s| s.to_string_lossy().to_lowercase());
+        for (name, scene) in [("checkerboard", builtin::checkerboard_scene()), (stem.as_str(), gltf_scene.clone())] {
+            let table = study::filtering::study_scene(&ctx, name, &scene, args.width, args.height)?;
+            say!("{}", report::to_markdown(&table, &machine));
+            let stem = format!("filtering-{name}");
+            written.extend(report::write_all(&args.output, &stem, &table, &study::filtering::plot(name), &machine)?);
+        }
+    }
+    if matches!(args.which, StudyKind::Shading | StudyKind::All) {
+        let table = study::shading::study(&ctx, args.width, args.height)?;
+        say!("{}", report::to_markdown(&table, &machine));
+        written.extend(report::write_all(&args.output, "shading", &table, &study::shading::plot(), &machine)?);
+    }
+    for path in &written {
+        say!("wrote {}", path.display());
+    }
+    Ok(validation_verdict(ctx, ()))
 }
 
 fn ms(start: Instant) -> f64 {

@@ -13,6 +13,8 @@ layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
 layout(constant_id = 2) const bool TEXTURED = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
 layout(constant_id = 4) const bool EWA = false;
+// --filter anisoN: the device's anisotropic filtering.
+layout(constant_id = 5) const bool ANISO = false;
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 
 // Both UV sets at this pixel with their screen-space derivatives. The derivatives are taken
@@ -30,6 +32,18 @@ Uvs uvs_at(vec4 uv) {
     return TEXTURED ? Uvs(uv, dFdx(uv), dFdy(uv)) : Uvs(uv, vec4(0.0), vec4(0.0));
 }
 
+// A footprint longer than one whole texture per pixel is clamped to that length: beyond it
+// every filter should return the texture's mean, and lavapipe's anisotropic filter returned
+// wrong colours (up to 55 steps off on a constant texture) for far larger gradients. NaN and
+// Inf become one whole texture too.
+vec2 clamp_footprint(vec2 g) {
+    float l = length(g);
+    if (!(l < 1e30)) {
+        return vec2(1.0, 0.0);
+    }
+    return l > 1.0 ? g / l : g;
+}
+
 vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
     if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
@@ -42,10 +56,22 @@ vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
     // uv' = A * uv + t with A the 2x2 part of the KHR_texture_transform matrix.
     mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
     vec2 t = vec2(s.row0.z, s.row1.z);
-    if (EWA) {
-        return ewa_sample(textures[s.index_uv.x], a * uv + t, a * ddx, a * ddy, s.index_uv.zw);
+    vec2 gx = clamp_footprint(a * ddx);
+    vec2 gy = clamp_footprint(a * ddy);
+    // With anisotropic filtering, a pixel covering a whole texture (or with NaN or Inf
+    // gradients) reads the 1x1 level, the texture's mean, with texelFetch: lavapipe's
+    // anisotropic filter returned up to 1.6 times a constant texture's value there and took
+    // minutes, with textureLod too. Tested before clamping, which leaves lengths a rounding
+    // short of 1.
+    vec2 rx = a * ddx;
+    vec2 ry = a * ddy;
+    if (ANISO && !(max(dot(rx, rx), dot(ry, ry)) < 1.0)) {
+        return texelFetch(textures[s.index_uv.x], ivec2(0), textureQueryLevels(textures[s.index_uv.x]) - 1);
     }
-    return textureGrad(textures[s.index_uv.x], a * uv + t, a * ddx, a * ddy);
+    if (EWA) {
+        return ewa_sample(textures[s.index_uv.x], a * uv + t, gx, gy, s.index_uv.zw);
+    }
+    return textureGrad(textures[s.index_uv.x], a * uv + t, gx, gy);
 }
 
 struct Surface {

@@ -9,7 +9,7 @@ use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
 use crate::renderer::layout::PushConstants;
-use crate::settings::{DebugView, Shading};
+use crate::settings::{DebugView, FilterOverride, Shading};
 use crate::shaders;
 use ash::vk;
 
@@ -32,7 +32,7 @@ impl ForwardPass {
         ctx: &Context,
         shading: Shading,
         debug: DebugView,
-        ewa: bool,
+        filter: Option<FilterOverride>,
         scene: &GpuScene,
         color_format: vk::Format,
         extent: vk::Extent2D,
@@ -46,7 +46,8 @@ impl ForwardPass {
             scene.texture_count,
             u32::from(scene.textured),
             debug.shader_id(),
-            u32::from(ewa),
+            u32::from(filter == Some(FilterOverride::Ewa)),
+            u32::from(matches!(filter, Some(FilterOverride::Anisotropic(_)))),
         ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(

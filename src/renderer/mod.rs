@@ -14,7 +14,7 @@ use crate::passes::forward::ForwardPass;
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
-use crate::settings::{FilterOverride, Settings, TargetFormat};
+use crate::settings::{Settings, TargetFormat};
 use ash::vk;
 use gpu_scene::{GpuScene, UploadParams};
 use std::time::Instant;
@@ -96,7 +96,7 @@ impl Renderer {
                     ctx,
                     settings.shading,
                     settings.debug,
-                    settings.filter == Some(FilterOverride::Ewa),
+                    settings.filter,
                     &gpu_scene,
                     format,
                     color.extent(),

@@ -3,8 +3,11 @@
 //! FLIP); [`report`] writes a study's table as Markdown, CSV and JSON and its scatter plot as
 //! SVG and PNG; [`machine_description`] names the GPU and CPU the numbers were measured on.
 
+pub mod filtering;
 pub mod metrics;
 pub mod report;
+pub mod shading;
+pub mod timing;
 
 use crate::gpu::DeviceInfo;
 

@@ -1,0 +1,69 @@
+//! `blinn study filtering`: every filter mode on builtin:checkerboard and on a glTF scene,
+//! GPU time per frame against the error from the notes' ground truth, a 512-sample render
+//! with bilinear magnification (`--spp 512 --filter bilinear`).
+
+use super::report::{Column, PlotSpec, Row, Table};
+use super::{metrics, timing};
+use crate::error::Result;
+use crate::gpu::Context;
+use crate::renderer::Renderer;
+use crate::scene::Scene;
+use crate::settings::{FilterOverride, Settings};
+
+pub const REFERENCE_SPP: u32 = 512;
+
+/// The filters of the study, in the notes' order.
+pub const FILTERS: [(&str, FilterOverride); 8] = [
+    ("nearest", FilterOverride::Nearest),
+    ("bilinear", FilterOverride::Bilinear),
+    ("trilinear", FilterOverride::Trilinear),
+    ("aniso2", FilterOverride::Anisotropic(2)),
+    ("aniso4", FilterOverride::Anisotropic(4)),
+    ("aniso8", FilterOverride::Anisotropic(8)),
+    ("aniso16", FilterOverride::Anisotropic(16)),
+    ("ewa", FilterOverride::Ewa),
+];
+
+/// One scene's table: a row per filter with GPU time, RMSE, PSNR and mean FLIP.
+pub fn study_scene(ctx: &Context, name: &str, scene: &Scene, width: u32, height: u32) -> Result<Table> {
+    let base = Settings { width, height, ..Settings::default() };
+    timing::progress(&format!("{name}: reference, {REFERENCE_SPP} samples per pixel"));
+    let reference_settings = Settings { spp: REFERENCE_SPP, filter: Some(FilterOverride::Bilinear), ..base.clone() };
+    let reference = Renderer::new(ctx, scene, &reference_settings)?.render()?.rgba;
+    let mut rows = Vec::new();
+    for (label, filter) in FILTERS {
+        let settings = Settings { filter: Some(filter), ..base.clone() };
+        let mut renderer = Renderer::new(ctx, scene, &settings)?;
+        let (frame, gpu_ms) = timing::median_gpu_ms(&mut renderer, &format!("{name}: {label}"))?;
+        rows.push(Row {
+            label: label.to_string(),
+            values: vec![
+                gpu_ms,
+                metrics::flip_mean(&frame.rgba, &reference, width, height)?,
+                metrics::rmse(&frame.rgba, &reference)?,
+                metrics::psnr(&frame.rgba, &reference)?,
+            ],
+        });
+    }
+    timing::progress_done();
+    Ok(Table {
+        title: format!("Texture filtering on {name} at {width}x{height}, against {REFERENCE_SPP} spp bilinear"),
+        columns: vec![
+            Column { name: "GPU time".into(), unit: "ms".into() },
+            Column { name: "FLIP mean".into(), unit: String::new() },
+            Column { name: "RMSE".into(), unit: "linear".into() },
+            Column { name: "PSNR".into(), unit: "dB".into() },
+        ],
+        rows,
+    })
+}
+
+pub fn plot(name: &str) -> PlotSpec {
+    PlotSpec {
+        x_column: 0,
+        y_column: 1,
+        log_x: true,
+        log_y: false,
+        title: format!("{name}: FLIP error against GPU time per frame"),
+    }
+}

@@ -1,0 +1,43 @@
+//! GPU time of one frame, measured the way every study does it: warm-up frames first (the
+//! first use of a pipeline includes LLVM compilation on lavapipe), then the median of many
+//! frames' timestamp sums.
+
+use crate::error::Result;
+use crate::renderer::{Frame, Renderer};
+use std::io::{IsTerminal, Write};
+
+pub const WARMUP_FRAMES: usize = 3;
+pub const TIMED_FRAMES: usize = 20;
+
+/// Renders warm-up and timed frames; returns the last frame and the median GPU milliseconds
+/// (sum over passes, from timestamps). `label` is shown in the progress line.
+pub fn median_gpu_ms(renderer: &mut Renderer, label: &str) -> Result<(Frame, f64)> {
+    let mut times = Vec::with_capacity(TIMED_FRAMES);
+    let mut last = None;
+    for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
+        progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
+        let frame = renderer.render()?;
+        if i >= WARMUP_FRAMES {
+            times.push(frame.pass_gpu_ms.iter().map(|(_, ms)| ms).sum::<f64>());
+        }
+        last = Some(frame);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((last.expect("at least one frame"), times[times.len() / 2]))
+}
+
+/// One progress line on stderr, rewritten in place on a terminal.
+pub fn progress(text: &str) {
+    let mut err = std::io::stderr();
+    if err.is_terminal() {
+        let _ = write!(err, "\r\x1b[2K{text}");
+        let _ = err.flush();
+    }
+}
+
+/// Ends the progress line.
+pub fn progress_done() {
+    if std::io::stderr().is_terminal() {
+        eprintln!();
+    }
+}
