@@ -5,9 +5,7 @@
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::mip_count;
-use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::sampler::Sampler;
-use crate::gpu::shader::ShaderModule;
 use crate::gpu::texture::{upload_textures, TextureUpload};
 use crate::gpu::{Buffer, Context};
 use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
@@ -67,8 +65,6 @@ struct GpuResult {
 }
 
 const _: () = assert!(size_of::<GpuResult>() == 32);
-
-const WORKGROUP: u32 = 64;
 
 /// The filtered colour of each case as the GPU computes it.
 pub fn evaluate(ctx: &Context, image: &ImageData, cases: &[EwaCase]) -> Result<Vec<Vec4>> {
@@ -169,36 +165,10 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         ],
         &[SampledImagesBinding { binding: 2, stages: stage, images: vec![(texture.view(), sampler.raw)] }],
     )?;
-    let layout = PipelineLayout::new(ctx, "ewa cases layout", &[set.layout], 16)?;
-    let module = ShaderModule::new(ctx, "ewa_cases.comp", shaders::EWA_CASES_COMP)?;
-    let pipeline = Pipeline::compute(ctx, "ewa cases", &module, &layout, &Specialization::new(&[]))?;
-    let count = cases.len() as u32;
     // The upload's submission was waited on and left the image in SHADER_READ_ONLY_OPTIMAL, so
     // the compute reads need no image barrier.
-    ctx.submit_and_wait("ewa cases", |cmd| {
-        let device = ctx.device();
-        let push = [count, mode as u32, 0, 0];
-        let to_host = [vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
-            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
-        // SAFETY: every object is alive until the submission completes (it is waited on).
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
-            device.cmd_push_constants(
-                cmd,
-                layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(&push),
-            );
-            device.cmd_dispatch(cmd, count.div_ceil(WORKGROUP), 1, 1);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
-        }
-        Ok(())
-    })?;
+    let count = cases.len() as u32;
+    super::dispatch_cases(ctx, "ewa cases", shaders::EWA_CASES_COMP, &set, [count, mode as u32, 0, 0])?;
     let results: &[GpuResult] = bytemuck::cast_slice(output.read_bytes()?);
     Ok(results
         .iter()

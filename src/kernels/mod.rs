@@ -3,3 +3,45 @@
 
 pub mod ewa;
 pub mod shading_cases;
+
+use crate::error::Result;
+use crate::gpu::descriptors::DescriptorSet;
+use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::Context;
+use ash::vk;
+
+/// Workgroup size of every case kernel (`local_size_x` in their shaders).
+const WORKGROUP: u32 = 64;
+
+/// Runs compute shader `spirv` over `count` cases with descriptor set `set` and the push
+/// constants `push` (x is the count by convention), then makes its storage writes visible to
+/// the host; returns when the GPU is done.
+fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, push: [u32; 4]) -> Result<()> {
+    let layout = PipelineLayout::new(ctx, &format!("{name} layout"), &[set.layout], 16)?;
+    let module = ShaderModule::new(ctx, name, spirv)?;
+    let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::new(&[]))?;
+    ctx.submit_and_wait(name, |cmd| {
+        let device = ctx.device();
+        let to_host = [vk::MemoryBarrier2::default()
+            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
+            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        // SAFETY: every object is alive until the submission completes (it is waited on).
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
+            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
+            device.cmd_push_constants(
+                cmd,
+                layout.raw,
+                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::cast_slice(&push),
+            );
+            device.cmd_dispatch(cmd, push[0].div_ceil(WORKGROUP), 1, 1);
+            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+        }
+        Ok(())
+    })
+}

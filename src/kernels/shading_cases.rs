@@ -3,8 +3,6 @@
 
 use crate::error::Result;
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
-use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
-use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Buffer, Context};
 use crate::renderer::layout::{GpuBlinnPhong, GpuLight};
 use crate::scene::{Light, Material};
@@ -39,8 +37,6 @@ impl ShadingCase {
     }
 }
 
-const WORKGROUP: u32 = 64;
-
 /// The diffuse + specular term of each case as the GPU computes it.
 pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
     if cases.is_empty() {
@@ -66,34 +62,8 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         ],
         &[],
     )?;
-    let layout = PipelineLayout::new(ctx, "shading cases layout", &[set.layout], 16)?;
-    let module = ShaderModule::new(ctx, "shading_cases.comp", shaders::SHADING_CASES_COMP)?;
-    let pipeline = Pipeline::compute(ctx, "shading cases", &module, &layout, &Specialization::new(&[]))?;
     let count = cases.len() as u32;
-    ctx.submit_and_wait("shading cases", |cmd| {
-        let device = ctx.device();
-        let push = [count, 0, 0, 0];
-        let to_host = [vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
-            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
-        // SAFETY: every object is alive until the submission completes (it is waited on).
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
-            device.cmd_push_constants(
-                cmd,
-                layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(&push),
-            );
-            device.cmd_dispatch(cmd, count.div_ceil(WORKGROUP), 1, 1);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
-        }
-        Ok(())
-    })?;
+    super::dispatch_cases(ctx, "shading cases", shaders::SHADING_CASES_COMP, &set, [count, 0, 0, 0])?;
     let floats: &[f32] = bytemuck::cast_slice(output.read_bytes()?);
     Ok(floats.chunks_exact(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
 }
