@@ -425,7 +425,6 @@ fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
     use blinn::study::{self, report};
     let settings = Settings { width: args.width, height: args.height, ..Settings::default() };
     settings.validate()?;
-    report::ensure_folder(&args.output)?;
     let gltf_scene = if matches!(args.which, StudyKind::Filtering | StudyKind::All) {
         if !args.gltf.exists() {
             return Err(blinn::Error::bad_input(&args.gltf, "no such file (give another with --gltf)").into());
@@ -434,6 +433,8 @@ fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
     } else {
         None
     };
+    // After the inputs are checked, so that a bad --gltf creates no folder.
+    report::ensure_folder(&args.output)?;
     let ctx = Context::new(&context_options(&args.device))?;
     let machine = study::machine_description(ctx.info());
     let mut written = Vec::new();

@@ -69,6 +69,12 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "builtin:sphere", "--scene", "0", "-o", out_png], "--scene"),
         (&["render", BOX, "--filter", "blurry", "-o", out_png], "--filter"),
         (&["render", BOX, "--normals", "magic", "-o", out_png], "magic"),
+        (&["render", "--spp", "0", "-o", out_png], "--spp"),
+        (&["render", "--spp", "5000", "-o", out_png], "--spp"),
+        (&["render", "--debug", "wireframe", "-o", out_png], "wireframe"),
+        (&["study", "filtering", "--gltf", "/no/such/scene.gltf", "-o", out_png], "no such file"),
+        (&["study", "shading", "-o", BOX], "not a folder"),
+        (&["study", "shading", "--width", "0"], "--width"),
     ];
     for (args, needle) in cases {
         let out = blinn(args);

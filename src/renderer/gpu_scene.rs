@@ -294,6 +294,9 @@ impl GpuScene {
 
     /// Bytes of device memory the textures use, and what their base levels alone would need.
     pub fn texture_memory(&self) -> (u64, u64) {
+        if !self.textured {
+            return (0, 0); // only the white placeholder texel
+        }
         let with_mips = self.textures.iter().map(|t| t.memory_size()).sum();
         let base = self.textures.iter().map(|t| u64::from(t.extent().width) * u64::from(t.extent().height) * 4).sum();
         (with_mips, base)
