@@ -7,7 +7,7 @@ use blinn::renderer::Renderer;
 use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
-use blinn::settings::{DebugView, FilterOverride, Settings, Shading, TargetFormat, Tonemap};
+use blinn::settings::{DebugView, FilterOverride, MipGeneration, Settings, Shading, TargetFormat, Tonemap};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -83,6 +83,10 @@ struct RenderArgs {
     /// averaged in float32; `--spp 512 --filter bilinear` is the texture-filtering reference.
     #[arg(long, value_name = "N", default_value_t = 1)]
     spp: u32,
+    /// How mip chains are built: blit (linear blits on the GPU; the CPU where a format
+    /// cannot be blitted) or cpu (a box filter in linear light, for every texture).
+    #[arg(long, value_enum, default_value_t = MipsArg::Blit)]
+    mips: MipsArg,
     /// Show one quantity instead of the shading.
     #[arg(long, value_enum, value_name = "VIEW")]
     debug: Option<DebugArg>,
@@ -172,6 +176,12 @@ enum DebugArg {
     Uv,
     Normals,
     Barycentric,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MipsArg {
+    Blit,
+    Cpu,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -283,6 +293,10 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         height,
         filter: args.filter.as_deref().map(FilterOverride::parse).transpose()?,
         spp: args.spp,
+        mips: match args.mips {
+            MipsArg::Blit => MipGeneration::Blit,
+            MipsArg::Cpu => MipGeneration::Cpu,
+        },
         debug: match args.debug {
             None => DebugView::None,
             Some(DebugArg::MipLevel) => DebugView::MipLevel,

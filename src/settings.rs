@@ -57,6 +57,16 @@ pub enum TargetFormat {
     Rgba32F,
 }
 
+/// `--mips`: how mip chains below a texture's base level are built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MipGeneration {
+    /// Linear blits on the GPU, or the CPU where the format cannot be blitted linearly.
+    #[default]
+    Blit,
+    /// A box filter on the CPU (in linear light for sRGB), for every texture.
+    Cpu,
+}
+
 /// `--debug`: shows one quantity instead of the shading.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DebugView {
@@ -150,6 +160,7 @@ pub struct Settings {
     /// Samples per pixel (jittered, averaged in f32); 1 for none.
     pub spp: u32,
     pub debug: DebugView,
+    pub mips: MipGeneration,
 }
 
 impl Default for Settings {
@@ -166,6 +177,7 @@ impl Default for Settings {
             filter: None,
             spp: 1,
             debug: DebugView::None,
+            mips: MipGeneration::Blit,
         }
     }
 }

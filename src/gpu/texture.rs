@@ -1,13 +1,17 @@
 //! Texture upload: RGBA8 pixels into a sampled image, with the mip chain generated on the GPU
 //! by successive linear blits (each level filtered from the one above; sRGB images are
-//! filtered in linear space, as vkCmdBlitImage does for sRGB formats).
+//! filtered in linear space, as vkCmdBlitImage does for sRGB formats). Where the format
+//! cannot be blitted with linear filtering, or when asked to, the chain is built on the CPU
+//! (`scene::mips`) and every level is copied from the staging buffer instead.
 
 use super::barriers::ImageUse;
 use super::buffer::Buffer;
 use super::context::Context;
 use super::image::{mip_count, Image, ImageDesc};
 use crate::error::{Error, Result};
+use crate::scene::mips;
 use crate::scene::texture::ImageData;
+use crate::settings::MipGeneration;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
@@ -27,8 +31,21 @@ pub fn format_for(srgb: bool) -> vk::Format {
     }
 }
 
+/// Where an image's levels below the base come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MipSource {
+    /// One level only.
+    None,
+    /// A chain of linear blits on the GPU.
+    Blit,
+    /// Computed by `scene::mips` and copied with the base level.
+    Cpu,
+}
+
 /// Uploads every texture in one submission and leaves each in SHADER_READ_ONLY_OPTIMAL.
-pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload]) -> Result<Vec<Image>> {
+/// `generation` picks how mip chains are built; the CPU is used regardless where the
+/// format lacks linear blits.
+pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload], generation: MipGeneration) -> Result<Vec<Image>> {
     let mut images = Vec::with_capacity(uploads.len());
     let mut staging = Vec::with_capacity(uploads.len());
     for up in uploads {
@@ -37,7 +54,12 @@ pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload]) -> Result<Vec<I
             return Err(Error::Unsupported(format!("texture {}: {w}x{h} does not match its pixels", up.name)));
         }
         let format = format_for(up.srgb);
-        let mipmapped = up.mipmapped && supports_linear_blit(ctx, format);
+        let source = match (up.mipmapped && mip_count(w, h) > 1, generation) {
+            (false, _) => MipSource::None,
+            (true, MipGeneration::Cpu) => MipSource::Cpu,
+            (true, MipGeneration::Blit) if supports_linear_blit(ctx, format) => MipSource::Blit,
+            (true, MipGeneration::Blit) => MipSource::Cpu,
+        };
         let image = Image::new(
             ctx,
             &ImageDesc {
@@ -48,26 +70,35 @@ pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload]) -> Result<Vec<I
                 usage: vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_DST
                     | vk::ImageUsageFlags::TRANSFER_SRC,
-                mip_levels: if mipmapped { mip_count(w, h) } else { 1 },
+                mip_levels: if source == MipSource::None { 1 } else { mip_count(w, h) },
             },
         )?;
+        let mut bytes = up.data.rgba8.clone();
+        if source == MipSource::Cpu {
+            for level in mips::generate(up.data, up.srgb) {
+                bytes.extend_from_slice(&level.rgba8);
+            }
+        }
         let mut buffer = Buffer::new(
             ctx,
             &format!("{} (staging)", up.name),
-            up.data.rgba8.len() as u64,
+            bytes.len() as u64,
             vk::BufferUsageFlags::TRANSFER_SRC,
             MemoryLocation::CpuToGpu,
         )?;
-        buffer.write_bytes(&up.data.rgba8)?;
+        buffer.write_bytes(&bytes)?;
         images.push(image);
-        staging.push(buffer);
+        staging.push((buffer, source));
     }
     if images.is_empty() {
         return Ok(images);
     }
     ctx.submit_and_wait("texture upload", |cmd| {
-        for (image, buffer) in images.iter().zip(&staging) {
-            record_upload(ctx, cmd, image, buffer);
+        for (image, (buffer, source)) in images.iter().zip(&staging) {
+            match source {
+                MipSource::Blit => record_upload_and_blits(ctx, cmd, image, buffer),
+                MipSource::None | MipSource::Cpu => record_upload_of_every_level(ctx, cmd, image, buffer),
+            }
         }
         Ok(())
     })?;
@@ -116,7 +147,44 @@ fn barrier(ctx: &Context, cmd: vk::CommandBuffer, barriers: &[vk::ImageMemoryBar
     unsafe { ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(barriers)) };
 }
 
-fn record_upload(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, staging: &Buffer) {
+fn level_size(extent: vk::Extent2D, level: u32) -> (u32, u32) {
+    ((extent.width >> level).max(1), (extent.height >> level).max(1))
+}
+
+/// Copies every level from the staging buffer, where they lie one after another (base first).
+fn record_upload_of_every_level(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, staging: &Buffer) {
+    use vk::AccessFlags2 as A;
+    use vk::ImageLayout as L;
+    use vk::PipelineStageFlags2 as S;
+    let levels = image.mip_levels();
+    let transfer_dst = (S::ALL_TRANSFER, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL);
+    let sampled = (S::FRAGMENT_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL);
+    barrier(ctx, cmd, &[level_barrier(image, 0..levels, (S::NONE, A::NONE, L::UNDEFINED), transfer_dst)]);
+    let mut offset = 0u64;
+    let regions: Vec<_> = (0..levels)
+        .map(|level| {
+            let (w, h) = level_size(image.extent(), level);
+            let region = vk::BufferImageCopy::default()
+                .buffer_offset(offset)
+                .image_subresource(
+                    vk::ImageSubresourceLayers::default()
+                        .aspect_mask(vk::ImageAspectFlags::COLOR)
+                        .mip_level(level)
+                        .layer_count(1),
+                )
+                .image_extent(vk::Extent3D { width: w, height: h, depth: 1 });
+            offset += u64::from(w) * u64::from(h) * 4;
+            region
+        })
+        .collect();
+    // SAFETY: the staging buffer holds every level (the caller sized it from the same chain).
+    unsafe {
+        ctx.device().cmd_copy_buffer_to_image(cmd, staging.raw(), image.raw(), L::TRANSFER_DST_OPTIMAL, &regions)
+    };
+    barrier(ctx, cmd, &[level_barrier(image, 0..levels, transfer_dst, sampled)]);
+}
+
+fn record_upload_and_blits(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, staging: &Buffer) {
     use vk::AccessFlags2 as A;
     use vk::ImageLayout as L;
     use vk::PipelineStageFlags2 as S;
@@ -136,9 +204,8 @@ fn record_upload(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, staging: 
         ctx.device().cmd_copy_buffer_to_image(cmd, staging.raw(), image.raw(), L::TRANSFER_DST_OPTIMAL, &[region])
     };
     let size = |level: u32| {
-        let w = (extent.width >> level).max(1) as i32;
-        let h = (extent.height >> level).max(1) as i32;
-        [vk::Offset3D::default(), vk::Offset3D { x: w, y: h, z: 1 }]
+        let (w, h) = level_size(extent, level);
+        [vk::Offset3D::default(), vk::Offset3D { x: w as i32, y: h as i32, z: 1 }]
     };
     for level in 1..levels {
         // Level - 1 is complete: make it the blit source.

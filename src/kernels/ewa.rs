@@ -9,6 +9,7 @@ use crate::gpu::sampler::Sampler;
 use crate::gpu::texture::{upload_textures, TextureUpload};
 use crate::gpu::{Buffer, Context};
 use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
+use crate::settings::MipGeneration;
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -123,6 +124,7 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
     let textures = upload_textures(
         ctx,
         &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
+        MipGeneration::Blit,
     )?;
     let texture = &textures[0];
     if texture.mip_levels() != mip_count(image.width, image.height) {

@@ -11,7 +11,7 @@ use crate::gpu::{Buffer, Context, Image};
 use crate::projection::view_projection;
 use crate::scene::texture::ImageData;
 use crate::scene::{AlphaMode, Camera, Mesh, SamplerDesc, Scene};
-use crate::settings::FilterOverride;
+use crate::settings::{FilterOverride, MipGeneration};
 use ash::vk;
 use glam::{Vec2, Vec3, Vec4};
 use std::collections::HashMap;
@@ -60,6 +60,7 @@ pub struct UploadParams<'a> {
     pub ambient: Vec3,
     pub aspect: f32,
     pub filter: Option<FilterOverride>,
+    pub mips: MipGeneration,
 }
 
 fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
@@ -157,7 +158,7 @@ impl GpuScene {
         let mut uploaded_bytes =
             vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
-        let set = TextureSet::upload(ctx, scene, params.filter)?;
+        let set = TextureSet::upload(ctx, scene, params.filter, params.mips)?;
         uploaded_bytes += set.bytes;
         let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
@@ -209,7 +210,7 @@ struct TextureSet {
 }
 
 impl TextureSet {
-    fn upload(ctx: &Context, scene: &Scene, filter: Option<FilterOverride>) -> Result<TextureSet> {
+    fn upload(ctx: &Context, scene: &Scene, filter: Option<FilterOverride>, mips: MipGeneration) -> Result<TextureSet> {
         let white = ImageData { name: "white".into(), width: 1, height: 1, rgba8: vec![255; 4] };
         let limit = ctx.info().max_image_dimension_2d;
         let mut warnings = Vec::new();
@@ -258,7 +259,7 @@ impl TextureSet {
             slots.push((0, 0));
         }
         let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
-        let images = upload_textures(ctx, &uploads)?;
+        let images = upload_textures(ctx, &uploads, mips)?;
         let samplers = sampler_descs
             .iter()
             .enumerate()

@@ -72,7 +72,7 @@ impl Renderer {
         let aspect = settings.width as f32 / settings.height as f32;
 
         let start = Instant::now();
-        let params = UploadParams { camera: &camera, ambient, aspect, filter: settings.filter };
+        let params = UploadParams { camera: &camera, ambient, aspect, filter: settings.filter, mips: settings.mips };
         let gpu_scene = GpuScene::upload(ctx, scene, &params)?;
         let setup_upload = start.elapsed();
 

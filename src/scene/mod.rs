@@ -4,6 +4,7 @@
 pub mod builtin;
 pub mod gltf;
 pub mod material;
+pub mod mips;
 pub mod normals;
 pub mod shapes;
 pub mod tangents;
