@@ -20,6 +20,7 @@ layout(location = 10) flat in vec3 in_flat_specular_front;
 layout(location = 11) flat in vec3 in_flat_diffuse_back;
 layout(location = 12) flat in vec3 in_flat_specular_back;
 layout(location = 13) in vec3 in_barycentric;
+layout(location = 14) in vec4 in_slot_uv[3];
 
 layout(location = 0) out vec4 out_color;
 
@@ -32,7 +33,7 @@ vec3 level_colour(float d) {
 // The debug views: colour from one quantity instead of the shading.
 vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     if (DEBUG == DEBUG_UV) {
-        return vec3(fract(uvs.uv.xy), 0.0);
+        return vec3(fract(in_uv.xy), 0.0);
     }
     if (DEBUG == DEBUG_NORMALS) {
         return n * 0.5 + 0.5;
@@ -47,16 +48,14 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
         return vec3(0.5);
     }
     vec2 size = vec2(textureSize(textures[s.index_uv.x], 0));
-    bool second = s.index_uv.y == 1u;
-    mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
-    vec2 dx = a * (second ? uvs.ddx.zw : uvs.ddx.xy) * size;
-    vec2 dy = a * (second ? uvs.ddy.zw : uvs.ddy.xy) * size;
+    vec2 dx = uvs.ddx[0].xy * size;
+    vec2 dy = uvs.ddy[0].xy * size;
     float l = max(length(dx), length(dy));
     return level_colour(log2(max(l, 1e-6)));
 }
 
 void main() {
-    Uvs uvs = uvs_at(in_uv);
+    Uvs uvs = uvs_at(in_slot_uv);
     Material m = materials[draws[push.draw_index].info.x];
     if (DEBUG != DEBUG_NONE) {
         out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);

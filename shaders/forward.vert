@@ -25,6 +25,9 @@ layout(location = 10) flat out vec3 out_flat_specular_front;
 layout(location = 11) flat out vec3 out_flat_diffuse_back;
 layout(location = 12) flat out vec3 out_flat_specular_back;
 layout(location = 13) out vec3 out_barycentric;
+// Each texture slot's UV, transformed here (see surface.glsl): base colour and
+// metallic-roughness, normal and emissive, occlusion.
+layout(location = 14) out vec4 out_slot_uv[3];
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -76,6 +79,9 @@ void main() {
     float mirror = d.info.y != 0u ? -1.0 : 1.0;
     out_tangent = vec4(safe_normalize(mat3(d.model) * vtx.tangent.xyz), vtx.tangent.w * mirror);
     out_uv = vtx.uv;
+    out_slot_uv[0] = vec4(slot_uv(m.base_color_tex, vtx.uv), slot_uv(m.metal_rough_tex, vtx.uv));
+    out_slot_uv[1] = vec4(slot_uv(m.normal_tex, vtx.uv), slot_uv(m.emissive_tex, vtx.uv));
+    out_slot_uv[2] = vec4(slot_uv(m.occlusion_tex, vtx.uv), 0.0, 0.0);
     out_color = vtx.color;
 
     LightSums front = none;

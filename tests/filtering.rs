@@ -41,7 +41,6 @@ fn rmse(a: &[f32], b: &[f32]) -> f64 {
 /// The notes' claims on the moire picture: point sampling is worst, and both anisotropic
 /// filtering and EWA beat trilinear, measured against `--spp 512 --filter bilinear`.
 #[test]
-#[ignore = "minutes on lavapipe (512-sample reference, aniso16 and EWA at grazing angles); run with --ignored"]
 fn on_the_checkerboard_nearest_is_worst_and_aniso16_and_ewa_beat_trilinear() {
     let scene = builtin::load("checkerboard").unwrap();
     let reference = render(&scene, FilterOverride::Bilinear, 512);
@@ -121,11 +120,7 @@ const ALL_FILTERS: [FilterOverride; 5] = [
 
 /// Every pixel the quad covers must be `want` within `bound`, for every filter.
 fn assert_covered_pixels(scene: &Scene, want: [f32; 3], bound: f32, what: &str) {
-    assert_covered_pixels_with(scene, want, bound, what, &ALL_FILTERS)
-}
-
-fn assert_covered_pixels_with(scene: &Scene, want: [f32; 3], bound: f32, what: &str, filters: &[FilterOverride]) {
-    for &f in filters {
+    for f in ALL_FILTERS {
         let start = std::time::Instant::now();
         let rgba = render(scene, f, 1);
         println!("{what}, {f:?}: {:.2} s", start.elapsed().as_secs_f64());
@@ -157,16 +152,12 @@ fn derivatives_beyond_the_coarsest_level_and_uvs_far_from_the_origin() {
     let want = [10.0 / 255.0, 200.0 / 255.0, 90.0 / 255.0];
     let huge = [Vec2::new(0.0, 0.0), Vec2::new(1e4, 0.0), Vec2::new(1e4, 1e4), Vec2::new(0.0, 1e4)];
     let scene = quad(image.clone(), huge, SamplerDesc::default(), Mat3::IDENTITY, front_camera());
-    // Not aniso16 here: lavapipe's anisotropic path takes over 80 s for this one frame even
-    // though the shader reads the 1x1 level with texelFetch (it returned wrong colours
-    // before that fix; the value was checked once, in 82 s).
-    let filters = [FilterOverride::Nearest, FilterOverride::Bilinear, FilterOverride::Trilinear, FilterOverride::Ewa];
-    assert_covered_pixels_with(&scene, want, 1.0 / 255.0, "1e4 repeats across the quad", &filters);
+    assert_covered_pixels(&scene, want, 1.0 / 255.0, "1e4 repeats across the quad");
     // |uv| around 1e4 but a normal footprint.
     let far =
         [Vec2::new(1e4, 1e4), Vec2::new(1e4 + 1.0, 1e4), Vec2::new(1e4 + 1.0, 1e4 + 1.0), Vec2::new(1e4, 1e4 + 1.0)];
     let scene = quad(image, far, SamplerDesc::default(), Mat3::IDENTITY, front_camera());
-    assert_covered_pixels_with(&scene, want, 1.0 / 255.0, "uv near 1e4", &filters);
+    assert_covered_pixels(&scene, want, 1.0 / 255.0, "uv near 1e4");
 }
 
 #[test]
@@ -181,7 +172,6 @@ fn one_by_one_and_non_power_of_two_textures() {
 /// The checkerboard seen 0.05 degrees above the plane (89.95 degrees from its normal):
 /// every filter gives finite values within the texture's range.
 #[test]
-#[ignore = "minutes on lavapipe (aniso16 and EWA at 89.95 degrees); run with --ignored"]
 fn grazing_views_stay_finite_and_in_range() {
     let mut scene = builtin::load("checkerboard").unwrap();
     let eye = Vec3::new(0.0, 0.01, 4.0);

@@ -41,6 +41,12 @@ struct TextureSlot {
     vec4 row1;
 };
 
+// The UV a slot samples at, from a vertex's two UV sets (xy, zw), through its transform.
+vec2 slot_uv(TextureSlot s, vec4 uvs) {
+    vec3 uv = vec3(s.index_uv.y == 1u ? uvs.zw : uvs.xy, 1.0);
+    return vec2(dot(s.row0.xyz, uv), dot(s.row1.xyz, uv));
+}
+
 // --debug views.
 #define DEBUG_NONE 0u
 #define DEBUG_MIP_LEVEL 1u

@@ -13,29 +13,49 @@ layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
 layout(constant_id = 2) const bool TEXTURED = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
 layout(constant_id = 4) const bool EWA = false;
-// --filter anisoN: the device's anisotropic filtering.
-layout(constant_id = 5) const bool ANISO = false;
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 
-// Both UV sets at this pixel with their screen-space derivatives. The derivatives are taken
-// from the interpolated inputs at the top of main(), in uniform control flow, and carried
-// through the texture transform by hand: the transform comes from a storage buffer, and
-// llvmpipe's helper invocations do not load it, so derivatives of transformed UVs would be
-// garbage along triangle edges (every 2x2 quad on an edge sampled the smallest mip).
+// The texture slots, in the order forward.vert packs their UVs: two per vec4.
+#define SLOT_BASE_COLOR 0u
+#define SLOT_METAL_ROUGH 1u
+#define SLOT_NORMAL 2u
+#define SLOT_EMISSIVE 3u
+#define SLOT_OCCLUSION 4u
+
+// Every slot's UV at this pixel with its screen-space derivatives, taken at the top of
+// main() in uniform control flow. The vertex shader applies each slot's KHR_texture_transform
+// (an affine map, so interpolating its result is exact): the transform comes from a storage
+// buffer, and llvmpipe's helper invocations do not load storage buffers, so a transform
+// applied here would leave helper lanes with UV (0, 0). Derivatives would then be garbage
+// along triangle edges (every 2x2 quad on an edge sampled the smallest mip), and llvmpipe's
+// anisotropic filter, which takes its footprint from the coordinates' own differences across
+// the quad whatever gradients it is given, visited the whole texture for every pixel (a
+// minute for an 80x45 frame of DamagedHelmet).
 struct Uvs {
-    vec4 uv;  // xy: TEXCOORD_0, zw: TEXCOORD_1
-    vec4 ddx;
-    vec4 ddy;
+    vec4 uv[3];
+    vec4 ddx[3];
+    vec4 ddy[3];
 };
 
-Uvs uvs_at(vec4 uv) {
-    return TEXTURED ? Uvs(uv, dFdx(uv), dFdy(uv)) : Uvs(uv, vec4(0.0), vec4(0.0));
+Uvs uvs_at(vec4 slot_uv[3]) {
+    Uvs u;
+    for (int i = 0; i < 3; i++) {
+        u.uv[i] = slot_uv[i];
+        u.ddx[i] = TEXTURED ? dFdx(slot_uv[i]) : vec4(0.0);
+        u.ddy[i] = TEXTURED ? dFdy(slot_uv[i]) : vec4(0.0);
+    }
+    return u;
+}
+
+vec2 pick(vec4 packed[3], uint slot) {
+    vec4 v = packed[slot / 2u];
+    return slot % 2u == 0u ? v.xy : v.zw;
 }
 
 // A footprint longer than one whole texture per pixel is clamped to that length: beyond it
-// every filter should return the texture's mean, and lavapipe's anisotropic filter returned
-// wrong colours (up to 55 steps off on a constant texture) for far larger gradients. NaN and
-// Inf become one whole texture too.
+// every filter should return the texture's mean, and a sampler's cost can grow with the
+// footprint (llvmpipe's anisotropic filter visits every texel under it). NaN and Inf become
+// one whole texture too.
 vec2 clamp_footprint(vec2 g) {
     float l = length(g);
     if (!(l < 1e30)) {
@@ -44,34 +64,18 @@ vec2 clamp_footprint(vec2 g) {
     return l > 1.0 ? g / l : g;
 }
 
-vec4 sample_slot(TextureSlot s, Uvs uvs, vec4 fallback) {
+vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
     if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
         return fallback;
     }
-    bool second = s.index_uv.y == 1u;
-    vec2 uv = second ? uvs.uv.zw : uvs.uv.xy;
-    vec2 ddx = second ? uvs.ddx.zw : uvs.ddx.xy;
-    vec2 ddy = second ? uvs.ddy.zw : uvs.ddy.xy;
-    // uv' = A * uv + t with A the 2x2 part of the KHR_texture_transform matrix.
-    mat2 a = mat2(s.row0.x, s.row1.x, s.row0.y, s.row1.y);
-    vec2 t = vec2(s.row0.z, s.row1.z);
-    vec2 gx = clamp_footprint(a * ddx);
-    vec2 gy = clamp_footprint(a * ddy);
-    // With anisotropic filtering, a pixel covering a whole texture (or with NaN or Inf
-    // gradients) reads the 1x1 level, the texture's mean, with texelFetch: lavapipe's
-    // anisotropic filter returned up to 1.6 times a constant texture's value there and took
-    // minutes, with textureLod too. Tested before clamping, which leaves lengths a rounding
-    // short of 1.
-    vec2 rx = a * ddx;
-    vec2 ry = a * ddy;
-    if (ANISO && !(max(dot(rx, rx), dot(ry, ry)) < 1.0)) {
-        return texelFetch(textures[s.index_uv.x], ivec2(0), textureQueryLevels(textures[s.index_uv.x]) - 1);
-    }
+    vec2 uv = pick(uvs.uv, slot);
+    vec2 gx = clamp_footprint(pick(uvs.ddx, slot));
+    vec2 gy = clamp_footprint(pick(uvs.ddy, slot));
     if (EWA) {
-        return ewa_sample(textures[s.index_uv.x], a * uv + t, gx, gy, s.index_uv.zw);
+        return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
     }
-    return textureGrad(textures[s.index_uv.x], a * uv + t, gx, gy);
+    return textureGrad(textures[s.index_uv.x], uv, gx, gy);
 }
 
 struct Surface {
@@ -83,17 +87,17 @@ struct Surface {
 
 Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     Surface s;
-    vec4 base_tex = sample_slot(m.base_color_tex, uvs, vec4(1.0)) * vertex_color;
+    vec4 base_tex = sample_slot(m.base_color_tex, SLOT_BASE_COLOR, uvs, vec4(1.0)) * vertex_color;
     if (m.flags.x == MODEL_METAL_ROUGH) {
-        vec4 mr = sample_slot(m.metal_rough_tex, uvs, vec4(1.0));
+        vec4 mr = sample_slot(m.metal_rough_tex, SLOT_METAL_ROUGH, uvs, vec4(1.0));
         s.coefficients = from_metal_rough(m.base_color.rgb * base_tex.rgb, m.params.x * mr.b, m.params.y * mr.g);
     } else {
         s.coefficients = m.coefficients;
         s.coefficients.kd.rgb *= base_tex.rgb;
     }
     s.alpha = m.base_color.a * base_tex.a;
-    s.emission = m.emissive_normal_scale.rgb * sample_slot(m.emissive_tex, uvs, vec4(1.0)).rgb;
-    float ao = sample_slot(m.occlusion_tex, uvs, vec4(1.0)).r;
+    s.emission = m.emissive_normal_scale.rgb * sample_slot(m.emissive_tex, SLOT_EMISSIVE, uvs, vec4(1.0)).rgb;
+    float ao = sample_slot(m.occlusion_tex, SLOT_OCCLUSION, uvs, vec4(1.0)).r;
     s.occlusion = 1.0 + m.params.z * (ao - 1.0);
     return s;
 }
@@ -106,7 +110,7 @@ vec3 apply_normal_texture(Material m, Uvs uvs, vec3 n, vec4 t) {
     }
     vec3 tangent = safe_normalize(t.xyz - n * dot(n, t.xyz));
     vec3 bitangent = cross(n, tangent) * (t.w < 0.0 ? -1.0 : 1.0);
-    vec3 tn = sample_slot(m.normal_tex, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+    vec3 tn = sample_slot(m.normal_tex, SLOT_NORMAL, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
     tn.xy *= m.emissive_normal_scale.w;
     return safe_normalize(tangent * tn.x + bitangent * tn.y + n * tn.z);
 }

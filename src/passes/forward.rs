@@ -47,7 +47,6 @@ impl ForwardPass {
             u32::from(scene.textured),
             debug.shader_id(),
             u32::from(filter == Some(FilterOverride::Ewa)),
-            u32::from(matches!(filter, Some(FilterOverride::Anisotropic(_)))),
         ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(

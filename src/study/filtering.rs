@@ -27,7 +27,7 @@ pub const FILTERS: [(&str, FilterOverride); 8] = [
 /// One scene's table: a row per filter with GPU time, RMSE, PSNR and mean FLIP.
 pub fn study_scene(ctx: &Context, name: &str, scene: &Scene, width: u32, height: u32) -> Result<Table> {
     let base = Settings { width, height, ..Settings::default() };
-    timing::progress(&format!("{name}: reference, {REFERENCE_SPP} samples per pixel"));
+    timing::step(&format!("{name}: reference, {REFERENCE_SPP} samples per pixel"));
     let reference_settings = Settings { spp: REFERENCE_SPP, filter: Some(FilterOverride::Bilinear), ..base.clone() };
     let reference = Renderer::new(ctx, scene, &reference_settings)?.render()?.rgba;
     let mut rows = Vec::new();

@@ -14,6 +14,7 @@ pub const TIMED_FRAMES: usize = 20;
 pub fn median_gpu_ms(renderer: &mut Renderer, label: &str) -> Result<(Frame, f64)> {
     let mut times = Vec::with_capacity(TIMED_FRAMES);
     let mut last = None;
+    step(&format!("{label}: {} frames", WARMUP_FRAMES + TIMED_FRAMES));
     for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
         progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
         let frame = renderer.render()?;
@@ -26,12 +27,22 @@ pub fn median_gpu_ms(renderer: &mut Renderer, label: &str) -> Result<(Frame, f64
     Ok((last.expect("at least one frame"), times[times.len() / 2]))
 }
 
-/// One progress line on stderr, rewritten in place on a terminal.
+/// One progress line on stderr, rewritten in place on a terminal; elsewhere (a CI log)
+/// only the steps are printed, one line each, so the log shows where time goes.
 pub fn progress(text: &str) {
     let mut err = std::io::stderr();
     if err.is_terminal() {
         let _ = write!(err, "\r\x1b[2K{text}");
         let _ = err.flush();
+    }
+}
+
+/// The start of a step: a progress line on a terminal, a line of its own elsewhere.
+pub fn step(text: &str) {
+    if std::io::stderr().is_terminal() {
+        progress(text);
+    } else {
+        eprintln!("{text}");
     }
 }
 
