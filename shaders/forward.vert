@@ -10,6 +10,8 @@
 layout(constant_id = 0) const uint SHADING = 2u;
 // Debug view (DEBUG_* in bindings.glsl); the barycentric view pulls whole triangles like flat.
 layout(constant_id = 3) const uint DEBUG = 0u;
+// False when no material of the scene has a texture (as in surface.glsl): no slot UVs.
+layout(constant_id = 2) const bool TEXTURED = true;
 
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_normal;
@@ -79,9 +81,13 @@ void main() {
     float mirror = d.info.y != 0u ? -1.0 : 1.0;
     out_tangent = vec4(safe_normalize(mat3(d.model) * vtx.tangent.xyz), vtx.tangent.w * mirror);
     out_uv = vtx.uv;
-    out_slot_uv[0] = vec4(slot_uv(m.base_color_tex, vtx.uv), slot_uv(m.metal_rough_tex, vtx.uv));
-    out_slot_uv[1] = vec4(slot_uv(m.normal_tex, vtx.uv), slot_uv(m.emissive_tex, vtx.uv));
-    out_slot_uv[2] = vec4(slot_uv(m.occlusion_tex, vtx.uv), 0.0, 0.0);
+    if (TEXTURED) {
+        out_slot_uv[0] = vec4(slot_uv(m.base_color_tex, vtx.uv), slot_uv(m.metal_rough_tex, vtx.uv));
+        out_slot_uv[1] = vec4(slot_uv(m.normal_tex, vtx.uv), slot_uv(m.emissive_tex, vtx.uv));
+        out_slot_uv[2] = vec4(slot_uv(m.occlusion_tex, vtx.uv), 0.0, 0.0);
+    } else {
+        out_slot_uv = vec4[3](vec4(0.0), vec4(0.0), vec4(0.0));
+    }
     out_color = vtx.color;
 
     LightSums front = none;

@@ -277,13 +277,30 @@ fn register_font() -> Result<()> {
     }
 }
 
-/// A point to plot: where, its label, and whether the label goes to its left (points near the
-/// right edge, so the label stays inside the plot).
+/// A point to plot: where, its label, whether the label goes to its left (points near the
+/// right edge, so the label stays inside the plot), and how far down it is moved (pixels) so
+/// that labels of points close together do not print over each other.
 struct Point<'a> {
     x: f64,
     y: f64,
     label: &'a str,
     label_left: bool,
+    label_dy: i32,
+}
+
+/// Line height of the point labels, in pixels.
+const LABEL_LINE: i32 = 17;
+
+/// Each label's downward shift: one line per earlier point whose label would overlap it
+/// (within about a label's width and height, as fractions of the plot).
+fn label_shifts(fractions: &[(f64, f64)]) -> Vec<i32> {
+    (0..fractions.len())
+        .map(|i| {
+            let (x, y) = fractions[i];
+            let near = fractions[..i].iter().filter(|(px, py)| (x - px).abs() < 0.12 && (y - py).abs() < 0.04);
+            near.count() as i32 * LABEL_LINE
+        })
+        .collect()
 }
 
 /// The largest magnitude plotted (and, on a log axis, the smallest): beyond it plotters'
@@ -390,11 +407,17 @@ fn draw_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, table: &Table, p
     let ys: Vec<f64> = kept.iter().map(|r| r.values[plot.y_column]).collect();
     let x_range = axis_range(&xs, plot.log_x);
     let y_range = axis_range(&ys, plot.log_y);
+    let fractions: Vec<(f64, f64)> = xs
+        .iter()
+        .zip(&ys)
+        .map(|(&x, &y)| (fraction(x, x_range, plot.log_x), fraction(y, y_range, plot.log_y)))
+        .collect();
     let points: Vec<Point> = kept
         .iter()
-        .map(|r| {
+        .zip(fractions.iter().zip(label_shifts(&fractions)))
+        .map(|(r, (&(fx, _), label_dy))| {
             let (x, y) = (r.values[plot.x_column], r.values[plot.y_column]);
-            Point { x, y, label: &r.label, label_left: fraction(x, x_range, plot.log_x) > 0.7 }
+            Point { x, y, label: &r.label, label_left: fx > 0.7, label_dy }
         })
         .collect();
     let chart = Chart {
@@ -456,7 +479,7 @@ impl Chart<'_> {
                 let style = TextStyle::from(("sans-serif", 15).into_font()).pos(Pos::new(anchor, VPos::Center));
                 EmptyElement::at((p.x, p.y))
                     + Circle::new((0, 0), 5, colour.filled())
-                    + Text::new(p.label.to_string(), (dx, 0), style)
+                    + Text::new(p.label.to_string(), (dx, p.label_dy), style)
             }))
             .map_err(plot_error)?;
         Ok(())
@@ -466,6 +489,13 @@ impl Chart<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_of_points_close_together_are_stacked() {
+        // Three points nearly on top of each other and one far away.
+        let shifts = label_shifts(&[(0.9, 0.2), (0.91, 0.2), (0.92, 0.21), (0.1, 0.9)]);
+        assert_eq!(shifts, [0, LABEL_LINE, 2 * LABEL_LINE, 0]);
+    }
 
     fn column(name: &str, unit: &str) -> Column {
         Column { name: name.into(), unit: unit.into() }
