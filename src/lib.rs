@@ -12,6 +12,7 @@ pub mod reference;
 pub mod renderer;
 pub mod scene;
 pub mod settings;
+pub mod shadow;
 pub mod study;
 
 /// SPIR-V of every shader, compiled by build.rs.
