@@ -4,3 +4,4 @@
 pub mod blinn_phong;
 pub mod ewa;
 pub mod raycast;
+pub mod visibility;
