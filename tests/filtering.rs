@@ -6,7 +6,7 @@ mod common;
 
 use blinn::scene::builtin;
 use blinn::scene::texture::{Filter, ImageData, SamplerDesc, Texture, TextureRef, Wrap};
-use blinn::scene::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use blinn::settings::{FilterOverride, Settings, TargetFormat};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
@@ -94,6 +94,7 @@ fn quad(image: ImageData, uvs: [Vec2; 4], sampler: SamplerDesc, transform: Mat3,
             color: Vec3::ZERO,
             intensity: 0.0,
             range: None,
+            shadow: LightShadow::default(),
         }],
         camera: Some(camera),
         images: vec![image],

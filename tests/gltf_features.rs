@@ -316,6 +316,40 @@ fn spot_lights_take_position_direction_and_cones_from_their_node() {
     assert_eq!((inner_cone, outer_cone), (0.3, 0.6));
 }
 
+/// `extras.cast_shadows` and `extras.light_size` on a KHR_lights_punctual light; lights
+/// without them cast shadows with the default size; bad values are bad input naming the light.
+#[test]
+fn light_extras_say_whether_and_how_a_light_casts_shadows() {
+    let dir = common::scratch_dir("gltf-light-extras");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    doc["extensions"]["KHR_lights_punctual"]["lights"] = json!([
+        { "type": "point", "intensity": 5.0, "extras": { "cast_shadows": false, "light_size": 0.25 } },
+        { "type": "directional", "intensity": 2.0 }
+    ]);
+    doc["nodes"][2]["extensions"] = json!({ "KHR_lights_punctual": { "light": 1 } });
+    let path = write(&dir, "extras.gltf", &serde_json::to_vec(&doc).unwrap());
+    let scene = load(&path, &LoadOptions::default()).unwrap().scene;
+    let shadows: Vec<_> = scene.lights.iter().map(|l| (l.shadow.cast, l.shadow.size)).collect();
+    assert_eq!(shadows, [(false, Some(0.25)), (true, None)]);
+
+    for (extras, needle) in [
+        (json!({ "cast_shadows": "no" }), "extras.cast_shadows must be true or false"),
+        (json!({ "light_size": -1.0 }), "extras.light_size must be a positive number"),
+        (json!({ "light_size": 0 }), "extras.light_size must be a positive number"),
+    ] {
+        doc["extensions"]["KHR_lights_punctual"]["lights"][0]["extras"] = extras;
+        let path = write(&dir, "bad-extras.gltf", &serde_json::to_vec(&doc).unwrap());
+        let message = match load(&path, &LoadOptions::default()) {
+            Ok(_) => panic!("{needle}: loaded"),
+            Err(e) => e.to_string(),
+        };
+        assert!(message.contains(needle), "{message}");
+        assert!(message.contains("KHR_lights_punctual.lights[0]"), "{message}");
+        assert!(matches!(load(&path, &LoadOptions::default()), Err(ref e) if e.exit_code() == 2), "{message}");
+    }
+}
+
 /// Without extras, the metallic-roughness factors go through the shader's mapping rule; the
 /// f64 reference applies the rule as src/scene/material.rs writes it.
 #[test]

@@ -6,7 +6,7 @@ mod common;
 
 use blinn::kernels::shading_cases::{evaluate, ShadingCase};
 use blinn::reference::blinn_phong::{incidence, light_term, safe_normalize, RefLight, RefMaterial, R2_MIN};
-use blinn::scene::{Light, LightKind, Material};
+use blinn::scene::{Light, LightKind, LightShadow, Material};
 use glam::{DVec3, Vec3};
 
 fn material(shininess: f32) -> Material {
@@ -14,7 +14,14 @@ fn material(shininess: f32) -> Material {
 }
 
 fn point(position: Vec3, intensity: f32) -> Light {
-    Light { name: "point".into(), kind: LightKind::Point { position }, color: Vec3::ONE, intensity, range: None }
+    Light {
+        name: "point".into(),
+        kind: LightKind::Point { position },
+        color: Vec3::ONE,
+        intensity,
+        range: None,
+        shadow: LightShadow::default(),
+    }
 }
 
 fn spot(position: Vec3, direction: Vec3) -> Light {
@@ -24,6 +31,7 @@ fn spot(position: Vec3, direction: Vec3) -> Light {
         color: Vec3::ONE,
         intensity: 10.0,
         range: None,
+        shadow: LightShadow::default(),
     }
 }
 
@@ -43,6 +51,7 @@ fn directional(direction: Vec3) -> Light {
         color: Vec3::ONE,
         intensity: 2.0,
         range: None,
+        shadow: LightShadow::default(),
     }
 }
 

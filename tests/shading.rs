@@ -8,7 +8,7 @@ use blinn::plan::PassKind;
 use blinn::reference::blinn_phong::{shade, RefLight, RefMaterial};
 use blinn::reference::raycast::{intersect_triangle, pixel_ray};
 use blinn::scene::shapes::uv_sphere;
-use blinn::scene::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use blinn::settings::{Settings, Shading, TargetFormat};
 use glam::{DVec3, Mat3, Mat4, Vec3};
 
@@ -60,6 +60,7 @@ fn triangle_scene() -> Scene {
                 color: Vec3::new(1.0, 0.9, 0.8),
                 intensity: 3.0,
                 range: None,
+                shadow: LightShadow::default(),
             },
             Light {
                 name: "sun".into(),
@@ -67,6 +68,7 @@ fn triangle_scene() -> Scene {
                 color: Vec3::new(0.3, 0.4, 0.6),
                 intensity: 1.0,
                 range: None,
+                shadow: LightShadow::default(),
             },
         ],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
@@ -239,6 +241,7 @@ fn many_lights() -> Vec<Light> {
             color: Vec3::new(0.5 + 0.5 * a.cos(), 0.5 + 0.5 * (a + 2.1).cos(), 0.5 + 0.5 * (a + 4.2).cos()),
             intensity: 1.5 + 0.25 * i as f32,
             range: None,
+            shadow: LightShadow::default(),
         });
     }
     for i in 0..5 {
@@ -249,6 +252,7 @@ fn many_lights() -> Vec<Light> {
             color: Vec3::new(0.2 + 0.15 * i as f32, 0.5, 0.9 - 0.15 * i as f32),
             intensity: 0.35,
             range: None,
+            shadow: LightShadow::default(),
         });
     }
     lights
@@ -319,6 +323,7 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
             color: Vec3::ONE,
             intensity: 1.0,
             range: None,
+            shadow: LightShadow::default(),
         }],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
         ambient: Vec3::splat(0.1),

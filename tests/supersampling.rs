@@ -4,7 +4,7 @@
 
 mod common;
 
-use blinn::scene::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use blinn::settings::{Settings, TargetFormat};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -39,6 +39,7 @@ fn quad_scene() -> Scene {
             color: Vec3::ZERO,
             intensity: 0.0,
             range: None,
+            shadow: LightShadow::default(),
         }],
         camera: Some(camera),
         ambient: Vec3::ONE,

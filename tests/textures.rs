@@ -8,7 +8,7 @@ mod common;
 
 use blinn::reference::raycast::{intersect_triangle, pixel_ray};
 use blinn::scene::texture::{texture_transform, Filter, ImageData, SamplerDesc, Texture, TextureRef, Wrap};
-use blinn::scene::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use blinn::settings::{Settings, TargetFormat};
 use glam::{DVec2, DVec3, Mat3, Mat4, Vec2, Vec3};
 
@@ -69,6 +69,7 @@ fn quad_scene(transform: Mat3) -> Scene {
             color: Vec3::ONE,
             intensity: 1.0,
             range: None,
+            shadow: LightShadow::default(),
         }],
         camera: Some(Camera::look_at(Vec3::new(0.0, 0.0, 2.6), Vec3::ZERO, 50.0, 0.1)),
         images: vec![checker()],

@@ -133,7 +133,7 @@ impl TriangleBvh {
         let start = p + n * (side * offset);
         let to_light = light - start;
         let dist = to_light.length();
-        if !(dist > offset) {
+        if dist.is_nan() || dist <= offset {
             return false;
         }
         self.any_hit(start, to_light / dist, dist - offset)
@@ -241,6 +241,6 @@ mod tests {
         assert!(!bvh.occluded_directional(DVec3::new(2.0, 0.0, 0.0), up, DVec3::new(-1.0, -1e-3, 0.0), 1e-9));
         // A light inside the square's plane region below it, i.e. between square and ground.
         assert!(!bvh.occluded(DVec3::new(0.1, 0.0, 0.1), up, DVec3::new(0.0, 0.5, 0.0), 1e-9));
-        assert_eq!(TriangleBvh::new(Vec::new()).any_hit(DVec3::ZERO, DVec3::X, 1.0), false);
+        assert!(!TriangleBvh::new(Vec::new()).any_hit(DVec3::ZERO, DVec3::X, 1.0));
     }
 }

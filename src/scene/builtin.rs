@@ -2,7 +2,7 @@
 
 use super::shapes::{ground_plane, uv_sphere};
 use super::texture::{ImageData, SamplerDesc, Texture, TextureRef};
-use super::{Camera, Light, LightKind, Material, Mesh, MeshInstance, Scene};
+use super::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -72,6 +72,7 @@ pub fn default_scene() -> Scene {
             color: Vec3::new(1.0, 0.82, 0.62),
             intensity: 50.0,
             range: None,
+            shadow: LightShadow::default(),
         },
         Light {
             name: "cool rim".into(),
@@ -79,6 +80,7 @@ pub fn default_scene() -> Scene {
             color: Vec3::new(0.45, 0.65, 1.0),
             intensity: 22.0,
             range: None,
+            shadow: LightShadow::default(),
         },
         Light {
             name: "sky fill".into(),
@@ -86,6 +88,7 @@ pub fn default_scene() -> Scene {
             color: Vec3::new(0.8, 0.9, 1.0),
             intensity: 0.12,
             range: None,
+            shadow: LightShadow::default(),
         },
     ];
     scene.camera = Some(Camera {
@@ -117,6 +120,7 @@ pub fn sphere_scene() -> Scene {
         color: Vec3::ONE,
         intensity: 25.0,
         range: None,
+        shadow: LightShadow::default(),
     });
     scene.camera = Some(Camera {
         eye: Vec3::new(0.0, 0.0, 3.5),
@@ -190,6 +194,7 @@ pub fn checkerboard_scene() -> Scene {
         color: Vec3::ONE,
         intensity: 1.0,
         range: None,
+        shadow: LightShadow::default(),
     });
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 0.0, -6.0), 60.0, 0.05));
     scene

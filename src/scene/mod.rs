@@ -60,6 +60,23 @@ pub struct Light {
     /// glTF `range`: beyond it the light adds nothing, with a smooth window before it.
     /// `None`: pure 1/r^2.
     pub range: Option<f32>,
+    pub shadow: LightShadow,
+}
+
+/// How a light casts shadows (glTF: the light's `extras.cast_shadows` and `extras.light_size`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightShadow {
+    /// False: the light has no shadow pass and no shadow map; it lights everything it reaches.
+    pub cast: bool,
+    /// The diameter of the light's emitting disk, in scene units, for PCSS's penumbrae;
+    /// `None`: the renderer's default.
+    pub size: Option<f32>,
+}
+
+impl Default for LightShadow {
+    fn default() -> Self {
+        LightShadow { cast: true, size: None }
+    }
 }
 
 impl Light {

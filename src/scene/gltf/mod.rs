@@ -13,7 +13,7 @@ pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 
 use crate::error::{Error, Result};
 use crate::scene::normals::NormalWeighting;
-use crate::scene::{Light, LightKind, Material, MeshInstance, Scene};
+use crate::scene::{Light, LightKind, LightShadow, Material, MeshInstance, Scene};
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -210,6 +210,7 @@ fn default_light(scene: &Scene) -> Light {
         // With kd up to 1 and Ia = 0.1, a surface facing the light reaches about 1.1.
         intensity: 1.0,
         range: None,
+        shadow: LightShadow::default(),
     }
 }
 

@@ -1,7 +1,7 @@
 //! The node hierarchy: world transforms (TRS or matrix), mesh instances, cameras and
 //! KHR_lights_punctual lights, with cycles refused instead of followed forever.
 
-use crate::scene::{Camera, Light, LightKind};
+use crate::scene::{Camera, Light, LightKind, LightShadow};
 use glam::{Mat4, Vec2, Vec3};
 
 /// A node that draws a mesh, with its world transform.
@@ -68,7 +68,7 @@ pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flatte
             out.cameras.push(camera_at(&camera, world));
         }
         if let Some(light) = node.light() {
-            out.lights.push(light_at(&light, world));
+            out.lights.push(light_at(&light, world)?);
         }
         on_path[i] = true;
         path.push(i);
@@ -165,7 +165,7 @@ fn camera_at(camera: &gltf::Camera, world: Mat4) -> Camera {
     }
 }
 
-fn light_at(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
+fn light_at(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Result<Light, ElementError> {
     let (position, direction, _) = frame_of(world);
     let kind = match light.kind() {
         gltf::khr_lights_punctual::Kind::Directional => LightKind::Directional { direction },
@@ -174,11 +174,29 @@ fn light_at(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Light {
             LightKind::Spot { position, direction, inner_cone: inner_cone_angle, outer_cone: outer_cone_angle }
         }
     };
-    Light {
+    Ok(Light {
         name: light.name().map_or_else(|| format!("lights[{}]", light.index()), str::to_string),
         kind,
         color: Vec3::from(light.color()),
         intensity: light.intensity(),
         range: light.range(),
+        shadow: shadow_extras(light.extras())
+            .map_err(|e| (format!("extensions.KHR_lights_punctual.lights[{}]", light.index()), e))?,
+    })
+}
+
+/// A light's `extras.cast_shadows` (a boolean, default true) and `extras.light_size` (a
+/// positive finite number, the emitter's diameter in scene units).
+fn shadow_extras(extras: &gltf::json::Extras) -> Result<LightShadow, String> {
+    let mut shadow = LightShadow::default();
+    let Some(raw) = extras else { return Ok(shadow) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    if let Some(cast) = value.get("cast_shadows") {
+        shadow.cast = cast.as_bool().ok_or("extras.cast_shadows must be true or false")?;
     }
+    if let Some(size) = value.get("light_size") {
+        let size = size.as_f64().filter(|s| s.is_finite() && *s > 0.0 && *s <= f64::from(f32::MAX));
+        shadow.size = Some(size.ok_or("extras.light_size must be a positive number")? as f32);
+    }
+    Ok(shadow)
 }
