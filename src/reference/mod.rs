@@ -4,4 +4,5 @@
 pub mod blinn_phong;
 pub mod ewa;
 pub mod raycast;
+pub mod shadow_factor;
 pub mod visibility;

@@ -124,6 +124,43 @@ impl TriangleBvh {
         false
     }
 
+    /// The nearest triangle the ray origin + t dir meets at t > 0: (t, that triangle's unit
+    /// geometric normal, either facing).
+    pub fn closest_hit(&self, origin: DVec3, dir: DVec3) -> Option<(f64, DVec3)> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let inv = DVec3::ONE / dir;
+        let mut best: Option<(f64, usize)> = None;
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let node = &self.nodes[i];
+            let t_max = best.map_or(f64::INFINITY, |(t, _)| t);
+            if !node.bounds().hit(origin, inv, t_max) {
+                continue;
+            }
+            match *node {
+                Node::Leaf { first, count, .. } => {
+                    for k in first..first + count {
+                        if let Some(h) = intersect_triangle(origin, dir, self.triangles[k]) {
+                            if h.t < best.map_or(f64::INFINITY, |(t, _)| t) {
+                                best = Some((h.t, k));
+                            }
+                        }
+                    }
+                }
+                Node::Inner { left, right, .. } => {
+                    stack.push(left);
+                    stack.push(right);
+                }
+            }
+        }
+        best.map(|(t, k)| {
+            let [a, b, c] = self.triangles[k];
+            (t, (b - a).cross(c - a).normalize())
+        })
+    }
+
     /// Whether the segment from surface point `p` (geometric normal `n`, facing the light or
     /// not) to `light` is blocked. The start is moved off the surface by `offset` along the
     /// normal toward the light's side, and the end stops `offset` short of the light, so that
@@ -213,6 +250,9 @@ mod tests {
             let t_max = rng.next() * 20.0;
             let brute = triangles.iter().any(|&t| intersect_triangle(origin, dir, t).is_some_and(|h| h.t < t_max));
             assert_eq!(bvh.any_hit(origin, dir, t_max), brute, "origin {origin} dir {dir} t_max {t_max}");
+            let nearest =
+                triangles.iter().filter_map(|&t| intersect_triangle(origin, dir, t)).map(|h| h.t).reduce(f64::min);
+            assert_eq!(bvh.closest_hit(origin, dir).map(|h| h.0), nearest, "origin {origin} dir {dir}");
             hits += usize::from(brute);
         }
         // Both outcomes occur, so the agreement means something.
@@ -242,5 +282,8 @@ mod tests {
         // A light inside the square's plane region below it, i.e. between square and ground.
         assert!(!bvh.occluded(DVec3::new(0.1, 0.0, 0.1), up, DVec3::new(0.0, 0.5, 0.0), 1e-9));
         assert!(!TriangleBvh::new(Vec::new()).any_hit(DVec3::ZERO, DVec3::X, 1.0));
+        // The nearest hit from above is the square, with its normal.
+        let (t, n) = bvh.closest_hit(DVec3::new(0.1, 3.0, 0.1), DVec3::NEG_Y).unwrap();
+        assert!((t - 2.0).abs() < 1e-12 && (n.abs() - DVec3::Y).length() < 1e-12, "{t} {n}");
     }
 }

@@ -1,0 +1,146 @@
+//! The f64 shadow factor of every pixel for one light, the ground truth of the shadow maps:
+//! 1 where the light reaches the surface the pixel's centre ray hits, 0 where any triangle
+//! blocks it. Only visibility: a surface turned away from the light is lit by nothing
+//! anyway (n.l <= 0), so its factor says only whether the light's position is blocked.
+
+use super::raycast::pixel_ray;
+use super::visibility::TriangleBvh;
+use crate::error::{Error, Result};
+use crate::scene::{Camera, LightKind, Scene};
+
+/// Per pixel, row-major from the top-left: `Some(factor)` where the centre ray hits the
+/// scene, `None` for the background. Perspective cameras only (the rays are built from the
+/// field of view).
+pub fn shadow_factors(
+    scene: &Scene,
+    bvh: &TriangleBvh,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    light: usize,
+) -> Result<Vec<Option<f64>>> {
+    if camera.orthographic.is_some() {
+        return Err(Error::Unsupported("the shadow-factor reference needs a perspective camera".into()));
+    }
+    let light = scene.lights.get(light).ok_or_else(|| {
+        Error::Usage(format!("light {light} does not exist: the scene has {} light(s)", scene.lights.len()))
+    })?;
+    // Surfaces are left by a millionth of the scene's size: far above f64 rounding, far below
+    // any feature a shadow map can resolve.
+    let offset = scene.bounds().map_or(1e-6, |(lo, hi)| 1e-6 * f64::from((hi - lo).length()).max(1e-3));
+    let mut out = Vec::with_capacity((width * height) as usize);
+    for y in 0..height {
+        for x in 0..width {
+            let (origin, dir) = pixel_ray(camera, width, height, x, y);
+            out.push(bvh.closest_hit(origin, dir).map(|(t, n)| {
+                let p = origin + dir * t;
+                let blocked = match light.kind {
+                    LightKind::Directional { direction } => {
+                        bvh.occluded_directional(p, n, direction.as_dvec3(), offset)
+                    }
+                    LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                        bvh.occluded(p, n, position.as_dvec3(), offset)
+                    }
+                };
+                if blocked {
+                    0.0
+                } else {
+                    1.0
+                }
+            }));
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Light, LightShadow, Material, Mesh, MeshInstance};
+    use glam::{DVec3, Mat4, Vec3};
+
+    fn quad(corners: [Vec3; 4]) -> Mesh {
+        Mesh {
+            name: "quad".into(),
+            positions: corners.to_vec(),
+            normals: vec![Vec3::Y; 4],
+            indices: vec![0, 1, 2, 0, 2, 3],
+            ..Mesh::default()
+        }
+    }
+
+    /// A unit square at height 1 over a ground plane, the light travelling along (1, -1, 0):
+    /// a ground point g is shadowed exactly when g + (-1, 1, 0) (where the way back to the
+    /// light crosses height 1) lies in the square. Checked pixel by pixel, analytically.
+    #[test]
+    fn the_shadow_of_a_square_falls_where_geometry_says() {
+        let ground = quad([
+            Vec3::new(-4.0, 0.0, -4.0),
+            Vec3::new(-4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, -4.0),
+        ]);
+        let square = quad([
+            Vec3::new(-0.5, 1.0, -0.5),
+            Vec3::new(-0.5, 1.0, 0.5),
+            Vec3::new(0.5, 1.0, 0.5),
+            Vec3::new(0.5, 1.0, -0.5),
+        ]);
+        let direction = Vec3::new(1.0, -1.0, 0.0).normalize();
+        let scene = Scene {
+            name: "square over ground".into(),
+            meshes: vec![ground, square],
+            materials: vec![Material::blinn_phong("m", Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0)],
+            instances: vec![
+                MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY },
+                MeshInstance { mesh: 1, material: 0, transform: Mat4::IDENTITY },
+            ],
+            lights: vec![Light {
+                name: "sun".into(),
+                kind: LightKind::Directional { direction },
+                color: Vec3::ONE,
+                intensity: 1.0,
+                range: None,
+                shadow: LightShadow::default(),
+            }],
+            ..Scene::default()
+        };
+        let camera = Camera::look_at(Vec3::new(0.3, 5.0, 3.0), Vec3::new(0.5, 0.0, 0.0), 50.0, 0.1);
+        let bvh = TriangleBvh::from_scene(&scene);
+        let (w, h) = (96, 72);
+        let factors = shadow_factors(&scene, &bvh, &camera, w, h, 0).unwrap();
+        let (mut shadowed, mut wrong, mut margin) = (0, 0, 0);
+        for y in 0..h {
+            for x in 0..w {
+                let (o, d) = pixel_ray(&camera, w, h, x, y);
+                let factor = factors[(y * w + x) as usize];
+                // Which surface the ray meets first: the square (t at height 1) or the ground.
+                let t_square = (1.0 - o.y) / d.y;
+                let on_square = {
+                    let p = o + d * t_square;
+                    p.x.abs() <= 0.5 && p.z.abs() <= 0.5
+                };
+                let g = o + d * (-o.y / d.y);
+                let want = if on_square {
+                    Some(1.0)
+                } else if g.x.abs() > 4.0 || g.z.abs() > 4.0 || d.y >= 0.0 {
+                    None // past the ground: background
+                } else {
+                    let back = g + DVec3::new(-1.0, 1.0, 0.0);
+                    // Pixels whose back-projection is within 1e-6 of the square's edge could
+                    // go either way in floating point.
+                    if (back.x.abs() - 0.5).abs() < 1e-6 || (back.z.abs() - 0.5).abs() < 1e-6 {
+                        margin += 1;
+                        continue;
+                    }
+                    Some(if back.x.abs() <= 0.5 && back.z.abs() <= 0.5 { 0.0 } else { 1.0 })
+                };
+                shadowed += usize::from(want == Some(0.0));
+                wrong += usize::from(factor != want);
+            }
+        }
+        assert_eq!(wrong, 0, "{wrong} pixels wrong, {shadowed} shadowed, {margin} on the edge");
+        assert!(shadowed > 100, "the test sees only {shadowed} shadowed pixels");
+        assert!(shadow_factors(&scene, &bvh, &camera, 4, 4, 1).is_err());
+    }
+}
