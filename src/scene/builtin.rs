@@ -1,6 +1,6 @@
 //! Built-in scenes, generated in code so that no file is needed at run time.
 
-use super::shapes::{ground_plane, uv_sphere};
+use super::shapes::{ground_plane, unit_cube, uv_sphere};
 use super::texture::{ImageData, SamplerDesc, Texture, TextureRef};
 use super::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use crate::error::{Error, Result};
@@ -11,6 +11,7 @@ pub const BUILTINS: &[(&str, &str)] = &[
     ("default", "five spheres of rising shininess on a ground plane under a warm and a cool light"),
     ("sphere", "one finely tessellated unit sphere and one point light, for analytic tests"),
     ("checkerboard", "a checkered plane receding to the horizon: the moire picture of texture filtering"),
+    ("shadows", "a sphere, cubes and a thin pole on a plane under a sun, a spot, a point lamp and a grazing light"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -19,6 +20,7 @@ pub fn load(name: &str) -> Result<Scene> {
         "default" => Ok(default_scene()),
         "sphere" => Ok(sphere_scene()),
         "checkerboard" => Ok(checkerboard_scene()),
+        "shadows" => Ok(shadows_scene()),
         _ => Err(Error::Usage(format!(
             "unknown built-in scene 'builtin:{name}'; available: {}",
             BUILTINS.iter().map(|(n, _)| format!("builtin:{n}")).collect::<Vec<_>>().join(", ")
@@ -101,6 +103,87 @@ pub fn default_scene() -> Scene {
         orthographic: None,
         aspect_ratio: None,
     });
+    scene
+}
+
+/// The shadow-mapping scene: every kind of light, and the objects that show each artifact.
+/// The pole's contact with the ground shows peter-panning (a gap between an object and its
+/// shadow), the wide flat ground and the cube's faces show acne, the floating cube casts a
+/// shadow detached from it on purpose, and the grazing light (3 degrees above the horizon)
+/// stretches every shadow across the plane.
+pub fn shadows_scene() -> Scene {
+    let mut scene =
+        Scene { name: "builtin:shadows".into(), ambient: Vec3::new(0.04, 0.045, 0.05), ..Default::default() };
+    let ground = add_mesh(&mut scene, ground_plane("ground", 12.0, 24));
+    let sphere = add_mesh(&mut scene, uv_sphere("sphere", 64, 32));
+    let cube = add_mesh(&mut scene, unit_cube("cube"));
+    let floor = add_material(&mut scene, material("floor", Vec3::new(0.42, 0.42, 0.40), 0.05, 8.0));
+    let clay = add_material(&mut scene, material("clay", Vec3::new(0.70, 0.42, 0.30), 0.30, 32.0));
+    let slate = add_material(&mut scene, material("slate", Vec3::new(0.25, 0.35, 0.55), 0.20, 16.0));
+    let brass = add_material(&mut scene, material("brass", Vec3::new(0.70, 0.60, 0.25), 0.60, 128.0));
+    let place = |t: Vec3, r: f32, s: Vec3| Mat4::from_translation(t) * Mat4::from_rotation_y(r) * Mat4::from_scale(s);
+    scene.instances.extend([
+        MeshInstance { mesh: ground, material: floor, transform: Mat4::IDENTITY },
+        MeshInstance {
+            mesh: sphere,
+            material: clay,
+            transform: place(Vec3::new(-1.2, 0.7, 0.0), 0.0, Vec3::splat(0.7)),
+        },
+        MeshInstance {
+            mesh: cube,
+            material: slate,
+            transform: place(Vec3::new(1.0, 0.5, -0.6), 0.6, Vec3::splat(0.5)),
+        },
+        // A thin pole: its shadow must start right at its foot.
+        MeshInstance {
+            mesh: cube,
+            material: brass,
+            transform: place(Vec3::new(0.3, 1.2, 1.3), 0.0, Vec3::new(0.06, 1.2, 0.06)),
+        },
+        // A cube floating 0.3 above the ground: its shadow is detached from it by geometry.
+        MeshInstance {
+            mesh: cube,
+            material: brass,
+            transform: place(Vec3::new(2.4, 0.55, 1.2), 0.3, Vec3::splat(0.25)),
+        },
+    ]);
+    let light = |name: &str, kind: LightKind, color: Vec3, intensity: f32| Light {
+        name: name.into(),
+        kind,
+        color,
+        intensity,
+        range: None,
+        shadow: LightShadow::default(),
+    };
+    let spot_position = Vec3::new(-3.0, 4.0, 2.5);
+    scene.lights = vec![
+        light(
+            "sun",
+            LightKind::Directional { direction: Vec3::new(0.45, -1.0, -0.35).normalize() },
+            Vec3::new(1.0, 0.93, 0.82),
+            0.9,
+        ),
+        light(
+            "spot",
+            LightKind::Spot {
+                position: spot_position,
+                direction: (Vec3::new(-0.5, 0.0, 0.2) - spot_position).normalize(),
+                inner_cone: 0.30,
+                outer_cone: 0.45,
+            },
+            Vec3::new(1.0, 0.85, 0.7),
+            14.0,
+        ),
+        light("lamp", LightKind::Point { position: Vec3::new(1.9, 1.4, 1.9) }, Vec3::new(0.9, 0.95, 1.0), 1.2),
+        // 3 degrees above the horizon, from the left.
+        light(
+            "grazing",
+            LightKind::Directional { direction: Vec3::new(1.0, -(3f32.to_radians().tan()), 0.15).normalize() },
+            Vec3::new(0.6, 0.7, 1.0),
+            0.5,
+        ),
+    ];
+    scene.camera = Some(Camera::look_at(Vec3::new(0.6, 4.2, 7.8), Vec3::new(0.4, 0.5, 0.0), 40.0, 0.1));
     scene
 }
 
@@ -203,6 +286,33 @@ pub fn checkerboard_scene() -> Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// builtin:shadows has what issue 5 asks of it: a directional, a spot and a point light,
+    /// one light within 5 degrees of the horizon, a pole standing on the ground, and shadows
+    /// (by the f64 reference) from the sun on the ground in view.
+    #[test]
+    fn the_shadows_scene_has_every_light_kind_a_grazing_light_and_real_shadows() {
+        use crate::reference::shadow_factor::shadow_factors;
+        use crate::reference::visibility::TriangleBvh;
+        let scene = shadows_scene();
+        let kinds = |f: fn(&LightKind) -> bool| scene.lights.iter().filter(|l| f(&l.kind)).count();
+        assert!(kinds(|k| matches!(k, LightKind::Directional { .. })) >= 1);
+        assert!(kinds(|k| matches!(k, LightKind::Spot { .. })) >= 1);
+        assert!(kinds(|k| matches!(k, LightKind::Point { .. })) >= 1);
+        let grazing = scene.lights.iter().any(|l| match l.kind {
+            LightKind::Directional { direction } => direction.normalize().y.abs() < 5f32.to_radians().sin(),
+            _ => false,
+        });
+        assert!(grazing, "no light within 5 degrees of the horizon");
+        // The pole (the tallest instance) touches the ground.
+        let pole = scene.instances.iter().max_by(|a, b| a.transform.y_axis.y.total_cmp(&b.transform.y_axis.y)).unwrap();
+        let foot = pole.transform.transform_point3(Vec3::new(0.0, -1.0, 0.0));
+        assert!(foot.y.abs() < 1e-6, "the pole's foot is at {foot}");
+        let bvh = TriangleBvh::from_scene(&scene);
+        let factors = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), 64, 36, 0).unwrap();
+        let shadowed = factors.iter().filter(|f| **f == Some(0.0)).count();
+        assert!(shadowed > 20, "only {shadowed} of 2304 pixels are in the sun's shadow (45 when written)");
+    }
 
     #[test]
     fn every_builtin_loads_and_is_well_formed() {

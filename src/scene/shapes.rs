@@ -61,6 +61,29 @@ pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
     Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
 }
 
+/// The cube [-1, 1]^3 with a normal per face (24 vertices, so the edges stay sharp).
+pub fn unit_cube(name: &str) -> Mesh {
+    let mut positions = Vec::new();
+    let mut normals = Vec::new();
+    let mut indices = Vec::new();
+    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+        for sign in [1.0f32, -1.0] {
+            let n = axis * sign;
+            // Two axes in the face, ordered so that (u, v, n) is right-handed: corners go
+            // counter-clockwise seen from outside.
+            let u = Vec3::new(axis.y, axis.z, axis.x) * sign;
+            let v = n.cross(u);
+            let first = positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                positions.push(n + u * a + v * b);
+                normals.push(n);
+            }
+            indices.extend_from_slice(&[first, first + 1, first + 2, first, first + 2, first + 3]);
+        }
+    }
+    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,6 +98,19 @@ mod tests {
             assert!(n.dot((a + b + c) / 3.0) > 0.0, "inward triangle {tri:?}");
         }
         assert!(mesh.positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
+    }
+
+    #[test]
+    fn cube_triangles_face_outward_along_their_normals() {
+        let mesh = unit_cube("c");
+        assert_eq!(mesh.triangle_count(), 12);
+        for tri in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| mesh.positions[tri[k] as usize]);
+            let n = face_normal(a, b, c);
+            assert!((n - mesh.normals[tri[0] as usize]).length() < 1e-6, "{tri:?}: {n}");
+            assert!(n.dot((a + b + c) / 3.0) > 0.0, "inward triangle {tri:?}");
+        }
+        assert!(mesh.positions.iter().all(|p| p.abs().max_element() == 1.0 && p.abs().min_element() == 1.0));
     }
 
     #[test]
