@@ -8,9 +8,18 @@ use super::visibility::TriangleBvh;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, LightKind, Scene};
 
-/// Per pixel, row-major from the top-left: `Some(factor)` where the centre ray hits the
-/// scene, `None` for the background. Perspective cameras only (the rays are built from the
-/// field of view).
+/// What the reference knows about one pixel: the shadow factor at the surface its centre ray
+/// hits, and which scene instance that surface belongs to (to find where casters touch
+/// receivers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferencePixel {
+    pub factor: f64,
+    pub instance: usize,
+}
+
+/// Per pixel, row-major from the top-left: `Some` where the centre ray hits the scene,
+/// `None` for the background. Perspective cameras only (the rays are built from the field
+/// of view).
 pub fn shadow_factors(
     scene: &Scene,
     bvh: &TriangleBvh,
@@ -18,7 +27,7 @@ pub fn shadow_factors(
     width: u32,
     height: u32,
     light: usize,
-) -> Result<Vec<Option<f64>>> {
+) -> Result<Vec<Option<ReferencePixel>>> {
     if camera.orthographic.is_some() {
         return Err(Error::Unsupported("the shadow-factor reference needs a perspective camera".into()));
     }
@@ -32,7 +41,7 @@ pub fn shadow_factors(
     for y in 0..height {
         for x in 0..width {
             let (origin, dir) = pixel_ray(camera, width, height, x, y);
-            out.push(bvh.closest_hit(origin, dir).map(|(t, n)| {
+            out.push(bvh.closest_hit(origin, dir).map(|(t, n, instance)| {
                 let p = origin + dir * t;
                 let blocked = match light.kind {
                     LightKind::Directional { direction } => {
@@ -42,11 +51,7 @@ pub fn shadow_factors(
                         bvh.occluded(p, n, position.as_dvec3(), offset)
                     }
                 };
-                if blocked {
-                    0.0
-                } else {
-                    1.0
-                }
+                ReferencePixel { factor: if blocked { 0.0 } else { 1.0 }, instance }
             }));
         }
     }
@@ -113,7 +118,7 @@ mod tests {
         for y in 0..h {
             for x in 0..w {
                 let (o, d) = pixel_ray(&camera, w, h, x, y);
-                let factor = factors[(y * w + x) as usize];
+                let factor = factors[(y * w + x) as usize].map(|p| p.factor);
                 // Which surface the ray meets first: the square (t at height 1) or the ground.
                 let t_square = (1.0 - o.y) / d.y;
                 let on_square = {

@@ -59,6 +59,8 @@ impl Node {
 /// The scene's triangles in world space, in a BVH.
 pub struct TriangleBvh {
     triangles: Vec<[DVec3; 3]>,
+    /// The scene instance each triangle came from (0 for triangles given directly).
+    owners: Vec<usize>,
     nodes: Vec<Node>,
 }
 
@@ -67,27 +69,32 @@ impl TriangleBvh {
     /// non-finite vertex are left out (the renderer drops them too).
     pub fn from_scene(scene: &Scene) -> TriangleBvh {
         let mut triangles = Vec::new();
-        for inst in &scene.instances {
+        for (owner, inst) in scene.instances.iter().enumerate() {
             let mesh = &scene.meshes[inst.mesh];
             let m = inst.transform.as_dmat4();
             let world: Vec<DVec3> = mesh.positions.iter().map(|p| m.transform_point3(p.as_dvec3())).collect();
             for tri in mesh.indices.chunks_exact(3) {
                 let t = [world[tri[0] as usize], world[tri[1] as usize], world[tri[2] as usize]];
                 if t.iter().all(|v| v.is_finite()) {
-                    triangles.push(t);
+                    triangles.push((t, owner));
                 }
             }
         }
-        TriangleBvh::new(triangles)
+        TriangleBvh::with_owners(triangles)
     }
 
-    pub fn new(mut triangles: Vec<[DVec3; 3]>) -> TriangleBvh {
+    pub fn new(triangles: Vec<[DVec3; 3]>) -> TriangleBvh {
+        TriangleBvh::with_owners(triangles.into_iter().map(|t| (t, 0)).collect())
+    }
+
+    fn with_owners(mut tagged: Vec<([DVec3; 3], usize)>) -> TriangleBvh {
         let mut nodes = Vec::new();
-        if !triangles.is_empty() {
-            let n = triangles.len();
-            build(&mut triangles, 0, n, &mut nodes);
+        if !tagged.is_empty() {
+            let n = tagged.len();
+            build(&mut tagged, 0, n, &mut nodes);
         }
-        TriangleBvh { triangles, nodes }
+        let (triangles, owners) = tagged.into_iter().unzip();
+        TriangleBvh { triangles, owners, nodes }
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -125,8 +132,8 @@ impl TriangleBvh {
     }
 
     /// The nearest triangle the ray origin + t dir meets at t > 0: (t, that triangle's unit
-    /// geometric normal, either facing).
-    pub fn closest_hit(&self, origin: DVec3, dir: DVec3) -> Option<(f64, DVec3)> {
+    /// geometric normal, either facing, and the instance it belongs to).
+    pub fn closest_hit(&self, origin: DVec3, dir: DVec3) -> Option<(f64, DVec3, usize)> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -157,7 +164,7 @@ impl TriangleBvh {
         }
         best.map(|(t, k)| {
             let [a, b, c] = self.triangles[k];
-            (t, (b - a).cross(c - a).normalize())
+            (t, (b - a).cross(c - a).normalize(), self.owners[k])
         })
     }
 
@@ -187,14 +194,14 @@ impl TriangleBvh {
 
 /// Builds the subtree over triangles[first..end], splitting at the median of the centroids
 /// along the longest axis of their bounds. Returns the node's index.
-fn build(triangles: &mut [[DVec3; 3]], first: usize, end: usize, nodes: &mut Vec<Node>) -> usize {
-    let bounds = triangles[first..end].iter().flatten().fold(Aabb::EMPTY, |b, &p| b.grow(p));
+fn build(triangles: &mut [([DVec3; 3], usize)], first: usize, end: usize, nodes: &mut Vec<Node>) -> usize {
+    let bounds = triangles[first..end].iter().flat_map(|(t, _)| t).fold(Aabb::EMPTY, |b, &p| b.grow(p));
     let index = nodes.len();
     if end - first <= LEAF_SIZE {
         nodes.push(Node::Leaf { bounds, first, count: end - first });
         return index;
     }
-    let centroid = |t: &[DVec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+    let centroid = |(t, _): &([DVec3; 3], usize)| (t[0] + t[1] + t[2]) / 3.0;
     let extent = triangles[first..end].iter().fold(Aabb::EMPTY, |b, t| b.grow(centroid(t)));
     let size = extent.max - extent.min;
     let axis = if size.x >= size.y && size.x >= size.z {
@@ -283,7 +290,7 @@ mod tests {
         assert!(!bvh.occluded(DVec3::new(0.1, 0.0, 0.1), up, DVec3::new(0.0, 0.5, 0.0), 1e-9));
         assert!(!TriangleBvh::new(Vec::new()).any_hit(DVec3::ZERO, DVec3::X, 1.0));
         // The nearest hit from above is the square, with its normal.
-        let (t, n) = bvh.closest_hit(DVec3::new(0.1, 3.0, 0.1), DVec3::NEG_Y).unwrap();
+        let (t, n, _) = bvh.closest_hit(DVec3::new(0.1, 3.0, 0.1), DVec3::NEG_Y).unwrap();
         assert!((t - 2.0).abs() < 1e-12 && (n.abs() - DVec3::Y).length() < 1e-12, "{t} {n}");
     }
 }

@@ -310,7 +310,7 @@ mod tests {
         assert!(foot.y.abs() < 1e-6, "the pole's foot is at {foot}");
         let bvh = TriangleBvh::from_scene(&scene);
         let factors = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), 64, 36, 0).unwrap();
-        let shadowed = factors.iter().filter(|f| **f == Some(0.0)).count();
+        let shadowed = factors.iter().filter(|f| f.is_some_and(|p| p.factor == 0.0)).count();
         assert!(shadowed > 20, "only {shadowed} of 2304 pixels are in the sun's shadow (45 when written)");
     }
 

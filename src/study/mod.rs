@@ -7,6 +7,7 @@ pub mod filtering;
 pub mod metrics;
 pub mod report;
 pub mod shading;
+pub mod shadow_metrics;
 pub mod timing;
 
 use crate::gpu::DeviceInfo;
