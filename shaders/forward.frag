@@ -41,6 +41,10 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     if (DEBUG == DEBUG_BARYCENTRIC) {
         return in_barycentric;
     }
+    if (DEBUG == DEBUG_SHADOW_FACTOR) {
+        // frame.counts.y: the light shown; a light without a shadow map shows 1.
+        return frame.counts.y < frame.counts.x ? vec3(shadow_factor(lights[frame.counts.y], in_world_pos, n)) : vec3(1.0);
+    }
     // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
     // L from the screen-space derivatives); grey where there is no texture.
     TextureSlot s = m.base_color_tex;

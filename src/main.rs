@@ -7,7 +7,9 @@ use blinn::renderer::Renderer;
 use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
-use blinn::settings::{DebugView, FilterOverride, MipGeneration, Settings, Shading, TargetFormat, Tonemap};
+use blinn::settings::{
+    DebugView, FilterOverride, MipGeneration, Settings, Shading, ShadowFilter, TargetFormat, Tonemap,
+};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -87,6 +89,16 @@ struct RenderArgs {
     /// cannot be blitted) or cpu (a box filter in linear light, for every texture).
     #[arg(long, value_enum, default_value_t = MipsArg::Blit)]
     mips: MipsArg,
+    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (the mean of 3x3 or 5x5
+    /// comparisons). Point lights cast no shadows yet.
+    #[arg(long, value_name = "MODE", default_value = "pcf3")]
+    shadows: String,
+    /// Shadow map width and height in texels.
+    #[arg(long, value_name = "N", default_value_t = 2048)]
+    shadow_res: u32,
+    /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
+    #[arg(long, value_name = "N")]
+    light: Option<usize>,
     /// Show one quantity instead of the shading.
     #[arg(long, value_enum, value_name = "VIEW")]
     debug: Option<DebugArg>,
@@ -176,6 +188,7 @@ enum DebugArg {
     Uv,
     Normals,
     Barycentric,
+    ShadowFactor,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -293,6 +306,9 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         height,
         filter: args.filter.as_deref().map(FilterOverride::parse).transpose()?,
         spp: args.spp,
+        shadows: ShadowFilter::parse(&args.shadows)?,
+        shadow_res: args.shadow_res,
+        debug_light: args.light,
         mips: match args.mips {
             MipsArg::Blit => MipGeneration::Blit,
             MipsArg::Cpu => MipGeneration::Cpu,
@@ -303,6 +319,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
             Some(DebugArg::Uv) => DebugView::Uv,
             Some(DebugArg::Normals) => DebugView::Normals,
             Some(DebugArg::Barycentric) => DebugView::Barycentric,
+            Some(DebugArg::ShadowFactor) => DebugView::ShadowFactor,
         },
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,

@@ -2,11 +2,14 @@
 //! the reason it runs. The renderer executes whatever the plan says and nothing else; new
 //! effects add passes here rather than special cases in the renderer. No Vulkan in this file.
 
-use crate::scene::Scene;
-use crate::settings::Settings;
+use crate::scene::{LightKind, Scene};
+use crate::settings::{DebugView, Settings, ShadowFilter};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PassKind {
+    /// Renders the depth of every mesh instance from light `light` into its shadow map
+    /// (`map`, the index among the frame's shadow maps).
+    Shadow { light: usize, map: usize },
     /// Clears the HDR target and depth, draws every mesh instance with Blinn-Phong.
     Forward,
 }
@@ -14,9 +17,55 @@ pub enum PassKind {
 impl PassKind {
     pub fn name(self) -> &'static str {
         match self {
+            PassKind::Shadow { .. } => "shadow",
             PassKind::Forward => "forward",
         }
     }
+
+    /// The name with what tells passes of one kind apart: the debug label and timing name.
+    pub fn label(self) -> String {
+        match self {
+            PassKind::Shadow { light, .. } => format!("shadow: light {light}"),
+            PassKind::Forward => "forward".into(),
+        }
+    }
+}
+
+/// The lights that get a shadow map, in map order, and the effects left out with why.
+pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<SkippedEffect>) {
+    let mut skipped = Vec::new();
+    let mut casters = Vec::new();
+    if settings.shadows == ShadowFilter::Off {
+        if !scene.lights.is_empty() {
+            skipped.push(SkippedEffect { effect: "shadow", reason: "--shadows off".into() });
+        }
+        return (casters, skipped);
+    }
+    if scene.instances.is_empty() {
+        return (casters, skipped);
+    }
+    for (i, light) in scene.lights.iter().enumerate() {
+        if !light.shadow.cast {
+            skipped.push(SkippedEffect {
+                effect: "shadow",
+                reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
+            });
+        } else if matches!(light.kind, LightKind::Point { .. }) {
+            skipped.push(SkippedEffect {
+                effect: "shadow",
+                reason: format!(
+                    "light {i} '{}' is a point light: cube shadow maps are not implemented yet",
+                    light.name
+                ),
+            });
+        } else {
+            casters.push(i);
+        }
+    }
+    if casters.is_empty() && !scene.lights.is_empty() && skipped.is_empty() {
+        skipped.push(SkippedEffect { effect: "shadow", reason: "no light casts shadows".into() });
+    }
+    (casters, skipped)
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -54,24 +103,70 @@ impl FramePlan {
                 settings.shading.name()
             )
         };
-        let forward = PlannedPass {
+        let forward_pass = PlannedPass {
             kind: PassKind::Forward,
             reason,
             reads: vec!["scene buffers"],
             writes: vec!["hdr colour", "depth"],
         };
-        let mut skipped = Vec::new();
+        let (casters, mut skipped) = shadow_casters(scene, settings);
+        let mut passes: Vec<PlannedPass> = casters
+            .iter()
+            .enumerate()
+            .map(|(map, &light)| PlannedPass {
+                kind: PassKind::Shadow { light, map },
+                reason: format!(
+                    "light {light} '{}' casts shadows ({}): a {r}x{r} D32 depth map, filtered {}",
+                    scene.lights[light].name,
+                    kind_name(&scene.lights[light].kind),
+                    settings.shadows.name(),
+                    r = settings.shadow_res
+                ),
+                reads: vec!["scene buffers"],
+                writes: vec!["shadow map"],
+            })
+            .collect();
+        let mut forward = forward_pass;
+        if !casters.is_empty() {
+            forward.reads.push("shadow maps");
+        }
+        if settings.debug == DebugView::ShadowFactor && casters.is_empty() {
+            skipped.push(SkippedEffect {
+                effect: "shadow-factor view",
+                reason: "no shadow map: every pixel shows 1 (fully lit)".into(),
+            });
+        }
         if scene.lights.is_empty() {
             skipped.push(SkippedEffect {
                 effect: "direct lighting",
                 reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
             });
         }
-        FramePlan { passes: vec![forward], skipped }
+        passes.push(forward);
+        FramePlan { passes, skipped }
+    }
+
+    /// The light each shadow map belongs to, in map order.
+    pub fn shadow_lights(&self) -> Vec<usize> {
+        self.passes
+            .iter()
+            .filter_map(|p| match p.kind {
+                PassKind::Shadow { light, .. } => Some(light),
+                PassKind::Forward => None,
+            })
+            .collect()
     }
 
     pub fn has(&self, kind: PassKind) -> bool {
         self.passes.iter().any(|p| p.kind == kind)
+    }
+}
+
+fn kind_name(kind: &LightKind) -> &'static str {
+    match kind {
+        LightKind::Point { .. } => "point",
+        LightKind::Directional { .. } => "directional",
+        LightKind::Spot { .. } => "spot",
     }
 }
 
@@ -81,12 +176,33 @@ mod tests {
     use crate::scene::builtin;
 
     #[test]
-    fn default_scene_plans_one_forward_pass_with_a_reason() {
+    fn default_scene_plans_a_shadow_pass_for_its_directional_light_then_forward() {
         let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
-        assert_eq!(plan.passes.len(), 1);
-        assert!(plan.has(PassKind::Forward));
-        assert!(plan.passes[0].reason.contains("phong"), "{}", plan.passes[0].reason);
-        assert!(plan.skipped.is_empty());
+        let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
+        // Lights 0 and 1 are point lights (no cube maps yet), light 2 the directional fill.
+        assert_eq!(kinds, [PassKind::Shadow { light: 2, map: 0 }, PassKind::Forward]);
+        assert!(plan.passes[1].reason.contains("phong"), "{}", plan.passes[1].reason);
+        assert_eq!(plan.skipped.len(), 2, "{:?}", plan.skipped);
+        assert!(plan.skipped.iter().all(|s| s.reason.contains("point light")));
+        assert_eq!(plan.shadow_lights(), [2]);
+    }
+
+    #[test]
+    fn shadows_off_or_no_caster_means_no_shadow_pass_and_says_why() {
+        let scene = builtin::shadows_scene();
+        let off = FramePlan::build(&scene, &Settings { shadows: ShadowFilter::Off, ..Settings::default() });
+        assert_eq!(off.passes.len(), 1);
+        assert_eq!(off.skipped[0].reason, "--shadows off");
+        let mut quiet = scene.clone();
+        for l in &mut quiet.lights {
+            l.shadow.cast = false;
+        }
+        let plan = FramePlan::build(&quiet, &Settings::default());
+        assert!(plan.shadow_lights().is_empty());
+        assert_eq!(plan.skipped.len(), quiet.lights.len());
+        assert!(plan.skipped[0].reason.contains("cast_shadows = false"), "{:?}", plan.skipped);
+        // builtin:shadows: the sun, the spot and the grazing light cast; the lamp is a point light.
+        assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 3]);
     }
 
     #[test]

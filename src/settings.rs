@@ -57,6 +57,55 @@ pub enum TargetFormat {
     Rgba32F,
 }
 
+/// `--shadows`: how shadow maps are filtered, or none at all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShadowFilter {
+    /// No shadow passes, no shadow maps: every light reaches everything it faces.
+    Off,
+    /// One depth comparison at the nearest texel.
+    Hard,
+    /// The mean of 3x3 comparisons around it (percentage-closer filtering).
+    #[default]
+    Pcf3,
+    /// The mean of 5x5 comparisons.
+    Pcf5,
+}
+
+impl ShadowFilter {
+    pub fn parse(s: &str) -> Result<ShadowFilter> {
+        match s {
+            "off" => Ok(ShadowFilter::Off),
+            "hard" => Ok(ShadowFilter::Hard),
+            "pcf3" => Ok(ShadowFilter::Pcf3),
+            "pcf5" => Ok(ShadowFilter::Pcf5),
+            "pcss" => Err(Error::Usage("--shadows pcss is not implemented yet; use off, hard, pcf3 or pcf5".into())),
+            _ => Err(Error::Usage(format!("--shadows must be off, hard, pcf3 or pcf5, got '{s}'"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowFilter::Off => "off",
+            ShadowFilter::Hard => "hard",
+            ShadowFilter::Pcf3 => "pcf3",
+            ShadowFilter::Pcf5 => "pcf5",
+        }
+    }
+
+    /// The SHADOW_KERNEL specialization constant: the width of the comparison kernel, 0 off.
+    pub fn kernel(self) -> u32 {
+        match self {
+            ShadowFilter::Off => 0,
+            ShadowFilter::Hard => 1,
+            ShadowFilter::Pcf3 => 3,
+            ShadowFilter::Pcf5 => 5,
+        }
+    }
+}
+
+/// The smallest and largest `--shadow-res`.
+pub const SHADOW_RES_RANGE: (u32, u32) = (16, 8192);
+
 /// `--mips`: how mip chains below a texture's base level are built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum MipGeneration {
@@ -80,6 +129,9 @@ pub enum DebugView {
     Normals,
     /// Each triangle's barycentric coordinates as RGB.
     Barycentric,
+    /// The shadow factor of one light (`--light N`, default the first that casts shadows):
+    /// 1 fully lit, 0 fully shadowed, in all three channels.
+    ShadowFactor,
 }
 
 impl DebugView {
@@ -91,6 +143,7 @@ impl DebugView {
             DebugView::Uv => 2,
             DebugView::Normals => 3,
             DebugView::Barycentric => 4,
+            DebugView::ShadowFactor => 5,
         }
     }
 }
@@ -161,6 +214,11 @@ pub struct Settings {
     pub spp: u32,
     pub debug: DebugView,
     pub mips: MipGeneration,
+    pub shadows: ShadowFilter,
+    /// Width and height of every shadow map, in texels.
+    pub shadow_res: u32,
+    /// `--light N`: the light `--debug shadow-factor` shows.
+    pub debug_light: Option<usize>,
 }
 
 impl Default for Settings {
@@ -178,6 +236,9 @@ impl Default for Settings {
             spp: 1,
             debug: DebugView::None,
             mips: MipGeneration::Blit,
+            shadows: ShadowFilter::Pcf3,
+            shadow_res: 2048,
+            debug_light: None,
         }
     }
 }
@@ -197,6 +258,10 @@ impl Settings {
         }
         if self.spp == 0 || self.spp > MAX_SPP {
             return Err(Error::Usage(format!("--spp must be between 1 and {MAX_SPP}, got {}", self.spp)));
+        }
+        let (lo, hi) = SHADOW_RES_RANGE;
+        if !(lo..=hi).contains(&self.shadow_res) {
+            return Err(Error::Usage(format!("--shadow-res must be between {lo} and {hi}, got {}", self.shadow_res)));
         }
         if !self.exposure.is_finite() {
             return Err(Error::Usage("--exposure must be a finite number".into()));

@@ -9,7 +9,7 @@ mod common;
 use blinn::output::linear_to_srgb8;
 use blinn::scene::gltf::{load, LoadOptions};
 use blinn::scene::Camera;
-use blinn::settings::Settings;
+use blinn::settings::{Settings, ShadowFilter};
 use glam::Vec3;
 use std::path::PathBuf;
 
@@ -129,6 +129,10 @@ fn correlation(a: &[f32], b: &[f32]) -> f32 {
 }
 
 fn render_model(m: &Model, width: u32, height: u32) -> Picture {
+    render_model_with(m, width, height, ShadowFilter::Pcf3)
+}
+
+fn render_model_with(m: &Model, width: u32, height: u32, shadows: ShadowFilter) -> Picture {
     let loaded = load(&gltf_path(m.name), &LoadOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", m.name));
     let mut scene = loaded.scene;
     if let Some(dir) = m.eye_direction {
@@ -138,7 +142,7 @@ fn render_model(m: &Model, width: u32, height: u32) -> Picture {
         let distance = radius / 20f32.to_radians().sin();
         scene.camera = Some(Camera::look_at(centre + dir.normalize() * distance, centre, 40.0, distance * 0.01));
     }
-    let settings = Settings { width, height, ..Settings::default() };
+    let settings = Settings { width, height, shadows, ..Settings::default() };
     let frame = common::render(&scene, &settings);
     let picture = Picture::from_frame(&frame.rgba, width, height);
     let covered = picture.mask.iter().filter(|&&c| c).count();
@@ -202,7 +206,10 @@ fn centroid(p: &Picture, channel: usize) -> Option<(f32, f32)> {
 fn orientation_test_arrows_sit_where_the_screenshot_has_them() {
     let m = MODELS.iter().find(|m| m.name == "OrientationTest").unwrap();
     let shot = Picture::from_screenshot(&screenshot(m.name));
-    let ours = render_model(m, 200, 200);
+    // Without shadows: the file has no lights, and the default one (above the camera's left)
+    // puts the red arrow in the cube's shadow, correctly, where the colour finder cannot see
+    // it; the screenshot is lit by an environment and has none.
+    let ours = render_model_with(m, 200, 200, ShadowFilter::Off);
     for (what, p) in [("screenshot", &shot), ("our render", &ours)] {
         let [red, green, blue] =
             [0, 1, 2].map(|c| centroid(p, c).unwrap_or_else(|| panic!("{what}: arrow {c} not found")));

@@ -69,7 +69,7 @@ fn every_planned_pass_gets_a_gpu_time_and_runs_in_plan_order() {
     let planned: Vec<_> = plan.passes.iter().map(|p| p.kind).collect();
     assert_eq!(frame.recorded, planned);
     let timed: Vec<_> = frame.pass_gpu_ms.iter().map(|(name, _)| name.as_str()).collect();
-    assert_eq!(timed, planned.iter().map(|k| k.name()).collect::<Vec<_>>());
+    assert_eq!(timed, planned.iter().map(|k| k.label()).collect::<Vec<_>>());
     assert!(frame.pass_gpu_ms.iter().all(|(_, ms)| ms.is_finite() && *ms > 0.0), "{:?}", frame.pass_gpu_ms);
     assert!(frame.readback_gpu_ms.is_some_and(|ms| ms.is_finite() && ms >= 0.0), "the readback copy is timed too");
 }

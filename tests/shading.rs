@@ -114,7 +114,9 @@ fn triangle_error_of(rendered: &Scene, reference: &Scene, shading: Shading) -> (
     const SIZE: u32 = 128;
     let scene = reference;
     let frame = common::render(rendered, &settings(SIZE, shading));
-    assert_eq!(frame.recorded, vec![PassKind::Forward]);
+    // The directional light casts shadows: its shadow pass runs first, and the f64 values
+    // (no shadows: one triangle cannot shadow itself) then also check for acne.
+    assert_eq!(frame.recorded.last(), Some(&PassKind::Forward));
     let cam = scene.camera.unwrap();
     let world: Vec<DVec3> = scene.meshes[0]
         .positions

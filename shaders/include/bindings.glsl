@@ -11,6 +11,7 @@
 #define BINDING_INDICES 4
 #define BINDING_MATERIALS 5
 #define BINDING_TEXTURES 6
+#define BINDING_SHADOW_MAPS 7
 
 #define LIGHT_POINT 0u
 #define LIGHT_DIRECTIONAL 1u
@@ -22,8 +23,12 @@ struct Light {
     vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;
     vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual)
-    uvec4 kind;     // x: LIGHT_*
+    uvec4 kind;     // x: LIGHT_*; y: shadow map index or NO_SHADOW_MAP; z: 1 perspective shadow view
+    mat4 shadow_view_proj; // world position to shadow-map clip space (src/shadow/views.rs)
+    vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views)
 };
+
+#define NO_SHADOW_MAP 0xffffffffu
 
 // Blinn-Phong coefficients; ks_shininess.w is the exponent p.
 struct BlinnPhong {
@@ -53,6 +58,7 @@ vec2 slot_uv(TextureSlot s, vec4 uvs) {
 #define DEBUG_UV 2u
 #define DEBUG_NORMALS 3u
 #define DEBUG_BARYCENTRIC 4u
+#define DEBUG_SHADOW_FACTOR 5u
 
 #define MODEL_EXPLICIT 0u
 #define MODEL_METAL_ROUGH 1u

@@ -12,6 +12,8 @@ layout(set = SET_SCENE, binding = BINDING_VERTICES, std430) readonly buffer Vert
 layout(set = SET_SCENE, binding = BINDING_INDICES, std430) readonly buffer IndexBlock { uint indices[]; };
 layout(set = SET_SCENE, binding = BINDING_MATERIALS, std430) readonly buffer MaterialBlock { Material materials[]; };
 
+#include "shadow.glsl"
+
 layout(push_constant) uniform PushBlock {
     uint draw_index;
     uint first_index;
@@ -41,6 +43,9 @@ LightSums light_sums(vec3 p, vec3 n, float shininess) {
         vec3 l;
         vec3 irradiance;
         light_incidence(lights[i], p, l, irradiance);
+        if (any(greaterThan(irradiance, vec3(0.0)))) {
+            irradiance *= shadow_factor(lights[i], p, n);
+        }
         vec2 f = light_factors(n, v, l, shininess);
         sums.diffuse += irradiance * f.x;
         sums.specular += irradiance * f.y;

@@ -16,6 +16,9 @@ pub enum ImageUse {
     TransferSrc,
     TransferDst,
     SampledByFragment,
+    /// Sampled in the vertex and the fragment stage (shadow maps: Gouraud and flat shading
+    /// light per vertex).
+    SampledByGraphics,
     SampledByCompute,
     StorageCompute,
 }
@@ -28,7 +31,9 @@ impl ImageUse {
             ImageUse::DepthAttachment => vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             ImageUse::TransferSrc => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             ImageUse::TransferDst => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            ImageUse::SampledByFragment | ImageUse::SampledByCompute => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            ImageUse::SampledByFragment | ImageUse::SampledByGraphics | ImageUse::SampledByCompute => {
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
+            }
             ImageUse::StorageCompute => vk::ImageLayout::GENERAL,
         }
     }
@@ -41,6 +46,7 @@ impl ImageUse {
             ImageUse::DepthAttachment => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
             ImageUse::TransferSrc | ImageUse::TransferDst => S::ALL_TRANSFER,
             ImageUse::SampledByFragment => S::FRAGMENT_SHADER,
+            ImageUse::SampledByGraphics => S::VERTEX_SHADER | S::FRAGMENT_SHADER,
             ImageUse::SampledByCompute | ImageUse::StorageCompute => S::COMPUTE_SHADER,
         }
     }
@@ -53,7 +59,9 @@ impl ImageUse {
             ImageUse::DepthAttachment => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ImageUse::TransferSrc => A::TRANSFER_READ,
             ImageUse::TransferDst => A::TRANSFER_WRITE,
-            ImageUse::SampledByFragment | ImageUse::SampledByCompute => A::SHADER_SAMPLED_READ,
+            ImageUse::SampledByFragment | ImageUse::SampledByGraphics | ImageUse::SampledByCompute => {
+                A::SHADER_SAMPLED_READ
+            }
             ImageUse::StorageCompute => A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
         }
     }

@@ -68,11 +68,15 @@ impl Specialization {
 pub struct GraphicsDesc<'a> {
     pub name: &'a str,
     pub vertex: &'a ShaderModule,
-    pub fragment: &'a ShaderModule,
+    /// None for depth-only pipelines (shadow maps).
+    pub fragment: Option<&'a ShaderModule>,
     pub specialization: &'a Specialization,
     pub layout: &'a PipelineLayout,
-    pub color_format: vk::Format,
+    /// None: no colour attachment.
+    pub color_format: Option<vk::Format>,
     pub depth_format: vk::Format,
+    /// Constant and slope-scaled depth bias (vkCmdSetDepthBias units), or none.
+    pub depth_bias: Option<(f32, f32)>,
     pub depth_compare: vk::CompareOp,
     /// Alpha blending over the target, without depth writes (for transparent surfaces).
     pub blend: bool,
@@ -81,18 +85,20 @@ pub struct GraphicsDesc<'a> {
 impl Pipeline {
     pub fn graphics(ctx: &Context, desc: &GraphicsDesc) -> Result<Pipeline> {
         let spec = desc.specialization.info();
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(desc.vertex.raw)
-                .name(c"main")
-                .specialization_info(&spec),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(desc.fragment.raw)
-                .name(c"main")
-                .specialization_info(&spec),
-        ];
+        let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(desc.vertex.raw)
+            .name(c"main")
+            .specialization_info(&spec)];
+        if let Some(fragment) = desc.fragment {
+            stages.push(
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(vk::ShaderStageFlags::FRAGMENT)
+                    .module(fragment.raw)
+                    .name(c"main")
+                    .specialization_info(&spec),
+            );
+        }
         // Vertices are pulled from storage buffers in the shader: no vertex input state.
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
         let assembly =
@@ -100,8 +106,11 @@ impl Pipeline {
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         // Cull mode and front face are dynamic: they change per draw with the material's
         // double-sidedness and the sign of the transform's determinant.
-        let raster =
+        let mut raster =
             vk::PipelineRasterizationStateCreateInfo::default().polygon_mode(vk::PolygonMode::FILL).line_width(1.0);
+        if let Some((constant, slope)) = desc.depth_bias {
+            raster = raster.depth_bias_enable(true).depth_bias_constant_factor(constant).depth_bias_slope_factor(slope);
+        }
         let multisample =
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
@@ -121,7 +130,7 @@ impl Pipeline {
                 .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
                 .alpha_blend_op(vk::BlendOp::ADD);
         }
-        let attachments = [attachment];
+        let attachments: Vec<_> = desc.color_format.map(|_| attachment).into_iter().collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [
             vk::DynamicState::VIEWPORT,
@@ -130,7 +139,7 @@ impl Pipeline {
             vk::DynamicState::FRONT_FACE,
         ];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let color_formats = [desc.color_format];
+        let color_formats: Vec<vk::Format> = desc.color_format.into_iter().collect();
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(&color_formats)
             .depth_attachment_format(desc.depth_format);

@@ -9,7 +9,7 @@ use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
 use crate::renderer::layout::PushConstants;
-use crate::settings::{DebugView, FilterOverride, Shading};
+use crate::settings::{DebugView, FilterOverride, Settings, Shading};
 use crate::shaders;
 use ash::vk;
 
@@ -28,15 +28,18 @@ pub struct ForwardPass {
 }
 
 impl ForwardPass {
+    /// `shadow_maps`: how many the frame has (the shader's binding holds at least one).
     pub fn new(
         ctx: &Context,
-        shading: Shading,
-        debug: DebugView,
-        filter: Option<FilterOverride>,
+        settings: &Settings,
+        shadow_maps: u32,
         scene: &GpuScene,
         color_format: vk::Format,
         extent: vk::Extent2D,
     ) -> Result<ForwardPass> {
+        let (shading, debug, filter) = (settings.shading, settings.debug, settings.filter);
+        // With no shadow map the comparison code is compiled out.
+        let shadow_kernel = if shadow_maps == 0 { 0 } else { settings.shadows.kernel() };
         let layout =
             PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
@@ -47,6 +50,8 @@ impl ForwardPass {
             u32::from(scene.textured),
             debug.shader_id(),
             u32::from(filter == Some(FilterOverride::Ewa)),
+            shadow_kernel,
+            shadow_maps.max(1),
         ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(
@@ -54,11 +59,12 @@ impl ForwardPass {
                 &GraphicsDesc {
                     name,
                     vertex: &vertex,
-                    fragment: &fragment,
+                    fragment: Some(&fragment),
                     specialization: &specialization,
                     layout: &layout,
-                    color_format,
+                    color_format: Some(color_format),
                     depth_format: DEPTH_FORMAT,
+                    depth_bias: None,
                     // Reverse-Z: nearer is larger.
                     depth_compare: vk::CompareOp::GREATER,
                     blend,
@@ -100,6 +106,9 @@ impl Pass for ForwardPass {
         // Both attachments are cleared: their old contents are not needed.
         batch.use_image(frame.color, ImageUse::ColorAttachment, true);
         batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
+        for map in frame.shadows.sampled_images() {
+            batch.use_image(map, ImageUse::SampledByGraphics, false);
+        }
     }
 
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {

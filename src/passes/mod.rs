@@ -2,16 +2,19 @@
 //! and records its commands; the renderer wraps it in a label and a timestamp pair.
 
 pub mod forward;
+pub mod shadow;
 
 use crate::gpu::{BarrierBatch, Context, Image};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
+use crate::renderer::shadow_maps::ShadowMaps;
 use ash::vk;
 
 /// What a pass may read or write during a frame.
 pub struct FrameResources<'a> {
     pub scene: &'a GpuScene,
     pub color: &'a Image,
+    pub shadows: &'a ShadowMaps,
 }
 
 pub trait Pass {

@@ -65,11 +65,15 @@ pub struct TriangleBvh {
 }
 
 impl TriangleBvh {
-    /// Every triangle of every instance, transformed to world space; triangles with a
+    /// Every triangle of every instance that casts shadows, transformed to world space:
+    /// blended (transparent) materials cast none, as in the shadow pass; triangles with a
     /// non-finite vertex are left out (the renderer drops them too).
     pub fn from_scene(scene: &Scene) -> TriangleBvh {
         let mut triangles = Vec::new();
         for (owner, inst) in scene.instances.iter().enumerate() {
+            if scene.materials[inst.material].alpha_mode == crate::scene::material::AlphaMode::Blend {
+                continue;
+            }
             let mesh = &scene.meshes[inst.mesh];
             let m = inst.transform.as_dmat4();
             let world: Vec<DVec3> = mesh.positions.iter().map(|p| m.transform_point3(p.as_dvec3())).collect();

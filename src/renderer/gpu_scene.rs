@@ -3,6 +3,7 @@
 //! them (layout in shaders/include/bindings.glsl).
 
 use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
+use super::shadow_maps::ShadowMaps;
 use crate::error::Result;
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::sampler::Sampler;
@@ -61,6 +62,9 @@ pub struct UploadParams<'a> {
     pub aspect: f32,
     pub filter: Option<FilterOverride>,
     pub mips: MipGeneration,
+    pub shadows: &'a ShadowMaps,
+    /// The light `--debug shadow-factor` shows (frame.counts.y).
+    pub debug_light: u32,
 }
 
 fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
@@ -119,6 +123,9 @@ impl GpuScene {
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
+        for (i, map) in params.shadows.maps.iter().enumerate() {
+            lights[map.light].set_shadow(i, &map.view, map.view.texel);
+        }
         let light_count = lights.len() as u32;
         // Storage buffers cannot be empty: pad with one unused element.
         pad_one(&mut vertices);
@@ -130,7 +137,7 @@ impl GpuScene {
             view_proj: view_projection(camera, params.aspect).to_cols_array_2d(),
             eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
             ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
-            counts: [light_count, 0, 0, 0],
+            counts: [light_count, params.debug_light, 0, 0],
             view_dir: [forward.x, forward.y, forward.z, 0.0],
         };
 
@@ -173,11 +180,15 @@ impl GpuScene {
                 BufferBinding { binding: 4, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &indices },
                 BufferBinding { binding: 5, kind: ssbo, stages: all, buffer: &materials },
             ],
-            &[SampledImagesBinding {
-                binding: 6,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-                images: set.bindings.clone(),
-            }],
+            &[
+                SampledImagesBinding {
+                    binding: 6,
+                    stages: vk::ShaderStageFlags::FRAGMENT,
+                    images: set.bindings.clone(),
+                },
+                // Gouraud and flat shading light per vertex, shadows included.
+                SampledImagesBinding { binding: 7, stages: all, images: params.shadows.bindings() },
+            ],
         )?;
         Ok(GpuScene {
             vertices,

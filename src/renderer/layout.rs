@@ -24,8 +24,16 @@ pub struct GpuLight {
     pub direction: [f32; 4],
     pub radiance: [f32; 4],
     pub spot: [f32; 4],
+    /// x: LIGHT_*; y: shadow map index or NO_SHADOW_MAP; z: 1 for a perspective shadow view.
     pub kind: [u32; 4],
+    /// World position to shadow-map clip space (see shadow::views).
+    pub shadow_view_proj: [[f32; 4]; 4],
+    /// x: the size of one shadow texel in world units, at distance 1 for perspective views.
+    pub shadow: [f32; 4],
 }
+
+/// GpuLight.kind[1] of a light without a shadow map.
+pub const NO_SHADOW_MAP: u32 = u32::MAX;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -96,7 +104,8 @@ pub struct PushConstants {
 }
 
 const _: () = {
-    assert!(size_of::<GpuLight>() == 80);
+    assert!(size_of::<GpuLight>() == 160);
+    assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
     assert!(size_of::<GpuMaterial>() == 352);
@@ -122,7 +131,9 @@ impl GpuLight {
             direction: [0.0; 4],
             radiance: v4(light.radiance(), 0.0),
             spot: [0.0; 4],
-            kind: [LIGHT_POINT, 0, 0, 0],
+            kind: [LIGHT_POINT, NO_SHADOW_MAP, 0, 0],
+            shadow_view_proj: [[0.0; 4]; 4],
+            shadow: [0.0; 4],
         };
         let range = light.range.filter(|r| *r > 0.0).unwrap_or(0.0);
         match light.kind {
@@ -144,6 +155,16 @@ impl GpuLight {
             }
         }
         gpu
+    }
+}
+
+impl GpuLight {
+    /// Gives the light shadow map `map`, seen through `view`; `texel` as in `shadow`.
+    pub fn set_shadow(&mut self, map: usize, view: &crate::shadow::views::LightView, texel: f32) {
+        self.kind[1] = map as u32;
+        self.kind[2] = u32::from(view.perspective);
+        self.shadow_view_proj = view.view_proj.to_cols_array_2d();
+        self.shadow = [texel, 0.0, 0.0, 0.0];
     }
 }
 

@@ -4,6 +4,7 @@
 
 pub mod gpu_scene;
 pub mod layout;
+pub mod shadow_maps;
 pub mod supersample;
 
 use crate::error::Result;
@@ -11,12 +12,15 @@ use crate::gpu::queries::Timestamps;
 use crate::gpu::readback::Readback;
 use crate::gpu::{labels, BarrierBatch, Context, Image, ImageDesc};
 use crate::passes::forward::ForwardPass;
+use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use ash::vk;
 use gpu_scene::{GpuScene, UploadParams};
+use shadow_maps::ShadowMaps;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// One rendered frame, read back: linear RGBA f32, row-major from the top-left.
@@ -48,6 +52,7 @@ pub struct Renderer {
     ctx: Context,
     plan: FramePlan,
     scene: GpuScene,
+    shadows: ShadowMaps,
     color: Image,
     passes: Vec<Box<dyn Pass>>,
     readback: Readback,
@@ -66,13 +71,29 @@ pub fn color_format(format: TargetFormat) -> vk::Format {
 impl Renderer {
     pub fn new(ctx: &Context, scene: &Scene, settings: &Settings) -> Result<Renderer> {
         settings.validate()?;
+        if let Some(light) = settings.debug_light.filter(|&l| l >= scene.lights.len()) {
+            return Err(crate::Error::Usage(format!(
+                "--light {light}: the scene has {} light(s), numbered from 0",
+                scene.lights.len()
+            )));
+        }
         let plan = FramePlan::build(scene, settings);
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         let ambient = settings.ambient.unwrap_or(scene.ambient);
         let aspect = settings.width as f32 / settings.height as f32;
 
         let start = Instant::now();
-        let params = UploadParams { camera: &camera, ambient, aspect, filter: settings.filter, mips: settings.mips };
+        let shadows = ShadowMaps::new(ctx, scene, settings, &plan)?;
+        let debug_light = settings.debug_light.or_else(|| plan.shadow_lights().first().copied()).unwrap_or(0);
+        let params = UploadParams {
+            camera: &camera,
+            ambient,
+            aspect,
+            filter: settings.filter,
+            mips: settings.mips,
+            shadows: &shadows,
+            debug_light: debug_light as u32,
+        };
         let gpu_scene = GpuScene::upload(ctx, scene, &params)?;
         let setup_upload = start.elapsed();
 
@@ -90,17 +111,24 @@ impl Renderer {
         )?;
         let start = Instant::now();
         let mut passes: Vec<Box<dyn Pass>> = Vec::new();
+        let mut shadow_pipeline: Option<Rc<ShadowPipeline>> = None;
         for planned in &plan.passes {
             match planned.kind {
                 PassKind::Forward => passes.push(Box::new(ForwardPass::new(
                     ctx,
-                    settings.shading,
-                    settings.debug,
-                    settings.filter,
+                    settings,
+                    shadows.maps.len() as u32,
                     &gpu_scene,
                     format,
                     color.extent(),
                 )?)),
+                PassKind::Shadow { light, map } => {
+                    let pipeline = match &shadow_pipeline {
+                        Some(p) => Rc::clone(p),
+                        None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene)?).clone(),
+                    };
+                    passes.push(Box::new(ShadowPass::new(pipeline, light, map)));
+                }
             }
         }
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -116,6 +144,7 @@ impl Renderer {
             ctx: ctx.clone(),
             plan,
             scene: gpu_scene,
+            shadows,
             color,
             passes,
             readback,
@@ -177,7 +206,7 @@ impl Renderer {
     /// Records every planned pass and the readback, submits, waits, and returns the pixels.
     fn render_once(&mut self) -> Result<Frame> {
         let ctx = self.ctx.clone();
-        let resources = FrameResources { scene: &self.scene, color: &self.color };
+        let resources = FrameResources { scene: &self.scene, color: &self.color, shadows: &self.shadows };
         let mut recorded = Vec::new();
         let passes = &self.passes;
         let timestamps = &mut self.timestamps;
@@ -187,7 +216,8 @@ impl Renderer {
                 ts.reset(cmd);
             }
             for pass in passes {
-                let name = pass.kind().name();
+                let label = pass.kind().label();
+                let name = label.as_str();
                 labels::begin(&ctx, cmd, name);
                 let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, name));
                 let mut batch = BarrierBatch::default();

@@ -23,6 +23,9 @@ pub struct LightView {
     pub view_proj: Mat4,
     /// True for perspective views (spot and point faces), whose depth is near / distance.
     pub perspective: bool,
+    /// One texel's size in world units for a map of the resolution the view was made for;
+    /// for perspective views, at distance 1 along the view's axis.
+    pub texel: f32,
 }
 
 /// An axis-aligned box, f64.
@@ -104,7 +107,7 @@ pub fn directional(direction: DVec3, bounds: &Bounds, resolution: u32) -> LightV
         (-d / depth_span).extend(1.0 + near / depth_span),
         DVec4::W,
     );
-    LightView { view_proj: m.as_mat4(), perspective: false }
+    LightView { view_proj: m.as_mat4(), perspective: false, texel: (2.0 * half / f64::from(resolution.max(1))) as f32 }
 }
 
 /// The near plane of perspective shadow views: a small fraction of the scene's size, so
@@ -117,14 +120,24 @@ pub fn near_plane(bounds: &Bounds) -> f64 {
 /// A perspective view from `origin` looking along `axis` (unit), with the given right and down
 /// axes and tan of the half field of view: clip = (right . r / t, down . r / t, near, axis . r)
 /// with r = p - origin, so depth = near / distance along the axis (reversed, infinite far).
-fn perspective_view(origin: DVec3, axis: DVec3, right: DVec3, down: DVec3, tan_half: f64, near: f64) -> LightView {
+fn perspective_view(
+    origin: DVec3,
+    (axis, right, down): (DVec3, DVec3, DVec3),
+    tan_half: f64,
+    near: f64,
+    resolution: u32,
+) -> LightView {
     let m = from_rows(
         relative_row(right, origin, 1.0 / tan_half),
         relative_row(down, origin, 1.0 / tan_half),
         DVec4::new(0.0, 0.0, 0.0, near),
         relative_row(axis, origin, 1.0),
     );
-    LightView { view_proj: m.as_mat4(), perspective: true }
+    LightView {
+        view_proj: m.as_mat4(),
+        perspective: true,
+        texel: (2.0 * tan_half / f64::from(resolution.max(1))) as f32,
+    }
 }
 
 /// The view of a spot light: its cone's outer angle plus a margin of a few texels, so that
@@ -135,7 +148,7 @@ pub fn spot(position: DVec3, direction: DVec3, outer_cone: f64, bounds: &Bounds,
     let (right, down) = basis(d);
     let margin = 1.0 + 4.0 / f64::from(resolution.max(8));
     let half = outer_cone.clamp(1e-3, 85f64.to_radians());
-    perspective_view(position, d, right, down, half.tan() * margin, near_plane(bounds))
+    perspective_view(position, (d, right, down), half.tan() * margin, near_plane(bounds), resolution)
 }
 
 /// The face axes (s, t, major) of Vulkan's cube-map face selection, in face order.
@@ -150,9 +163,9 @@ pub const CUBE_FACES: [(DVec3, DVec3, DVec3); 6] = [
 
 /// The six views of a point light, one per cube face in Vulkan's order; each covers exactly
 /// its face's 90 degrees, so the faces meet without gaps.
-pub fn point(position: DVec3, bounds: &Bounds) -> [LightView; 6] {
+pub fn point(position: DVec3, bounds: &Bounds, resolution: u32) -> [LightView; 6] {
     let near = near_plane(bounds);
-    CUBE_FACES.map(|(s, t, major)| perspective_view(position, major, s, t, 1.0, near))
+    CUBE_FACES.map(|(s, t, major)| perspective_view(position, (major, s, t), 1.0, near, resolution))
 }
 
 /// The cube face a direction falls in (the largest-magnitude component wins; ties go to x,
@@ -273,7 +286,7 @@ mod tests {
             // so the bound is 4 ulps of the position, in map units (half-size = the radius).
             let bound = 1e-6 + 4.0 * f64::from(f32::EPSILON) * p.abs().max_element() / point_scene.radius();
             assert!(q.is_finite() && q.x.abs() < bound && q.y.abs() < bound, "zero extent at {p}: {q}, bound {bound}");
-            for (i, face) in point(p + DVec3::ONE, &point_scene).iter().enumerate() {
+            for (i, face) in point(p + DVec3::ONE, &point_scene, 256).iter().enumerate() {
                 assert!(face.view_proj.is_finite(), "face {i} at {p}");
             }
         }
@@ -298,7 +311,7 @@ mod tests {
     #[test]
     fn cube_faces_follow_vulkan_and_meet_without_gaps() {
         let pos = DVec3::new(0.5, 0.25, -0.5);
-        let faces = point(pos, &unit_box());
+        let faces = point(pos, &unit_box(), 256);
         // Each face's own axis projects to its centre; Vulkan's table for a few directions.
         for (i, (_, _, major)) in CUBE_FACES.iter().enumerate() {
             let q = project(&faces[i], pos + *major);

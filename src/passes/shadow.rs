@@ -1,0 +1,148 @@
+//! The shadow pass: the depth of every mesh instance from one light into its shadow map
+//! (reverse-Z, cleared to 0 = far). Depth-only, both faces drawn, so open and thin meshes
+//! cast too; blended materials cast nothing, and alpha-masked ones cast as if opaque (the
+//! pass has no fragment shader to test the mask). One pipeline serves every light; each pass
+//! has its own map and matrix.
+
+use super::{FrameResources, Pass};
+use crate::error::Result;
+use crate::gpu::barriers::ImageUse;
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::{BarrierBatch, Context};
+use crate::plan::PassKind;
+use crate::renderer::gpu_scene::GpuScene;
+use crate::renderer::shadow_maps::SHADOW_FORMAT;
+use crate::shaders;
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use std::rc::Rc;
+
+/// Depth bias of the shadow pass, in vkCmdSetDepthBias units: with reversed depth a caster
+/// is pushed away from the light by making its stored depth smaller, hence the negative
+/// signs. Constant: a few units of D32's resolution at the caster's depth; slope: about one
+/// texel's depth change on surfaces seen at an angle. With the shader's normal offset these
+/// keep builtin:shadows and builtin:default free of acne (README, Shadows).
+pub const DEPTH_BIAS_CONSTANT: f32 = -4.0;
+pub const DEPTH_BIAS_SLOPE: f32 = -1.5;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ShadowPush {
+    view_proj: [[f32; 4]; 4],
+    draw_index: u32,
+    pad: [u32; 3],
+}
+
+/// The pipeline every shadow pass shares.
+pub struct ShadowPipeline {
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+}
+
+impl ShadowPipeline {
+    pub fn new(ctx: &Context, scene: &GpuScene) -> Result<Rc<ShadowPipeline>> {
+        let layout =
+            PipelineLayout::new(ctx, "shadow layout", &[scene.descriptors.layout], size_of::<ShadowPush>() as u32)?;
+        let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsDesc {
+                name: "shadow depth",
+                vertex: &vertex,
+                fragment: None,
+                specialization: &Specialization::new(&[]),
+                layout: &layout,
+                color_format: None,
+                depth_format: SHADOW_FORMAT,
+                depth_compare: vk::CompareOp::GREATER,
+                blend: false,
+                depth_bias: Some((DEPTH_BIAS_CONSTANT, DEPTH_BIAS_SLOPE)),
+            },
+        )?;
+        Ok(Rc::new(ShadowPipeline { layout, pipeline }))
+    }
+}
+
+pub struct ShadowPass {
+    pipeline: Rc<ShadowPipeline>,
+    light: usize,
+    map: usize,
+}
+
+impl ShadowPass {
+    pub fn new(pipeline: Rc<ShadowPipeline>, light: usize, map: usize) -> ShadowPass {
+        ShadowPass { pipeline, light, map }
+    }
+}
+
+impl Pass for ShadowPass {
+    fn kind(&self) -> PassKind {
+        PassKind::Shadow { light: self.light, map: self.map }
+    }
+
+    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
+        batch.use_image(&frame.shadows.maps[self.map].image, ImageUse::DepthAttachment, true);
+    }
+
+    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+        let device = ctx.device();
+        let map = &frame.shadows.maps[self.map];
+        let extent = map.image.extent();
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(map.image.view())
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).depth_attachment(&depth);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: extent.width as f32,
+            height: extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let scene = frame.scene;
+        let layout = self.pipeline.layout.raw;
+        // SAFETY: the barrier batch put the map in DEPTH_ATTACHMENT_OPTIMAL; every bound object
+        // outlives the submission, which the renderer waits for.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            device.cmd_set_viewport(cmd, 0, &[viewport]);
+            device.cmd_set_scissor(cmd, 0, &[area]);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.pipeline.raw);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                layout,
+                0,
+                &[scene.descriptors.set],
+                &[],
+            );
+            device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
+            device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
+            device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            // Blended (transparent) surfaces cast no shadow: a shadow map cannot say how much
+            // light they let through, and a full shadow behind glass is the worse error.
+            for range in scene.ranges.iter().filter(|r| !r.blend) {
+                let push = ShadowPush {
+                    view_proj: map.view.view_proj.to_cols_array_2d(),
+                    draw_index: range.draw_index,
+                    pad: [0; 3],
+                };
+                device.cmd_push_constants(
+                    cmd,
+                    layout,
+                    vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
+                device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
+            }
+            device.cmd_end_rendering(cmd);
+        }
+    }
+}
