@@ -62,9 +62,6 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
             casters.push(i);
         }
     }
-    if casters.is_empty() && !scene.lights.is_empty() && skipped.is_empty() {
-        skipped.push(SkippedEffect { effect: "shadow", reason: "no light casts shadows".into() });
-    }
     (casters, skipped)
 }
 

@@ -1,7 +1,7 @@
 //! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
 
-use super::{FrameResources, Pass};
+use super::{whole_viewport, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
@@ -132,14 +132,7 @@ impl Pass for ForwardPass {
             .layer_count(1)
             .color_attachments(&color)
             .depth_attachment(&depth);
-        let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: extent.width as f32,
-            height: extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
+        let viewport = whole_viewport(extent);
         let scene = frame.scene;
         // SAFETY: the barrier batch put both attachments in the layouts used here; every bound
         // object outlives the submission, which the renderer waits for.

@@ -23,3 +23,15 @@ pub trait Pass {
     fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch);
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
 }
+
+/// The viewport covering a whole attachment, depth 0 to 1.
+pub fn whole_viewport(extent: vk::Extent2D) -> vk::Viewport {
+    vk::Viewport {
+        x: 0.0,
+        y: 0.0,
+        width: extent.width as f32,
+        height: extent.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    }
+}

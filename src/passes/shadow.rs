@@ -4,7 +4,7 @@
 //! pass has no fragment shader to test the mask). One pipeline serves every light; each pass
 //! has its own map and matrix.
 
-use super::{FrameResources, Pass};
+use super::{whole_viewport, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
@@ -97,14 +97,7 @@ impl Pass for ShadowPass {
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).depth_attachment(&depth);
-        let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: extent.width as f32,
-            height: extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
+        let viewport = whole_viewport(extent);
         let scene = frame.scene;
         let layout = self.pipeline.layout.raw;
         // SAFETY: the barrier batch put the map in DEPTH_ATTACHMENT_OPTIMAL; every bound object
