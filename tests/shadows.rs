@@ -7,9 +7,10 @@ mod common;
 use blinn::plan::{FramePlan, PassKind};
 use blinn::reference::shadow_factor::shadow_factors;
 use blinn::reference::visibility::TriangleBvh;
-use blinn::scene::builtin;
+use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance};
 use blinn::settings::{DebugView, Settings, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
+use glam::{Mat4, Vec3};
 
 const W: u32 = 192;
 const H: u32 = 108;
@@ -79,4 +80,108 @@ fn shadows_off_runs_no_shadow_pass_and_lights_everything() {
     let frame = common::render(&scene, &settings);
     assert_eq!(frame.recorded, [PassKind::Forward]);
     assert!(frame.rgba.chunks_exact(4).filter(|p| p[3] > 0.0).all(|p| p[0] == 1.0));
+}
+
+/// Renders `scene`'s shadow-factor view for `light` and compares it with the reference.
+fn errors_of(scene: &blinn::scene::Scene, light: usize, width: u32, height: u32) -> ShadowErrors {
+    let settings = Settings {
+        width,
+        height,
+        shadows: ShadowFilter::Hard,
+        debug: DebugView::ShadowFactor,
+        debug_light: Some(light),
+        target_format: TargetFormat::Rgba32F,
+        ..Settings::default()
+    };
+    let frame = common::render(scene, &settings); // checks validation and NaN/Inf
+    let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
+    let bvh = TriangleBvh::from_scene(scene);
+    let reference = shadow_factors(scene, &bvh, &scene.camera.unwrap(), width, height, light).unwrap();
+    let e = compare(&test, &reference, width, height).unwrap();
+    println!("{}: {e:?}", scene.name);
+    e
+}
+
+fn sun(direction: Vec3) -> Light {
+    Light {
+        name: "sun".into(),
+        kind: LightKind::Directional { direction },
+        color: Vec3::ONE,
+        intensity: 1.0,
+        range: None,
+        shadow: LightShadow::default(),
+    }
+}
+
+/// Hard case: the sun exactly parallel to +Y, the up vector a look-at would use. Bound as
+/// for the sun above (0.5% misclassified, 0.5% acne).
+#[test]
+fn a_light_straight_down_is_an_ordinary_case() {
+    let mut scene = builtin::shadows_scene();
+    scene.lights = vec![sun(Vec3::NEG_Y)];
+    let e = errors_of(&scene, 0, W, H);
+    assert!(e.misclassified < 0.005 && e.acne < 0.005, "{e:?}");
+}
+
+/// Hard case: a caster outside the camera's view (a cube floating above it) still shadows
+/// the ground in view, because the directional map covers the whole scene. Bound: 0.5%
+/// misclassified, and the shadow is really there (over 200 shadowed pixels by the reference).
+#[test]
+fn casters_outside_the_view_still_cast() {
+    let mut scene = builtin::shadows_scene();
+    scene.instances.truncate(1); // the ground only
+    let cube = scene.meshes.len();
+    scene.meshes.push(blinn::scene::shapes::unit_cube("overhead"));
+    scene.instances.push(MeshInstance {
+        mesh: cube,
+        material: 1,
+        transform: Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+    });
+    scene.lights = vec![sun(Vec3::NEG_Y)];
+    // Looking down 20.6 degrees with a 30-degree field: the cube is 41 degrees above the axis.
+    scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 30.0, 0.05));
+    let e = errors_of(&scene, 0, W, H);
+    assert!(e.misclassified < 0.005, "{e:?}");
+    let bvh = TriangleBvh::from_scene(&scene);
+    let reference = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), W, H, 0).unwrap();
+    let shadowed = reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count();
+    assert!(shadowed > 200, "the overhead cube's shadow is not in view ({shadowed} pixels)");
+}
+
+/// Hard case: scene bounds of 1e5 with a unit cube. The whole-scene map spends about 140
+/// world units per texel, so the cube's shadow (under one texel) is lost: that is the known
+/// price of fitting the map to the scene rather than to the view. Bound: finite output, no
+/// acne on the lit ground (under 0.5%), and no more misclassified pixels than the shadow
+/// itself covers (the reference's shadowed fraction plus 0.5%).
+#[test]
+fn huge_bounds_with_a_small_object_stay_finite_and_free_of_acne() {
+    let mut scene = builtin::shadows_scene();
+    scene.meshes[0] = blinn::scene::shapes::ground_plane("huge ground", 2e5, 4);
+    scene.instances.truncate(3); // ground, sphere, cube
+    scene.lights = vec![sun(Vec3::new(0.45, -1.0, -0.35).normalize())];
+    let e = errors_of(&scene, 0, W, H);
+    let bvh = TriangleBvh::from_scene(&scene);
+    let reference = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), W, H, 0).unwrap();
+    let shadow = reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count() as f64 / e.pixels as f64;
+    assert!(e.acne < 0.005, "{e:?}");
+    assert!(e.misclassified <= shadow + 0.005, "{e:?} with {shadow} of the pixels in shadow");
+}
+
+/// Hard case: a scene of zero extent (every vertex at one point) renders, validated and
+/// finite, with its shadow pass.
+#[test]
+fn a_scene_of_zero_extent_renders() {
+    let mut scene = builtin::shadows_scene();
+    let p = Vec3::new(0.5, 0.5, 0.5);
+    scene.meshes = vec![Mesh {
+        name: "point".into(),
+        positions: vec![p; 3],
+        normals: vec![Vec3::Y; 3],
+        indices: vec![0, 1, 2],
+        ..Mesh::default()
+    }];
+    scene.instances = vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }];
+    let settings = Settings { width: 32, height: 18, ..Settings::default() };
+    let frame = common::render(&scene, &settings);
+    assert!(frame.recorded.iter().any(|k| matches!(k, PassKind::Shadow { .. })));
 }
