@@ -143,6 +143,27 @@ impl FramePlan {
         FramePlan { passes, skipped }
     }
 
+    /// Keeps at most `maps` shadow passes (the first lights win), moving the others to the
+    /// skipped effects with `why`; returns a warning when any was dropped.
+    pub fn limit_shadow_maps(&mut self, maps: usize, why: &str) -> Option<String> {
+        let lights = self.shadow_lights();
+        if lights.len() <= maps {
+            return None;
+        }
+        let dropped = &lights[maps..];
+        self.passes.retain(|p| !matches!(p.kind, PassKind::Shadow { light, .. } if dropped.contains(&light)));
+        // Maps are numbered in light order, so the kept ones keep their numbers.
+        if self.shadow_lights().is_empty() {
+            if let Some(forward) = self.passes.iter_mut().find(|p| p.kind == PassKind::Forward) {
+                forward.reads.retain(|r| *r != "shadow maps");
+            }
+        }
+        for &light in dropped {
+            self.skipped.push(SkippedEffect { effect: "shadow", reason: format!("light {light}: {why}") });
+        }
+        Some(format!("{} light(s) cast no shadow: {why}", dropped.len()))
+    }
+
     /// The light each shadow map belongs to, in map order.
     pub fn shadow_lights(&self) -> Vec<usize> {
         self.passes
@@ -182,6 +203,21 @@ mod tests {
         assert_eq!(plan.skipped.len(), 2, "{:?}", plan.skipped);
         assert!(plan.skipped.iter().all(|s| s.reason.contains("point light")));
         assert_eq!(plan.shadow_lights(), [2]);
+    }
+
+    #[test]
+    fn shadow_maps_beyond_a_budget_are_dropped_with_a_reason() {
+        let scene = builtin::shadows_scene();
+        let mut plan = FramePlan::build(&scene, &Settings::default());
+        assert_eq!(plan.shadow_lights(), [0, 1, 3]);
+        assert!(plan.limit_shadow_maps(3, "over budget").is_none());
+        let warning = plan.limit_shadow_maps(1, "over budget").unwrap();
+        assert_eq!(plan.shadow_lights(), [0]);
+        assert!(warning.starts_with("2 light(s)"), "{warning}");
+        assert_eq!(plan.skipped.iter().filter(|s| s.reason.ends_with("over budget")).count(), 2);
+        plan.limit_shadow_maps(0, "none left").unwrap();
+        assert_eq!(plan.passes.len(), 1);
+        assert!(!plan.passes[0].reads.contains(&"shadow maps"));
     }
 
     #[test]

@@ -185,3 +185,30 @@ fn a_scene_of_zero_extent_renders() {
     let frame = common::render(&scene, &settings);
     assert!(frame.recorded.iter().any(|k| matches!(k, PassKind::Shadow { .. })));
 }
+
+/// Textures and shadow maps share the per-stage sampler limit (32 on lavapipe): with 31
+/// textures only one of builtin:shadows' three casting lights keeps its map, the others are
+/// skipped with the reason and a warning, and validation stays silent.
+#[test]
+fn shadow_maps_give_way_to_textures_within_the_sampler_limit() {
+    use blinn::scene::texture::{ImageData, SamplerDesc, Texture};
+    let mut scene = builtin::shadows_scene();
+    for i in 0..31 {
+        scene.images.push(ImageData { name: format!("t{i}"), width: 1, height: 1, rgba8: vec![200; 4] });
+        scene.textures.push(Texture { name: format!("t{i}"), image: i, srgb: false, sampler: SamplerDesc::default() });
+    }
+    let ctx = common::validated_context();
+    let limit = ctx.info().max_per_stage_samplers as usize;
+    let settings = Settings { width: 64, height: 36, ..Settings::default() };
+    let (recorded, warnings) = {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
+        let frame = renderer.render().unwrap();
+        (frame.recorded, renderer.warnings().to_vec())
+    };
+    common::assert_validation_clean(ctx);
+    let shadow_passes = recorded.iter().filter(|k| matches!(k, PassKind::Shadow { .. })).count();
+    assert_eq!(shadow_passes, 3.min(limit.saturating_sub(31).max(1)), "{recorded:?}");
+    if limit < 34 {
+        assert!(warnings.iter().any(|w| w.contains("samplers per shader stage")), "{warnings:?}");
+    }
+}

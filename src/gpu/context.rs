@@ -44,6 +44,9 @@ pub struct DeviceInfo {
     pub timestamp_valid_bits: u32,
     pub max_anisotropy: f32,
     pub max_image_dimension_2d: u32,
+    /// How many sampled images one shader stage may see (the smaller of the per-stage
+    /// sampler and sampled-image limits): textures and shadow maps share it.
+    pub max_per_stage_samplers: u32,
     /// The samplerAnisotropy feature (enabled when present).
     pub sampler_anisotropy: bool,
 }
@@ -377,6 +380,9 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
         timestamp_valid_bits: valid_bits,
         max_anisotropy: limits.max_sampler_anisotropy,
         max_image_dimension_2d: limits.max_image_dimension2_d,
+        max_per_stage_samplers: limits
+            .max_per_stage_descriptor_samplers
+            .min(limits.max_per_stage_descriptor_sampled_images),
         sampler_anisotropy: false,
     }
 }

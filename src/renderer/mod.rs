@@ -77,7 +77,16 @@ impl Renderer {
                 scene.lights.len()
             )));
         }
-        let plan = FramePlan::build(scene, settings);
+        let mut plan = FramePlan::build(scene, settings);
+        // Textures and shadow maps share the per-stage sampler limit (32 on lavapipe); the
+        // texture binding holds at least one image, and so does the shadow-map binding.
+        let samplers = ctx.info().max_per_stage_samplers as usize;
+        let textures = scene.textures.len().max(1);
+        let budget = samplers.saturating_sub(textures).max(1);
+        let over_budget = plan.limit_shadow_maps(
+            budget,
+            &format!("{textures} texture(s) and the shadow maps would exceed this device's {samplers} samplers per shader stage"),
+        );
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         let ambient = settings.ambient.unwrap_or(scene.ambient);
         let aspect = settings.width as f32 / settings.height as f32;
@@ -94,7 +103,8 @@ impl Renderer {
             shadows: &shadows,
             debug_light: debug_light as u32,
         };
-        let gpu_scene = GpuScene::upload(ctx, scene, &params)?;
+        let mut gpu_scene = GpuScene::upload(ctx, scene, &params)?;
+        gpu_scene.warnings.extend(over_budget);
         let setup_upload = start.elapsed();
 
         let format = color_format(settings.target_format);
