@@ -7,7 +7,7 @@ mod common;
 use blinn::plan::{FramePlan, PassKind};
 use blinn::reference::shadow_factor::shadow_factors;
 use blinn::reference::visibility::TriangleBvh;
-use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance};
+use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance, Scene};
 use blinn::settings::{DebugView, Settings, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
 use glam::{Mat4, Vec3};
@@ -16,7 +16,13 @@ const W: u32 = 192;
 const H: u32 = 108;
 
 fn errors(light: usize, shadows: ShadowFilter) -> ShadowErrors {
-    let scene = builtin::shadows_scene();
+    errors_of(&builtin::shadows_scene(), light, shadows).0
+}
+
+/// Renders `scene`'s shadow-factor view for `light` at W x H, checks that the passes run are
+/// the plan's, and compares the view with the f64 reference. Also returns how many pixels
+/// the reference shadows.
+fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowErrors, usize) {
     let settings = Settings {
         width: W,
         height: H,
@@ -26,16 +32,16 @@ fn errors(light: usize, shadows: ShadowFilter) -> ShadowErrors {
         target_format: TargetFormat::Rgba32F,
         ..Settings::default()
     };
-    let frame = common::render(&scene, &settings);
-    let plan = FramePlan::build(&scene, &settings);
+    let frame = common::render(scene, &settings); // checks validation and NaN/Inf
+    let plan = FramePlan::build(scene, &settings);
     assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());
     // Background pixels (alpha 0) are left out; the reference has None there too.
     let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
-    let bvh = TriangleBvh::from_scene(&scene);
-    let reference = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), W, H, light).unwrap();
+    let bvh = TriangleBvh::from_scene(scene);
+    let reference = shadow_factors(scene, &bvh, &scene.camera.unwrap(), W, H, light).unwrap();
     let e = compare(&test, &reference, W, H).unwrap();
-    println!("light {light}, {shadows:?}: {e:?}");
-    e
+    println!("{}, light {light}, {shadows:?}: {e:?}", scene.name);
+    (e, reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count())
 }
 
 /// Hard shadows of the sun, the spot and the grazing light at the default 2048 texels.
@@ -82,26 +88,6 @@ fn shadows_off_runs_no_shadow_pass_and_lights_everything() {
     assert!(frame.rgba.chunks_exact(4).filter(|p| p[3] > 0.0).all(|p| p[0] == 1.0));
 }
 
-/// Renders `scene`'s shadow-factor view for `light` and compares it with the reference.
-fn errors_of(scene: &blinn::scene::Scene, light: usize, width: u32, height: u32) -> ShadowErrors {
-    let settings = Settings {
-        width,
-        height,
-        shadows: ShadowFilter::Hard,
-        debug: DebugView::ShadowFactor,
-        debug_light: Some(light),
-        target_format: TargetFormat::Rgba32F,
-        ..Settings::default()
-    };
-    let frame = common::render(scene, &settings); // checks validation and NaN/Inf
-    let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
-    let bvh = TriangleBvh::from_scene(scene);
-    let reference = shadow_factors(scene, &bvh, &scene.camera.unwrap(), width, height, light).unwrap();
-    let e = compare(&test, &reference, width, height).unwrap();
-    println!("{}: {e:?}", scene.name);
-    e
-}
-
 fn sun(direction: Vec3) -> Light {
     Light {
         name: "sun".into(),
@@ -119,7 +105,7 @@ fn sun(direction: Vec3) -> Light {
 fn a_light_straight_down_is_an_ordinary_case() {
     let mut scene = builtin::shadows_scene();
     scene.lights = vec![sun(Vec3::NEG_Y)];
-    let e = errors_of(&scene, 0, W, H);
+    let (e, _) = errors_of(&scene, 0, ShadowFilter::Hard);
     assert!(e.misclassified < 0.005 && e.acne < 0.005, "{e:?}");
 }
 
@@ -140,11 +126,8 @@ fn casters_outside_the_view_still_cast() {
     scene.lights = vec![sun(Vec3::NEG_Y)];
     // Looking down 20.6 degrees with a 30-degree field: the cube is 41 degrees above the axis.
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 30.0, 0.05));
-    let e = errors_of(&scene, 0, W, H);
+    let (e, shadowed) = errors_of(&scene, 0, ShadowFilter::Hard);
     assert!(e.misclassified < 0.005, "{e:?}");
-    let bvh = TriangleBvh::from_scene(&scene);
-    let reference = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), W, H, 0).unwrap();
-    let shadowed = reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count();
     assert!(shadowed > 200, "the overhead cube's shadow is not in view ({shadowed} pixels)");
 }
 
@@ -159,10 +142,8 @@ fn huge_bounds_with_a_small_object_stay_finite_and_free_of_acne() {
     scene.meshes[0] = blinn::scene::shapes::ground_plane("huge ground", 2e5, 4);
     scene.instances.truncate(3); // ground, sphere, cube
     scene.lights = vec![sun(Vec3::new(0.45, -1.0, -0.35).normalize())];
-    let e = errors_of(&scene, 0, W, H);
-    let bvh = TriangleBvh::from_scene(&scene);
-    let reference = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), W, H, 0).unwrap();
-    let shadow = reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count() as f64 / e.pixels as f64;
+    let (e, shadowed) = errors_of(&scene, 0, ShadowFilter::Hard);
+    let shadow = shadowed as f64 / e.pixels as f64;
     assert!(e.acne < 0.005, "{e:?}");
     assert!(e.misclassified <= shadow + 0.005, "{e:?} with {shadow} of the pixels in shadow");
 }
