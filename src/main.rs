@@ -8,7 +8,8 @@ use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
 use blinn::settings::{
-    DebugView, FilterOverride, MipGeneration, Settings, Shading, ShadowFilter, TargetFormat, Tonemap,
+    DebugView, FilterOverride, MipGeneration, Settings, Shading, ShadowBias, ShadowDepth, ShadowFilter, TargetFormat,
+    Tonemap,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
@@ -45,7 +46,7 @@ enum Command {
     Render(Box<RenderArgs>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
     #[command(
-        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
+        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
     )]
     Study(StudyArgs),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
@@ -89,13 +90,20 @@ struct RenderArgs {
     /// cannot be blitted) or cpu (a box filter in linear light, for every texture).
     #[arg(long, value_enum, default_value_t = MipsArg::Blit)]
     mips: MipsArg,
-    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (the mean of 3x3 or 5x5
-    /// comparisons). Point lights cast no shadows yet.
+    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (3x3 or 5x5 bilinear
+    /// comparisons), or pcss (soft shadows sized by each light's extras.light_size).
     #[arg(long, value_name = "MODE", default_value = "pcf3")]
     shadows: String,
-    /// Shadow map width and height in texels.
+    /// Shadow map width and height in texels (a point light's six cube faces each get this).
     #[arg(long, value_name = "N", default_value_t = 2048)]
     shadow_res: u32,
+    /// Shadow map depth format: d32 (D32_SFLOAT) or d16 (D16_UNORM).
+    #[arg(long, value_name = "FORMAT", default_value = "d32")]
+    shadow_depth: String,
+    /// Shadow bias: constant and slope-scaled depth bias (vkCmdSetDepthBias factors) and the
+    /// normal offset in shadow texels; 0,0,0 shows acne, large values peter-panning.
+    #[arg(long, value_name = "C,S,N", default_value = "4,1.5,1.5")]
+    shadow_bias: String,
     /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
     #[arg(long, value_name = "N")]
     light: Option<usize>,
@@ -158,7 +166,8 @@ enum ShadingArg {
 #[derive(Args)]
 struct StudyArgs {
     /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
-    /// shading (flat/Gouraud/Phong against tessellation), or all.
+    /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
+    /// filter, and depth bias, on builtin:shadows), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -179,6 +188,7 @@ struct StudyArgs {
 enum StudyKind {
     Filtering,
     Shading,
+    Shadows,
     All,
 }
 
@@ -308,6 +318,8 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         spp: args.spp,
         shadows: ShadowFilter::parse(&args.shadows)?,
         shadow_res: args.shadow_res,
+        shadow_depth: ShadowDepth::parse(&args.shadow_depth)?,
+        shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
         debug_light: args.light,
         mips: match args.mips {
             MipsArg::Blit => MipGeneration::Blit,
@@ -482,6 +494,11 @@ fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
         let table = study::shading::study(&ctx, args.width, args.height)?;
         say!("{}", report::to_markdown(&table, &machine));
         written.extend(report::write_all(&args.output, "shading", &table, &study::shading::plot(), &machine)?);
+    }
+    if matches!(args.which, StudyKind::Shadows | StudyKind::All) {
+        let table = study::shadows::study(&ctx, args.width, args.height)?;
+        say!("{}", report::to_markdown(&table, &machine));
+        written.extend(report::write_all(&args.output, "shadows", &table, &study::shadows::plot(), &machine)?);
     }
     for path in &written {
         say!("wrote {}", path.display());

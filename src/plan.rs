@@ -50,14 +50,6 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
                 effect: "shadow",
                 reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
             });
-        } else if matches!(light.kind, LightKind::Point { .. }) {
-            skipped.push(SkippedEffect {
-                effect: "shadow",
-                reason: format!(
-                    "light {i} '{}' is a point light: cube shadow maps are not implemented yet",
-                    light.name
-                ),
-            });
         } else {
             casters.push(i);
         }
@@ -113,9 +105,15 @@ impl FramePlan {
             .map(|(map, &light)| PlannedPass {
                 kind: PassKind::Shadow { light, map },
                 reason: format!(
-                    "light {light} '{}' casts shadows ({}): a {r}x{r} D32 depth map, filtered {}",
+                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}",
                     scene.lights[light].name,
                     kind_name(&scene.lights[light].kind),
+                    if matches!(scene.lights[light].kind, LightKind::Point { .. }) {
+                        "six cube faces"
+                    } else {
+                        "one layer"
+                    },
+                    settings.shadow_depth.name().to_uppercase(),
                     settings.shadows.name(),
                     r = settings.shadow_res
                 ),
@@ -197,24 +195,25 @@ mod tests {
     fn default_scene_plans_a_shadow_pass_for_its_directional_light_then_forward() {
         let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
         let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
-        // Lights 0 and 1 are point lights (no cube maps yet), light 2 the directional fill.
-        assert_eq!(kinds, [PassKind::Shadow { light: 2, map: 0 }, PassKind::Forward]);
-        assert!(plan.passes[1].reason.contains("phong"), "{}", plan.passes[1].reason);
-        assert_eq!(plan.skipped.len(), 2, "{:?}", plan.skipped);
-        assert!(plan.skipped.iter().all(|s| s.reason.contains("point light")));
-        assert_eq!(plan.shadow_lights(), [2]);
+        // Lights 0 and 1 are point lights (six cube faces each), light 2 the directional fill.
+        let shadow = |light, map| PassKind::Shadow { light, map };
+        assert_eq!(kinds, [shadow(0, 0), shadow(1, 1), shadow(2, 2), PassKind::Forward]);
+        assert!(plan.passes[0].reason.contains("six cube faces"), "{}", plan.passes[0].reason);
+        assert!(plan.passes[3].reason.contains("phong"), "{}", plan.passes[3].reason);
+        assert!(plan.skipped.is_empty(), "{:?}", plan.skipped);
+        assert_eq!(plan.shadow_lights(), [0, 1, 2]);
     }
 
     #[test]
     fn shadow_maps_beyond_a_budget_are_dropped_with_a_reason() {
         let scene = builtin::shadows_scene();
         let mut plan = FramePlan::build(&scene, &Settings::default());
-        assert_eq!(plan.shadow_lights(), [0, 1, 3]);
-        assert!(plan.limit_shadow_maps(3, "over budget").is_none());
+        assert_eq!(plan.shadow_lights(), [0, 1, 2, 3]);
+        assert!(plan.limit_shadow_maps(4, "over budget").is_none());
         let warning = plan.limit_shadow_maps(1, "over budget").unwrap();
         assert_eq!(plan.shadow_lights(), [0]);
-        assert!(warning.starts_with("2 light(s)"), "{warning}");
-        assert_eq!(plan.skipped.iter().filter(|s| s.reason.ends_with("over budget")).count(), 2);
+        assert!(warning.starts_with("3 light(s)"), "{warning}");
+        assert_eq!(plan.skipped.iter().filter(|s| s.reason.ends_with("over budget")).count(), 3);
         plan.limit_shadow_maps(0, "none left").unwrap();
         assert_eq!(plan.passes.len(), 1);
         assert!(!plan.passes[0].reads.contains(&"shadow maps"));
@@ -234,8 +233,8 @@ mod tests {
         assert!(plan.shadow_lights().is_empty());
         assert_eq!(plan.skipped.len(), quiet.lights.len());
         assert!(plan.skipped[0].reason.contains("cast_shadows = false"), "{:?}", plan.skipped);
-        // builtin:shadows: the sun, the spot and the grazing light cast; the lamp is a point light.
-        assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 3]);
+        // builtin:shadows: all four lights cast, the point lamp too.
+        assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 2, 3]);
     }
 
     #[test]

@@ -69,6 +69,9 @@ pub enum ShadowFilter {
     Pcf3,
     /// The mean of 5x5 comparisons.
     Pcf5,
+    /// Percentage-closer soft shadows: a blocker search estimates the penumbra from the
+    /// light's size, then PCF over a kernel that wide.
+    Pcss,
 }
 
 impl ShadowFilter {
@@ -78,8 +81,8 @@ impl ShadowFilter {
             "hard" => Ok(ShadowFilter::Hard),
             "pcf3" => Ok(ShadowFilter::Pcf3),
             "pcf5" => Ok(ShadowFilter::Pcf5),
-            "pcss" => Err(Error::Usage("--shadows pcss is not implemented yet; use off, hard, pcf3 or pcf5".into())),
-            _ => Err(Error::Usage(format!("--shadows must be off, hard, pcf3 or pcf5, got '{s}'"))),
+            "pcss" => Ok(ShadowFilter::Pcss),
+            _ => Err(Error::Usage(format!("--shadows must be off, hard, pcf3, pcf5 or pcss, got '{s}'"))),
         }
     }
 
@@ -89,16 +92,83 @@ impl ShadowFilter {
             ShadowFilter::Hard => "hard",
             ShadowFilter::Pcf3 => "pcf3",
             ShadowFilter::Pcf5 => "pcf5",
+            ShadowFilter::Pcss => "pcss",
         }
     }
 
-    /// The SHADOW_KERNEL specialization constant: the width of the comparison kernel, 0 off.
+    pub const ALL: [ShadowFilter; 5] =
+        [ShadowFilter::Off, ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
+
+    /// The SHADOW_KERNEL specialization constant: the width of the comparison kernel, 0 off
+    /// (shadow.glsl's PCSS_KERNEL for PCSS, whose kernel's spacing varies).
     pub fn kernel(self) -> u32 {
         match self {
             ShadowFilter::Off => 0,
             ShadowFilter::Hard => 1,
             ShadowFilter::Pcf3 => 3,
             ShadowFilter::Pcf5 => 5,
+            ShadowFilter::Pcss => 255,
+        }
+    }
+}
+
+/// `--shadow-depth`: the shadow maps' depth format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShadowDepth {
+    #[default]
+    D32,
+    /// Half the memory and bandwidth; 1/65536 depth steps, which the depth bias has to cover.
+    D16,
+}
+
+impl ShadowDepth {
+    pub fn parse(s: &str) -> Result<ShadowDepth> {
+        match s {
+            "d32" => Ok(ShadowDepth::D32),
+            "d16" => Ok(ShadowDepth::D16),
+            _ => Err(Error::Usage(format!("--shadow-depth must be d32 or d16, got '{s}'"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowDepth::D32 => "d32",
+            ShadowDepth::D16 => "d16",
+        }
+    }
+}
+
+/// `--shadow-bias CONSTANT,SLOPE,NORMAL`: how far shadow casters and receivers are pushed
+/// apart. Constant and slope are vkCmdSetDepthBias factors (units of the depth format's
+/// resolution, and of the depth slope), applied away from the light; normal is the normal
+/// offset in shadow texels. Too little shows acne, too much peter-panning (README, Shadows).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowBias {
+    pub constant: f32,
+    pub slope: f32,
+    pub normal: f32,
+}
+
+impl Default for ShadowBias {
+    fn default() -> Self {
+        ShadowBias { constant: 4.0, slope: 1.5, normal: 1.5 }
+    }
+}
+
+impl ShadowBias {
+    pub fn parse(s: &str) -> Result<ShadowBias> {
+        let bad = || {
+            Error::Usage(format!(
+                "--shadow-bias takes CONSTANT,SLOPE,NORMAL (three numbers >= 0 and <= 1000, as 4,1.5,1.5), got '{s}'"
+            ))
+        };
+        let values: Vec<f32> =
+            s.split(',').map(|v| v.trim().parse::<f32>()).collect::<std::result::Result<_, _>>().map_err(|_| bad())?;
+        match values[..] {
+            [constant, slope, normal] if values.iter().all(|v| (0.0..=1000.0).contains(v)) => {
+                Ok(ShadowBias { constant, slope, normal })
+            }
+            _ => Err(bad()),
         }
     }
 }
@@ -217,6 +287,8 @@ pub struct Settings {
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
+    pub shadow_depth: ShadowDepth,
+    pub shadow_bias: ShadowBias,
     /// `--light N`: the light `--debug shadow-factor` shows.
     pub debug_light: Option<usize>,
 }
@@ -238,6 +310,8 @@ impl Default for Settings {
             mips: MipGeneration::Blit,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
+            shadow_depth: ShadowDepth::D32,
+            shadow_bias: ShadowBias::default(),
             debug_light: None,
         }
     }

@@ -5,8 +5,9 @@
 mod common;
 
 use blinn::plan::{FramePlan, PassKind};
-use blinn::reference::shadow_factor::shadow_factors;
+use blinn::reference::shadow_factor::{shadow_factors_of, Emitter};
 use blinn::reference::visibility::TriangleBvh;
+use blinn::renderer::shadow_maps::{light_size_param, scene_bounds};
 use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance, Scene};
 use blinn::settings::{DebugView, Settings, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
@@ -23,6 +24,11 @@ fn errors(light: usize, shadows: ShadowFilter) -> ShadowErrors {
 /// the plan's, and compares the view with the f64 reference. Also returns how many pixels
 /// the reference shadows.
 fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowErrors, usize) {
+    errors_against(scene, light, shadows, Emitter::Point)
+}
+
+/// As errors_of, against the reference for `emitter`.
+fn errors_against(scene: &Scene, light: usize, shadows: ShadowFilter, emitter: Emitter) -> (ShadowErrors, usize) {
     let settings = Settings {
         width: W,
         height: H,
@@ -38,7 +44,7 @@ fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowError
     // Background pixels (alpha 0) are left out; the reference has None there too.
     let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
     let bvh = TriangleBvh::from_scene(scene);
-    let reference = shadow_factors(scene, &bvh, &scene.camera.unwrap(), W, H, light).unwrap();
+    let reference = shadow_factors_of(scene, &bvh, &scene.camera.unwrap(), (W, H), light, emitter).unwrap();
     let e = compare(&test, &reference, W, H).unwrap();
     println!("{}, light {light}, {shadows:?}: {e:?}", scene.name);
     (e, reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count())
@@ -61,6 +67,62 @@ fn hard_shadows_match_ray_cast_visibility() {
         assert!(e.acne < 0.005, "light {light}: acne {e:?}");
         assert!(e.peter_panning < 0.15, "light {light}: peter-panning {e:?}");
     }
+}
+
+/// The point lamp's cube map (six faces in the atlas) against ray-cast visibility. Bounds,
+/// with the values measured when the test was written: misclassified under 1% (0.04%),
+/// acne under 0.5% (0.02%).
+#[test]
+fn point_light_cube_shadows_match_ray_cast_visibility() {
+    let e = errors(2, ShadowFilter::Hard);
+    assert!(e.pixels > 10_000, "only {} pixels compared", e.pixels);
+    assert!(e.misclassified < 0.01 && e.acne < 0.005, "{e:?}");
+}
+
+/// PCSS against the soft reference: each light an extended emitter of the size the renderer
+/// gives it (light_size_param), 8x8 stratified samples per pixel. Bound: mean absolute
+/// error of the shadow factor under 3% for the sun, the spot and the lamp (measured 0.06%,
+/// 1.9%, 2.2%), and no more than 5% above that of hard shadows against the same reference
+/// (measured: -0.3%, -3.8%, +4.1%). PCSS gains little here: the error is dominated by
+/// pixels both get wrong alike (outside the spot's cone, surfaces facing away from the
+/// light), and the penumbrae cover few pixels at this size (README, Shadows).
+#[test]
+fn pcss_approaches_the_area_light_reference() {
+    let scene = builtin::shadows_scene();
+    let bounds = scene_bounds(&scene);
+    let mut results = Vec::new();
+    for light in [0, 1, 2] {
+        let l = &scene.lights[light];
+        let emitter =
+            Emitter::Area { size: light_size_param(&l.kind, l.shadow.size.map(f64::from), &bounds), samples: 8 };
+        let (soft, _) = errors_against(&scene, light, ShadowFilter::Pcss, emitter);
+        let (hard, _) = errors_against(&scene, light, ShadowFilter::Hard, emitter);
+        results.push((light, soft.mean_abs_error, hard.mean_abs_error));
+    }
+    println!("(light, pcss MAE, hard MAE): {results:?}");
+    for (light, soft, hard) in results {
+        assert!(soft < 0.03, "light {light}: {soft}");
+        assert!(soft < hard * 1.05, "light {light}: pcss {soft}, hard {hard}");
+    }
+}
+
+/// Hard case: a point light inside a closed box. Its cube map sees only the box's inside,
+/// so everything outside is in shadow: the reference shadows the whole ground in view (87%
+/// of the pixels; the rest are the box's own faces, which see the light through their back),
+/// and the renderer agrees on over 99% of the pixels (measured: all of them), with no NaN or
+/// Inf (common::render).
+#[test]
+fn a_point_light_inside_an_object_shadows_everything_outside() {
+    let mut scene = builtin::shadows_scene();
+    scene.instances.truncate(1); // the ground only
+    let cube = scene.meshes.len();
+    scene.meshes.push(blinn::scene::shapes::unit_cube("box"));
+    let at = Vec3::new(0.0, 1.0, 0.0);
+    scene.instances.push(MeshInstance { mesh: cube, material: 0, transform: Mat4::from_translation(at) });
+    scene.lights = vec![Light { kind: LightKind::Point { position: at }, ..sun(Vec3::NEG_Y) }];
+    let (e, shadowed) = errors_of(&scene, 0, ShadowFilter::Hard);
+    assert!(shadowed as f64 > 0.8 * e.pixels as f64, "{shadowed} of {} shadowed", e.pixels);
+    assert!(e.misclassified < 0.01, "{e:?}");
 }
 
 /// PCF only blurs the edges: thresholded it classifies as the hard shadow does, and its mean
@@ -167,29 +229,37 @@ fn a_scene_of_zero_extent_renders() {
     assert!(frame.recorded.iter().any(|k| matches!(k, PassKind::Shadow { .. })));
 }
 
-/// Textures and shadow maps share the per-stage sampler limit (32 on lavapipe): with 31
-/// textures only one of builtin:shadows' three casting lights keeps its map, the others are
-/// skipped with the reason and a warning, and validation stays silent.
+/// Textures and the shadow atlas share the per-stage sampler limit (32 on lavapipe): with
+/// limit - 1 textures every casting light of builtin:shadows (the point lamp's six faces
+/// included) keeps its shadow and validation stays silent; with limit textures the renderer
+/// refuses the scene with a clear error instead of breaking the limit.
 #[test]
-fn shadow_maps_give_way_to_textures_within_the_sampler_limit() {
+fn the_shadow_atlas_and_textures_share_the_sampler_limit() {
     use blinn::scene::texture::{ImageData, SamplerDesc, Texture};
-    let mut scene = builtin::shadows_scene();
-    for i in 0..31 {
-        scene.images.push(ImageData { name: format!("t{i}"), width: 1, height: 1, rgba8: vec![200; 4] });
-        scene.textures.push(Texture { name: format!("t{i}"), image: i, srgb: false, sampler: SamplerDesc::default() });
-    }
     let ctx = common::validated_context();
     let limit = ctx.info().max_per_stage_samplers as usize;
-    let settings = Settings { width: 64, height: 36, ..Settings::default() };
-    let (recorded, warnings) = {
-        let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
-        let frame = renderer.render().unwrap();
-        (frame.recorded, renderer.warnings().to_vec())
+    let with_textures = |textures: usize| {
+        let mut scene = builtin::shadows_scene();
+        for i in 0..textures {
+            scene.images.push(ImageData { name: format!("t{i}"), width: 1, height: 1, rgba8: vec![200; 4] });
+            scene.textures.push(Texture {
+                name: format!("t{i}"),
+                image: i,
+                srgb: false,
+                sampler: SamplerDesc::default(),
+            });
+        }
+        scene
     };
+    let settings = Settings { width: 64, height: 36, ..Settings::default() };
+    let frame = {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &with_textures(limit - 1), &settings).unwrap();
+        assert!(renderer.warnings().is_empty(), "{:?}", renderer.warnings());
+        renderer.render().unwrap()
+    };
+    let shadow_passes = frame.recorded.iter().filter(|k| matches!(k, PassKind::Shadow { .. })).count();
+    assert_eq!(shadow_passes, 4);
+    let refused = blinn::renderer::Renderer::new(&ctx, &with_textures(limit), &settings).err().expect("over the limit");
+    assert!(refused.to_string().contains("sampled images per shader stage"), "{refused}");
     common::assert_validation_clean(ctx);
-    let shadow_passes = recorded.iter().filter(|k| matches!(k, PassKind::Shadow { .. })).count();
-    assert_eq!(shadow_passes, 3.min(limit.saturating_sub(31).max(1)), "{recorded:?}");
-    if limit < 34 {
-        assert!(warnings.iter().any(|w| w.contains("samplers per shader stage")), "{warnings:?}");
-    }
 }

@@ -11,7 +11,7 @@
 #define BINDING_INDICES 4
 #define BINDING_MATERIALS 5
 #define BINDING_TEXTURES 6
-#define BINDING_SHADOW_MAPS 7
+#define BINDING_SHADOW_ATLAS 7
 
 #define LIGHT_POINT 0u
 #define LIGHT_DIRECTIONAL 1u
@@ -23,9 +23,11 @@ struct Light {
     vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;
     vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual)
-    uvec4 kind;     // x: LIGHT_*; y: shadow map index or NO_SHADOW_MAP; z: 1 perspective shadow view
+    uvec4 kind;     // x: LIGHT_*; y: first shadow-atlas tile or NO_SHADOW_MAP; z: 1 perspective shadow view; w: atlas tiles per row
     mat4 shadow_view_proj; // world position to shadow-map clip space (src/shadow/views.rs)
-    vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views)
+    vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views);
+                    // y: near plane (perspective) or depth span (orthographic); z: PCSS light
+                    // size (radius, or tan of the half-angle for directional); w: normal offset in texels
 };
 
 #define NO_SHADOW_MAP 0xffffffffu

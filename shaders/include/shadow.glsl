@@ -1,22 +1,141 @@
 // Shadow maps in the lighting: the fraction of a light that reaches a point, from depth
-// comparisons in the light's shadow map (rendered by shadow.vert, matrices from
-// src/shadow/views.rs). Depth is reversed as in the main pass: a stored texel holds the
-// nearest caster (the largest depth), and a point is lit when it is at least as near.
+// comparisons in the light's tiles of the shadow atlas (rendered by shadow.vert, matrices
+// from src/shadow/views.rs; src/renderer/shadow_maps.rs says why an atlas read with
+// texelFetch rather than a comparison sampler). Depth is reversed as in the main pass: a
+// stored texel holds the nearest caster (the largest depth), and a point is lit when it is
+// at least as near.
 #ifndef BLINN_SHADOW_GLSL
 #define BLINN_SHADOW_GLSL
 
 #include "bindings.glsl"
 
-// --shadows: the comparison kernel's width (1 hard, 3 and 5 PCF), 0 when no shadow maps run.
+// --shadows: 0 when no shadow map runs, 1 hard, 3 and 5 PCF, SHADOW_PCSS.
 layout(constant_id = 5) const uint SHADOW_KERNEL = 0u;
-// The number of shadow maps (at least 1: a placeholder when there are none).
-layout(constant_id = 6) const uint SHADOW_MAP_COUNT = 1u;
-layout(set = SET_SCENE, binding = BINDING_SHADOW_MAPS) uniform sampler2D shadow_maps[SHADOW_MAP_COUNT];
+#define SHADOW_PCSS 255u
+layout(set = SET_SCENE, binding = BINDING_SHADOW_ATLAS) uniform sampler2D shadow_atlas;
 
-// The point is moved this many shadow texels along its normal before the lookup (normal
-// offset): with the depth bias of the shadow pass, what keeps lit surfaces from shadowing
-// themselves (acne), while moving the shadow's start by at most that much (peter-panning).
-const float NORMAL_OFFSET_TEXELS = 1.5;
+// PCSS: the widest blocker search and penumbra, in texels (what bounds its cost), and the
+// samples of each, a square grid.
+const float PCSS_MAX_TEXELS = 24.0;
+const int PCSS_GRID = 5;
+
+// Where direction r lands on Vulkan's cube-map face `face` (+X, -X, +Y, -Y, +Z, -Z): its
+// coordinates sc and tc and its major axis ma, as src/shadow/views.rs's CUBE_FACES. (A
+// switch rather than constant arrays indexed by the face: with those, llvmpipe's LLVM 15
+// crashed compiling the textured forward shader.)
+vec3 cube_coords(uint face, vec3 r) {
+    switch (face) {
+    case 0u: return vec3(-r.z, -r.y, r.x);
+    case 1u: return vec3(r.z, -r.y, -r.x);
+    case 2u: return vec3(r.x, r.z, r.y);
+    case 3u: return vec3(r.x, -r.z, -r.y);
+    case 4u: return vec3(r.x, -r.y, r.z);
+    default: return vec3(-r.x, -r.y, -r.z);
+    }
+}
+
+// The face a direction falls in: the largest component wins, ties to x, then y.
+uint cube_face(vec3 r) {
+    vec3 a = abs(r);
+    if (a.x >= a.y && a.x >= a.z) {
+        return r.x >= 0.0 ? 0u : 1u;
+    }
+    if (a.y >= a.z) {
+        return r.y >= 0.0 ? 2u : 3u;
+    }
+    return r.z >= 0.0 ? 4u : 5u;
+}
+
+// Where q lands in the light's map: clip coordinates (x, y, depth, w) before the divide,
+// and the tile (a point light's cube face) among the light's own.
+vec4 shadow_clip(Light light, vec3 q, out uint face) {
+    face = 0u;
+    if (light.kind.x == LIGHT_POINT) {
+        vec3 r = q - light.position.xyz;
+        face = cube_face(r);
+        vec3 stm = cube_coords(face, r);
+        return vec4(stm.xy, light.shadow.y, stm.z);
+    }
+    return light.shadow_view_proj * vec4(q, 1.0);
+}
+
+// One shadow map (a tile) of the atlas: where it starts and its side, in texels.
+struct Tile {
+    ivec2 origin;
+    int size;
+};
+
+Tile light_tile(Light light, uint face) {
+    int columns = int(max(light.kind.w, 1u));
+    int size = textureSize(shadow_atlas, 0).x / columns;
+    int t = int(light.kind.y + face);
+    return Tile(ivec2(t % columns, t / columns) * size, size);
+}
+
+// The depth a tile stores at a texel; texels past its edge clamp to it.
+float stored_depth(Tile tile, ivec2 texel) {
+    return texelFetch(shadow_atlas, tile.origin + clamp(texel, ivec2(0), ivec2(tile.size - 1)), 0).r;
+}
+
+// 1 when a point of depth `depth` is lit by the texel's caster, 0 when shadowed.
+float lit_at(Tile tile, ivec2 texel, float depth) {
+    return depth >= stored_depth(tile, texel) ? 1.0 : 0.0;
+}
+
+// The four comparisons around x (in texels, centres at i + 0.5), bilinearly weighted.
+float lit_bilinear(Tile tile, vec2 x, float depth) {
+    vec2 s = x - 0.5;
+    ivec2 i = ivec2(floor(s));
+    vec2 f = s - floor(s);
+    float top = mix(lit_at(tile, i, depth), lit_at(tile, i + ivec2(1, 0), depth), f.x);
+    float bottom = mix(lit_at(tile, i + ivec2(0, 1), depth), lit_at(tile, i + ivec2(1, 1), depth), f.x);
+    return mix(top, bottom, f.y);
+}
+
+// The distance from the light (perspective views: along the view's axis) of depth d.
+float light_distance(Light light, float d) {
+    return light.kind.z == 1u ? light.shadow.y / max(d, 1e-30) : (1.0 - d) * light.shadow.y;
+}
+
+// Percentage-closer soft shadows for a point at uv with depth `depth` and distance z from
+// the light. The light is a disk (radius light.shadow.z), or for a directional light a cone
+// (tan of its half-angle): a blocker at distance zb hides part of it from the point when
+// it lies within (z - zb) * size / zb (perspective) or (z - zb) * size (directional) of
+// the line to the light's centre, which sets both the search area and the penumbra.
+float pcss(Light light, Tile tile, vec2 x, float depth, float z) {
+    bool persp = light.kind.z == 1u;
+    // One texel's world size at the receiver, and at a blocker halfway to a perspective light
+    // (where the search assumes the nearest blockers; nearer ones are found if within reach).
+    float texel_at_z = light.shadow.x * (persp ? z : 1.0);
+    float reach = persp ? light.shadow.z / texel_at_z : z * light.shadow.z / texel_at_z;
+    float search = clamp(reach, 1.0, PCSS_MAX_TEXELS);
+    float blockers = 0.0;
+    float blocker_z = 0.0;
+    for (int j = 0; j < PCSS_GRID; ++j) {
+        for (int i = 0; i < PCSS_GRID; ++i) {
+            vec2 o = (vec2(i, j) / float(PCSS_GRID - 1) * 2.0 - 1.0) * search;
+            float stored = stored_depth(tile, ivec2(floor(x + o)));
+            if (stored > depth) {
+                blockers += 1.0;
+                blocker_z += light_distance(light, stored);
+            }
+        }
+    }
+    if (blockers == 0.0) {
+        return 1.0;
+    }
+    float zb = blocker_z / blockers;
+    float penumbra_world = persp ? (z - zb) * light.shadow.z / max(zb, 1e-30) : (z - zb) * light.shadow.z;
+    float radius = clamp(penumbra_world / texel_at_z, 0.5, PCSS_MAX_TEXELS);
+    float lit = 0.0;
+    for (int j = 0; j < PCSS_GRID; ++j) {
+        for (int i = 0; i < PCSS_GRID; ++i) {
+            vec2 o = (vec2(i, j) / float(PCSS_GRID - 1) * 2.0 - 1.0) * radius;
+            lit += lit_bilinear(tile, x + o, depth);
+        }
+    }
+    return lit / float(PCSS_GRID * PCSS_GRID);
+}
 
 // 1 fully lit, 0 fully shadowed, for a point p with unit normal n.
 float shadow_factor(Light light, vec3 p, vec3 n) {
@@ -25,11 +144,15 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     }
     vec3 to_light = light.kind.x == LIGHT_DIRECTIONAL ? light.direction.xyz : light.position.xyz - p;
     float side = dot(n, to_light) >= 0.0 ? 1.0 : -1.0;
-    // A texel's world size: constant for an orthographic view, growing with the distance
-    // along the view's axis (clip w) for a perspective one.
-    vec4 c0 = light.shadow_view_proj * vec4(p, 1.0);
-    float texel = light.shadow.x * (light.kind.z == 1u ? max(c0.w, 0.0) : 1.0);
-    vec4 c = light.shadow_view_proj * vec4(p + n * (side * NORMAL_OFFSET_TEXELS * texel), 1.0);
+    // A texel's world size: constant for an orthographic view. For a perspective one it grows
+    // with the distance along the view's axis (clip w), and off the axis by 1 / cos^2 of the
+    // angle to it (nearly 3 at a cube face's corner): |r|^2 / w with r from the light.
+    uint face;
+    vec4 c0 = shadow_clip(light, p, face);
+    vec3 from_light = p - light.position.xyz;
+    float texel = light.shadow.x * (light.kind.z == 1u ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
+    // The normal offset (light.shadow.w texels), toward the side the light is on.
+    vec4 c = shadow_clip(light, p + n * (side * light.shadow.w * texel), face);
     if (!(c.w > 0.0)) {
         return 1.0; // behind a perspective view: outside what the light's map can say
     }
@@ -37,15 +160,19 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     if (!(abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0)) {
         return 1.0; // outside the map (NaN included)
     }
-    uint map = light.kind.y;
-    ivec2 size = textureSize(shadow_maps[map], 0);
-    ivec2 centre = ivec2(floor((ndc.xy * 0.5 + 0.5) * vec2(size)));
+    Tile tile = light_tile(light, face);
+    vec2 x = (ndc.xy * 0.5 + 0.5) * float(tile.size);
+    if (SHADOW_KERNEL == SHADOW_PCSS) {
+        float z = light.kind.z == 1u ? c.w : (1.0 - ndc.z) * light.shadow.y;
+        return pcss(light, tile, x, ndc.z, z);
+    }
+    // Hard: the nearest texel's comparison. PCF: the mean of N x N comparisons around it.
+    ivec2 centre = ivec2(floor(x));
     int r = int(SHADOW_KERNEL / 2u);
     float lit = 0.0;
     for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
-            ivec2 t = clamp(centre + ivec2(dx, dy), ivec2(0), size - 1);
-            lit += ndc.z >= texelFetch(shadow_maps[map], t, 0).r ? 1.0 : 0.0;
+            lit += lit_at(tile, centre + ivec2(dx, dy), ndc.z);
         }
     }
     return lit / float(SHADOW_KERNEL * SHADOW_KERNEL);

@@ -28,7 +28,7 @@ pub struct ForwardPass {
 }
 
 impl ForwardPass {
-    /// `shadow_maps`: how many the frame has (the shader's binding holds at least one).
+    /// `shadow_maps`: how many the frame has (0: the shadow code is compiled out).
     pub fn new(
         ctx: &Context,
         settings: &Settings,
@@ -51,7 +51,6 @@ impl ForwardPass {
             debug.shader_id(),
             u32::from(filter == Some(FilterOverride::Ewa)),
             shadow_kernel,
-            shadow_maps.max(1),
         ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(
@@ -106,9 +105,7 @@ impl Pass for ForwardPass {
         // Both attachments are cleared: their old contents are not needed.
         batch.use_image(frame.color, ImageUse::ColorAttachment, true);
         batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
-        for map in frame.shadows.sampled_images() {
-            batch.use_image(map, ImageUse::SampledByGraphics, false);
-        }
+        batch.use_image(&frame.shadows.atlas, ImageUse::SampledByGraphics, false);
     }
 
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {

@@ -1,8 +1,8 @@
-//! The shadow pass: the depth of every mesh instance from one light into its shadow map
-//! (reverse-Z, cleared to 0 = far). Depth-only, both faces drawn, so open and thin meshes
-//! cast too; blended materials cast nothing, and alpha-masked ones cast as if opaque (the
-//! pass has no fragment shader to test the mask). One pipeline serves every light; each pass
-//! has its own map and matrix.
+//! The shadow pass: the depth of every mesh instance from one light into its tiles of the
+//! shadow atlas (one, or a point light's six cube faces; reverse-Z, cleared to 0 = far).
+//! Depth-only, both faces drawn, so open and thin meshes cast too; blended materials cast
+//! nothing, and alpha-masked ones cast as if opaque (the pass has no fragment shader to test
+//! the mask). One pipeline serves every light; each pass has its own tiles and matrices.
 
 use super::{whole_viewport, FrameResources, Pass};
 use crate::error::Result;
@@ -12,19 +12,20 @@ use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
-use crate::renderer::shadow_maps::SHADOW_FORMAT;
+use crate::renderer::shadow_maps::depth_format;
+use crate::settings::Settings;
 use crate::shaders;
+use crate::shadow::views::LightView;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use std::rc::Rc;
 
-/// Depth bias of the shadow pass, in vkCmdSetDepthBias units: with reversed depth a caster
-/// is pushed away from the light by making its stored depth smaller, hence the negative
-/// signs. Constant: a few units of D32's resolution at the caster's depth; slope: about one
-/// texel's depth change on surfaces seen at an angle. With the shader's normal offset these
-/// keep builtin:shadows and builtin:default free of acne (README, Shadows).
-pub const DEPTH_BIAS_CONSTANT: f32 = -4.0;
-pub const DEPTH_BIAS_SLOPE: f32 = -1.5;
+// Depth bias (Settings::shadow_bias), in vkCmdSetDepthBias units: with reversed depth a
+// caster is pushed away from the light by making its stored depth smaller, hence the
+// negated factors. The default constant is a few units of the format's resolution at the
+// caster's depth, the slope about one texel's depth change on surfaces seen at an angle;
+// with the shader's normal offset they keep builtin:shadows and builtin:default free of
+// acne (README, Shadows).
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -41,7 +42,8 @@ pub struct ShadowPipeline {
 }
 
 impl ShadowPipeline {
-    pub fn new(ctx: &Context, scene: &GpuScene) -> Result<Rc<ShadowPipeline>> {
+    pub fn new(ctx: &Context, scene: &GpuScene, settings: &Settings) -> Result<Rc<ShadowPipeline>> {
+        let bias = settings.shadow_bias;
         let layout =
             PipelineLayout::new(ctx, "shadow layout", &[scene.descriptors.layout], size_of::<ShadowPush>() as u32)?;
         let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;
@@ -54,10 +56,10 @@ impl ShadowPipeline {
                 specialization: &Specialization::new(&[]),
                 layout: &layout,
                 color_format: None,
-                depth_format: SHADOW_FORMAT,
+                depth_format: depth_format(settings.shadow_depth),
                 depth_compare: vk::CompareOp::GREATER,
                 blend: false,
-                depth_bias: Some((DEPTH_BIAS_CONSTANT, DEPTH_BIAS_SLOPE)),
+                depth_bias: Some((-bias.constant, -bias.slope)),
             },
         )?;
         Ok(Rc::new(ShadowPipeline { layout, pipeline }))
@@ -82,22 +84,35 @@ impl Pass for ShadowPass {
     }
 
     fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
-        batch.use_image(&frame.shadows.maps[self.map].image, ImageUse::DepthAttachment, true);
+        // The first shadow pass of a frame renders the atlas from scratch; later ones keep
+        // the tiles the earlier ones wrote.
+        batch.use_image(&frame.shadows.atlas, ImageUse::DepthAttachment, self.map == 0);
     }
 
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
-        let device = ctx.device();
         let map = &frame.shadows.maps[self.map];
-        let extent = map.image.extent();
+        for (face, view) in map.views.iter().enumerate() {
+            self.record_tile(ctx, cmd, frame, map.first_tile + face as u32, view);
+        }
+    }
+}
+
+impl ShadowPass {
+    /// Renders one tile: the render area is the tile, so the clear touches only it.
+    fn record_tile(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources, tile: u32, view: &LightView) {
+        let device = ctx.device();
+        let shadows = frame.shadows;
+        let extent = vk::Extent2D { width: shadows.tile, height: shadows.tile };
+        let origin = shadows.tile_origin(tile);
         let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(map.image.view())
+            .image_view(shadows.atlas.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let area = vk::Rect2D { offset: origin, extent };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).depth_attachment(&depth);
-        let viewport = whole_viewport(extent);
+        let viewport = vk::Viewport { x: origin.x as f32, y: origin.y as f32, ..whole_viewport(extent) };
         let scene = frame.scene;
         let layout = self.pipeline.layout.raw;
         // SAFETY: the barrier batch put the map in DEPTH_ATTACHMENT_OPTIMAL; every bound object
@@ -122,7 +137,7 @@ impl Pass for ShadowPass {
             // light they let through, and a full shadow behind glass is the worse error.
             for range in scene.ranges.iter().filter(|r| !r.blend) {
                 let push = ShadowPush {
-                    view_proj: map.view.view_proj.to_cols_array_2d(),
+                    view_proj: view.view_proj.to_cols_array_2d(),
                     draw_index: range.draw_index,
                     pad: [0; 3],
                 };

@@ -7,6 +7,8 @@ use super::raycast::pixel_ray;
 use super::visibility::TriangleBvh;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, LightKind, Scene};
+use crate::shadow::views::basis;
+use glam::{DVec2, DVec3};
 
 /// What the reference knows about one pixel: the shadow factor at the surface its centre ray
 /// hits, and which scene instance that surface belongs to (to find where casters touch
@@ -15,6 +17,18 @@ use crate::scene::{Camera, LightKind, Scene};
 pub struct ReferencePixel {
     pub factor: f64,
     pub instance: usize,
+}
+
+/// The light as the reference sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Emitter {
+    /// A point (or, for a directional light, one direction): hard shadows, factor 0 or 1.
+    Point,
+    /// An extended light, for soft shadows: a disk of this radius facing the surface point
+    /// (point and spot lights), or for a directional light a cone of directions whose
+    /// half-angle has this tangent. The factor is the visible fraction of `samples` x
+    /// `samples` stratified points on it.
+    Area { size: f64, samples: u32 },
 }
 
 /// Per pixel, row-major from the top-left: `Some` where the centre ray hits the scene,
@@ -27,6 +41,18 @@ pub fn shadow_factors(
     width: u32,
     height: u32,
     light: usize,
+) -> Result<Vec<Option<ReferencePixel>>> {
+    shadow_factors_of(scene, bvh, camera, (width, height), light, Emitter::Point)
+}
+
+/// As shadow_factors, for any emitter.
+pub fn shadow_factors_of(
+    scene: &Scene,
+    bvh: &TriangleBvh,
+    camera: &Camera,
+    (width, height): (u32, u32),
+    light: usize,
+    emitter: Emitter,
 ) -> Result<Vec<Option<ReferencePixel>>> {
     if camera.orthographic.is_some() {
         return Err(Error::Unsupported("the shadow-factor reference needs a perspective camera".into()));
@@ -43,26 +69,61 @@ pub fn shadow_factors(
             let (origin, dir) = pixel_ray(camera, width, height, x, y);
             out.push(bvh.closest_hit(origin, dir).map(|(t, n, instance)| {
                 let p = origin + dir * t;
-                let blocked = match light.kind {
+                let blocked = |shift: DVec2| match light.kind {
                     LightKind::Directional { direction } => {
-                        bvh.occluded_directional(p, n, direction.as_dvec3(), offset)
+                        // Toward the light is -direction; the cone is around it.
+                        let d = direction.as_dvec3().normalize();
+                        let (right, down) = basis(d);
+                        bvh.occluded_directional(p, n, (d + right * shift.x + down * shift.y).normalize(), offset)
                     }
                     LightKind::Point { position } | LightKind::Spot { position, .. } => {
-                        bvh.occluded(p, n, position.as_dvec3(), offset)
+                        let c = position.as_dvec3();
+                        let (right, down) = basis((c - p).normalize_or(DVec3::Y));
+                        bvh.occluded(p, n, c + right * shift.x + down * shift.y, offset)
                     }
                 };
-                ReferencePixel { factor: if blocked { 0.0 } else { 1.0 }, instance }
+                let factor = match emitter {
+                    Emitter::Point => f64::from(u8::from(!blocked(DVec2::ZERO))),
+                    Emitter::Area { size, samples } => {
+                        let k = samples.max(1);
+                        let mut visible = 0u32;
+                        for j in 0..k {
+                            for i in 0..k {
+                                let u = (f64::from(i) + 0.5) / f64::from(k);
+                                let v = (f64::from(j) + 0.5) / f64::from(k);
+                                visible += u32::from(!blocked(concentric_disk(u, v) * size));
+                            }
+                        }
+                        f64::from(visible) / f64::from(k * k)
+                    }
+                };
+                ReferencePixel { factor, instance }
             }));
         }
     }
     Ok(out)
 }
 
+/// Shirley and Chiu's concentric map from the unit square to the unit disk: equal areas
+/// to equal areas, so stratified square samples stay stratified on the disk.
+fn concentric_disk(u: f64, v: f64) -> DVec2 {
+    let (a, b) = (2.0 * u - 1.0, 2.0 * v - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return DVec2::ZERO;
+    }
+    let (r, phi) = if a.abs() > b.abs() {
+        (a, std::f64::consts::FRAC_PI_4 * (b / a))
+    } else {
+        (b, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b))
+    };
+    DVec2::new(r * phi.cos(), r * phi.sin())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::scene::{Light, LightShadow, Material, Mesh, MeshInstance};
-    use glam::{DVec3, Mat4, Vec3};
+    use glam::{Mat4, Vec3};
 
     fn quad(corners: [Vec3; 4]) -> Mesh {
         Mesh {
@@ -147,5 +208,20 @@ mod tests {
         assert_eq!(wrong, 0, "{wrong} pixels wrong, {shadowed} shadowed, {margin} on the edge");
         assert!(shadowed > 100, "the test sees only {shadowed} shadowed pixels");
         assert!(shadow_factors(&scene, &bvh, &camera, 4, 4, 1).is_err());
+    }
+
+    /// The concentric map keeps stratified samples inside the disk, covering it evenly: the
+    /// 16x16 cell centres have mean 0 and a mean squared radius of 1/2 (a uniform disk's),
+    /// within the grid's discretisation.
+    #[test]
+    fn concentric_samples_cover_the_disk_evenly() {
+        let k = 16;
+        let points: Vec<DVec2> = (0..k * k)
+            .map(|c| concentric_disk((f64::from(c % k) + 0.5) / f64::from(k), (f64::from(c / k) + 0.5) / f64::from(k)))
+            .collect();
+        assert!(points.iter().all(|p| p.length() <= 1.0 + 1e-12));
+        let mean = points.iter().copied().sum::<DVec2>() / points.len() as f64;
+        let r2 = points.iter().map(|p| p.length_squared()).sum::<f64>() / points.len() as f64;
+        assert!(mean.length() < 1e-9 && (r2 - 0.5).abs() < 0.01, "{mean} {r2}");
     }
 }

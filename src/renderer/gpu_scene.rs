@@ -63,6 +63,8 @@ pub struct UploadParams<'a> {
     pub filter: Option<FilterOverride>,
     pub mips: MipGeneration,
     pub shadows: &'a ShadowMaps,
+    /// --shadow-bias's normal offset, in shadow texels.
+    pub shadow_normal_offset: f32,
     /// The light `--debug shadow-factor` shows (frame.counts.y).
     pub debug_light: u32,
 }
@@ -123,8 +125,8 @@ impl GpuScene {
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
-        for (i, map) in params.shadows.maps.iter().enumerate() {
-            lights[map.light].set_shadow(i, &map.view, map.view.texel);
+        for map in &params.shadows.maps {
+            lights[map.light].set_shadow(map, params.shadows.columns, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
         // Storage buffers cannot be empty: pad with one unused element.
@@ -187,7 +189,7 @@ impl GpuScene {
                     images: set.bindings.clone(),
                 },
                 // Gouraud and flat shading light per vertex, shadows included.
-                SampledImagesBinding { binding: 7, stages: all, images: params.shadows.bindings() },
+                SampledImagesBinding { binding: 7, stages: all, images: vec![params.shadows.binding()] },
             ],
         )?;
         Ok(GpuScene {

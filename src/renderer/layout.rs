@@ -24,11 +24,13 @@ pub struct GpuLight {
     pub direction: [f32; 4],
     pub radiance: [f32; 4],
     pub spot: [f32; 4],
-    /// x: LIGHT_*; y: shadow map index or NO_SHADOW_MAP; z: 1 for a perspective shadow view.
+    /// x: LIGHT_*; y: first shadow-atlas tile or NO_SHADOW_MAP; z: 1 for a perspective shadow
+    /// view; w: the atlas's tiles per row.
     pub kind: [u32; 4],
     /// World position to shadow-map clip space (see shadow::views).
     pub shadow_view_proj: [[f32; 4]; 4],
-    /// x: the size of one shadow texel in world units, at distance 1 for perspective views.
+    /// x: the size of one shadow texel in world units, at distance 1 for perspective views;
+    /// y: LightView::depth_scale; z: ShadowMap::light_size; w: normal offset in texels.
     pub shadow: [f32; 4],
 }
 
@@ -159,12 +161,16 @@ impl GpuLight {
 }
 
 impl GpuLight {
-    /// Gives the light shadow map `map`, seen through `view`; `texel` as in `shadow`.
-    pub fn set_shadow(&mut self, map: usize, view: &crate::shadow::views::LightView, texel: f32) {
-        self.kind[1] = map as u32;
+    /// Gives the light its shadow map, in an atlas `columns` tiles wide. A point light's six
+    /// faces are found in the shader from the direction (shadow.glsl); the matrix is that of
+    /// its first view.
+    pub fn set_shadow(&mut self, map: &crate::renderer::shadow_maps::ShadowMap, columns: u32, normal_offset: f32) {
+        let view = &map.views[0];
+        self.kind[1] = map.first_tile;
+        self.kind[3] = columns;
         self.kind[2] = u32::from(view.perspective);
         self.shadow_view_proj = view.view_proj.to_cols_array_2d();
-        self.shadow = [texel, 0.0, 0.0, 0.0];
+        self.shadow = [view.texel, view.depth_scale, map.light_size, normal_offset];
     }
 }
 

@@ -78,14 +78,25 @@ impl Renderer {
             )));
         }
         let mut plan = FramePlan::build(scene, settings);
-        // Textures and shadow maps share the per-stage sampler limit (32 on lavapipe); the
-        // texture binding holds at least one image, and so does the shadow-map binding.
+        // Every shadow map is a tile (six for a point light) of one depth image, read through
+        // one binding that shares the per-stage sampler limit (32 on lavapipe) with the
+        // textures; the image's side bounds how many tiles fit.
         let samplers = ctx.info().max_per_stage_samplers as usize;
         let textures = scene.textures.len().max(1);
-        let budget = samplers.saturating_sub(textures).max(1);
+        if textures + 1 > samplers {
+            return Err(crate::Error::Unsupported(format!(
+                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, one of them for the shadow maps"
+            )));
+        }
+        let max_tiles = shadow_maps::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
+        let fitting = shadow_maps::maps_within_tiles(scene, &plan.shadow_lights(), max_tiles);
         let over_budget = plan.limit_shadow_maps(
-            budget,
-            &format!("{textures} texture(s) and the shadow maps would exceed this device's {samplers} samplers per shader stage"),
+            fitting,
+            &format!(
+                "the shadow maps would need more than the {max_tiles} tiles of {r}x{r} that fit in this device's largest image ({d}x{d}); lower --shadow-res",
+                r = settings.shadow_res,
+                d = ctx.info().max_image_dimension_2d
+            ),
         );
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         let ambient = settings.ambient.unwrap_or(scene.ambient);
@@ -101,6 +112,7 @@ impl Renderer {
             filter: settings.filter,
             mips: settings.mips,
             shadows: &shadows,
+            shadow_normal_offset: settings.shadow_bias.normal,
             debug_light: debug_light as u32,
         };
         let mut gpu_scene = GpuScene::upload(ctx, scene, &params)?;
@@ -135,7 +147,7 @@ impl Renderer {
                 PassKind::Shadow { light, map } => {
                     let pipeline = match &shadow_pipeline {
                         Some(p) => Rc::clone(p),
-                        None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene)?).clone(),
+                        None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene, settings)?).clone(),
                     };
                     passes.push(Box::new(ShadowPass::new(pipeline, light, map)));
                 }

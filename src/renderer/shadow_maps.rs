@@ -1,33 +1,62 @@
-//! The frame's shadow maps: one D32 depth image per shadow-casting light of the plan, with
-//! the light's view, and the sampler the forward pass reads them through. A frame whose plan
-//! has no shadow pass creates no depth image: the shader's shadow-map binding then holds a
-//! 1x1 placeholder that the compiled-out shadow code never reads.
+//! The frame's shadow maps: one 2D depth image (the atlas) tiled into square maps of
+//! --shadow-res texels, a tile per directional or spot light of the plan and six per point
+//! light (its cube faces, in Vulkan's face order), with each light's views. One image for
+//! every light keeps the shadows to one descriptor of the per-stage sampler budget that
+//! textures need, and a tile index, unlike an index into an array of descriptors, may differ
+//! between neighbouring pixels (along a cube's seams).
+//!
+//! Why not a layered image with a comparison sampler: on lavapipe (Mesa 22.3.6, LLVM 15) a
+//! textured forward shader then crashed LLVM when the draw's shader variant was compiled
+//! (a SIGSEGV in EarlyCSE), even with the shadow code reduced to a constant; a plain 2D
+//! image read with texelFetch, as every texture is, does not. The shader compares depths
+//! itself (shadow.glsl).
+//!
+//! A frame whose plan has no shadow pass gets a 1x1 atlas that the compiled-out shadow code
+//! never reads.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::image::{Image, ImageDesc};
 use crate::gpu::sampler::Sampler;
-use crate::gpu::texture::{upload_textures, TextureUpload};
 use crate::gpu::Context;
 use crate::plan::FramePlan;
-use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
+use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::scene::{LightKind, Scene};
-use crate::settings::{MipGeneration, Settings};
+use crate::settings::{Settings, ShadowDepth};
 use crate::shadow::views::{self, Bounds, LightView};
 use ash::vk;
 use glam::DVec3;
 
-pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// A directional light's angular diameter, in degrees, when its `extras.light_size` is
+/// unset: about twice the sun's (0.53 degrees), so PCSS's penumbrae are visible.
+pub const DEFAULT_SUN_DIAMETER_DEG: f64 = 1.0;
+/// A point or spot light's diameter when unset, as a fraction of the scene's diagonal.
+pub const DEFAULT_LIGHT_DIAMETER: f64 = 0.02;
 
-/// One light's shadow map.
+pub fn depth_format(depth: ShadowDepth) -> vk::Format {
+    match depth {
+        ShadowDepth::D32 => vk::Format::D32_SFLOAT,
+        ShadowDepth::D16 => vk::Format::D16_UNORM,
+    }
+}
+
+/// One light's shadow map: its tiles `first_tile..first_tile + views.len()`.
 pub struct ShadowMap {
     pub light: usize,
-    pub view: LightView,
-    pub image: Image,
+    /// One view, or a point light's six cube faces.
+    pub views: Vec<LightView>,
+    pub first_tile: u32,
+    /// PCSS's light size: the tangent of the angular radius for a directional light, the
+    /// radius in world units for the others.
+    pub light_size: f32,
 }
 
 pub struct ShadowMaps {
     pub maps: Vec<ShadowMap>,
-    placeholder: Option<Image>,
+    pub atlas: Image,
+    /// Tiles per row of the atlas; tile t starts at texel (t % columns, t / columns) * tile.
+    pub columns: u32,
+    /// A tile's side in texels (--shadow-res).
+    pub tile: u32,
     sampler: Sampler,
 }
 
@@ -36,35 +65,43 @@ impl ShadowMaps {
         let bounds = scene_bounds(scene);
         let res = settings.shadow_res;
         let mut maps = Vec::new();
+        let mut tiles = 0;
         for light in plan.shadow_lights() {
-            let view = match scene.lights[light].kind {
-                LightKind::Directional { direction } => views::directional(direction.as_dvec3(), &bounds, res),
+            let l = &scene.lights[light];
+            let views = match l.kind {
+                LightKind::Directional { direction } => vec![views::directional(direction.as_dvec3(), &bounds, res)],
                 LightKind::Spot { position, direction, outer_cone, .. } => {
-                    views::spot(position.as_dvec3(), direction.as_dvec3(), f64::from(outer_cone), &bounds, res)
+                    vec![views::spot(position.as_dvec3(), direction.as_dvec3(), f64::from(outer_cone), &bounds, res)]
                 }
-                LightKind::Point { .. } => unreachable!("the plan gives point lights no shadow map yet"),
+                LightKind::Point { position } => views::point(position.as_dvec3(), &bounds, res).to_vec(),
             };
-            let image = Image::new(
-                ctx,
-                &ImageDesc {
-                    name: &format!("shadow map: light {light} '{}'", scene.lights[light].name),
-                    format: SHADOW_FORMAT,
-                    width: res,
-                    height: res,
-                    usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
-                    mip_levels: 1,
-                },
-            )?;
-            maps.push(ShadowMap { light, view, image });
+            let light_size = light_size_param(&l.kind, l.shadow.size.map(f64::from), &bounds) as f32;
+            let count = views.len() as u32;
+            maps.push(ShadowMap { light, first_tile: tiles, light_size, views });
+            tiles += count;
         }
-        let placeholder = if maps.is_empty() {
-            let one = ImageData { name: "no shadow map".into(), width: 1, height: 1, rgba8: vec![255; 4] };
-            let upload =
-                TextureUpload { name: "no shadow map (placeholder)".into(), data: &one, srgb: false, mipmapped: false };
-            upload_textures(ctx, &[upload], MipGeneration::Blit)?.pop()
-        } else {
-            None
-        };
+        let (columns, rows) = grid(tiles);
+        let tile = if maps.is_empty() { 1 } else { res };
+        let format = depth_format(settings.shadow_depth);
+        // SAFETY: plain query on the context's physical device.
+        let props = unsafe { ctx.instance().get_physical_device_format_properties(ctx.physical_device(), format) };
+        let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE | vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT;
+        if !props.optimal_tiling_features.contains(needed) {
+            return Err(Error::Unsupported(format!("this device cannot render and sample {format:?} shadow maps")));
+        }
+        let atlas = Image::new(
+            ctx,
+            &ImageDesc {
+                name: if maps.is_empty() { "shadow atlas (none: placeholder)" } else { "shadow atlas" },
+                format,
+                width: tile * columns,
+                height: tile * rows,
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                    | vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                mip_levels: 1,
+            },
+        )?;
         // The shader reads texels with texelFetch: the sampler only has to exist.
         let nearest = SamplerDesc {
             wrap_s: Wrap::ClampToEdge,
@@ -74,19 +111,61 @@ impl ShadowMaps {
             mipmap: None,
             max_anisotropy: 1,
         };
-        let sampler = Sampler::new(ctx, "shadow map sampler", &nearest)?;
-        Ok(ShadowMaps { maps, placeholder, sampler })
+        let sampler = Sampler::new(ctx, "shadow atlas sampler", &nearest)?;
+        Ok(ShadowMaps { maps, atlas, columns, tile, sampler })
     }
 
-    /// The images the shadow-map binding holds, in map order (the placeholder when empty).
-    pub fn bindings(&self) -> Vec<(vk::ImageView, vk::Sampler)> {
-        let images = self.maps.iter().map(|m| &m.image).chain(self.placeholder.as_ref());
-        images.map(|i| (i.view(), self.sampler.raw)).collect()
+    /// The shadow-atlas binding.
+    pub fn binding(&self) -> (vk::ImageView, vk::Sampler) {
+        (self.atlas.view(), self.sampler.raw)
     }
 
-    /// Every image the forward pass samples through the binding.
-    pub fn sampled_images(&self) -> impl Iterator<Item = &Image> {
-        self.maps.iter().map(|m| &m.image).chain(self.placeholder.as_ref())
+    /// Where tile `t` starts in the atlas, in texels.
+    pub fn tile_origin(&self, t: u32) -> vk::Offset2D {
+        vk::Offset2D { x: ((t % self.columns) * self.tile) as i32, y: ((t / self.columns) * self.tile) as i32 }
+    }
+}
+
+/// Columns and rows of an atlas of `tiles` tiles: as square as it gets, at least 1x1.
+pub fn grid(tiles: u32) -> (u32, u32) {
+    let columns = (f64::from(tiles.max(1)).sqrt().ceil() as u32).max(1);
+    (columns, tiles.max(1).div_ceil(columns))
+}
+
+/// The most tiles of side `res` an image of side at most `max_dimension` holds.
+pub fn max_tiles(res: u32, max_dimension: u32) -> u32 {
+    let per_side = max_dimension / res.max(1);
+    per_side * per_side
+}
+
+/// How many tiles a light's shadow map takes: six cube faces for a point light.
+pub fn tiles_for(kind: &LightKind) -> u32 {
+    if matches!(kind, LightKind::Point { .. }) {
+        6
+    } else {
+        1
+    }
+}
+
+/// How many of `lights` (in order) fit in an atlas of `max_tiles` tiles.
+pub fn maps_within_tiles(scene: &Scene, lights: &[usize], max_tiles: u32) -> usize {
+    let mut used = 0;
+    lights
+        .iter()
+        .take_while(|&&l| {
+            used += tiles_for(&scene.lights[l].kind);
+            used <= max_tiles
+        })
+        .count()
+}
+
+/// PCSS's light-size parameter (see ShadowMap::light_size) from `extras.light_size`: for a
+/// directional light its angular diameter in degrees, for the others its diameter in scene
+/// units; the defaults above when unset.
+pub fn light_size_param(kind: &LightKind, size: Option<f64>, bounds: &Bounds) -> f64 {
+    match kind {
+        LightKind::Directional { .. } => (0.5 * size.unwrap_or(DEFAULT_SUN_DIAMETER_DEG)).to_radians().tan(),
+        _ => 0.5 * size.unwrap_or(DEFAULT_LIGHT_DIAMETER * 2.0 * bounds.radius()),
     }
 }
 
@@ -95,5 +174,27 @@ pub fn scene_bounds(scene: &Scene) -> Bounds {
     match scene.bounds() {
         Some((lo, hi)) => Bounds { min: lo.as_dvec3(), max: hi.as_dvec3() },
         None => Bounds { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_atlas_grid_is_as_square_as_it_gets_and_fits_the_device() {
+        assert_eq!(grid(0), (1, 1));
+        assert_eq!(grid(1), (1, 1));
+        assert_eq!(grid(3), (2, 2));
+        assert_eq!(grid(9), (3, 3));
+        assert_eq!(grid(10), (4, 3));
+        for n in 1..=64 {
+            let (c, r) = grid(n);
+            assert!(c * r >= n && c >= r && (c - 1) * r < n, "{n}: {c}x{r}");
+        }
+        // 16384 / 2048 = 8 tiles a side; grid(64) is 8x8.
+        assert_eq!(max_tiles(2048, 16384), 64);
+        assert_eq!(max_tiles(8192, 16384), 4);
+        assert_eq!(max_tiles(8192, 4096), 0);
     }
 }

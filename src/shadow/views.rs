@@ -26,6 +26,10 @@ pub struct LightView {
     /// One texel's size in world units for a map of the resolution the view was made for;
     /// for perspective views, at distance 1 along the view's axis.
     pub texel: f32,
+    /// How depth maps to distance from the light: for a perspective view the near plane
+    /// (distance = near / depth); for an orthographic one the depth range's length in world
+    /// units (distance from its light-facing side = (1 - depth) * span).
+    pub depth_scale: f32,
 }
 
 /// An axis-aligned box, f64.
@@ -107,7 +111,12 @@ pub fn directional(direction: DVec3, bounds: &Bounds, resolution: u32) -> LightV
         (-d / depth_span).extend(1.0 + near / depth_span),
         DVec4::W,
     );
-    LightView { view_proj: m.as_mat4(), perspective: false, texel: (2.0 * half / f64::from(resolution.max(1))) as f32 }
+    LightView {
+        view_proj: m.as_mat4(),
+        perspective: false,
+        texel: (2.0 * half / f64::from(resolution.max(1))) as f32,
+        depth_scale: depth_span as f32,
+    }
 }
 
 /// The near plane of perspective shadow views: a small fraction of the scene's size, so
@@ -137,6 +146,7 @@ fn perspective_view(
         view_proj: m.as_mat4(),
         perspective: true,
         texel: (2.0 * tan_half / f64::from(resolution.max(1))) as f32,
+        depth_scale: near as f32,
     }
 }
 

@@ -8,6 +8,7 @@ pub mod metrics;
 pub mod report;
 pub mod shading;
 pub mod shadow_metrics;
+pub mod shadows;
 pub mod timing;
 
 use crate::gpu::DeviceInfo;

@@ -27,6 +27,28 @@ pub fn median_gpu_ms(renderer: &mut Renderer, label: &str) -> Result<(Frame, f64
     Ok((last.expect("at least one frame"), times[times.len() / 2]))
 }
 
+/// Like median_gpu_ms, with the GPU time of groups of passes: for each prefix, the median
+/// over frames of the summed time of the passes whose label starts with it.
+pub fn median_pass_ms(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -> Result<Vec<f64>> {
+    let mut samples = vec![Vec::with_capacity(TIMED_FRAMES); prefixes.len()];
+    step(&format!("{label}: {} frames", WARMUP_FRAMES + TIMED_FRAMES));
+    for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
+        progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
+        let frame = renderer.render()?;
+        if i >= WARMUP_FRAMES {
+            for (prefix, times) in prefixes.iter().zip(&mut samples) {
+                times.push(frame.pass_gpu_ms.iter().filter(|(l, _)| l.starts_with(prefix)).map(|(_, ms)| ms).sum());
+            }
+        }
+    }
+    Ok(samples.iter_mut().map(|t| median(t)).collect())
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
 /// One progress line on stderr, rewritten in place on a terminal; elsewhere (a CI log)
 /// only the steps are printed, one line each, so the log shows where time goes.
 pub fn progress(text: &str) {

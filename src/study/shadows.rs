@@ -1,0 +1,148 @@
+//! `blinn study shadows`: shadow-map resolution x filter on builtin:shadows, against f64
+//! ray-cast visibility for each of its four lights (sun, spot, point lamp, grazing light),
+//! and a few depth biases, to show acne and peter-panning. Errors are pooled over the four
+//! lights' shadow-factor views (pixel-weighted); GPU time is that of the shaded frame.
+//!
+//! Two references: the light as a point (what hard shadows and PCF approximate; the
+//! misclassified fraction, acne and peter-panning are measured against it) and the light as
+//! the extended emitter PCSS assumes (8x8 stratified samples; the mean absolute error of soft
+//! shadows is measured against it).
+
+use super::report::{Column, PlotSpec, Row, Table};
+use super::shadow_metrics::{compare, ShadowErrors};
+use super::timing;
+use crate::error::Result;
+use crate::gpu::Context;
+use crate::reference::shadow_factor::{shadow_factors_of, Emitter, ReferencePixel};
+use crate::reference::visibility::TriangleBvh;
+use crate::renderer::shadow_maps::{light_size_param, scene_bounds};
+use crate::renderer::Renderer;
+use crate::scene::{builtin, Scene};
+use crate::settings::{DebugView, Settings, ShadowBias, ShadowFilter, TargetFormat};
+
+pub const RESOLUTIONS: [u32; 4] = [256, 512, 1024, 2048];
+pub const FILTERS: [ShadowFilter; 4] = [ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
+/// Extra rows at 2048 texels, hard shadows: no bias at all (acne), and ten times the default
+/// (peter-panning).
+pub const BIASES: [(&str, ShadowBias); 2] = [
+    ("no bias", ShadowBias { constant: 0.0, slope: 0.0, normal: 0.0 }),
+    ("10x bias", ShadowBias { constant: 40.0, slope: 15.0, normal: 15.0 }),
+];
+/// Samples per side of the extended-light reference (64 per pixel).
+pub const AREA_SAMPLES: u32 = 8;
+
+struct References {
+    point: Vec<Vec<Option<ReferencePixel>>>,
+    area: Vec<Vec<Option<ReferencePixel>>>,
+}
+
+fn references(scene: &Scene, width: u32, height: u32) -> Result<References> {
+    let bvh = TriangleBvh::from_scene(scene);
+    let camera = scene.camera.expect("builtin:shadows has a camera");
+    let bounds = scene_bounds(scene);
+    let (mut point, mut area) = (Vec::new(), Vec::new());
+    for (i, light) in scene.lights.iter().enumerate() {
+        timing::step(&format!("f64 reference: light {i} '{}'", light.name));
+        point.push(shadow_factors_of(scene, &bvh, &camera, (width, height), i, Emitter::Point)?);
+        let size = light_size_param(&light.kind, light.shadow.size.map(f64::from), &bounds);
+        let emitter = Emitter::Area { size, samples: AREA_SAMPLES };
+        area.push(shadow_factors_of(scene, &bvh, &camera, (width, height), i, emitter)?);
+    }
+    Ok(References { point, area })
+}
+
+/// Pixel-weighted means of the lights' errors (peter-panning weighted by contact pixels).
+fn pooled(errors: &[ShadowErrors]) -> ShadowErrors {
+    let pixels: usize = errors.iter().map(|e| e.pixels).sum();
+    let contact: usize = errors.iter().map(|e| e.contact_pixels).sum();
+    let mean = |f: fn(&ShadowErrors) -> f64| {
+        errors.iter().map(|e| f(e) * e.pixels as f64).sum::<f64>() / (pixels.max(1) as f64)
+    };
+    ShadowErrors {
+        pixels,
+        misclassified: mean(|e| e.misclassified),
+        mean_abs_error: mean(|e| e.mean_abs_error),
+        acne: mean(|e| e.acne),
+        peter_panning: errors.iter().map(|e| e.peter_panning * e.contact_pixels as f64).sum::<f64>()
+            / (contact.max(1) as f64),
+        contact_pixels: contact,
+    }
+}
+
+fn row(ctx: &Context, scene: &Scene, refs: &References, label: String, base: &Settings) -> Result<Row> {
+    let (mut against_point, mut against_area) = (Vec::new(), Vec::new());
+    for light in 0..scene.lights.len() {
+        let settings = Settings {
+            debug: DebugView::ShadowFactor,
+            debug_light: Some(light),
+            target_format: TargetFormat::Rgba32F,
+            ..base.clone()
+        };
+        let frame = Renderer::new(ctx, scene, &settings)?.render()?;
+        // Background pixels (alpha 0) are left out; the references have None there too.
+        let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
+        against_point.push(compare(&test, &refs.point[light], base.width, base.height)?);
+        against_area.push(compare(&test, &refs.area[light], base.width, base.height)?);
+    }
+    let (point, area) = (pooled(&against_point), pooled(&against_area));
+    let mut renderer = Renderer::new(ctx, scene, base)?;
+    let times = timing::median_pass_ms(&mut renderer, &label, &["shadow", "forward"])?;
+    Ok(Row {
+        label,
+        values: vec![
+            times[0],
+            times[1],
+            times[0] + times[1],
+            100.0 * point.misclassified,
+            point.mean_abs_error,
+            area.mean_abs_error,
+            100.0 * point.acne,
+            100.0 * point.peter_panning,
+        ],
+    })
+}
+
+pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
+    let scene = builtin::shadows_scene();
+    let refs = references(&scene, width, height)?;
+    let mut rows = Vec::new();
+    for res in RESOLUTIONS {
+        for shadows in FILTERS {
+            let settings = Settings { width, height, shadows, shadow_res: res, ..Settings::default() };
+            rows.push(row(ctx, &scene, &refs, format!("{} {res}", shadows.name()), &settings)?);
+        }
+    }
+    for (name, bias) in BIASES {
+        let settings =
+            Settings { width, height, shadows: ShadowFilter::Hard, shadow_bias: bias, ..Settings::default() };
+        rows.push(row(ctx, &scene, &refs, format!("hard 2048 {name}"), &settings)?);
+    }
+    timing::progress_done();
+    let column = |name: &str, unit: &str| Column { name: name.into(), unit: unit.into() };
+    Ok(Table {
+        title: format!(
+            "Shadow maps on builtin:shadows at {width}x{height}: resolution x filter, against f64 ray-cast visibility (4 lights pooled)"
+        ),
+        columns: vec![
+            column("shadow passes", "ms"),
+            column("forward pass", "ms"),
+            column("GPU time", "ms"),
+            column("misclassified", "%"),
+            column("MAE vs point light", ""),
+            column("MAE vs area light", ""),
+            column("acne", "%"),
+            column("peter-panning", "%"),
+        ],
+        rows,
+    })
+}
+
+pub fn plot() -> PlotSpec {
+    PlotSpec {
+        x_column: 2,
+        y_column: 3,
+        log_x: true,
+        log_y: true,
+        title: "Shadow maps: misclassified pixels against GPU time (resolution x filter)".into(),
+    }
+}
