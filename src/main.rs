@@ -199,6 +199,7 @@ enum DebugArg {
     Normals,
     Barycentric,
     ShadowFactor,
+    ShadowMap,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -332,6 +333,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
             Some(DebugArg::Normals) => DebugView::Normals,
             Some(DebugArg::Barycentric) => DebugView::Barycentric,
             Some(DebugArg::ShadowFactor) => DebugView::ShadowFactor,
+            Some(DebugArg::ShadowMap) => DebugView::ShadowMap,
         },
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,
@@ -390,9 +392,12 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         eprintln!("blinn: warning: {scene_name}: {warning}");
     }
     let start = Instant::now();
-    let frame = renderer.render()?;
+    let mut frame = renderer.render()?;
     let frame_ms = ms(start);
     let start = Instant::now();
+    if settings.debug == DebugView::ShadowMap {
+        (frame.rgba, frame.width, frame.height) = renderer.shadow_map_view(settings.debug_light)?;
+    }
     let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
     output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
     let encode_ms = ms(start);

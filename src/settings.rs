@@ -202,6 +202,10 @@ pub enum DebugView {
     /// The shadow factor of one light (`--light N`, default the first that casts shadows):
     /// 1 fully lit, 0 fully shadowed, in all three channels.
     ShadowFactor,
+    /// The shadow map of one light (`--light N` as above) instead of the frame: its depth,
+    /// nearer brighter, normalised over the covered texels (black where nothing was drawn);
+    /// a point light's six cube faces as a 3x2 grid (+X -X +Y / -Y +Z -Z).
+    ShadowMap,
 }
 
 impl DebugView {
@@ -213,6 +217,8 @@ impl DebugView {
             DebugView::Uv => 2,
             DebugView::Normals => 3,
             DebugView::Barycentric => 4,
+            // Read back from the shadow atlas after an ordinary frame.
+            DebugView::ShadowMap => 0,
             DebugView::ShadowFactor => 5,
         }
     }

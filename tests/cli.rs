@@ -74,6 +74,10 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "--debug", "wireframe", "-o", out_png], "wireframe"),
         (&["render", "--shadows", "soft", "-o", out_png], "--shadows must be off, hard, pcf3, pcf5 or pcss"),
         (&["render", "--shadow-depth", "d24", "-o", out_png], "--shadow-depth must be d32 or d16"),
+        (
+            &["render", "builtin:sphere", "--shadows", "off", "--debug", "shadow-map", "-o", out_png],
+            "no light casts a shadow map",
+        ),
         (&["render", "--shadow-bias", "1,2", "-o", out_png], "--shadow-bias takes CONSTANT,SLOPE,NORMAL"),
         (&["render", "--shadow-bias", "1,2,-3", "-o", out_png], "--shadow-bias takes CONSTANT,SLOPE,NORMAL"),
         (&["render", "--shadow-res", "8", "-o", out_png], "--shadow-res must be between 16 and 8192"),

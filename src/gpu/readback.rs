@@ -19,6 +19,8 @@ fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
     match format {
         vk::Format::R16G16B16A16_SFLOAT => Ok(8),
         vk::Format::R32G32B32A32_SFLOAT => Ok(16),
+        vk::Format::D32_SFLOAT => Ok(4),
+        vk::Format::D16_UNORM => Ok(2),
         other => Err(Error::Unsupported(format!("readback of {other:?}"))),
     }
 }
@@ -72,6 +74,20 @@ impl Readback {
                 bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()).collect()
             }
             _ => bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect(),
+        })
+    }
+
+    /// The texels of a depth image, row-major from the top-left, as f32 depths.
+    pub fn depth_f32(&self) -> Result<Vec<f32>> {
+        let bytes = self.buffer.read_bytes()?;
+        Ok(match self.format {
+            vk::Format::D16_UNORM => {
+                bytes.chunks_exact(2).map(|c| f32::from(u16::from_le_bytes([c[0], c[1]])) / 65535.0).collect()
+            }
+            vk::Format::D32_SFLOAT => {
+                bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
+            }
+            other => return Err(Error::Unsupported(format!("depth readback of {other:?}"))),
         })
     }
 

@@ -220,6 +220,29 @@ impl Renderer {
         Ok(frame)
     }
 
+    /// `--debug shadow-map`: the shadow map of `light` (default: the first casting light) as
+    /// an RGBA image (see DebugView::ShadowMap), read back from the atlas of the last frame.
+    pub fn shadow_map_view(&self, light: Option<usize>) -> Result<(Vec<f32>, u32, u32)> {
+        let map = match light {
+            Some(l) => self.shadows.maps.iter().find(|m| m.light == l),
+            None => self.shadows.maps.first(),
+        };
+        let Some(map) = map else {
+            return Err(crate::Error::Usage(match light {
+                Some(l) => format!("--debug shadow-map: light {l} has no shadow map (see `blinn plan` for why)"),
+                None => "--debug shadow-map: no light casts a shadow map in this scene".into(),
+            }));
+        };
+        let atlas = &self.shadows.atlas;
+        let readback = Readback::new(&self.ctx, atlas)?;
+        self.ctx.submit_and_wait("shadow map readback", |cmd| {
+            readback.record(&self.ctx, cmd, atlas);
+            Ok(())
+        })?;
+        let depth = readback.depth_f32()?;
+        Ok(shadow_maps::compose_view(&self.shadows, map, &depth))
+    }
+
     /// Textures' device memory with mips, and without (base levels only).
     pub fn texture_memory(&self) -> (u64, u64) {
         self.scene.texture_memory()

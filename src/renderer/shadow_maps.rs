@@ -126,6 +126,39 @@ impl ShadowMaps {
     }
 }
 
+/// The debug view of one light's map from the atlas's depths (row-major, atlas width): its
+/// tiles side by side, three to a row, as grey RGBA (nearer brighter, from 0.1 at the
+/// farthest covered texel to 1 at the nearest; 0 where nothing was drawn).
+pub fn compose_view(shadows: &ShadowMaps, map: &ShadowMap, depth: &[f32]) -> (Vec<f32>, u32, u32) {
+    let tile = shadows.tile as usize;
+    let atlas_width = (shadows.tile * shadows.columns) as usize;
+    let faces = map.views.len();
+    let (across, down) = (faces.min(3), faces.div_ceil(3));
+    let (width, height) = (across * tile, down * tile);
+    let texel = |face: usize, x: usize, y: usize| {
+        let o = shadows.tile_origin(map.first_tile + face as u32);
+        depth[(o.y as usize + y) * atlas_width + o.x as usize + x]
+    };
+    let covered = (0..faces).flat_map(|f| (0..tile * tile).map(move |i| (f, i % tile, i / tile)));
+    let (lo, hi) = covered
+        .map(|(f, x, y)| texel(f, x, y))
+        .filter(|d| *d > 0.0)
+        .fold((f32::MAX, 0.0f32), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let mut rgba = vec![0.0; width * height * 4];
+    for face in 0..faces {
+        let (fx, fy) = ((face % 3) * tile, (face / 3) * tile);
+        for y in 0..tile {
+            for x in 0..tile {
+                let d = texel(face, x, y);
+                let v = if d > 0.0 { 0.1 + 0.9 * (d - lo) / (hi - lo).max(f32::MIN_POSITIVE) } else { 0.0 };
+                let i = ((fy + y) * width + fx + x) * 4;
+                rgba[i..i + 4].copy_from_slice(&[v, v, v, 1.0]);
+            }
+        }
+    }
+    (rgba, width as u32, height as u32)
+}
+
 /// Columns and rows of an atlas of `tiles` tiles: as square as it gets, at least 1x1.
 pub fn grid(tiles: u32) -> (u32, u32) {
     let columns = (f64::from(tiles.max(1)).sqrt().ceil() as u32).max(1);
