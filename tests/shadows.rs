@@ -50,19 +50,17 @@ fn errors_against(scene: &Scene, light: usize, shadows: ShadowFilter, emitter: E
     (e, reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count())
 }
 
-/// Hard shadows of the sun, the spot and the grazing light at the default 2048 texels.
-/// Bounds, with the values measured when the test was written: misclassified pixels (shadow
-/// edges, where a texel covers several pixels, and what bias and normal offset move) under
-/// 0.5% for the sun and the grazing light (0.06%, 0.34%), under 3% for the spot (1.6%: that
-/// count includes pixels outside its cone, where the map says lit and the ray cast may say
-/// blocked, and which the spot does not light either way); acne, lit pixels shadowed, under
-/// 0.5% (0.015%, 0.04%, 0.29%); peter-panning under 15% of the shadowed pixels within 3 px
-/// of a contact (1.6%, 6.5%, 0.9%).
+/// Hard shadows of the sun, the spot and the grazing light at the default 2048 texels, over
+/// the pixels each light reaches. Bounds, with the values measured when the test was
+/// written: misclassified pixels (shadow edges, where a texel covers several pixels, and what
+/// bias and normal offset move) under 0.5% (0.04%, 0.18%, 0.29%); acne, lit pixels
+/// shadowed, under 0.5% (0.01%, 0.14%, 0.29%); peter-panning under 15% of the shadowed
+/// pixels within 3 px of a contact (1.4%, 0.5%, 0.3%).
 #[test]
 fn hard_shadows_match_ray_cast_visibility() {
-    for (light, bound) in [(0, 0.005), (1, 0.03), (3, 0.005)] {
+    for (light, bound) in [(0, 0.005), (1, 0.005), (3, 0.005)] {
         let e = errors(light, ShadowFilter::Hard);
-        assert!(e.pixels > 10_000, "light {light}: only {} pixels compared", e.pixels);
+        assert!(e.pixels > 3_000, "light {light}: only {} pixels compared", e.pixels);
         assert!(e.misclassified < bound, "light {light}: {e:?}");
         assert!(e.acne < 0.005, "light {light}: acne {e:?}");
         assert!(e.peter_panning < 0.15, "light {light}: peter-panning {e:?}");
@@ -70,8 +68,8 @@ fn hard_shadows_match_ray_cast_visibility() {
 }
 
 /// The point lamp's cube map (six faces in the atlas) against ray-cast visibility. Bounds,
-/// with the values measured when the test was written: misclassified under 1% (0.04%),
-/// acne under 0.5% (0.02%).
+/// with the values measured when the test was written: misclassified under 1% (0.03%),
+/// acne under 0.5% (0.01%).
 #[test]
 fn point_light_cube_shadows_match_ray_cast_visibility() {
     let e = errors(2, ShadowFilter::Hard);
@@ -80,12 +78,11 @@ fn point_light_cube_shadows_match_ray_cast_visibility() {
 }
 
 /// PCSS against the soft reference: each light an extended emitter of the size the renderer
-/// gives it (light_size_param), 8x8 stratified samples per pixel. Bound: mean absolute
-/// error of the shadow factor under 3% for the sun, the spot and the lamp (measured 0.06%,
-/// 1.9%, 2.2%), and no more than 5% above that of hard shadows against the same reference
-/// (measured: -0.3%, -3.8%, +4.1%). PCSS gains little here: the error is dominated by
-/// pixels both get wrong alike (outside the spot's cone, surfaces facing away from the
-/// light), and the penumbrae cover few pixels at this size (README, Shadows).
+/// gives it (light_size_param), 8x8 stratified samples per pixel. In the penumbrae (where
+/// the reference is strictly between 0 and 1), PCSS's mean absolute error is lower than hard
+/// shadows' for the sun, the spot and the lamp (measured 0.17 against 0.27, 0.15 against
+/// 0.25, 0.17 against 0.24); over every pixel the light reaches it stays under 2% (0.06%,
+/// 1.0%, 1.6%), with acne under 1% (0.02%, 0.14%, 0.6%).
 #[test]
 fn pcss_approaches_the_area_light_reference() {
     let scene = builtin::shadows_scene();
@@ -97,12 +94,12 @@ fn pcss_approaches_the_area_light_reference() {
             Emitter::Area { size: light_size_param(&l.kind, l.shadow.size.map(f64::from), &bounds), samples: 8 };
         let (soft, _) = errors_against(&scene, light, ShadowFilter::Pcss, emitter);
         let (hard, _) = errors_against(&scene, light, ShadowFilter::Hard, emitter);
-        results.push((light, soft.mean_abs_error, hard.mean_abs_error));
+        results.push((light, soft, hard));
     }
-    println!("(light, pcss MAE, hard MAE): {results:?}");
     for (light, soft, hard) in results {
-        assert!(soft < 0.03, "light {light}: {soft}");
-        assert!(soft < hard * 1.05, "light {light}: pcss {soft}, hard {hard}");
+        assert!(soft.penumbra_pixels > 10, "light {light}: {soft:?}");
+        assert!(soft.penumbra_mae < hard.penumbra_mae, "light {light}: pcss {soft:?}, hard {hard:?}");
+        assert!(soft.mean_abs_error < 0.02 && soft.acne < 0.01, "light {light}: {soft:?}");
     }
 }
 
@@ -126,7 +123,7 @@ fn a_point_light_inside_an_object_shadows_everything_outside() {
 }
 
 /// PCF only blurs the edges: thresholded it classifies as the hard shadow does, and its mean
-/// absolute error stays under 1% (measured 0.3% for pcf5 on the sun).
+/// absolute error stays under 1% (measured 0.23% for pcf5 on the sun).
 #[test]
 fn pcf_stays_close_to_the_reference() {
     let e = errors(0, ShadowFilter::Pcf5);
@@ -193,11 +190,12 @@ fn casters_outside_the_view_still_cast() {
     assert!(shadowed > 200, "the overhead cube's shadow is not in view ({shadowed} pixels)");
 }
 
-/// Hard case: scene bounds of 1e5 with a unit cube. The whole-scene map spends about 140
-/// world units per texel, so the cube's shadow (under one texel) is lost: that is the known
-/// price of fitting the map to the scene rather than to the view. Bound: finite output, no
-/// acne on the lit ground (under 0.5%), and no more misclassified pixels than the shadow
-/// itself covers (the reference's shadowed fraction plus 0.5%).
+/// Hard case: scene bounds of 1e5 with a unit cube. The camera sees the ground up to its
+/// edge, 1e5 away, so even the map fitted to the view spends about 100 world units per texel
+/// and the cube's shadow (under one texel) is lost: one map cannot serve both ends of such a
+/// view (cascades could; blinn has none). Bound: finite output, no acne on the lit ground
+/// (under 0.5%; measured 0.01%), and no more misclassified pixels than the shadow itself
+/// covers (the reference's shadowed fraction plus 0.5%).
 #[test]
 fn huge_bounds_with_a_small_object_stay_finite_and_free_of_acne() {
     let mut scene = builtin::shadows_scene();

@@ -18,6 +18,7 @@ layout(set = SET_SCENE, binding = BINDING_SHADOW_ATLAS) uniform sampler2D shadow
 // samples of each, a square grid.
 const float PCSS_MAX_TEXELS = 24.0;
 const int PCSS_GRID = 5;
+const int PCSS_SEARCH_GRID = 8;
 
 // Where direction r lands on Vulkan's cube-map face `face` (+X, -X, +Y, -Y, +Z, -Z): its
 // coordinates sc and tc and its major axis ma, as src/shadow/views.rs's CUBE_FACES. (A
@@ -97,23 +98,25 @@ float light_distance(Light light, float d) {
     return light.kind.z == 1u ? light.shadow.y / max(d, 1e-30) : (1.0 - d) * light.shadow.y;
 }
 
-// Percentage-closer soft shadows for a point at uv with depth `depth` and distance z from
-// the light. The light is a disk (radius light.shadow.z), or for a directional light a cone
-// (tan of its half-angle): a blocker at distance zb hides part of it from the point when
-// it lies within (z - zb) * size / zb (perspective) or (z - zb) * size (directional) of
-// the line to the light's centre, which sets both the search area and the penumbra.
-float pcss(Light light, Tile tile, vec2 x, float depth, float z) {
+// Percentage-closer soft shadows, step 1: the penumbra's radius in texels for a point at
+// x (texels) with depth `depth` and distance z from the light, or -1 when the blocker search
+// finds nothing (fully lit). The light is a disk (radius light.shadow.z), or for a
+// directional light a cone (tan of its half-angle): a blocker at distance zb hides part of
+// it from the point when it lies within (z - zb) * size / zb (perspective) or (z - zb) *
+// size (directional) of the line to the light's centre, which sets both the search area and
+// the penumbra.
+float pcss_radius(Light light, Tile tile, vec2 x, float depth, float z) {
     bool persp = light.kind.z == 1u;
-    // One texel's world size at the receiver, and at a blocker halfway to a perspective light
-    // (where the search assumes the nearest blockers; nearer ones are found if within reach).
+    // One texel's world size at the receiver; the search assumes the nearest blockers halfway
+    // to a perspective light (nearer ones are found if within reach).
     float texel_at_z = light.shadow.x * (persp ? z : 1.0);
     float reach = persp ? light.shadow.z / texel_at_z : z * light.shadow.z / texel_at_z;
     float search = clamp(reach, 1.0, PCSS_MAX_TEXELS);
     float blockers = 0.0;
     float blocker_z = 0.0;
-    for (int j = 0; j < PCSS_GRID; ++j) {
-        for (int i = 0; i < PCSS_GRID; ++i) {
-            vec2 o = (vec2(i, j) / float(PCSS_GRID - 1) * 2.0 - 1.0) * search;
+    for (int j = 0; j < PCSS_SEARCH_GRID; ++j) {
+        for (int i = 0; i < PCSS_SEARCH_GRID; ++i) {
+            vec2 o = (vec2(i, j) / float(PCSS_SEARCH_GRID - 1) * 2.0 - 1.0) * search;
             float stored = stored_depth(tile, ivec2(floor(x + o)));
             if (stored > depth) {
                 blockers += 1.0;
@@ -122,11 +125,15 @@ float pcss(Light light, Tile tile, vec2 x, float depth, float z) {
         }
     }
     if (blockers == 0.0) {
-        return 1.0;
+        return -1.0;
     }
     float zb = blocker_z / blockers;
     float penumbra_world = persp ? (z - zb) * light.shadow.z / max(zb, 1e-30) : (z - zb) * light.shadow.z;
-    float radius = clamp(penumbra_world / texel_at_z, 0.5, PCSS_MAX_TEXELS);
+    return clamp(penumbra_world / texel_at_z, 0.5, PCSS_MAX_TEXELS);
+}
+
+// Step 2: the mean of PCSS_GRID^2 bilinear comparisons spread over the radius.
+float pcss_filter(Tile tile, vec2 x, float depth, float radius) {
     float lit = 0.0;
     for (int j = 0; j < PCSS_GRID; ++j) {
         for (int i = 0; i < PCSS_GRID; ++i) {
@@ -135,6 +142,25 @@ float pcss(Light light, Tile tile, vec2 x, float depth, float z) {
         }
     }
     return lit / float(PCSS_GRID * PCSS_GRID);
+}
+
+// Where the point p, moved `offset` world units along n (toward the light's side), lands in
+// the light's map: its tile, texel position and depth. False outside the map (lit).
+bool shadow_lookup(Light light, vec3 p, vec3 n, float offset, out Tile tile, out vec2 x, out float depth, out float w) {
+    uint face;
+    vec4 c = shadow_clip(light, p + n * offset, face);
+    w = c.w;
+    if (!(c.w > 0.0)) {
+        return false; // behind a perspective view: outside what the light's map can say
+    }
+    vec3 ndc = c.xyz / c.w;
+    if (!(abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0)) {
+        return false; // outside the map (NaN included)
+    }
+    tile = light_tile(light, face);
+    x = (ndc.xy * 0.5 + 0.5) * float(tile.size);
+    depth = ndc.z;
+    return true;
 }
 
 // 1 fully lit, 0 fully shadowed, for a point p with unit normal n.
@@ -151,20 +177,27 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     vec4 c0 = shadow_clip(light, p, face);
     vec3 from_light = p - light.position.xyz;
     float texel = light.shadow.x * (light.kind.z == 1u ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
-    // The normal offset (light.shadow.w texels), toward the side the light is on.
-    vec4 c = shadow_clip(light, p + n * (side * light.shadow.w * texel), face);
-    if (!(c.w > 0.0)) {
-        return 1.0; // behind a perspective view: outside what the light's map can say
+    // The normal offset: light.shadow.w texels toward the side the light is on.
+    Tile tile;
+    vec2 x;
+    float depth;
+    float w;
+    if (!shadow_lookup(light, p, n, side * light.shadow.w * texel, tile, x, depth, w)) {
+        return 1.0;
     }
-    vec3 ndc = c.xyz / c.w;
-    if (!(abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0)) {
-        return 1.0; // outside the map (NaN included)
-    }
-    Tile tile = light_tile(light, face);
-    vec2 x = (ndc.xy * 0.5 + 0.5) * float(tile.size);
     if (SHADOW_KERNEL == SHADOW_PCSS) {
-        float z = light.kind.z == 1u ? c.w : (1.0 - ndc.z) * light.shadow.y;
-        return pcss(light, tile, x, ndc.z, z);
+        float z = light.kind.z == 1u ? w : (1.0 - depth) * light.shadow.y;
+        float radius = pcss_radius(light, tile, x, depth, z);
+        if (radius < 0.0) {
+            return 1.0;
+        }
+        // A kernel r texels wide compares the receiver with depths up to r texels away,
+        // which a sloped receiver's own surface can pass: widen the normal offset by the
+        // radius. Near contacts, where the offset would open a gap, the radius is small.
+        if (!shadow_lookup(light, p, n, side * (light.shadow.w + radius) * texel, tile, x, depth, w)) {
+            return 1.0;
+        }
+        return pcss_filter(tile, x, depth, radius);
     }
     // Hard: the nearest texel's comparison. PCF: the mean of N x N comparisons around it.
     ivec2 centre = ivec2(floor(x));
@@ -172,7 +205,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     float lit = 0.0;
     for (int dy = -r; dy <= r; ++dy) {
         for (int dx = -r; dx <= r; ++dx) {
-            lit += lit_at(tile, centre + ivec2(dx, dy), ndc.z);
+            lit += lit_at(tile, centre + ivec2(dx, dy), depth);
         }
     }
     return lit / float(SHADOW_KERNEL * SHADOW_KERNEL);

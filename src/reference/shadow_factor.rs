@@ -17,6 +17,10 @@ use glam::{DVec2, DVec3};
 pub struct ReferencePixel {
     pub factor: f64,
     pub instance: usize,
+    /// Whether the light reaches the surface at all: the side the camera sees faces the
+    /// light, and the point is inside a spot light's outer cone and within a light's range.
+    /// Where it does not, the shadow factor multiplies nothing, and comparisons skip it.
+    pub reached: bool,
 }
 
 /// The light as the reference sees it.
@@ -97,11 +101,32 @@ pub fn shadow_factors_of(
                         f64::from(visible) / f64::from(k * k)
                     }
                 };
-                ReferencePixel { factor, instance }
+                ReferencePixel { factor, instance, reached: reaches(&light.kind, light.range, p, n, dir) }
             }));
         }
     }
     Ok(out)
+}
+
+/// Whether a light of this kind and range reaches surface point p, whose geometric normal is
+/// n, on the side seen along the camera ray `view`.
+fn reaches(kind: &LightKind, range: Option<f32>, p: DVec3, n: DVec3, view: DVec3) -> bool {
+    let facing_camera = if n.dot(view) > 0.0 { -n } else { n };
+    let to_light = match *kind {
+        LightKind::Directional { direction } => -direction.as_dvec3().normalize(),
+        LightKind::Point { position } | LightKind::Spot { position, .. } => position.as_dvec3() - p,
+    };
+    let in_cone = match *kind {
+        LightKind::Spot { direction, outer_cone, .. } => {
+            (-to_light).normalize_or_zero().dot(direction.as_dvec3().normalize()) > f64::from(outer_cone).cos()
+        }
+        _ => true,
+    };
+    let in_range = match (kind, range) {
+        (LightKind::Directional { .. }, _) | (_, None) => true,
+        (_, Some(r)) => to_light.length() < f64::from(r),
+    };
+    facing_camera.dot(to_light) > 0.0 && in_cone && in_range
 }
 
 /// Shirley and Chiu's concentric map from the unit square to the unit disk: equal areas

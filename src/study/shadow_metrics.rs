@@ -3,13 +3,17 @@
 //! - misclassified: the fraction of pixels whose test factor, thresholded at 1/2, disagrees
 //!   with the reference's lit or shadowed (the error of hard shadows);
 //! - mean absolute error of the factor (the error of soft shadows, whose reference factors
-//!   lie between 0 and 1);
+//!   lie between 0 and 1), over all pixels and over the penumbrae only (where the reference
+//!   is strictly between 0 and 1, so the few pixels soft shadows are about are not drowned
+//!   by the many that every filter gets right);
 //! - acne: of the pixels the reference says are lit, the fraction the test shadows (a
 //!   surface shadowing itself through depth quantisation or too little bias);
 //! - peter-panning: of the shadowed pixels next to a contact, where a caster meets its
 //!   receiver on screen, the fraction the test lights (the gap too much bias opens there).
 //!
-//! A pixel is compared where the reference hits a surface and the test factor is finite.
+//! A pixel is compared where the reference hits a surface that the light reaches (facing it,
+//! inside a spot's cone, within range: elsewhere the factor multiplies nothing) and the test
+//! factor is finite.
 
 use crate::error::{Error, Result};
 use crate::reference::shadow_factor::ReferencePixel;
@@ -28,6 +32,9 @@ pub struct ShadowErrors {
     pub peter_panning: f64,
     /// The reference's shadowed pixels next to a contact (the denominator of peter-panning).
     pub contact_pixels: usize,
+    /// The mean absolute error over the reference's penumbra pixels, and how many there are.
+    pub penumbra_mae: f64,
+    pub penumbra_pixels: usize,
 }
 
 /// Compares `test` (one factor per pixel, row-major) with `reference` of the same size.
@@ -54,9 +61,10 @@ pub fn compare(test: &[f32], reference: &[Option<ReferencePixel>], width: u32, h
     };
     let (mut pixels, mut wrong, mut abs_sum) = (0usize, 0usize, 0.0f64);
     let (mut lit, mut acne, mut contact, mut panned) = (0usize, 0usize, 0usize, 0usize);
+    let (mut penumbra, mut penumbra_sum) = (0usize, 0.0f64);
     for y in 0..i64::from(height) {
         for x in 0..i64::from(width) {
-            let Some(truth) = at(x, y) else { continue };
+            let Some(truth) = at(x, y).filter(|p| p.reached) else { continue };
             let t = test[(y as usize) * (width as usize) + x as usize];
             if !t.is_finite() {
                 continue;
@@ -64,6 +72,10 @@ pub fn compare(test: &[f32], reference: &[Option<ReferencePixel>], width: u32, h
             let t = f64::from(t);
             pixels += 1;
             abs_sum += (t - truth.factor).abs();
+            if truth.factor > 0.0 && truth.factor < 1.0 {
+                penumbra += 1;
+                penumbra_sum += (t - truth.factor).abs();
+            }
             let (test_lit, truth_lit) = (t >= 0.5, truth.factor >= 0.5);
             wrong += usize::from(test_lit != truth_lit);
             if truth_lit {
@@ -83,6 +95,8 @@ pub fn compare(test: &[f32], reference: &[Option<ReferencePixel>], width: u32, h
         acne: ratio(acne, lit),
         peter_panning: ratio(panned, contact),
         contact_pixels: contact,
+        penumbra_mae: if penumbra == 0 { 0.0 } else { penumbra_sum / penumbra as f64 },
+        penumbra_pixels: penumbra,
     })
 }
 
@@ -98,7 +112,7 @@ mod tests {
                 (0..16).map(|x| {
                     let instance = usize::from((6..8).contains(&x));
                     let factor = if (8..12).contains(&x) { 0.0 } else { 1.0 };
-                    Some(ReferencePixel { factor, instance })
+                    Some(ReferencePixel { factor, instance, reached: true })
                 })
             })
             .collect()
@@ -138,6 +152,15 @@ mod tests {
         let e = compare(&soft, &truth, 16, 8).unwrap();
         assert_eq!(e.misclassified, 0.0);
         assert!((e.mean_abs_error - 0.25 * 32.0 / 128.0).abs() < 1e-12, "{e:?}");
+        assert_eq!((e.penumbra_pixels, e.penumbra_mae), (0, 0.0));
+        // Against a soft reference (0.5 in column 8), only that column is penumbra.
+        let mut soft_truth = truth.clone();
+        for row in soft_truth.chunks_exact_mut(16) {
+            row[8] = Some(ReferencePixel { factor: 0.5, instance: 0, reached: true });
+        }
+        let e = compare(&soft, &soft_truth, 16, 8).unwrap();
+        assert_eq!(e.penumbra_pixels, 8);
+        assert!((e.penumbra_mae - 0.25).abs() < 1e-12, "{e:?}");
     }
 
     #[test]
@@ -147,5 +170,10 @@ mod tests {
         let mut test: Vec<f32> = truth.iter().map(|p| p.unwrap().factor as f32).collect();
         test[0] = f32::NAN;
         assert_eq!(compare(&test, &truth, 16, 8).unwrap().pixels, 127);
+        // Nor are pixels the light does not reach, whatever their factors.
+        let mut unreached = truth.clone();
+        unreached[1] = unreached[1].map(|p| ReferencePixel { reached: false, ..p });
+        test[1] = 0.5;
+        assert_eq!(compare(&test, &unreached, 16, 8).unwrap().pixels, 126);
     }
 }

@@ -6,7 +6,8 @@
 //! Two references: the light as a point (what hard shadows and PCF approximate; the
 //! misclassified fraction, acne and peter-panning are measured against it) and the light as
 //! the extended emitter PCSS assumes (8x8 stratified samples; the mean absolute error of soft
-//! shadows is measured against it).
+//! shadows is measured against it, over every pixel and over the penumbrae alone). Pixels a
+//! light does not reach (facing away, outside a spot's cone) are left out.
 
 use super::report::{Column, PlotSpec, Row, Table};
 use super::shadow_metrics::{compare, ShadowErrors};
@@ -66,6 +67,9 @@ fn pooled(errors: &[ShadowErrors]) -> ShadowErrors {
         peter_panning: errors.iter().map(|e| e.peter_panning * e.contact_pixels as f64).sum::<f64>()
             / (contact.max(1) as f64),
         contact_pixels: contact,
+        penumbra_mae: errors.iter().map(|e| e.penumbra_mae * e.penumbra_pixels as f64).sum::<f64>()
+            / (errors.iter().map(|e| e.penumbra_pixels).sum::<usize>().max(1) as f64),
+        penumbra_pixels: errors.iter().map(|e| e.penumbra_pixels).sum(),
     }
 }
 
@@ -96,6 +100,7 @@ fn row(ctx: &Context, scene: &Scene, refs: &References, label: String, base: &Se
             100.0 * point.misclassified,
             point.mean_abs_error,
             area.mean_abs_error,
+            area.penumbra_mae,
             100.0 * point.acne,
             100.0 * point.peter_panning,
         ],
@@ -130,6 +135,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
             column("misclassified", "%"),
             column("MAE vs point light", ""),
             column("MAE vs area light", ""),
+            column("penumbra MAE vs area light", ""),
             column("acne", "%"),
             column("peter-panning", "%"),
         ],
