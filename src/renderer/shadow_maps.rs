@@ -20,9 +20,9 @@ use crate::gpu::sampler::Sampler;
 use crate::gpu::Context;
 use crate::plan::FramePlan;
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
-use crate::scene::{LightKind, Scene};
+use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{Settings, ShadowDepth};
-use crate::shadow::views::{self, Bounds, LightView};
+use crate::shadow::views::{self, Bounds, CameraFrustum, LightView};
 use ash::vk;
 use glam::DVec3;
 
@@ -64,12 +64,17 @@ impl ShadowMaps {
     pub fn new(ctx: &Context, scene: &Scene, settings: &Settings, plan: &FramePlan) -> Result<ShadowMaps> {
         let bounds = scene_bounds(scene);
         let res = settings.shadow_res;
+        let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+        let frustum = camera_frustum(&camera, settings.width as f64 / settings.height as f64);
         let mut maps = Vec::new();
         let mut tiles = 0;
         for light in plan.shadow_lights() {
             let l = &scene.lights[light];
             let views = match l.kind {
-                LightKind::Directional { direction } => vec![views::directional(direction.as_dvec3(), &bounds, res)],
+                LightKind::Directional { direction } => vec![match &frustum {
+                    Some(f) => views::directional_for(direction.as_dvec3(), f, &bounds, res),
+                    None => views::directional(direction.as_dvec3(), &bounds, res),
+                }],
                 LightKind::Spot { position, direction, outer_cone, .. } => {
                     vec![views::spot(position.as_dvec3(), direction.as_dvec3(), f64::from(outer_cone), &bounds, res)]
                 }
@@ -200,6 +205,23 @@ pub fn light_size_param(kind: &LightKind, size: Option<f64>, bounds: &Bounds) ->
         LightKind::Directional { .. } => (0.5 * size.unwrap_or(DEFAULT_SUN_DIAMETER_DEG)).to_radians().tan(),
         _ => 0.5 * size.unwrap_or(DEFAULT_LIGHT_DIAMETER * 2.0 * bounds.radius()),
     }
+}
+
+/// What the directional fit needs of the camera; `None` for an orthographic camera (whose
+/// lights get the whole-scene fit) or a degenerate one.
+pub fn camera_frustum(camera: &Camera, aspect: f64) -> Option<CameraFrustum> {
+    let forward = (camera.target - camera.eye).as_dvec3().normalize_or_zero();
+    if camera.orthographic.is_some() || forward == DVec3::ZERO {
+        return None;
+    }
+    Some(CameraFrustum {
+        eye: camera.eye.as_dvec3(),
+        forward,
+        tan_half_y: (0.5 * f64::from(camera.yfov_degrees)).to_radians().tan(),
+        aspect,
+        near: f64::from(camera.znear),
+        far: camera.zfar.map(f64::from),
+    })
 }
 
 /// The scene's world-space bounds in f64; a scene without geometry gets a unit box.

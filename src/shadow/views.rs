@@ -87,23 +87,87 @@ fn relative_row(axis: DVec3, origin: DVec3, scale: f64) -> DVec4 {
 /// whatever the light's rotation, with the centre snapped to whole texels of a `resolution`
 /// map. Depth runs from 1 at the side facing the light to 0 at the far side.
 ///
-/// The view depends on the light and the scene only, never on the camera, so it cannot
-/// shimmer when the camera moves; the price is resolution spent on parts of the scene the
-/// camera does not see.
+/// This view depends on the light and the scene only, never on the camera; `directional_for`
+/// spends the texels on what the camera sees instead, and falls back to this one.
 pub fn directional(direction: DVec3, bounds: &Bounds, resolution: u32) -> LightView {
+    directional_around(direction, bounds.centre(), bounds.radius(), bounds, resolution)
+}
+
+/// What a perspective camera sees, as the directional fit needs it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraFrustum {
+    pub eye: DVec3,
+    /// Unit viewing direction.
+    pub forward: DVec3,
+    /// tan of half the vertical field of view, and width / height.
+    pub tan_half_y: f64,
+    pub aspect: f64,
+    pub near: f64,
+    /// `None` for an infinite far plane.
+    pub far: Option<f64>,
+}
+
+/// The smallest sphere centred on the camera's axis around its frustum, cut where the scene's
+/// bounds end (an infinite frustum sees nothing beyond them). `None` when the scene lies
+/// wholly behind the near plane or the camera is degenerate.
+pub fn view_sphere(camera: &CameraFrustum, bounds: &Bounds) -> Option<(DVec3, f64)> {
+    let corners = (0..8).map(|i| {
+        DVec3::new(
+            if i & 1 == 0 { bounds.min.x } else { bounds.max.x },
+            if i & 2 == 0 { bounds.min.y } else { bounds.max.y },
+            if i & 4 == 0 { bounds.min.z } else { bounds.max.z },
+        )
+    });
+    let deepest = corners.map(|c| (c - camera.eye).dot(camera.forward)).fold(f64::NEG_INFINITY, f64::max);
+    let n = camera.near;
+    let f = camera.far.map_or(deepest, |far| far.min(deepest));
+    if !(f > n && n > 0.0 && camera.tan_half_y > 0.0 && camera.aspect > 0.0) {
+        return None;
+    }
+    // A corner at distance d lies d * spread off the axis.
+    let spread = camera.tan_half_y * (1.0 + camera.aspect * camera.aspect).sqrt();
+    let (rn, rf) = (n * spread, f * spread);
+    // The centre at distance t is as far from the near corners as from the far ones.
+    let t = ((f * f + rf * rf - n * n - rn * rn) / (2.0 * (f - n))).clamp(n, f);
+    let radius = ((t - n).powi(2) + rn * rn).sqrt().max(((f - t).powi(2) + rf * rf).sqrt());
+    let centre = camera.eye + camera.forward * t;
+    (centre.is_finite() && radius.is_finite()).then_some((centre, radius))
+}
+
+/// A directional light's view fitted to what the camera sees: a square around the view
+/// sphere, its depth still spanning the whole scene, so every caster that can shadow what
+/// is seen is in the map, in view or not. Two things keep it from shimmering as the camera
+/// moves: the square's half-side is the scene's radius divided by a power of 2^(1/4) (the
+/// smallest such that holds the view sphere), so it changes only in steps, and its centre is
+/// snapped to whole texels, so between steps the texel grid stays put in the world. When the
+/// view sphere is no smaller than the scene's, this is `directional`.
+pub fn directional_for(direction: DVec3, camera: &CameraFrustum, bounds: &Bounds, resolution: u32) -> LightView {
+    let scene_radius = bounds.radius();
+    match view_sphere(camera, bounds) {
+        Some((centre, r)) if r < scene_radius => {
+            let steps = (4.0 * (scene_radius / r).log2()).floor();
+            let half = scene_radius / 2f64.powf(steps / 4.0);
+            directional_around(direction, centre, half.max(r), bounds, resolution)
+        }
+        _ => directional(direction, bounds, resolution),
+    }
+}
+
+/// The square of half-side `r` around `centre` (snapped to texels), depth over `bounds`.
+fn directional_around(direction: DVec3, centre: DVec3, r: f64, bounds: &Bounds, resolution: u32) -> LightView {
     let d = direction.normalize();
     let (right, down) = basis(d);
-    let r = bounds.radius();
-    let c = bounds.centre();
-    // Snap the square's centre to the texel grid in light space: moving the scene's bounds
-    // by less than a texel never moves the map's texels, only which ones are covered.
+    let scene_c = bounds.centre();
+    let scene_r = bounds.radius();
+    // Snap the square's centre to the texel grid in light space: moving it by less than a
+    // texel never moves the map's texels, only which ones are covered.
     let texel = 2.0 * r / f64::from(resolution.max(1));
     let snap = |v: f64| (v / texel).round() * texel;
-    let (cx, cy) = (snap(right.dot(c)), snap(down.dot(c)));
+    let (cx, cy) = (snap(right.dot(centre)), snap(down.dot(centre)));
     // A margin of one texel on each side keeps the snapped square around the sphere.
     let half = r + texel;
-    let near = d.dot(c) - r;
-    let depth_span = 2.0 * r;
+    let near = d.dot(scene_c) - scene_r;
+    let depth_span = 2.0 * scene_r;
     let m = from_rows(
         (right / half).extend(-cx / half),
         (down / half).extend(-cy / half),
@@ -337,5 +401,67 @@ mod tests {
         assert!((a.x.abs() - 1.0).abs() < 1e-12 && (b.x.abs() - 1.0).abs() < 1e-12, "{a} {b}");
         assert!((a.y - b.y).abs() < 1e-12, "the faces disagree along the shared edge: {a} {b}");
         assert_eq!(cube_face(DVec3::new(f64::NAN, 0.0, -1.0)), 5);
+    }
+
+    fn frustum(eye: DVec3, target: DVec3) -> CameraFrustum {
+        CameraFrustum {
+            eye,
+            forward: (target - eye).normalize(),
+            tan_half_y: 25f64.to_radians().tan(),
+            aspect: 16.0 / 9.0,
+            near: 0.1,
+            far: None,
+        }
+    }
+
+    /// The view sphere holds the frustum's corners, cut at the scene's far side.
+    #[test]
+    fn the_view_sphere_holds_the_visible_frustum() {
+        let bounds = Bounds { min: DVec3::new(-100.0, -1.0, -100.0), max: DVec3::new(100.0, 1.0, 100.0) };
+        let cam = frustum(DVec3::new(0.0, 2.0, 5.0), DVec3::ZERO);
+        let (c, r) = view_sphere(&cam, &bounds).unwrap();
+        let deepest = [-100.0, 100.0]
+            .iter()
+            .flat_map(|&x| [-1.0, 1.0].map(move |y| (x, y)))
+            .flat_map(|(x, y)| [-100.0, 100.0].map(move |z| DVec3::new(x, y, z)))
+            .map(|c| (c - cam.eye).dot(cam.forward))
+            .fold(f64::NEG_INFINITY, f64::max);
+        for &d in &[cam.near, deepest] {
+            let h = d * cam.tan_half_y;
+            let w = h * cam.aspect;
+            let corner_off_axis = (h * h + w * w).sqrt();
+            let corner = cam.eye + cam.forward * d;
+            let dist = ((corner - c).length_squared() + corner_off_axis * corner_off_axis).sqrt();
+            assert!(dist <= r * (1.0 + 1e-9), "corner at {d}: {dist} > {r}");
+        }
+        // A camera looking away from the scene sees none of it.
+        let away = frustum(DVec3::new(0.0, 0.0, 200.0), DVec3::new(0.0, 0.0, 300.0));
+        assert!(view_sphere(&away, &bounds).is_none());
+    }
+
+    /// Fitted to a camera close to the ground of a big scene, the map's texels are far
+    /// smaller than the whole-scene map's, and a small camera move shifts the map by whole
+    /// texels only: a fixed world point keeps its position within its texel.
+    #[test]
+    fn the_camera_fit_is_tighter_and_moves_by_whole_texels() {
+        let bounds = Bounds { min: DVec3::new(-500.0, -1.0, -500.0), max: DVec3::new(500.0, 1.0, 500.0) };
+        let d = DVec3::new(0.3, -1.0, 0.2);
+        let cam = frustum(DVec3::new(0.0, 2.0, 5.0), DVec3::new(0.0, 0.0, 0.0));
+        let fitted = directional_for(d, &cam, &bounds, 2048);
+        let whole = directional(d, &bounds, 2048);
+        assert!(fitted.texel < whole.texel, "{} vs {}", fitted.texel, whole.texel);
+        let moved = CameraFrustum { eye: cam.eye + DVec3::new(0.013, 0.0, -0.007), ..cam };
+        let shifted = directional_for(d, &moved, &bounds, 2048);
+        assert_eq!(fitted.texel, shifted.texel, "a small move keeps the texel size");
+        let p = DVec3::new(1.234, 0.0, -0.567);
+        let texel_pos = |v: &LightView| (project(v, p).truncate() * 0.5 + glam::DVec2::splat(0.5)) * 2048.0;
+        let (a, b) = (texel_pos(&fitted), texel_pos(&shifted));
+        let fract = |x: f64| x - x.floor();
+        let phase = (fract(a.x) - fract(b.x)).abs().min(1.0 - (fract(a.x) - fract(b.x)).abs());
+        // f32 matrices: about 1e-3 of a texel.
+        assert!(phase < 0.01, "{a} vs {b}");
+        // Looking at the whole scene from afar gives the whole-scene view.
+        let far_cam = frustum(DVec3::new(0.0, 2000.0, 2000.0), DVec3::ZERO);
+        assert_eq!(directional_for(d, &far_cam, &bounds, 2048), whole);
     }
 }
