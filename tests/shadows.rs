@@ -9,7 +9,7 @@ use blinn::reference::shadow_factor::{shadow_factors_of, Emitter};
 use blinn::reference::visibility::TriangleBvh;
 use blinn::renderer::shadow_maps::{light_size_param, scene_bounds};
 use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance, Scene};
-use blinn::settings::{DebugView, Settings, ShadowFilter, TargetFormat};
+use blinn::settings::{DebugView, Settings, ShadowDepth, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
 use glam::{Mat4, Vec3};
 
@@ -29,14 +29,19 @@ fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowError
 
 /// As errors_of, against the reference for `emitter`.
 fn errors_against(scene: &Scene, light: usize, shadows: ShadowFilter, emitter: Emitter) -> (ShadowErrors, usize) {
+    errors_with(scene, light, Settings { shadows, ..Settings::default() }, emitter)
+}
+
+/// As errors_against, with the other settings (size, view and light aside) from `base`.
+fn errors_with(scene: &Scene, light: usize, base: Settings, emitter: Emitter) -> (ShadowErrors, usize) {
+    let shadows = base.shadows;
     let settings = Settings {
         width: W,
         height: H,
-        shadows,
         debug: DebugView::ShadowFactor,
         debug_light: Some(light),
         target_format: TargetFormat::Rgba32F,
-        ..Settings::default()
+        ..base
     };
     let frame = common::render(scene, &settings); // checks validation and NaN/Inf
     let plan = FramePlan::build(scene, &settings);
@@ -120,6 +125,21 @@ fn a_point_light_inside_an_object_shadows_everything_outside() {
     let (e, shadowed) = errors_of(&scene, 0, ShadowFilter::Hard);
     assert!(shadowed as f64 > 0.8 * e.pixels as f64, "{shadowed} of {} shadowed", e.pixels);
     assert!(e.misclassified < 0.01, "{e:?}");
+}
+
+/// `--shadow-depth d16`: 16-bit depth with the same bias factors (vkCmdSetDepthBias scales
+/// the constant by the format's resolution). Bounds as for D32's hard shadows: misclassified
+/// and acne under 0.5% for the sun, the spot and the lamp (measured 0.04%, 0.23%, 0.03%;
+/// acne 0.01%, 0.02%, 0.01%). The spot's peter-panning grows from 0.5% to 3.6%: a unit of
+/// D16 depth bias is a longer distance than one of D32's.
+#[test]
+fn d16_shadow_maps_match_ray_cast_visibility() {
+    let scene = builtin::shadows_scene();
+    let d16 = Settings { shadows: ShadowFilter::Hard, shadow_depth: ShadowDepth::D16, ..Settings::default() };
+    for light in [0, 1, 2] {
+        let (e, _) = errors_with(&scene, light, d16.clone(), Emitter::Point);
+        assert!(e.misclassified < 0.005 && e.acne < 0.005, "light {light}: {e:?}");
+    }
 }
 
 /// PCF only blurs the edges: thresholded it classifies as the hard shadow does, and its mean

@@ -23,11 +23,11 @@ use crate::settings::{DebugView, Settings, ShadowBias, ShadowFilter, TargetForma
 
 pub const RESOLUTIONS: [u32; 4] = [256, 512, 1024, 2048];
 pub const FILTERS: [ShadowFilter; 4] = [ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
-/// Extra rows at 2048 texels, hard shadows: no bias at all (acne), and ten times the default
-/// (peter-panning).
+/// Extra rows at 2048 texels, hard shadows: no bias at all (acne), and 20 times the default
+/// depth bias with 8 times its normal offset (peter-panning): the README's two pictures.
 pub const BIASES: [(&str, ShadowBias); 2] = [
-    ("no bias", ShadowBias { constant: 0.0, slope: 0.0, normal: 0.0 }),
-    ("10x bias", ShadowBias { constant: 40.0, slope: 15.0, normal: 15.0 }),
+    ("bias 0,0,0", ShadowBias { constant: 0.0, slope: 0.0, normal: 0.0 }),
+    ("bias 80,30,12", ShadowBias { constant: 80.0, slope: 30.0, normal: 12.0 }),
 ];
 /// Samples per side of the extended-light reference (64 per pixel).
 pub const AREA_SAMPLES: u32 = 8;
