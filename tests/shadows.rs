@@ -29,15 +29,14 @@ fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowError
 
 /// As errors_of, against the reference for `emitter`.
 fn errors_against(scene: &Scene, light: usize, shadows: ShadowFilter, emitter: Emitter) -> (ShadowErrors, usize) {
-    errors_with(scene, light, Settings { shadows, ..Settings::default() }, emitter)
+    errors_with(scene, light, Settings { shadows, width: W, height: H, ..Settings::default() }, emitter)
 }
 
-/// As errors_against, with the other settings (size, view and light aside) from `base`.
+/// As errors_against, with the other settings (view and light aside) from `base`.
 fn errors_with(scene: &Scene, light: usize, base: Settings, emitter: Emitter) -> (ShadowErrors, usize) {
     let shadows = base.shadows;
+    let (w, h) = (base.width, base.height);
     let settings = Settings {
-        width: W,
-        height: H,
         debug: DebugView::ShadowFactor,
         debug_light: Some(light),
         target_format: TargetFormat::Rgba32F,
@@ -49,8 +48,8 @@ fn errors_with(scene: &Scene, light: usize, base: Settings, emitter: Emitter) ->
     // Background pixels (alpha 0) are left out; the reference has None there too.
     let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();
     let bvh = TriangleBvh::from_scene(scene);
-    let reference = shadow_factors_of(scene, &bvh, &scene.camera.unwrap(), (W, H), light, emitter).unwrap();
-    let e = compare(&test, &reference, W, H).unwrap();
+    let reference = shadow_factors_of(scene, &bvh, &scene.camera.unwrap(), (w, h), light, emitter).unwrap();
+    let e = compare(&test, &reference, w, h).unwrap();
     println!("{}, light {light}, {shadows:?}: {e:?}", scene.name);
     (e, reference.iter().filter(|p| p.is_some_and(|p| p.factor == 0.0)).count())
 }
@@ -135,7 +134,13 @@ fn a_point_light_inside_an_object_shadows_everything_outside() {
 #[test]
 fn d16_shadow_maps_match_ray_cast_visibility() {
     let scene = builtin::shadows_scene();
-    let d16 = Settings { shadows: ShadowFilter::Hard, shadow_depth: ShadowDepth::D16, ..Settings::default() };
+    let d16 = Settings {
+        width: W,
+        height: H,
+        shadows: ShadowFilter::Hard,
+        shadow_depth: ShadowDepth::D16,
+        ..Settings::default()
+    };
     for light in [0, 1, 2] {
         let (e, _) = errors_with(&scene, light, d16.clone(), Emitter::Point);
         assert!(e.misclassified < 0.005 && e.acne < 0.005, "light {light}: {e:?}");
@@ -305,4 +310,31 @@ fn the_shadow_map_view_shows_each_light_s_tiles() {
     assert!(err.to_string().contains("light 3 has no shadow map"), "{err}");
     drop(renderer);
     common::assert_validation_clean(ctx);
+}
+
+/// The default bias on the other scenes with shadows, hard shadows against ray casting for
+/// each light. builtin:default (two point lights and a directional sky fill): misclassified
+/// and acne under 0.5% (measured 0.23%, 0.37%, 0.19%; acne 0.20%, 0.24%, 0.18%). The
+/// LightsPunctualLamp sample, at four times the pixels because the lamp is small in view:
+/// its five point lights sit in and around the lamp, and the errors are where they light
+/// its thin, curved stem at grazing angles, where shadow maps are weakest and n.l (the
+/// light's weight in the shading) is small. Bounds: misclassified under 12%, acne under 10%
+/// (measured 2.0%, 0%, 4.7%, 10.5%, 1.3%; acne 2.1%, 0%, 3.0%, 8.8%, 0.7%; the worst is
+/// light 3, behind the lamp, which reaches only the stem's edges).
+#[test]
+fn default_bias_holds_on_the_default_scene_and_the_lamp_sample() {
+    use blinn::scene::gltf::{load, LoadOptions};
+    let lamp = "assets/gltf-samples/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf";
+    let mut lamp = load(std::path::Path::new(lamp), &LoadOptions::default()).unwrap().scene;
+    lamp.camera = Some(lamp.camera_or_default());
+    // The lamp fills little of its default view: four times the pixels.
+    for (scene, (w, h)) in [(builtin::default_scene(), (W, H)), (lamp, (4 * W, 4 * H))] {
+        for light in 0..scene.lights.len() {
+            let settings = Settings { width: w, height: h, shadows: ShadowFilter::Hard, ..Settings::default() };
+            let (e, _) = errors_with(&scene, light, settings, Emitter::Point);
+            let (wrong, acne) = if scene.name.starts_with("builtin") { (0.005, 0.005) } else { (0.12, 0.10) };
+            assert!(e.pixels > 1000, "{} light {light}: {e:?}", scene.name);
+            assert!(e.misclassified < wrong && e.acne < acne, "{} light {light}: {e:?}", scene.name);
+        }
+    }
 }
