@@ -109,9 +109,9 @@ impl FramePlan {
                     scene.lights[light].name,
                     kind_name(&scene.lights[light].kind),
                     if matches!(scene.lights[light].kind, LightKind::Point { .. }) {
-                        "six cube faces"
+                        "six cube-face tiles"
                     } else {
-                        "one layer"
+                        "one tile"
                     },
                     settings.shadow_depth.name().to_uppercase(),
                     settings.shadows.name(),
@@ -198,7 +198,7 @@ mod tests {
         // Lights 0 and 1 are point lights (six cube faces each), light 2 the directional fill.
         let shadow = |light, map| PassKind::Shadow { light, map };
         assert_eq!(kinds, [shadow(0, 0), shadow(1, 1), shadow(2, 2), PassKind::Forward]);
-        assert!(plan.passes[0].reason.contains("six cube faces"), "{}", plan.passes[0].reason);
+        assert!(plan.passes[0].reason.contains("six cube-face tiles"), "{}", plan.passes[0].reason);
         assert!(plan.passes[3].reason.contains("phong"), "{}", plan.passes[3].reason);
         assert!(plan.skipped.is_empty(), "{:?}", plan.skipped);
         assert_eq!(plan.shadow_lights(), [0, 1, 2]);

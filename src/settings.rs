@@ -96,9 +96,6 @@ impl ShadowFilter {
         }
     }
 
-    pub const ALL: [ShadowFilter; 5] =
-        [ShadowFilter::Off, ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
-
     /// The SHADOW_KERNEL specialization constant: the width of the comparison kernel, 0 off
     /// (shadow.glsl's PCSS_KERNEL for PCSS, whose kernel's spacing varies).
     pub fn kernel(self) -> u32 {

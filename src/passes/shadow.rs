@@ -20,13 +20,6 @@ use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use std::rc::Rc;
 
-// Depth bias (Settings::shadow_bias), in vkCmdSetDepthBias units: with reversed depth a
-// caster is pushed away from the light by making its stored depth smaller, hence the
-// negated factors. The default constant is a few units of the format's resolution at the
-// caster's depth, the slope about one texel's depth change on surfaces seen at an angle;
-// with the shader's normal offset they keep builtin:shadows and builtin:default free of
-// acne (README, Shadows).
-
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct ShadowPush {
@@ -43,6 +36,12 @@ pub struct ShadowPipeline {
 
 impl ShadowPipeline {
     pub fn new(ctx: &Context, scene: &GpuScene, settings: &Settings) -> Result<Rc<ShadowPipeline>> {
+        // Depth bias (--shadow-bias), in vkCmdSetDepthBias units: with reversed depth a
+        // caster is pushed away from the light by making its stored depth smaller, hence the
+        // negated factors. The default constant is a few units of the format's resolution at
+        // the caster's depth, the slope about one texel's depth change on surfaces seen at an
+        // angle; with the shader's normal offset they keep the built-in scenes free of acne
+        // (README, Shadows).
         let bias = settings.shadow_bias;
         let layout =
             PipelineLayout::new(ctx, "shadow layout", &[scene.descriptors.layout], size_of::<ShadowPush>() as u32)?;

@@ -12,25 +12,19 @@ pub const TIMED_FRAMES: usize = 20;
 /// Renders warm-up and timed frames; returns the last frame and the median GPU milliseconds
 /// (sum over passes, from timestamps). `label` is shown in the progress line.
 pub fn median_gpu_ms(renderer: &mut Renderer, label: &str) -> Result<(Frame, f64)> {
-    let mut times = Vec::with_capacity(TIMED_FRAMES);
-    let mut last = None;
-    step(&format!("{label}: {} frames", WARMUP_FRAMES + TIMED_FRAMES));
-    for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
-        progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
-        let frame = renderer.render()?;
-        if i >= WARMUP_FRAMES {
-            times.push(frame.pass_gpu_ms.iter().map(|(_, ms)| ms).sum::<f64>());
-        }
-        last = Some(frame);
-    }
-    times.sort_by(f64::total_cmp);
-    Ok((last.expect("at least one frame"), times[times.len() / 2]))
+    let (frame, times) = timed_frames(renderer, label, &[""])?;
+    Ok((frame, times[0]))
 }
 
 /// Like median_gpu_ms, with the GPU time of groups of passes: for each prefix, the median
 /// over frames of the summed time of the passes whose label starts with it.
 pub fn median_pass_ms(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -> Result<Vec<f64>> {
+    Ok(timed_frames(renderer, label, prefixes)?.1)
+}
+
+fn timed_frames(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -> Result<(Frame, Vec<f64>)> {
     let mut samples = vec![Vec::with_capacity(TIMED_FRAMES); prefixes.len()];
+    let mut last = None;
     step(&format!("{label}: {} frames", WARMUP_FRAMES + TIMED_FRAMES));
     for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
         progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
@@ -40,8 +34,10 @@ pub fn median_pass_ms(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -
                 times.push(frame.pass_gpu_ms.iter().filter(|(l, _)| l.starts_with(prefix)).map(|(_, ms)| ms).sum());
             }
         }
+        last = Some(frame);
     }
-    Ok(samples.iter_mut().map(|t| median(t)).collect())
+    let medians = samples.iter_mut().map(|t| median(t)).collect();
+    Ok((last.expect("at least one frame"), medians))
 }
 
 fn median(values: &mut [f64]) -> f64 {
