@@ -2,6 +2,7 @@
 // Forward pass fragment shader: the material's textures per pixel, then Blinn-Phong with the
 // light sums of the chosen frequency (per face, per vertex, or computed here for Phong).
 #include "surface.glsl"
+#include "env_lookup.glsl"
 
 layout(constant_id = 0) const uint SHADING = 2u;
 layout(constant_id = 3) const uint DEBUG = 0u;
@@ -58,6 +59,24 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     return level_colour(log2(max(l, 1e-6)));
 }
 
+// reflectivity * E(reflect(-v, n)). Reflectivity: the material's extras, else ks for
+// metallic-roughness materials, else none. Rougher surfaces read blurrier levels: a
+// Blinn-Phong lobe of exponent p is about 2 / sqrt(p) radians wide around the mirror
+// direction, and a texel of level L of an N-texel face spans (pi / 2) 2^L / N, so
+// L = log2(4 N / (pi sqrt(p))), clamped to the chain (level 0 once p >= (4 N / pi)^2).
+vec3 environment_reflection(Material m, Surface s, vec3 n) {
+    vec3 reflectivity = m.reflectivity.w > 0.5 ? m.reflectivity.rgb
+                      : (m.flags.x == MODEL_METAL_ROUGH ? s.coefficients.ks_shininess.rgb : vec3(0.0));
+    if (!any(greaterThan(reflectivity, vec3(0.0)))) {
+        return vec3(0.0);
+    }
+    vec3 v = view_vector(in_world_pos);
+    float p = max(s.coefficients.ks_shininess.w, 1e-6);
+    float size = float(textureSize(environment_cube, 0).x);
+    float lod = clamp(log2(4.0 * size / (ENV_PI * sqrt(p))), 0.0, float(textureQueryLevels(environment_cube) - 1));
+    return reflectivity * environment_radiance(reflect(-v, n), lod);
+}
+
 void main() {
     Uvs uvs = uvs_at(in_slot_uv);
     Material m = materials[draws[push.draw_index].info.x];
@@ -72,6 +91,8 @@ void main() {
     // Double-sided materials shade back faces with the normal flipped.
     bool back = m.flags.z != 0u && !gl_FrontFacing;
     LightSums sums;
+    // The normal the environment is reflected about: per pixel in every shading mode.
+    vec3 n_reflect = safe_normalize(in_normal) * (back ? -1.0 : 1.0);
     if (SHADING == 0u) {
         sums = back ? LightSums(in_flat_diffuse_back, in_flat_specular_back)
                     : LightSums(in_flat_diffuse_front, in_flat_specular_front);
@@ -86,8 +107,12 @@ void main() {
             t = -t; // tangent and bitangent flip with the normal
         }
         n = apply_normal_texture(m, uvs, n, t);
+        n_reflect = n;
         sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
     }
     vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
+    if (ENV_MODE != 0u) {
+        color += environment_reflection(m, s, n_reflect);
+    }
     out_color = vec4(color, m.flags.y == ALPHA_BLEND ? s.alpha : 1.0);
 }

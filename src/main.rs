@@ -8,8 +8,8 @@ use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::normals::NormalWeighting;
 use blinn::scene::{builtin, Camera, Scene};
 use blinn::settings::{
-    DebugView, FilterOverride, MipGeneration, Settings, Shading, ShadowBias, ShadowDepth, ShadowFilter, TargetFormat,
-    Tonemap,
+    DebugView, EnvMap, FilterOverride, MipGeneration, Settings, Shading, ShadowBias, ShadowDepth, ShadowFilter,
+    TargetFormat, Tonemap,
 };
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
@@ -104,6 +104,17 @@ struct RenderArgs {
     /// normal offset in shadow texels; 0,0,0 shows acne, large values peter-panning.
     #[arg(long, value_name = "C,S,N", default_value = "4,1.5,1.5")]
     shadow_bias: String,
+    /// The environment: an equirectangular .hdr or .exr (2:1), or a folder of six faces
+    /// (posx, negx, posy, negy, posz, negz); `none` drops the scene's own. Default: the
+    /// scene's (scenes[i].extras.blinn.environment), else none.
+    #[arg(long, value_name = "FILE|none")]
+    env: Option<String>,
+    /// How the environment is sampled: cube (the cube map) or spherical (the lat-long map).
+    #[arg(long, value_name = "MAP", default_value = "cube")]
+    env_map: String,
+    /// The cube map's face size (default: the lat-long width / 4, or the faces' own size).
+    #[arg(long, value_name = "N")]
+    env_res: Option<u32>,
     /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
     #[arg(long, value_name = "N")]
     light: Option<usize>,
@@ -200,6 +211,7 @@ enum DebugArg {
     Barycentric,
     ShadowFactor,
     ShadowMap,
+    Env,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -294,6 +306,22 @@ fn load_scene(name: &str, args: &RenderArgs) -> blinn::Result<LoadedScene> {
     Ok(LoadedScene { scene: loaded.scene, warnings: loaded.warnings, load_timings: Some(loaded.timings) })
 }
 
+/// `--env`: replaces (or with `none` drops) the scene's environment; returns any warning.
+fn apply_env_arg(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Option<String>> {
+    match args.env.as_deref() {
+        None => Ok(None),
+        Some("none") => {
+            scene.environment = None;
+            Ok(None)
+        }
+        Some(file) => {
+            let (env, warning) = blinn::scene::environment::load(Path::new(file))?;
+            scene.environment = Some(env);
+            Ok(warning)
+        }
+    }
+}
+
 fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings> {
     if let Some(n) = args.camera {
         let Some(camera) = scene.cameras.get(n) else {
@@ -321,6 +349,12 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         shadow_res: args.shadow_res,
         shadow_depth: ShadowDepth::parse(&args.shadow_depth)?,
         shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
+        env_map: match args.env_map.as_str() {
+            "cube" => EnvMap::Cube,
+            "spherical" => EnvMap::Spherical,
+            other => return Err(blinn::Error::Usage(format!("--env-map must be cube or spherical, got '{other}'"))),
+        },
+        env_res: args.env_res,
         debug_light: args.light,
         mips: match args.mips {
             MipsArg::Blit => MipGeneration::Blit,
@@ -334,6 +368,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
             Some(DebugArg::Barycentric) => DebugView::Barycentric,
             Some(DebugArg::ShadowFactor) => DebugView::ShadowFactor,
             Some(DebugArg::ShadowMap) => DebugView::ShadowMap,
+            Some(DebugArg::Env) => DebugView::Env,
         },
         shading: match args.shading {
             ShadingArg::Flat => Shading::Flat,
@@ -378,7 +413,8 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let format = OutputFormat::from_path(&args.output)?;
     output::destination_folder(&args.output)?;
     let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, warnings, load_timings } = load_scene(&scene_name, &args)?;
+    let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, &args)?;
+    warnings.extend(apply_env_arg(&args, &mut scene)?);
     let settings = settings_from(&args, &mut scene)?;
     for warning in &warnings {
         eprintln!("blinn: warning: {scene_name}: {warning}");
@@ -397,6 +433,9 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     if settings.debug == DebugView::ShadowMap {
         (frame.rgba, frame.width, frame.height) = renderer.shadow_map_view(settings.debug_light)?;
+    }
+    if settings.debug == DebugView::Env {
+        (frame.rgba, frame.width, frame.height) = renderer.environment_cross()?;
     }
     let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
     output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
@@ -434,6 +473,10 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
                 mib(base),
                 with_mips as f64 / base as f64
             );
+        }
+        if let Some(ms) = renderer.setup.environment_ms {
+            let gpu = renderer.setup.environment_gpu_ms.map_or(String::new(), |g| format!("(gpu {g:.2} ms, once)"));
+            row("environment", ms, gpu);
         }
         row("pipeline creation", renderer.setup.pipelines_ms, String::new());
         for (pass, gpu) in &frame.pass_gpu_ms {

@@ -2,6 +2,7 @@
 //! the reason it runs. The renderer executes whatever the plan says and nothing else; new
 //! effects add passes here rather than special cases in the renderer. No Vulkan in this file.
 
+use crate::scene::environment::EnvSource;
 use crate::scene::{LightKind, Scene};
 use crate::settings::{DebugView, Settings, ShadowFilter};
 
@@ -10,7 +11,13 @@ pub enum PassKind {
     /// Renders the depth of every mesh instance from light `light` into its shadow map
     /// (`map`, the index among the frame's shadow maps).
     Shadow { light: usize, map: usize },
-    /// Clears the HDR target and depth, draws every mesh instance with Blinn-Phong.
+    /// Once per environment, when the renderer is made: the lat-long map into a cube map
+    /// and its mip chain (or six faces uploaded as they are).
+    Environment,
+    /// Clears the HDR target and fills it with the environment seen along each view ray.
+    Skybox,
+    /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
+    /// instance with Blinn-Phong.
     Forward,
 }
 
@@ -18,6 +25,8 @@ impl PassKind {
     pub fn name(self) -> &'static str {
         match self {
             PassKind::Shadow { .. } => "shadow",
+            PassKind::Environment => "environment",
+            PassKind::Skybox => "skybox",
             PassKind::Forward => "forward",
         }
     }
@@ -26,7 +35,7 @@ impl PassKind {
     pub fn label(self) -> String {
         match self {
             PassKind::Shadow { light, .. } => format!("shadow: light {light}"),
-            PassKind::Forward => "forward".into(),
+            other => other.name().into(),
         }
     }
 }
@@ -75,6 +84,9 @@ pub struct SkippedEffect {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct FramePlan {
+    /// What runs once, when the renderer is made (the environment pass).
+    pub once: Vec<PlannedPass>,
+    /// What every frame runs, in order.
     pub passes: Vec<PlannedPass>,
     pub skipped: Vec<SkippedEffect>,
 }
@@ -137,8 +149,41 @@ impl FramePlan {
                 reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
             });
         }
+        let mut once = Vec::new();
+        match &scene.environment {
+            Some(env) => {
+                once.push(PlannedPass {
+                    kind: PassKind::Environment,
+                    reason: match &env.source {
+                        EnvSource::LatLong { width, height, .. } => format!(
+                            "converts the {width}x{height} lat-long map '{}' into a cube map with mips, once",
+                            env.name
+                        ),
+                        EnvSource::Faces { size, .. } => {
+                            format!("uploads the six {size}x{size} faces '{}' with mips, once", env.name)
+                        }
+                    },
+                    reads: vec!["environment source"],
+                    writes: vec!["environment cube"],
+                });
+                passes.insert(
+                    passes.len(),
+                    PlannedPass {
+                        kind: PassKind::Skybox,
+                        reason: format!("the background is the environment ({} map)", settings.env_map.name()),
+                        reads: vec!["environment cube"],
+                        writes: vec!["hdr colour"],
+                    },
+                );
+                forward.reads.push("environment cube");
+            }
+            None => skipped.push(SkippedEffect {
+                effect: "environment",
+                reason: "the scene has none (--env FILE or scenes[i].extras.blinn.environment adds one)".into(),
+            }),
+        }
         passes.push(forward);
-        FramePlan { passes, skipped }
+        FramePlan { once, passes, skipped }
     }
 
     /// Keeps at most `maps` shadow passes (the first lights win), moving the others to the
@@ -168,7 +213,7 @@ impl FramePlan {
             .iter()
             .filter_map(|p| match p.kind {
                 PassKind::Shadow { light, .. } => Some(light),
-                PassKind::Forward => None,
+                _ => None,
             })
             .collect()
     }
@@ -200,7 +245,10 @@ mod tests {
         assert_eq!(kinds, [shadow(0, 0), shadow(1, 1), shadow(2, 2), PassKind::Forward]);
         assert!(plan.passes[0].reason.contains("six cube-face tiles"), "{}", plan.passes[0].reason);
         assert!(plan.passes[3].reason.contains("phong"), "{}", plan.passes[3].reason);
-        assert!(plan.skipped.is_empty(), "{:?}", plan.skipped);
+        // The only thing left out is the environment, which the scene has none of.
+        let skipped: Vec<&str> = plan.skipped.iter().map(|s| s.effect).collect();
+        assert_eq!(skipped, ["environment"], "{:?}", plan.skipped);
+        assert!(plan.once.is_empty());
         assert_eq!(plan.shadow_lights(), [0, 1, 2]);
     }
 
@@ -231,7 +279,7 @@ mod tests {
         }
         let plan = FramePlan::build(&quiet, &Settings::default());
         assert!(plan.shadow_lights().is_empty());
-        assert_eq!(plan.skipped.len(), quiet.lights.len());
+        assert_eq!(plan.skipped.iter().filter(|s| s.effect == "shadow").count(), quiet.lights.len());
         assert!(plan.skipped[0].reason.contains("cast_shadows = false"), "{:?}", plan.skipped);
         // builtin:shadows: all four lights cast, the point lamp too.
         assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 2, 3]);
@@ -242,7 +290,7 @@ mod tests {
         let mut scene = builtin::sphere_scene();
         scene.lights.clear();
         let plan = FramePlan::build(&scene, &Settings::default());
-        assert_eq!(plan.skipped.len(), 1);
-        assert_eq!(plan.skipped[0].effect, "direct lighting");
+        let skipped: Vec<&str> = plan.skipped.iter().map(|s| s.effect).collect();
+        assert_eq!(skipped, ["direct lighting", "environment"]);
     }
 }

@@ -109,6 +109,33 @@ impl ShadowFilter {
     }
 }
 
+/// `--env-map`: how the environment is sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EnvMap {
+    /// The cube map made by the environment pass.
+    #[default]
+    Cube,
+    /// The lat-long source itself (a lat-long environment only): distorted near the poles.
+    Spherical,
+}
+
+impl EnvMap {
+    pub fn name(self) -> &'static str {
+        match self {
+            EnvMap::Cube => "cube",
+            EnvMap::Spherical => "spherical",
+        }
+    }
+
+    /// The ENV_MODE specialization constant when an environment is present (0 without).
+    pub fn shader_id(self) -> u32 {
+        match self {
+            EnvMap::Cube => 1,
+            EnvMap::Spherical => 2,
+        }
+    }
+}
+
 /// `--shadow-depth`: the shadow maps' depth format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ShadowDepth {
@@ -203,6 +230,9 @@ pub enum DebugView {
     /// nearer brighter, normalised over the covered texels (black where nothing was drawn);
     /// a point light's six cube faces as a 3x2 grid (+X -X +Y / -Y +Z -Z).
     ShadowMap,
+    /// The environment's cube map (level 0) instead of the frame, unfolded as a cross: +Y
+    /// on top, -X +Z +X -Z across the middle, -Y below.
+    Env,
 }
 
 impl DebugView {
@@ -215,7 +245,7 @@ impl DebugView {
             DebugView::Normals => 3,
             DebugView::Barycentric => 4,
             // Read back from the shadow atlas after an ordinary frame.
-            DebugView::ShadowMap => 0,
+            DebugView::ShadowMap | DebugView::Env => 0,
             DebugView::ShadowFactor => 5,
         }
     }
@@ -292,6 +322,9 @@ pub struct Settings {
     pub shadow_res: u32,
     pub shadow_depth: ShadowDepth,
     pub shadow_bias: ShadowBias,
+    pub env_map: EnvMap,
+    /// `--env-res`: the cube map's face size; `None` for the source's (width / 4).
+    pub env_res: Option<u32>,
     /// `--light N`: the light `--debug shadow-factor` shows.
     pub debug_light: Option<usize>,
 }
@@ -315,6 +348,8 @@ impl Default for Settings {
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,
             shadow_bias: ShadowBias::default(),
+            env_map: EnvMap::Cube,
+            env_res: None,
             debug_light: None,
         }
     }
@@ -335,6 +370,12 @@ impl Settings {
         }
         if self.spp == 0 || self.spp > MAX_SPP {
             return Err(Error::Usage(format!("--spp must be between 1 and {MAX_SPP}, got {}", self.spp)));
+        }
+        if let Some(n) = self.env_res.filter(|n| *n == 0 || *n > crate::renderer::environment::MAX_FACE_SIZE) {
+            return Err(Error::Usage(format!(
+                "--env-res must be between 1 and {}, got {n}",
+                crate::renderer::environment::MAX_FACE_SIZE
+            )));
         }
         let (lo, hi) = SHADOW_RES_RANGE;
         if !(lo..=hi).contains(&self.shadow_res) {

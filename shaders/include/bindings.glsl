@@ -12,6 +12,8 @@
 #define BINDING_MATERIALS 5
 #define BINDING_TEXTURES 6
 #define BINDING_SHADOW_ATLAS 7
+#define BINDING_ENV_CUBE 8
+#define BINDING_ENV_LAT_LONG 9
 
 #define LIGHT_POINT 0u
 #define LIGHT_DIRECTIONAL 1u
@@ -79,6 +81,7 @@ struct Material {
     TextureSlot normal_tex;
     TextureSlot occlusion_tex;
     TextureSlot emissive_tex;
+    vec4 reflectivity;           // rgb: environment reflectivity; w: 1 given, 0 derived (ks)
 };
 
 // One draw: object-to-world transform, its inverse transpose for normals.
@@ -103,6 +106,7 @@ struct Frame {
     vec4 ambient;  // rgb: Ia
     uvec4 counts;  // x: number of lights
     vec4 view_dir; // xyz: the direction an orthographic camera looks
+    mat4 inv_view_proj; // clip space to world space
 };
 
 #endif

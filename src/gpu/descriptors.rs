@@ -1,5 +1,5 @@
 //! A descriptor set with its own layout and pool: whole uniform and storage buffers, and
-//! arrays of combined image samplers.
+//! arrays of combined image samplers or storage images.
 
 use super::buffer::Buffer;
 use super::context::Context;
@@ -14,12 +14,24 @@ pub struct BufferBinding<'a> {
     pub buffer: &'a Buffer,
 }
 
-/// An array of sampled images, each with its sampler, in one binding.
+/// An array of sampled images, each with its sampler, in one binding; or, with `storage`,
+/// of storage images (in GENERAL layout; the samplers are ignored).
 pub struct SampledImagesBinding {
     pub binding: u32,
     pub stages: vk::ShaderStageFlags,
     /// (image view in SHADER_READ_ONLY_OPTIMAL, sampler); at least one.
     pub images: Vec<(vk::ImageView, vk::Sampler)>,
+    pub storage: bool,
+}
+
+impl SampledImagesBinding {
+    fn kind(&self) -> vk::DescriptorType {
+        if self.storage {
+            vk::DescriptorType::STORAGE_IMAGE
+        } else {
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER
+        }
+    }
 }
 
 pub struct DescriptorSet {
@@ -37,7 +49,6 @@ impl DescriptorSet {
         images: &[SampledImagesBinding],
     ) -> Result<DescriptorSet> {
         let device = ctx.device();
-        let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let mut layout_bindings: Vec<_> = bindings
             .iter()
             .map(|b| {
@@ -51,7 +62,7 @@ impl DescriptorSet {
         layout_bindings.extend(images.iter().map(|b| {
             vk::DescriptorSetLayoutBinding::default()
                 .binding(b.binding)
-                .descriptor_type(sampled)
+                .descriptor_type(b.kind())
                 .descriptor_count(b.images.len() as u32)
                 .stage_flags(b.stages)
         }));
@@ -63,7 +74,7 @@ impl DescriptorSet {
         let mut sizes: Vec<_> =
             bindings.iter().map(|b| vk::DescriptorPoolSize { ty: b.kind, descriptor_count: 1 }).collect();
         sizes.extend(
-            images.iter().map(|b| vk::DescriptorPoolSize { ty: sampled, descriptor_count: b.images.len() as u32 }),
+            images.iter().map(|b| vk::DescriptorPoolSize { ty: b.kind(), descriptor_count: b.images.len() as u32 }),
         );
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: as above.
@@ -91,10 +102,12 @@ impl DescriptorSet {
                 b.images
                     .iter()
                     .map(|&(view, sampler)| {
-                        vk::DescriptorImageInfo::default()
-                            .image_view(view)
-                            .sampler(sampler)
-                            .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+                        let layout = if b.storage {
+                            vk::ImageLayout::GENERAL
+                        } else {
+                            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
+                        };
+                        vk::DescriptorImageInfo::default().image_view(view).sampler(sampler).image_layout(layout)
                     })
                     .collect()
             })
@@ -114,7 +127,7 @@ impl DescriptorSet {
             vk::WriteDescriptorSet::default()
                 .dst_set(this.set)
                 .dst_binding(b.binding)
-                .descriptor_type(sampled)
+                .descriptor_type(b.kind())
                 .image_info(infos)
         }));
         // SAFETY: the set and buffers are alive; no command buffer uses the set yet.

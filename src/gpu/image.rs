@@ -18,6 +18,9 @@ pub struct ImageDesc<'a> {
     pub usage: vk::ImageUsageFlags,
     /// 1 for a plain image; `mip_count(width, height)` for a full chain.
     pub mip_levels: u32,
+    /// A cube map: six square layers in Vulkan's face order (+X, -X, +Y, -Y, +Z, -Z), viewed
+    /// as a cube.
+    pub cube: bool,
 }
 
 /// Levels in a full mip chain down to 1x1.
@@ -34,6 +37,7 @@ pub struct Image {
     extent: vk::Extent2D,
     aspect: vk::ImageAspectFlags,
     mip_levels: u32,
+    layers: u32,
     name: String,
     last_use: Cell<ImageUse>,
 }
@@ -41,12 +45,15 @@ pub struct Image {
 impl Image {
     pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Image> {
         let device = ctx.device();
+        let layers = if desc.cube { 6 } else { 1 };
+        let flags = if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
         let info = vk::ImageCreateInfo::default()
+            .flags(flags)
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
             .mip_levels(desc.mip_levels.max(1))
-            .array_layers(1)
+            .array_layers(layers)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(desc.usage)
@@ -76,13 +83,14 @@ impl Image {
             extent: vk::Extent2D { width: desc.width, height: desc.height },
             aspect,
             mip_levels: desc.mip_levels.max(1),
+            layers,
             name: desc.name.to_string(),
             last_use: Cell::new(ImageUse::Undefined),
         };
         bound.vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
-            .view_type(vk::ImageViewType::TYPE_2D)
+            .view_type(if desc.cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D })
             .format(desc.format)
             .subresource_range(image.full_range());
         // SAFETY: the image is bound to memory.
@@ -117,7 +125,15 @@ impl Image {
     }
 
     pub fn full_range(&self) -> vk::ImageSubresourceRange {
-        vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(self.mip_levels).layer_count(1)
+        vk::ImageSubresourceRange::default()
+            .aspect_mask(self.aspect)
+            .level_count(self.mip_levels)
+            .layer_count(self.layers)
+    }
+
+    /// 6 for a cube map, else 1.
+    pub fn layers(&self) -> u32 {
+        self.layers
     }
 
     pub fn mip_levels(&self) -> u32 {
@@ -145,6 +161,35 @@ fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
             vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
         }
         _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+/// An extra view of an image (one mip level, for a storage binding); destroyed with it or
+/// before, through the context's deferred destruction.
+pub struct LevelView {
+    ctx: Context,
+    pub raw: vk::ImageView,
+}
+
+impl Image {
+    /// A view of one mip level over every layer (a cube view for a cube map).
+    pub fn level_view(&self, level: u32) -> Result<LevelView> {
+        let view_type = if self.layers == 6 { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D };
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(view_type)
+            .format(self.format)
+            .subresource_range(self.full_range().base_mip_level(level).level_count(1));
+        // SAFETY: the image is alive and bound; the level exists (checked by validation).
+        let raw = unsafe { self.ctx.device().create_image_view(&info, None) }.vk("vkCreateImageView")?;
+        self.ctx.set_name(raw, &format!("{} level {level}", self.name));
+        Ok(LevelView { ctx: self.ctx.clone(), raw })
+    }
+}
+
+impl Drop for LevelView {
+    fn drop(&mut self) {
+        self.ctx.retire(Retired::ImageView(self.raw));
     }
 }
 

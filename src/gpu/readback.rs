@@ -28,7 +28,10 @@ fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
 impl Readback {
     pub fn new(ctx: &Context, image: &Image) -> Result<Readback> {
         let extent = image.extent();
-        let size = bytes_per_pixel(image.format())? * u64::from(extent.width) * u64::from(extent.height);
+        let size = bytes_per_pixel(image.format())?
+            * u64::from(extent.width)
+            * u64::from(extent.height)
+            * u64::from(image.layers());
         let buffer = Buffer::new(
             ctx,
             &format!("{} readback", image.name()),
@@ -46,7 +49,9 @@ impl Readback {
         batch.use_image(image, ImageUse::TransferSrc, false);
         batch.record(ctx, cmd);
         let region = [vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(image.aspect()).layer_count(1))
+            .image_subresource(
+                vk::ImageSubresourceLayers::default().aspect_mask(image.aspect()).layer_count(image.layers()),
+            )
             .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
         let to_host = [vk::MemoryBarrier2::default()
             .src_stage_mask(vk::PipelineStageFlags2::COPY)
@@ -66,7 +71,8 @@ impl Readback {
         }
     }
 
-    /// The pixels, row-major from the top-left, RGBA linear f32.
+    /// The pixels, row-major from the top-left, RGBA linear f32 (layer after layer for a cube
+    /// map's six).
     pub fn rgba_f32(&self) -> Result<Vec<f32>> {
         let bytes = self.buffer.read_bytes()?;
         Ok(match self.format {

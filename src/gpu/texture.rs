@@ -71,6 +71,7 @@ pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload], generation: Mip
                     | vk::ImageUsageFlags::TRANSFER_DST
                     | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: if source == MipSource::None { 1 } else { mip_count(w, h) },
+                cube: false,
             },
         )?;
         let mut bytes = up.data.rgba8.clone();
@@ -138,7 +139,7 @@ fn level_barrier<'a>(
                 .aspect_mask(vk::ImageAspectFlags::COLOR)
                 .base_mip_level(levels.start)
                 .level_count(levels.end - levels.start)
-                .layer_count(1),
+                .layer_count(image.layers()),
         )
 }
 
@@ -190,19 +191,32 @@ fn record_upload_and_blits(ctx: &Context, cmd: vk::CommandBuffer, image: &Image,
     use vk::PipelineStageFlags2 as S;
     let levels = image.mip_levels();
     let transfer_dst = (S::ALL_TRANSFER, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL);
-    let transfer_src = (S::ALL_TRANSFER, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL);
-    let sampled = (S::FRAGMENT_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL);
     barrier(ctx, cmd, &[level_barrier(image, 0..levels, (S::NONE, A::NONE, L::UNDEFINED), transfer_dst)]);
     let extent = image.extent();
     let region = vk::BufferImageCopy::default()
         .image_subresource(
-            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(image.layers()),
         )
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-    // SAFETY: the staging buffer holds width * height * 4 bytes (checked by the caller).
+    // SAFETY: the staging buffer holds the base level of every layer (checked by the caller).
     unsafe {
         ctx.device().cmd_copy_buffer_to_image(cmd, staging.raw(), image.raw(), L::TRANSFER_DST_OPTIMAL, &[region])
     };
+    record_mip_chain(ctx, cmd, image);
+}
+
+/// Builds levels 1.. of every layer from level 0 by successive linear blits, and leaves the
+/// whole image in SHADER_READ_ONLY_OPTIMAL for the vertex and fragment stages. Every level
+/// must be in TRANSFER_DST_OPTIMAL, level 0 written, its writes made visible to transfers.
+pub fn record_mip_chain(ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
+    use vk::AccessFlags2 as A;
+    use vk::ImageLayout as L;
+    use vk::PipelineStageFlags2 as S;
+    let levels = image.mip_levels();
+    let extent = image.extent();
+    let transfer_dst = (S::ALL_TRANSFER, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL);
+    let transfer_src = (S::ALL_TRANSFER, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL);
+    let sampled = (S::VERTEX_SHADER | S::FRAGMENT_SHADER, A::SHADER_SAMPLED_READ, L::SHADER_READ_ONLY_OPTIMAL);
     let size = |level: u32| {
         let (w, h) = level_size(extent, level);
         [vk::Offset3D::default(), vk::Offset3D { x: w as i32, y: h as i32, z: 1 }]
@@ -211,7 +225,10 @@ fn record_upload_and_blits(ctx: &Context, cmd: vk::CommandBuffer, image: &Image,
         // Level - 1 is complete: make it the blit source.
         barrier(ctx, cmd, &[level_barrier(image, level - 1..level, transfer_dst, transfer_src)]);
         let layers = |mip| {
-            vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).mip_level(mip).layer_count(1)
+            vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .mip_level(mip)
+                .layer_count(image.layers())
         };
         let blit = vk::ImageBlit2::default()
             .src_subresource(layers(level - 1))
@@ -235,4 +252,48 @@ fn record_upload_and_blits(ctx: &Context, cmd: vk::CommandBuffer, image: &Image,
         to_sampled.push(level_barrier(image, 0..levels - 1, transfer_src, sampled));
     }
     barrier(ctx, cmd, &to_sampled);
+}
+
+/// Uploads linear RGBA half floats (every layer's base level, layer after layer) into a
+/// RGBA16F image, plain or cube, with a full mip chain by blits; leaves it sampled.
+pub fn upload_half_float(
+    ctx: &Context,
+    name: &str,
+    side: (u32, u32),
+    cube: bool,
+    texels: &[half::f16],
+) -> Result<Image> {
+    let (w, h) = side;
+    let layers = if cube { 6 } else { 1 };
+    if texels.len() != (w as usize) * (h as usize) * 4 * layers || w == 0 || h == 0 {
+        return Err(Error::Unsupported(format!("{name}: {w}x{h}x{layers} does not match its texels")));
+    }
+    let format = vk::Format::R16G16B16A16_SFLOAT;
+    let image = Image::new(
+        ctx,
+        &ImageDesc {
+            name,
+            format,
+            width: w,
+            height: h,
+            usage: vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC,
+            mip_levels: mip_count(w, h),
+            cube,
+        },
+    )?;
+    let bytes: Vec<u8> = texels.iter().flat_map(|t| t.to_le_bytes()).collect();
+    let mut buffer = Buffer::new(
+        ctx,
+        &format!("{name} (staging)"),
+        bytes.len() as u64,
+        vk::BufferUsageFlags::TRANSFER_SRC,
+        MemoryLocation::CpuToGpu,
+    )?;
+    buffer.write_bytes(&bytes)?;
+    ctx.submit_and_wait(&format!("{name} upload"), |cmd| {
+        record_upload_and_blits(ctx, cmd, &image, &buffer);
+        Ok(())
+    })?;
+    image.set_last_use(ImageUse::SampledByGraphics);
+    Ok(image)
 }

@@ -165,7 +165,12 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
             BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
             BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
         ],
-        &[SampledImagesBinding { binding: 2, stages: stage, images: vec![(texture.view(), sampler.raw)] }],
+        &[SampledImagesBinding {
+            binding: 2,
+            stages: stage,
+            images: vec![(texture.view(), sampler.raw)],
+            storage: false,
+        }],
     )?;
     // The upload's submission was waited on and left the image in SHADER_READ_ONLY_OPTIMAL, so
     // the compute reads need no image barrier.

@@ -25,14 +25,19 @@ pub struct ForwardPass {
     /// Only when the scene has blended materials.
     blend: Option<Pipeline>,
     depth: Image,
+    /// The skybox pass filled the target first: load it instead of clearing.
+    over_skybox: bool,
 }
 
 impl ForwardPass {
-    /// `shadow_maps`: how many the frame has (0: the shadow code is compiled out).
+    /// `shadow_maps`: how many the frame has (0: the shadow code is compiled out);
+    /// `env_mode`: the ENV_MODE constant (0: no environment, and no skybox before this pass).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         ctx: &Context,
         settings: &Settings,
         shadow_maps: u32,
+        env_mode: u32,
         scene: &GpuScene,
         color_format: vk::Format,
         extent: vk::Extent2D,
@@ -51,6 +56,7 @@ impl ForwardPass {
             debug.shader_id(),
             u32::from(filter == Some(FilterOverride::Ewa)),
             shadow_kernel,
+            env_mode,
         ]);
         let pipeline = |name: &str, blend: bool| {
             Pipeline::graphics(
@@ -85,10 +91,11 @@ impl ForwardPass {
                 height: extent.height,
                 usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
                 mip_levels: 1,
+                cube: false,
             },
         )?;
         let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
-        Ok(ForwardPass { pulls_triangles, layout, opaque, blend, depth })
+        Ok(ForwardPass { pulls_triangles, layout, opaque, blend, depth, over_skybox: env_mode != 0 })
     }
 
     pub fn pipeline_name(&self) -> &str {
@@ -102,8 +109,8 @@ impl Pass for ForwardPass {
     }
 
     fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
-        // Both attachments are cleared: their old contents are not needed.
-        batch.use_image(frame.color, ImageUse::ColorAttachment, true);
+        // Depth is cleared, and colour too unless the skybox filled it.
+        batch.use_image(frame.color, ImageUse::ColorAttachment, !self.over_skybox);
         batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
         batch.use_image(&frame.shadows.atlas, ImageUse::SampledByGraphics, false);
     }
@@ -114,7 +121,7 @@ impl Pass for ForwardPass {
         let color = [vk::RenderingAttachmentInfo::default()
             .image_view(frame.color.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .load_op(if self.over_skybox { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
         let depth = vk::RenderingAttachmentInfo::default()

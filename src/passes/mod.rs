@@ -3,6 +3,7 @@
 
 pub mod forward;
 pub mod shadow;
+pub mod skybox;
 
 use crate::gpu::{BarrierBatch, Context, Image};
 use crate::plan::PassKind;

@@ -63,6 +63,7 @@ pub struct UploadParams<'a> {
     pub filter: Option<FilterOverride>,
     pub mips: MipGeneration,
     pub shadows: &'a ShadowMaps,
+    pub environment: &'a super::environment::EnvironmentMaps,
     /// --shadow-bias's normal offset, in shadow texels.
     pub shadow_normal_offset: f32,
     /// The light `--debug shadow-factor` shows (frame.counts.y).
@@ -135,8 +136,10 @@ impl GpuScene {
         pad_one(&mut draws);
         pad_one(&mut materials);
         pad_one(&mut lights);
+        let view_proj = view_projection(camera, params.aspect);
         let frame = GpuFrame {
-            view_proj: view_projection(camera, params.aspect).to_cols_array_2d(),
+            view_proj: view_proj.to_cols_array_2d(),
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
             eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
             ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
             counts: [light_count, params.debug_light, 0, 0],
@@ -170,6 +173,7 @@ impl GpuScene {
         let set = TextureSet::upload(ctx, scene, params.filter, params.mips)?;
         uploaded_bytes += set.bytes;
         let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let [env_cube, env_lat_long] = params.environment.bindings();
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         let descriptors = DescriptorSet::new(
             ctx,
@@ -187,9 +191,18 @@ impl GpuScene {
                     binding: 6,
                     stages: vk::ShaderStageFlags::FRAGMENT,
                     images: set.bindings.clone(),
+                    storage: false,
                 },
                 // Gouraud and flat shading light per vertex, shadows included.
-                SampledImagesBinding { binding: 7, stages: all, images: vec![params.shadows.binding()] },
+                SampledImagesBinding {
+                    binding: 7,
+                    stages: all,
+                    images: vec![params.shadows.binding()],
+                    storage: false,
+                },
+                // The environment: reflections per pixel, the skybox.
+                SampledImagesBinding { binding: 8, stages: all, images: vec![env_cube], storage: false },
+                SampledImagesBinding { binding: 9, stages: all, images: vec![env_lat_long], storage: false },
             ],
         )?;
         Ok(GpuScene {
@@ -302,7 +315,9 @@ impl GpuScene {
         let mut constants = self.frame_constants;
         // Clip space spans 2 units over the image; x right and y down, as pixels go.
         let shift = glam::Mat4::from_translation(Vec3::new(2.0 * dx / width as f32, 2.0 * dy / height as f32, 0.0));
-        constants.view_proj = (shift * glam::Mat4::from_cols_array_2d(&constants.view_proj)).to_cols_array_2d();
+        let jittered = shift * glam::Mat4::from_cols_array_2d(&constants.view_proj);
+        constants.view_proj = jittered.to_cols_array_2d();
+        constants.inv_view_proj = jittered.inverse().to_cols_array_2d();
         self.frame.write_bytes(bytemuck::bytes_of(&constants))
     }
 

@@ -66,6 +66,8 @@ pub struct GpuMaterial {
     pub normal_tex: GpuTextureSlot,
     pub occlusion_tex: GpuTextureSlot,
     pub emissive_tex: GpuTextureSlot,
+    /// rgb: environment reflectivity; w: 1 when given, 0 to derive it (ks for metal-rough).
+    pub reflectivity: [f32; 4],
 }
 
 #[repr(C)]
@@ -94,6 +96,8 @@ pub struct GpuFrame {
     pub ambient: [f32; 4],
     pub counts: [u32; 4],
     pub view_dir: [f32; 4],
+    /// Clip space back to world space (the skybox's view rays).
+    pub inv_view_proj: [[f32; 4]; 4],
 }
 
 #[repr(C)]
@@ -110,13 +114,13 @@ const _: () = {
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
-    assert!(size_of::<GpuMaterial>() == 352);
+    assert!(size_of::<GpuMaterial>() == 368);
     assert!(offset_of!(GpuMaterial, flags) == 96);
     assert!(offset_of!(GpuMaterial, emissive_tex) == 304);
     assert!(size_of::<GpuDraw>() == 144);
     assert!(offset_of!(GpuDraw, info) == 128);
     assert!(size_of::<GpuVertex>() == 80);
-    assert!(size_of::<GpuFrame>() == 128);
+    assert!(size_of::<GpuFrame>() == 192);
     assert!(offset_of!(GpuFrame, eye) == 64);
     assert!(offset_of!(GpuFrame, counts) == 96);
     assert!(size_of::<PushConstants>() == 16);
@@ -243,6 +247,10 @@ impl GpuMaterial {
             normal_tex: GpuTextureSlot::new(m.normal_texture.as_ref(), textures),
             occlusion_tex: GpuTextureSlot::new(m.occlusion_texture.as_ref(), textures),
             emissive_tex: GpuTextureSlot::new(m.emissive_texture.as_ref(), textures),
+            reflectivity: match m.reflectivity {
+                Some(r) => v4(r, 1.0),
+                None => [0.0; 4],
+            },
         }
     }
 }

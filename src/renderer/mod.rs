@@ -2,6 +2,7 @@
 //! target. It knows no window and no capture: it runs the plan's passes in order, each wrapped
 //! in a debug label and a timestamp pair, with the barriers the passes declared.
 
+pub mod environment;
 pub mod gpu_scene;
 pub mod layout;
 pub mod shadow_maps;
@@ -13,11 +14,15 @@ use crate::gpu::readback::Readback;
 use crate::gpu::{labels, BarrierBatch, Context, Image, ImageDesc};
 use crate::passes::forward::ForwardPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
+use crate::passes::skybox::SkyboxPass;
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{FramePlan, PassKind};
+use crate::scene::environment::EnvSource;
 use crate::scene::Scene;
+use crate::settings::EnvMap;
 use crate::settings::{Settings, TargetFormat};
 use ash::vk;
+use environment::EnvironmentMaps;
 use gpu_scene::{GpuScene, UploadParams};
 use shadow_maps::ShadowMaps;
 use std::rc::Rc;
@@ -44,6 +49,9 @@ pub struct SetupTimings {
     pub upload_ms: f64,
     pub upload_bytes: u64,
     pub pipelines_ms: f64,
+    /// Wall time of the environment's upload and pass, and the pass's GPU time (timestamps).
+    pub environment_ms: Option<f64>,
+    pub environment_gpu_ms: Option<f64>,
 }
 
 const READBACK_SPAN: &str = "readback";
@@ -53,6 +61,7 @@ pub struct Renderer {
     plan: FramePlan,
     scene: GpuScene,
     shadows: ShadowMaps,
+    environment: EnvironmentMaps,
     color: Image,
     passes: Vec<Box<dyn Pass>>,
     readback: Readback,
@@ -79,13 +88,14 @@ impl Renderer {
         }
         let mut plan = FramePlan::build(scene, settings);
         // Every shadow map is a tile (six for a point light) of one depth image, read through
-        // one binding that shares the per-stage sampler limit (32 on lavapipe) with the
-        // textures; the image's side bounds how many tiles fit.
+        // one binding; the environment has two (cube and lat-long). They share the per-stage
+        // sampler limit (32 on lavapipe) with the textures. The atlas's side bounds how many
+        // tiles fit.
         let samplers = ctx.info().max_per_stage_samplers as usize;
         let textures = scene.textures.len().max(1);
-        if textures + 1 > samplers {
+        if textures + 3 > samplers {
             return Err(crate::Error::Unsupported(format!(
-                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, one of them for the shadow maps"
+                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, three of them for the shadow maps and the environment"
             )));
         }
         let max_tiles = shadow_maps::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
@@ -102,6 +112,18 @@ impl Renderer {
         let ambient = settings.ambient.unwrap_or(scene.ambient);
         let aspect = settings.width as f32 / settings.height as f32;
 
+        if settings.env_map == EnvMap::Spherical
+            && !matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }) | None)
+        {
+            return Err(crate::Error::Usage(
+                "--env-map spherical samples a lat-long environment; this one is six cube faces".into(),
+            ));
+        }
+        // The environment pass runs here, once (plan.once).
+        let start = Instant::now();
+        let environment = EnvironmentMaps::new(ctx, scene.environment.as_ref(), settings.env_res)?;
+        let environment_ms = start.elapsed().as_secs_f64() * 1e3;
+        let env_mode = if environment.present { settings.env_map.shader_id() } else { 0 };
         let start = Instant::now();
         let shadows = ShadowMaps::new(ctx, scene, settings, &plan)?;
         let debug_light = settings.debug_light.or_else(|| plan.shadow_lights().first().copied()).unwrap_or(0);
@@ -112,6 +134,7 @@ impl Renderer {
             filter: settings.filter,
             mips: settings.mips,
             shadows: &shadows,
+            environment: &environment,
             shadow_normal_offset: settings.shadow_bias.normal,
             debug_light: debug_light as u32,
         };
@@ -129,6 +152,7 @@ impl Renderer {
                 height: settings.height,
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: 1,
+                cube: false,
             },
         )?;
         let start = Instant::now();
@@ -140,10 +164,13 @@ impl Renderer {
                     ctx,
                     settings,
                     shadows.maps.len() as u32,
+                    env_mode,
                     &gpu_scene,
                     format,
                     color.extent(),
                 )?)),
+                PassKind::Skybox => passes.push(Box::new(SkyboxPass::new(ctx, settings, &gpu_scene, format)?)),
+                PassKind::Environment => unreachable!("the environment pass runs once, not per frame"),
                 PassKind::Shadow { light, map } => {
                     let pipeline = match &shadow_pipeline {
                         Some(p) => Rc::clone(p),
@@ -161,12 +188,15 @@ impl Renderer {
             upload_ms: setup_upload.as_secs_f64() * 1e3,
             upload_bytes: gpu_scene.uploaded_bytes,
             pipelines_ms,
+            environment_ms: environment.present.then_some(environment_ms),
+            environment_gpu_ms: environment.conversion_ms,
         };
         Ok(Renderer {
             ctx: ctx.clone(),
             plan,
             scene: gpu_scene,
             shadows,
+            environment,
             color,
             passes,
             readback,
@@ -241,6 +271,41 @@ impl Renderer {
         })?;
         let depth = readback.depth_f32()?;
         Ok(shadow_maps::compose_view(&self.shadows, map, &depth))
+    }
+
+    /// `--debug env`: level 0 of the environment's cube map as a cross (DebugView::Env),
+    /// transparent where the cross has no face.
+    pub fn environment_cross(&self) -> Result<(Vec<f32>, u32, u32)> {
+        if !self.environment.present {
+            return Err(crate::Error::Usage(
+                "--debug env: the scene has no environment (add one with --env FILE)".into(),
+            ));
+        }
+        let cube = &self.environment.cube;
+        let readback = Readback::new(&self.ctx, cube)?;
+        self.ctx.submit_and_wait("environment readback", |cmd| {
+            readback.record(&self.ctx, cmd, cube);
+            Ok(())
+        })?;
+        let faces = readback.rgba_f32()?;
+        let n = cube.extent().width as usize;
+        // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
+        let place = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+        let (w, h) = (4 * n, 3 * n);
+        let mut rgba = vec![0.0; w * h * 4];
+        for (face, (col, row)) in place.into_iter().enumerate() {
+            for y in 0..n {
+                let src = &faces[((face * n + y) * n) * 4..][..n * 4];
+                let dst = ((row * n + y) * w + col * n) * 4;
+                rgba[dst..dst + n * 4].copy_from_slice(src);
+            }
+        }
+        Ok((rgba, w as u32, h as u32))
+    }
+
+    /// The scene's environment on the GPU (placeholders when it has none).
+    pub fn environment(&self) -> &EnvironmentMaps {
+        &self.environment
     }
 
     /// Textures' device memory with mips, and without (base levels only).

@@ -105,6 +105,7 @@ impl ShadowMaps {
                     | vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: 1,
+                cube: false,
             },
         )?;
         // The shader reads texels with texelFetch: the sampler only has to exist.

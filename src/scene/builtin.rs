@@ -12,6 +12,7 @@ pub const BUILTINS: &[(&str, &str)] = &[
     ("sphere", "one finely tessellated unit sphere and one point light, for analytic tests"),
     ("checkerboard", "a checkered plane receding to the horizon: the moire picture of texture filtering"),
     ("shadows", "a sphere, cubes and a thin pole on a plane under a sun, a spot, a point lamp and a grazing light"),
+    ("mirror", "a mirror, a glossy and a rough sphere under a generated sky environment"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -21,6 +22,7 @@ pub fn load(name: &str) -> Result<Scene> {
         "sphere" => Ok(sphere_scene()),
         "checkerboard" => Ok(checkerboard_scene()),
         "shadows" => Ok(shadows_scene()),
+        "mirror" => Ok(mirror_scene()),
         _ => Err(Error::Usage(format!(
             "unknown built-in scene 'builtin:{name}'; available: {}",
             BUILTINS.iter().map(|(n, _)| format!("builtin:{n}")).collect::<Vec<_>>().join(", ")
@@ -280,6 +282,84 @@ pub fn checkerboard_scene() -> Scene {
         shadow: LightShadow::default(),
     });
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 0.0, -6.0), 60.0, 0.05));
+    scene
+}
+
+/// The lat-long size of builtin:mirror's generated sky.
+pub const MIRROR_SKY: (u32, u32) = (1024, 512);
+
+/// The radiance of builtin:mirror's sky toward unit direction d: a blue gradient above the
+/// horizon, a checkered band around it (12 columns of longitude, 30 degrees each, one row
+/// of 10 degrees above and one below the horizon) so that reflections show their
+/// distortion, a dim brown ground, and a small bright sun. Analytic, so the tests need no
+/// file; the environment is this function sampled at the texel centres.
+pub fn mirror_sky(d: [f64; 3]) -> [f32; 3] {
+    let elevation = d[1].clamp(-1.0, 1.0).asin().to_degrees();
+    let azimuth = d[0].atan2(-d[2]).to_degrees();
+    let sun = [0.5f64, 0.6, -0.62];
+    let sun_len = (sun[0] * sun[0] + sun[1] * sun[1] + sun[2] * sun[2]).sqrt();
+    let cos_sun = (d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2]) / sun_len;
+    if cos_sun > 3f64.to_radians().cos() {
+        return [40.0, 36.0, 30.0];
+    }
+    if elevation.abs() < 10.0 {
+        let column = ((azimuth + 180.0) / 30.0).floor() as i64;
+        let row = i64::from(elevation >= 0.0);
+        return if (column + row) % 2 == 0 { [0.9, 0.9, 0.85] } else { [0.08, 0.1, 0.14] };
+    }
+    if elevation > 0.0 {
+        let t = (elevation / 90.0) as f32;
+        [0.55 - 0.35 * t, 0.7 - 0.3 * t, 0.95 - 0.1 * t]
+    } else {
+        [0.18, 0.13, 0.09]
+    }
+}
+
+/// builtin:mirror's environment: mirror_sky at the centre of each lat-long texel.
+pub fn mirror_environment() -> super::environment::Environment {
+    let (w, h) = MIRROR_SKY;
+    let texels = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let u = (f64::from(x) + 0.5) / f64::from(w);
+            let v = (f64::from(y) + 0.5) / f64::from(h);
+            mirror_sky(super::environment::lat_long_direction(u, v))
+        })
+        .collect();
+    super::environment::Environment::lat_long("builtin sky", w, h, texels).expect("a 2:1 sky").0
+}
+
+/// Three spheres under the generated sky: a perfect mirror (ka = kd = ks = 0, reflectivity
+/// 1, a shininess high enough for level 0), a glossy one and a rough one, and a sun that
+/// casts no shadow (nothing here receives one).
+pub fn mirror_scene() -> Scene {
+    let mut scene = Scene { name: "builtin:mirror".into(), ambient: Vec3::splat(0.05), ..Default::default() };
+    let sphere = add_mesh(&mut scene, uv_sphere("sphere", 256, 128));
+    let spheres = [
+        (-2.2, Vec3::ZERO, Vec3::ZERO, 1e7, Vec3::ONE, "mirror"),
+        (0.0, Vec3::new(0.1, 0.12, 0.3), Vec3::splat(0.3), 200.0, Vec3::splat(0.6), "glossy"),
+        (2.2, Vec3::new(0.5, 0.3, 0.2), Vec3::splat(0.1), 12.0, Vec3::splat(0.3), "rough"),
+    ];
+    for (x, kd, ks, p, reflectivity, name) in spheres {
+        let mut material = Material::blinn_phong(name, kd, kd, ks, p);
+        material.reflectivity = Some(reflectivity);
+        let m = add_material(&mut scene, material);
+        scene.instances.push(MeshInstance {
+            mesh: sphere,
+            material: m,
+            transform: Mat4::from_translation(Vec3::new(x, 0.0, 0.0)),
+        });
+    }
+    scene.lights.push(Light {
+        name: "sun".into(),
+        kind: LightKind::Directional { direction: -Vec3::new(0.5, 0.6, -0.62).normalize() },
+        color: Vec3::ONE,
+        intensity: 2.0,
+        range: None,
+        shadow: LightShadow { cast: false, size: None },
+    });
+    scene.camera = Some(Camera::look_at(Vec3::new(0.0, 0.8, 6.5), Vec3::ZERO, 40.0, 0.1));
+    scene.environment = Some(mirror_environment());
     scene
 }
 

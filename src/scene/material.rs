@@ -51,6 +51,10 @@ pub struct Material {
     pub alpha_mode: AlphaMode,
     /// Both faces are drawn; back faces are shaded with the normal flipped.
     pub double_sided: bool,
+    /// How much of the environment a surface reflects: reflectivity * E(reflect(-v, n)) is
+    /// added to the Blinn-Phong result (`extras.blinn_phong.reflectivity`). `None`: zero for
+    /// explicit coefficients, the specular colour ks for metallic-roughness materials.
+    pub reflectivity: Option<Vec3>,
 }
 
 impl Default for Material {
@@ -72,6 +76,7 @@ impl Default for Material {
             emissive_texture: None,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            reflectivity: None,
         }
     }
 }

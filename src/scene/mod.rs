@@ -2,6 +2,7 @@
 //! touches Vulkan, so it is built, validated and tested without a device.
 
 pub mod builtin;
+pub mod environment;
 pub mod gltf;
 pub mod material;
 pub mod mips;
@@ -131,6 +132,8 @@ pub struct Scene {
     pub ambient: Vec3,
     pub images: Vec<ImageData>,
     pub textures: Vec<Texture>,
+    /// The surroundings (skybox, reflections); `None` for none.
+    pub environment: Option<environment::Environment>,
 }
 
 impl Scene {

@@ -97,8 +97,10 @@ fn json_ref(
     TextureRef { texture: index, texcoord: override_coord.unwrap_or(tex_coord), transform }
 }
 
-/// `material.extras.blinn_phong = {ka, kd, ks: [r, g, b], shininess: p}`, if present.
-fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3, Vec3, f32)>, String> {
+/// `material.extras.blinn_phong = {ka, kd, ks: [r, g, b], shininess: p, reflectivity: [r, g,
+/// b] (optional)}`, if present.
+#[allow(clippy::type_complexity)]
+fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3, Vec3, f32, Option<Vec3>)>, String> {
     let Some(raw) = extras else { return Ok(None) };
     let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
     let Some(bp) = value.get("blinn_phong") else { return Ok(None) };
@@ -115,7 +117,8 @@ fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3,
         .and_then(|p| p.as_f64())
         .filter(|p| p.is_finite() && *p >= 0.0)
         .ok_or("extras.blinn_phong.shininess must be a non-negative number")?;
-    Ok(Some((colour("ka")?, colour("kd")?, colour("ks")?, p as f32)))
+    let reflectivity = if bp.get("reflectivity").is_some() { Some(colour("reflectivity")?) } else { None };
+    Ok(Some((colour("ka")?, colour("kd")?, colour("ks")?, p as f32, reflectivity)))
 }
 
 /// Converts glTF material `m`; the error is (element, reason).
@@ -151,11 +154,12 @@ pub fn convert(m: &gltf::Material, table: &mut TextureTable) -> Result<Material,
         material.occlusion_strength = o.strength();
     }
     match blinn_phong_extras(m.extras()).map_err(|e| (element.clone(), e))? {
-        Some((ka, kd, ks, p)) => {
+        Some((ka, kd, ks, p, reflectivity)) => {
             material.ka = ka;
             material.kd = kd;
             material.ks = ks;
             material.shininess = p;
+            material.reflectivity = reflectivity;
         }
         None => {
             material.metal_rough = Some(MetalRough {

@@ -132,7 +132,25 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
         scene.lights.push(default_light(&scene));
         warnings.push("the scene has no lights: added a default directional light from above the camera's left".into());
     }
+    let scene_element = format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index()));
+    if let Some(relative) = environment_of(gltf_scene.as_ref()).map_err(|e| bad(&scene_element, &e))? {
+        let file = path.parent().unwrap_or(Path::new(".")).join(&relative);
+        let (env, warning) = crate::scene::environment::load(&file)?;
+        warnings.extend(warning);
+        scene.environment = Some(env);
+    }
     Ok(Loaded { scene, warnings, timings: LoadTimings { parse_ms, geometry_ms, decode_ms } })
+}
+
+/// `scenes[i].extras.blinn.environment = "path"`, relative to the glTF file.
+fn environment_of(scene: Option<&gltf::Scene>) -> std::result::Result<Option<String>, String> {
+    let Some(raw) = scene.and_then(|s| s.extras().as_ref()) else { return Ok(None) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    match value.get("blinn").and_then(|b| b.get("environment")) {
+        None => Ok(None),
+        Some(serde_json::Value::String(s)) if !s.is_empty() => Ok(Some(s.clone())),
+        Some(_) => Err("extras.blinn.environment must be a path (a non-empty string)".into()),
+    }
 }
 
 /// Converts each glTF mesh once, however many nodes use it.

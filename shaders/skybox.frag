@@ -1,0 +1,15 @@
+#version 460
+// The skybox: every pixel shows the environment along its view ray, E(d) (level 0).
+#include "scene.glsl"
+#include "env_lookup.glsl"
+
+layout(location = 0) in vec2 in_ndc;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    // A point on the near plane (depth 1, reversed) back in world space; the ray runs from
+    // the eye through it. An orthographic camera looks along one direction everywhere.
+    vec4 near = frame.inv_view_proj * vec4(in_ndc, 1.0, 1.0);
+    vec3 d = frame.eye.w > 0.5 ? near.xyz / near.w - frame.eye.xyz : frame.view_dir.xyz;
+    out_color = vec4(environment_radiance(normalize(d), 0.0), 1.0);
+}

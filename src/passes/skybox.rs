@@ -1,0 +1,93 @@
+//! The skybox pass: clears the HDR target and fills it with the environment along each
+//! pixel's view ray, before the forward pass draws the scene over it (with its colour
+//! loaded, not cleared). Drawn first rather than after the opaque geometry at the far
+//! plane: the result is the same, and blended surfaces then blend over the sky without the
+//! forward pass being split in two; the price is a cube lookup for pixels that geometry
+//! covers later (README, Environment, has the time).
+
+use super::{whole_viewport, FrameResources, Pass};
+use crate::error::Result;
+use crate::gpu::barriers::ImageUse;
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::{BarrierBatch, Context};
+use crate::passes::forward::CLEAR_COLOR;
+use crate::plan::PassKind;
+use crate::renderer::gpu_scene::GpuScene;
+use crate::settings::Settings;
+use crate::shaders;
+use ash::vk;
+
+pub struct SkyboxPass {
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+}
+
+impl SkyboxPass {
+    pub fn new(ctx: &Context, settings: &Settings, scene: &GpuScene, color_format: vk::Format) -> Result<SkyboxPass> {
+        let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
+        let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
+        let fragment = ShaderModule::new(ctx, "skybox.frag", shaders::SKYBOX_FRAG)?;
+        // Constants 0..5 belong to the forward shaders; 6 is ENV_MODE.
+        let specialization = Specialization::new(&[0, 1, 0, 0, 0, 0, settings.env_map.shader_id()]);
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsDesc {
+                name: "skybox",
+                vertex: &vertex,
+                fragment: Some(&fragment),
+                specialization: &specialization,
+                layout: &layout,
+                color_format: Some(color_format),
+                depth_format: vk::Format::UNDEFINED,
+                depth_bias: None,
+                depth_compare: vk::CompareOp::ALWAYS,
+                blend: false,
+            },
+        )?;
+        Ok(SkyboxPass { layout, pipeline })
+    }
+}
+
+impl Pass for SkyboxPass {
+    fn kind(&self) -> PassKind {
+        PassKind::Skybox
+    }
+
+    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
+        batch.use_image(frame.color, ImageUse::ColorAttachment, true);
+    }
+
+    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+        let device = ctx.device();
+        let extent = frame.color.extent();
+        let color = [vk::RenderingAttachmentInfo::default()
+            .image_view(frame.color.view())
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
+        // SAFETY: the barrier batch put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
+        // object outlives the submission, which the renderer waits for.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            device.cmd_set_viewport(cmd, 0, &[whole_viewport(extent)]);
+            device.cmd_set_scissor(cmd, 0, &[area]);
+            device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
+            device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw,
+                0,
+                &[frame.scene.descriptors.set],
+                &[],
+            );
+            device.cmd_draw(cmd, 3, 1, 0, 0);
+            device.cmd_end_rendering(cmd);
+        }
+    }
+}

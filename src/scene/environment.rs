@@ -1,0 +1,233 @@
+//! Environment maps: the radiance E(d) arriving from every direction d, as an
+//! equirectangular (lat-long) image or as six cube faces, in linear RGB.
+//!
+//! The lat-long convention, used everywhere in blinn: +Y is up, and a unit direction d maps
+//! to u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = acos(d.y) / pi, so the image's centre is the
+//! view down -Z and its top row is +Y. Six faces follow Vulkan's cube-map face order (+X,
+//! -X, +Y, -Y, +Z, -Z) and orientation (shadow::views::CUBE_FACES).
+
+use crate::error::{Error, Result};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// The largest value an RGBA16F texel holds; brighter texels are clamped to it.
+pub const MAX_RADIANCE: f32 = 65504.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvSource {
+    /// width = 2 x height; row-major from the top (+Y) row.
+    LatLong { width: u32, height: u32, texels: Vec<[f32; 3]> },
+    /// Six square faces of `size`, each row-major from its top-left, in Vulkan's order.
+    Faces { size: u32, faces: Vec<Vec<[f32; 3]>> },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    pub name: String,
+    pub source: EnvSource,
+}
+
+/// How many texels loading had to repair.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Repairs {
+    pub nan: usize,
+    pub infinite: usize,
+    pub negative: usize,
+    pub clamped: usize,
+}
+
+impl Repairs {
+    pub fn total(&self) -> usize {
+        self.nan + self.infinite + self.negative + self.clamped
+    }
+
+    /// One warning for all of them, or None.
+    pub fn warning(&self, name: &str) -> Option<String> {
+        (self.total() > 0).then(|| {
+            format!(
+                "{name}: {} NaN, {} infinite and {} negative texel channels set to 0, {} above {MAX_RADIANCE} clamped",
+                self.nan, self.infinite, self.negative, self.clamped
+            )
+        })
+    }
+}
+
+/// Makes every channel finite, non-negative and at most MAX_RADIANCE, counting what changed.
+/// +Inf counts as infinite and becomes 0 like -Inf: an infinite texel is broken data, not a
+/// very bright one.
+pub fn sanitise(texels: &mut [[f32; 3]], repairs: &mut Repairs) {
+    for c in texels.iter_mut().flat_map(|t| t.iter_mut()) {
+        if c.is_nan() {
+            repairs.nan += 1;
+            *c = 0.0;
+        } else if c.is_infinite() {
+            repairs.infinite += 1;
+            *c = 0.0;
+        } else if *c < 0.0 {
+            repairs.negative += 1;
+            *c = 0.0;
+        } else if *c > MAX_RADIANCE {
+            repairs.clamped += 1;
+            *c = MAX_RADIANCE;
+        }
+    }
+}
+
+impl Environment {
+    /// A lat-long environment from its texels, checked and sanitised.
+    pub fn lat_long(name: &str, width: u32, height: u32, mut texels: Vec<[f32; 3]>) -> Result<(Environment, Repairs)> {
+        if width != 2 * height || height == 0 {
+            return Err(Error::bad_input(
+                name,
+                format!(
+                    "an equirectangular environment must be 2:1 (width = 2 x height); this one is {width}x{height}"
+                ),
+            ));
+        }
+        if texels.len() != (width as usize) * (height as usize) {
+            return Err(Error::bad_input(name, format!("{width}x{height} does not match its {} texels", texels.len())));
+        }
+        let mut repairs = Repairs::default();
+        sanitise(&mut texels, &mut repairs);
+        Ok((Environment { name: name.into(), source: EnvSource::LatLong { width, height, texels } }, repairs))
+    }
+
+    /// Six square faces in Vulkan's order, checked and sanitised.
+    pub fn faces(name: &str, size: u32, mut faces: Vec<Vec<[f32; 3]>>) -> Result<(Environment, Repairs)> {
+        let texels = (size as usize) * (size as usize);
+        if faces.len() != 6 || size == 0 || faces.iter().any(|f| f.len() != texels) {
+            return Err(Error::bad_input(name, "a cube-map environment needs six square faces of one size"));
+        }
+        let mut repairs = Repairs::default();
+        for f in &mut faces {
+            sanitise(f, &mut repairs);
+        }
+        Ok((Environment { name: name.into(), source: EnvSource::Faces { size, faces } }, repairs))
+    }
+
+    /// The cube face size the source suggests: a lat-long image's width / 4 (its texels per
+    /// 90 degrees at the equator), or the faces' own size.
+    pub fn natural_face_size(&self) -> u32 {
+        match &self.source {
+            EnvSource::LatLong { width, .. } => (width / 4).max(1),
+            EnvSource::Faces { size, .. } => *size,
+        }
+    }
+}
+
+/// The face file names of a six-face folder, in Vulkan's order.
+pub const FACE_NAMES: [&str; 6] = ["posx", "negx", "posy", "negy", "posz", "negz"];
+
+/// Loads `--env PATH`: a Radiance .hdr or OpenEXR lat-long image, or a folder holding six
+/// faces named posx, negx, posy, negy, posz, negz (.png, .jpg, .hdr or .exr; 8-bit images
+/// are sRGB). Returns the environment and, when texels were repaired, one warning.
+pub fn load(path: &Path) -> Result<(Environment, Option<String>)> {
+    let name = path.display().to_string();
+    let (env, repairs) = if path.is_dir() {
+        let mut faces = Vec::with_capacity(6);
+        let mut size = None;
+        for face in FACE_NAMES {
+            let file = ["png", "jpg", "jpeg", "hdr", "exr"]
+                .iter()
+                .map(|ext| path.join(format!("{face}.{ext}")))
+                .find(|p| p.is_file())
+                .ok_or_else(|| Error::bad_input(path, format!("no {face}.png, .jpg, .hdr or .exr in the folder")))?;
+            let (w, h, texels) = read_linear(&file)?;
+            if w != h || size.is_some_and(|s| s != w) {
+                return Err(Error::bad_input(
+                    &file,
+                    format!("faces must be square and of one size; this one is {w}x{h}"),
+                ));
+            }
+            size = Some(w);
+            faces.push(texels);
+        }
+        Environment::faces(&name, size.unwrap_or(0), faces)?
+    } else {
+        let (w, h, texels) = read_linear(path)?;
+        Environment::lat_long(&name, w, h, texels)?
+    };
+    let warning = repairs.warning(&name);
+    Ok((env, warning))
+}
+
+/// An image file as linear RGB: float formats as they are, 8-bit ones decoded from sRGB.
+fn read_linear(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>)> {
+    if !path.is_file() {
+        return Err(Error::bad_input(path, "no such file"));
+    }
+    let image = image::ImageReader::open(path)
+        .map_err(|e| Error::io(path, e))?
+        .with_guessed_format()
+        .map_err(|e| Error::io(path, e))?
+        .decode()
+        .map_err(|e| Error::bad_input(path, format!("cannot decode the image: {e}")))?;
+    let (w, h) = (image.width(), image.height());
+    let float = matches!(image.color(), image::ColorType::Rgb32F | image::ColorType::Rgba32F);
+    let rgb = image.to_rgb32f();
+    let texels = rgb.pixels().map(|p| if float { p.0 } else { p.0.map(srgb_to_linear) }).collect();
+    Ok((w, h, texels))
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The lat-long coordinates of unit direction d (see the module's convention). At the poles,
+/// where atan2(0, 0) depends on the zeros' signs, u is 0.5 by definition (every u is the
+/// same point there).
+pub fn lat_long_uv(d: [f64; 3]) -> (f64, f64) {
+    let u = if d[0] == 0.0 && d[2] == 0.0 { 0.5 } else { 0.5 + d[0].atan2(-d[2]) / (2.0 * PI) };
+    let v = d[1].clamp(-1.0, 1.0).acos() / PI;
+    (u, v)
+}
+
+/// The unit direction at lat-long coordinates (u, v): the inverse of lat_long_uv.
+pub fn lat_long_direction(u: f64, v: f64) -> [f64; 3] {
+    let phi = (u - 0.5) * 2.0 * PI;
+    let theta = v * PI;
+    [theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_convention_puts_minus_z_at_the_centre_and_plus_y_on_top() {
+        assert_eq!(lat_long_uv([0.0, 0.0, -1.0]), (0.5, 0.5));
+        let (u, v) = lat_long_uv([1.0, 0.0, 0.0]);
+        assert!((u - 0.75).abs() < 1e-12 && (v - 0.5).abs() < 1e-12);
+        assert_eq!(lat_long_uv([0.0, 1.0, 0.0]).1, 0.0);
+        assert_eq!(lat_long_uv([0.0, -1.0, 0.0]), (0.5, 1.0));
+        for &(u, v) in &[(0.1, 0.2), (0.5, 0.5), (0.9, 0.7), (0.25, 0.999)] {
+            let (u2, v2) = lat_long_uv(lat_long_direction(u, v));
+            assert!((u - u2).abs() < 1e-12 && (v - v2).abs() < 1e-12, "{u} {v}: {u2} {v2}");
+        }
+    }
+
+    #[test]
+    fn broken_texels_are_repaired_and_counted() {
+        let texels = [[f32::NAN, 1.0, -2.0], [f32::INFINITY, f32::NEG_INFINITY, 1e9]];
+        let (env, repairs) = Environment::lat_long("t", 2, 1, texels.to_vec()).unwrap();
+        assert_eq!(repairs, Repairs { nan: 1, infinite: 2, negative: 1, clamped: 1 });
+        let EnvSource::LatLong { texels, .. } = env.source else { panic!() };
+        assert_eq!(texels, vec![[0.0, 1.0, 0.0], [0.0, 0.0, MAX_RADIANCE]]);
+        assert!(repairs.warning("t").unwrap().contains("1 NaN, 2 infinite and 1 negative"));
+        assert!(Repairs::default().warning("t").is_none());
+    }
+
+    #[test]
+    fn only_two_to_one_lat_long_images_and_six_equal_faces_are_accepted() {
+        let err = Environment::lat_long("wide.hdr", 300, 100, vec![[0.0; 3]; 30000]).unwrap_err();
+        assert!(err.to_string().contains("must be 2:1"), "{err}");
+        assert!(Environment::lat_long("x", 2, 1, vec![[0.0; 3]; 3]).is_err());
+        assert!(Environment::faces("x", 1, vec![vec![[0.0; 3]]; 5]).is_err());
+        let (one, _) = Environment::faces("x", 1, vec![vec![[1.0; 3]]; 6]).unwrap();
+        assert_eq!(one.natural_face_size(), 1);
+    }
+}

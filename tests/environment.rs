@@ -1,0 +1,236 @@
+//! The environment against the f64 lookup of its source (reference::environment): the skybox
+//! pixel by pixel along each view ray, and a perfect mirror sphere along each reflected ray,
+//! with the cube map and with `--env-map spherical`; the hard cases of the input. Bounds are
+//! stated per test with the values measured when it was written.
+
+mod common;
+
+use blinn::plan::{FramePlan, PassKind};
+use blinn::reference::environment::radiance;
+use blinn::reference::raycast::{intersect_sphere, pixel_ray};
+use blinn::scene::environment::{self, Environment};
+use blinn::scene::{builtin, Camera, Scene};
+use blinn::settings::{EnvMap, Settings, TargetFormat};
+use glam::{DVec3, Vec3};
+
+const W: u32 = 160;
+const H: u32 = 90;
+
+/// Mean absolute error of the rendered pixels against `truth` (None: pixel left out),
+/// relative to the mean of the truth, and the number of pixels compared.
+fn relative_error(rgba: &[f32], truth: &[Option<DVec3>]) -> (f64, usize) {
+    let (mut err, mut sum, mut n) = (0.0, 0.0, 0usize);
+    for (p, t) in rgba.chunks_exact(4).zip(truth) {
+        let Some(t) = t else { continue };
+        let got = DVec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+        err += (got - *t).abs().element_sum();
+        sum += t.element_sum();
+        n += 1;
+    }
+    (err / sum.max(1e-30), n)
+}
+
+fn settings(env_map: EnvMap, camera: Option<Camera>) -> Settings {
+    Settings { width: W, height: H, env_map, camera, target_format: TargetFormat::Rgba32F, ..Settings::default() }
+}
+
+/// The sky of `scene` (its meshes removed) seen by `camera`, against E(view ray) in f64.
+fn sky_error(scene: &Scene, camera: Camera, env_map: EnvMap) -> f64 {
+    sky_error_against(scene, scene.environment.as_ref().unwrap(), camera, env_map)
+}
+
+/// As sky_error, against the f64 lookup of `env`.
+fn sky_error_against(scene: &Scene, env: &Environment, camera: Camera, env_map: EnvMap) -> f64 {
+    let mut sky = scene.clone();
+    sky.instances.clear();
+    let frame = common::render(&sky, &settings(env_map, Some(camera)));
+    let truth: Vec<Option<DVec3>> = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .map(|(x, y)| Some(radiance(env, pixel_ray(&camera, W, H, x, y).1)))
+        .collect();
+    let (e, n) = relative_error(&frame.rgba, &truth);
+    assert_eq!(n, (W * H) as usize);
+    e
+}
+
+/// Three views of builtin:mirror's sky: the scene's own, straight up at the pole (where
+/// atan2(0, 0) decides u), and toward a cube corner (1, 1, 1), where three faces meet.
+fn views() -> [(&'static str, Camera); 3] {
+    let up = Camera { up: Vec3::Z, ..Camera::look_at(Vec3::ZERO, Vec3::Y, 60.0, 0.1) };
+    [
+        ("scene view", builtin::mirror_scene().camera.unwrap()),
+        ("the pole", up),
+        ("a cube corner", Camera::look_at(Vec3::ZERO, Vec3::ONE, 60.0, 0.1)),
+    ]
+}
+
+/// The skybox against the f64 lookup of the lat-long source, per pixel. Bounds: mean
+/// relative error under 3% with the 256-texel cube (measured 1.0%, 0.03%, 0.13% in the three
+/// views: the cube resamples the source once, so the checker band's edges blur by about a
+/// cube texel) and under 0.2% when sampling the lat-long map itself (measured 0.05%, 0.01%,
+/// 0.02%: half floats and bilinear weights).
+#[test]
+fn the_skybox_matches_the_source_along_every_view_ray() {
+    let scene = builtin::mirror_scene();
+    for (name, camera) in views() {
+        let cube = sky_error(&scene, camera, EnvMap::Cube);
+        let spherical = sky_error(&scene, camera, EnvMap::Spherical);
+        println!("sky, {name}: cube {cube:.5}, spherical {spherical:.5}");
+        assert!(cube < 0.03, "{name}: cube {cube}");
+        assert!(spherical < 0.002, "{name}: spherical {spherical}");
+    }
+}
+
+/// The perfect mirror (ka = kd = ks = 0, reflectivity 1, level 0) against E(reflect(d, n))
+/// with n the analytic sphere's normal, over the pixels whose centre ray hits the sphere at
+/// least 2% of its radius inside the silhouette (the tessellation's edge differs from the
+/// sphere's). Bound: mean relative error under 2% with the cube (measured 0.24%).
+#[test]
+fn a_perfect_mirror_reflects_the_source() {
+    let mut scene = builtin::mirror_scene();
+    scene.instances.truncate(1); // the mirror, at (-2.2, 0, 0)
+    scene.lights.clear();
+    scene.ambient = Vec3::ZERO;
+    let camera = Camera::look_at(Vec3::new(-2.2, 0.5, 3.5), Vec3::new(-2.2, 0.0, 0.0), 40.0, 0.1);
+    let frame = common::render(&scene, &settings(EnvMap::Cube, Some(camera)));
+    let env = scene.environment.as_ref().unwrap();
+    let centre = DVec3::new(-2.2, 0.0, 0.0);
+    let truth: Vec<Option<DVec3>> = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (o, d) = pixel_ray(&camera, W, H, x, y);
+            let t = intersect_sphere(o, d, centre, 1.0)?;
+            let n = (o + d * t - centre).normalize();
+            // Far enough inside the silhouette: the ray meets the surface at more than a
+            // grazing angle.
+            (n.dot(-d) > 0.2).then(|| radiance(env, d - n * (2.0 * d.dot(n))))
+        })
+        .collect();
+    let (e, n) = relative_error(&frame.rgba, &truth);
+    println!("mirror: {e:.5} over {n} pixels");
+    assert!(n > 2000, "{n} pixels");
+    assert!(e < 0.02, "{e}");
+}
+
+/// Six faces (Yokohama3) used as they are: the skybox against the f64 lookup of the faces.
+/// Bound: mean relative error under 0.5% in all three views (measured 0.02%, 0.01%, 0.01%);
+/// with two faces swapped it is over 5%.
+#[test]
+fn six_faces_are_used_in_vulkan_s_order() {
+    let (env, warning) = environment::load(std::path::Path::new("assets/cubemaps/Yokohama3")).unwrap();
+    assert!(warning.is_none());
+    let scene = Scene { name: "Yokohama3".into(), environment: Some(env), ..Scene::default() };
+    for (name, camera) in views() {
+        let e = sky_error(&scene, camera, EnvMap::Cube);
+        println!("Yokohama3, {name}: {e:.5}");
+        assert!(e < 0.005, "{name}: {e}");
+    }
+    // Swapping two faces breaks it: the test can fail.
+    let mut swapped = scene.clone();
+    if let Some(Environment { source: environment::EnvSource::Faces { faces, .. }, .. }) = &mut swapped.environment {
+        faces.swap(4, 5); // +Z and -Z: the first view looks down -Z
+    }
+    let original = scene.environment.as_ref().unwrap();
+    assert!(sky_error_against(&swapped, original, views()[0].1, EnvMap::Cube) > 0.05);
+}
+
+/// Hard case: 1x1 faces. Every texel lies on a face's edge, so the GPU's seamless filtering
+/// blends neighbouring faces everywhere except at the faces' centres: the sky is validated,
+/// finite, within the faces' colours, and looking down each axis shows that face's colour
+/// (within 1e-3: half floats).
+#[test]
+fn one_texel_faces_render() {
+    let colours: Vec<[f32; 3]> = (0..6).map(|i| [i as f32 * 0.15 + 0.05, 0.5 - i as f32 * 0.05, 0.2]).collect();
+    let (env, _) = Environment::faces("1x1", 1, colours.iter().map(|c| vec![*c]).collect()).unwrap();
+    let scene = Scene { name: "1x1 faces".into(), environment: Some(env), ..Scene::default() };
+    let axes = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+    for (face, axis) in axes.into_iter().enumerate() {
+        let up = if axis.y.abs() > 0.5 { Vec3::Z } else { Vec3::Y };
+        let camera = Camera { up, ..Camera::look_at(Vec3::ZERO, axis, 60.0, 0.1) };
+        // An odd size puts a pixel centre exactly on the axis.
+        let s = Settings { width: 33, height: 33, ..settings(EnvMap::Cube, Some(camera)) };
+        let frame = common::render(&scene, &s);
+        for p in frame.rgba.chunks_exact(4) {
+            for k in 0..3 {
+                let (lo, hi) = colours.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| (lo.min(c[k]), hi.max(c[k])));
+                assert!(p[k] >= lo - 1e-3 && p[k] <= hi + 1e-3, "face {face}: {p:?}");
+            }
+        }
+        let centre = &frame.rgba[(16 * 33 + 16) * 4..][..3];
+        for k in 0..3 {
+            assert!((centre[k] - colours[face][k]).abs() < 1e-3, "face {face}: {centre:?} vs {:?}", colours[face]);
+        }
+    }
+}
+
+/// Hard cases of the input file: NaN, Inf and negative texels are repaired and counted in one
+/// warning (the render is finite and validated); an image that is not 2:1 is refused with
+/// exit code 2, naming the file; so is `--env-map spherical` with six faces.
+#[test]
+fn broken_and_misshapen_inputs_are_handled() {
+    let dir = common::scratch_dir("env-inputs");
+    let (w, h) = (64u32, 32u32);
+    let mut pixels: Vec<f32> = (0..w * h).flat_map(|_| [0.5, 0.6, 0.7, 1.0]).collect();
+    pixels[0] = f32::NAN;
+    pixels[5] = f32::INFINITY;
+    pixels[10] = -3.0;
+    let broken = dir.join("broken.exr");
+    image::Rgba32FImage::from_raw(w, h, pixels.clone()).unwrap().save(&broken).unwrap();
+    let out = dir.join("out.exr");
+    let run = common::blinn(&[
+        "render",
+        "builtin:sphere",
+        "--shadows",
+        "off",
+        "--width",
+        "32",
+        "--height",
+        "18",
+        "--env",
+        broken.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert_eq!(stderr.matches("1 NaN, 1 infinite and 1 negative").count(), 1, "{stderr}");
+    let rendered = image::open(&out).unwrap().to_rgba32f();
+    common::assert_all_finite(rendered.as_raw(), "render with a repaired environment");
+
+    let wide = dir.join("wide.exr");
+    image::Rgba32FImage::from_raw(w, w, vec![1.0; (w * w * 4) as usize]).unwrap().save(&wide).unwrap();
+    let run = common::blinn(&["render", "--env", wide.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("wide.exr") && stderr.contains("must be 2:1"), "{stderr}");
+
+    let run = common::blinn(&[
+        "render",
+        "--env",
+        "assets/cubemaps/Yokohama3",
+        "--env-map",
+        "spherical",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", String::from_utf8_lossy(&run.stderr));
+}
+
+/// Without an environment, the plan has no environment or skybox pass and says why; with
+/// one, the environment pass runs once (plan.once) and the skybox every frame, before the
+/// forward pass, and those are the passes recorded.
+#[test]
+fn the_environment_runs_only_when_the_scene_has_one() {
+    let plain = builtin::sphere_scene();
+    let plan = FramePlan::build(&plain, &Settings::default());
+    assert!(plan.once.is_empty());
+    assert!(!plan.has(PassKind::Skybox));
+    assert!(plan.skipped.iter().any(|s| s.effect == "environment"), "{:?}", plan.skipped);
+    let mirror = builtin::mirror_scene();
+    let s = settings(EnvMap::Cube, None);
+    let plan = FramePlan::build(&mirror, &s);
+    assert_eq!(plan.once.iter().map(|p| p.kind).collect::<Vec<_>>(), [PassKind::Environment]);
+    let frame = common::render(&mirror, &s);
+    assert_eq!(frame.recorded, [PassKind::Skybox, PassKind::Forward]);
+    assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());
+}
