@@ -63,18 +63,20 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
 // metallic-roughness materials, else none. Rougher surfaces read blurrier levels: a
 // Blinn-Phong lobe of exponent p is about 2 / sqrt(p) radians wide around the mirror
 // direction, and a texel of level L of an N-texel face spans (pi / 2) 2^L / N, so
-// L = log2(4 N / (pi sqrt(p))), clamped to the chain (level 0 once p >= (4 N / pi)^2).
-vec3 environment_reflection(Material m, Surface s, vec3 n) {
+// L = log2(4 N / (pi sqrt(p))) (level 0 once p >= (4 N / pi)^2). A curved mirror also
+// spreads each pixel over many directions: the level is at least the footprint's.
+// `footprint`: env_footprint_lod of the reflected ray, taken at the start of main.
+vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
+    vec3 r = reflect(-view_vector(in_world_pos), n);
     vec3 reflectivity = m.reflectivity.w > 0.5 ? m.reflectivity.rgb
                       : (m.flags.x == MODEL_METAL_ROUGH ? s.coefficients.ks_shininess.rgb : vec3(0.0));
     if (!any(greaterThan(reflectivity, vec3(0.0)))) {
         return vec3(0.0);
     }
-    vec3 v = view_vector(in_world_pos);
     float p = max(s.coefficients.ks_shininess.w, 1e-6);
     float size = float(textureSize(environment_cube, 0).x);
-    float lod = clamp(log2(4.0 * size / (ENV_PI * sqrt(p))), 0.0, float(textureQueryLevels(environment_cube) - 1));
-    return reflectivity * environment_radiance(reflect(-v, n), lod);
+    float lod = max(log2(4.0 * size / (ENV_PI * sqrt(p))), footprint);
+    return reflectivity * environment_radiance(r, clamp(lod, 0.0, float(textureQueryLevels(environment_cube) - 1)));
 }
 
 void main() {
@@ -84,6 +86,12 @@ void main() {
         out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
         return;
     }
+    // Before any branch that depends on the pixel (the alpha test's discard included):
+    // implicit derivatives need all four lanes of the quad. The interpolated normal stands
+    // in for the normal-mapped one.
+    float env_footprint = ENV_MODE != 0u
+        ? env_footprint_lod(reflect(-view_vector(in_world_pos), safe_normalize(in_normal)))
+        : 0.0;
     Surface s = evaluate_surface(m, uvs, in_color);
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;
@@ -112,7 +120,7 @@ void main() {
     }
     vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
     if (ENV_MODE != 0u) {
-        color += environment_reflection(m, s, n_reflect);
+        color += environment_reflection(m, s, n_reflect, env_footprint);
     }
     out_color = vec4(color, m.flags.y == ALPHA_BLEND ? s.alpha : 1.0);
 }

@@ -1,5 +1,6 @@
 #version 460
-// The skybox: every pixel shows the environment along its view ray, E(d) (level 0).
+// The skybox: every pixel shows the environment along its view ray, E(d), filtered over
+// the pixel's footprint.
 #include "scene.glsl"
 #include "env_lookup.glsl"
 
@@ -11,5 +12,7 @@ void main() {
     // the eye through it. An orthographic camera looks along one direction everywhere.
     vec4 near = frame.inv_view_proj * vec4(in_ndc, 1.0, 1.0);
     vec3 d = frame.eye.w > 0.5 ? near.xyz / near.w - frame.eye.xyz : frame.view_dir.xyz;
-    out_color = vec4(environment_radiance(normalize(d), 0.0), 1.0);
+    // The level of the pixel's footprint: a wide view of a fine map would alias at level 0.
+    d = normalize(d);
+    out_color = vec4(environment_radiance(d, max(env_footprint_lod(d), 0.0)), 1.0);
 }

@@ -46,7 +46,7 @@ enum Command {
     Render(Box<RenderArgs>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
     #[command(
-        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
+        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
     )]
     Study(StudyArgs),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
@@ -178,7 +178,8 @@ enum ShadingArg {
 struct StudyArgs {
     /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
-    /// filter, and depth bias, on builtin:shadows), or all.
+    /// filter, and depth bias, on builtin:shadows), environment (cube face size against the
+    /// lat-long map, on builtin:mirror's sky and assets/env/chinese_garden_1k.hdr), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -200,6 +201,7 @@ enum StudyKind {
     Filtering,
     Shading,
     Shadows,
+    Environment,
     All,
 }
 
@@ -542,6 +544,14 @@ fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
         let table = study::shading::study(&ctx, args.width, args.height)?;
         say!("{}", report::to_markdown(&table, &machine));
         written.extend(report::write_all(&args.output, "shading", &table, &study::shading::plot(), &machine)?);
+    }
+    if matches!(args.which, StudyKind::Environment | StudyKind::All) {
+        let garden = Path::new("assets/env/chinese_garden_1k.hdr");
+        let (env, _) = blinn::scene::environment::load(garden)?;
+        let sources = [("sky".to_string(), builtin::mirror_environment()), ("garden".to_string(), env)];
+        let table = study::environment::study(&ctx, &sources, args.width, args.height)?;
+        say!("{}", report::to_markdown(&table, &machine));
+        written.extend(report::write_all(&args.output, "environment", &table, &study::environment::plot(), &machine)?);
     }
     if matches!(args.which, StudyKind::Shadows | StudyKind::All) {
         let table = study::shadows::study(&ctx, args.width, args.height)?;

@@ -74,6 +74,10 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "--debug", "wireframe", "-o", out_png], "wireframe"),
         (&["render", "--shadows", "soft", "-o", out_png], "--shadows must be off, hard, pcf3, pcf5 or pcss"),
         (&["render", "--shadow-depth", "d24", "-o", out_png], "--shadow-depth must be d32 or d16"),
+        (&["render", "builtin:mirror", "--env-map", "sphere", "-o", out_png], "--env-map must be cube or spherical"),
+        (&["render", "builtin:mirror", "--env-res", "0", "-o", out_png], "--env-res must be between 1 and 4096"),
+        (&["render", "--env", "no-such-sky.hdr", "-o", out_png], "no-such-sky.hdr"),
+        (&["render", "--debug", "env", "-o", out_png], "the scene has no environment"),
         (
             &["render", "builtin:sphere", "--shadows", "off", "--debug", "shadow-map", "-o", out_png],
             "no light casts a shadow map",

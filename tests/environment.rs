@@ -1,20 +1,22 @@
-//! The environment against the f64 lookup of its source (reference::environment): the skybox
-//! pixel by pixel along each view ray, and a perfect mirror sphere along each reflected ray,
+//! The environment against the f64 lookup of its source (reference::environment): the
+//! skybox along each pixel's view ray at a size where pixels are smaller than texels, and a
+//! perfect mirror sphere averaged over 4x4 reflected rays per pixel (the renders filter over
+//! each pixel's footprint, and the sphere shrinks the environment),
 //! with the cube map and with `--env-map spherical`; the hard cases of the input. Bounds are
 //! stated per test with the values measured when it was written.
 
 mod common;
 
 use blinn::plan::{FramePlan, PassKind};
-use blinn::reference::environment::radiance;
-use blinn::reference::raycast::{intersect_sphere, pixel_ray};
+use blinn::reference::environment::{pixel_average, radiance};
+use blinn::reference::raycast::intersect_sphere;
 use blinn::scene::environment::{self, Environment};
 use blinn::scene::{builtin, Camera, Scene};
 use blinn::settings::{EnvMap, Settings, TargetFormat};
 use glam::{DVec3, Vec3};
 
-const W: u32 = 160;
-const H: u32 = 90;
+const W: u32 = 640;
+const H: u32 = 360;
 
 /// Mean absolute error of the rendered pixels against `truth` (None: pixel left out),
 /// relative to the mean of the truth, and the number of pixels compared.
@@ -44,10 +46,8 @@ fn sky_error_against(scene: &Scene, env: &Environment, camera: Camera, env_map: 
     let mut sky = scene.clone();
     sky.instances.clear();
     let frame = common::render(&sky, &settings(env_map, Some(camera)));
-    let truth: Vec<Option<DVec3>> = (0..H)
-        .flat_map(|y| (0..W).map(move |x| (x, y)))
-        .map(|(x, y)| Some(radiance(env, pixel_ray(&camera, W, H, x, y).1)))
-        .collect();
+    // Magnified (a pixel is smaller than a texel at this size): the pixel's centre.
+    let truth = pixel_average(&camera, (W, H), 1, |_, d| Some(radiance(env, d)));
     let (e, n) = relative_error(&frame.rgba, &truth);
     assert_eq!(n, (W * H) as usize);
     e
@@ -84,7 +84,9 @@ fn the_skybox_matches_the_source_along_every_view_ray() {
 /// The perfect mirror (ka = kd = ks = 0, reflectivity 1, level 0) against E(reflect(d, n))
 /// with n the analytic sphere's normal, over the pixels whose centre ray hits the sphere at
 /// least 2% of its radius inside the silhouette (the tessellation's edge differs from the
-/// sphere's). Bound: mean relative error under 2% with the cube (measured 0.24%).
+/// sphere's). Bound: mean relative error under 3% with the cube (measured 1.6%; against
+/// the pixel centres' rays alone it was 0.24% before reflections filtered over the pixel's
+/// footprint, which a curved mirror needs to avoid aliasing).
 #[test]
 fn a_perfect_mirror_reflects_the_source() {
     let mut scene = builtin::mirror_scene();
@@ -95,25 +97,22 @@ fn a_perfect_mirror_reflects_the_source() {
     let frame = common::render(&scene, &settings(EnvMap::Cube, Some(camera)));
     let env = scene.environment.as_ref().unwrap();
     let centre = DVec3::new(-2.2, 0.0, 0.0);
-    let truth: Vec<Option<DVec3>> = (0..H)
-        .flat_map(|y| (0..W).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let (o, d) = pixel_ray(&camera, W, H, x, y);
-            let t = intersect_sphere(o, d, centre, 1.0)?;
-            let n = (o + d * t - centre).normalize();
-            // Far enough inside the silhouette: the ray meets the surface at more than a
-            // grazing angle.
-            (n.dot(-d) > 0.2).then(|| radiance(env, d - n * (2.0 * d.dot(n))))
-        })
-        .collect();
+    // The sphere shrinks the environment: each pixel averages 4x4 rays, as it filters.
+    let truth = pixel_average(&camera, (W, H), 4, |o, d| {
+        let t = intersect_sphere(o, d, centre, 1.0)?;
+        let n = (o + d * t - centre).normalize();
+        // Far enough inside the silhouette: the ray meets the surface at more than a grazing
+        // angle.
+        (n.dot(-d) > 0.2).then(|| radiance(env, d - n * (2.0 * d.dot(n))))
+    });
     let (e, n) = relative_error(&frame.rgba, &truth);
     println!("mirror: {e:.5} over {n} pixels");
     assert!(n > 2000, "{n} pixels");
-    assert!(e < 0.02, "{e}");
+    assert!(e < 0.03, "{e}");
 }
 
 /// Six faces (Yokohama3) used as they are: the skybox against the f64 lookup of the faces.
-/// Bound: mean relative error under 0.5% in all three views (measured 0.02%, 0.01%, 0.01%);
+/// Bound: mean relative error under 0.5% in all three views (measured 0.02%, 0.03%, 0.04%);
 /// with two faces swapped it is over 5%.
 #[test]
 fn six_faces_are_used_in_vulkan_s_order() {
@@ -233,4 +232,76 @@ fn the_environment_runs_only_when_the_scene_has_one() {
     let frame = common::render(&mirror, &s);
     assert_eq!(frame.recorded, [PassKind::Skybox, PassKind::Forward]);
     assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());
+}
+
+/// The mirror sphere's pixels (its centre ray hits it well inside the silhouette), as RGB.
+fn sphere_pixels(rgba: &[f32], camera: &Camera, size: (u32, u32)) -> Vec<(u32, u32, DVec3)> {
+    let centre = DVec3::new(-2.2, 0.0, 0.0);
+    (0..size.1)
+        .flat_map(|y| (0..size.0).map(move |x| (x, y)))
+        .filter_map(|(x, y)| {
+            let (o, d) = blinn::reference::raycast::pixel_ray(camera, size.0, size.1, x, y);
+            let t = intersect_sphere(o, d, centre, 1.0)?;
+            let n = (o + d * t - centre).normalize();
+            let p = &rgba[((y * size.0 + x) * 4) as usize..][..3];
+            (n.dot(-d) > 0.3).then(|| (x, y, DVec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]))))
+        })
+        .collect()
+}
+
+fn mirror_alone(material: blinn::scene::Material) -> (Scene, Camera) {
+    let mut scene = builtin::mirror_scene();
+    scene.instances.truncate(1);
+    scene.materials[0] = material;
+    scene.lights.clear();
+    scene.ambient = Vec3::ZERO;
+    // A narrow view: the sphere fills it, so each pixel's footprint stays small.
+    (scene, Camera::look_at(Vec3::new(-2.2, 0.5, 3.5), Vec3::new(-2.2, 0.0, 0.0), 18.0, 0.1))
+}
+
+/// Rougher materials read blurrier levels (lod = log2(4 N / (pi sqrt(p)))): the gradient
+/// energy of the reflection (mean squared difference between horizontal neighbours; total
+/// variation would not do, a blurred step has the same) falls with the shininess, from the
+/// mirror (p = 1e7) to p = 1000 and p = 30, each at least 20% below the one before
+/// (measured 4.2e-3, 7.3e-4, 6.6e-5).
+#[test]
+fn rougher_reflections_are_blurrier() {
+    let size = (480, 270);
+    let mut variation = Vec::new();
+    for p in [1e7, 1e3, 30.0] {
+        let mut m = blinn::scene::Material::blinn_phong("m", Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, p);
+        m.reflectivity = Some(Vec3::ONE);
+        let (scene, camera) = mirror_alone(m);
+        let s = Settings { width: size.0, height: size.1, ..settings(EnvMap::Cube, Some(camera)) };
+        let frame = common::render(&scene, &s);
+        let pixels = sphere_pixels(&frame.rgba, &camera, size);
+        let at: std::collections::HashMap<(u32, u32), DVec3> = pixels.iter().map(|&(x, y, c)| ((x, y), c)).collect();
+        let tv: f64 =
+            pixels.iter().filter_map(|&(x, y, c)| at.get(&(x + 1, y)).map(|r| (*r - c).length_squared())).sum::<f64>()
+                / pixels.len() as f64;
+        variation.push(tv);
+    }
+    println!("gradient energy per pixel: {variation:?}");
+    assert!(variation[1] < 0.8 * variation[0] && variation[2] < 0.8 * variation[1], "{variation:?}");
+}
+
+/// Metallic-roughness materials reflect with ks = mix(0.04, base, metallic): a polished
+/// white metal sphere under the sky is brighter with the environment than without it, by
+/// more than 0.165 in mean radiance (measured 0.43 against 0: the test has no lights).
+#[test]
+fn metallic_roughness_materials_derive_their_reflectivity() {
+    let mut m = blinn::scene::Material::blinn_phong("metal", Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 1.0);
+    m.metal_rough = Some(blinn::scene::material::MetalRough { metallic: 1.0, roughness: 0.05, texture: None });
+    m.base_color = glam::Vec4::ONE;
+    let (scene, camera) = mirror_alone(m);
+    let size = (160, 90);
+    let s = Settings { width: size.0, height: size.1, ..settings(EnvMap::Cube, Some(camera)) };
+    let lit = sphere_pixels(&common::render(&scene, &s).rgba, &camera, size);
+    let mut dark_scene = scene.clone();
+    dark_scene.environment = None;
+    let dark = sphere_pixels(&common::render(&dark_scene, &s).rgba, &camera, size);
+    let mean = |p: &[(u32, u32, DVec3)]| p.iter().map(|(_, _, c)| c.element_sum() / 3.0).sum::<f64>() / p.len() as f64;
+    let (with, without) = (mean(&lit), mean(&dark));
+    println!("metal sphere: {with} with the environment, {without} without");
+    assert!(with - without > 0.33 * 0.5, "{with} vs {without}");
 }

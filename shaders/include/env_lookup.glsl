@@ -23,4 +23,13 @@ vec3 environment_radiance(vec3 d, float lod) {
     return textureLod(environment_cube, d, lod).rgb;
 }
 
+// The cube level whose texels are as large as this pixel's footprint in direction: d
+// changes by |dd/dx| radians from one pixel to the next (d is unit), and a level-L texel of
+// an N-texel face spans about (pi / 2) 2^L / N. Fragment shaders only, in uniform control
+// flow (implicit derivatives).
+float env_footprint_lod(vec3 d) {
+    float change = max(length(dFdx(d)), length(dFdy(d)));
+    return log2(max(change * 2.0 * float(textureSize(environment_cube, 0).x) / ENV_PI, 1e-8));
+}
+
 #endif

@@ -3,9 +3,38 @@
 //! For a lat-long source this is what the cube map approximates; for six faces, what the
 //! cube map holds.
 
+use crate::reference::raycast::image_ray;
 use crate::scene::environment::{lat_long_uv, EnvSource, Environment};
+use crate::scene::Camera;
 use crate::shadow::views::{cube_face, CUBE_FACES};
 use glam::DVec3;
+
+/// The truth of a filtered render: per pixel (row-major), the mean of `f(origin, direction)`
+/// over `rays` x `rays` stratified rays through it (1: the pixel's centre); None where any
+/// ray gives None.
+pub fn pixel_average(
+    camera: &Camera,
+    size: (u32, u32),
+    rays: u32,
+    f: impl Fn(DVec3, DVec3) -> Option<DVec3>,
+) -> Vec<Option<DVec3>> {
+    let (w, h) = size;
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let mut sum = DVec3::ZERO;
+            for j in 0..rays {
+                for i in 0..rays {
+                    let sx = f64::from(x) + (f64::from(i) + 0.5) / f64::from(rays);
+                    let sy = f64::from(y) + (f64::from(j) + 0.5) / f64::from(rays);
+                    let (o, d) = image_ray(camera, w, h, sx, sy);
+                    sum += f(o, d)?;
+                }
+            }
+            Some(sum / f64::from(rays * rays))
+        })
+        .collect()
+}
 
 /// E(d) for a unit (or any non-zero) direction d.
 pub fn radiance(env: &Environment, d: DVec3) -> DVec3 {

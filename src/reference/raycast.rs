@@ -7,14 +7,19 @@ use glam::DVec3;
 /// The ray through the centre of pixel (x, y) of a `width` x `height` image (y down), built
 /// from the camera's field of view directly rather than from the renderer's matrices.
 pub fn pixel_ray(camera: &Camera, width: u32, height: u32, x: u32, y: u32) -> (DVec3, DVec3) {
+    image_ray(camera, width, height, f64::from(x) + 0.5, f64::from(y) + 0.5)
+}
+
+/// The ray through image position (x, y), in pixels from the top-left corner.
+pub fn image_ray(camera: &Camera, width: u32, height: u32, x: f64, y: f64) -> (DVec3, DVec3) {
     let eye = camera.eye.as_dvec3();
     let forward = (camera.target.as_dvec3() - eye).normalize();
     let right = forward.cross(camera.up.as_dvec3()).normalize();
     let up = right.cross(forward);
     let tan_half = (f64::from(camera.yfov_degrees).to_radians() * 0.5).tan();
     let aspect = f64::from(width) / f64::from(height);
-    let ndc_x = (f64::from(x) + 0.5) / f64::from(width) * 2.0 - 1.0;
-    let ndc_y = 1.0 - (f64::from(y) + 0.5) / f64::from(height) * 2.0;
+    let ndc_x = x / f64::from(width) * 2.0 - 1.0;
+    let ndc_y = 1.0 - y / f64::from(height) * 2.0;
     let dir = forward + right * (ndc_x * tan_half * aspect) + up * (ndc_y * tan_half);
     (eye, dir.normalize())
 }
