@@ -305,3 +305,28 @@ fn metallic_roughness_materials_derive_their_reflectivity() {
     println!("metal sphere: {with} with the environment, {without} without");
     assert!(with - without > 0.33 * 0.5, "{with} vs {without}");
 }
+
+/// A glTF scene names its environment in `scenes[i].extras.blinn.environment`, relative to
+/// the file; a value that is not a path is refused naming the scene, exit code 2.
+#[test]
+fn a_gltf_scene_brings_its_own_environment() {
+    let dir = common::scratch_dir("env-gltf");
+    let sky: Vec<f32> = (0..16 * 8).flat_map(|_| [0.2, 0.4, 0.8, 1.0]).collect();
+    image::Rgba32FImage::from_raw(16, 8, sky).unwrap().save(dir.join("sky.exr")).unwrap();
+    let gltf = |environment: &str| {
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[],"extras":{{"blinn":{{"environment":{environment}}}}}}}]}}"#
+        )
+    };
+    let file = dir.join("scene.gltf");
+    std::fs::write(&file, gltf("\"sky.exr\"")).unwrap();
+    let loaded = blinn::scene::gltf::load(&file, &Default::default()).unwrap();
+    let env = loaded.scene.environment.expect("the scene's environment");
+    assert!(matches!(env.source, environment::EnvSource::LatLong { width: 16, height: 8, .. }));
+    std::fs::write(&file, gltf("42")).unwrap();
+    let out = dir.join("out.png");
+    let run = common::blinn(&["render", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("scenes[0]") && stderr.contains("extras.blinn.environment"), "{stderr}");
+}
