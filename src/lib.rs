@@ -7,6 +7,7 @@ pub mod kernels;
 pub mod output;
 pub mod passes;
 pub mod plan;
+pub mod plan_report;
 pub mod projection;
 pub mod reference;
 pub mod renderer;

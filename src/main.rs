@@ -30,7 +30,7 @@ macro_rules! say {
     name = "blinn",
     version,
     about = "An explicit Vulkan 1.3 renderer: Blinn-Phong, deterministic offscreen renders, measured accuracy",
-    after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:sphere --shading gouraud -o sphere.exr --timings\n  blinn info\n\nEnvironment:\n  BLINN_VALIDATION=1  Khronos validation + synchronization validation; any message fails the run\n  BLINN_DEVICE=NAME   force a device by (part of) its name or its index, like --device"
+    after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:sphere --shading gouraud -o sphere.exr --timings\n  blinn plan builtin:mirror\n  blinn info\n\nEnvironment:\n  BLINN_VALIDATION=1  Khronos validation + synchronization validation; any message fails the run\n  BLINN_DEVICE=NAME   force a device by (part of) its name or its index, like --device"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -44,6 +44,12 @@ enum Command {
         after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
     )]
     Render(Box<RenderArgs>),
+    /// Show the frame plan: the passes a scene needs with why, what is skipped with why, and
+    /// the pipelines and resources they imply. Takes render's scene and effect flags.
+    #[command(
+        after_help = "Examples:\n  blinn plan\n  blinn plan builtin:mirror --json\n  blinn plan builtin:shadows --shadows off\n  blinn plan model.gltf --env sky.hdr\n\nJSON schema blinn-plan/1 (see README, Frame plan)."
+    )]
+    Plan(Box<PlanArgs>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
     #[command(
         after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
@@ -63,6 +69,15 @@ struct DeviceArgs {
     /// Enable Khronos validation with synchronization validation (also BLINN_VALIDATION=1).
     #[arg(long)]
     validation: bool,
+}
+
+#[derive(Args)]
+struct PlanArgs {
+    /// Print the plan as JSON (schema blinn-plan/1) instead of text.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    render: RenderArgs,
 }
 
 #[derive(Args)]
@@ -255,6 +270,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(*args),
+        Command::Plan(args) => plan(*args),
         Command::Info(args) => info(args),
         Command::Study(args) => study(args),
     };
@@ -402,6 +418,25 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
     }
     settings.validate()?;
     Ok(settings)
+}
+
+fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
+    let render = &args.render;
+    let scene_name = render.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, render)?;
+    warnings.extend(apply_env_arg(render, &mut scene)?);
+    let settings = settings_from(render, &mut scene)?;
+    settings.validate()?;
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let plan = blinn::plan::FramePlan::build(&scene, &settings);
+    if args.json {
+        say!("{}", serde_json::to_string_pretty(&blinn::plan_report::to_json(&plan, &scene, &settings))?);
+    } else {
+        say!("{}", blinn::plan_report::to_text(&plan, &scene, &settings).trim_end());
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {

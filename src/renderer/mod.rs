@@ -98,8 +98,8 @@ impl Renderer {
                 "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, three of them for the shadow maps and the environment"
             )));
         }
-        let max_tiles = shadow_maps::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
-        let fitting = shadow_maps::maps_within_tiles(scene, &plan.shadow_lights(), max_tiles);
+        let max_tiles = crate::shadow::atlas::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
+        let fitting = crate::shadow::atlas::maps_within_tiles(scene, &plan.shadow_lights(), max_tiles);
         let over_budget = plan.limit_shadow_maps(
             fitting,
             &format!(

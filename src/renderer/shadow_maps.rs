@@ -22,6 +22,7 @@ use crate::plan::FramePlan;
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{Settings, ShadowDepth};
+use crate::shadow::atlas;
 use crate::shadow::views::{self, Bounds, CameraFrustum, LightView};
 use ash::vk;
 use glam::DVec3;
@@ -85,7 +86,7 @@ impl ShadowMaps {
             maps.push(ShadowMap { light, first_tile: tiles, light_size, views });
             tiles += count;
         }
-        let (columns, rows) = grid(tiles);
+        let (columns, rows) = atlas::grid(tiles);
         let tile = if maps.is_empty() { 1 } else { res };
         let format = depth_format(settings.shadow_depth);
         // SAFETY: plain query on the context's physical device.
@@ -165,39 +166,6 @@ pub fn compose_view(shadows: &ShadowMaps, map: &ShadowMap, depth: &[f32]) -> (Ve
     (rgba, width as u32, height as u32)
 }
 
-/// Columns and rows of an atlas of `tiles` tiles: as square as it gets, at least 1x1.
-pub fn grid(tiles: u32) -> (u32, u32) {
-    let columns = (f64::from(tiles.max(1)).sqrt().ceil() as u32).max(1);
-    (columns, tiles.max(1).div_ceil(columns))
-}
-
-/// The most tiles of side `res` an image of side at most `max_dimension` holds.
-pub fn max_tiles(res: u32, max_dimension: u32) -> u32 {
-    let per_side = max_dimension / res.max(1);
-    per_side * per_side
-}
-
-/// How many tiles a light's shadow map takes: six cube faces for a point light.
-pub fn tiles_for(kind: &LightKind) -> u32 {
-    if matches!(kind, LightKind::Point { .. }) {
-        6
-    } else {
-        1
-    }
-}
-
-/// How many of `lights` (in order) fit in an atlas of `max_tiles` tiles.
-pub fn maps_within_tiles(scene: &Scene, lights: &[usize], max_tiles: u32) -> usize {
-    let mut used = 0;
-    lights
-        .iter()
-        .take_while(|&&l| {
-            used += tiles_for(&scene.lights[l].kind);
-            used <= max_tiles
-        })
-        .count()
-}
-
 /// PCSS's light-size parameter (see ShadowMap::light_size) from `extras.light_size`: for a
 /// directional light its angular diameter in degrees, for the others its diameter in scene
 /// units; the defaults above when unset.
@@ -230,27 +198,5 @@ pub fn scene_bounds(scene: &Scene) -> Bounds {
     match scene.bounds() {
         Some((lo, hi)) => Bounds { min: lo.as_dvec3(), max: hi.as_dvec3() },
         None => Bounds { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) },
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_atlas_grid_is_as_square_as_it_gets_and_fits_the_device() {
-        assert_eq!(grid(0), (1, 1));
-        assert_eq!(grid(1), (1, 1));
-        assert_eq!(grid(3), (2, 2));
-        assert_eq!(grid(9), (3, 3));
-        assert_eq!(grid(10), (4, 3));
-        for n in 1..=64 {
-            let (c, r) = grid(n);
-            assert!(c * r >= n && c >= r && (c - 1) * r < n, "{n}: {c}x{r}");
-        }
-        // 16384 / 2048 = 8 tiles a side; grid(64) is 8x8.
-        assert_eq!(max_tiles(2048, 16384), 64);
-        assert_eq!(max_tiles(8192, 16384), 4);
-        assert_eq!(max_tiles(8192, 4096), 0);
     }
 }

@@ -1,0 +1,358 @@
+//! `blinn plan`: the frame plan of a scene and settings, with the pipelines and resources it
+//! implies, as text or as JSON. No Vulkan: sizes are what the renderer will ask for (a
+//! device's limits can still drop shadow maps at render time, with a warning).
+//!
+//! JSON schema `blinn-plan/1`:
+//! `{schema, scene, settings: {width, height, shading, shadows, shadow_res, shadow_depth,
+//! env_map}, once: [pass], passes: [pass], skipped: [{effect, reason}], pipelines: [{name,
+//! pass, specialization}], resources: [{name, kind, extent, format, bytes, used_by}]}` with
+//! `pass = {name, kind, reason, inputs, outputs}`. `once` runs when the renderer is made,
+//! `passes` every frame, in order. Placeholders (1x1 images bound where the scene has no
+//! shadow pass or no environment, because the descriptor layout is fixed) are listed, with
+//! `used_by` empty.
+
+use crate::plan::{FramePlan, PassKind, PlannedPass};
+use crate::scene::environment::EnvSource;
+use crate::scene::material::AlphaMode;
+use crate::scene::Scene;
+use crate::settings::{Settings, TargetFormat};
+use crate::shadow::atlas;
+use serde_json::{json, Value};
+
+/// One pipeline the renderer builds, with the specialization that shapes its code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPipeline {
+    pub name: String,
+    pub pass: &'static str,
+    pub specialization: Vec<(&'static str, String)>,
+}
+
+/// One image or buffer the renderer creates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedResource {
+    pub name: String,
+    pub kind: &'static str,
+    pub extent: String,
+    pub format: &'static str,
+    pub bytes: u64,
+    pub used_by: Vec<&'static str>,
+}
+
+fn mip_bytes(base: u64) -> u64 {
+    // A full chain adds a third.
+    base + base / 3
+}
+
+pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedPipeline> {
+    let mut out = Vec::new();
+    let env_mode = if scene.environment.is_some() { settings.env_map.name() } else { "none" };
+    for p in plan.once.iter().chain(&plan.passes) {
+        match p.kind {
+            PassKind::Environment => {
+                if matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. })) {
+                    out.push(PlannedPipeline {
+                        name: "environment conversion".into(),
+                        pass: "environment",
+                        specialization: Vec::new(),
+                    });
+                }
+            }
+            PassKind::Shadow { map: 0, .. } => out.push(PlannedPipeline {
+                name: "shadow depth".into(),
+                pass: "shadow",
+                specialization: vec![
+                    ("depth", settings.shadow_depth.name().to_uppercase()),
+                    (
+                        "bias",
+                        format!(
+                            "{},{},{}",
+                            settings.shadow_bias.constant, settings.shadow_bias.slope, settings.shadow_bias.normal
+                        ),
+                    ),
+                ],
+            }),
+            PassKind::Shadow { .. } => {}
+            PassKind::Skybox => out.push(PlannedPipeline {
+                name: "skybox".into(),
+                pass: "skybox",
+                specialization: vec![("environment", env_mode.into())],
+            }),
+            PassKind::Forward => {
+                let shadows = if plan.shadow_lights().is_empty() { "none" } else { settings.shadows.name() };
+                let specialization = vec![
+                    ("shading", settings.shading.name().into()),
+                    ("textured", (!scene.textures.is_empty()).to_string()),
+                    ("shadows", shadows.into()),
+                    ("environment", env_mode.into()),
+                    ("debug", format!("{:?}", settings.debug).to_lowercase()),
+                ];
+                let name = format!("forward {}", settings.shading.name());
+                if scene.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend) {
+                    out.push(PlannedPipeline {
+                        name: format!("{name} blended"),
+                        pass: "forward",
+                        specialization: specialization.clone(),
+                    });
+                }
+                out.push(PlannedPipeline { name, pass: "forward", specialization });
+            }
+        }
+    }
+    out
+}
+
+pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedResource> {
+    let (w, h) = (u64::from(settings.width), u64::from(settings.height));
+    let (colour_format, colour_bpp) = match settings.target_format {
+        TargetFormat::Rgba16F => ("RGBA16F", 8),
+        TargetFormat::Rgba32F => ("RGBA32F", 16),
+    };
+    let mut colour_users = Vec::new();
+    if plan.has(PassKind::Skybox) {
+        colour_users.push("skybox");
+    }
+    colour_users.extend(["forward", "readback"]);
+    let mut out = vec![
+        PlannedResource {
+            name: "hdr colour".into(),
+            kind: "image",
+            extent: format!("{w}x{h}"),
+            format: colour_format,
+            bytes: w * h * colour_bpp,
+            used_by: colour_users,
+        },
+        PlannedResource {
+            name: "depth".into(),
+            kind: "image",
+            extent: format!("{w}x{h}"),
+            format: "D32",
+            bytes: w * h * 4,
+            used_by: vec!["forward"],
+        },
+        PlannedResource {
+            name: "readback".into(),
+            kind: "buffer",
+            extent: format!("{w}x{h}"),
+            format: colour_format,
+            bytes: w * h * colour_bpp,
+            used_by: vec!["readback"],
+        },
+    ];
+    let lights = plan.shadow_lights();
+    let tiles: u32 = lights.iter().map(|&l| atlas::tiles_for(&scene.lights[l].kind)).sum();
+    let (depth_format, depth_bytes) = match settings.shadow_depth {
+        crate::settings::ShadowDepth::D32 => ("D32", 4),
+        crate::settings::ShadowDepth::D16 => ("D16", 2),
+    };
+    if tiles > 0 {
+        let (columns, rows) = atlas::grid(tiles);
+        let (aw, ah) = (u64::from(columns * settings.shadow_res), u64::from(rows * settings.shadow_res));
+        out.push(PlannedResource {
+            name: format!("shadow atlas ({tiles} tiles)"),
+            kind: "image",
+            extent: format!("{aw}x{ah}"),
+            format: depth_format,
+            bytes: aw * ah * depth_bytes,
+            used_by: vec!["shadow", "forward"],
+        });
+    } else {
+        out.push(PlannedResource {
+            name: "shadow atlas (1x1 placeholder)".into(),
+            kind: "image",
+            extent: "1x1".into(),
+            format: depth_format,
+            bytes: depth_bytes,
+            used_by: vec![],
+        });
+    }
+    match &scene.environment {
+        Some(env) => {
+            let n = u64::from(settings.env_res.unwrap_or_else(|| env.natural_face_size()));
+            let n = match &env.source {
+                EnvSource::Faces { size, .. } => u64::from(*size),
+                EnvSource::LatLong { .. } => n,
+            };
+            out.push(PlannedResource {
+                name: "environment cube".into(),
+                kind: "image",
+                extent: format!("6x{n}x{n} with mips"),
+                format: "RGBA16F",
+                bytes: mip_bytes(6 * n * n * 8),
+                used_by: vec!["environment", "skybox", "forward"],
+            });
+            if let EnvSource::LatLong { width, height, .. } = &env.source {
+                out.push(PlannedResource {
+                    name: "environment lat-long".into(),
+                    kind: "image",
+                    extent: format!("{width}x{height} with mips"),
+                    format: "RGBA16F",
+                    bytes: mip_bytes(u64::from(*width) * u64::from(*height) * 8),
+                    used_by: vec!["environment", "skybox", "forward"],
+                });
+            }
+        }
+        None => out.push(PlannedResource {
+            name: "environment (1x1 placeholders)".into(),
+            kind: "image",
+            extent: "1x1 cube + 1x1".into(),
+            format: "RGBA16F",
+            bytes: 7 * 8,
+            used_by: vec![],
+        }),
+    }
+    if !scene.textures.is_empty() {
+        let bytes: u64 = scene.images.iter().map(|i| mip_bytes(u64::from(i.width) * u64::from(i.height) * 4)).sum();
+        out.push(PlannedResource {
+            name: format!("textures ({} images)", scene.images.len()),
+            kind: "image",
+            extent: "as decoded (at most 8192 a side)".into(),
+            format: "RGBA8",
+            bytes,
+            used_by: vec!["forward"],
+        });
+    }
+    let vertices: u64 = scene.meshes.iter().map(|m| m.positions.len() as u64).sum();
+    let indices: u64 = scene.meshes.iter().map(|m| m.indices.len() as u64).sum();
+    out.push(PlannedResource {
+        name: "scene buffers".into(),
+        kind: "buffer",
+        extent: format!("{vertices} vertices, {indices} indices"),
+        format: "storage",
+        bytes: vertices * 80 + indices * 4,
+        used_by: vec!["shadow", "forward"],
+    });
+    out
+}
+
+fn pass_json(p: &PlannedPass) -> Value {
+    json!({
+        "name": p.kind.label(),
+        "kind": p.kind.name(),
+        "reason": p.reason,
+        "inputs": p.reads,
+        "outputs": p.writes,
+    })
+}
+
+pub fn to_json(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Value {
+    json!({
+        "schema": "blinn-plan/1",
+        "scene": scene.name,
+        "settings": {
+            "width": settings.width,
+            "height": settings.height,
+            "shading": settings.shading.name(),
+            "shadows": settings.shadows.name(),
+            "shadow_res": settings.shadow_res,
+            "shadow_depth": settings.shadow_depth.name(),
+            "env_map": settings.env_map.name(),
+        },
+        "once": plan.once.iter().map(pass_json).collect::<Vec<_>>(),
+        "passes": plan.passes.iter().map(pass_json).collect::<Vec<_>>(),
+        "skipped": plan.skipped.iter().map(|s| json!({"effect": s.effect, "reason": s.reason})).collect::<Vec<_>>(),
+        "pipelines": pipelines(plan, scene, settings).iter().map(|p| json!({
+            "name": p.name,
+            "pass": p.pass,
+            "specialization": p.specialization.iter().map(|(k, v)| (k.to_string(), Value::from(v.clone()))).collect::<serde_json::Map<_, _>>(),
+        })).collect::<Vec<_>>(),
+        "resources": resources(plan, scene, settings).iter().map(|r| json!({
+            "name": r.name,
+            "kind": r.kind,
+            "extent": r.extent,
+            "format": r.format,
+            "bytes": r.bytes,
+            "used_by": r.used_by,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+pub fn to_text(plan: &FramePlan, scene: &Scene, settings: &Settings) -> String {
+    let mut out = format!(
+        "plan for {} at {}x{} ({} shading, shadows {}, environment {})\n",
+        scene.name,
+        settings.width,
+        settings.height,
+        settings.shading.name(),
+        settings.shadows.name(),
+        if scene.environment.is_some() { settings.env_map.name() } else { "none" }
+    );
+    let list = |out: &mut String, title: &str, passes: &[PlannedPass]| {
+        out.push_str(&format!("{title}:\n"));
+        if passes.is_empty() {
+            out.push_str("  (none)\n");
+        }
+        for (i, p) in passes.iter().enumerate() {
+            out.push_str(&format!("  {}. {}: {}\n", i + 1, p.kind.label(), p.reason));
+            out.push_str(&format!("     reads {}; writes {}\n", p.reads.join(", "), p.writes.join(", ")));
+        }
+    };
+    list(&mut out, "once, when the renderer is made", &plan.once);
+    list(&mut out, "every frame", &plan.passes);
+    out.push_str("skipped:\n");
+    if plan.skipped.is_empty() {
+        out.push_str("  (nothing)\n");
+    }
+    for s in &plan.skipped {
+        out.push_str(&format!("  {}: skipped, {}\n", s.effect, s.reason));
+    }
+    out.push_str("pipelines:\n");
+    for p in pipelines(plan, scene, settings) {
+        let spec: Vec<String> = p.specialization.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        out.push_str(&format!("  {} ({})\n", p.name, spec.join(", ")));
+    }
+    out.push_str("resources:\n");
+    for r in resources(plan, scene, settings) {
+        out.push_str(&format!(
+            "  {:<40} {:<28} {:<8} {:>10.2} MiB\n",
+            r.name,
+            r.extent,
+            r.format,
+            r.bytes as f64 / 1048576.0
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::builtin;
+
+    /// The JSON keeps its documented shape, and agrees with the plan it describes.
+    #[test]
+    fn the_json_follows_the_schema_and_the_plan() {
+        let scene = builtin::shadows_scene();
+        let settings = Settings::default();
+        let plan = FramePlan::build(&scene, &settings);
+        let v = to_json(&plan, &scene, &settings);
+        assert_eq!(v["schema"], "blinn-plan/1");
+        let passes = v["passes"].as_array().unwrap();
+        assert_eq!(passes.len(), plan.passes.len());
+        for (p, want) in passes.iter().zip(&plan.passes) {
+            for key in ["name", "kind", "reason", "inputs", "outputs"] {
+                assert!(p.get(key).is_some(), "{key} missing in {p}");
+            }
+            assert_eq!(p["kind"], want.kind.name());
+        }
+        let names: Vec<&str> = v["pipelines"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+        assert_eq!(names, ["shadow depth", "forward phong"]);
+        // Nine 2048x2048 tiles (three lights, the lamp's six faces) in a 3x3 atlas.
+        let atlas = v["resources"].as_array().unwrap().iter().find(|r| r["name"] == "shadow atlas (9 tiles)").unwrap();
+        assert_eq!(atlas["extent"], "6144x6144");
+        assert_eq!(atlas["bytes"], 6144u64 * 6144 * 4);
+    }
+
+    /// builtin:mirror: the environment runs once, the skybox every frame, and no shadow pass
+    /// (its sun casts none); the text names what is skipped and why.
+    #[test]
+    fn the_mirror_plan_explains_itself() {
+        let scene = builtin::mirror_scene();
+        let settings = Settings::default();
+        let plan = FramePlan::build(&scene, &settings);
+        let text = to_text(&plan, &scene, &settings);
+        assert!(text.contains("1. environment: converts the 1024x512 lat-long map"), "{text}");
+        assert!(text.contains("1. skybox:") && text.contains("2. forward:"), "{text}");
+        assert!(text.contains("shadow: skipped, light 0 'sun' has extras.cast_shadows = false"), "{text}");
+        assert!(text.contains("environment conversion") && text.contains("skybox (environment cube)"), "{text}");
+    }
+}
