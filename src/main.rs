@@ -52,7 +52,7 @@ enum Command {
     Plan(Box<PlanArgs>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
     #[command(
-        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
+        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study savings -o study --width 1280 --height 720\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
     )]
     Study(StudyArgs),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
@@ -130,6 +130,10 @@ struct RenderArgs {
     /// The cube map's face size (default: the lat-long width / 4, or the faces' own size).
     #[arg(long, value_name = "N")]
     env_res: Option<u32>,
+    /// Turn every effect on, whether the scene calls for it or not (every light casts, a black
+    /// environment where there is none, the textured shader): what the derived plan saves.
+    #[arg(long)]
+    force_all: bool,
     /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
     #[arg(long, value_name = "N")]
     light: Option<usize>,
@@ -194,7 +198,8 @@ struct StudyArgs {
     /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
     /// filter, and depth bias, on builtin:shadows), environment (cube face size against the
-    /// lat-long map, on builtin:mirror's sky and assets/env/chinese_garden_1k.hdr), or all.
+    /// lat-long map, on builtin:mirror's sky and assets/env/chinese_garden_1k.hdr), savings
+    /// (every built-in scene's frame time with its own plan and with --force-all), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -217,6 +222,7 @@ enum StudyKind {
     Shading,
     Shadows,
     Environment,
+    Savings,
     All,
 }
 
@@ -425,8 +431,11 @@ fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
     let scene_name = render.scene.clone().unwrap_or_else(|| "builtin:default".into());
     let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, render)?;
     warnings.extend(apply_env_arg(render, &mut scene)?);
-    let settings = settings_from(render, &mut scene)?;
+    let mut settings = settings_from(render, &mut scene)?;
     settings.validate()?;
+    if render.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
     for warning in &warnings {
         eprintln!("blinn: warning: {scene_name}: {warning}");
     }
@@ -452,7 +461,10 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
     let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, &args)?;
     warnings.extend(apply_env_arg(&args, &mut scene)?);
-    let settings = settings_from(&args, &mut scene)?;
+    let mut settings = settings_from(&args, &mut scene)?;
+    if args.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
     for warning in &warnings {
         eprintln!("blinn: warning: {scene_name}: {warning}");
     }
@@ -587,6 +599,11 @@ fn study(args: StudyArgs) -> anyhow::Result<ExitCode> {
         let table = study::environment::study(&ctx, &sources, args.width, args.height)?;
         say!("{}", report::to_markdown(&table, &machine));
         written.extend(report::write_all(&args.output, "environment", &table, &study::environment::plot(), &machine)?);
+    }
+    if matches!(args.which, StudyKind::Savings | StudyKind::All) {
+        let table = study::savings::study(&ctx, args.width, args.height)?;
+        say!("{}", report::to_markdown(&table, &machine));
+        written.extend(report::write_all(&args.output, "savings", &table, &study::savings::plot(), &machine)?);
     }
     if matches!(args.which, StudyKind::Shadows | StudyKind::All) {
         let table = study::shadows::study(&ctx, args.width, args.height)?;

@@ -66,6 +66,39 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
     (casters, skipped)
 }
 
+/// `--force-all`: the scene and settings as if the scene called for every effect, to measure
+/// what the derived plan saves. Every light casts shadows (with pcf3 where `--shadows off`
+/// said none), a scene without an environment gets a black 2x1 one (so the environment
+/// pass, the skybox and the reflection code run), and a scene without textures gets an
+/// unused 1x1 one (so the textured shader variant runs). Blended materials are not added:
+/// the scene's own decide whether the blended pipeline exists.
+pub fn force_all(scene: &Scene, settings: &Settings) -> (Scene, Settings) {
+    let mut scene = scene.clone();
+    let mut settings = settings.clone();
+    for light in &mut scene.lights {
+        light.shadow.cast = true;
+    }
+    if settings.shadows == ShadowFilter::Off {
+        settings.shadows = ShadowFilter::Pcf3;
+    }
+    if scene.environment.is_none() {
+        let (black, _) = crate::scene::environment::Environment::lat_long("forced (black)", 2, 1, vec![[0.0; 3]; 2])
+            .expect("a 2x1 environment is valid");
+        scene.environment = Some(black);
+    }
+    if scene.textures.is_empty() {
+        use crate::scene::texture::{ImageData, SamplerDesc, Texture};
+        scene.images.push(ImageData { name: "forced (unused)".into(), width: 1, height: 1, rgba8: vec![255; 4] });
+        scene.textures.push(Texture {
+            name: "forced (unused)".into(),
+            image: scene.images.len() - 1,
+            srgb: false,
+            sampler: SamplerDesc::default(),
+        });
+    }
+    (scene, settings)
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannedPass {
     pub kind: PassKind,
@@ -283,6 +316,20 @@ mod tests {
         assert!(plan.skipped[0].reason.contains("cast_shadows = false"), "{:?}", plan.skipped);
         // builtin:shadows: all four lights cast, the point lamp too.
         assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn force_all_turns_every_effect_on() {
+        let scene = builtin::mirror_scene();
+        let (forced, settings) = force_all(&scene, &Settings { shadows: ShadowFilter::Off, ..Settings::default() });
+        let plan = FramePlan::build(&forced, &settings);
+        assert_eq!(plan.shadow_lights(), [0]);
+        assert!(plan.has(PassKind::Skybox));
+        assert!(!forced.textures.is_empty());
+        let (forced, _) = force_all(&builtin::sphere_scene(), &Settings::default());
+        let plan = FramePlan::build(&forced, &Settings::default());
+        assert_eq!(plan.once.len(), 1);
+        assert!(plan.skipped.iter().all(|s| s.effect != "environment" && s.effect != "shadow"), "{:?}", plan.skipped);
     }
 
     #[test]

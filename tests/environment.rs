@@ -164,7 +164,8 @@ fn one_texel_faces_render() {
 
 /// Hard cases of the input file: NaN, Inf and negative texels are repaired and counted in one
 /// warning (the render is finite and validated); an image that is not 2:1 is refused with
-/// exit code 2, naming the file; so is `--env-map spherical` with six faces.
+/// exit code 2, naming the file. `--env-map spherical` with six faces reads the lat-long map
+/// made from them.
 #[test]
 fn broken_and_misshapen_inputs_are_handled() {
     let dir = common::scratch_dir("env-inputs");
@@ -203,16 +204,22 @@ fn broken_and_misshapen_inputs_are_handled() {
     assert_eq!(run.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("wide.exr") && stderr.contains("must be 2:1"), "{stderr}");
 
+    let faces_png = dir.join("faces.png");
     let run = common::blinn(&[
         "render",
+        "builtin:mirror",
+        "--width",
+        "32",
+        "--height",
+        "18",
         "--env",
         "assets/cubemaps/Yokohama3",
         "--env-map",
         "spherical",
         "-o",
-        out.to_str().unwrap(),
+        faces_png.to_str().unwrap(),
     ]);
-    assert_eq!(run.status.code(), Some(2), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
 }
 
 /// Without an environment, the plan has no environment or skybox pass and says why; with
@@ -329,4 +336,34 @@ fn a_gltf_scene_brings_its_own_environment() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("scenes[0]") && stderr.contains("extras.blinn.environment"), "{stderr}");
+}
+
+/// Textured scenes read the environment from the lat-long map (forward_lat_long.frag: with
+/// a cube sampler beside the dynamically indexed texture array, lavapipe's LLVM crashed).
+/// DamagedHelmet, metallic-roughness with textures, under the garden: validated, finite,
+/// and its metal reflects: brighter than without the environment, by more than 0.1 in mean
+/// over the helmet's pixels, bound 0.1 (measured 0.22).
+#[test]
+fn textured_scenes_reflect_the_environment() {
+    use blinn::scene::gltf::{load, LoadOptions};
+    let path = std::path::Path::new("assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf");
+    let helmet = load(path, &LoadOptions::default()).unwrap().scene;
+    let (garden, _) = environment::load(std::path::Path::new("assets/env/chinese_garden_1k.hdr")).unwrap();
+    let s = Settings { width: 96, height: 96, target_format: TargetFormat::Rgba32F, ..Settings::default() };
+    let without = common::render(&helmet, &s);
+    let mut lit = helmet.clone();
+    lit.environment = Some(garden);
+    let with = common::render(&lit, &s);
+    // The helmet's pixels: those the render without an environment covers (alpha 1).
+    let (mut sum_with, mut sum_without, mut n) = (0.0, 0.0, 0);
+    for (a, b) in with.rgba.chunks_exact(4).zip(without.rgba.chunks_exact(4)) {
+        if b[3] > 0.5 {
+            sum_with += f64::from(a[0] + a[1] + a[2]) / 3.0;
+            sum_without += f64::from(b[0] + b[1] + b[2]) / 3.0;
+            n += 1;
+        }
+    }
+    let gain = (sum_with - sum_without) / n as f64;
+    println!("helmet: {n} pixels, mean gain {gain}");
+    assert!(n > 1000 && gain > 0.1, "{n} pixels, gain {gain}");
 }

@@ -48,7 +48,13 @@ impl ForwardPass {
         let layout =
             PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
-        let fragment = ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?;
+        // Textured scenes read the environment from its lat-long map only: see
+        // ENV_LAT_LONG_ONLY in shaders/include/env_lookup.glsl for why.
+        let fragment = if scene.textured && env_mode != 0 {
+            ShaderModule::new(ctx, "forward_lat_long.frag", shaders::FORWARD_LAT_LONG_FRAG)?
+        } else {
+            ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?
+        };
         let specialization = Specialization::new(&[
             shading.shader_id(),
             scene.texture_count,

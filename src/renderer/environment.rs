@@ -16,7 +16,8 @@ use crate::gpu::sampler::Sampler;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::texture::{record_mip_chain, upload_half_float};
 use crate::gpu::Context;
-use crate::scene::environment::{EnvSource, Environment};
+use crate::reference::environment::radiance;
+use crate::scene::environment::{lat_long_direction, EnvSource, Environment};
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::shaders;
 use ash::vk;
@@ -84,14 +85,28 @@ impl EnvironmentMaps {
                 let texels = to_half(faces.iter().flat_map(|f| f.iter().copied()));
                 let cube =
                     upload_half_float(ctx, &format!("environment cube '{}'", env.name), (*n, *n), true, &texels)?;
-                let none = to_half(std::iter::once([0.0; 3]));
+                // A lat-long map of the faces, 4N x 2N, resampled on the CPU (bilinear within
+                // each face): what --env-map spherical and textured scenes read.
+                let (w, h) = ((4 * n).min(4096), (2 * n).min(2048));
+                let lat_long_texels = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| {
+                    let d =
+                        lat_long_direction((f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h));
+                    radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
+                });
+                let lat_long = upload_half_float(
+                    ctx,
+                    &format!("environment lat-long '{}' (from its faces)", env.name),
+                    (w, h),
+                    false,
+                    &to_half(lat_long_texels),
+                )?;
                 Ok(EnvironmentMaps {
                     cube,
-                    lat_long: upload_half_float(ctx, "environment (faces: no lat-long map)", (1, 1), false, &none)?,
+                    lat_long,
                     cube_sampler,
                     lat_long_sampler,
                     present: true,
-                    has_lat_long: false,
+                    has_lat_long: true,
                     conversion_ms: None,
                 })
             }

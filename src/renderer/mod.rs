@@ -17,9 +17,7 @@ use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{FramePlan, PassKind};
-use crate::scene::environment::EnvSource;
 use crate::scene::Scene;
-use crate::settings::EnvMap;
 use crate::settings::{Settings, TargetFormat};
 use ash::vk;
 use environment::EnvironmentMaps;
@@ -112,13 +110,6 @@ impl Renderer {
         let ambient = settings.ambient.unwrap_or(scene.ambient);
         let aspect = settings.width as f32 / settings.height as f32;
 
-        if settings.env_map == EnvMap::Spherical
-            && !matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }) | None)
-        {
-            return Err(crate::Error::Usage(
-                "--env-map spherical samples a lat-long environment; this one is six cube faces".into(),
-            ));
-        }
         // The environment pass runs here, once (plan.once).
         let start = Instant::now();
         let environment = EnvironmentMaps::new(ctx, scene.environment.as_ref(), settings.env_res)?;

@@ -7,6 +7,7 @@ pub mod environment;
 pub mod filtering;
 pub mod metrics;
 pub mod report;
+pub mod savings;
 pub mod shading;
 pub mod shadow_metrics;
 pub mod shadows;

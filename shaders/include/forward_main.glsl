@@ -1,0 +1,126 @@
+// Forward pass fragment shader: the material's textures per pixel, then Blinn-Phong with the
+// light sums of the chosen frequency (per face, per vertex, or computed here for Phong), then
+// the environment's reflection. Compiled twice (forward.frag, forward_lat_long.frag), see
+// env_lookup.glsl.
+#include "surface.glsl"
+#include "env_lookup.glsl"
+
+layout(constant_id = 0) const uint SHADING = 2u;
+layout(constant_id = 3) const uint DEBUG = 0u;
+
+layout(location = 0) in vec3 in_world_pos;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec4 in_tangent;
+layout(location = 3) in vec4 in_uv;
+layout(location = 4) in vec4 in_color;
+layout(location = 5) in vec3 in_diffuse_front;
+layout(location = 6) in vec3 in_specular_front;
+layout(location = 7) in vec3 in_diffuse_back;
+layout(location = 8) in vec3 in_specular_back;
+layout(location = 9) flat in vec3 in_flat_diffuse_front;
+layout(location = 10) flat in vec3 in_flat_specular_front;
+layout(location = 11) flat in vec3 in_flat_diffuse_back;
+layout(location = 12) flat in vec3 in_flat_specular_back;
+layout(location = 13) in vec3 in_barycentric;
+layout(location = 14) in vec4 in_slot_uv[3];
+
+layout(location = 0) out vec4 out_color;
+
+// A continuous ramp for the mip level D: blue at 0 through cyan, green, yellow to red at 8.
+vec3 level_colour(float d) {
+    float t = clamp(d / 8.0, 0.0, 1.0);
+    return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
+}
+
+// The debug views: colour from one quantity instead of the shading.
+vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
+    if (DEBUG == DEBUG_UV) {
+        return vec3(fract(in_uv.xy), 0.0);
+    }
+    if (DEBUG == DEBUG_NORMALS) {
+        return n * 0.5 + 0.5;
+    }
+    if (DEBUG == DEBUG_BARYCENTRIC) {
+        return in_barycentric;
+    }
+    if (DEBUG == DEBUG_SHADOW_FACTOR) {
+        // frame.counts.y: the light shown; a light without a shadow map shows 1.
+        return frame.counts.y < frame.counts.x ? vec3(shadow_factor(lights[frame.counts.y], in_world_pos, n)) : vec3(1.0);
+    }
+    // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
+    // L from the screen-space derivatives); grey where there is no texture.
+    TextureSlot s = m.base_color_tex;
+    if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
+        return vec3(0.5);
+    }
+    vec2 size = vec2(textureSize(textures[s.index_uv.x], 0));
+    vec2 dx = uvs.ddx[0].xy * size;
+    vec2 dy = uvs.ddy[0].xy * size;
+    float l = max(length(dx), length(dy));
+    return level_colour(log2(max(l, 1e-6)));
+}
+
+// reflectivity * E(reflect(-v, n)). Reflectivity: the material's extras, else ks for
+// metallic-roughness materials, else none. Rougher surfaces read blurrier levels: a
+// Blinn-Phong lobe of exponent p is about 2 / sqrt(p) radians wide around the mirror
+// direction, and a texel of level L of an N-texel face spans (pi / 2) 2^L / N, so
+// L = log2(4 N / (pi sqrt(p))) (level 0 once p >= (4 N / pi)^2). A curved mirror also
+// spreads each pixel over many directions: the level is at least the footprint's.
+// `footprint`: env_footprint_lod of the reflected ray, taken at the start of main.
+vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
+    vec3 r = reflect(-view_vector(in_world_pos), n);
+    vec3 reflectivity = m.reflectivity.w > 0.5 ? m.reflectivity.rgb
+                      : (m.flags.x == MODEL_METAL_ROUGH ? s.coefficients.ks_shininess.rgb : vec3(0.0));
+    if (!any(greaterThan(reflectivity, vec3(0.0)))) {
+        return vec3(0.0);
+    }
+    float p = max(s.coefficients.ks_shininess.w, 1e-6);
+    float lod = max(log2(4.0 * env_face_size() / (ENV_PI * sqrt(p))), footprint);
+    return reflectivity * environment_radiance(r, clamp(lod, 0.0, env_levels() - 1.0));
+}
+
+void main() {
+    Uvs uvs = uvs_at(in_slot_uv);
+    Material m = materials[draws[push.draw_index].info.x];
+    if (DEBUG != DEBUG_NONE) {
+        out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
+        return;
+    }
+    // Before any branch that depends on the pixel (the alpha test's discard included):
+    // implicit derivatives need all four lanes of the quad. The interpolated normal stands
+    // in for the normal-mapped one.
+    float env_footprint = ENV_MODE != 0u
+        ? env_footprint_lod(reflect(-view_vector(in_world_pos), safe_normalize(in_normal)))
+        : 0.0;
+    Surface s = evaluate_surface(m, uvs, in_color);
+    if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
+        discard;
+    }
+    // Double-sided materials shade back faces with the normal flipped.
+    bool back = m.flags.z != 0u && !gl_FrontFacing;
+    LightSums sums;
+    // The normal the environment is reflected about: per pixel in every shading mode.
+    vec3 n_reflect = safe_normalize(in_normal) * (back ? -1.0 : 1.0);
+    if (SHADING == 0u) {
+        sums = back ? LightSums(in_flat_diffuse_back, in_flat_specular_back)
+                    : LightSums(in_flat_diffuse_front, in_flat_specular_front);
+    } else if (SHADING == 1u) {
+        sums = back ? LightSums(in_diffuse_back, in_specular_back) : LightSums(in_diffuse_front, in_specular_front);
+    } else {
+        // Interpolated normals are shorter than unit: renormalise before lighting.
+        vec3 n = safe_normalize(in_normal);
+        vec4 t = in_tangent;
+        if (back) {
+            n = -n;
+            t = -t; // tangent and bitangent flip with the normal
+        }
+        n = apply_normal_texture(m, uvs, n, t);
+        n_reflect = n;
+        sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
+    }
+    vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
+    if (ENV_MODE != 0u) {
+        color += environment_reflection(m, s, n_reflect, env_footprint);
+    }
+    out_color = vec4(color, m.flags.y == ALPHA_BLEND ? s.alpha : 1.0);
+}
