@@ -86,7 +86,9 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                     ("environment", env_mode.into()),
                     ("debug", format!("{:?}", settings.debug).to_lowercase()),
                 ];
-                let name = format!("forward {}", settings.shading.name());
+                // Textured scenes reflect through the lat-long map (forward_lat_long.frag).
+                let variant = if !scene.textures.is_empty() && scene.environment.is_some() { ", lat-long" } else { "" };
+                let name = format!("forward {}{variant}", settings.shading.name());
                 if scene.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend) {
                     out.push(PlannedPipeline {
                         name: format!("{name} blended"),
@@ -180,16 +182,19 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 bytes: mip_bytes(6 * n * n * 8),
                 used_by: vec!["environment", "skybox", "forward"],
             });
-            if let EnvSource::LatLong { width, height, .. } = &env.source {
-                out.push(PlannedResource {
-                    name: "environment lat-long".into(),
-                    kind: "image",
-                    extent: format!("{width}x{height} with mips"),
-                    format: "RGBA16F",
-                    bytes: mip_bytes(u64::from(*width) * u64::from(*height) * 8),
-                    used_by: vec!["environment", "skybox", "forward"],
-                });
-            }
+            // Six faces get one too, resampled on the CPU (4N x 2N, at most 4096 x 2048).
+            let (lw, lh) = match &env.source {
+                EnvSource::LatLong { width, height, .. } => (u64::from(*width), u64::from(*height)),
+                EnvSource::Faces { .. } => ((4 * n).min(4096), (2 * n).min(2048)),
+            };
+            out.push(PlannedResource {
+                name: "environment lat-long".into(),
+                kind: "image",
+                extent: format!("{lw}x{lh} with mips"),
+                format: "RGBA16F",
+                bytes: mip_bytes(lw * lh * 8),
+                used_by: vec!["environment", "skybox", "forward"],
+            });
         }
         None => out.push(PlannedResource {
             name: "environment (1x1 placeholders)".into(),
