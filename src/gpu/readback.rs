@@ -42,6 +42,17 @@ impl Readback {
         Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height })
     }
 
+    /// Copies `image` (level 0, every layer) to the host in a submission of its own and waits
+    /// for it: for debug views read outside a frame.
+    pub fn read_now(ctx: &Context, image: &Image) -> Result<Readback> {
+        let readback = Readback::new(ctx, image)?;
+        ctx.submit_and_wait(&format!("{} readback", image.name()), |cmd| {
+            readback.record(ctx, cmd, image);
+            Ok(())
+        })?;
+        Ok(readback)
+    }
+
     /// Records the transition to a copy source, the copy, and the barrier that makes the copy
     /// visible to the host once the submission has completed.
     pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {

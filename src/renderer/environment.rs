@@ -1,6 +1,6 @@
 //! The scene's environment on the GPU: a cube map with its full mip chain (RGBA16F), built
-//! once when the renderer is made, and for a lat-long source the lat-long map itself (with
-//! mips), which `--env-map spherical` samples directly.
+//! once when the renderer is made, and a lat-long map (with mips): the source itself, or
+//! one resampled from six faces. `--env-map spherical` and textured scenes read it.
 //!
 //! The environment pass converts a lat-long source on the GPU (shaders/env_convert.comp, one
 //! compute dispatch over the six faces of level 0), then blits the mip chain; six face
@@ -33,8 +33,6 @@ pub struct EnvironmentMaps {
     lat_long_sampler: Sampler,
     /// Whether the scene has an environment (else both images are placeholders).
     pub present: bool,
-    /// Whether `lat_long` holds the source (a lat-long environment).
-    pub has_lat_long: bool,
     /// GPU time of the conversion and mip blits, when there was a conversion and timestamps.
     pub conversion_ms: Option<f64>,
 }
@@ -69,12 +67,12 @@ impl EnvironmentMaps {
                 cube_sampler,
                 lat_long_sampler,
                 present: false,
-                has_lat_long: false,
                 conversion_ms: None,
             });
         };
         let size = face_size.unwrap_or_else(|| env.natural_face_size()).clamp(1, MAX_FACE_SIZE);
-        match &env.source {
+        // The cube, the lat-long map, and for a lat-long source the conversion still to run.
+        let (cube, lat_long, conversion) = match &env.source {
             EnvSource::Faces { size: n, faces } => {
                 if face_size.is_some_and(|s| s != *n) {
                     return Err(Error::Usage(format!(
@@ -93,22 +91,9 @@ impl EnvironmentMaps {
                         lat_long_direction((f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h));
                     radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
                 });
-                let lat_long = upload_half_float(
-                    ctx,
-                    &format!("environment lat-long '{}' (from its faces)", env.name),
-                    (w, h),
-                    false,
-                    &to_half(lat_long_texels),
-                )?;
-                Ok(EnvironmentMaps {
-                    cube,
-                    lat_long,
-                    cube_sampler,
-                    lat_long_sampler,
-                    present: true,
-                    has_lat_long: true,
-                    conversion_ms: None,
-                })
+                let name = format!("environment lat-long '{}' (from its faces)", env.name);
+                let lat_long = upload_half_float(ctx, &name, (w, h), false, &to_half(lat_long_texels))?;
+                (cube, lat_long, None)
             }
             EnvSource::LatLong { width, height, texels } => {
                 let lat_long = upload_half_float(
@@ -136,19 +121,15 @@ impl EnvironmentMaps {
                 // The lat-long level whose texels (2 pi / width radians at the equator) are as
                 // large as a cube texel at a face's centre ((pi / 2) / size radians).
                 let lod = (f64::from(*width) / (4.0 * f64::from(size))).log2().max(0.0) as f32;
-                let mut maps = EnvironmentMaps {
-                    cube,
-                    lat_long,
-                    cube_sampler,
-                    lat_long_sampler,
-                    present: true,
-                    has_lat_long: true,
-                    conversion_ms: None,
-                };
-                maps.conversion_ms = maps.convert(ctx, size, lod)?;
-                Ok(maps)
+                (cube, lat_long, Some(lod))
             }
+        };
+        let mut maps =
+            EnvironmentMaps { cube, lat_long, cube_sampler, lat_long_sampler, present: true, conversion_ms: None };
+        if let Some(lod) = conversion {
+            maps.conversion_ms = maps.convert(ctx, size, lod)?;
         }
+        Ok(maps)
     }
 
     /// The environment pass: lat-long into the cube's level 0, then the mip chain.

@@ -254,13 +254,7 @@ impl Renderer {
                 None => "--debug shadow-map: no light casts a shadow map in this scene".into(),
             }));
         };
-        let atlas = &self.shadows.atlas;
-        let readback = Readback::new(&self.ctx, atlas)?;
-        self.ctx.submit_and_wait("shadow map readback", |cmd| {
-            readback.record(&self.ctx, cmd, atlas);
-            Ok(())
-        })?;
-        let depth = readback.depth_f32()?;
+        let depth = Readback::read_now(&self.ctx, &self.shadows.atlas)?.depth_f32()?;
         Ok(shadow_maps::compose_view(&self.shadows, map, &depth))
     }
 
@@ -273,12 +267,7 @@ impl Renderer {
             ));
         }
         let cube = &self.environment.cube;
-        let readback = Readback::new(&self.ctx, cube)?;
-        self.ctx.submit_and_wait("environment readback", |cmd| {
-            readback.record(&self.ctx, cmd, cube);
-            Ok(())
-        })?;
-        let faces = readback.rgba_f32()?;
+        let faces = Readback::read_now(&self.ctx, cube)?.rgba_f32()?;
         let n = cube.extent().width as usize;
         // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
         let place = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
