@@ -150,7 +150,7 @@ impl FramePlan {
             .map(|(map, &light)| PlannedPass {
                 kind: PassKind::Shadow { light, map },
                 reason: format!(
-                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}",
+                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes",
                     scene.lights[light].name,
                     kind_name(&scene.lights[light].kind),
                     if matches!(scene.lights[light].kind, LightKind::Point { .. }) {

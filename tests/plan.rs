@@ -36,3 +36,29 @@ fn blinn_plan_prints_text_and_json() {
     assert!(text.contains("shadow: skipped, --shadows off"), "{text}");
     assert!(text.contains("1. forward:"), "{text}");
 }
+
+/// Shadow maps are rendered in the first frame and reused while nothing changes: the second
+/// frame records only the forward pass and shows the same picture; after invalidate_shadows
+/// the shadow passes run again.
+#[test]
+fn shadow_maps_are_rendered_once_until_something_changes() {
+    let ctx = common::validated_context();
+    let scene = builtin::shadows_scene();
+    let settings = Settings { width: 64, height: 36, ..Settings::default() };
+    let (first, second, third) = {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
+        let first = renderer.render().unwrap();
+        let second = renderer.render().unwrap();
+        renderer.invalidate_shadows();
+        let third = renderer.render().unwrap();
+        (first, second, third)
+    };
+    common::assert_validation_clean(ctx);
+    let shadow_passes =
+        |f: &blinn::renderer::Frame| f.recorded.iter().filter(|k| matches!(k, PassKind::Shadow { .. })).count();
+    assert_eq!(shadow_passes(&first), 4);
+    assert_eq!(second.recorded, [PassKind::Forward]);
+    assert_eq!(first.rgba, second.rgba, "the reused maps give the same picture");
+    assert_eq!(shadow_passes(&third), 4);
+    assert_eq!(third.rgba, first.rgba);
+}

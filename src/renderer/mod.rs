@@ -60,6 +60,8 @@ pub struct Renderer {
     scene: GpuScene,
     shadows: ShadowMaps,
     environment: EnvironmentMaps,
+    /// Whether the shadow maps hold this scene's shadows (after the first frame).
+    shadows_current: bool,
     color: Image,
     passes: Vec<Box<dyn Pass>>,
     readback: Readback,
@@ -188,6 +190,7 @@ impl Renderer {
             scene: gpu_scene,
             shadows,
             environment,
+            shadows_current: false,
             color,
             passes,
             readback,
@@ -225,8 +228,13 @@ impl Renderer {
             sum = Some(match sum {
                 None => frame,
                 Some(mut total) => {
-                    for ((_, t), (_, f)) in total.pass_gpu_ms.iter_mut().zip(&frame.pass_gpu_ms) {
-                        *t += f;
+                    // By label: samples after the first reuse the shadow maps, so their passes
+                    // are fewer.
+                    for (label, ms) in &frame.pass_gpu_ms {
+                        match total.pass_gpu_ms.iter_mut().find(|(l, _)| l == label) {
+                            Some((_, t)) => *t += ms,
+                            None => total.pass_gpu_ms.push((label.clone(), *ms)),
+                        }
                     }
                     total.readback_gpu_ms = total.readback_gpu_ms.zip(frame.readback_gpu_ms).map(|(a, b)| a + b);
                     total.host_readback_ms += frame.host_readback_ms;
@@ -294,8 +302,17 @@ impl Renderer {
     }
 
     /// Records every planned pass and the readback, submits, waits, and returns the pixels.
+    /// Makes the next frame render the shadow maps again: to call when a light or a shadow
+    /// caster has changed. Until then, frames after the first reuse them.
+    pub fn invalidate_shadows(&mut self) {
+        self.shadows_current = false;
+    }
+
     fn render_once(&mut self) -> Result<Frame> {
         let ctx = self.ctx.clone();
+        // The shadow maps depend on the lights and the casters only, which a renderer's scene
+        // does not change: once rendered, they are current until invalidate_shadows.
+        let skip_shadows = self.shadows_current;
         let resources = FrameResources { scene: &self.scene, color: &self.color, shadows: &self.shadows };
         let mut recorded = Vec::new();
         let passes = &self.passes;
@@ -306,6 +323,9 @@ impl Renderer {
                 ts.reset(cmd);
             }
             for pass in passes {
+                if skip_shadows && matches!(pass.kind(), PassKind::Shadow { .. }) {
+                    continue;
+                }
                 let label = pass.kind().label();
                 let name = label.as_str();
                 labels::begin(&ctx, cmd, name);
@@ -329,6 +349,7 @@ impl Renderer {
             labels::end(&ctx, cmd);
             Ok(())
         })?;
+        self.shadows_current = true;
         let mut pass_gpu_ms = match &self.timestamps {
             Some(ts) => ts.read_ms()?,
             None => Vec::new(),

@@ -28,6 +28,9 @@ fn timed_frames(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -> Resu
     step(&format!("{label}: {} frames", WARMUP_FRAMES + TIMED_FRAMES));
     for i in 0..WARMUP_FRAMES + TIMED_FRAMES {
         progress(&format!("{label}: frame {}/{}", i + 1, WARMUP_FRAMES + TIMED_FRAMES));
+        // Every pass every frame: the studies time the work a frame does when nothing can be
+        // reused, shadow maps included.
+        renderer.invalidate_shadows();
         let frame = renderer.render()?;
         if i >= WARMUP_FRAMES {
             for (prefix, times) in prefixes.iter().zip(&mut samples) {
