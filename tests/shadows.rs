@@ -114,12 +114,8 @@ fn pcss_approaches_the_area_light_reference() {
 /// Inf (common::render).
 #[test]
 fn a_point_light_inside_an_object_shadows_everything_outside() {
-    let mut scene = builtin::shadows_scene();
-    scene.instances.truncate(1); // the ground only
-    let cube = scene.meshes.len();
-    scene.meshes.push(blinn::scene::shapes::unit_cube("box"));
     let at = Vec3::new(0.0, 1.0, 0.0);
-    scene.instances.push(MeshInstance { mesh: cube, material: 0, transform: Mat4::from_translation(at) });
+    let mut scene = ground_and_cube("box", 0, Mat4::from_translation(at));
     scene.lights = vec![Light { kind: LightKind::Point { position: at }, ..sun(Vec3::NEG_Y) }];
     let (e, shadowed) = errors_of(&scene, 0, ShadowFilter::Hard);
     assert!(shadowed as f64 > 0.8 * e.pixels as f64, "{shadowed} of {} shadowed", e.pixels);
@@ -172,6 +168,15 @@ fn shadows_off_runs_no_shadow_pass_and_lights_everything() {
     assert!(frame.rgba.chunks_exact(4).filter(|p| p[3] > 0.0).all(|p| p[0] == 1.0));
 }
 
+/// builtin:shadows' ground alone, plus a unit cube with `material` placed by `transform`.
+fn ground_and_cube(name: &str, material: usize, transform: Mat4) -> Scene {
+    let mut scene = builtin::shadows_scene();
+    scene.instances.truncate(1); // the ground only
+    scene.meshes.push(blinn::scene::shapes::unit_cube(name));
+    scene.instances.push(MeshInstance { mesh: scene.meshes.len() - 1, material, transform });
+    scene
+}
+
 fn sun(direction: Vec3) -> Light {
     Light {
         name: "sun".into(),
@@ -194,19 +199,13 @@ fn a_light_straight_down_is_an_ordinary_case() {
 }
 
 /// Hard case: a caster outside the camera's view (a cube floating above it) still shadows
-/// the ground in view, because the directional map covers the whole scene. Bound: 0.5%
+/// the ground in view: the directional map is fitted to what the camera sees, but its depth
+/// spans the whole scene, so casters above the view are in it. Bound: 0.5%
 /// misclassified, and the shadow is really there (over 200 shadowed pixels by the reference).
 #[test]
 fn casters_outside_the_view_still_cast() {
-    let mut scene = builtin::shadows_scene();
-    scene.instances.truncate(1); // the ground only
-    let cube = scene.meshes.len();
-    scene.meshes.push(blinn::scene::shapes::unit_cube("overhead"));
-    scene.instances.push(MeshInstance {
-        mesh: cube,
-        material: 1,
-        transform: Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
-    });
+    let above = Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5));
+    let mut scene = ground_and_cube("overhead", 1, above);
     scene.lights = vec![sun(Vec3::NEG_Y)];
     // Looking down 20.6 degrees with a 30-degree field: the cube is 41 degrees above the axis.
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 30.0, 0.05));

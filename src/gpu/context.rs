@@ -45,10 +45,8 @@ pub struct DeviceInfo {
     pub max_anisotropy: f32,
     pub max_image_dimension_2d: u32,
     /// How many sampled images one shader stage may see (the smaller of the per-stage
-    /// sampler and sampled-image limits): textures and the two shadow-atlas bindings share it.
+    /// sampler and sampled-image limits): textures, the shadow atlas and the environment share it.
     pub max_per_stage_samplers: u32,
-    /// Layers of one image array: bounds the shadow atlas (six per point light).
-    pub max_image_array_layers: u32,
     /// The samplerAnisotropy feature (enabled when present).
     pub sampler_anisotropy: bool,
 }
@@ -385,7 +383,6 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
         max_per_stage_samplers: limits
             .max_per_stage_descriptor_samplers
             .min(limits.max_per_stage_descriptor_sampled_images),
-        max_image_array_layers: limits.max_image_array_layers,
         sampler_anisotropy: false,
     }
 }

@@ -215,9 +215,4 @@ impl EnvironmentMaps {
     pub fn bindings(&self) -> [(vk::ImageView, vk::Sampler); 2] {
         [(self.cube.view(), self.cube_sampler.raw), (self.lat_long.view(), self.lat_long_sampler.raw)]
     }
-
-    /// Levels of the cube's mip chain.
-    pub fn cube_levels(&self) -> u32 {
-        self.cube.mip_levels()
-    }
 }

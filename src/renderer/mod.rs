@@ -291,11 +291,6 @@ impl Renderer {
         Ok((rgba, w as u32, h as u32))
     }
 
-    /// The scene's environment on the GPU (placeholders when it has none).
-    pub fn environment(&self) -> &EnvironmentMaps {
-        &self.environment
-    }
-
     /// Textures' device memory with mips, and without (base levels only).
     pub fn texture_memory(&self) -> (u64, u64) {
         self.scene.texture_memory()
