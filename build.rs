@@ -1,6 +1,12 @@
 //! Compiles every GLSL shader under `shaders/` (not `shaders/include/`) to SPIR-V in OUT_DIR
 //! with glslang through the shaderc crate, for a Vulkan 1.3 target, and writes `shaders.rs`, a
 //! table the library includes to find them. Compile errors are reported as `file:line: message`.
+//!
+//! A shader whose source has a line `// variants: NAME=a,b NAME2=x,y` is compiled once per
+//! combination of those values, each defined as a preprocessor macro, and its table entry
+//! lists every variant by key (`NAME=a NAME2=x`, names sorted): the permutations for
+//! descriptors that a scene may not have, which specialization constants cannot remove (code
+//! behind a constant still counts as a static use of its binding).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -33,20 +39,42 @@ fn main() {
         let Some(kind) = stage_of(file) else { continue };
         let relative = file.strip_prefix(&root).unwrap_or(file).display().to_string();
         let source = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{relative}: {e}"));
-        let options = compile_options(&include_dir);
-        match compiler.compile_into_spirv(&source, kind, &relative, "main", Some(&options)) {
-            Ok(artifact) => {
-                for line in artifact.get_warning_messages().lines() {
-                    println!("cargo:warning={line}");
+        let name = file.strip_prefix(&shader_dir).unwrap_or(file).display().to_string();
+        let ident = name.replace(['/', '.', '-'], "_").to_uppercase();
+        let variants = variants_of(&source);
+        let mut entries = Vec::new();
+        for defines in &variants {
+            let mut options = compile_options(&include_dir);
+            for (macro_name, value) in defines {
+                options.add_macro_definition(macro_name, Some(value));
+            }
+            let key = variant_key(defines);
+            match compiler.compile_into_spirv(&source, kind, &relative, "main", Some(&options)) {
+                Ok(artifact) => {
+                    for line in artifact.get_warning_messages().lines() {
+                        println!("cargo:warning={line}");
+                    }
+                    let suffix =
+                        if key.is_empty() { String::new() } else { format!(".{}", key.replace([' ', '='], "_")) };
+                    let spv = out_dir.join(format!("{}{suffix}.spv", name.replace('/', "_")));
+                    std::fs::write(&spv, artifact.as_binary_u8()).expect("write SPIR-V to OUT_DIR");
+                    entries.push((key, spv));
                 }
-                let name = file.strip_prefix(&shader_dir).unwrap_or(file).display().to_string();
-                let spv = out_dir.join(format!("{}.spv", name.replace('/', "_")));
-                std::fs::write(&spv, artifact.as_binary_u8()).expect("write SPIR-V to OUT_DIR");
-                let ident = name.replace(['/', '.', '-'], "_").to_uppercase();
+                Err(e) => errors.push(if key.is_empty() { e.to_string() } else { format!("({key}) {e}") }),
+            }
+        }
+        if variants.len() == 1 && variants[0].is_empty() {
+            if let Some((_, spv)) = entries.first() {
                 writeln!(table, "pub const {ident}: &[u8] = include_bytes!({:?});", spv.display().to_string())
                     .expect("format shader table");
             }
-            Err(e) => errors.push(e.to_string()),
+        } else {
+            writeln!(table, "pub const {ident}: Variants = &[").expect("format shader table");
+            for (key, spv) in &entries {
+                writeln!(table, "    ({key:?}, include_bytes!({:?})),", spv.display().to_string())
+                    .expect("format shader table");
+            }
+            writeln!(table, "];").expect("format shader table");
         }
     }
     if !errors.is_empty() {
@@ -86,6 +114,40 @@ fn compile_options(include_dir: &Path) -> shaderc::CompileOptions<'static> {
         Err(format!("cannot find include \"{requested}\" (looked next to {requesting} and in shaders/include)"))
     });
     options
+}
+
+/// Every combination of the values a `// variants:` line lists, as (macro, value) pairs sorted
+/// by name; one empty combination for a shader without the line.
+fn variants_of(source: &str) -> Vec<Vec<(String, String)>> {
+    let Some(line) = source.lines().find_map(|l| l.trim().strip_prefix("// variants:")) else {
+        return vec![Vec::new()];
+    };
+    let mut axes: Vec<(String, Vec<String>)> = line
+        .split_whitespace()
+        .map(|axis| {
+            let (name, values) = axis.split_once('=').unwrap_or_else(|| panic!("variants: '{axis}' is not NAME=a,b"));
+            (name.to_string(), values.split(',').map(str::to_string).collect())
+        })
+        .collect();
+    axes.sort();
+    let mut combinations = vec![Vec::new()];
+    for (name, values) in &axes {
+        combinations = combinations
+            .into_iter()
+            .flat_map(|prefix: Vec<(String, String)>| {
+                values.iter().map(move |v| {
+                    let mut next = prefix.clone();
+                    next.push((name.clone(), v.clone()));
+                    next
+                })
+            })
+            .collect();
+    }
+    combinations
+}
+
+fn variant_key(defines: &[(String, String)]) -> String {
+    defines.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(" ")
 }
 
 fn stage_of(file: &Path) -> Option<shaderc::ShaderKind> {

@@ -1,4 +1,5 @@
 #version 460
+// variants: ENV_SOURCE=1,2
 // The skybox: every pixel shows the environment along its view ray, E(d), filtered over
 // the pixel's footprint.
 #include "scene.glsl"

@@ -18,7 +18,22 @@ pub mod study;
 
 /// SPIR-V of every shader, compiled by build.rs.
 pub mod shaders {
+    /// A shader compiled once per combination of its `// variants:` macros: (key, SPIR-V).
+    pub type Variants = &'static [(&'static str, &'static [u8])];
+
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+
+    /// The variant of `table` compiled with exactly these macro values (any order).
+    pub fn variant(table: Variants, defines: &[(&str, u32)]) -> &'static [u8] {
+        let mut sorted = defines.to_vec();
+        sorted.sort();
+        let key = sorted.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(" ");
+        match table.iter().find(|(k, _)| *k == key) {
+            Some((_, spirv)) => spirv,
+            // The tables come from the shaders' own `// variants:` lines: a miss is a bug here.
+            None => panic!("no shader variant {key}; built: {:?}", table.iter().map(|(k, _)| k).collect::<Vec<_>>()),
+        }
+    }
 }
 
 pub use error::{Error, Result};

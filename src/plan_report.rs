@@ -7,13 +7,12 @@
 //! env_map}, once: [pass], passes: [pass], skipped: [{effect, reason}], pipelines: [{name,
 //! pass, specialization}], resources: [{name, kind, extent, format, bytes, used_by}]}` with
 //! `pass = {name, kind, reason, inputs, outputs}`. `once` runs when the renderer is made,
-//! `passes` every frame, in order. Placeholders (1x1 images bound where the scene has no
-//! shadow pass or no environment, because the descriptor layout is fixed) are listed, with
-//! `used_by` empty.
+//! `passes` every frame, in order. Only what runs has resources: a scene without shadow
+//! casters has no shadow atlas, one without an environment no cube map (plan::features).
 
+use crate::plan::features::{forward_variants, EnvRead, SceneBindings};
 use crate::plan::{FramePlan, PassKind, PlannedPass};
 use crate::scene::environment::EnvSource;
-use crate::scene::material::AlphaMode;
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use crate::shadow::atlas;
@@ -45,11 +44,13 @@ fn mip_bytes(base: u64) -> u64 {
 
 pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedPipeline> {
     let mut out = Vec::new();
-    let env_mode = if scene.environment.is_some() { settings.env_map.name() } else { "none" };
+    let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
     for p in plan.once.iter().chain(&plan.passes) {
         match p.kind {
             PassKind::Environment => {
-                if matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. })) {
+                let lat_long_source =
+                    matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }));
+                if lat_long_source && bindings.env_cube {
                     out.push(PlannedPipeline {
                         name: "environment conversion".into(),
                         pass: "environment",
@@ -71,32 +72,34 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                     ),
                 ],
             }),
-            PassKind::Shadow { .. } => {}
+            PassKind::Shadow { .. } | PassKind::MipChains => {}
             PassKind::Skybox => out.push(PlannedPipeline {
                 name: "skybox".into(),
                 pass: "skybox",
-                specialization: vec![("environment", env_mode.into())],
+                specialization: vec![("environment", bindings.skybox_env.name().into())],
             }),
             PassKind::Forward => {
-                let shadows = if plan.shadow_lights().is_empty() { "none" } else { settings.shadows.name() };
-                let specialization = vec![
-                    ("shading", settings.shading.name().into()),
-                    ("textured", (!scene.textures.is_empty()).to_string()),
-                    ("shadows", shadows.into()),
-                    ("environment", env_mode.into()),
-                    ("debug", format!("{:?}", settings.debug).to_lowercase()),
-                ];
-                // Textured scenes reflect through the lat-long map (forward_lat_long.frag).
-                let variant = if !scene.textures.is_empty() && scene.environment.is_some() { ", lat-long" } else { "" };
-                let name = format!("forward {}{variant}", settings.shading.name());
-                if scene.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend) {
-                    out.push(PlannedPipeline {
-                        name: format!("{name} blended"),
-                        pass: "forward",
-                        specialization: specialization.clone(),
-                    });
+                let shadows = if bindings.shadow_atlas { settings.shadows.name() } else { "none" };
+                for variant in forward_variants(scene, settings) {
+                    let names: Vec<&str> =
+                        variant.materials.iter().map(|&m| scene.materials[m].name.as_str()).collect();
+                    let specialization = vec![
+                        ("shading", settings.shading.name().into()),
+                        (
+                            "features",
+                            if variant.features.names().is_empty() {
+                                "none".into()
+                            } else {
+                                variant.features.names().join(" + ")
+                            },
+                        ),
+                        ("shadows", shadows.into()),
+                        ("environment", bindings.forward_env.name().into()),
+                        ("debug", format!("{:?}", settings.debug).to_lowercase()),
+                        ("materials", names.join(", ")),
+                    ];
+                    out.push(PlannedPipeline { name: variant.name(settings.shading), pass: "forward", specialization });
                 }
-                out.push(PlannedPipeline { name, pass: "forward", specialization });
             }
         }
     }
@@ -140,6 +143,7 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             used_by: vec!["readback"],
         },
     ];
+    let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
     let lights = plan.shadow_lights();
     let tiles: u32 = lights.iter().map(|&l| atlas::tiles_for(&scene.lights[l].kind)).sum();
     let (depth_format, depth_bytes) = match settings.shadow_depth {
@@ -150,39 +154,42 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
         let (columns, rows) = atlas::grid(tiles);
         let (aw, ah) = (u64::from(columns * settings.shadow_res), u64::from(rows * settings.shadow_res));
         out.push(PlannedResource {
-            name: format!("shadow atlas ({tiles} tiles)"),
+            name: format!("shadow atlas ({tiles} tile{})", if tiles == 1 { "" } else { "s" }),
             kind: "image",
             extent: format!("{aw}x{ah}"),
             format: depth_format,
             bytes: aw * ah * depth_bytes,
             used_by: vec!["shadow", "forward"],
         });
-    } else {
-        out.push(PlannedResource {
-            name: "shadow atlas (1x1 placeholder)".into(),
-            kind: "image",
-            extent: "1x1".into(),
-            format: depth_format,
-            bytes: depth_bytes,
-            used_by: vec![],
-        });
     }
-    match &scene.environment {
-        Some(env) => {
-            let n = u64::from(settings.env_res.unwrap_or_else(|| env.natural_face_size()));
-            let n = match &env.source {
-                EnvSource::Faces { size, .. } => u64::from(*size),
-                EnvSource::LatLong { .. } => n,
-            };
+    if let Some(env) = &scene.environment {
+        let n = match &env.source {
+            EnvSource::Faces { size, .. } => u64::from(*size),
+            EnvSource::LatLong { .. } => u64::from(settings.env_res.unwrap_or_else(|| env.natural_face_size())),
+        };
+        // The environment pass writes both; the skybox and the forward pass read one each.
+        let readers = |which: EnvRead| {
+            let mut users = vec!["environment"];
+            if bindings.skybox_env == which {
+                users.push("skybox");
+            }
+            if bindings.forward_env == which {
+                users.push("forward");
+            }
+            users
+        };
+        if bindings.env_cube {
             out.push(PlannedResource {
                 name: "environment cube".into(),
                 kind: "image",
                 extent: format!("6x{n}x{n} with mips"),
                 format: "RGBA16F",
                 bytes: mip_bytes(6 * n * n * 8),
-                used_by: vec!["environment", "skybox", "forward"],
+                used_by: readers(EnvRead::Cube),
             });
-            // Six faces get one too, resampled on the CPU (4N x 2N, at most 4096 x 2048).
+        }
+        if bindings.env_lat_long_image {
+            // Six faces get one resampled on the CPU (4N x 2N, at most 4096 x 2048).
             let (lw, lh) = match &env.source {
                 EnvSource::LatLong { width, height, .. } => (u64::from(*width), u64::from(*height)),
                 EnvSource::Faces { .. } => ((4 * n).min(4096), (2 * n).min(2048)),
@@ -193,27 +200,42 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 extent: format!("{lw}x{lh} with mips"),
                 format: "RGBA16F",
                 bytes: mip_bytes(lw * lh * 8),
-                used_by: vec!["environment", "skybox", "forward"],
+                used_by: readers(EnvRead::LatLong),
             });
         }
-        None => out.push(PlannedResource {
-            name: "environment (1x1 placeholders)".into(),
-            kind: "image",
-            extent: "1x1 cube + 1x1".into(),
-            format: "RGBA16F",
-            bytes: 7 * 8,
-            used_by: vec![],
-        }),
     }
     if !scene.textures.is_empty() {
-        let bytes: u64 = scene.images.iter().map(|i| mip_bytes(u64::from(i.width) * u64::from(i.height) * 4)).sum();
+        // One image per (scene image, colour space), as the renderer uploads them; a chain
+        // where any texture using it is minified.
+        let needs = crate::plan::minification::mip_needs(scene, settings);
+        let mut images: Vec<((usize, bool), bool)> = Vec::new();
+        for (t, texture) in scene.textures.iter().enumerate() {
+            let key = (texture.image, texture.srgb);
+            let chain = needs[t].needs_chain();
+            match images.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, c)) => *c |= chain,
+                None => images.push((key, chain)),
+            }
+        }
+        let bytes: u64 = images
+            .iter()
+            .map(|&((i, _), chain)| {
+                let base = u64::from(scene.images[i].width) * u64::from(scene.images[i].height) * 4;
+                if chain {
+                    mip_bytes(base)
+                } else {
+                    base
+                }
+            })
+            .sum();
+        let chains = images.iter().filter(|(_, c)| *c).count();
         out.push(PlannedResource {
-            name: format!("textures ({} images)", scene.images.len()),
+            name: format!("textures ({} images, {chains} with mip chains)", images.len()),
             kind: "image",
             extent: "as decoded (at most 8192 a side)".into(),
             format: "RGBA8",
             bytes,
-            used_by: vec!["forward"],
+            used_by: if chains > 0 { vec!["mip chains", "forward"] } else { vec!["forward"] },
         });
     }
     let vertices: u64 = scene.meshes.iter().map(|m| m.positions.len() as u64).sum();
@@ -303,7 +325,11 @@ pub fn to_text(plan: &FramePlan, scene: &Scene, settings: &Settings) -> String {
     out.push_str("pipelines:\n");
     for p in pipelines(plan, scene, settings) {
         let spec: Vec<String> = p.specialization.iter().map(|(k, v)| format!("{k} {v}")).collect();
-        out.push_str(&format!("  {} ({})\n", p.name, spec.join(", ")));
+        if spec.is_empty() {
+            out.push_str(&format!("  {}\n", p.name));
+        } else {
+            out.push_str(&format!("  {} ({})\n", p.name, spec.join(", ")));
+        }
     }
     out.push_str("resources:\n");
     for r in resources(plan, scene, settings) {
@@ -341,6 +367,11 @@ mod tests {
         }
         let names: Vec<&str> = v["pipelines"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
         assert_eq!(names, ["shadow depth", "forward phong"]);
+        assert!(v["resources"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| !r["name"].as_str().unwrap().contains("environment")));
         // Nine 2048x2048 tiles (three lights, the lamp's six faces) in a 3x3 atlas.
         let atlas = v["resources"].as_array().unwrap().iter().find(|r| r["name"] == "shadow atlas (9 tiles)").unwrap();
         assert_eq!(atlas["extent"], "6144x6144");

@@ -126,14 +126,6 @@ impl EnvMap {
             EnvMap::Spherical => "spherical",
         }
     }
-
-    /// The ENV_MODE specialization constant when an environment is present (0 without).
-    pub fn shader_id(self) -> u32 {
-        match self {
-            EnvMap::Cube => 1,
-            EnvMap::Spherical => 2,
-        }
-    }
 }
 
 /// `--shadow-depth`: the shadow maps' depth format.
@@ -327,6 +319,8 @@ pub struct Settings {
     pub env_res: Option<u32>,
     /// `--light N`: the light `--debug shadow-factor` shows.
     pub debug_light: Option<usize>,
+    /// `--force-all` (set by plan::force_all): every material's pipeline keeps all its code.
+    pub force_all: bool,
 }
 
 impl Default for Settings {
@@ -351,6 +345,7 @@ impl Default for Settings {
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,
+            force_all: false,
         }
     }
 }

@@ -62,3 +62,131 @@ fn shadow_maps_are_rendered_once_until_something_changes() {
     assert_eq!(shadow_passes(&third), 4);
     assert_eq!(third.rgba, first.rgba);
 }
+
+/// Names of the live device allocations (gpu-allocator's report): what the renderer made.
+fn allocations(ctx: &blinn::gpu::Context) -> Vec<String> {
+    ctx.memory_report().allocations.iter().map(|a| a.name.clone()).collect()
+}
+
+fn allocated_with(scene: &blinn::scene::Scene, settings: &Settings) -> (Vec<String>, blinn::plan::FramePlan) {
+    let ctx = common::validated_context();
+    let (names, plan) = {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, scene, settings).unwrap();
+        renderer.render().unwrap();
+        (allocations(&ctx), renderer.plan().clone())
+    };
+    common::assert_validation_clean(ctx);
+    (names, plan)
+}
+
+/// No shadow caster, no shadow image: builtin:mirror's sun casts none, and builtin:shadows
+/// with --shadows off has none either; with its four casters it has the atlas.
+#[test]
+fn a_scene_without_shadow_casters_allocates_no_shadow_image() {
+    let small = Settings { width: 64, height: 36, ..Settings::default() };
+    let has_atlas = |names: &[String]| names.iter().any(|n| n.contains("shadow"));
+    let (names, _) = allocated_with(&builtin::mirror_scene(), &small);
+    assert!(!has_atlas(&names), "{names:?}");
+    let off = Settings { shadows: ShadowFilter::Off, ..small.clone() };
+    let (names, _) = allocated_with(&builtin::shadows_scene(), &off);
+    assert!(!has_atlas(&names), "{names:?}");
+    let (names, _) = allocated_with(&builtin::shadows_scene(), &small);
+    assert!(has_atlas(&names), "the casting scene has its atlas: {names:?}");
+}
+
+/// No environment, no cube map and no environment pass; an environment read as a lat-long
+/// map (--env-map spherical) gets no cube either, and a cube-mapped one gets its cube.
+#[test]
+fn no_environment_means_no_cube_map_and_no_environment_pass() {
+    use blinn::settings::EnvMap;
+    let small = Settings { width: 64, height: 36, ..Settings::default() };
+    let env_images = |names: &[String]| names.iter().filter(|n| n.contains("environment")).cloned().collect::<Vec<_>>();
+    let (names, plan) = allocated_with(&builtin::default_scene(), &small);
+    assert!(env_images(&names).is_empty(), "{names:?}");
+    assert!(plan.once.iter().all(|p| p.kind != PassKind::Environment));
+    assert!(!plan.has(PassKind::Skybox));
+    let (names, plan) = allocated_with(&builtin::mirror_scene(), &small);
+    assert!(env_images(&names).iter().any(|n| n.contains("cube")), "{names:?}");
+    assert_eq!(plan.once[0].kind, PassKind::Environment);
+    let spherical = Settings { env_map: EnvMap::Spherical, ..small };
+    let (names, plan) = allocated_with(&builtin::mirror_scene(), &spherical);
+    let env = env_images(&names);
+    assert!(!env.is_empty() && env.iter().all(|n| !n.contains("cube")), "{env:?}");
+    assert!(plan.once[0].reason.contains("no cube map"), "{}", plan.once[0].reason);
+}
+
+/// Two emissive quads: a 16x16 texture stretched over most of a 160x90 view (about 0.15
+/// texels per pixel) and a 256x256 one on a small quad (about 6 texels per pixel). Only the
+/// second gets a mip chain; the plan says why the first has none, and the picture equals
+/// the one rendered with every chain built (--force-all's textures), since a magnified
+/// texture is read at level 0 anyway.
+#[test]
+fn a_texture_that_is_never_minified_gets_no_mip_blits() {
+    use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
+    use blinn::scene::{Camera, Material, Mesh, MeshInstance, Scene};
+    use glam::{Mat4, Vec2, Vec3};
+    let pattern = |name: &str, n: u32| ImageData {
+        name: name.into(),
+        width: n,
+        height: n,
+        rgba8: (0..n * n)
+            .flat_map(|i| if (i % n + i / n) % 2 == 0 { [230, 40, 40, 255] } else { [20, 20, 200, 255] })
+            .collect(),
+    };
+    let quad = Mesh {
+        name: "quad".into(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        normals: vec![Vec3::Z; 4],
+        uv0: vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)],
+        indices: vec![0, 1, 2, 0, 2, 3],
+        ..Mesh::default()
+    };
+    let emissive = |name: &str, texture: usize| Material {
+        emissive: Vec3::ONE,
+        emissive_texture: Some(TextureRef::new(texture, 0)),
+        ..Material::blinn_phong(name, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 1.0)
+    };
+    let texture =
+        |name: &str, image: usize| Texture { name: name.into(), image, srgb: false, sampler: SamplerDesc::default() };
+    let scene = Scene {
+        name: "magnified and minified".into(),
+        meshes: vec![quad],
+        materials: vec![emissive("near", 0), emissive("far", 1)],
+        images: vec![pattern("coarse", 16), pattern("fine", 256)],
+        textures: vec![texture("coarse", 0), texture("fine", 1)],
+        instances: vec![
+            MeshInstance { mesh: 0, material: 0, transform: Mat4::from_translation(Vec3::new(-0.4, 0.0, 0.0)) },
+            MeshInstance {
+                mesh: 0,
+                material: 1,
+                transform: Mat4::from_translation(Vec3::new(1.1, 0.3, 0.1)) * Mat4::from_scale(Vec3::splat(0.2)),
+            },
+        ],
+        camera: Some(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 45.0, 0.1)),
+        ..Scene::default()
+    };
+    let settings = Settings { width: 160, height: 90, shadows: ShadowFilter::Off, ..Settings::default() };
+    let plan = FramePlan::build(&scene, &settings);
+    assert_eq!(plan.once[0].kind, PassKind::MipChains);
+    assert!(plan.once[0].reason.contains("1 of 2"), "{}", plan.once[0].reason);
+    let why = plan.skipped.iter().find(|s| s.effect == "mip chain").expect("the coarse texture's chain is skipped");
+    assert!(why.reason.contains("'coarse'") && why.reason.contains("never minified"), "{}", why.reason);
+
+    let ctx = common::validated_context();
+    let render_levels = |settings: &Settings| {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, settings).unwrap();
+        (renderer.render().unwrap().rgba, renderer.texture_levels())
+    };
+    let (derived, levels) = render_levels(&settings);
+    assert_eq!(levels, [("coarse (linear)".to_string(), 1), ("fine (linear)".to_string(), 9)]);
+    let forced = Settings { force_all: true, ..settings.clone() };
+    let (all_chains, levels) = render_levels(&forced);
+    assert_eq!(levels[0].1, 5, "--force-all builds every chain");
+    assert_eq!(derived, all_chains, "a chain the camera never reads changes no pixel");
+    common::assert_validation_clean(ctx);
+}

@@ -251,10 +251,11 @@ fn a_scene_of_zero_extent_renders() {
     assert!(frame.recorded.iter().any(|k| matches!(k, PassKind::Shadow { .. })));
 }
 
-/// Textures, the shadow atlas and the environment's two maps share the per-stage sampler
-/// limit (32 on lavapipe): with limit - 3 textures every casting light of builtin:shadows
-/// (the point lamp's six faces included) keeps its shadow and validation stays silent; with
-/// limit - 2 the renderer refuses the scene with a clear error instead of breaking the limit.
+/// Textures, the shadow atlas and the environment's maps share the per-stage sampler limit
+/// (32 on lavapipe). builtin:shadows has no environment, so the atlas is its only other
+/// binding: with limit - 1 textures every casting light (the point lamp's six faces
+/// included) keeps its shadow and validation stays silent; with limit textures the renderer
+/// refuses the scene with a clear error instead of breaking the limit.
 #[test]
 fn the_shadow_atlas_and_textures_share_the_sampler_limit() {
     use blinn::scene::texture::{ImageData, SamplerDesc, Texture};
@@ -275,14 +276,13 @@ fn the_shadow_atlas_and_textures_share_the_sampler_limit() {
     };
     let settings = Settings { width: 64, height: 36, ..Settings::default() };
     let frame = {
-        let mut renderer = blinn::renderer::Renderer::new(&ctx, &with_textures(limit - 3), &settings).unwrap();
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &with_textures(limit - 1), &settings).unwrap();
         assert!(renderer.warnings().is_empty(), "{:?}", renderer.warnings());
         renderer.render().unwrap()
     };
     let shadow_passes = frame.recorded.iter().filter(|k| matches!(k, PassKind::Shadow { .. })).count();
     assert_eq!(shadow_passes, 4);
-    let refused =
-        blinn::renderer::Renderer::new(&ctx, &with_textures(limit - 2), &settings).err().expect("over the limit");
+    let refused = blinn::renderer::Renderer::new(&ctx, &with_textures(limit), &settings).err().expect("over the limit");
     assert!(refused.to_string().contains("sampled images per shader stage"), "{refused}");
     common::assert_validation_clean(ctx);
 }

@@ -1,12 +1,14 @@
 // Forward pass fragment shader: the material's textures per pixel, then Blinn-Phong with the
 // light sums of the chosen frequency (per face, per vertex, or computed here for Phong), then
-// the environment's reflection. Compiled twice (forward.frag, forward_lat_long.frag), see
-// env_lookup.glsl.
+// the environment's reflection.
 #include "surface.glsl"
 #include "env_lookup.glsl"
 
 layout(constant_id = 0) const uint SHADING = 2u;
 layout(constant_id = 3) const uint DEBUG = 0u;
+// Whether this pipeline's material reflects the environment (which ENV_SOURCE reads).
+layout(constant_id = 6) const bool REFLECTS = false;
+const bool REFLECTION = ENV_SOURCE != 0 && REFLECTS;
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 1) in vec3 in_normal;
@@ -50,6 +52,9 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
     // L from the screen-space derivatives); grey where there is no texture.
     TextureSlot s = m.base_color_tex;
+#if !HAS_TEXTURES
+    return vec3(0.5);
+#else
     if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
         return vec3(0.5);
     }
@@ -58,6 +63,7 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     vec2 dy = uvs.ddy[0].xy * size;
     float l = max(length(dx), length(dy));
     return level_colour(log2(max(l, 1e-6)));
+#endif
 }
 
 // reflectivity * E(reflect(-v, n)). Reflectivity: the material's extras, else ks for
@@ -89,7 +95,7 @@ void main() {
     // Before any branch that depends on the pixel (the alpha test's discard included):
     // implicit derivatives need all four lanes of the quad. The interpolated normal stands
     // in for the normal-mapped one.
-    float env_footprint = ENV_MODE != 0u
+    float env_footprint = REFLECTION
         ? env_footprint_lod(reflect(-view_vector(in_world_pos), safe_normalize(in_normal)))
         : 0.0;
     Surface s = evaluate_surface(m, uvs, in_color);
@@ -119,7 +125,7 @@ void main() {
         sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
     }
     vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
-    if (ENV_MODE != 0u) {
+    if (REFLECTION) {
         color += environment_reflection(m, s, n_reflect, env_footprint);
     }
     out_color = vec4(color, m.flags.y == ALPHA_BLEND ? s.alpha : 1.0);

@@ -12,7 +12,14 @@
 // --shadows: 0 when no shadow map runs, 1 hard, 3 and 5 PCF, SHADOW_PCSS.
 layout(constant_id = 5) const uint SHADOW_KERNEL = 0u;
 #define SHADOW_PCSS 255u
+// HAS_SHADOW_ATLAS (a variant macro, see build.rs): 1 when the scene's descriptor set has
+// the atlas, that is when some light casts. Without it nothing below reads a texture.
+#ifndef HAS_SHADOW_ATLAS
+#define HAS_SHADOW_ATLAS 0
+#endif
+#if HAS_SHADOW_ATLAS
 layout(set = SET_SCENE, binding = BINDING_SHADOW_ATLAS) uniform sampler2D shadow_atlas;
+#endif
 
 // PCSS: the widest blocker search and penumbra, in texels (what bounds its cost), and the
 // samples of each, a square grid.
@@ -49,6 +56,7 @@ uint cube_face(vec3 r) {
 
 // Where q lands in the light's map: clip coordinates (x, y, depth, w) before the divide,
 // and the tile (a point light's cube face) among the light's own.
+#if HAS_SHADOW_ATLAS
 vec4 shadow_clip(Light light, vec3 q, out uint face) {
     face = 0u;
     if (light.kind.x == LIGHT_POINT) {
@@ -163,8 +171,13 @@ bool shadow_lookup(Light light, vec3 p, vec3 n, float offset, out Tile tile, out
     return true;
 }
 
+#endif
+
 // 1 fully lit, 0 fully shadowed, for a point p with unit normal n.
 float shadow_factor(Light light, vec3 p, vec3 n) {
+#if !HAS_SHADOW_ATLAS
+    return 1.0;
+#else
     if (SHADOW_KERNEL == 0u || light.kind.y == NO_SHADOW_MAP) {
         return 1.0;
     }
@@ -209,6 +222,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
         }
     }
     return lit / float(SHADOW_KERNEL * SHADOW_KERNEL);
+#endif
 }
 
 #endif

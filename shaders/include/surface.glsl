@@ -8,12 +8,22 @@
 
 // The number of textures is a specialization constant, so the array is exactly the scene's.
 layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
-// False when no material of the scene has a texture: the sampling code is compiled out
+// False when this pipeline's material has no texture: the sampling code is compiled out
 // (on llvmpipe it cost a third of the forward pass even with every slot empty).
 layout(constant_id = 2) const bool TEXTURED = true;
+// Whether the material has a normal texture (Phong shading only), an occlusion texture.
+layout(constant_id = 7) const bool NORMAL_MAP = true;
+layout(constant_id = 8) const bool OCCLUSION_MAP = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
 layout(constant_id = 4) const bool EWA = false;
+// HAS_TEXTURES (a variant macro, see build.rs): 1 when the scene's descriptor set has the
+// texture array, that is when the scene has textures.
+#ifndef HAS_TEXTURES
+#define HAS_TEXTURES 0
+#endif
+#if HAS_TEXTURES
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
+#endif
 
 // The texture slots, in the order forward.vert packs their UVs: two per vec4.
 #define SLOT_BASE_COLOR 0u
@@ -66,6 +76,9 @@ vec2 clamp_footprint(vec2 g) {
 
 vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
+#if !HAS_TEXTURES
+    return fallback;
+#else
     if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
         return fallback;
     }
@@ -76,6 +89,7 @@ vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
         return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
     }
     return textureGrad(textures[s.index_uv.x], uv, gx, gy);
+#endif
 }
 
 struct Surface {
@@ -97,7 +111,7 @@ Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     }
     s.alpha = m.base_color.a * base_tex.a;
     s.emission = m.emissive_normal_scale.rgb * sample_slot(m.emissive_tex, SLOT_EMISSIVE, uvs, vec4(1.0)).rgb;
-    float ao = sample_slot(m.occlusion_tex, SLOT_OCCLUSION, uvs, vec4(1.0)).r;
+    float ao = OCCLUSION_MAP ? sample_slot(m.occlusion_tex, SLOT_OCCLUSION, uvs, vec4(1.0)).r : 1.0;
     s.occlusion = 1.0 + m.params.z * (ao - 1.0);
     return s;
 }
@@ -105,7 +119,7 @@ Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
 // The shading normal with the normal texture applied (glTF: tangent-space, scaled in xy).
 // n, t unit; t.w the bitangent sign. Without a texture or a tangent, n itself.
 vec3 apply_normal_texture(Material m, Uvs uvs, vec3 n, vec4 t) {
-    if (m.normal_tex.index_uv.x == NO_TEXTURE || dot(t.xyz, t.xyz) == 0.0) {
+    if (!NORMAL_MAP || m.normal_tex.index_uv.x == NO_TEXTURE || dot(t.xyz, t.xyz) == 0.0) {
         return n;
     }
     vec3 tangent = safe_normalize(t.xyz - n * dot(n, t.xyz));

@@ -6,6 +6,7 @@ use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
+use crate::plan::features::{EnvRead, ForwardVariant, SceneBindings};
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
 use crate::renderer::layout::PushConstants;
@@ -21,54 +22,63 @@ pub struct ForwardPass {
     /// Flat shading and the barycentric view draw non-indexed and pull whole triangles.
     pulls_triangles: bool,
     layout: PipelineLayout,
-    opaque: Pipeline,
-    /// Only when the scene has blended materials.
-    blend: Option<Pipeline>,
+    /// One per plan::features::ForwardVariant, in its order.
+    pipelines: Vec<Pipeline>,
+    /// The pipeline of each scene material (0 for materials no instance uses).
+    material_pipeline: Vec<usize>,
     depth: Image,
     /// The skybox pass filled the target first: load it instead of clearing.
     over_skybox: bool,
 }
 
 impl ForwardPass {
-    /// `shadow_maps`: how many the frame has (0: the shadow code is compiled out);
-    /// `env_mode`: the ENV_MODE constant (0: no environment, and no skybox before this pass).
-    #[allow(clippy::too_many_arguments)]
+    /// One pipeline per variant: the shader variant matches the scene's bindings, and each
+    /// variant's constants keep only the code its materials need.
     pub fn new(
         ctx: &Context,
         settings: &Settings,
-        shadow_maps: u32,
-        env_mode: u32,
+        bindings: &SceneBindings,
+        variants: &[ForwardVariant],
         scene: &GpuScene,
-        color_format: vk::Format,
-        extent: vk::Extent2D,
+        targets: (vk::Format, vk::Extent2D),
     ) -> Result<ForwardPass> {
+        let (color_format, extent) = targets;
         let (shading, debug, filter) = (settings.shading, settings.debug, settings.filter);
         // With no shadow map the comparison code is compiled out.
-        let shadow_kernel = if shadow_maps == 0 { 0 } else { settings.shadows.kernel() };
+        let shadow_kernel = if bindings.shadow_atlas { settings.shadows.kernel() } else { 0 };
         let layout =
             PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
-        let vertex = ShaderModule::new(ctx, "forward.vert", shaders::FORWARD_VERT)?;
-        // Textured scenes read the environment from its lat-long map only: see
-        // ENV_LAT_LONG_ONLY in shaders/include/env_lookup.glsl for why.
-        let fragment = if scene.textured && env_mode != 0 {
-            ShaderModule::new(ctx, "forward_lat_long.frag", shaders::FORWARD_LAT_LONG_FRAG)?
-        } else {
-            ShaderModule::new(ctx, "forward.frag", shaders::FORWARD_FRAG)?
-        };
-        let specialization = Specialization::new(&[
-            shading.shader_id(),
-            scene.texture_count,
-            u32::from(scene.textured),
-            debug.shader_id(),
-            u32::from(filter == Some(FilterOverride::Ewa)),
-            shadow_kernel,
-            env_mode,
-        ]);
-        let pipeline = |name: &str, blend: bool| {
-            Pipeline::graphics(
+        let shadows = ("HAS_SHADOW_ATLAS", u32::from(bindings.shadow_atlas));
+        let vertex = ShaderModule::new(ctx, "forward.vert", shaders::variant(shaders::FORWARD_VERT, &[shadows]))?;
+        let fragment = ShaderModule::new(
+            ctx,
+            "forward.frag",
+            shaders::variant(
+                shaders::FORWARD_FRAG,
+                &[shadows, ("HAS_TEXTURES", u32::from(bindings.textures)), ("ENV_SOURCE", bindings.forward_env as u32)],
+            ),
+        )?;
+        let mut pipelines = Vec::with_capacity(variants.len());
+        let mut material_pipeline = vec![0; scene.material_count];
+        for (index, variant) in variants.iter().enumerate() {
+            let f = variant.features;
+            // Constant ids as in the shaders: 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG,
+            // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP.
+            let specialization = Specialization::new(&[
+                shading.shader_id(),
+                scene.texture_count,
+                u32::from(f.textured),
+                debug.shader_id(),
+                u32::from(filter == Some(FilterOverride::Ewa)),
+                shadow_kernel,
+                u32::from(f.reflects),
+                u32::from(f.normal_map),
+                u32::from(f.occlusion_map),
+            ]);
+            pipelines.push(Pipeline::graphics(
                 ctx,
                 &GraphicsDesc {
-                    name,
+                    name: &variant.name(shading),
                     vertex: &vertex,
                     fragment: Some(&fragment),
                     specialization: &specialization,
@@ -78,16 +88,13 @@ impl ForwardPass {
                     depth_bias: None,
                     // Reverse-Z: nearer is larger.
                     depth_compare: vk::CompareOp::GREATER,
-                    blend,
+                    blend: variant.blend,
                 },
-            )
-        };
-        let opaque = pipeline(&format!("forward {}", shading.name()), false)?;
-        let blend = if scene.ranges.iter().any(|r| r.blend) {
-            Some(pipeline(&format!("forward {} blended", shading.name()), true)?)
-        } else {
-            None
-        };
+            )?);
+            for &m in &variant.materials {
+                material_pipeline[m] = index;
+            }
+        }
         let depth = Image::new(
             ctx,
             &ImageDesc {
@@ -101,11 +108,19 @@ impl ForwardPass {
             },
         )?;
         let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
-        Ok(ForwardPass { pulls_triangles, layout, opaque, blend, depth, over_skybox: env_mode != 0 })
+        Ok(ForwardPass {
+            pulls_triangles,
+            layout,
+            pipelines,
+            material_pipeline,
+            depth,
+            over_skybox: bindings.skybox_env != EnvRead::None,
+        })
     }
 
-    pub fn pipeline_name(&self) -> &str {
-        &self.opaque.name
+    /// The names of the pipelines built, in variant order.
+    pub fn pipeline_names(&self) -> Vec<&str> {
+        self.pipelines.iter().map(|p| p.name.as_str()).collect()
     }
 }
 
@@ -118,7 +133,9 @@ impl Pass for ForwardPass {
         // Depth is cleared, and colour too unless the skybox filled it.
         batch.use_image(frame.color, ImageUse::ColorAttachment, !self.over_skybox);
         batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
-        batch.use_image(&frame.shadows.atlas, ImageUse::SampledByGraphics, false);
+        if let Some(atlas) = &frame.shadows.atlas {
+            batch.use_image(atlas, ImageUse::SampledByGraphics, false);
+        }
     }
 
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
@@ -162,9 +179,9 @@ impl Pass for ForwardPass {
             // The ranges come opaque first, then blended back to front (see GpuScene).
             let mut bound = None;
             for range in &scene.ranges {
-                let pipeline = match (&self.blend, range.blend) {
-                    (Some(blend), true) => blend,
-                    _ => &self.opaque,
+                let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p))
+                else {
+                    continue;
                 };
                 if bound != Some(pipeline.raw) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);

@@ -85,26 +85,38 @@ impl Pass for ShadowPass {
     fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
         // The first shadow pass of a frame renders the atlas from scratch; later ones keep
         // the tiles the earlier ones wrote.
-        batch.use_image(&frame.shadows.atlas, ImageUse::DepthAttachment, self.map == 0);
+        if let Some(atlas) = &frame.shadows.atlas {
+            batch.use_image(atlas, ImageUse::DepthAttachment, self.map == 0);
+        }
     }
 
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let map = &frame.shadows.maps[self.map];
+        // A shadow pass exists only for a map of the atlas.
+        let Some(atlas) = &frame.shadows.atlas else { return };
         for (face, view) in map.views.iter().enumerate() {
-            self.record_tile(ctx, cmd, frame, map.first_tile + face as u32, view);
+            self.record_tile(ctx, cmd, frame, atlas, map.first_tile + face as u32, view);
         }
     }
 }
 
 impl ShadowPass {
     /// Renders one tile: the render area is the tile, so the clear touches only it.
-    fn record_tile(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources, tile: u32, view: &LightView) {
+    fn record_tile(
+        &self,
+        ctx: &Context,
+        cmd: vk::CommandBuffer,
+        frame: &FrameResources,
+        atlas: &crate::gpu::Image,
+        tile: u32,
+        view: &LightView,
+    ) {
         let device = ctx.device();
         let shadows = frame.shadows;
         let extent = vk::Extent2D { width: shadows.tile, height: shadows.tile };
         let origin = shadows.tile_origin(tile);
         let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(shadows.atlas.view())
+            .image_view(atlas.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)

@@ -12,9 +12,9 @@ use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specializatio
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context};
 use crate::passes::forward::CLEAR_COLOR;
+use crate::plan::features::EnvRead;
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
-use crate::settings::Settings;
 use crate::shaders;
 use ash::vk;
 
@@ -24,12 +24,16 @@ pub struct SkyboxPass {
 }
 
 impl SkyboxPass {
-    pub fn new(ctx: &Context, settings: &Settings, scene: &GpuScene, color_format: vk::Format) -> Result<SkyboxPass> {
+    /// `source`: where the environment is read (never EnvRead::None: then no skybox runs).
+    pub fn new(ctx: &Context, source: EnvRead, scene: &GpuScene, color_format: vk::Format) -> Result<SkyboxPass> {
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
         let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
-        let fragment = ShaderModule::new(ctx, "skybox.frag", shaders::SKYBOX_FRAG)?;
-        // Constants 0..5 belong to the forward shaders; 6 is ENV_MODE.
-        let specialization = Specialization::new(&[0, 1, 0, 0, 0, 0, settings.env_map.shader_id()]);
+        let fragment = ShaderModule::new(
+            ctx,
+            "skybox.frag",
+            shaders::variant(shaders::SKYBOX_FRAG, &[("ENV_SOURCE", source as u32)]),
+        )?;
+        let specialization = Specialization::new(&[]);
         let pipeline = Pipeline::graphics(
             ctx,
             &GraphicsDesc {

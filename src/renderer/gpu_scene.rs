@@ -24,6 +24,8 @@ pub struct DrawRange {
     pub first_index: u32,
     pub index_count: u32,
     pub base_vertex: i32,
+    /// The scene's material index (which forward pipeline draws it).
+    pub material: usize,
     /// Drawn without culling, back faces shaded with the normal flipped.
     pub double_sided: bool,
     /// The transform's determinant is negative: front faces are clockwise.
@@ -45,10 +47,12 @@ pub struct GpuScene {
     pub samplers: Vec<Sampler>,
     pub descriptors: DescriptorSet,
     pub ranges: Vec<DrawRange>,
-    /// Entries of the shader's texture array (at least one: a white texel when none).
+    /// Entries of the shader's texture array (1 when the scene has none, and no array).
     pub texture_count: u32,
-    /// Whether any material samples a texture (else the shaders compile sampling out).
+    /// Whether the scene has textures (and the descriptor set their array).
     pub textured: bool,
+    /// How many materials the scene has.
+    pub material_count: usize,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
     /// Things the user should know (textures downscaled to the device's limit).
@@ -57,6 +61,8 @@ pub struct GpuScene {
 
 /// What the upload needs beyond the scene.
 pub struct UploadParams<'a> {
+    /// Whether each scene texture gets a mip chain (plan::minification).
+    pub texture_mips: &'a [bool],
     pub camera: &'a Camera,
     pub ambient: Vec3,
     pub aspect: f32,
@@ -109,6 +115,7 @@ impl GpuScene {
                 first_index,
                 index_count,
                 base_vertex,
+                material: inst.material,
                 double_sided: material.double_sided,
                 mirrored: inst.transform.determinant() < 0.0,
                 blend: material.alpha_mode == AlphaMode::Blend,
@@ -170,11 +177,31 @@ impl GpuScene {
         let mut uploaded_bytes =
             vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
-        let set = TextureSet::upload(ctx, scene, params.filter, params.mips)?;
+        let set = TextureSet::upload(ctx, scene, params)?;
         uploaded_bytes += set.bytes;
         let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let [env_cube, env_lat_long] = params.environment.bindings();
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
+        // The image bindings that exist: a scene without textures, shadow maps or an
+        // environment has no binding (and no image) for them, and its shaders are the
+        // variants that declare none (plan::features).
+        let optional = |binding: u32, stages, image: Option<(vk::ImageView, vk::Sampler)>| {
+            image.map(|i| SampledImagesBinding { binding, stages, images: vec![i], storage: false })
+        };
+        let mut image_bindings = Vec::new();
+        if !set.bindings.is_empty() {
+            image_bindings.push(SampledImagesBinding {
+                binding: 6,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+                images: set.bindings.clone(),
+                storage: false,
+            });
+        }
+        // Gouraud and flat shading light per vertex, shadows included.
+        image_bindings.extend(optional(7, all, params.shadows.binding()));
+        // The environment: reflections per pixel, the skybox.
+        image_bindings.extend(optional(8, all, env_cube));
+        image_bindings.extend(optional(9, all, env_lat_long));
         let descriptors = DescriptorSet::new(
             ctx,
             "scene descriptors",
@@ -186,24 +213,7 @@ impl GpuScene {
                 BufferBinding { binding: 4, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &indices },
                 BufferBinding { binding: 5, kind: ssbo, stages: all, buffer: &materials },
             ],
-            &[
-                SampledImagesBinding {
-                    binding: 6,
-                    stages: vk::ShaderStageFlags::FRAGMENT,
-                    images: set.bindings.clone(),
-                    storage: false,
-                },
-                // Gouraud and flat shading light per vertex, shadows included.
-                SampledImagesBinding {
-                    binding: 7,
-                    stages: all,
-                    images: vec![params.shadows.binding()],
-                    storage: false,
-                },
-                // The environment: reflections per pixel, the skybox.
-                SampledImagesBinding { binding: 8, stages: all, images: vec![env_cube], storage: false },
-                SampledImagesBinding { binding: 9, stages: all, images: vec![env_lat_long], storage: false },
-            ],
+            &image_bindings,
         )?;
         Ok(GpuScene {
             vertices,
@@ -213,8 +223,9 @@ impl GpuScene {
             lights,
             frame,
             frame_constants,
-            texture_count: set.bindings.len() as u32,
+            texture_count: set.bindings.len().max(1) as u32,
             textured: !scene.textures.is_empty(),
+            material_count: scene.materials.len(),
             textures: set.images,
             samplers: set.samplers,
             descriptors,
@@ -236,8 +247,8 @@ struct TextureSet {
 }
 
 impl TextureSet {
-    fn upload(ctx: &Context, scene: &Scene, filter: Option<FilterOverride>, mips: MipGeneration) -> Result<TextureSet> {
-        let white = ImageData { name: "white".into(), width: 1, height: 1, rgba8: vec![255; 4] };
+    fn upload(ctx: &Context, scene: &Scene, params: &UploadParams) -> Result<TextureSet> {
+        let (filter, mips) = (params.filter, params.mips);
         let limit = ctx.info().max_image_dimension_2d;
         let mut warnings = Vec::new();
         // Images over the device's limit are downscaled once, up front.
@@ -262,27 +273,24 @@ impl TextureSet {
         let mut sampler_keys: HashMap<SamplerDesc, usize> = HashMap::new();
         let mut sampler_descs = Vec::new();
         let mut slots = Vec::new();
-        for texture in &scene.textures {
+        for (t, texture) in scene.textures.iter().enumerate() {
             let desc = filter.map_or(texture.sampler, |f| f.apply(texture.sampler));
             let image = *image_keys.entry((texture.image, texture.srgb)).or_insert_with(|| {
                 uploads.push(TextureUpload {
                     name: format!("{} ({})", fitted[texture.image].name, if texture.srgb { "sRGB" } else { "linear" }),
                     data: &fitted[texture.image],
                     srgb: texture.srgb,
-                    mipmapped: true,
+                    mipmapped: false,
                 });
                 uploads.len() - 1
             });
+            // An image shared by several textures gets a chain if any of them needs one.
+            uploads[image].mipmapped |= params.texture_mips.get(t).copied().unwrap_or(true);
             let sampler = *sampler_keys.entry(desc).or_insert_with(|| {
                 sampler_descs.push(desc);
                 sampler_descs.len() - 1
             });
             slots.push((image, sampler));
-        }
-        if slots.is_empty() {
-            uploads.push(TextureUpload { name: "white".into(), data: &white, srgb: false, mipmapped: false });
-            sampler_descs.push(SamplerDesc::default());
-            slots.push((0, 0));
         }
         let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
         let images = upload_textures(ctx, &uploads, mips)?;
@@ -323,9 +331,6 @@ impl GpuScene {
 
     /// Bytes of device memory the textures use, and what their base levels alone would need.
     pub fn texture_memory(&self) -> (u64, u64) {
-        if !self.textured {
-            return (0, 0); // only the white placeholder texel
-        }
         let with_mips = self.textures.iter().map(|t| t.memory_size()).sum();
         let base = self.textures.iter().map(|t| u64::from(t.extent().width) * u64::from(t.extent().height) * 4).sum();
         (with_mips, base)

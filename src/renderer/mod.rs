@@ -16,6 +16,7 @@ use crate::passes::forward::ForwardPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
 use crate::passes::{FrameResources, Pass};
+use crate::plan::features::{forward_variants, SceneBindings};
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
@@ -88,14 +89,16 @@ impl Renderer {
         }
         let mut plan = FramePlan::build(scene, settings);
         // Every shadow map is a tile (six for a point light) of one depth image, read through
-        // one binding; the environment has two (cube and lat-long). They share the per-stage
-        // sampler limit (32 on lavapipe) with the textures. The atlas's side bounds how many
-        // tiles fit.
+        // one binding; the environment has up to two (cube and lat-long). They share the
+        // per-stage sampler limit (32 on lavapipe) with the textures. The atlas's side bounds
+        // how many tiles fit.
         let samplers = ctx.info().max_per_stage_samplers as usize;
-        let textures = scene.textures.len().max(1);
-        if textures + 3 > samplers {
+        let textures = scene.textures.len();
+        let wanted = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
+        let others = [wanted.shadow_atlas, wanted.env_cube, wanted.env_lat_long_bound].iter().filter(|b| **b).count();
+        if textures + others > samplers {
             return Err(crate::Error::Unsupported(format!(
-                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, three of them for the shadow maps and the environment"
+                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, {others} of them for the shadow maps and the environment"
             )));
         }
         let max_tiles = crate::shadow::atlas::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
@@ -114,13 +117,17 @@ impl Renderer {
 
         // The environment pass runs here, once (plan.once).
         let start = Instant::now();
-        let environment = EnvironmentMaps::new(ctx, scene.environment.as_ref(), settings.env_res)?;
+        let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
+        let environment = EnvironmentMaps::new(ctx, scene.environment.as_ref(), settings.env_res, &bindings)?;
         let environment_ms = start.elapsed().as_secs_f64() * 1e3;
-        let env_mode = if environment.present { settings.env_map.shader_id() } else { 0 };
+        let variants = forward_variants(scene, settings);
         let start = Instant::now();
         let shadows = ShadowMaps::new(ctx, scene, settings, &plan)?;
         let debug_light = settings.debug_light.or_else(|| plan.shadow_lights().first().copied()).unwrap_or(0);
+        let texture_mips: Vec<bool> =
+            crate::plan::minification::mip_needs(scene, settings).iter().map(|n| n.needs_chain()).collect();
         let params = UploadParams {
+            texture_mips: &texture_mips,
             camera: &camera,
             ambient,
             aspect,
@@ -156,14 +163,17 @@ impl Renderer {
                 PassKind::Forward => passes.push(Box::new(ForwardPass::new(
                     ctx,
                     settings,
-                    shadows.maps.len() as u32,
-                    env_mode,
+                    &bindings,
+                    &variants,
                     &gpu_scene,
-                    format,
-                    color.extent(),
+                    (format, color.extent()),
                 )?)),
-                PassKind::Skybox => passes.push(Box::new(SkyboxPass::new(ctx, settings, &gpu_scene, format)?)),
-                PassKind::Environment => unreachable!("the environment pass runs once, not per frame"),
+                PassKind::Skybox => {
+                    passes.push(Box::new(SkyboxPass::new(ctx, bindings.skybox_env, &gpu_scene, format)?))
+                }
+                PassKind::Environment | PassKind::MipChains => {
+                    unreachable!("{} runs once, not per frame", planned.kind.name())
+                }
                 PassKind::Shadow { light, map } => {
                     let pipeline = match &shadow_pipeline {
                         Some(p) => Rc::clone(p),
@@ -262,7 +272,10 @@ impl Renderer {
                 None => "--debug shadow-map: no light casts a shadow map in this scene".into(),
             }));
         };
-        let depth = Readback::read_now(&self.ctx, &self.shadows.atlas)?.depth_f32()?;
+        let Some(atlas) = &self.shadows.atlas else {
+            return Err(crate::Error::Usage("--debug shadow-map: no light casts a shadow map in this scene".into()));
+        };
+        let depth = Readback::read_now(&self.ctx, atlas)?.depth_f32()?;
         Ok(shadow_maps::compose_view(&self.shadows, map, &depth))
     }
 
@@ -274,7 +287,11 @@ impl Renderer {
                 "--debug env: the scene has no environment (add one with --env FILE)".into(),
             ));
         }
-        let cube = &self.environment.cube;
+        let Some(cube) = &self.environment.cube else {
+            return Err(crate::Error::Usage(
+                "--debug env shows the cube map, and --env-map spherical makes none: drop --env-map spherical".into(),
+            ));
+        };
         let faces = Readback::read_now(&self.ctx, cube)?.rgba_f32()?;
         let n = cube.extent().width as usize;
         // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
@@ -289,6 +306,11 @@ impl Renderer {
             }
         }
         Ok((rgba, w as u32, h as u32))
+    }
+
+    /// Each uploaded texture image's name and mip level count (1: no chain was built).
+    pub fn texture_levels(&self) -> Vec<(String, u32)> {
+        self.scene.textures.iter().map(|t| (t.name().to_string(), t.mip_levels())).collect()
     }
 
     /// Textures' device memory with mips, and without (base levels only).

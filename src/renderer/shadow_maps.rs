@@ -11,8 +11,8 @@
 //! image read with texelFetch, as every texture is, does not. The shader compares depths
 //! itself (shadow.glsl).
 //!
-//! A frame whose plan has no shadow pass gets a 1x1 atlas that the compiled-out shadow code
-//! never reads.
+//! A frame whose plan has no shadow pass gets no atlas: its descriptor set has no binding
+//! for one, and its shaders are the variants that declare none (plan::features).
 
 use crate::error::{Error, Result};
 use crate::gpu::image::{Image, ImageDesc};
@@ -53,12 +53,13 @@ pub struct ShadowMap {
 
 pub struct ShadowMaps {
     pub maps: Vec<ShadowMap>,
-    pub atlas: Image,
+    /// None when the plan has no shadow pass.
+    pub atlas: Option<Image>,
     /// Tiles per row of the atlas; tile t starts at texel (t % columns, t / columns) * tile.
     pub columns: u32,
     /// A tile's side in texels (--shadow-res).
     pub tile: u32,
-    sampler: Sampler,
+    sampler: Option<Sampler>,
 }
 
 impl ShadowMaps {
@@ -87,7 +88,10 @@ impl ShadowMaps {
             tiles += count;
         }
         let (columns, rows) = atlas::grid(tiles);
-        let tile = if maps.is_empty() { 1 } else { res };
+        let tile = res;
+        if maps.is_empty() {
+            return Ok(ShadowMaps { maps, atlas: None, columns, tile, sampler: None });
+        }
         let format = depth_format(settings.shadow_depth);
         // SAFETY: plain query on the context's physical device.
         let props = unsafe { ctx.instance().get_physical_device_format_properties(ctx.physical_device(), format) };
@@ -98,7 +102,7 @@ impl ShadowMaps {
         let atlas = Image::new(
             ctx,
             &ImageDesc {
-                name: if maps.is_empty() { "shadow atlas (none: placeholder)" } else { "shadow atlas" },
+                name: "shadow atlas",
                 format,
                 width: tile * columns,
                 height: tile * rows,
@@ -119,12 +123,12 @@ impl ShadowMaps {
             max_anisotropy: 1,
         };
         let sampler = Sampler::new(ctx, "shadow atlas sampler", &nearest)?;
-        Ok(ShadowMaps { maps, atlas, columns, tile, sampler })
+        Ok(ShadowMaps { maps, atlas: Some(atlas), columns, tile, sampler: Some(sampler) })
     }
 
-    /// The shadow-atlas binding.
-    pub fn binding(&self) -> (vk::ImageView, vk::Sampler) {
-        (self.atlas.view(), self.sampler.raw)
+    /// The shadow-atlas binding, when there is an atlas.
+    pub fn binding(&self) -> Option<(vk::ImageView, vk::Sampler)> {
+        Some((self.atlas.as_ref()?.view(), self.sampler.as_ref()?.raw))
     }
 
     /// Where tile `t` starts in the atlas, in texels.

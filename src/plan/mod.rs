@@ -2,9 +2,13 @@
 //! the reason it runs. The renderer executes whatever the plan says and nothing else; new
 //! effects add passes here rather than special cases in the renderer. No Vulkan in this file.
 
+pub mod features;
+pub mod minification;
+
 use crate::scene::environment::EnvSource;
 use crate::scene::{LightKind, Scene};
 use crate::settings::{DebugView, Settings, ShadowFilter};
+use features::SceneBindings;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PassKind {
@@ -14,6 +18,9 @@ pub enum PassKind {
     /// Once per environment, when the renderer is made: the lat-long map into a cube map
     /// and its mip chain (or six faces uploaded as they are).
     Environment,
+    /// Once, when the textures are uploaded: the mip chains of the textures that the camera
+    /// minifies (plan::minification).
+    MipChains,
     /// Clears the HDR target and fills it with the environment seen along each view ray.
     Skybox,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
@@ -26,6 +33,7 @@ impl PassKind {
         match self {
             PassKind::Shadow { .. } => "shadow",
             PassKind::Environment => "environment",
+            PassKind::MipChains => "mip chains",
             PassKind::Skybox => "skybox",
             PassKind::Forward => "forward",
         }
@@ -75,6 +83,7 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
 pub fn force_all(scene: &Scene, settings: &Settings) -> (Scene, Settings) {
     let mut scene = scene.clone();
     let mut settings = settings.clone();
+    settings.force_all = true;
     for light in &mut scene.lights {
         light.shadow.cast = true;
     }
@@ -183,32 +192,57 @@ impl FramePlan {
             });
         }
         let mut once = Vec::new();
+        let needs = minification::mip_needs(scene, settings);
+        let chains = needs.iter().filter(|n| n.needs_chain()).count();
+        if chains > 0 {
+            once.push(PlannedPass {
+                kind: PassKind::MipChains,
+                reason: format!(
+                    "builds the mip chains of {chains} of {} texture(s) ({}), once",
+                    needs.len(),
+                    match settings.mips {
+                        crate::settings::MipGeneration::Blit => "linear blits",
+                        crate::settings::MipGeneration::Cpu => "box filter on the CPU",
+                    }
+                ),
+                reads: vec!["textures"],
+                writes: vec!["texture mips"],
+            });
+        }
+        for (t, need) in needs.iter().enumerate().filter(|(_, n)| !n.needs_chain()) {
+            skipped.push(SkippedEffect {
+                effect: "mip chain",
+                reason: format!("texture {t} '{}': {}", scene.textures[t].name, need.reason()),
+            });
+        }
+        let bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         match &scene.environment {
             Some(env) => {
                 once.push(PlannedPass {
                     kind: PassKind::Environment,
-                    reason: match &env.source {
-                        EnvSource::LatLong { width, height, .. } => format!(
-                            "converts the {width}x{height} lat-long map '{}' into a cube map with mips, once",
-                            env.name
-                        ),
-                        EnvSource::Faces { size, .. } => {
-                            format!("uploads the six {size}x{size} faces '{}' with mips, once", env.name)
-                        }
-                    },
+                    reason: environment_reason(env, &bindings),
                     reads: vec!["environment source"],
-                    writes: vec!["environment cube"],
+                    writes: if bindings.env_cube { vec!["environment cube"] } else { vec!["environment lat-long"] },
                 });
-                passes.insert(
-                    passes.len(),
-                    PlannedPass {
-                        kind: PassKind::Skybox,
-                        reason: format!("the background is the environment ({} map)", settings.env_map.name()),
-                        reads: vec!["environment cube"],
-                        writes: vec!["hdr colour"],
-                    },
-                );
-                forward.reads.push("environment cube");
+                let image = if bindings.skybox_env == features::EnvRead::Cube {
+                    "environment cube"
+                } else {
+                    "environment lat-long"
+                };
+                passes.push(PlannedPass {
+                    kind: PassKind::Skybox,
+                    reason: format!("the background is the environment ({} map)", settings.env_map.name()),
+                    reads: vec![image],
+                    writes: vec!["hdr colour"],
+                });
+                match bindings.forward_env {
+                    features::EnvRead::Cube => forward.reads.push("environment cube"),
+                    features::EnvRead::LatLong => forward.reads.push("environment lat-long"),
+                    features::EnvRead::None => skipped.push(SkippedEffect {
+                        effect: "reflection",
+                        reason: "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into(),
+                    }),
+                }
             }
             None => skipped.push(SkippedEffect {
                 effect: "environment",
@@ -253,6 +287,28 @@ impl FramePlan {
 
     pub fn has(&self, kind: PassKind) -> bool {
         self.passes.iter().any(|p| p.kind == kind)
+    }
+}
+
+/// What the environment pass does: only the images something reads are made.
+fn environment_reason(env: &crate::scene::environment::Environment, b: &SceneBindings) -> String {
+    let name = &env.name;
+    match (&env.source, b.env_cube, b.env_lat_long_bound) {
+        (EnvSource::LatLong { width, height, .. }, true, _) => {
+            format!("converts the {width}x{height} lat-long map '{name}' into a cube map with mips, once")
+        }
+        (EnvSource::LatLong { width, height, .. }, false, _) => format!(
+            "uploads the {width}x{height} lat-long map '{name}' with mips, once; no cube map: nothing reads one"
+        ),
+        (EnvSource::Faces { size, .. }, true, false) => {
+            format!("uploads the six {size}x{size} faces '{name}' with mips, once")
+        }
+        (EnvSource::Faces { size, .. }, true, true) => format!(
+            "uploads the six {size}x{size} faces '{name}' with mips, and resamples them into a lat-long map on the CPU, once"
+        ),
+        (EnvSource::Faces { size, .. }, false, _) => format!(
+            "resamples the six {size}x{size} faces '{name}' into a lat-long map on the CPU, once; no cube map: nothing reads one"
+        ),
     }
 }
 

@@ -1,0 +1,219 @@
+//! What a scene's shaders need, derived from the scene, the settings and the frame plan: the
+//! optional bindings of the scene's descriptor set (an image exists only when something reads
+//! it, and the shader variant declaring the binding is picked to match), and per material the
+//! code its forward pipeline keeps. The renderer builds exactly this and `blinn plan` lists
+//! it, so the two cannot disagree. No Vulkan in this file.
+//!
+//! Two mechanisms, for two reasons. A binding that may be missing needs a compile-time
+//! variant (build.rs's `// variants:`): code behind a specialization constant still counts as
+//! a static use of its binding, and lavapipe has no descriptorBindingPartiallyBound. Code
+//! that only costs time (normal and occlusion maps, reflections, the shadow filter) is cut
+//! by specialization constants, one pipeline per distinct set of them.
+
+use crate::scene::environment::EnvSource;
+use crate::scene::{AlphaMode, Material, Scene};
+use crate::settings::{EnvMap, Settings, Shading};
+
+/// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EnvRead {
+    None = 0,
+    Cube = 1,
+    LatLong = 2,
+}
+
+impl EnvRead {
+    pub fn name(self) -> &'static str {
+        match self {
+            EnvRead::None => "none",
+            EnvRead::Cube => "cube",
+            EnvRead::LatLong => "lat-long",
+        }
+    }
+}
+
+/// The scene descriptor set's optional bindings, and the environment images made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneBindings {
+    /// The texture array (binding 6): the scene has textures.
+    pub textures: bool,
+    /// The shadow atlas (binding 7): the plan has a shadow pass.
+    pub shadow_atlas: bool,
+    pub forward_env: EnvRead,
+    /// None without an environment (then no skybox pass runs).
+    pub skybox_env: EnvRead,
+    /// The cube map exists (binding 8): the forward shader or the skybox reads it.
+    pub env_cube: bool,
+    /// The lat-long map is bound (binding 9): the forward shader or the skybox reads it.
+    pub env_lat_long_bound: bool,
+    /// The lat-long image exists: bound, or a lat-long source converted into the cube.
+    pub env_lat_long_image: bool,
+}
+
+impl SceneBindings {
+    /// `shadow_maps`: whether the frame plan (after the device's limits) has a shadow pass.
+    pub fn of(scene: &Scene, settings: &Settings, shadow_maps: bool) -> SceneBindings {
+        let has_env = scene.environment.is_some();
+        let textures = !scene.textures.is_empty();
+        let reflects = has_env && scene.materials.iter().any(|m| material_features(m, scene, settings).reflects);
+        let spherical = settings.env_map == EnvMap::Spherical;
+        let forward_env = match (reflects, spherical || textures) {
+            (false, _) => EnvRead::None,
+            // Textured scenes: see ENV_SOURCE in env_lookup.glsl for why not the cube.
+            (true, true) => EnvRead::LatLong,
+            (true, false) => EnvRead::Cube,
+        };
+        let skybox_env = match (has_env, spherical) {
+            (false, _) => EnvRead::None,
+            (true, true) => EnvRead::LatLong,
+            (true, false) => EnvRead::Cube,
+        };
+        let env_cube = forward_env == EnvRead::Cube || skybox_env == EnvRead::Cube;
+        let env_lat_long_bound = forward_env == EnvRead::LatLong || skybox_env == EnvRead::LatLong;
+        let lat_long_source = matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }));
+        SceneBindings {
+            textures,
+            shadow_atlas: shadow_maps,
+            forward_env,
+            skybox_env,
+            env_cube,
+            env_lat_long_bound,
+            env_lat_long_image: env_lat_long_bound || (env_cube && lat_long_source),
+        }
+    }
+}
+
+/// The code a material's forward pipeline keeps (specialization constants 2, 6, 7, 8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MaterialFeatures {
+    /// Samples at least one texture.
+    pub textured: bool,
+    /// Has a normal texture and is shaded per pixel (Phong): flat and Gouraud cannot use one.
+    pub normal_map: bool,
+    pub occlusion_map: bool,
+    /// Adds reflectivity * E(r) (the scene has an environment).
+    pub reflects: bool,
+}
+
+impl MaterialFeatures {
+    /// The names of the features on, for pipeline names and `blinn plan`.
+    pub fn names(self) -> Vec<&'static str> {
+        [
+            (self.textured, "textured"),
+            (self.normal_map, "normal map"),
+            (self.occlusion_map, "occlusion map"),
+            (self.reflects, "reflection"),
+        ]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+        .collect()
+    }
+}
+
+/// What material `m` of `scene` needs; `--force-all` (settings.force_all) turns every
+/// feature on.
+pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> MaterialFeatures {
+    let has_env = scene.environment.is_some();
+    if settings.force_all {
+        return MaterialFeatures {
+            textured: !scene.textures.is_empty(),
+            normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
+            occlusion_map: !scene.textures.is_empty(),
+            reflects: has_env,
+        };
+    }
+    let textured = !scene.textures.is_empty()
+        && (m.base_color_texture.is_some()
+            || m.normal_texture.is_some()
+            || m.occlusion_texture.is_some()
+            || m.emissive_texture.is_some()
+            || m.metal_rough.as_ref().is_some_and(|mr| mr.texture.is_some()));
+    // Metallic-roughness materials reflect with their ks, which is never zero (F0 >= 0.04).
+    let reflective = m.metal_rough.is_some() || m.reflectivity.is_some_and(|r| r.max_element() > 0.0);
+    MaterialFeatures {
+        textured,
+        normal_map: textured && m.normal_texture.is_some() && settings.shading == Shading::Phong,
+        occlusion_map: textured && m.occlusion_texture.is_some(),
+        reflects: has_env && reflective,
+    }
+}
+
+/// One forward pipeline: a set of features, opaque or blended, and the materials drawn with it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ForwardVariant {
+    pub features: MaterialFeatures,
+    pub blend: bool,
+    pub materials: Vec<usize>,
+}
+
+impl ForwardVariant {
+    /// "forward phong [textured, normal map] blended".
+    pub fn name(&self, shading: Shading) -> String {
+        let names = self.features.names();
+        let features = if names.is_empty() { String::new() } else { format!(" [{}]", names.join(", ")) };
+        format!("forward {}{features}{}", shading.name(), if self.blend { " blended" } else { "" })
+    }
+}
+
+/// The forward pipelines a scene needs: one per distinct (features, blended) among the
+/// materials its instances use, in a fixed order.
+pub fn forward_variants(scene: &Scene, settings: &Settings) -> Vec<ForwardVariant> {
+    let mut used: Vec<usize> = scene.instances.iter().map(|i| i.material).collect();
+    used.sort_unstable();
+    used.dedup();
+    let mut variants: Vec<ForwardVariant> = Vec::new();
+    for m in used {
+        let material = &scene.materials[m];
+        let features = material_features(material, scene, settings);
+        let blend = material.alpha_mode == AlphaMode::Blend;
+        match variants.iter_mut().find(|v| v.features == features && v.blend == blend) {
+            Some(v) => v.materials.push(m),
+            None => variants.push(ForwardVariant { features, blend, materials: vec![m] }),
+        }
+    }
+    variants.sort_by_key(|v| (v.blend, v.features));
+    variants
+}
+
+/// The variant that draws material `m`.
+pub fn variant_of(variants: &[ForwardVariant], m: usize) -> Option<usize> {
+    variants.iter().position(|v| v.materials.contains(&m))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::builtin;
+
+    #[test]
+    fn untextured_scenes_without_environment_need_one_plain_pipeline() {
+        let scene = builtin::default_scene();
+        let settings = Settings::default();
+        let variants = forward_variants(&scene, &settings);
+        assert_eq!(variants.len(), 1, "{variants:?}");
+        assert_eq!(variants[0].features.names(), Vec::<&str>::new());
+        assert_eq!(variants[0].name(Shading::Phong), "forward phong");
+        let b = SceneBindings::of(&scene, &settings, true);
+        assert!(!b.textures && b.shadow_atlas && !b.env_cube && !b.env_lat_long_image);
+    }
+
+    #[test]
+    fn the_mirror_reflects_and_spherical_mode_makes_no_cube() {
+        let scene = builtin::mirror_scene();
+        let settings = Settings::default();
+        let b = SceneBindings::of(&scene, &settings, false);
+        assert_eq!((b.forward_env, b.skybox_env), (EnvRead::Cube, EnvRead::Cube));
+        assert!(b.env_cube);
+        assert!(forward_variants(&scene, &settings).iter().any(|v| v.features.reflects));
+        let spherical = Settings { env_map: EnvMap::Spherical, ..Settings::default() };
+        let b = SceneBindings::of(&scene, &spherical, false);
+        assert!(!b.env_cube && b.env_lat_long_bound, "{b:?}");
+    }
+
+    #[test]
+    fn force_all_turns_every_feature_on() {
+        let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
+        let variants = forward_variants(&scene, &settings);
+        assert!(variants.iter().all(|v| v.features.names().len() == 4), "{variants:?}");
+    }
+}
