@@ -95,7 +95,7 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                         ),
                         ("shadows", shadows.into()),
                         ("environment", bindings.forward_env.name().into()),
-                        ("debug", format!("{:?}", settings.debug).to_lowercase()),
+                        ("debug", settings.debug.name().into()),
                         ("materials", names.join(", ")),
                     ];
                     out.push(PlannedPipeline { name: variant.name(settings.shading), pass: "forward", specialization });

@@ -228,6 +228,27 @@ pub enum DebugView {
 }
 
 impl DebugView {
+    /// The name `--debug` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            DebugView::None => "none",
+            DebugView::MipLevel => "mip-level",
+            DebugView::Uv => "uv",
+            DebugView::Normals => "normals",
+            DebugView::Barycentric => "barycentric",
+            DebugView::ShadowFactor => "shadow-factor",
+            DebugView::ShadowMap => "shadow-map",
+            DebugView::Env => "env",
+        }
+    }
+
+    /// Whether the picture still shows lighting: the mip-level, UV, normal and barycentric
+    /// views colour each pixel from one quantity, so nothing reads the shadow maps or the
+    /// environment's reflection (the plan culls them).
+    pub fn shows_lighting(self) -> bool {
+        !matches!(self, DebugView::MipLevel | DebugView::Uv | DebugView::Normals | DebugView::Barycentric)
+    }
+
     /// The DEBUG_* specialization constant of the forward shaders.
     pub fn shader_id(self) -> u32 {
         match self {

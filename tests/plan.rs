@@ -5,18 +5,32 @@ mod common;
 
 use blinn::plan::{FramePlan, PassKind};
 use blinn::scene::builtin;
-use blinn::settings::{Settings, ShadowFilter};
+use blinn::settings::{DebugView, Settings, ShadowFilter};
 
 #[test]
 fn every_builtin_records_exactly_its_plan() {
     for (name, _) in builtin::BUILTINS {
         let scene = builtin::load(name).unwrap();
-        for shadows in [ShadowFilter::Pcf3, ShadowFilter::Off] {
-            let settings = Settings { width: 64, height: 36, shadows, ..Settings::default() };
+        let variants = [
+            (ShadowFilter::Pcf3, DebugView::None),
+            (ShadowFilter::Off, DebugView::None),
+            (ShadowFilter::Pcf3, DebugView::Uv),
+        ];
+        for (shadows, debug) in variants {
+            let settings = Settings { width: 64, height: 36, shadows, debug, ..Settings::default() };
             let plan = FramePlan::build(&scene, &settings);
             let frame = common::render(&scene, &settings);
             let planned: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
-            assert_eq!(frame.recorded, planned, "builtin:{name} with --shadows {}", shadows.name());
+            assert_eq!(
+                frame.recorded,
+                planned,
+                "builtin:{name} with --shadows {} --debug {}",
+                shadows.name(),
+                debug.name()
+            );
+            if debug == DebugView::Uv {
+                assert!(plan.shadow_lights().is_empty(), "the UV view reads no shadow map");
+            }
         }
     }
 }

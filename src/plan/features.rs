@@ -68,7 +68,10 @@ impl SceneBindings {
             (true, true) => EnvRead::LatLong,
             (true, false) => EnvRead::Cube,
         };
-        let env_cube = forward_env == EnvRead::Cube || skybox_env == EnvRead::Cube;
+        // --debug env shows the cube itself.
+        let env_cube = forward_env == EnvRead::Cube
+            || skybox_env == EnvRead::Cube
+            || (has_env && settings.debug == crate::settings::DebugView::Env);
         let env_lat_long_bound = forward_env == EnvRead::LatLong || skybox_env == EnvRead::LatLong;
         let lat_long_source = matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }));
         SceneBindings {
@@ -130,11 +133,14 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             || m.metal_rough.as_ref().is_some_and(|mr| mr.texture.is_some()));
     // Metallic-roughness materials reflect with their ks, which is never zero (F0 >= 0.04).
     let reflective = m.metal_rough.is_some() || m.reflectivity.is_some_and(|r| r.max_element() > 0.0);
+    // The debug views without lighting colour pixels from the vertex data and the base
+    // texture's size alone.
+    let lit = settings.debug.shows_lighting();
     MaterialFeatures {
         textured,
-        normal_map: textured && m.normal_texture.is_some() && settings.shading == Shading::Phong,
-        occlusion_map: textured && m.occlusion_texture.is_some(),
-        reflects: has_env && reflective,
+        normal_map: lit && textured && m.normal_texture.is_some() && settings.shading == Shading::Phong,
+        occlusion_map: lit && textured && m.occlusion_texture.is_some(),
+        reflects: lit && has_env && reflective,
     }
 }
 

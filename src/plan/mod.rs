@@ -61,6 +61,13 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
     if scene.instances.is_empty() {
         return (casters, skipped);
     }
+    if !settings.debug.shows_lighting() && !scene.lights.is_empty() {
+        skipped.push(SkippedEffect {
+            effect: "shadow",
+            reason: format!("--debug {} shows no lighting: nothing reads a shadow map", settings.debug.name()),
+        });
+        return (casters, skipped);
+    }
     for (i, light) in scene.lights.iter().enumerate() {
         if !light.shadow.cast {
             skipped.push(SkippedEffect {
@@ -240,7 +247,11 @@ impl FramePlan {
                     features::EnvRead::LatLong => forward.reads.push("environment lat-long"),
                     features::EnvRead::None => skipped.push(SkippedEffect {
                         effect: "reflection",
-                        reason: "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into(),
+                        reason: if settings.debug.shows_lighting() {
+                            "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into()
+                        } else {
+                            format!("--debug {} shows no lighting", settings.debug.name())
+                        },
                     }),
                 }
             }
@@ -386,6 +397,21 @@ mod tests {
         let plan = FramePlan::build(&forced, &Settings::default());
         assert_eq!(plan.once.len(), 1);
         assert!(plan.skipped.iter().all(|s| s.effect != "environment" && s.effect != "shadow"), "{:?}", plan.skipped);
+    }
+
+    /// A pass whose output nothing reads is culled: the UV view shows no lighting, so no
+    /// shadow map is rendered and no material keeps its reflection; the shadow-factor view
+    /// reads the maps, so they stay.
+    #[test]
+    fn debug_views_without_lighting_cull_the_shadow_passes() {
+        let uv = Settings { debug: DebugView::Uv, ..Settings::default() };
+        let plan = FramePlan::build(&builtin::shadows_scene(), &uv);
+        assert!(plan.shadow_lights().is_empty());
+        assert!(plan.skipped[0].reason.contains("--debug uv shows no lighting"), "{:?}", plan.skipped);
+        let mirror = builtin::mirror_scene();
+        assert!(features::forward_variants(&mirror, &uv).iter().all(|v| !v.features.reflects));
+        let factor = Settings { debug: DebugView::ShadowFactor, ..Settings::default() };
+        assert_eq!(FramePlan::build(&builtin::shadows_scene(), &factor).shadow_lights(), [0, 1, 2, 3]);
     }
 
     #[test]
