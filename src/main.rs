@@ -1,6 +1,7 @@
 //! The blinn command line. Every subcommand is a thin call into the library.
 
 use anyhow::Context as _;
+use blinn::gpu::renderdoc::{self, RenderDoc};
 use blinn::gpu::{Context, ContextOptions};
 use blinn::output::{self, OutputFormat};
 use blinn::renderer::Renderer;
@@ -43,7 +44,14 @@ enum Command {
     #[command(
         after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
     )]
-    Render(Box<RenderArgs>),
+    Render(Box<RenderCommand>),
+    /// Capture one frame: every pass's outputs (PNG and EXR), GPU time, pipeline statistics,
+    /// draws and barriers, the work done once with every mip level, in manifest.json and a
+    /// self-contained index.html.
+    #[command(
+        after_help = "Examples:\n  blinn capture builtin:mirror -o mirror-capture\n  blinn capture model.gltf --env sky.hdr -o cap --width 640 --height 360\n  blinn capture builtin:shadows -o cap --force\n  renderdoccmd capture -w -c frame blinn capture builtin:default -o cap --renderdoc\n\nThen open DIR/index.html in a browser. manifest.json follows schema blinn-capture/1 (README, Frame capture)."
+    )]
+    Capture(Box<CaptureCommand>),
     /// Show the frame plan: the passes a scene needs with why, what is skipped with why, and
     /// the pipelines and resources they imply. Takes render's scene and effect flags.
     #[command(
@@ -69,6 +77,34 @@ struct DeviceArgs {
     /// Enable Khronos validation with synchronization validation (also BLINN_VALIDATION=1).
     #[arg(long)]
     validation: bool,
+}
+
+#[derive(Args)]
+struct RenderCommand {
+    /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    /// Bracket the frame in a RenderDoc capture (run under `renderdoccmd capture`, or with
+    /// RenderDoc's layer enabled), titled with the scene, and print the .rdc path.
+    #[arg(long)]
+    renderdoc: bool,
+    #[command(flatten)]
+    args: RenderArgs,
+}
+
+#[derive(Args)]
+struct CaptureCommand {
+    /// The folder to write (it must not exist, unless --force).
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
+    /// Replace DIR if it exists (only once the new capture is complete).
+    #[arg(long)]
+    force: bool,
+    /// Also bracket the logged frame in a RenderDoc capture (see `blinn render --help`).
+    #[arg(long)]
+    renderdoc: bool,
+    #[command(flatten)]
+    args: RenderArgs,
 }
 
 #[derive(Args)]
@@ -140,9 +176,6 @@ struct RenderArgs {
     /// Show one quantity instead of the shading.
     #[arg(long, value_enum, value_name = "VIEW")]
     debug: Option<DebugArg>,
-    /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
-    #[arg(short, long, default_value = "out.png")]
-    output: PathBuf,
     /// Image width (default 1280, or 720 times the camera's aspect ratio).
     #[arg(long)]
     width: Option<u32>,
@@ -275,7 +308,8 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => render(*args),
+        Command::Render(cmd) => render(*cmd),
+        Command::Capture(cmd) => capture(*cmd),
         Command::Plan(args) => plan(*args),
         Command::Info(args) => info(args),
         Command::Study(args) => study(args),
@@ -448,7 +482,68 @@ fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
+/// RenderDoc, when `--renderdoc` asked for it: attached, or a usage error saying how to
+/// attach it. Call after the context exists (RenderDoc's layer loads with the instance).
+fn renderdoc_if(wanted: bool) -> anyhow::Result<Option<RenderDoc>> {
+    if !wanted {
+        return Ok(None);
+    }
+    let rd = RenderDoc::attached().ok_or_else(|| blinn::Error::Usage(renderdoc::HOW_TO_ATTACH.into()))?;
+    // Validation messages stay visible to blinn (and so fail a validated run) while capturing.
+    rd.unmute_debug_output();
+    Ok(Some(rd))
+}
+
+fn end_renderdoc_capture(rd: Option<&RenderDoc>) {
+    if let Some(rd) = rd {
+        match rd.end_frame() {
+            Some(path) => say!("renderdoc: wrote {path}"),
+            None => eprintln!("blinn: warning: RenderDoc did not write a capture"),
+        }
+    }
+}
+
+fn capture(cmd: CaptureCommand) -> anyhow::Result<ExitCode> {
+    let CaptureCommand { output: dir, force, renderdoc, args } = cmd;
+    blinn::capture::check_destination(&dir, force)?;
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
+    warnings.extend(apply_env_arg(&args, &mut scene)?);
+    let mut settings = settings_from(&args, &mut scene)?;
+    if args.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let ctx = Context::new(&context_options(&args.device))?;
+    let rd = renderdoc_if(renderdoc)?;
+    if let Some(rd) = &rd {
+        rd.start_frame(&format!("blinn capture {scene_name}"));
+    }
+    let start = Instant::now();
+    let mut progress = |step: &str| eprintln!("capture: {step}");
+    let result = blinn::capture::capture(&ctx, &scene, &settings, &dir, force, &mut progress);
+    end_renderdoc_capture(rd.as_ref());
+    let captured = result?;
+    for warning in &captured.warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let images: usize = captured.passes.iter().map(|p| p.images.len()).sum::<usize>()
+        + captured.once.iter().map(|o| o.images.len()).sum::<usize>();
+    say!(
+        "wrote {} ({} passes, {} once, {images} images, {:.1} s): open {} in a browser",
+        dir.display(),
+        captured.passes.len(),
+        captured.once.len(),
+        start.elapsed().as_secs_f64(),
+        dir.join("index.html").display()
+    );
+    Ok(validation_verdict(ctx, ()))
+}
+
+fn render(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
+    let RenderCommand { output: out_path, renderdoc, args } = cmd;
     if args.list_builtins {
         for (name, description) in builtin::BUILTINS {
             say!("builtin:{name:<10} {description}");
@@ -456,8 +551,8 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let total = Instant::now();
-    let format = OutputFormat::from_path(&args.output)?;
-    output::destination_folder(&args.output)?;
+    let format = OutputFormat::from_path(&out_path)?;
+    output::destination_folder(&out_path)?;
     let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
     let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, &args)?;
     warnings.extend(apply_env_arg(&args, &mut scene)?);
@@ -472,12 +567,18 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     let ctx = Context::new(&context_options(&args.device))?;
     let device_ms = ms(start);
+    let rd = renderdoc_if(renderdoc)?;
     let mut renderer = Renderer::new(&ctx, &scene, &settings)?;
     for warning in renderer.warnings() {
         eprintln!("blinn: warning: {scene_name}: {warning}");
     }
     let start = Instant::now();
-    let mut frame = renderer.render()?;
+    if let Some(rd) = &rd {
+        rd.start_frame(&format!("blinn render {scene_name}"));
+    }
+    let rendered = renderer.render();
+    end_renderdoc_capture(rd.as_ref());
+    let mut frame = rendered?;
     let frame_ms = ms(start);
     let start = Instant::now();
     if settings.debug == DebugView::ShadowMap {
@@ -487,12 +588,12 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         (frame.rgba, frame.width, frame.height) = renderer.environment_cross()?;
     }
     let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
-    output::write_atomically(&args.output, &bytes).with_context(|| "writing the image")?;
+    output::write_atomically(&out_path, &bytes).with_context(|| "writing the image")?;
     let encode_ms = ms(start);
 
     say!(
         "wrote {} ({}x{}, {}, {} shading, {})",
-        args.output.display(),
+        out_path.display(),
         frame.width,
         frame.height,
         scene.name,

@@ -127,7 +127,7 @@ impl<'a> BarrierBatch<'a> {
         }
         let dep = vk::DependencyInfo::default().image_memory_barriers(&self.images);
         // SAFETY: the barriers refer to live images owned by the caller.
-        unsafe { ctx.device().cmd_pipeline_barrier2(cmd, &dep) };
+        unsafe { ctx.cmds().pipeline_barrier2(cmd, &dep) };
     }
 }
 

@@ -72,7 +72,7 @@ impl Buffer {
                 .dst_access_mask(vk::AccessFlags2::MEMORY_READ)];
             let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
             // SAFETY: recording into a valid command buffer.
-            unsafe { ctx.device().cmd_pipeline_barrier2(cmd, &dep) };
+            unsafe { ctx.cmds().pipeline_barrier2(cmd, &dep) };
             Ok(())
         })?;
         Ok(buffer)

@@ -2,6 +2,7 @@
 //! the submission timeline and the deferred-destruction queue. Resources keep an
 //! `Arc<Shared>` so that the device outlives every object made from it.
 
+use super::commands::Commands;
 use super::deferred::{DeferredQueue, Retired};
 use super::device_select::{self, DeviceCandidate, DeviceKind};
 use super::instance::Instance;
@@ -49,12 +50,16 @@ pub struct DeviceInfo {
     pub max_per_stage_samplers: u32,
     /// The samplerAnisotropy feature (enabled when present).
     pub sampler_anisotropy: bool,
+    /// The pipelineStatisticsQuery feature (enabled when present).
+    pub pipeline_statistics: bool,
 }
 
 pub struct Shared {
     pub instance: Instance,
     pub physical: vk::PhysicalDevice,
     pub device: ash::Device,
+    /// The 1.3 commands, core or through their extensions.
+    pub commands: Commands,
     pub debug_utils: Option<ext::debug_utils::Device>,
     pub queue: vk::Queue,
     pub queue_family: u32,
@@ -90,23 +95,47 @@ impl Context {
         // SAFETY: plain feature query on a valid physical device.
         let supported = unsafe { instance.raw.get_physical_device_features(physical) };
         info.sampler_anisotropy = supported.sampler_anisotropy == vk::TRUE;
+        info.pipeline_statistics = supported.pipeline_statistics_query == vk::TRUE;
         let features = vk::PhysicalDeviceFeatures::default()
             .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
             .pipeline_statistics_query(supported.pipeline_statistics_query == vk::TRUE);
         let mut features12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
-        // maintenance4 is required of every Vulkan 1.3 device; SPIR-V 1.6 compute shaders need it
-        // because glslang declares their workgroup size with LocalSizeId.
+        let core = candidate.core_1_3();
+        // maintenance4 (required of every 1.3 device) lets a vertex shader write outputs that a
+        // fragment shader variant does not read, without a performance warning.
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true)
             .maintenance4(true);
-        let device_info = vk::DeviceCreateInfo::default()
+        // A 1.2 device (RenderDoc on lavapipe) gets the same features from their extensions.
+        let mut dynamic_rendering = vk::PhysicalDeviceDynamicRenderingFeatures::default().dynamic_rendering(true);
+        let mut synchronization2 = vk::PhysicalDeviceSynchronization2Features::default().synchronization2(true);
+        let mut dynamic_state =
+            vk::PhysicalDeviceExtendedDynamicStateFeaturesEXT::default().extended_dynamic_state(true);
+        let mut extension_names: Vec<*const std::ffi::c_char> =
+            if core { Vec::new() } else { device_select::PROMOTED_EXTENSIONS.iter().map(|e| e.as_ptr()).collect() };
+        let mut maintenance4 = vk::PhysicalDeviceMaintenance4Features::default().maintenance4(true);
+        let promoted_maintenance4 =
+            !core && device_select::has_extension(&instance.raw, physical, c"VK_KHR_maintenance4");
+        if promoted_maintenance4 {
+            extension_names.push(c"VK_KHR_maintenance4".as_ptr());
+        }
+        let mut device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_features(&features)
-            .push_next(&mut features12)
-            .push_next(&mut features13);
+            .enabled_extension_names(&extension_names)
+            .push_next(&mut features12);
+        device_info = if core {
+            device_info.push_next(&mut features13)
+        } else {
+            device_info.push_next(&mut dynamic_rendering).push_next(&mut synchronization2).push_next(&mut dynamic_state)
+        };
+        if promoted_maintenance4 {
+            device_info = device_info.push_next(&mut maintenance4);
+        }
         // SAFETY: the create info only points at locals; the physical device is valid.
         let device = unsafe { instance.raw.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
+        let commands = Commands::new(&instance.raw, &device, core);
         // SAFETY: family and index were requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let debug_utils = instance.debug_utils.as_ref().map(|_| ext::debug_utils::Device::new(&instance.raw, &device));
@@ -138,6 +167,7 @@ impl Context {
                 instance,
                 physical,
                 device,
+                commands,
                 debug_utils,
                 queue,
                 queue_family,
@@ -152,6 +182,12 @@ impl Context {
         ctx.set_name(ctx.shared.timeline, "submission timeline");
         ctx.set_name(command_pool, "command pool");
         Ok(ctx)
+    }
+
+    /// The Vulkan 1.3 commands blinn records (see commands.rs): call these, not the
+    /// ash::Device methods of the same names, which a 1.2 device does not have.
+    pub fn cmds(&self) -> &Commands {
+        &self.shared.commands
     }
 
     pub fn device(&self) -> &ash::Device {
@@ -258,7 +294,8 @@ impl Context {
                 .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)];
             let submit = [vk::SubmitInfo2::default().command_buffer_infos(&cmd_info).signal_semaphore_infos(&signal)];
             // SAFETY: single queue, used only under the command-pool lock held here.
-            unsafe { device.queue_submit2(self.shared.queue, &submit, vk::Fence::null()) }.vk("vkQueueSubmit2")?;
+            unsafe { self.shared.commands.queue_submit2(self.shared.queue, &submit, vk::Fence::null()) }
+                .vk("vkQueueSubmit2")?;
             self.wait_for(value)
         })();
         // SAFETY: either the submission finished (waited above) or it never reached the queue.
@@ -355,7 +392,16 @@ fn describe(instance: &ash::Instance, pd: vk::PhysicalDevice) -> (DeviceCandidat
         _ => DeviceKind::Other,
     };
     let name = props.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    (DeviceCandidate { name, kind, api_version: props.api_version, has_graphics_queue: family.is_some() }, family)
+    let candidate = DeviceCandidate {
+        name,
+        kind,
+        api_version: props.api_version,
+        has_graphics_queue: family.is_some(),
+        has_promoted_extensions: device_select::PROMOTED_EXTENSIONS
+            .iter()
+            .all(|e| device_select::has_extension(instance, pd, e)),
+    };
+    (candidate, family)
 }
 
 fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate: &DeviceCandidate) -> DeviceInfo {
@@ -384,5 +430,6 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
             .max_per_stage_descriptor_samplers
             .min(limits.max_per_stage_descriptor_sampled_images),
         sampler_anisotropy: false,
+        pipeline_statistics: false,
     }
 }

@@ -43,13 +43,40 @@ pub struct DeviceCandidate {
     /// Packed Vulkan API version the device supports.
     pub api_version: u32,
     pub has_graphics_queue: bool,
+    /// A Vulkan 1.2 device with the extensions that became the 1.3 features blinn uses
+    /// (PROMOTED_EXTENSIONS): RenderDoc advertises 1.2 on devices whose buffer device
+    /// addresses it cannot capture, lavapipe among them.
+    pub has_promoted_extensions: bool,
 }
 
 pub const REQUIRED_API: u32 = ash::vk::API_VERSION_1_3;
 
+/// What a Vulkan 1.2 device needs to stand in for 1.3: dynamic rendering, synchronization2,
+/// the cull-mode and front-face dynamic state, and vkCmdBlitImage2.
+pub const PROMOTED_EXTENSIONS: [&std::ffi::CStr; 4] = [
+    c"VK_KHR_dynamic_rendering",
+    c"VK_KHR_synchronization2",
+    c"VK_EXT_extended_dynamic_state",
+    c"VK_KHR_copy_commands2",
+];
+
+/// Whether the physical device offers the extension.
+pub fn has_extension(instance: &ash::Instance, pd: ash::vk::PhysicalDevice, name: &std::ffi::CStr) -> bool {
+    // SAFETY: plain query on a valid physical device.
+    let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name))
+}
+
 impl DeviceCandidate {
     pub fn usable(&self) -> bool {
-        self.has_graphics_queue && self.api_version >= REQUIRED_API
+        self.has_graphics_queue
+            && (self.api_version >= REQUIRED_API
+                || (self.api_version >= ash::vk::API_VERSION_1_2 && self.has_promoted_extensions))
+    }
+
+    /// Whether blinn runs it through the core 1.3 commands (else their extensions).
+    pub fn core_1_3(&self) -> bool {
+        self.api_version >= REQUIRED_API
     }
 
     pub fn describe(&self) -> String {
@@ -81,7 +108,7 @@ pub fn choose(candidates: &[DeviceCandidate], wanted: Option<&str>) -> Result<us
         };
         if !candidates[index].usable() {
             return Err(Error::Unsupported(format!(
-                "device {} cannot be used: blinn needs Vulkan 1.3 and a graphics queue",
+                "device {} cannot be used: blinn needs Vulkan 1.3 (or 1.2 with VK_KHR_dynamic_rendering, VK_KHR_synchronization2, VK_EXT_extended_dynamic_state and VK_KHR_copy_commands2) and a graphics queue",
                 candidates[index].describe()
             )));
         }
@@ -105,7 +132,13 @@ mod tests {
     use super::*;
 
     fn dev(name: &str, kind: DeviceKind) -> DeviceCandidate {
-        DeviceCandidate { name: name.into(), kind, api_version: REQUIRED_API, has_graphics_queue: true }
+        DeviceCandidate {
+            name: name.into(),
+            kind,
+            api_version: REQUIRED_API,
+            has_graphics_queue: true,
+            has_promoted_extensions: false,
+        }
     }
 
     #[test]
@@ -137,6 +170,11 @@ mod tests {
         let devices = [old, dev("llvmpipe", DeviceKind::Cpu)];
         assert_eq!(choose(&devices, None).unwrap(), 1);
         assert!(matches!(choose(&devices, Some("old")), Err(Error::Unsupported(_))));
+        // The same 1.2 device with the extensions 1.3 promoted (RenderDoc on lavapipe) is fine.
+        let mut with_extensions = dev("Old GPU", DeviceKind::Discrete);
+        with_extensions.api_version = ash::vk::API_VERSION_1_2;
+        with_extensions.has_promoted_extensions = true;
+        assert!(with_extensions.usable() && !with_extensions.core_1_3());
     }
 
     #[test]

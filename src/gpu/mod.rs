@@ -3,6 +3,7 @@
 
 pub mod barriers;
 pub mod buffer;
+pub mod commands;
 pub mod context;
 pub mod deferred;
 pub mod descriptors;
@@ -13,6 +14,7 @@ pub mod labels;
 pub mod pipeline;
 pub mod queries;
 pub mod readback;
+pub mod renderdoc;
 pub mod sampler;
 pub mod shader;
 pub mod texture;

@@ -1,4 +1,5 @@
-//! Reading a colour image back to the CPU as linear RGBA f32.
+//! Reading an image back to the CPU: a colour target as linear RGBA f32, a depth image as
+//! f32 depths, a texture's level as its RGBA8 bytes.
 
 use super::barriers::{BarrierBatch, ImageUse};
 use super::buffer::Buffer;
@@ -13,6 +14,7 @@ pub struct Readback {
     format: vk::Format,
     width: u32,
     height: u32,
+    level: u32,
 }
 
 fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
@@ -21,13 +23,23 @@ fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
         vk::Format::R32G32B32A32_SFLOAT => Ok(16),
         vk::Format::D32_SFLOAT => Ok(4),
         vk::Format::D16_UNORM => Ok(2),
+        vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => Ok(4),
         other => Err(Error::Unsupported(format!("readback of {other:?}"))),
     }
 }
 
 impl Readback {
     pub fn new(ctx: &Context, image: &Image) -> Result<Readback> {
-        let extent = image.extent();
+        Readback::of_level(ctx, image, 0)
+    }
+
+    /// A readback of mip level `level` (every layer).
+    pub fn of_level(ctx: &Context, image: &Image, level: u32) -> Result<Readback> {
+        if level >= image.mip_levels() {
+            return Err(Error::Unsupported(format!("{} has no level {level}", image.name())));
+        }
+        let base = image.extent();
+        let extent = vk::Extent2D { width: (base.width >> level).max(1), height: (base.height >> level).max(1) };
         let size = bytes_per_pixel(image.format())?
             * u64::from(extent.width)
             * u64::from(extent.height)
@@ -39,15 +51,28 @@ impl Readback {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height })
+        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height, level })
     }
 
     /// Copies `image` (level 0, every layer) to the host in a submission of its own and waits
     /// for it: for debug views read outside a frame.
     pub fn read_now(ctx: &Context, image: &Image) -> Result<Readback> {
-        let readback = Readback::new(ctx, image)?;
+        Readback::read_level_now(ctx, image, 0)
+    }
+
+    /// As read_now, for mip level `level`. The image goes back to the use it had, so that
+    /// the passes that sample it (which declare no barrier for images made once, such as
+    /// textures and the environment) still find it as they expect.
+    pub fn read_level_now(ctx: &Context, image: &Image, level: u32) -> Result<Readback> {
+        let readback = Readback::of_level(ctx, image, level)?;
+        let before = image.last_use();
         ctx.submit_and_wait(&format!("{} readback", image.name()), |cmd| {
             readback.record(ctx, cmd, image);
+            if !matches!(before, ImageUse::Undefined | ImageUse::TransferSrc) {
+                let mut back = BarrierBatch::default();
+                back.use_image(image, before, false);
+                back.record(ctx, cmd);
+            }
             Ok(())
         })?;
         Ok(readback)
@@ -61,7 +86,10 @@ impl Readback {
         batch.record(ctx, cmd);
         let region = [vk::BufferImageCopy::default()
             .image_subresource(
-                vk::ImageSubresourceLayers::default().aspect_mask(image.aspect()).layer_count(image.layers()),
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(image.aspect())
+                    .mip_level(self.level)
+                    .layer_count(image.layers()),
             )
             .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
         let to_host = [vk::MemoryBarrier2::default()
@@ -78,7 +106,7 @@ impl Readback {
                 self.buffer.raw(),
                 &region,
             );
-            ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
     }
 
@@ -90,7 +118,10 @@ impl Readback {
             vk::Format::R16G16B16A16_SFLOAT => {
                 bytes.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()).collect()
             }
-            _ => bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect(),
+            vk::Format::R32G32B32A32_SFLOAT => {
+                bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
+            }
+            other => return Err(Error::Unsupported(format!("float readback of {other:?}"))),
         })
     }
 
@@ -106,6 +137,14 @@ impl Readback {
             }
             other => return Err(Error::Unsupported(format!("depth readback of {other:?}"))),
         })
+    }
+
+    /// The texels as stored, for 8-bit formats (sRGB-encoded for an sRGB image).
+    pub fn rgba8(&self) -> Result<Vec<u8>> {
+        match self.format {
+            vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => Ok(self.buffer.read_bytes()?.to_vec()),
+            other => Err(Error::Unsupported(format!("8-bit readback of {other:?}"))),
+        }
     }
 
     pub fn size(&self) -> (u32, u32) {

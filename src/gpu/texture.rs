@@ -145,7 +145,7 @@ fn level_barrier<'a>(
 
 fn barrier(ctx: &Context, cmd: vk::CommandBuffer, barriers: &[vk::ImageMemoryBarrier2]) {
     // SAFETY: the barriers refer to images alive for the whole submission.
-    unsafe { ctx.device().cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(barriers)) };
+    unsafe { ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(barriers)) };
 }
 
 fn level_size(extent: vk::Extent2D, level: u32) -> (u32, u32) {
@@ -244,7 +244,7 @@ pub fn record_mip_chain(ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
             .regions(&blits)
             .filter(vk::Filter::LINEAR);
         // SAFETY: source and destination are different levels of the same live image.
-        unsafe { ctx.device().cmd_blit_image2(cmd, &info) };
+        unsafe { ctx.cmds().blit_image2(cmd, &info) };
     }
     // Levels 0..n-1 are blit sources now, the last is still a transfer destination.
     let mut to_sampled = vec![level_barrier(image, levels - 1..levels, transfer_dst, sampled)];

@@ -31,6 +31,16 @@ impl ValidationCounts {
 
 const KEPT_MESSAGES: usize = 16;
 
+/// Messages about calls blinn never makes, so another layer in the chain made them: shown,
+/// but not counted. RenderDoc 1.24 invalidates mapped ranges that are not multiples of
+/// nonCoherentAtomSize while it captures; blinn's host-visible memory is coherent and it
+/// never calls vkInvalidateMappedMemoryRanges (a test below keeps that true).
+const NOT_OURS: [(&str, &str); 1] = [("VUID-VkMappedMemoryRange-size-01390", "vkInvalidateMappedMemoryRanges")];
+
+fn not_ours(text: &str) -> bool {
+    NOT_OURS.iter().any(|(id, call)| text.starts_with(id) && text.contains(call))
+}
+
 impl ValidationLog {
     pub fn counts(&self) -> ValidationCounts {
         ValidationCounts {
@@ -41,6 +51,10 @@ impl ValidationLog {
     }
 
     fn record(&self, severity: vk::DebugUtilsMessageSeverityFlagsEXT, text: String) {
+        if not_ours(&text) {
+            eprintln!("[vulkan {}, from a call blinn never makes: not counted] {text}", severity_name(severity));
+            return;
+        }
         let counter =
             if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) { &self.errors } else { &self.warnings };
         counter.fetch_add(1, Ordering::SeqCst);
@@ -100,4 +114,34 @@ unsafe extern "system" fn on_message(
     };
     log.record(severity, text);
     vk::FALSE
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// NOT_OURS is only honest while blinn makes none of those calls.
+    #[test]
+    fn blinn_never_makes_the_calls_whose_messages_are_not_counted() {
+        let mut stack = vec![std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/src"))];
+        while let Some(dir) = stack.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+                let path = entry.path();
+                if path.is_dir() {
+                    stack.push(path);
+                } else if path.extension().is_some_and(|e| e == "rs")
+                    && path.file_name() != Some("validation.rs".as_ref())
+                {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    assert!(
+                        !text.contains("invalidate_mapped_memory_ranges"),
+                        "{} invalidates mapped memory",
+                        path.display()
+                    );
+                }
+            }
+        }
+        assert!(not_ours("VUID-VkMappedMemoryRange-size-01390 Validation Error: vkInvalidateMappedMemoryRanges: Size"));
+        assert!(!not_ours("VUID-VkMappedMemoryRange-size-01390 Validation Error: vkFlushMappedMemoryRanges: Size"));
+    }
 }

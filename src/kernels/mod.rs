@@ -40,7 +40,7 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
                 bytemuck::cast_slice(&push),
             );
             device.cmd_dispatch(cmd, push[0].div_ceil(WORKGROUP), 1, 1);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
+            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
         Ok(())
     })

@@ -1,7 +1,7 @@
 //! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
 
-use super::{whole_viewport, FrameResources, Pass};
+use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
@@ -102,7 +102,8 @@ impl ForwardPass {
                 format: DEPTH_FORMAT,
                 width: extent.width,
                 height: extent.height,
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                // Captures read it back.
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: 1,
                 cube: false,
             },
@@ -138,6 +139,29 @@ impl Pass for ForwardPass {
         }
     }
 
+    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a Image> {
+        vec![frame.color, &self.depth]
+    }
+
+    fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
+        let scene = frame.scene;
+        scene
+            .ranges
+            .iter()
+            .filter_map(|range| {
+                let pipeline = self.pipelines.get(*self.material_pipeline.get(range.material)?)?;
+                Some(DrawRecord {
+                    mesh: scene.mesh_names.get(range.mesh).cloned().unwrap_or_default(),
+                    material: scene.material_names.get(range.material).cloned().unwrap_or_default(),
+                    pipeline: pipeline.name.clone(),
+                    count: range.index_count,
+                    instances: 1,
+                    indexed: !self.pulls_triangles,
+                })
+            })
+            .collect()
+    }
+
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
         let extent = frame.color.extent();
@@ -164,7 +188,7 @@ impl Pass for ForwardPass {
         // SAFETY: the barrier batch put both attachments in the layouts used here; every bound
         // object outlives the submission, which the renderer waits for.
         unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
+            ctx.cmds().begin_rendering(cmd, &rendering);
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
             device.cmd_bind_descriptor_sets(
@@ -188,12 +212,12 @@ impl Pass for ForwardPass {
                     bound = Some(pipeline.raw);
                 }
                 let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
-                device.cmd_set_cull_mode(cmd, cull);
+                ctx.cmds().set_cull_mode(cmd, cull);
                 // glTF: a transform with a negative determinant makes the front faces clockwise.
                 // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
                 // projection flips Y.
                 let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
-                device.cmd_set_front_face(cmd, front);
+                ctx.cmds().set_front_face(cmd, front);
                 let push = PushConstants {
                     draw_index: range.draw_index,
                     first_index: range.first_index,
@@ -214,7 +238,7 @@ impl Pass for ForwardPass {
                     device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
                 }
             }
-            device.cmd_end_rendering(cmd);
+            ctx.cmds().end_rendering(cmd);
         }
     }
 }

@@ -23,6 +23,22 @@ pub trait Pass {
     /// Declares every image use of the pass, before it records anything.
     fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch);
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
+    /// The images the pass writes, for captures.
+    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a Image>;
+    /// The draws `record` records, for captures.
+    fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord>;
+}
+
+/// One draw call as a capture lists it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DrawRecord {
+    pub mesh: String,
+    pub material: String,
+    pub pipeline: String,
+    /// Indices (indexed draws) or vertices drawn.
+    pub count: u32,
+    pub instances: u32,
+    pub indexed: bool,
 }
 
 /// The viewport covering a whole attachment, depth 0 to 1.

@@ -4,7 +4,7 @@
 //! nothing, and alpha-masked ones cast as if opaque (the pass has no fragment shader to test
 //! the mask). One pipeline serves every light; each pass has its own tiles and matrices.
 
-use super::{whole_viewport, FrameResources, Pass};
+use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
@@ -90,6 +90,25 @@ impl Pass for ShadowPass {
         }
     }
 
+    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a crate::gpu::Image> {
+        frame.shadows.atlas.iter().collect()
+    }
+
+    fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
+        let scene = frame.scene;
+        let tiles = frame.shadows.maps.get(self.map).map_or(0, |m| m.views.len());
+        let per_tile = scene.ranges.iter().filter(|r| !r.blend).map(|range| DrawRecord {
+            mesh: scene.mesh_names.get(range.mesh).cloned().unwrap_or_default(),
+            material: scene.material_names.get(range.material).cloned().unwrap_or_default(),
+            pipeline: self.pipeline.pipeline.name.clone(),
+            count: range.index_count,
+            instances: 1,
+            indexed: true,
+        });
+        let per_tile: Vec<DrawRecord> = per_tile.collect();
+        (0..tiles).flat_map(|_| per_tile.iter().cloned()).collect()
+    }
+
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let map = &frame.shadows.maps[self.map];
         // A shadow pass exists only for a map of the atlas.
@@ -129,7 +148,7 @@ impl ShadowPass {
         // SAFETY: the barrier batch put the map in DEPTH_ATTACHMENT_OPTIMAL; every bound object
         // outlives the submission, which the renderer waits for.
         unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
+            ctx.cmds().begin_rendering(cmd, &rendering);
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.pipeline.raw);
@@ -142,8 +161,8 @@ impl ShadowPass {
                 &[],
             );
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
-            device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
-            device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
+            ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
             // Blended (transparent) surfaces cast no shadow: a shadow map cannot say how much
             // light they let through, and a full shadow behind glass is the worse error.
             for range in scene.ranges.iter().filter(|r| !r.blend) {
@@ -161,7 +180,7 @@ impl ShadowPass {
                 );
                 device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
             }
-            device.cmd_end_rendering(cmd);
+            ctx.cmds().end_rendering(cmd);
         }
     }
 }

@@ -5,7 +5,7 @@
 //! forward pass being split in two; the price is a cube lookup for pixels that geometry
 //! covers later (README, Environment, has the time).
 
-use super::{whole_viewport, FrameResources, Pass};
+use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
@@ -62,6 +62,22 @@ impl Pass for SkyboxPass {
         batch.use_image(frame.color, ImageUse::ColorAttachment, true);
     }
 
+    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a crate::gpu::Image> {
+        vec![frame.color]
+    }
+
+    fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
+        // One full-screen triangle.
+        vec![DrawRecord {
+            mesh: "full-screen triangle".into(),
+            material: "environment".into(),
+            pipeline: self.pipeline.name.clone(),
+            count: 3,
+            instances: 1,
+            indexed: false,
+        }]
+    }
+
     fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
         let extent = frame.color.extent();
@@ -76,11 +92,11 @@ impl Pass for SkyboxPass {
         // SAFETY: the barrier batch put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
         // object outlives the submission, which the renderer waits for.
         unsafe {
-            device.cmd_begin_rendering(cmd, &rendering);
+            ctx.cmds().begin_rendering(cmd, &rendering);
             device.cmd_set_viewport(cmd, 0, &[whole_viewport(extent)]);
             device.cmd_set_scissor(cmd, 0, &[area]);
-            device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
-            device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
+            ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
             device.cmd_bind_descriptor_sets(
                 cmd,
@@ -91,7 +107,7 @@ impl Pass for SkyboxPass {
                 &[],
             );
             device.cmd_draw(cmd, 3, 1, 0, 0);
-            device.cmd_end_rendering(cmd);
+            ctx.cmds().end_rendering(cmd);
         }
     }
 }

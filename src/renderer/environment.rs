@@ -214,7 +214,7 @@ fn convert(
         let push = [size, lod.to_bits(), 0, 0];
         // SAFETY: every object outlives the submission, which is waited on.
         unsafe {
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_general));
+            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_general));
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
             device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
             device.cmd_push_constants(
@@ -225,7 +225,7 @@ fn convert(
                 bytemuck::cast_slice(&push),
             );
             device.cmd_dispatch(cmd, size.div_ceil(8), size.div_ceil(8), 6);
-            device.cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_transfer));
+            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_transfer));
         }
         record_mip_chain(ctx, cmd, cube);
         if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {

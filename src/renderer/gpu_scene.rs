@@ -26,6 +26,8 @@ pub struct DrawRange {
     pub base_vertex: i32,
     /// The scene's material index (which forward pipeline draws it).
     pub material: usize,
+    /// The scene's mesh index.
+    pub mesh: usize,
     /// Drawn without culling, back faces shaded with the normal flipped.
     pub double_sided: bool,
     /// The transform's determinant is negative: front faces are clockwise.
@@ -53,6 +55,9 @@ pub struct GpuScene {
     pub textured: bool,
     /// How many materials the scene has.
     pub material_count: usize,
+    /// Names for captures, by scene index.
+    pub mesh_names: Vec<String>,
+    pub material_names: Vec<String>,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
     /// Things the user should know (textures downscaled to the device's limit).
@@ -116,6 +121,7 @@ impl GpuScene {
                 index_count,
                 base_vertex,
                 material: inst.material,
+                mesh: inst.mesh,
                 double_sided: material.double_sided,
                 mirrored: inst.transform.determinant() < 0.0,
                 blend: material.alpha_mode == AlphaMode::Blend,
@@ -226,6 +232,8 @@ impl GpuScene {
             texture_count: set.bindings.len().max(1) as u32,
             textured: !scene.textures.is_empty(),
             material_count: scene.materials.len(),
+            mesh_names: scene.meshes.iter().map(|m| m.name.clone()).collect(),
+            material_names: scene.materials.iter().map(|m| m.name.clone()).collect(),
             textures: set.images,
             samplers: set.samplers,
             descriptors,

@@ -9,13 +9,14 @@ pub mod shadow_maps;
 pub mod supersample;
 
 use crate::error::Result;
-use crate::gpu::queries::Timestamps;
+use crate::gpu::barriers::TransitionRecord;
+use crate::gpu::queries::{PassStatistics, PipelineStatistics, Timestamps};
 use crate::gpu::readback::Readback;
 use crate::gpu::{labels, BarrierBatch, Context, Image, ImageDesc};
 use crate::passes::forward::ForwardPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
-use crate::passes::{FrameResources, Pass};
+use crate::passes::{DrawRecord, FrameResources, Pass};
 use crate::plan::features::{forward_variants, SceneBindings};
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::Scene;
@@ -40,6 +41,19 @@ pub struct Frame {
     pub host_readback_ms: f64,
     /// The passes actually recorded, in order.
     pub recorded: Vec<PassKind>,
+}
+
+/// What a capture lists of one recorded pass.
+#[derive(Clone, Debug)]
+pub struct PassLog {
+    pub kind: PassKind,
+    pub label: String,
+    /// The layout transitions recorded before the pass.
+    pub barriers: Vec<TransitionRecord>,
+    pub draws: Vec<DrawRecord>,
+    /// Pipeline statistics, where the device has the query.
+    pub statistics: Option<PassStatistics>,
+    pub gpu_ms: Option<f64>,
 }
 
 /// Wall-clock time of the set-up steps, for `--timings`.
@@ -67,6 +81,8 @@ pub struct Renderer {
     passes: Vec<Box<dyn Pass>>,
     readback: Readback,
     timestamps: Option<Timestamps>,
+    /// Made for the first logged frame (captures).
+    statistics: Option<PipelineStatistics>,
     spp: u32,
     pub setup: SetupTimings,
 }
@@ -205,6 +221,7 @@ impl Renderer {
             passes,
             readback,
             timestamps,
+            statistics: None,
             spp: settings.spp,
             setup,
         })
@@ -293,19 +310,7 @@ impl Renderer {
             ));
         };
         let faces = Readback::read_now(&self.ctx, cube)?.rgba_f32()?;
-        let n = cube.extent().width as usize;
-        // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
-        let place = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
-        let (w, h) = (4 * n, 3 * n);
-        let mut rgba = vec![0.0; w * h * 4];
-        for (face, (col, row)) in place.into_iter().enumerate() {
-            for y in 0..n {
-                let src = &faces[((face * n + y) * n) * 4..][..n * 4];
-                let dst = ((row * n + y) * w + col * n) * 4;
-                rgba[dst..dst + n * 4].copy_from_slice(src);
-            }
-        }
-        Ok((rgba, w as u32, h as u32))
+        Ok(crate::capture::images::cube_cross(&faces, cube.extent().width as usize))
     }
 
     /// Each uploaded texture image's name and mip level count (1: no chain was built).
@@ -326,7 +331,71 @@ impl Renderer {
     }
 
     fn render_once(&mut self) -> Result<Frame> {
+        self.render_once_logged(None)
+    }
+
+    /// Renders one frame (no supersampling) and logs, for each pass recorded, its barriers,
+    /// its draws, its GPU time and its pipeline statistics: what a capture lists.
+    pub fn render_logged(&mut self) -> Result<(Frame, Vec<PassLog>)> {
+        let mut log = Vec::new();
+        let frame = self.render_once_logged(Some(&mut log))?;
+        for (entry, (_, ms)) in log.iter_mut().zip(&frame.pass_gpu_ms) {
+            entry.gpu_ms = Some(*ms);
+        }
+        Ok((frame, log))
+    }
+
+    /// Runs the frame's passes one submission each, every shadow pass included, and calls
+    /// `after` once each pass has completed: a capture reads the pass's outputs there, as
+    /// they are at that point of the frame. The shadow maps are current afterwards.
+    pub fn render_pass_by_pass(
+        &mut self,
+        mut after: impl FnMut(&dyn Pass, &FrameResources) -> Result<()>,
+    ) -> Result<()> {
         let ctx = self.ctx.clone();
+        let resources = FrameResources { scene: &self.scene, color: &self.color, shadows: &self.shadows };
+        for pass in &self.passes {
+            ctx.submit_and_wait(&pass.kind().label(), |cmd| {
+                labels::begin(&ctx, cmd, &pass.kind().label());
+                let mut batch = BarrierBatch::default();
+                pass.declare(&resources, &mut batch);
+                batch.record(&ctx, cmd);
+                pass.record(&ctx, cmd, &resources);
+                labels::end(&ctx, cmd);
+                Ok(())
+            })?;
+            after(pass.as_ref(), &resources)?;
+        }
+        self.shadows_current = true;
+        Ok(())
+    }
+
+    /// The context the renderer draws with.
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// The environment's cube map and lat-long map, where they exist.
+    pub fn environment_images(&self) -> (Option<&Image>, Option<&Image>) {
+        (self.environment.cube.as_ref(), self.environment.lat_long.as_ref())
+    }
+
+    /// The uploaded texture images (one per scene image and colour space).
+    pub fn texture_images(&self) -> &[Image] {
+        &self.scene.textures
+    }
+
+    /// The shadow maps of the frame (light, tiles) and their atlas.
+    pub fn shadow_maps(&self) -> &ShadowMaps {
+        &self.shadows
+    }
+
+    fn render_once_logged(&mut self, mut log: Option<&mut Vec<PassLog>>) -> Result<Frame> {
+        let ctx = self.ctx.clone();
+        if log.is_some() && self.statistics.is_none() {
+            self.statistics = PipelineStatistics::new(&ctx, self.passes.len() as u32)?;
+        }
+        let statistics = if log.is_some() { self.statistics.as_mut() } else { None };
         // The shadow maps depend on the lights and the casters only, which a renderer's scene
         // does not change: once rendered, they are current until invalidate_shadows.
         let skip_shadows = self.shadows_current;
@@ -335,9 +404,13 @@ impl Renderer {
         let passes = &self.passes;
         let timestamps = &mut self.timestamps;
         let readback = &self.readback;
+        let mut statistics = statistics;
         ctx.submit_and_wait("frame", |cmd| {
             if let Some(ts) = timestamps.as_mut() {
                 ts.reset(cmd);
+            }
+            if let Some(stats) = statistics.as_mut() {
+                stats.reset(cmd);
             }
             for pass in passes {
                 if skip_shadows && matches!(pass.kind(), PassKind::Shadow { .. }) {
@@ -350,9 +423,23 @@ impl Renderer {
                 let mut batch = BarrierBatch::default();
                 pass.declare(&resources, &mut batch);
                 batch.record(&ctx, cmd);
+                let query = statistics.as_mut().and_then(|s| s.begin(cmd));
                 pass.record(&ctx, cmd, &resources);
+                if let (Some(stats), Some(query)) = (statistics.as_mut(), query) {
+                    stats.end(cmd, query);
+                }
                 if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
                     ts.end(cmd, span);
+                }
+                if let Some(log) = log.as_mut() {
+                    log.push(PassLog {
+                        kind: pass.kind(),
+                        label: label.clone(),
+                        barriers: batch.records.clone(),
+                        draws: pass.draws(&resources),
+                        statistics: None,
+                        gpu_ms: None,
+                    });
                 }
                 labels::end(&ctx, cmd);
                 recorded.push(pass.kind());
@@ -367,6 +454,11 @@ impl Renderer {
             Ok(())
         })?;
         self.shadows_current = true;
+        if let (Some(log), Some(stats)) = (log, self.statistics.as_ref()) {
+            for (entry, s) in log.iter_mut().zip(stats.read()?) {
+                entry.statistics = Some(s);
+            }
+        }
         let mut pass_gpu_ms = match &self.timestamps {
             Some(ts) => ts.read_ms()?,
             None => Vec::new(),
