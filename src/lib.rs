@@ -16,6 +16,7 @@ pub mod scene;
 pub mod settings;
 pub mod shadow;
 pub mod study;
+pub mod viewer;
 
 /// SPIR-V of every shader, compiled by build.rs.
 pub mod shaders {

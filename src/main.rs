@@ -12,7 +12,7 @@ use blinn::settings::{
     DebugView, EnvMap, FilterOverride, MipGeneration, Settings, Shading, ShadowBias, ShadowDepth, ShadowFilter,
     TargetFormat, Tonemap,
 };
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +52,8 @@ enum Command {
         after_help = "Examples:\n  blinn capture builtin:mirror -o mirror-capture\n  blinn capture model.gltf --env sky.hdr -o cap --width 640 --height 360\n  blinn capture builtin:shadows -o cap --force\n  renderdoccmd capture -w -c frame blinn capture builtin:default -o cap --renderdoc\n\nThen open DIR/index.html in a browser. manifest.json follows schema blinn-capture/1 (README, Frame capture)."
     )]
     Capture(Box<CaptureCommand>),
+    /// Open the scene in a window: orbit, pan and zoom, and change the quality settings live.
+    View(Box<ViewCommand>),
     /// Show the frame plan: the passes a scene needs with why, what is skipped with why, and
     /// the pipelines and resources they imply. Takes render's scene and effect flags.
     #[command(
@@ -103,6 +105,29 @@ struct CaptureCommand {
     /// Also bracket the logged frame in a RenderDoc capture (see `blinn render --help`).
     #[arg(long)]
     renderdoc: bool,
+    #[command(flatten)]
+    args: RenderArgs,
+}
+
+#[derive(Args)]
+struct ViewCommand {
+    /// How frames reach the screen: fifo (vsync), mailbox or immediate; fifo when the one
+    /// asked for is missing.
+    #[arg(long, default_value = "fifo", value_name = "MODE")]
+    present_mode: String,
+    /// Close after N frames (for tests and measurements).
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// With --frames: save the last presented frame as a PNG.
+    #[arg(long, value_name = "FILE.png", requires = "frames")]
+    screenshot: Option<PathBuf>,
+    /// Ask for a new window size after FRAME frames, as FRAME:WxH (tests).
+    #[arg(long, value_name = "FRAME:WxH", hide = true)]
+    resize_at: Option<String>,
+    /// Act on a key after FRAME frames, as FRAME:KEY with KEY as in the key map (KeyC,
+    /// Digit5, ...); repeatable (tests).
+    #[arg(long, value_name = "FRAME:KEY", hide = true)]
+    press: Vec<String>,
     #[command(flatten)]
     args: RenderArgs,
 }
@@ -170,6 +195,10 @@ struct RenderArgs {
     /// environment where there is none, the textured shader): what the derived plan saves.
     #[arg(long)]
     force_all: bool,
+    /// Render as `blinn view` does, for a camera that may move: directional shadow maps fit
+    /// the whole scene and every texture gets its mip chain (to compare with a screenshot).
+    #[arg(long)]
+    free_camera: bool,
     /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
     #[arg(long, value_name = "N")]
     light: Option<usize>,
@@ -306,10 +335,20 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // The viewer's key map comes from one table, so `view --help` shows it as it is.
+    let view_help = format!(
+        "Examples:\n  blinn view\n  blinn view assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf --env assets/env/chinese_garden_1k.hdr\n  blinn view builtin:shadows --present-mode mailbox\n  xvfb-run -a blinn view builtin:mirror --frames 10 --screenshot last.png\n\nKeys:\n{}",
+        blinn::viewer::controls::key_map()
+    );
+    let matches = Cli::command().mut_subcommand("view", |c| c.after_help(view_help)).get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let result = match cli.command {
         Command::Render(cmd) => render(*cmd),
         Command::Capture(cmd) => capture(*cmd),
+        Command::View(cmd) => view(*cmd),
         Command::Plan(args) => plan(*args),
         Command::Info(args) => info(args),
         Command::Study(args) => study(args),
@@ -414,6 +453,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         },
         env_res: args.env_res,
         debug_light: args.light,
+        free_camera: args.free_camera,
         mips: match args.mips {
             MipsArg::Blit => MipGeneration::Blit,
             MipsArg::Cpu => MipGeneration::Cpu,
@@ -501,6 +541,81 @@ fn end_renderdoc_capture(rd: Option<&RenderDoc>) {
             None => eprintln!("blinn: warning: RenderDoc did not write a capture"),
         }
     }
+}
+
+fn parse_resize(s: &str) -> Result<(u64, u32, u32), blinn::Error> {
+    let bad = || blinn::Error::Usage(format!("--resize-at {s}: expected FRAME:WxH, like 5:320x200"));
+    let (frame, size) = s.split_once(':').ok_or_else(bad)?;
+    let (w, h) = size.split_once('x').ok_or_else(bad)?;
+    let frame = frame.parse().map_err(|_| bad())?;
+    let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
+    if w == 0 || h == 0 {
+        return Err(bad());
+    }
+    Ok((frame, w, h))
+}
+
+fn view(cmd: ViewCommand) -> anyhow::Result<ExitCode> {
+    let ViewCommand { present_mode, frames, screenshot, resize_at, press, args } = cmd;
+    let presses = press
+        .iter()
+        .map(|p| {
+            let bad = || blinn::Error::Usage(format!("--press {p}: expected FRAME:KEY, like 3:Digit5"));
+            let (frame, key) = p.split_once(':').ok_or_else(bad)?;
+            let action = blinn::viewer::controls::action_for(key).ok_or_else(bad)?;
+            Ok((frame.parse::<u64>().map_err(|_| bad())?, action))
+        })
+        .collect::<Result<Vec<_>, blinn::Error>>()?;
+    let present_mode = blinn::viewer::swapchain::PresentMode::parse(&present_mode)?;
+    let resize_at = resize_at.as_deref().map(parse_resize).transpose()?;
+    if let Some(path) = &screenshot {
+        output::destination_folder(path)?;
+        if OutputFormat::from_path(path)? != OutputFormat::Png {
+            return Err(
+                blinn::Error::Usage(format!("--screenshot {}: the screenshot is a .png", path.display())).into()
+            );
+        }
+    }
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
+    warnings.extend(apply_env_arg(&args, &mut scene)?);
+    let mut settings = settings_from(&args, &mut scene)?;
+    settings.force_all = args.force_all;
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let (ctx, event_loop) = blinn::viewer::context_and_loop(context_options(&args.device))?;
+    say!("blinn view {scene_name} on {}; press h for the keys", ctx.info().name);
+    let options = blinn::viewer::ViewOptions {
+        present_mode,
+        frames,
+        screenshot: screenshot.clone(),
+        resize_at,
+        presses,
+        title: format!("blinn view {scene_name}"),
+    };
+    let summary = blinn::viewer::run(&ctx, event_loop, scene, settings, options)?;
+    if let (Some(path), Some(shot)) = (&screenshot, &summary.screenshot) {
+        let image = image::RgbaImage::from_raw(shot.width, shot.height, shot.rgba8.clone())
+            .ok_or_else(|| blinn::Error::Unsupported("the screenshot's size does not match its pixels".into()))?;
+        let rgb = image::DynamicImage::ImageRgba8(image).into_rgb8();
+        let mut bytes = Vec::new();
+        rgb.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+            .map_err(|e| blinn::Error::Unsupported(format!("encoding the screenshot: {e}")))?;
+        output::write_atomically(path, &bytes)?;
+        say!("wrote {} ({}x{}, the last of {} frames)", path.display(), shot.width, shot.height, summary.frames);
+    }
+    say!("{} frames, {} resize(s), {} renderer build(s)", summary.frames, summary.resizes, summary.renderer_builds);
+    // The first frames compile the pipelines' shader variants and render the shadow maps.
+    let median = |v: &[f64]| {
+        let mut v: Vec<f64> = v.iter().skip(2).copied().collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    };
+    if let (Some(frame), Some(gpu)) = (median(&summary.frame_ms), median(&summary.gpu_ms)) {
+        say!("median after the first two frames: {frame:.2} ms per frame, GPU {gpu:.2} ms");
+    }
+    Ok(validation_verdict(ctx, ()))
 }
 
 fn capture(cmd: CaptureCommand) -> anyhow::Result<ExitCode> {
@@ -723,7 +838,7 @@ fn ms(start: Instant) -> f64 {
 
 fn info(args: DeviceArgs) -> anyhow::Result<ExitCode> {
     let options = context_options(&args);
-    let instance = blinn::gpu::instance::Instance::new(false)?;
+    let instance = blinn::gpu::instance::Instance::new(false, &[])?;
     // SAFETY: plain queries on a loaded entry.
     let version = unsafe { instance.entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(0);
     let layers = unsafe { instance.entry.enumerate_instance_layer_properties() }.unwrap_or_default();

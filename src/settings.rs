@@ -278,6 +278,17 @@ pub enum FilterOverride {
 }
 
 impl FilterOverride {
+    /// The name `--filter` takes.
+    pub fn name(self) -> String {
+        match self {
+            FilterOverride::Nearest => "nearest".into(),
+            FilterOverride::Bilinear => "bilinear".into(),
+            FilterOverride::Trilinear => "trilinear".into(),
+            FilterOverride::Anisotropic(n) => format!("aniso{n}"),
+            FilterOverride::Ewa => "ewa".into(),
+        }
+    }
+
     pub fn parse(s: &str) -> Result<FilterOverride> {
         let parsed = match s {
             "nearest" => Some(FilterOverride::Nearest),
@@ -342,6 +353,9 @@ pub struct Settings {
     pub debug_light: Option<usize>,
     /// `--force-all` (set by plan::force_all): every material's pipeline keeps all its code.
     pub force_all: bool,
+    /// The camera will move (`blinn view`): nothing may depend on where it is now, so
+    /// directional shadow maps cover the whole scene and every texture gets its mip chain.
+    pub free_camera: bool,
 }
 
 impl Default for Settings {
@@ -367,6 +381,7 @@ impl Default for Settings {
             env_res: None,
             debug_light: None,
             force_all: false,
+            free_camera: false,
         }
     }
 }

@@ -77,11 +77,16 @@ fn every_planned_pass_gets_a_gpu_time_and_runs_in_plan_order() {
 #[test]
 fn a_device_can_be_forced_by_index_and_an_unknown_name_is_a_usage_error() {
     common::validated_context(); // fails with install help if there is no device at all
-    let ctx = Context::new(&ContextOptions { validation: true, device: Some("0".into()) }).unwrap();
+    let ctx =
+        Context::new(&ContextOptions { validation: true, device: Some("0".into()), ..Default::default() }).unwrap();
     assert!(!ctx.info().name.is_empty());
     common::assert_validation_clean(ctx);
-    let err = Context::new(&ContextOptions { validation: false, device: Some("no such device".into()) })
-        .err()
-        .expect("an unknown device name must fail");
+    let err = Context::new(&ContextOptions {
+        validation: false,
+        device: Some("no such device".into()),
+        ..Default::default()
+    })
+    .err()
+    .expect("an unknown device name must fail");
     assert_eq!(err.exit_code(), 2, "{err}");
 }

@@ -101,20 +101,25 @@ impl Buffer {
 
     /// Writes into a host-visible buffer.
     pub fn write_bytes(&mut self, data: &[u8]) -> Result<()> {
+        self.write_bytes_at(0, data)
+    }
+
+    /// Writes into a host-visible buffer from byte `offset`.
+    pub fn write_bytes_at(&mut self, offset: usize, data: &[u8]) -> Result<()> {
         let name = self.name.clone();
         let slice = self
             .allocation
             .as_mut()
             .and_then(|a| a.mapped_slice_mut())
             .ok_or_else(|| Error::Unsupported(format!("buffer '{name}' is not host visible")))?;
-        if data.len() > slice.len() {
+        if offset + data.len() > slice.len() {
             return Err(Error::Unsupported(format!(
-                "{} bytes do not fit buffer '{name}' of {}",
+                "{} bytes at {offset} do not fit buffer '{name}' of {}",
                 data.len(),
                 slice.len()
             )));
         }
-        slice[..data.len()].copy_from_slice(data);
+        slice[offset..offset + data.len()].copy_from_slice(data);
         Ok(())
     }
 

@@ -21,6 +21,9 @@ pub struct ContextOptions {
     pub validation: bool,
     /// Part of a device name, or an index (`--device`, `BLINN_DEVICE`).
     pub device: Option<String>,
+    /// Instance extensions a window's surface needs (ash_window); with any, the device
+    /// also gets VK_KHR_swapchain.
+    pub surface_extensions: Vec<*const std::ffi::c_char>,
 }
 
 impl ContextOptions {
@@ -28,7 +31,7 @@ impl ContextOptions {
     pub fn from_env() -> Self {
         let validation = std::env::var("BLINN_VALIDATION").is_ok_and(|v| v != "0" && !v.is_empty());
         let device = std::env::var("BLINN_DEVICE").ok().filter(|d| !d.is_empty());
-        ContextOptions { validation, device }
+        ContextOptions { validation, device, surface_extensions: Vec::new() }
     }
 }
 
@@ -45,6 +48,7 @@ pub struct DeviceInfo {
     pub timestamp_valid_bits: u32,
     pub max_anisotropy: f32,
     pub max_image_dimension_2d: u32,
+    pub min_uniform_buffer_offset_alignment: u64,
     /// How many sampled images one shader stage may see (the smaller of the per-stage
     /// sampler and sampled-image limits): textures, the shadow atlas and the environment share it.
     pub max_per_stage_samplers: u32,
@@ -85,7 +89,7 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 
 impl Context {
     pub fn new(options: &ContextOptions) -> Result<Context> {
-        let instance = Instance::new(options.validation)?;
+        let instance = Instance::new(options.validation, &options.surface_extensions)?;
         let (physical, candidate, queue_family) = pick_physical_device(&instance, options.device.as_deref())?;
         let mut info = read_device_info(&instance.raw, physical, &candidate);
 
@@ -119,6 +123,9 @@ impl Context {
             !core && device_select::has_extension(&instance.raw, physical, c"VK_KHR_maintenance4");
         if promoted_maintenance4 {
             extension_names.push(c"VK_KHR_maintenance4".as_ptr());
+        }
+        if !options.surface_extensions.is_empty() {
+            extension_names.push(ash::khr::swapchain::NAME.as_ptr());
         }
         let mut device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
@@ -188,6 +195,24 @@ impl Context {
     /// ash::Device methods of the same names, which a 1.2 device does not have.
     pub fn cmds(&self) -> &Commands {
         &self.shared.commands
+    }
+
+    pub fn entry(&self) -> &ash::Entry {
+        &self.shared.instance.entry
+    }
+
+    /// The one queue (graphics, compute, and present for the viewer), and its family.
+    pub fn queue(&self) -> (vk::Queue, u32) {
+        (self.shared.queue, self.shared.queue_family)
+    }
+
+    /// Waits until the device has finished everything, then frees what was retired.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: the device is valid; the queue is only used from this thread.
+        unsafe { self.shared.device.device_wait_idle() }.vk("vkDeviceWaitIdle")?;
+        // Everything submitted so far is done: let the deferred queue see it.
+        self.shared.collect_garbage();
+        Ok(())
     }
 
     pub fn device(&self) -> &ash::Device {
@@ -426,6 +451,7 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
         timestamp_valid_bits: valid_bits,
         max_anisotropy: limits.max_sampler_anisotropy,
         max_image_dimension_2d: limits.max_image_dimension2_d,
+        min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         max_per_stage_samplers: limits
             .max_per_stage_descriptor_samplers
             .min(limits.max_per_stage_descriptor_sampled_images),

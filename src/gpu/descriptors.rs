@@ -7,6 +7,10 @@ use super::deferred::Retired;
 use crate::error::{Result, VkContext};
 use ash::vk;
 
+/// How many equal slots a UNIFORM_BUFFER_DYNAMIC buffer holds (the frames in flight of
+/// `blinn view`); each bind picks one by its dynamic offset.
+pub const DYNAMIC_SLOTS: u64 = 2;
+
 pub struct BufferBinding<'a> {
     pub binding: u32,
     pub kind: vk::DescriptorType,
@@ -94,7 +98,15 @@ impl DescriptorSet {
         ctx.set_name(this.set, name);
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
             .iter()
-            .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(vk::WHOLE_SIZE)])
+            .map(|b| {
+                // A dynamic uniform buffer binds one slot of `DYNAMIC_SLOTS` at a time.
+                let range = if b.kind == vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC {
+                    b.buffer.size() / DYNAMIC_SLOTS
+                } else {
+                    vk::WHOLE_SIZE
+                };
+                [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(range)]
+            })
             .collect();
         let image_infos: Vec<Vec<vk::DescriptorImageInfo>> = images
             .iter()

@@ -20,7 +20,8 @@ pub struct Instance {
 }
 
 impl Instance {
-    pub fn new(validation: bool) -> Result<Self> {
+    /// `surface_extensions`: what a window's surface needs (empty offscreen).
+    pub fn new(validation: bool, surface_extensions: &[*const std::ffi::c_char]) -> Result<Self> {
         // SAFETY: loading the system Vulkan loader; failure is reported, not assumed.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {
             Error::NoDevice(format!(
@@ -57,6 +58,7 @@ impl Instance {
         if has_debug_utils {
             ext_names.push(ext::debug_utils::NAME.as_ptr());
         }
+        ext_names.extend_from_slice(surface_extensions);
         let layer_names = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { Vec::new() };
         let log = validation.then(|| Arc::new(ValidationLog::default()));
         let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];

@@ -197,7 +197,7 @@ impl Pass for ForwardPass {
                 self.layout.raw,
                 0,
                 &[scene.descriptors.set],
-                &[],
+                &[frame.frame_offset],
             );
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             // The ranges come opaque first, then blended back to front (see GpuScene).

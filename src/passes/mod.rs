@@ -14,6 +14,8 @@ use ash::vk;
 /// What a pass may read or write during a frame.
 pub struct FrameResources<'a> {
     pub scene: &'a GpuScene,
+    /// The dynamic offset of this frame's constants (GpuScene::frame_offset).
+    pub frame_offset: u32,
     pub color: &'a Image,
     pub shadows: &'a ShadowMaps,
 }

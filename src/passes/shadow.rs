@@ -158,7 +158,7 @@ impl ShadowPass {
                 layout,
                 0,
                 &[scene.descriptors.set],
-                &[],
+                &[frame.frame_offset],
             );
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);

@@ -104,7 +104,7 @@ impl Pass for SkyboxPass {
                 self.layout.raw,
                 0,
                 &[frame.scene.descriptors.set],
-                &[],
+                &[frame.frame_offset],
             );
             device.cmd_draw(cmd, 3, 1, 0, 0);
             ctx.cmds().end_rendering(cmd);

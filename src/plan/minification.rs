@@ -29,7 +29,7 @@ pub enum MipNeed {
     Magnified(f64),
     /// Over one texel per pixel somewhere: the chain is built.
     Minified,
-    /// --force-all: built regardless.
+    /// --force-all, or a camera that will move (the viewer): built regardless.
     Forced,
 }
 
@@ -76,7 +76,7 @@ pub fn mip_needs(scene: &Scene, settings: &Settings) -> Vec<MipNeed> {
                 MipNeed::SamplerWithoutMips
             } else if image.width <= 1 && image.height <= 1 {
                 MipNeed::SingleTexel
-            } else if settings.force_all {
+            } else if settings.force_all || settings.free_camera {
                 MipNeed::Forced
             } else {
                 MipNeed::Unseen

@@ -5,7 +5,7 @@
 use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
 use super::shadow_maps::ShadowMaps;
 use crate::error::Result;
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding, DYNAMIC_SLOTS};
 use crate::gpu::sampler::Sampler;
 use crate::gpu::texture::{upload_textures, TextureUpload};
 use crate::gpu::{Buffer, Context, Image};
@@ -45,6 +45,8 @@ pub struct GpuScene {
     pub frame: Buffer,
     /// The frame constants as uploaded without jitter; `set_jitter` rewrites `frame`.
     frame_constants: GpuFrame,
+    /// Bytes between the frame-constant slots of `frame`.
+    frame_stride: u64,
     pub textures: Vec<Image>,
     pub samplers: Vec<Sampler>,
     pub descriptors: DescriptorSet,
@@ -171,15 +173,20 @@ impl GpuScene {
         let materials = Buffer::upload(ctx, "scene materials", bytemuck::cast_slice(&materials), storage)?;
         let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), storage)?;
         let frame_constants = frame;
-        // Host-visible: supersampling rewrites the projection's jitter between submissions.
+        // Host-visible: supersampling rewrites the projection's jitter between submissions,
+        // and the viewer the camera. One slot per frame in flight, bound by dynamic offset.
+        let align = ctx.info().min_uniform_buffer_offset_alignment.max(1);
+        let frame_stride = (size_of::<GpuFrame>() as u64).div_ceil(align) * align;
         let mut frame = Buffer::new(
             ctx,
             "frame constants",
-            size_of::<GpuFrame>() as u64,
+            frame_stride * DYNAMIC_SLOTS,
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             gpu_allocator::MemoryLocation::CpuToGpu,
         )?;
-        frame.write_bytes(bytemuck::bytes_of(&frame_constants))?;
+        for slot in 0..DYNAMIC_SLOTS {
+            frame.write_bytes_at((slot * frame_stride) as usize, bytemuck::bytes_of(&frame_constants))?;
+        }
         let mut uploaded_bytes =
             vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
@@ -212,7 +219,12 @@ impl GpuScene {
             ctx,
             "scene descriptors",
             &[
-                BufferBinding { binding: 0, kind: vk::DescriptorType::UNIFORM_BUFFER, stages: all, buffer: &frame },
+                BufferBinding {
+                    binding: 0,
+                    kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                    stages: all,
+                    buffer: &frame,
+                },
                 BufferBinding { binding: 1, kind: ssbo, stages: all, buffer: &lights },
                 BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws },
                 BufferBinding { binding: 3, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &vertices },
@@ -229,6 +241,7 @@ impl GpuScene {
             lights,
             frame,
             frame_constants,
+            frame_stride,
             texture_count: set.bindings.len().max(1) as u32,
             textured: !scene.textures.is_empty(),
             material_count: scene.materials.len(),
@@ -335,6 +348,25 @@ impl GpuScene {
         constants.view_proj = jittered.to_cols_array_2d();
         constants.inv_view_proj = jittered.inverse().to_cols_array_2d();
         self.frame.write_bytes(bytemuck::bytes_of(&constants))
+    }
+
+    /// The dynamic offset of frame-constant slot `slot` (0 for offscreen renders).
+    pub fn frame_offset(&self, slot: u32) -> u32 {
+        (u64::from(slot) * self.frame_stride) as u32
+    }
+
+    /// Writes slot `slot` for `camera` (the viewer, between frames that use that slot).
+    pub fn set_camera(&mut self, slot: u32, camera: &Camera, aspect: f32) -> Result<()> {
+        let view_proj = view_projection(camera, aspect);
+        let forward = (camera.target - camera.eye).normalize_or_zero();
+        let constants = GpuFrame {
+            view_proj: view_proj.to_cols_array_2d(),
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
+            eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
+            view_dir: [forward.x, forward.y, forward.z, 0.0],
+            ..self.frame_constants
+        };
+        self.frame.write_bytes_at(self.frame_offset(slot) as usize, bytemuck::bytes_of(&constants))
     }
 
     /// Bytes of device memory the textures use, and what their base levels alone would need.

@@ -353,7 +353,8 @@ impl Renderer {
         mut after: impl FnMut(&dyn Pass, &FrameResources) -> Result<()>,
     ) -> Result<()> {
         let ctx = self.ctx.clone();
-        let resources = FrameResources { scene: &self.scene, color: &self.color, shadows: &self.shadows };
+        let resources =
+            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
         for pass in &self.passes {
             ctx.submit_and_wait(&pass.kind().label(), |cmd| {
                 labels::begin(&ctx, cmd, &pass.kind().label());
@@ -368,6 +369,40 @@ impl Renderer {
         }
         self.shadows_current = true;
         Ok(())
+    }
+
+    /// Records the frame's passes into `cmd` for the viewer, with frame-constant slot
+    /// `slot`, leaving the image in the HDR target (color_image). The shadow passes are
+    /// recorded only while the maps are not current; the queue's order makes them current
+    /// for every later submission.
+    pub fn record_frame(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        slot: u32,
+        timestamps: Option<&mut Timestamps>,
+    ) -> Vec<PassKind> {
+        let resources = FrameResources {
+            scene: &self.scene,
+            frame_offset: self.scene.frame_offset(slot),
+            color: &self.color,
+            shadows: &self.shadows,
+        };
+        let mut recording = Recording { timestamps, statistics: None, log: None };
+        let recorded = record_passes(&self.ctx, cmd, &self.passes, &resources, self.shadows_current, &mut recording);
+        self.shadows_current = true;
+        recorded
+    }
+
+    /// The HDR target the passes draw into.
+    pub fn color_image(&self) -> &Image {
+        &self.color
+    }
+
+    /// Moves the camera, for frames that use frame-constant slot `slot` (which no frame in
+    /// flight may be reading).
+    pub fn set_camera(&mut self, slot: u32, camera: &crate::scene::Camera) -> Result<()> {
+        let extent = self.color.extent();
+        self.scene.set_camera(slot, camera, extent.width as f32 / extent.height.max(1) as f32)
     }
 
     /// The context the renderer draws with.
@@ -399,7 +434,8 @@ impl Renderer {
         // The shadow maps depend on the lights and the casters only, which a renderer's scene
         // does not change: once rendered, they are current until invalidate_shadows.
         let skip_shadows = self.shadows_current;
-        let resources = FrameResources { scene: &self.scene, color: &self.color, shadows: &self.shadows };
+        let resources =
+            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
         let mut recorded = Vec::new();
         let passes = &self.passes;
         let timestamps = &mut self.timestamps;
@@ -412,38 +448,9 @@ impl Renderer {
             if let Some(stats) = statistics.as_mut() {
                 stats.reset(cmd);
             }
-            for pass in passes {
-                if skip_shadows && matches!(pass.kind(), PassKind::Shadow { .. }) {
-                    continue;
-                }
-                let label = pass.kind().label();
-                let name = label.as_str();
-                labels::begin(&ctx, cmd, name);
-                let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, name));
-                let mut batch = BarrierBatch::default();
-                pass.declare(&resources, &mut batch);
-                batch.record(&ctx, cmd);
-                let query = statistics.as_mut().and_then(|s| s.begin(cmd));
-                pass.record(&ctx, cmd, &resources);
-                if let (Some(stats), Some(query)) = (statistics.as_mut(), query) {
-                    stats.end(cmd, query);
-                }
-                if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
-                    ts.end(cmd, span);
-                }
-                if let Some(log) = log.as_mut() {
-                    log.push(PassLog {
-                        kind: pass.kind(),
-                        label: label.clone(),
-                        barriers: batch.records.clone(),
-                        draws: pass.draws(&resources),
-                        statistics: None,
-                        gpu_ms: None,
-                    });
-                }
-                labels::end(&ctx, cmd);
-                recorded.push(pass.kind());
-            }
+            let mut recording =
+                Recording { timestamps: timestamps.as_mut(), statistics: statistics.take(), log: log.as_deref_mut() };
+            recorded = record_passes(&ctx, cmd, passes, &resources, skip_shadows, &mut recording);
             labels::begin(&ctx, cmd, READBACK_SPAN);
             let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, READBACK_SPAN));
             readback.record(&ctx, cmd, resources.color);
@@ -473,4 +480,56 @@ impl Renderer {
         let host_readback_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }
+}
+
+/// What a recording of the passes also writes: timestamps, statistics, the capture log.
+struct Recording<'a> {
+    timestamps: Option<&'a mut Timestamps>,
+    statistics: Option<&'a mut PipelineStatistics>,
+    log: Option<&'a mut Vec<PassLog>>,
+}
+
+/// Records every pass (the shadow passes unless `skip_shadows`), each in a debug label and a
+/// timestamp span with the barriers it declared; returns the passes recorded.
+fn record_passes(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    passes: &[Box<dyn Pass>],
+    resources: &FrameResources,
+    skip_shadows: bool,
+    rec: &mut Recording,
+) -> Vec<PassKind> {
+    let mut recorded = Vec::new();
+    for pass in passes {
+        if skip_shadows && matches!(pass.kind(), PassKind::Shadow { .. }) {
+            continue;
+        }
+        let label = pass.kind().label();
+        labels::begin(ctx, cmd, &label);
+        let span = rec.timestamps.as_deref_mut().and_then(|ts| ts.begin(cmd, &label));
+        let mut batch = BarrierBatch::default();
+        pass.declare(resources, &mut batch);
+        batch.record(ctx, cmd);
+        let query = rec.statistics.as_deref_mut().and_then(|s| s.begin(cmd));
+        pass.record(ctx, cmd, resources);
+        if let (Some(stats), Some(query)) = (rec.statistics.as_deref_mut(), query) {
+            stats.end(cmd, query);
+        }
+        if let (Some(ts), Some(span)) = (rec.timestamps.as_deref_mut(), span) {
+            ts.end(cmd, span);
+        }
+        if let Some(log) = rec.log.as_deref_mut() {
+            log.push(PassLog {
+                kind: pass.kind(),
+                label: label.clone(),
+                barriers: batch.records.clone(),
+                draws: pass.draws(resources),
+                statistics: None,
+                gpu_ms: None,
+            });
+        }
+        labels::end(ctx, cmd);
+        recorded.push(pass.kind());
+    }
+    recorded
 }

@@ -67,7 +67,12 @@ impl ShadowMaps {
         let bounds = scene_bounds(scene);
         let res = settings.shadow_res;
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
-        let frustum = camera_frustum(&camera, settings.width as f64 / settings.height as f64);
+        // A camera that will move gets the whole-scene fit, which holds from anywhere.
+        let frustum = if settings.free_camera {
+            None
+        } else {
+            camera_frustum(&camera, settings.width as f64 / settings.height as f64)
+        };
         let mut maps = Vec::new();
         let mut tiles = 0;
         for light in plan.shadow_lights() {

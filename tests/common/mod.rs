@@ -16,7 +16,7 @@ use std::process::{Command, Output};
 /// Vulkan device or without the validation layer fails the test with what to install.
 pub fn validated_context() -> Context {
     std::env::set_var("XDG_RUNTIME_DIR", runtime_dir());
-    let options = ContextOptions { validation: true, device: std::env::var("BLINN_DEVICE").ok() };
+    let options = ContextOptions { validation: true, device: std::env::var("BLINN_DEVICE").ok(), ..Default::default() };
     match Context::new(&options) {
         Ok(ctx) => ctx,
         Err(e) => panic!(

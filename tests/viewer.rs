@@ -1,0 +1,205 @@
+//! `blinn view` under Xvfb on lavapipe, with validation: it opens a window, presents N
+//! frames, survives a resize in the middle, saves the last presented image and exits 0 with
+//! no validation message; the screenshot matches `blinn render` of the same view by FLIP.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn xvfb_run() -> PathBuf {
+    let path = PathBuf::from("/usr/bin/xvfb-run");
+    assert!(path.is_file(), "this test needs xvfb-run: install xvfb (scripts/install-deps does)");
+    path
+}
+
+fn view(args: &[&str]) -> Output {
+    view_in(&std::env::temp_dir(), args)
+}
+
+/// Runs in `dir`, where a capture key writes its folder.
+fn view_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(xvfb_run())
+        .current_dir(dir)
+        .args(["-a", "-s", "-screen 0 1280x1024x24"])
+        .arg(env!("CARGO_BIN_EXE_blinn"))
+        .arg("view")
+        .args(args)
+        .env("BLINN_VALIDATION", "1")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("running xvfb-run")
+}
+
+fn rgb8(path: &Path) -> (u32, u32, Vec<u8>) {
+    let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).into_rgb8();
+    (image.width(), image.height(), image.into_raw())
+}
+
+fn flip(a: &Path, b: &Path) -> f64 {
+    let (w, h, pa) = rgb8(a);
+    let (w2, h2, pb) = rgb8(b);
+    assert_eq!((w, h), (w2, h2), "{} and {} differ in size", a.display(), b.display());
+    let reference = nv_flip::FlipImageRgb8::with_data(w, h, &pa);
+    let test = nv_flip::FlipImageRgb8::with_data(w, h, &pb);
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&error).mean() as f64
+}
+
+#[test]
+fn the_viewer_presents_survives_a_resize_and_matches_render() {
+    let dir = common::scratch_dir("viewer");
+    for scene in ["builtin:shadows", "builtin:mirror"] {
+        let shot = dir.join(format!("{}-view.png", scene.replace(':', "-")));
+        let run = view(&[
+            scene,
+            "--frames",
+            "8",
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--width",
+            "320",
+            "--height",
+            "180",
+            "--shadow-res",
+            "512",
+            "--resize-at",
+            "3:400x240",
+        ]);
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(run.status.success(), "blinn view {scene} failed:\n{stdout}\n{stderr}");
+        assert!(!stderr.contains("[vulkan"), "validation spoke:\n{stderr}");
+        assert!(stdout.contains("8 frames"), "{stdout}");
+        // The requested size is what the last frame was drawn at.
+        let (w, h, _) = rgb8(&shot);
+        assert_eq!((w, h), (400, 240), "{stdout}");
+        let resizes: u32 = stdout
+            .lines()
+            .find_map(|l| l.split(" frames, ").nth(1).and_then(|r| r.split(' ').next()?.parse().ok()))
+            .unwrap_or_else(|| panic!("no summary line: {stdout}"));
+        assert!(resizes >= 1, "{stdout}");
+
+        let rendered = dir.join(format!("{}-render.png", scene.replace(':', "-")));
+        let run = common::blinn(&[
+            "render",
+            scene,
+            "--free-camera",
+            "--width",
+            "400",
+            "--height",
+            "240",
+            "--shadow-res",
+            "512",
+            "-o",
+            rendered.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        // The blit's float-to-sRGB conversion and the PNG encoder's round differently: up
+        // to one step in about half the pixels (measured), which is most of the FLIP left.
+        let (_, _, a) = rgb8(&rendered);
+        let (_, _, b) = rgb8(&shot);
+        let steps = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+        assert!(steps <= 2, "{scene}: {steps} sRGB steps apart");
+        let error = flip(&rendered, &shot);
+        // Measured: 0.012 (shadows) and 0.003 (mirror) from those one-step differences. The
+        // same view a quarter stop brighter, a just visible difference, scores above 0.02
+        // (the control below, measured 0.18 and 0.20), so 0.02 separates the two.
+        assert!(error < 0.02, "{scene}: mean FLIP {error} between the screenshot and blinn render");
+        let control = dir.join(format!("{}-brighter.png", scene.replace(':', "-")));
+        let run = common::blinn(&[
+            "render",
+            scene,
+            "--free-camera",
+            "--exposure",
+            "0.25",
+            "--width",
+            "400",
+            "--height",
+            "240",
+            "--shadow-res",
+            "512",
+            "-o",
+            control.to_str().unwrap(),
+        ]);
+        assert!(run.status.success());
+        let visible = flip(&control, &shot);
+        assert!(visible > 0.02, "{scene}: the control differs by only {visible}");
+        eprintln!("{scene}: FLIP {error:.4}, control {visible:.4}, {steps} steps");
+    }
+}
+
+#[test]
+fn the_help_lists_the_key_map_and_bad_arguments_exit_2() {
+    let run = common::blinn(&["view", "--help"]);
+    let help = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success());
+    for key in ["Escape", "orbit left", "cycle shading", "toggle shadows", "capture", "RenderDoc"] {
+        assert!(help.contains(key), "--help lacks {key}:\n{help}");
+    }
+    let run = common::blinn(&["view", "--present-mode", "sometimes", "--frames", "1"]);
+    assert_eq!(run.status.code(), Some(2), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = common::blinn(&["view", "--frames", "1", "--screenshot", "/no/such/folder/x.png"]);
+    assert_eq!(run.status.code(), Some(2), "{}", String::from_utf8_lossy(&run.stderr));
+}
+
+/// A key that turns an effect off rebuilds the renderer from a new plan: after "toggle
+/// shadows" the shadow passes stop and the picture is `blinn render --shadows off`'s. The
+/// capture key writes a capture of the frame on screen, without shadow passes.
+#[test]
+fn a_toggled_effect_stops_its_passes_and_the_capture_key_captures() {
+    let dir = common::scratch_dir("viewer-toggle");
+    let shot = dir.join("view.png");
+    let run = view_in(
+        &dir,
+        &[
+            "builtin:shadows",
+            "--frames",
+            "5",
+            "--press",
+            "2:Digit5",
+            "--press",
+            "3:KeyC",
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--width",
+            "320",
+            "--height",
+            "180",
+            "--shadow-res",
+            "512",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stdout}\n{stderr}");
+    assert!(!stderr.contains("[vulkan"), "validation spoke:\n{stderr}");
+    assert!(stdout.contains("shadows off"), "the new modes are announced: {stdout}");
+    assert!(stdout.contains("2 renderer build(s)"), "{stdout}");
+    let off = dir.join("off.png");
+    let on = dir.join("on.png");
+    for (path, shadows) in [(&off, "off"), (&on, "pcf3")] {
+        let run = common::blinn(&[
+            "render",
+            "builtin:shadows",
+            "--free-camera",
+            "--shadows",
+            shadows,
+            "--width",
+            "320",
+            "--height",
+            "180",
+            "--shadow-res",
+            "512",
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    let (against_off, against_on) = (flip(&off, &shot), flip(&on, &shot));
+    assert!(
+        against_off < 0.02 && against_on > against_off * 2.0,
+        "FLIP {against_off} against off, {against_on} against on"
+    );
+}
