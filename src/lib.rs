@@ -1,6 +1,8 @@
 //! blinn: an explicit Vulkan 1.3 renderer with Blinn-Phong shading, offscreen renders for CI,
 //! and accuracy measured against an f64 reference.
 
+pub mod bench;
+pub mod bench_sweep;
 pub mod capture;
 pub mod error;
 pub mod gpu;

@@ -54,6 +54,12 @@ enum Command {
     Capture(Box<CaptureCommand>),
     /// Open the scene in a window: orbit, pan and zoom, and change the quality settings live.
     View(Box<ViewCommand>),
+    /// Measure frames of a scene: GPU time per pass and per frame, CPU recording time, wall
+    /// time, the first frame, and GPU memory by category.
+    #[command(
+        after_help = "Examples:\n  blinn bench builtin:default --frames 100\n  blinn bench --sweep draws -o bench\n  blinn bench builtin:wgpu-shadow --width 1024 --height 768 --shadow-res 512 --redraw-shadows\n  blinn bench builtin:wgpu-mipmap --json > mipmap.json\n\nJSON schema blinn-bench/1 (README, Performance)."
+    )]
+    Bench(Box<BenchCommand>),
     /// Show the frame plan: the passes a scene needs with why, what is skipped with why, and
     /// the pipelines and resources they imply. Takes render's scene and effect flags.
     #[command(
@@ -133,6 +139,32 @@ struct ViewCommand {
 }
 
 #[derive(Args)]
+struct BenchCommand {
+    /// Frames measured, after the warm-up (default 100; 10 per point of a sweep).
+    #[arg(long, value_name = "N")]
+    frames: Option<u32>,
+    /// Instead of one scene, sweep one quantity and write a table and a plot into -o DIR:
+    /// pixels (256^2 to 2048^2), triangles (1k to 4M), lights (1 to 64) or draws (1 to 10k).
+    #[arg(long, value_name = "KIND")]
+    sweep: Option<String>,
+    /// The folder a sweep writes BENCH-KIND.md, .csv, .json, .svg and .png into.
+    #[arg(short, long, value_name = "DIR", default_value = "bench")]
+    output: PathBuf,
+    /// Frames rendered first and not measured (after the first frame, which is reported).
+    #[arg(long, default_value_t = 5, value_name = "N")]
+    warmup: u32,
+    /// Print JSON (schema blinn-bench/1) instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Render the shadow maps in every frame instead of reusing them (like for like with a
+    /// renderer that draws them each frame).
+    #[arg(long)]
+    redraw_shadows: bool,
+    #[command(flatten)]
+    args: RenderArgs,
+}
+
+#[derive(Args)]
 struct PlanArgs {
     /// Print the plan as JSON (schema blinn-plan/1) instead of text.
     #[arg(long)]
@@ -162,9 +194,10 @@ struct RenderArgs {
     /// averaged in float32; `--spp 512 --filter bilinear` is the texture-filtering reference.
     #[arg(long, value_name = "N", default_value_t = 1)]
     spp: u32,
-    /// How mip chains are built: blit (linear blits on the GPU; the CPU where a format
-    /// cannot be blitted) or cpu (a box filter in linear light, for every texture).
-    #[arg(long, value_enum, default_value_t = MipsArg::Blit)]
+    /// How mip chains are built: auto (cpu on a CPU device such as lavapipe, where it is
+    /// faster, else blit), blit (linear blits on the GPU; the CPU where a format cannot be
+    /// blitted) or cpu (a box filter in linear light, for every texture).
+    #[arg(long, value_enum, default_value_t = MipsArg::Auto)]
     mips: MipsArg,
     /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (3x3 or 5x5 bilinear
     /// comparisons), or pcss (soft shadows sized by each light's extras.light_size).
@@ -301,6 +334,7 @@ enum DebugArg {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum MipsArg {
+    Auto,
     Blit,
     Cpu,
 }
@@ -349,6 +383,7 @@ fn main() -> ExitCode {
         Command::Render(cmd) => render(*cmd),
         Command::Capture(cmd) => capture(*cmd),
         Command::View(cmd) => view(*cmd),
+        Command::Bench(cmd) => bench(*cmd),
         Command::Plan(args) => plan(*args),
         Command::Info(args) => info(args),
         Command::Study(args) => study(args),
@@ -455,6 +490,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         debug_light: args.light,
         free_camera: args.free_camera,
         mips: match args.mips {
+            MipsArg::Auto => MipGeneration::Auto,
             MipsArg::Blit => MipGeneration::Blit,
             MipsArg::Cpu => MipGeneration::Cpu,
         },
@@ -553,6 +589,54 @@ fn parse_resize(s: &str) -> Result<(u64, u32, u32), blinn::Error> {
         return Err(bad());
     }
     Ok((frame, w, h))
+}
+
+fn bench(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
+    let BenchCommand { frames, sweep, output: out_dir, warmup, json, redraw_shadows, args } = cmd;
+    let sweep = sweep.as_deref().map(blinn::bench_sweep::Sweep::parse).transpose()?;
+    let frames = frames.unwrap_or(if sweep.is_some() { 10 } else { 100 });
+    if frames == 0 {
+        return Err(blinn::Error::Usage("--frames must be at least 1".into()).into());
+    }
+    if let Some(sweep) = sweep {
+        blinn::study::report::ensure_folder(&out_dir)?;
+        let ctx = Context::new(&context_options(&args.device))?;
+        let options = blinn::bench::BenchOptions { frames, warmup, redraw_shadows };
+        let mut progress = |step: &str| eprintln!("bench: {step}");
+        let table = blinn::bench_sweep::table(&ctx, sweep, options, &mut progress)?;
+        let machine = blinn::study::machine_description(ctx.info());
+        let stem = format!("bench-{}", sweep.name());
+        for path in
+            blinn::study::report::write_all(&out_dir, &stem, &table, &blinn::bench_sweep::plot(sweep), &machine)?
+        {
+            say!("wrote {}", path.display());
+        }
+        return Ok(validation_verdict(ctx, ()));
+    }
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
+    warnings.extend(apply_env_arg(&args, &mut scene)?);
+    let mut settings = settings_from(&args, &mut scene)?;
+    if args.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let ctx = Context::new(&context_options(&args.device))?;
+    let options = blinn::bench::BenchOptions { frames, warmup, redraw_shadows };
+    let mut progress = |done: u32| {
+        if done % 25 == 0 || done == frames {
+            eprintln!("bench: {done}/{frames} frames");
+        }
+    };
+    let report = blinn::bench::run(&ctx, &scene, &settings, options, &mut progress)?;
+    if json {
+        say!("{}", serde_json::to_string_pretty(&report.to_json())?);
+    } else {
+        say!("{}", report.to_text().trim_end());
+    }
+    Ok(validation_verdict(ctx, ()))
 }
 
 fn view(cmd: ViewCommand) -> anyhow::Result<ExitCode> {
@@ -743,7 +827,15 @@ fn render(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
             let gpu = renderer.setup.environment_gpu_ms.map_or(String::new(), |g| format!("(gpu {g:.2} ms, once)"));
             row("environment", ms, gpu);
         }
-        row("pipeline creation", renderer.setup.pipelines_ms, String::new());
+        let cache = match ctx.pipeline_cache_status() {
+            blinn::gpu::pipeline_cache::CacheStatus::Disabled => "(pipeline cache off)".to_string(),
+            blinn::gpu::pipeline_cache::CacheStatus::Missing => "(pipeline cache: cold, none yet)".to_string(),
+            blinn::gpu::pipeline_cache::CacheStatus::Loaded { bytes } => {
+                format!("(pipeline cache: warm, {bytes} bytes)")
+            }
+            blinn::gpu::pipeline_cache::CacheStatus::Rejected(why) => format!("(pipeline cache ignored: {why})"),
+        };
+        row("pipeline creation", renderer.setup.pipelines_ms, cache);
         for (pass, gpu) in &frame.pass_gpu_ms {
             row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());
         }

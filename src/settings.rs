@@ -195,8 +195,12 @@ pub const SHADOW_RES_RANGE: (u32, u32) = (16, 8192);
 /// `--mips`: how mip chains below a texture's base level are built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum MipGeneration {
-    /// Linear blits on the GPU, or the CPU where the format cannot be blitted linearly.
+    /// Blit on a GPU, Cpu on a CPU device (lavapipe), where the box filter is faster: a
+    /// 512x512 sRGB chain took 153 ms of GPU time as blits and 13.8 ms of wall time in all
+    /// (CPU filter and upload) on llvmpipe (blinn bench builtin:wgpu-mipmap).
     #[default]
+    Auto,
+    /// Linear blits on the GPU, or the CPU where the format cannot be blitted linearly.
     Blit,
     /// A box filter on the CPU (in linear light for sRGB), for every texture.
     Cpu,
@@ -372,7 +376,7 @@ impl Default for Settings {
             filter: None,
             spp: 1,
             debug: DebugView::None,
-            mips: MipGeneration::Blit,
+            mips: MipGeneration::Auto,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

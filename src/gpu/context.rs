@@ -6,6 +6,7 @@ use super::commands::Commands;
 use super::deferred::{DeferredQueue, Retired};
 use super::device_select::{self, DeviceCandidate, DeviceKind};
 use super::instance::Instance;
+use super::pipeline_cache;
 use super::validation::ValidationCounts;
 use crate::error::{Error, Result, VkContext};
 use ash::{ext, vk};
@@ -64,6 +65,10 @@ pub struct Shared {
     pub device: ash::Device,
     /// The 1.3 commands, core or through their extensions.
     pub commands: Commands,
+    /// Every pipeline is made through it; written back to `cache_path` on drop.
+    pipeline_cache: vk::PipelineCache,
+    cache_path: Option<std::path::PathBuf>,
+    cache_status: pipeline_cache::CacheStatus,
     pub debug_utils: Option<ext::debug_utils::Device>,
     pub queue: vk::Queue,
     pub queue_family: u32,
@@ -143,6 +148,13 @@ impl Context {
         // SAFETY: the create info only points at locals; the physical device is valid.
         let device = unsafe { instance.raw.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
         let commands = Commands::new(&instance.raw, &device, core);
+        // SAFETY: plain query on the chosen physical device.
+        let props = unsafe { instance.raw.get_physical_device_properties(physical) };
+        let cache_path = pipeline_cache::path_for(&props);
+        let (seed, cache_status) = pipeline_cache::load(cache_path.as_deref(), &props);
+        let cache_info = vk::PipelineCacheCreateInfo::default().initial_data(&seed);
+        // SAFETY: the seed passed blinn's and the driver header's checks (pipeline_cache.rs).
+        let pipeline_cache = unsafe { device.create_pipeline_cache(&cache_info, None) }.vk("vkCreatePipelineCache")?;
         // SAFETY: family and index were requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let debug_utils = instance.debug_utils.as_ref().map(|_| ext::debug_utils::Device::new(&instance.raw, &device));
@@ -175,6 +187,9 @@ impl Context {
                 physical,
                 device,
                 commands,
+                pipeline_cache,
+                cache_path,
+                cache_status,
                 debug_utils,
                 queue,
                 queue_family,
@@ -213,6 +228,16 @@ impl Context {
         // Everything submitted so far is done: let the deferred queue see it.
         self.shared.collect_garbage();
         Ok(())
+    }
+
+    /// The pipeline cache every pipeline is created with.
+    pub fn pipeline_cache(&self) -> vk::PipelineCache {
+        self.shared.pipeline_cache
+    }
+
+    /// Whether the pipeline cache file was found and used (`--timings`).
+    pub fn pipeline_cache_status(&self) -> &pipeline_cache::CacheStatus {
+        &self.shared.cache_status
     }
 
     pub fn device(&self) -> &ash::Device {
@@ -373,6 +398,12 @@ impl Drop for Shared {
                 let mut allocator = lock(&self.allocator);
                 lock(&self.deferred).collect(u64::MAX, &self.device, &mut allocator);
             }
+            if let Some(path) = &self.cache_path {
+                if let Ok(data) = self.device.get_pipeline_cache_data(self.pipeline_cache) {
+                    pipeline_cache::save(path, &data);
+                }
+            }
+            self.device.destroy_pipeline_cache(self.pipeline_cache, None);
             self.device.destroy_command_pool(*lock(&self.command_pool), None);
             self.device.destroy_semaphore(self.timeline, None);
             ManuallyDrop::drop(&mut self.allocator);

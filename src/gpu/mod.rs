@@ -12,6 +12,7 @@ pub mod image;
 pub mod instance;
 pub mod labels;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod queries;
 pub mod readback;
 pub mod renderdoc;

@@ -156,7 +156,7 @@ impl Pipeline {
             .layout(desc.layout.raw)
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` refers to locals alive for the call.
-        let raw = unsafe { ctx.device().create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { ctx.device().create_graphics_pipelines(ctx.pipeline_cache(), &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateGraphicsPipelines")?[0];
         ctx.set_name(raw, desc.name);
@@ -178,7 +178,7 @@ impl Pipeline {
             .specialization_info(&spec);
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
         // SAFETY: as for graphics pipelines.
-        let raw = unsafe { ctx.device().create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { ctx.device().create_compute_pipelines(ctx.pipeline_cache(), &[info], None) }
             .map_err(|(_, e)| e)
             .vk("vkCreateComputePipelines")?[0];
         ctx.set_name(raw, name);

@@ -46,6 +46,15 @@ enum MipSource {
 /// `generation` picks how mip chains are built; the CPU is used regardless where the
 /// format lacks linear blits.
 pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload], generation: MipGeneration) -> Result<Vec<Image>> {
+    Ok(upload_textures_timed(ctx, uploads, generation)?.0)
+}
+
+/// As upload_textures, with the GPU time of the copies and mip blits (timestamps).
+pub fn upload_textures_timed(
+    ctx: &Context,
+    uploads: &[TextureUpload],
+    generation: MipGeneration,
+) -> Result<(Vec<Image>, Option<f64>)> {
     let mut images = Vec::with_capacity(uploads.len());
     let mut staging = Vec::with_capacity(uploads.len());
     for up in uploads {
@@ -54,11 +63,16 @@ pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload], generation: Mip
             return Err(Error::Unsupported(format!("texture {}: {w}x{h} does not match its pixels", up.name)));
         }
         let format = format_for(up.srgb);
+        let generation = match generation {
+            MipGeneration::Auto if ctx.info().kind == super::device_select::DeviceKind::Cpu => MipGeneration::Cpu,
+            MipGeneration::Auto => MipGeneration::Blit,
+            chosen => chosen,
+        };
         let source = match (up.mipmapped && mip_count(w, h) > 1, generation) {
             (false, _) => MipSource::None,
             (true, MipGeneration::Cpu) => MipSource::Cpu,
             (true, MipGeneration::Blit) if supports_linear_blit(ctx, format) => MipSource::Blit,
-            (true, MipGeneration::Blit) => MipSource::Cpu,
+            (true, MipGeneration::Blit | MipGeneration::Auto) => MipSource::Cpu,
         };
         let image = Image::new(
             ctx,
@@ -92,21 +106,33 @@ pub fn upload_textures(ctx: &Context, uploads: &[TextureUpload], generation: Mip
         staging.push((buffer, source));
     }
     if images.is_empty() {
-        return Ok(images);
+        return Ok((images, None));
     }
+    let mut timestamps = super::queries::Timestamps::new(ctx, 1)?;
     ctx.submit_and_wait("texture upload", |cmd| {
+        if let Some(ts) = timestamps.as_mut() {
+            ts.reset(cmd);
+        }
+        let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, "textures"));
         for (image, (buffer, source)) in images.iter().zip(&staging) {
             match source {
                 MipSource::Blit => record_upload_and_blits(ctx, cmd, image, buffer),
                 MipSource::None | MipSource::Cpu => record_upload_of_every_level(ctx, cmd, image, buffer),
             }
         }
+        if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
+            ts.end(cmd, span);
+        }
         Ok(())
     })?;
     for image in &images {
         image.set_last_use(ImageUse::SampledByFragment);
     }
-    Ok(images)
+    let gpu_ms = match &timestamps {
+        Some(ts) => ts.read_ms()?.first().map(|(_, ms)| *ms),
+        None => None,
+    };
+    Ok((images, gpu_ms))
 }
 
 fn supports_linear_blit(ctx: &Context, format: vk::Format) -> bool {

@@ -209,6 +209,7 @@ impl FramePlan {
                     needs.len(),
                     match settings.mips {
                         crate::settings::MipGeneration::Blit => "linear blits",
+                        crate::settings::MipGeneration::Auto => "blits on a GPU, a box filter on a CPU device",
                         crate::settings::MipGeneration::Cpu => "box filter on the CPU",
                     }
                 ),

@@ -7,7 +7,7 @@ use super::shadow_maps::ShadowMaps;
 use crate::error::Result;
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding, DYNAMIC_SLOTS};
 use crate::gpu::sampler::Sampler;
-use crate::gpu::texture::{upload_textures, TextureUpload};
+use crate::gpu::texture::{upload_textures_timed, TextureUpload};
 use crate::gpu::{Buffer, Context, Image};
 use crate::projection::view_projection;
 use crate::scene::texture::ImageData;
@@ -64,6 +64,8 @@ pub struct GpuScene {
     pub uploaded_bytes: u64,
     /// Things the user should know (textures downscaled to the device's limit).
     pub warnings: Vec<String>,
+    /// GPU time of the texture uploads with their mip blits (the mip-chain pass).
+    pub textures_gpu_ms: Option<f64>,
 }
 
 /// What the upload needs beyond the scene.
@@ -253,6 +255,7 @@ impl GpuScene {
             ranges,
             uploaded_bytes,
             warnings: set.warnings,
+            textures_gpu_ms: set.gpu_ms,
         })
     }
 }
@@ -265,6 +268,8 @@ struct TextureSet {
     bindings: Vec<(vk::ImageView, vk::Sampler)>,
     bytes: u64,
     warnings: Vec<String>,
+    /// GPU time of the uploads and mip blits.
+    gpu_ms: Option<f64>,
 }
 
 impl TextureSet {
@@ -314,14 +319,14 @@ impl TextureSet {
             slots.push((image, sampler));
         }
         let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
-        let images = upload_textures(ctx, &uploads, mips)?;
+        let (images, gpu_ms) = upload_textures_timed(ctx, &uploads, mips)?;
         let samplers = sampler_descs
             .iter()
             .enumerate()
             .map(|(i, d)| Sampler::new(ctx, &format!("sampler {i}"), d))
             .collect::<Result<Vec<_>>>()?;
         let bindings = slots.iter().map(|&(i, s)| (images[i].view(), samplers[s].raw)).collect();
-        Ok(TextureSet { images, samplers, bindings, bytes, warnings })
+        Ok(TextureSet { images, samplers, bindings, bytes, warnings, gpu_ms })
     }
 }
 

@@ -65,9 +65,24 @@ pub struct SetupTimings {
     /// Wall time of the environment's upload and pass, and the pass's GPU time (timestamps).
     pub environment_ms: Option<f64>,
     pub environment_gpu_ms: Option<f64>,
+    /// GPU time of the texture uploads and their mip blits (timestamps).
+    pub textures_gpu_ms: Option<f64>,
 }
 
 const READBACK_SPAN: &str = "readback";
+const FRAME_SPAN: &str = "frame";
+
+/// What `Renderer::timed_frame` measured.
+#[derive(Clone, Debug)]
+pub struct FrameTiming {
+    /// CPU time to record the command buffer.
+    pub record_ms: f64,
+    /// Wall time from recording to the GPU having finished.
+    pub wall_ms: f64,
+    pub frame_gpu_ms: Option<f64>,
+    pub pass_gpu_ms: Vec<(String, f64)>,
+    pub recorded: Vec<PassKind>,
+}
 
 pub struct Renderer {
     ctx: Context,
@@ -209,6 +224,7 @@ impl Renderer {
             pipelines_ms,
             environment_ms: environment.present.then_some(environment_ms),
             environment_gpu_ms: environment.conversion_ms,
+            textures_gpu_ms: gpu_scene.textures_gpu_ms,
         };
         Ok(Renderer {
             ctx: ctx.clone(),
@@ -391,6 +407,47 @@ impl Renderer {
         let recorded = record_passes(&self.ctx, cmd, &self.passes, &resources, self.shadows_current, &mut recording);
         self.shadows_current = true;
         recorded
+    }
+
+    /// One frame for `blinn bench`: the passes only (no readback), submitted and waited
+    /// for, with the CPU time spent recording, the wall time, and GPU time per pass and for
+    /// the whole frame from timestamps.
+    pub fn timed_frame(&mut self) -> Result<FrameTiming> {
+        let ctx = self.ctx.clone();
+        let skip_shadows = self.shadows_current;
+        let resources =
+            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
+        let passes = &self.passes;
+        let timestamps = &mut self.timestamps;
+        let mut record_ms = 0.0;
+        let mut recorded = Vec::new();
+        let start = Instant::now();
+        ctx.submit_and_wait("bench frame", |cmd| {
+            let recording_start = Instant::now();
+            if let Some(ts) = timestamps.as_mut() {
+                ts.reset(cmd);
+            }
+            // The whole frame's span takes the slot the readback's has in a render.
+            let frame_span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, FRAME_SPAN));
+            let mut recording = Recording { timestamps: timestamps.as_mut(), statistics: None, log: None };
+            recorded = record_passes(&ctx, cmd, passes, &resources, skip_shadows, &mut recording);
+            if let (Some(ts), Some(span)) = (timestamps.as_mut(), frame_span) {
+                ts.end(cmd, span);
+            }
+            record_ms = recording_start.elapsed().as_secs_f64() * 1e3;
+            Ok(())
+        })?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.shadows_current = true;
+        let mut pass_gpu_ms = match &self.timestamps {
+            Some(ts) => ts.read_ms()?,
+            None => Vec::new(),
+        };
+        let frame_gpu_ms = match pass_gpu_ms.first() {
+            Some((label, _)) if label == FRAME_SPAN => Some(pass_gpu_ms.remove(0).1),
+            _ => None,
+        };
+        Ok(FrameTiming { record_ms, wall_ms, frame_gpu_ms, pass_gpu_ms, recorded })
     }
 
     /// The HDR target the passes draw into.

@@ -13,6 +13,9 @@ pub const BUILTINS: &[(&str, &str)] = &[
     ("checkerboard", "a checkered plane receding to the horizon: the moire picture of texture filtering"),
     ("shadows", "a sphere, cubes and a thin pole on a plane under a sun, a spot, a point lamp and a grazing light"),
     ("mirror", "a mirror, a glossy and a rough sphere under a generated sky environment"),
+    ("wgpu-shadow", "replica of wgpu's shadow example: four cubes on a plane under two shadowing lights (1024x768)"),
+    ("wgpu-skybox", "replica of wgpu's skybox example: a 3,600-triangle mirror under a 256 cube map (1024x768)"),
+    ("wgpu-mipmap", "replica of wgpu's mipmap example: a 512x512 texture with its chain on a receding quad"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -23,6 +26,9 @@ pub fn load(name: &str) -> Result<Scene> {
         "checkerboard" => Ok(checkerboard_scene()),
         "shadows" => Ok(shadows_scene()),
         "mirror" => Ok(mirror_scene()),
+        "wgpu-shadow" => Ok(super::peers::wgpu_shadow_scene()),
+        "wgpu-skybox" => Ok(super::peers::wgpu_skybox_scene()),
+        "wgpu-mipmap" => Ok(super::peers::wgpu_mipmap_scene()),
         _ => Err(Error::Usage(format!(
             "unknown built-in scene 'builtin:{name}'; available: {}",
             BUILTINS.iter().map(|(n, _)| format!("builtin:{n}")).collect::<Vec<_>>().join(", ")
@@ -398,7 +404,10 @@ mod tests {
     fn every_builtin_loads_and_is_well_formed() {
         for (name, _) in BUILTINS {
             let scene = load(name).unwrap();
-            assert!(!scene.instances.is_empty() && !scene.lights.is_empty(), "{name}");
+            assert!(!scene.instances.is_empty(), "{name}");
+            // Lit by something: lights, the environment, or (the mipmap replica) ambient.
+            let lit = !scene.lights.is_empty() || scene.environment.is_some() || scene.ambient != Vec3::ZERO;
+            assert!(lit, "{name}");
             for mesh in &scene.meshes {
                 assert_eq!(mesh.positions.len(), mesh.normals.len());
                 assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.positions.len()));

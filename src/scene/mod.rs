@@ -7,6 +7,7 @@ pub mod gltf;
 pub mod material;
 pub mod mips;
 pub mod normals;
+pub mod peers;
 pub mod shapes;
 pub mod tangents;
 pub mod texture;

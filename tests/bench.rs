@@ -1,0 +1,72 @@
+//! `blinn bench`: the report has every number the README's performance section quotes,
+//! they are consistent with each other, and bad arguments are usage errors. (No timing is
+//! asserted: these machines are too noisy for that.)
+
+mod common;
+
+use serde_json::Value;
+
+fn bench(args: &[&str]) -> Value {
+    let mut all = vec!["bench"];
+    all.extend(args);
+    all.extend(["--json", "--width", "96", "--height", "54", "--shadow-res", "256"]);
+    let run = common::blinn(&all);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert!(!stderr.contains("[vulkan"), "validation spoke:\n{stderr}");
+    serde_json::from_slice(&run.stdout).expect("blinn bench --json prints JSON")
+}
+
+#[test]
+fn the_report_has_every_number_and_they_agree() {
+    let report = bench(&["builtin:wgpu-shadow", "--frames", "4", "--warmup", "1", "--redraw-shadows"]);
+    assert_eq!(report["schema"], "blinn-bench/1");
+    assert_eq!(report["frames"], 4);
+    let names: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["shadow: light 0", "shadow: light 1", "forward"], "--redraw-shadows times every pass");
+    let median = |v: &Value| v["median"].as_f64().unwrap();
+    for pass in report["passes"].as_array().unwrap() {
+        let s = &pass["gpu_ms"];
+        assert!(s["min"].as_f64().unwrap() <= median(s) && median(s) <= s["max"].as_f64().unwrap(), "{pass}");
+    }
+    // The whole frame's span holds every pass's.
+    let passes: f64 = report["passes"].as_array().unwrap().iter().map(|p| p["gpu_ms"]["min"].as_f64().unwrap()).sum();
+    assert!(report["frame_gpu_ms"]["max"].as_f64().unwrap() >= passes * 0.99, "{report}");
+    assert!(median(&report["wall_ms"]) >= median(&report["record_ms"]));
+    assert!(
+        report["first_frame_ms"].as_f64().unwrap() > median(&report["wall_ms"]),
+        "the first frame makes the pipelines"
+    );
+    let memory = report["memory"].as_array().unwrap();
+    let shadow = memory.iter().find(|m| m["category"] == "shadow maps").unwrap();
+    // Two 256x256 D32 tiles in a 2x1 atlas: what the plan says, and at least that allocated.
+    assert_eq!(shadow["planned"], 2 * 256 * 256 * 4);
+    assert!(shadow["allocated"].as_u64().unwrap() >= shadow["planned"].as_u64().unwrap());
+
+    // Without --redraw-shadows the maps are reused: only the forward pass is timed.
+    let reused = bench(&["builtin:wgpu-shadow", "--frames", "2", "--warmup", "0"]);
+    let names: Vec<&str> = reused["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["forward"]);
+}
+
+#[test]
+fn bad_bench_arguments_are_usage_errors() {
+    for args in [vec!["bench", "--frames", "0"], vec!["bench", "--sweep", "colours"]] {
+        let run = common::blinn(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&run.stderr));
+    }
+}
+
+#[test]
+fn a_sweep_writes_its_table_and_plot() {
+    let dir = common::scratch_dir("bench-sweep");
+    let run =
+        common::blinn(&["bench", "--sweep", "draws", "--frames", "2", "--warmup", "0", "-o", dir.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let table: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("bench-draws.json")).unwrap()).unwrap();
+    let rows = table["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 5, "1 to 10,000 draws");
+    for ext in ["md", "csv", "svg", "png"] {
+        assert!(dir.join(format!("bench-draws.{ext}")).is_file(), "{ext}");
+    }
+}
