@@ -537,18 +537,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
 }
 
 fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let render = &args.render;
-    let scene_name = render.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, render)?;
-    warnings.extend(apply_env_arg(render, &mut scene)?);
-    let mut settings = settings_from(render, &mut scene)?;
-    settings.validate()?;
-    if render.force_all {
-        (scene, settings) = blinn::plan::force_all(&scene, &settings);
-    }
-    for warning in &warnings {
-        eprintln!("blinn: warning: {scene_name}: {warning}");
-    }
+    let Prepared { scene, settings, .. } = prepare(&args.render, true)?;
     let plan = blinn::plan::FramePlan::build(&scene, &settings);
     if args.json {
         say!("{}", serde_json::to_string_pretty(&blinn::plan_report::to_json(&plan, &scene, &settings))?);
@@ -591,6 +580,29 @@ fn parse_resize(s: &str) -> Result<(u64, u32, u32), blinn::Error> {
     Ok((frame, w, h))
 }
 
+/// A command's scene and settings from render's flags: loaded, with --env applied and, if
+/// `force_all`, --force-all's effects added; the warnings printed.
+struct Prepared {
+    scene_name: String,
+    scene: Scene,
+    settings: Settings,
+    load_timings: Option<LoadTimings>,
+}
+
+fn prepare(args: &RenderArgs, force_all: bool) -> anyhow::Result<Prepared> {
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, args)?;
+    warnings.extend(apply_env_arg(args, &mut scene)?);
+    let mut settings = settings_from(args, &mut scene)?;
+    if force_all && args.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    Ok(Prepared { scene_name, scene, settings, load_timings })
+}
+
 fn bench(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
     let BenchCommand { frames, sweep, output: out_dir, warmup, json, redraw_shadows, args } = cmd;
     let sweep = sweep.as_deref().map(blinn::bench_sweep::Sweep::parse).transpose()?;
@@ -613,16 +625,7 @@ fn bench(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
         }
         return Ok(validation_verdict(ctx, ()));
     }
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
-    warnings.extend(apply_env_arg(&args, &mut scene)?);
-    let mut settings = settings_from(&args, &mut scene)?;
-    if args.force_all {
-        (scene, settings) = blinn::plan::force_all(&scene, &settings);
-    }
-    for warning in &warnings {
-        eprintln!("blinn: warning: {scene_name}: {warning}");
-    }
+    let Prepared { scene, settings, .. } = prepare(&args, true)?;
     let ctx = Context::new(&context_options(&args.device))?;
     let options = blinn::bench::BenchOptions { frames, warmup, redraw_shadows };
     let mut progress = |done: u32| {
@@ -660,14 +663,9 @@ fn view(cmd: ViewCommand) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
-    warnings.extend(apply_env_arg(&args, &mut scene)?);
-    let mut settings = settings_from(&args, &mut scene)?;
+    // The viewer applies --force-all itself, at every rebuild (a key toggles it).
+    let Prepared { scene_name, scene, mut settings, .. } = prepare(&args, false)?;
     settings.force_all = args.force_all;
-    for warning in &warnings {
-        eprintln!("blinn: warning: {scene_name}: {warning}");
-    }
     let (ctx, event_loop) = blinn::viewer::context_and_loop(context_options(&args.device))?;
     say!("blinn view {scene_name} on {}; press h for the keys", ctx.info().name);
     let options = blinn::viewer::ViewOptions {
@@ -705,16 +703,7 @@ fn view(cmd: ViewCommand) -> anyhow::Result<ExitCode> {
 fn capture(cmd: CaptureCommand) -> anyhow::Result<ExitCode> {
     let CaptureCommand { output: dir, force, renderdoc, args } = cmd;
     blinn::capture::check_destination(&dir, force)?;
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, .. } = load_scene(&scene_name, &args)?;
-    warnings.extend(apply_env_arg(&args, &mut scene)?);
-    let mut settings = settings_from(&args, &mut scene)?;
-    if args.force_all {
-        (scene, settings) = blinn::plan::force_all(&scene, &settings);
-    }
-    for warning in &warnings {
-        eprintln!("blinn: warning: {scene_name}: {warning}");
-    }
+    let Prepared { scene_name, scene, settings, .. } = prepare(&args, true)?;
     let ctx = Context::new(&context_options(&args.device))?;
     let rd = renderdoc_if(renderdoc)?;
     if let Some(rd) = &rd {
@@ -752,16 +741,7 @@ fn render(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
     let total = Instant::now();
     let format = OutputFormat::from_path(&out_path)?;
     output::destination_folder(&out_path)?;
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, &args)?;
-    warnings.extend(apply_env_arg(&args, &mut scene)?);
-    let mut settings = settings_from(&args, &mut scene)?;
-    if args.force_all {
-        (scene, settings) = blinn::plan::force_all(&scene, &settings);
-    }
-    for warning in &warnings {
-        eprintln!("blinn: warning: {scene_name}: {warning}");
-    }
+    let Prepared { scene_name, scene, settings, load_timings } = prepare(&args, true)?;
 
     let start = Instant::now();
     let ctx = Context::new(&context_options(&args.device))?;

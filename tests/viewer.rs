@@ -47,6 +47,17 @@ fn flip(a: &Path, b: &Path) -> f64 {
     nv_flip::FlipPool::from_image(&error).mean() as f64
 }
 
+/// `blinn render SCENE --free-camera` at `size` with 512 shadow maps and `extra` flags, as
+/// the viewer renders it; fails the test if the render fails.
+fn render_as_the_viewer(scene: &str, size: (u32, u32), extra: &[&str], out: &Path) {
+    let (w, h) = (size.0.to_string(), size.1.to_string());
+    let mut args = vec!["render", scene, "--free-camera", "--width", &w, "--height", &h, "--shadow-res", "512"];
+    args.extend(extra);
+    args.extend(["-o", out.to_str().unwrap()]);
+    let run = common::blinn(&args);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+}
+
 #[test]
 fn the_viewer_presents_survives_a_resize_and_matches_render() {
     let dir = common::scratch_dir("viewer");
@@ -82,20 +93,7 @@ fn the_viewer_presents_survives_a_resize_and_matches_render() {
         assert!(resizes >= 1, "{stdout}");
 
         let rendered = dir.join(format!("{}-render.png", scene.replace(':', "-")));
-        let run = common::blinn(&[
-            "render",
-            scene,
-            "--free-camera",
-            "--width",
-            "400",
-            "--height",
-            "240",
-            "--shadow-res",
-            "512",
-            "-o",
-            rendered.to_str().unwrap(),
-        ]);
-        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        render_as_the_viewer(scene, (400, 240), &[], &rendered);
         // The blit's float-to-sRGB conversion and the PNG encoder's round differently: up
         // to one step in about half the pixels (measured), which is most of the FLIP left.
         let (_, _, a) = rgb8(&rendered);
@@ -108,22 +106,7 @@ fn the_viewer_presents_survives_a_resize_and_matches_render() {
         // (the control below, measured 0.18 and 0.20), so 0.02 separates the two.
         assert!(error < 0.02, "{scene}: mean FLIP {error} between the screenshot and blinn render");
         let control = dir.join(format!("{}-brighter.png", scene.replace(':', "-")));
-        let run = common::blinn(&[
-            "render",
-            scene,
-            "--free-camera",
-            "--exposure",
-            "0.25",
-            "--width",
-            "400",
-            "--height",
-            "240",
-            "--shadow-res",
-            "512",
-            "-o",
-            control.to_str().unwrap(),
-        ]);
-        assert!(run.status.success());
+        render_as_the_viewer(scene, (400, 240), &["--exposure", "0.25"], &control);
         let visible = flip(&control, &shot);
         assert!(visible > 0.02, "{scene}: the control differs by only {visible}");
         eprintln!("{scene}: FLIP {error:.4}, control {visible:.4}, {steps} steps");
@@ -180,22 +163,7 @@ fn a_toggled_effect_stops_its_passes_and_the_capture_key_captures() {
     let off = dir.join("off.png");
     let on = dir.join("on.png");
     for (path, shadows) in [(&off, "off"), (&on, "pcf3")] {
-        let run = common::blinn(&[
-            "render",
-            "builtin:shadows",
-            "--free-camera",
-            "--shadows",
-            shadows,
-            "--width",
-            "320",
-            "--height",
-            "180",
-            "--shadow-res",
-            "512",
-            "-o",
-            path.to_str().unwrap(),
-        ]);
-        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        render_as_the_viewer("builtin:shadows", (320, 180), &["--shadows", shadows], path);
     }
     let (against_off, against_on) = (flip(&off, &shot), flip(&on, &shot));
     assert!(

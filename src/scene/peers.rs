@@ -5,7 +5,7 @@
 
 use super::environment::Environment;
 use super::shapes::{ground_plane, unit_cube, uv_sphere};
-use super::texture::{Filter, ImageData, SamplerDesc, Texture, TextureRef, Wrap};
+use super::texture::{ImageData, SamplerDesc, Texture, TextureRef};
 use super::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
 use glam::{Mat4, Quat, Vec2, Vec3};
 
@@ -158,15 +158,8 @@ pub fn wgpu_mipmap_scene() -> Scene {
         ..Mesh::default()
     });
     scene.images.push(rings(512));
-    let trilinear = SamplerDesc {
-        wrap_s: Wrap::Repeat,
-        wrap_t: Wrap::Repeat,
-        mag: Filter::Linear,
-        min: Filter::Linear,
-        mipmap: Some(Filter::Linear),
-        max_anisotropy: 1,
-    };
-    scene.textures.push(Texture { name: "rings".into(), image: 0, srgb: true, sampler: trilinear });
+    // The default sampler is trilinear with repeat, as the example's.
+    scene.textures.push(Texture { name: "rings".into(), image: 0, srgb: true, sampler: SamplerDesc::default() });
     // Lit by the ambient term alone: the pixel is the filtered texture, as in the example.
     scene.materials.push(Material {
         base_color_texture: Some(TextureRef::new(0, 0)),
