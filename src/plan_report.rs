@@ -366,7 +366,7 @@ mod tests {
             assert_eq!(p["kind"], want.kind.name());
         }
         let names: Vec<&str> = v["pipelines"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
-        assert_eq!(names, ["shadow depth", "forward phong"]);
+        assert_eq!(names, ["shadow depth", "forward phong [specular]"]);
         assert!(v["resources"]
             .as_array()
             .unwrap()

@@ -34,6 +34,19 @@ struct Light {
 
 #define NO_SHADOW_MAP 0xffffffffu
 
+// Which light kinds the scene has, one bit each (1 << LIGHT_*): a specialization constant
+// in the forward shaders (scene.glsl), 7 (all) elsewhere. The tests below then fold to
+// false for an absent kind, and its code goes. That matters on llvmpipe, which runs the
+// code of a branch no pixel takes.
+#ifndef LIGHT_KINDS_PRESENT
+#define LIGHT_KINDS_PRESENT 7u
+#endif
+bool is_directional(Light l) { return (LIGHT_KINDS_PRESENT & 2u) != 0u && l.kind.x == LIGHT_DIRECTIONAL; }
+bool is_point(Light l) { return (LIGHT_KINDS_PRESENT & 1u) != 0u && l.kind.x == LIGHT_POINT; }
+bool is_spot(Light l) { return (LIGHT_KINDS_PRESENT & 4u) != 0u && l.kind.x == LIGHT_SPOT; }
+// A perspective shadow view (point and spot lights); only directional lights have others.
+bool perspective_shadow(Light l) { return (LIGHT_KINDS_PRESENT & 2u) == 0u || l.kind.z == 1u; }
+
 // Blinn-Phong coefficients; ks_shininess.w is the exponent p.
 struct BlinnPhong {
     vec4 ka;

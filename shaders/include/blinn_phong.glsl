@@ -25,7 +25,7 @@ vec3 safe_normalize(vec3 x) {
 // KHR_lights_punctual range window (1 - (r/range)^4, clamped) and spot cone (t clamped,
 // squared) where the light has them.
 void light_incidence(Light light, vec3 p, out vec3 l, out vec3 irradiance) {
-    if (light.kind.x == LIGHT_DIRECTIONAL) {
+    if (is_directional(light)) {
         l = light.direction.xyz;
         irradiance = light.radiance.rgb;
         return;
@@ -39,7 +39,7 @@ void light_incidence(Light light, vec3 p, out vec3 l, out vec3 irradiance) {
         float x = r2 / (range * range); // (r/range)^2
         falloff *= clamp(1.0 - x * x, 0.0, 1.0);
     }
-    if (light.kind.x == LIGHT_SPOT) {
+    if (is_spot(light)) {
         float t = clamp(dot(light.direction.xyz, -l) * light.spot.x + light.spot.y, 0.0, 1.0);
         falloff *= t * t;
     }

@@ -2,6 +2,12 @@
 #ifndef BLINN_SCENE_GLSL
 #define BLINN_SCENE_GLSL
 
+// Which light kinds the scene has (bindings.glsl), and whether this pipeline's material has
+// a specular term: specialization constants 9 and 10, so that the code of the others goes.
+layout(constant_id = 9) const uint LIGHT_KINDS = 7u;
+layout(constant_id = 10) const bool SPECULAR = true;
+#define LIGHT_KINDS_PRESENT LIGHT_KINDS
+
 #include "bindings.glsl"
 #include "blinn_phong.glsl"
 
@@ -40,15 +46,17 @@ LightSums light_sums(vec3 p, vec3 n, float shininess) {
     vec3 v = view_vector(p);
     LightSums sums = LightSums(vec3(0.0), vec3(0.0));
     for (uint i = 0u; i < frame.counts.x; ++i) {
+        Light light = lights[i];
         vec3 l;
         vec3 irradiance;
-        light_incidence(lights[i], p, l, irradiance);
+        light_incidence(light, p, l, irradiance);
         if (any(greaterThan(irradiance, vec3(0.0)))) {
-            irradiance *= shadow_factor(lights[i], p, n);
+            irradiance *= shadow_factor(light, p, n);
         }
         vec2 f = light_factors(n, v, l, shininess);
         sums.diffuse += irradiance * f.x;
-        sums.specular += irradiance * f.y;
+        // Unused when the material has no specular term, so its computation goes too.
+        sums.specular += SPECULAR ? irradiance * f.y : vec3(0.0);
     }
     return sums;
 }

@@ -59,7 +59,7 @@ uint cube_face(vec3 r) {
 #if HAS_SHADOW_ATLAS
 vec4 shadow_clip(Light light, vec3 q, out uint face) {
     face = 0u;
-    if (light.kind.x == LIGHT_POINT) {
+    if (is_point(light)) {
         vec3 r = q - light.position.xyz;
         face = cube_face(r);
         vec3 stm = cube_coords(face, r);
@@ -103,7 +103,7 @@ float lit_bilinear(Tile tile, vec2 x, float depth) {
 
 // The distance from the light (perspective views: along the view's axis) of depth d.
 float light_distance(Light light, float d) {
-    return light.kind.z == 1u ? light.shadow.y / max(d, 1e-30) : (1.0 - d) * light.shadow.y;
+    return perspective_shadow(light) ? light.shadow.y / max(d, 1e-30) : (1.0 - d) * light.shadow.y;
 }
 
 // Percentage-closer soft shadows, step 1: the penumbra's radius in texels for a point at
@@ -114,7 +114,7 @@ float light_distance(Light light, float d) {
 // size (directional) of the line to the light's centre, which sets both the search area and
 // the penumbra.
 float pcss_radius(Light light, Tile tile, vec2 x, float depth, float z) {
-    bool persp = light.kind.z == 1u;
+    bool persp = perspective_shadow(light);
     // One texel's world size at the receiver; the search assumes the nearest blockers halfway
     // to a perspective light (nearer ones are found if within reach).
     float texel_at_z = light.shadow.x * (persp ? z : 1.0);
@@ -181,7 +181,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     if (SHADOW_KERNEL == 0u || light.kind.y == NO_SHADOW_MAP) {
         return 1.0;
     }
-    vec3 to_light = light.kind.x == LIGHT_DIRECTIONAL ? light.direction.xyz : light.position.xyz - p;
+    vec3 to_light = is_directional(light) ? light.direction.xyz : light.position.xyz - p;
     float side = dot(n, to_light) >= 0.0 ? 1.0 : -1.0;
     // A texel's world size: constant for an orthographic view. For a perspective one it grows
     // with the distance along the view's axis (clip w), and off the axis by 1 / cos^2 of the
@@ -189,7 +189,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     uint face;
     vec4 c0 = shadow_clip(light, p, face);
     vec3 from_light = p - light.position.xyz;
-    float texel = light.shadow.x * (light.kind.z == 1u ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
+    float texel = light.shadow.x * (perspective_shadow(light) ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
     // The normal offset: light.shadow.w texels toward the side the light is on.
     Tile tile;
     vec2 x;
@@ -199,7 +199,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
         return 1.0;
     }
     if (SHADOW_KERNEL == SHADOW_PCSS) {
-        float z = light.kind.z == 1u ? w : (1.0 - depth) * light.shadow.y;
+        float z = perspective_shadow(light) ? w : (1.0 - depth) * light.shadow.y;
         float radius = pcss_radius(light, tile, x, depth, z);
         if (radius < 0.0) {
             return 1.0;

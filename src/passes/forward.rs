@@ -42,6 +42,7 @@ impl ForwardPass {
         scene: &GpuScene,
         targets: (vk::Format, vk::Extent2D),
     ) -> Result<ForwardPass> {
+        let light_kinds = scene.light_kinds;
         let (color_format, extent) = targets;
         let (shading, debug, filter) = (settings.shading, settings.debug, settings.filter);
         // With no shadow map the comparison code is compiled out.
@@ -63,7 +64,8 @@ impl ForwardPass {
         for (index, variant) in variants.iter().enumerate() {
             let f = variant.features;
             // Constant ids as in the shaders: 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG,
-            // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP.
+            // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP,
+            // 9 LIGHT_KINDS, 10 SPECULAR.
             let specialization = Specialization::new(&[
                 shading.shader_id(),
                 scene.texture_count,
@@ -74,6 +76,8 @@ impl ForwardPass {
                 u32::from(f.reflects),
                 u32::from(f.normal_map),
                 u32::from(f.occlusion_map),
+                light_kinds,
+                u32::from(f.specular),
             ]);
             pipelines.push(Pipeline::graphics(
                 ctx,

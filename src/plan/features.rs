@@ -86,7 +86,21 @@ impl SceneBindings {
     }
 }
 
-/// The code a material's forward pipeline keeps (specialization constants 2, 6, 7, 8).
+/// The light kinds a scene has, one bit each (1 << LIGHT_* of layout.rs): specialization
+/// constant 9 of the forward shaders, which then drop the code of the absent kinds.
+pub fn light_kinds(scene: &Scene) -> u32 {
+    use crate::renderer::layout::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+    scene.lights.iter().fold(0, |bits, l| {
+        let kind = match l.kind {
+            crate::scene::LightKind::Point { .. } => LIGHT_POINT,
+            crate::scene::LightKind::Directional { .. } => LIGHT_DIRECTIONAL,
+            crate::scene::LightKind::Spot { .. } => LIGHT_SPOT,
+        };
+        bits | 1 << kind
+    })
+}
+
+/// The code a material's forward pipeline keeps (specialization constants 2, 6, 7, 8, 10).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MaterialFeatures {
     /// Samples at least one texture.
@@ -96,6 +110,8 @@ pub struct MaterialFeatures {
     pub occlusion_map: bool,
     /// Adds reflectivity * E(r) (the scene has an environment).
     pub reflects: bool,
+    /// Has a specular term (ks > 0, or metallic-roughness, whose ks is never 0).
+    pub specular: bool,
 }
 
 impl MaterialFeatures {
@@ -106,6 +122,7 @@ impl MaterialFeatures {
             (self.normal_map, "normal map"),
             (self.occlusion_map, "occlusion map"),
             (self.reflects, "reflection"),
+            (self.specular, "specular"),
         ]
         .into_iter()
         .filter_map(|(on, name)| on.then_some(name))
@@ -123,6 +140,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             occlusion_map: !scene.textures.is_empty(),
             reflects: has_env,
+            specular: true,
         };
     }
     let textured = !scene.textures.is_empty()
@@ -141,6 +159,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         normal_map: lit && textured && m.normal_texture.is_some() && settings.shading == Shading::Phong,
         occlusion_map: lit && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
+        specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
     }
 }
 
@@ -196,9 +215,12 @@ mod tests {
         let scene = builtin::default_scene();
         let settings = Settings::default();
         let variants = forward_variants(&scene, &settings);
+        // Every material of builtin:default has a specular term, and nothing else.
         assert_eq!(variants.len(), 1, "{variants:?}");
-        assert_eq!(variants[0].features.names(), Vec::<&str>::new());
-        assert_eq!(variants[0].name(Shading::Phong), "forward phong");
+        assert_eq!(variants[0].features.names(), ["specular"]);
+        assert_eq!(variants[0].name(Shading::Phong), "forward phong [specular]");
+        // Two point lights and a directional one.
+        assert_eq!(light_kinds(&scene), 0b011);
         let b = SceneBindings::of(&scene, &settings, true);
         assert!(!b.textures && b.shadow_atlas && !b.env_cube && !b.env_lat_long_image);
     }
@@ -220,6 +242,6 @@ mod tests {
     fn force_all_turns_every_feature_on() {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
-        assert!(variants.iter().all(|v| v.features.names().len() == 4), "{variants:?}");
+        assert!(variants.iter().all(|v| v.features.names().len() == 5), "{variants:?}");
     }
 }

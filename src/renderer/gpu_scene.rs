@@ -57,6 +57,8 @@ pub struct GpuScene {
     pub textured: bool,
     /// How many materials the scene has.
     pub material_count: usize,
+    /// plan::features::light_kinds of the scene.
+    pub light_kinds: u32,
     /// Names for captures, by scene index.
     pub mesh_names: Vec<String>,
     pub material_names: Vec<String>,
@@ -247,6 +249,7 @@ impl GpuScene {
             texture_count: set.bindings.len().max(1) as u32,
             textured: !scene.textures.is_empty(),
             material_count: scene.materials.len(),
+            light_kinds: crate::plan::features::light_kinds(scene),
             mesh_names: scene.meshes.iter().map(|m| m.name.clone()).collect(),
             material_names: scene.materials.iter().map(|m| m.name.clone()).collect(),
             textures: set.images,
