@@ -32,6 +32,15 @@ fn view_in(dir: &Path, args: &[&str]) -> Output {
         .expect("running xvfb-run")
 }
 
+/// The run's stdout, after checking that it succeeded with no validation message.
+fn ran_clean(run: &Output, what: &str) -> String {
+    let stdout = String::from_utf8_lossy(&run.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{what} failed:\n{stdout}\n{stderr}");
+    assert!(!stderr.contains("[vulkan"), "{what}: validation spoke:\n{stderr}");
+    stdout
+}
+
 fn rgb8(path: &Path) -> (u32, u32, Vec<u8>) {
     let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).into_rgb8();
     (image.width(), image.height(), image.into_raw())
@@ -78,10 +87,7 @@ fn the_viewer_presents_survives_a_resize_and_matches_render() {
             "--resize-at",
             "3:400x240",
         ]);
-        let stdout = String::from_utf8_lossy(&run.stdout);
-        let stderr = String::from_utf8_lossy(&run.stderr);
-        assert!(run.status.success(), "blinn view {scene} failed:\n{stdout}\n{stderr}");
-        assert!(!stderr.contains("[vulkan"), "validation spoke:\n{stderr}");
+        let stdout = ran_clean(&run, &format!("blinn view {scene}"));
         assert!(stdout.contains("8 frames"), "{stdout}");
         // The requested size is what the last frame was drawn at.
         let (w, h, _) = rgb8(&shot);
@@ -154,10 +160,7 @@ fn a_toggled_effect_stops_its_passes_and_the_capture_key_captures() {
             "512",
         ],
     );
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(run.status.success(), "{stdout}\n{stderr}");
-    assert!(!stderr.contains("[vulkan"), "validation spoke:\n{stderr}");
+    let stdout = ran_clean(&run, "blinn view builtin:shadows with key presses");
     assert!(stdout.contains("shadows off"), "the new modes are announced: {stdout}");
     assert!(stdout.contains("2 renderer build(s)"), "{stdout}");
     let off = dir.join("off.png");

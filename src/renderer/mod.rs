@@ -373,12 +373,8 @@ impl Renderer {
             FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
         for pass in &self.passes {
             ctx.submit_and_wait(&pass.kind().label(), |cmd| {
-                labels::begin(&ctx, cmd, &pass.kind().label());
-                let mut batch = BarrierBatch::default();
-                pass.declare(&resources, &mut batch);
-                batch.record(&ctx, cmd);
-                pass.record(&ctx, cmd, &resources);
-                labels::end(&ctx, cmd);
+                let mut recording = Recording { timestamps: None, statistics: None, log: None };
+                record_passes(&ctx, cmd, std::slice::from_ref(pass), &resources, false, &mut recording);
                 Ok(())
             })?;
             after(pass.as_ref(), &resources)?;
