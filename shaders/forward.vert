@@ -42,7 +42,7 @@ vec3 normal_to_world(Draw d, vec3 n) {
 
 void main() {
     Draw d = draws[push.draw_index];
-    Material m = materials[d.info.x];
+    Material m = material;
     bool two_sided = m.flags.z != 0u;
     float shininess = factor_coefficients(m).ks_shininess.w;
     LightSums none = LightSums(vec3(0.0), vec3(0.0));

@@ -9,11 +9,13 @@
 #define BINDING_DRAWS 2
 #define BINDING_VERTICES 3
 #define BINDING_INDICES 4
-#define BINDING_MATERIALS 5
 #define BINDING_TEXTURES 6
 #define BINDING_SHADOW_ATLAS 7
 #define BINDING_ENV_CUBE 8
 #define BINDING_ENV_LAT_LONG 9
+// The draw's material: its own set, rebound at a dynamic offset when the material changes.
+#define SET_MATERIAL 1
+#define BINDING_MATERIAL 0
 
 #define LIGHT_POINT 0u
 #define LIGHT_DIRECTIONAL 1u

@@ -87,7 +87,7 @@ vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
 
 void main() {
     Uvs uvs = uvs_at(in_slot_uv);
-    Material m = materials[draws[push.draw_index].info.x];
+    Material m = material;
     if (DEBUG != DEBUG_NONE) {
         out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
         return;

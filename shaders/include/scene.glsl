@@ -6,17 +6,27 @@
 // a specular term: specialization constants 9 and 10, so that the code of the others goes.
 layout(constant_id = 9) const uint LIGHT_KINDS = 7u;
 layout(constant_id = 10) const bool SPECULAR = true;
+// How many lights the scene has: the light loop's bound and the size of the light array.
+// A constant bound lets the compiler unroll the loop, and each light's loads then have
+// constant offsets.
+layout(constant_id = 11) const uint LIGHT_COUNT = 0u;
+const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot be empty
 #define LIGHT_KINDS_PRESENT LIGHT_KINDS
 
 #include "bindings.glsl"
 #include "blinn_phong.glsl"
 
 layout(set = SET_SCENE, binding = BINDING_FRAME, std140) uniform FrameBlock { Frame frame; };
-layout(set = SET_SCENE, binding = BINDING_LIGHTS, std430) readonly buffer LightBlock { Light lights[]; };
+// Lights and the draw's material are uniform buffers, not storage buffers, and the
+// material's is bound per draw at a dynamic offset: on llvmpipe (Mesa 22.3) a uniform-buffer
+// load at an offset the same for every pixel is one scalar load, while every storage-buffer
+// load in a fragment shader is a loop over the SIMD lanes. Measured on builtin:wgpu-shadow,
+// the forward pass took half the time after this change (README, Performance).
+layout(set = SET_SCENE, binding = BINDING_LIGHTS, std140) uniform LightBlock { Light lights[LIGHT_SLOTS]; };
 layout(set = SET_SCENE, binding = BINDING_DRAWS, std430) readonly buffer DrawBlock { Draw draws[]; };
 layout(set = SET_SCENE, binding = BINDING_VERTICES, std430) readonly buffer VertexBlock { Vertex vertices[]; };
 layout(set = SET_SCENE, binding = BINDING_INDICES, std430) readonly buffer IndexBlock { uint indices[]; };
-layout(set = SET_SCENE, binding = BINDING_MATERIALS, std430) readonly buffer MaterialBlock { Material materials[]; };
+layout(set = SET_MATERIAL, binding = BINDING_MATERIAL, std140) uniform MaterialBlock { Material material; };
 
 #include "shadow.glsl"
 
@@ -45,7 +55,7 @@ struct LightSums {
 LightSums light_sums(vec3 p, vec3 n, float shininess) {
     vec3 v = view_vector(p);
     LightSums sums = LightSums(vec3(0.0), vec3(0.0));
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    for (uint i = 0u; i < LIGHT_COUNT; ++i) {
         Light light = lights[i];
         vec3 l;
         vec3 irradiance;

@@ -34,9 +34,9 @@ layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[T
 
 // Every slot's UV at this pixel with its screen-space derivatives, taken at the top of
 // main() in uniform control flow. The vertex shader applies each slot's KHR_texture_transform
-// (an affine map, so interpolating its result is exact): the transform comes from a storage
-// buffer, and llvmpipe's helper invocations do not load storage buffers, so a transform
-// applied here would leave helper lanes with UV (0, 0). Derivatives would then be garbage
+// (an affine map, so interpolating its result is exact). It was moved there when materials
+// were a storage buffer: llvmpipe's helper invocations do not load storage buffers, so a
+// transform applied here left helper lanes with UV (0, 0). Derivatives would then be garbage
 // along triangle edges (every 2x2 quad on an edge sampled the smallest mip), and llvmpipe's
 // anisotropic filter, which takes its footprint from the coordinates' own differences across
 // the quad whatever gradients it is given, visited the whole texture for every pixel (a

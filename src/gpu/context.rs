@@ -50,6 +50,8 @@ pub struct DeviceInfo {
     pub max_anisotropy: f32,
     pub max_image_dimension_2d: u32,
     pub min_uniform_buffer_offset_alignment: u64,
+    /// The most bytes one uniform-buffer descriptor may see (the scene's lights are one).
+    pub max_uniform_buffer_range: u32,
     /// How many sampled images one shader stage may see (the smaller of the per-stage
     /// sampler and sampled-image limits): textures, the shadow atlas and the environment share it.
     pub max_per_stage_samplers: u32,
@@ -483,6 +485,7 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
         max_anisotropy: limits.max_sampler_anisotropy,
         max_image_dimension_2d: limits.max_image_dimension2_d,
         min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment,
+        max_uniform_buffer_range: limits.max_uniform_buffer_range,
         max_per_stage_samplers: limits
             .max_per_stage_descriptor_samplers
             .min(limits.max_per_stage_descriptor_sampled_images),

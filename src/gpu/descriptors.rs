@@ -16,6 +16,9 @@ pub struct BufferBinding<'a> {
     pub kind: vk::DescriptorType,
     pub stages: vk::ShaderStageFlags,
     pub buffer: &'a Buffer,
+    /// The bytes the descriptor sees from offset 0: vk::WHOLE_SIZE, or for a
+    /// UNIFORM_BUFFER_DYNAMIC binding one slot, which each bind picks by its dynamic offset.
+    pub range: vk::DeviceSize,
 }
 
 /// An array of sampled images, each with its sampler, in one binding; or, with `storage`,
@@ -98,15 +101,7 @@ impl DescriptorSet {
         ctx.set_name(this.set, name);
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
             .iter()
-            .map(|b| {
-                // A dynamic uniform buffer binds one slot of `DYNAMIC_SLOTS` at a time.
-                let range = if b.kind == vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC {
-                    b.buffer.size() / DYNAMIC_SLOTS
-                } else {
-                    vk::WHOLE_SIZE
-                };
-                [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(range)]
-            })
+            .map(|b| [vk::DescriptorBufferInfo::default().buffer(b.buffer.raw()).offset(0).range(b.range)])
             .collect();
         let image_infos: Vec<Vec<vk::DescriptorImageInfo>> = images
             .iter()

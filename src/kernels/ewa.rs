@@ -162,8 +162,8 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         ctx,
         "ewa cases",
         &[
-            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
-            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
+            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
+            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output, range: vk::WHOLE_SIZE },
         ],
         &[SampledImagesBinding {
             binding: 2,

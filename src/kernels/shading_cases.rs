@@ -57,8 +57,8 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         ctx,
         "shading cases",
         &[
-            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input },
-            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output },
+            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
+            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output, range: vk::WHOLE_SIZE },
         ],
         &[],
     )?;

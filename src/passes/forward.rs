@@ -47,8 +47,12 @@ impl ForwardPass {
         let (shading, debug, filter) = (settings.shading, settings.debug, settings.filter);
         // With no shadow map the comparison code is compiled out.
         let shadow_kernel = if bindings.shadow_atlas { settings.shadows.kernel() } else { 0 };
-        let layout =
-            PipelineLayout::new(ctx, "forward layout", &[scene.descriptors.layout], size_of::<PushConstants>() as u32)?;
+        let layout = PipelineLayout::new(
+            ctx,
+            "forward layout",
+            &[scene.descriptors.layout, scene.material_set.layout],
+            size_of::<PushConstants>() as u32,
+        )?;
         let shadows = ("HAS_SHADOW_ATLAS", u32::from(bindings.shadow_atlas));
         let vertex = ShaderModule::new(ctx, "forward.vert", shaders::variant(shaders::FORWARD_VERT, &[shadows]))?;
         let fragment = ShaderModule::new(
@@ -65,7 +69,7 @@ impl ForwardPass {
             let f = variant.features;
             // Constant ids as in the shaders: 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG,
             // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP,
-            // 9 LIGHT_KINDS, 10 SPECULAR.
+            // 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT.
             let specialization = Specialization::new(&[
                 shading.shader_id(),
                 scene.texture_count,
@@ -78,6 +82,7 @@ impl ForwardPass {
                 u32::from(f.occlusion_map),
                 light_kinds,
                 u32::from(f.specular),
+                scene.light_count,
             ]);
             pipelines.push(Pipeline::graphics(
                 ctx,
@@ -206,6 +211,7 @@ impl Pass for ForwardPass {
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             // The ranges come opaque first, then blended back to front (see GpuScene).
             let mut bound = None;
+            let mut bound_material = None;
             for range in &scene.ranges {
                 let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p))
                 else {
@@ -214,6 +220,17 @@ impl Pass for ForwardPass {
                 if bound != Some(pipeline.raw) {
                     device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
                     bound = Some(pipeline.raw);
+                }
+                if bound_material != Some(range.material) {
+                    device.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layout.raw,
+                        1,
+                        &[scene.material_set.set],
+                        &[scene.material_offset(range.material)],
+                    );
+                    bound_material = Some(range.material);
                 }
                 let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
                 ctx.cmds().set_cull_mode(cmd, cull);

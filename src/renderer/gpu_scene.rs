@@ -4,7 +4,7 @@
 
 use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
 use super::shadow_maps::ShadowMaps;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding, DYNAMIC_SLOTS};
 use crate::gpu::sampler::Sampler;
 use crate::gpu::texture::{upload_textures_timed, TextureUpload};
@@ -40,8 +40,14 @@ pub struct GpuScene {
     pub vertices: Buffer,
     pub indices: Buffer,
     pub draws: Buffer,
+    /// One material per slot of `material_stride` bytes, bound by dynamic offset.
     pub materials: Buffer,
+    material_stride: u64,
+    /// Set 1: the draw's material (`material_offset`).
+    pub material_set: DescriptorSet,
     pub lights: Buffer,
+    /// How many lights the scene has (the shaders' LIGHT_COUNT).
+    pub light_count: u32,
     pub frame: Buffer,
     /// The frame constants as uploaded without jitter; `set_jitter` rewrites `frame`.
     frame_constants: GpuFrame,
@@ -149,7 +155,8 @@ impl GpuScene {
             lights[map.light].set_shadow(map, params.shadows.columns, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
-        // Storage buffers cannot be empty: pad with one unused element.
+        check_light_capacity(lights.len(), ctx.info().max_uniform_buffer_range)?;
+        // Buffers cannot be empty: pad with one unused element.
         pad_one(&mut vertices);
         pad_one(&mut indices);
         pad_one(&mut draws);
@@ -174,12 +181,15 @@ impl GpuScene {
             storage | vk::BufferUsageFlags::INDEX_BUFFER,
         )?;
         let draws = Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draws), storage)?;
-        let materials = Buffer::upload(ctx, "scene materials", bytemuck::cast_slice(&materials), storage)?;
-        let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), storage)?;
+        let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
+        let align = ctx.info().min_uniform_buffer_offset_alignment.max(1);
+        let material_stride = (size_of::<GpuMaterial>() as u64).div_ceil(align) * align;
+        let materials =
+            Buffer::upload(ctx, "scene materials", &strided(&materials, material_stride as usize), uniform)?;
+        let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), uniform)?;
         let frame_constants = frame;
         // Host-visible: supersampling rewrites the projection's jitter between submissions,
         // and the viewer the camera. One slot per frame in flight, bound by dynamic offset.
-        let align = ctx.info().min_uniform_buffer_offset_alignment.max(1);
         let frame_stride = (size_of::<GpuFrame>() as u64).div_ceil(align) * align;
         let mut frame = Buffer::new(
             ctx,
@@ -196,7 +206,8 @@ impl GpuScene {
 
         let set = TextureSet::upload(ctx, scene, params)?;
         uploaded_bytes += set.bytes;
-        let all = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let vertex = vk::ShaderStageFlags::VERTEX;
+        let all = vertex | vk::ShaderStageFlags::FRAGMENT;
         let [env_cube, env_lat_long] = params.environment.bindings();
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         // The image bindings that exist: a scene without textures, shadow maps or an
@@ -228,21 +239,42 @@ impl GpuScene {
                     kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
                     stages: all,
                     buffer: &frame,
+                    range: frame_stride,
                 },
-                BufferBinding { binding: 1, kind: ssbo, stages: all, buffer: &lights },
-                BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws },
-                BufferBinding { binding: 3, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &vertices },
-                BufferBinding { binding: 4, kind: ssbo, stages: vk::ShaderStageFlags::VERTEX, buffer: &indices },
-                BufferBinding { binding: 5, kind: ssbo, stages: all, buffer: &materials },
+                BufferBinding {
+                    binding: 1,
+                    kind: vk::DescriptorType::UNIFORM_BUFFER,
+                    stages: all,
+                    buffer: &lights,
+                    range: vk::WHOLE_SIZE,
+                },
+                BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws, range: vk::WHOLE_SIZE },
+                BufferBinding { binding: 3, kind: ssbo, stages: vertex, buffer: &vertices, range: vk::WHOLE_SIZE },
+                BufferBinding { binding: 4, kind: ssbo, stages: vertex, buffer: &indices, range: vk::WHOLE_SIZE },
             ],
             &image_bindings,
+        )?;
+        let material_set = DescriptorSet::new(
+            ctx,
+            "material descriptors",
+            &[BufferBinding {
+                binding: 0,
+                kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                stages: all,
+                buffer: &materials,
+                range: size_of::<GpuMaterial>() as u64,
+            }],
+            &[],
         )?;
         Ok(GpuScene {
             vertices,
             indices,
             draws,
             materials,
+            material_stride,
+            material_set,
             lights,
+            light_count,
             frame,
             frame_constants,
             frame_stride,
@@ -363,6 +395,11 @@ impl GpuScene {
         (u64::from(slot) * self.frame_stride) as u32
     }
 
+    /// The dynamic offset of material `material`'s slot in `materials` (set 1).
+    pub fn material_offset(&self, material: usize) -> u32 {
+        (material as u64 * self.material_stride) as u32
+    }
+
     /// Writes slot `slot` for `camera` (the viewer, between frames that use that slot).
     pub fn set_camera(&mut self, slot: u32, camera: &Camera, aspect: f32) -> Result<()> {
         let view_proj = view_projection(camera, aspect);
@@ -392,6 +429,28 @@ fn mesh_centre(mesh: &Mesh) -> Vec3 {
     (lo + hi) * 0.5
 }
 
+/// The lights are one uniform buffer: the device's maxUniformBufferRange bounds their number
+/// (409 on lavapipe; at least 102 on any Vulkan device).
+fn check_light_capacity(lights: usize, max_uniform_buffer_range: u32) -> Result<()> {
+    let capacity = max_uniform_buffer_range as usize / size_of::<GpuLight>();
+    if lights > capacity {
+        return Err(Error::Unsupported(format!(
+            "the scene has {lights} lights, and this device's uniform buffers hold at most {capacity} ({} bytes each)",
+            size_of::<GpuLight>()
+        )));
+    }
+    Ok(())
+}
+
+/// The items one after another, each at the start of a slot of `stride` bytes.
+fn strided<T: bytemuck::Pod>(items: &[T], stride: usize) -> Vec<u8> {
+    let mut bytes = vec![0; items.len() * stride];
+    for (slot, item) in bytes.chunks_exact_mut(stride).zip(items) {
+        slot[..size_of::<T>()].copy_from_slice(bytemuck::bytes_of(item));
+    }
+    bytes
+}
+
 fn pad_one<T: bytemuck::Zeroable>(v: &mut Vec<T>) {
     if v.is_empty() {
         v.push(T::zeroed());
@@ -409,5 +468,22 @@ mod tests {
         assert_eq!((small.width, small.height), (16, 8));
         assert_eq!(small.rgba8.len(), 16 * 8 * 4);
         assert!(small.rgba8.iter().all(|&v| v == 200), "a flat image stays flat");
+    }
+
+    #[test]
+    fn materials_start_at_their_slot_and_the_padding_is_zero() {
+        let bytes = strided(&[1u32, 2, 3], 16);
+        assert_eq!(bytes.len(), 48);
+        for (i, slot) in bytes.chunks(16).enumerate() {
+            assert_eq!(slot[..4], (i as u32 + 1).to_ne_bytes());
+            assert!(slot[4..].iter().all(|&b| b == 0));
+        }
+    }
+
+    #[test]
+    fn more_lights_than_a_uniform_buffer_holds_is_an_error_naming_both_numbers() {
+        assert!(check_light_capacity(409, 65536).is_ok());
+        let message = check_light_capacity(410, 65536).unwrap_err().to_string();
+        assert!(message.contains("410 lights") && message.contains("at most 409"), "{message}");
     }
 }
