@@ -199,7 +199,7 @@ struct RenderArgs {
     /// blitted) or cpu (a box filter in linear light, for every texture).
     #[arg(long, value_enum, default_value_t = MipsArg::Auto)]
     mips: MipsArg,
-    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (3x3 or 5x5 bilinear
+    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (the mean of 3x3 or 5x5
     /// comparisons), or pcss (soft shadows sized by each light's extras.light_size).
     #[arg(long, value_name = "MODE", default_value = "pcf3")]
     shadows: String,

@@ -32,6 +32,7 @@ struct Light {
     vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views);
                     // y: near plane (perspective) or depth span (orthographic); z: PCSS light
                     // size (radius, or tan of the half-angle for directional); w: normal offset in texels
+    ivec4 tile;     // xy: the first atlas tile's origin in texels; z: a tile's side in texels
 };
 
 #define NO_SHADOW_MAP 0xffffffffu

@@ -152,7 +152,7 @@ impl GpuScene {
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
         for map in &params.shadows.maps {
-            lights[map.light].set_shadow(map, params.shadows.columns, params.shadow_normal_offset);
+            lights[map.light].set_shadow(map, params.shadows.columns, params.shadows.tile, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
         check_light_capacity(lights.len(), ctx.info().max_uniform_buffer_range)?;
@@ -430,7 +430,7 @@ fn mesh_centre(mesh: &Mesh) -> Vec3 {
 }
 
 /// The lights are one uniform buffer: the device's maxUniformBufferRange bounds their number
-/// (409 on lavapipe; at least 102 on any Vulkan device).
+/// (372 on lavapipe; at least 93 on any Vulkan device).
 fn check_light_capacity(lights: usize, max_uniform_buffer_range: u32) -> Result<()> {
     let capacity = max_uniform_buffer_range as usize / size_of::<GpuLight>();
     if lights > capacity {
@@ -482,8 +482,8 @@ mod tests {
 
     #[test]
     fn more_lights_than_a_uniform_buffer_holds_is_an_error_naming_both_numbers() {
-        assert!(check_light_capacity(409, 65536).is_ok());
-        let message = check_light_capacity(410, 65536).unwrap_err().to_string();
-        assert!(message.contains("410 lights") && message.contains("at most 409"), "{message}");
+        assert!(check_light_capacity(372, 65536).is_ok());
+        let message = check_light_capacity(373, 65536).unwrap_err().to_string();
+        assert!(message.contains("373 lights") && message.contains("at most 372"), "{message}");
     }
 }

@@ -32,6 +32,9 @@ pub struct GpuLight {
     /// x: the size of one shadow texel in world units, at distance 1 for perspective views;
     /// y: LightView::depth_scale; z: ShadowMap::light_size; w: normal offset in texels.
     pub shadow: [f32; 4],
+    /// xy: where the first tile starts in the atlas, in texels; z: a tile's side in texels.
+    /// Worked out here so that the shader does no integer division for lights with one tile.
+    pub tile: [i32; 4],
 }
 
 /// GpuLight.kind[1] of a light without a shadow map.
@@ -110,7 +113,7 @@ pub struct PushConstants {
 }
 
 const _: () = {
-    assert!(size_of::<GpuLight>() == 160);
+    assert!(size_of::<GpuLight>() == 176);
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
@@ -140,6 +143,7 @@ impl GpuLight {
             kind: [LIGHT_POINT, NO_SHADOW_MAP, 0, 0],
             shadow_view_proj: [[0.0; 4]; 4],
             shadow: [0.0; 4],
+            tile: [0; 4],
         };
         let range = light.range.filter(|r| *r > 0.0).unwrap_or(0.0);
         match light.kind {
@@ -168,10 +172,19 @@ impl GpuLight {
     /// Gives the light its shadow map, in an atlas `columns` tiles wide. A point light's six
     /// faces are found in the shader from the direction (shadow.glsl); the matrix is that of
     /// its first view.
-    pub fn set_shadow(&mut self, map: &crate::renderer::shadow_maps::ShadowMap, columns: u32, normal_offset: f32) {
+    pub fn set_shadow(
+        &mut self,
+        map: &crate::renderer::shadow_maps::ShadowMap,
+        columns: u32,
+        tile_size: u32,
+        normal_offset: f32,
+    ) {
         let view = &map.views[0];
         self.kind[1] = map.first_tile;
         self.kind[3] = columns;
+        let columns = columns.max(1);
+        let origin = [map.first_tile % columns, map.first_tile / columns].map(|t| (t * tile_size) as i32);
+        self.tile = [origin[0], origin[1], tile_size as i32, 0];
         self.kind[2] = u32::from(view.perspective);
         self.shadow_view_proj = view.view_proj.to_cols_array_2d();
         self.shadow = [view.texel, view.depth_scale, map.light_size, normal_offset];
