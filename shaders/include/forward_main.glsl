@@ -120,7 +120,7 @@ void main() {
             n = -n;
             t = -t; // tangent and bitangent flip with the normal
         }
-        n = apply_normal_texture(m, uvs, n, t);
+        n = apply_normal_texture(m, s.normal_texel, n, t);
         n_reflect = n;
         sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
     }

@@ -16,6 +16,12 @@ layout(constant_id = 7) const bool NORMAL_MAP = true;
 layout(constant_id = 8) const bool OCCLUSION_MAP = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
 layout(constant_id = 4) const bool EWA = false;
+// Whether some texture of the scene filters anisotropically. Then every slot samples with
+// explicit gradients, each clamped to one whole texture per pixel (clamp_footprint says
+// why). Otherwise texture() takes the quad's own derivatives, which are the same gradients
+// unclamped; a footprint over one texture picks the last level either way. On llvmpipe that
+// is a third faster than textureGrad: the level is chosen once per quad.
+layout(constant_id = 12) const bool ANISOTROPIC = true;
 // HAS_TEXTURES (a variant macro, see build.rs): 1 when the scene's descriptor set has the
 // texture array, that is when the scene has textures.
 #ifndef HAS_TEXTURES
@@ -88,6 +94,9 @@ vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     if (EWA) {
         return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
     }
+    if (!ANISOTROPIC) {
+        return texture(textures[s.index_uv.x], uv);
+    }
     return textureGrad(textures[s.index_uv.x], uv, gx, gy);
 #endif
 }
@@ -97,6 +106,10 @@ struct Surface {
     float alpha;
     vec3 emission;
     float occlusion;
+    // The normal texture's texel, tangent-space in [0, 1] ((0.5, 0.5, 1) without one): read
+    // here with the others, before the alpha test's discard, because implicit derivatives
+    // need every pixel of the quad.
+    vec3 normal_texel;
 };
 
 Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
@@ -113,18 +126,21 @@ Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     s.emission = m.emissive_normal_scale.rgb * sample_slot(m.emissive_tex, SLOT_EMISSIVE, uvs, vec4(1.0)).rgb;
     float ao = OCCLUSION_MAP ? sample_slot(m.occlusion_tex, SLOT_OCCLUSION, uvs, vec4(1.0)).r : 1.0;
     s.occlusion = 1.0 + m.params.z * (ao - 1.0);
+    s.normal_texel = NORMAL_MAP ? sample_slot(m.normal_tex, SLOT_NORMAL, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz
+                                : vec3(0.5, 0.5, 1.0);
     return s;
 }
 
-// The shading normal with the normal texture applied (glTF: tangent-space, scaled in xy).
-// n, t unit; t.w the bitangent sign. Without a texture or a tangent, n itself.
-vec3 apply_normal_texture(Material m, Uvs uvs, vec3 n, vec4 t) {
+// The shading normal with the normal texture's texel (Surface.normal_texel) applied (glTF:
+// tangent-space, scaled in xy). n, t unit; t.w the bitangent sign. Without a texture or a
+// tangent, n itself.
+vec3 apply_normal_texture(Material m, vec3 normal_texel, vec3 n, vec4 t) {
     if (!NORMAL_MAP || m.normal_tex.index_uv.x == NO_TEXTURE || dot(t.xyz, t.xyz) == 0.0) {
         return n;
     }
     vec3 tangent = safe_normalize(t.xyz - n * dot(n, t.xyz));
     vec3 bitangent = cross(n, tangent) * (t.w < 0.0 ? -1.0 : 1.0);
-    vec3 tn = sample_slot(m.normal_tex, SLOT_NORMAL, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+    vec3 tn = normal_texel * 2.0 - 1.0;
     tn.xy *= m.emissive_normal_scale.w;
     return safe_normalize(tangent * tn.x + bitangent * tn.y + n * tn.z);
 }

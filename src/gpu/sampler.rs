@@ -27,10 +27,16 @@ fn address(w: Wrap) -> vk::SamplerAddressMode {
 }
 
 impl Sampler {
-    pub fn new(ctx: &Context, name: &str, desc: &SamplerDesc) -> Result<Sampler> {
-        // Anisotropy is only enabled when the device has the feature, clamped to its limit.
+    /// Whether a sampler made from `desc` filters anisotropically: only when the device has
+    /// the feature, clamped to its limit.
+    pub fn is_anisotropic(ctx: &Context, desc: &SamplerDesc) -> bool {
         let max_anisotropy = (desc.max_anisotropy as f32).min(ctx.info().max_anisotropy);
-        let anisotropic = desc.max_anisotropy > 1 && ctx.info().sampler_anisotropy && max_anisotropy > 1.0;
+        desc.max_anisotropy > 1 && ctx.info().sampler_anisotropy && max_anisotropy > 1.0
+    }
+
+    pub fn new(ctx: &Context, name: &str, desc: &SamplerDesc) -> Result<Sampler> {
+        let max_anisotropy = (desc.max_anisotropy as f32).min(ctx.info().max_anisotropy);
+        let anisotropic = Sampler::is_anisotropic(ctx, desc);
         let (mipmap_mode, max_lod) = match desc.mipmap {
             Some(Filter::Nearest) => (vk::SamplerMipmapMode::NEAREST, vk::LOD_CLAMP_NONE),
             Some(Filter::Linear) => (vk::SamplerMipmapMode::LINEAR, vk::LOD_CLAMP_NONE),

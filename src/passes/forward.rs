@@ -69,7 +69,7 @@ impl ForwardPass {
             let f = variant.features;
             // Constant ids as in the shaders: 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG,
             // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP,
-            // 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT.
+            // 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT, 12 ANISOTROPIC.
             let specialization = Specialization::new(&[
                 shading.shader_id(),
                 scene.texture_count,
@@ -83,6 +83,7 @@ impl ForwardPass {
                 light_kinds,
                 u32::from(f.specular),
                 scene.light_count,
+                u32::from(scene.anisotropic),
             ]);
             pipelines.push(Pipeline::graphics(
                 ctx,

@@ -61,6 +61,8 @@ pub struct GpuScene {
     pub texture_count: u32,
     /// Whether the scene has textures (and the descriptor set their array).
     pub textured: bool,
+    /// Whether some texture filters anisotropically (the forward shader's ANISOTROPIC).
+    pub anisotropic: bool,
     /// How many materials the scene has.
     pub material_count: usize,
     /// plan::features::light_kinds of the scene.
@@ -280,6 +282,7 @@ impl GpuScene {
             frame_stride,
             texture_count: set.bindings.len().max(1) as u32,
             textured: !scene.textures.is_empty(),
+            anisotropic: set.anisotropic,
             material_count: scene.materials.len(),
             light_kinds: crate::plan::features::light_kinds(scene),
             mesh_names: scene.meshes.iter().map(|m| m.name.clone()).collect(),
@@ -299,6 +302,8 @@ impl GpuScene {
 /// distinct sampler description, and the (view, sampler) pair of each texture slot.
 struct TextureSet {
     images: Vec<Image>,
+    /// Whether some sampler filters anisotropically.
+    anisotropic: bool,
     samplers: Vec<Sampler>,
     bindings: Vec<(vk::ImageView, vk::Sampler)>,
     bytes: u64,
@@ -355,13 +360,14 @@ impl TextureSet {
         }
         let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
         let (images, gpu_ms) = upload_textures_timed(ctx, &uploads, mips)?;
+        let anisotropic = sampler_descs.iter().any(|d| Sampler::is_anisotropic(ctx, d));
         let samplers = sampler_descs
             .iter()
             .enumerate()
             .map(|(i, d)| Sampler::new(ctx, &format!("sampler {i}"), d))
             .collect::<Result<Vec<_>>>()?;
         let bindings = slots.iter().map(|&(i, s)| (images[i].view(), samplers[s].raw)).collect();
-        Ok(TextureSet { images, samplers, bindings, bytes, warnings, gpu_ms })
+        Ok(TextureSet { images, anisotropic, samplers, bindings, bytes, warnings, gpu_ms })
     }
 }
 
