@@ -5,6 +5,11 @@
 #include "scene.glsl"
 #include "env_lookup.glsl"
 
+// Whether every pixel's footprint is under one texel of level 0
+// (plan::minification::skybox_magnified, from the projection): then the level is 0
+// everywhere, without working it out per pixel (a quarter of this pass on llvmpipe).
+layout(constant_id = 0) const bool MAGNIFIED = false;
+
 layout(location = 0) in vec2 in_ndc;
 layout(location = 0) out vec4 out_color;
 
@@ -15,5 +20,6 @@ void main() {
     vec3 d = frame.eye.w > 0.5 ? near.xyz / near.w - frame.eye.xyz : frame.view_dir.xyz;
     // The level of the pixel's footprint: a wide view of a fine map would alias at level 0.
     d = normalize(d);
-    out_color = vec4(environment_radiance(d, max(env_footprint_lod(d), 0.0)), 1.0);
+    float lod = MAGNIFIED ? 0.0 : max(env_footprint_lod(d), 0.0);
+    out_color = vec4(environment_radiance(d, lod), 1.0);
 }

@@ -1,4 +1,4 @@
-//! The skybox pass: clears the HDR target and fills it with the environment along each
+//! The skybox pass: fills the HDR target with the environment along each
 //! pixel's view ray, before the forward pass draws the scene over it (with its colour
 //! loaded, not cleared). Drawn first rather than after the opaque geometry at the far
 //! plane: the result is the same, and blended surfaces then blend over the sky without the
@@ -11,7 +11,6 @@ use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context};
-use crate::passes::forward::CLEAR_COLOR;
 use crate::plan::features::EnvRead;
 use crate::plan::PassKind;
 use crate::renderer::gpu_scene::GpuScene;
@@ -25,7 +24,14 @@ pub struct SkyboxPass {
 
 impl SkyboxPass {
     /// `source`: where the environment is read (never EnvRead::None: then no skybox runs).
-    pub fn new(ctx: &Context, source: EnvRead, scene: &GpuScene, color_format: vk::Format) -> Result<SkyboxPass> {
+    /// `magnified`: plan::minification::skybox_magnified, the shader's MAGNIFIED.
+    pub fn new(
+        ctx: &Context,
+        source: EnvRead,
+        magnified: bool,
+        scene: &GpuScene,
+        color_format: vk::Format,
+    ) -> Result<SkyboxPass> {
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
         let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
         let fragment = ShaderModule::new(
@@ -33,7 +39,7 @@ impl SkyboxPass {
             "skybox.frag",
             shaders::variant(shaders::SKYBOX_FRAG, &[("ENV_SOURCE", source as u32)]),
         )?;
-        let specialization = Specialization::new(&[]);
+        let specialization = Specialization::new(&[u32::from(magnified)]);
         let pipeline = Pipeline::graphics(
             ctx,
             &GraphicsDesc {
@@ -84,9 +90,9 @@ impl Pass for SkyboxPass {
         let color = [vk::RenderingAttachmentInfo::default()
             .image_view(frame.color.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
+            // The triangle covers every pixel: nothing to clear.
+            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .store_op(vk::AttachmentStoreOp::STORE)];
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
         // SAFETY: the barrier batch put the target in COLOR_ATTACHMENT_OPTIMAL; every bound

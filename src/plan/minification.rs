@@ -12,7 +12,7 @@
 //! when the result would be unreliable (a degenerate camera).
 
 use crate::projection::view_projection;
-use crate::scene::{Material, Scene, TextureRef};
+use crate::scene::{Camera, Material, Scene, TextureRef};
 use crate::settings::Settings;
 use glam::{DMat3, DVec2, DVec3, DVec4};
 
@@ -211,6 +211,24 @@ fn texels_per_pixel(p: [DVec2; 3], q: [f64; 3], uv: [DVec2; 3]) -> f64 {
     rate
 }
 
+/// Whether a skybox seen by `camera` at `height` pixels is magnified at every pixel: each
+/// pixel's footprint under one texel of the environment's level 0 (`face_size` texels a cube
+/// face), so that the level is 0 everywhere and skybox.frag need not work it out. A view ray
+/// turns by about 2 tan(yfov / 2) / height radians per pixel at the image's centre and by
+/// less away from it (by cos^2 of its angle to the axis along the radius, by cos across
+/// it); a level-0 texel spans about (pi / 2) / face_size radians (env_footprint_lod in
+/// env_lookup.glsl). A quarter of a level is kept as margin for the shader's finite
+/// differences. An orthographic camera's rays are parallel: magnified.
+pub fn skybox_magnified(camera: &Camera, height: u32, face_size: f64) -> bool {
+    if camera.orthographic.is_some() {
+        return true;
+    }
+    let per_pixel = 2.0 * (0.5 * f64::from(camera.yfov_degrees).to_radians()).tan() / f64::from(height.max(1));
+    let texel = std::f64::consts::FRAC_PI_2 / face_size.max(1.0);
+    let level = (per_pixel / texel).log2();
+    level.is_finite() && level <= -0.25
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -236,5 +254,61 @@ mod tests {
         let flat = texels_per_pixel(p, [1.0; 3], uv);
         let tilted = texels_per_pixel(p, [1.0, 0.5, 1.0], uv);
         assert!(tilted > flat * 1.5, "{tilted} vs {flat}");
+    }
+
+    fn perspective(yfov_degrees: f32) -> Camera {
+        Camera {
+            eye: glam::Vec3::ZERO,
+            target: -glam::Vec3::Z,
+            up: glam::Vec3::Y,
+            yfov_degrees,
+            znear: 0.1,
+            zfar: None,
+            orthographic: None,
+            aspect_ratio: None,
+        }
+    }
+
+    /// The largest angle between the view rays of neighbouring pixels, over every pixel.
+    fn largest_turn_per_pixel(yfov_degrees: f64, width: u32, height: u32) -> f64 {
+        let half = (0.5 * yfov_degrees.to_radians()).tan();
+        let aspect = f64::from(width) / f64::from(height);
+        let ray = |x: f64, y: f64| {
+            let ndc = DVec2::new(2.0 * x / f64::from(width) - 1.0, 1.0 - 2.0 * y / f64::from(height));
+            DVec3::new(ndc.x * half * aspect, ndc.y * half, -1.0).normalize()
+        };
+        let mut largest: f64 = 0.0;
+        for y in 0..height {
+            for x in 0..width {
+                let d = ray(f64::from(x) + 0.5, f64::from(y) + 0.5);
+                let dx = ray(f64::from(x) + 1.5, f64::from(y) + 0.5);
+                let dy = ray(f64::from(x) + 0.5, f64::from(y) + 1.5);
+                largest = largest.max(d.angle_between(dx)).max(d.angle_between(dy));
+            }
+        }
+        largest
+    }
+
+    #[test]
+    fn the_skybox_footprint_is_largest_at_the_centre_as_the_bound_says() {
+        for (fov, w, h) in [(45.0, 64, 48), (90.0, 40, 40), (120.0, 30, 60), (10.0, 50, 20)] {
+            let bound = 2.0 * (0.5 * f64::to_radians(fov)).tan() / f64::from(h);
+            let measured = largest_turn_per_pixel(fov, w, h);
+            assert!(measured <= bound * 1.0001, "fov {fov}: {measured} > {bound}");
+            assert!(measured >= bound * 0.95, "fov {fov}: the bound {bound} is loose ({measured})");
+        }
+    }
+
+    #[test]
+    fn a_skybox_is_magnified_only_when_every_pixel_is_under_a_level_0_texel() {
+        // wgpu-skybox's view: 45 degrees at 768 pixels over a 256-texel face, level -2.6.
+        assert!(skybox_magnified(&perspective(45.0), 768, 256.0));
+        // 90 degrees at 64 pixels: level +1.4.
+        assert!(!skybox_magnified(&perspective(90.0), 64, 256.0));
+        // Within the quarter-level margin of 0: not magnified.
+        let fov = 2.0 * (0.9 * std::f64::consts::FRAC_PI_2 / 256.0 * 384.0 / 2.0).atan();
+        assert!(!skybox_magnified(&perspective(fov.to_degrees() as f32), 384, 256.0));
+        let ortho = Camera { orthographic: Some(glam::Vec2::ONE), ..perspective(45.0) };
+        assert!(skybox_magnified(&ortho, 8, 4096.0));
     }
 }

@@ -17,7 +17,7 @@ use crate::gpu::sampler::Sampler;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::texture::{record_mip_chain, upload_half_float};
 use crate::gpu::Context;
-use crate::plan::features::SceneBindings;
+use crate::plan::features::{EnvRead, SceneBindings};
 use crate::reference::environment::radiance;
 use crate::scene::environment::{lat_long_direction, EnvSource, Environment};
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
@@ -146,6 +146,16 @@ impl EnvironmentMaps {
 
     /// The cube binding and the lat-long binding of the scene's descriptor set, where the
     /// images exist.
+    /// The face size N that the shaders count levels in (env_face_size in env_lookup.glsl):
+    /// the cube's, or the lat-long map's width / 4; None when `source` was not made.
+    pub fn face_size(&self, source: EnvRead) -> Option<u32> {
+        match source {
+            EnvRead::Cube => self.cube.as_ref().map(|c| c.extent().width),
+            EnvRead::LatLong => self.lat_long.as_ref().map(|m| m.extent().width / 4),
+            EnvRead::None => None,
+        }
+    }
+
     pub fn bindings(&self) -> [Option<(vk::ImageView, vk::Sampler)>; 2] {
         [
             self.cube.as_ref().map(|c| (c.view(), self.cube_sampler.raw)),

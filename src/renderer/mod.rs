@@ -200,7 +200,10 @@ impl Renderer {
                     (format, color.extent()),
                 )?)),
                 PassKind::Skybox => {
-                    passes.push(Box::new(SkyboxPass::new(ctx, bindings.skybox_env, &gpu_scene, format)?))
+                    let magnified = environment.face_size(bindings.skybox_env).is_some_and(|n| {
+                        crate::plan::minification::skybox_magnified(&camera, settings.height, f64::from(n))
+                    });
+                    passes.push(Box::new(SkyboxPass::new(ctx, bindings.skybox_env, magnified, &gpu_scene, format)?))
                 }
                 PassKind::Environment | PassKind::MipChains => {
                     unreachable!("{} runs once, not per frame", planned.kind.name())
