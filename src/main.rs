@@ -199,8 +199,8 @@ struct RenderArgs {
     /// blitted) or cpu (a box filter in linear light, for every texture).
     #[arg(long, value_enum, default_value_t = MipsArg::Auto)]
     mips: MipsArg,
-    /// Shadow maps: off, hard (one comparison), pcf3 or pcf5 (the mean of 3x3 or 5x5
-    /// comparisons), or pcss (soft shadows sized by each light's extras.light_size).
+    /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
+    /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows sized by each light's extras.light_size).
     #[arg(long, value_name = "MODE", default_value = "pcf3")]
     shadows: String,
     /// Shadow map width and height in texels (a point light's six cube faces each get this).

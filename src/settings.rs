@@ -64,6 +64,9 @@ pub enum ShadowFilter {
     Off,
     /// One depth comparison at the nearest texel.
     Hard,
+    /// The four comparisons around the point, weighted bilinearly: what a comparison sampler
+    /// with linear filtering returns (wgpu's shadow example samples with one).
+    Bilinear,
     /// The mean of 3x3 comparisons around it (percentage-closer filtering).
     #[default]
     Pcf3,
@@ -79,10 +82,11 @@ impl ShadowFilter {
         match s {
             "off" => Ok(ShadowFilter::Off),
             "hard" => Ok(ShadowFilter::Hard),
+            "bilinear" => Ok(ShadowFilter::Bilinear),
             "pcf3" => Ok(ShadowFilter::Pcf3),
             "pcf5" => Ok(ShadowFilter::Pcf5),
             "pcss" => Ok(ShadowFilter::Pcss),
-            _ => Err(Error::Usage(format!("--shadows must be off, hard, pcf3, pcf5 or pcss, got '{s}'"))),
+            _ => Err(Error::Usage(format!("--shadows must be off, hard, bilinear, pcf3, pcf5 or pcss, got '{s}'"))),
         }
     }
 
@@ -90,6 +94,7 @@ impl ShadowFilter {
         match self {
             ShadowFilter::Off => "off",
             ShadowFilter::Hard => "hard",
+            ShadowFilter::Bilinear => "bilinear",
             ShadowFilter::Pcf3 => "pcf3",
             ShadowFilter::Pcf5 => "pcf5",
             ShadowFilter::Pcss => "pcss",
@@ -102,6 +107,7 @@ impl ShadowFilter {
         match self {
             ShadowFilter::Off => 0,
             ShadowFilter::Hard => 1,
+            ShadowFilter::Bilinear => 2,
             ShadowFilter::Pcf3 => 3,
             ShadowFilter::Pcf5 => 5,
             ShadowFilter::Pcss => 255,

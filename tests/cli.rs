@@ -72,7 +72,7 @@ fn bad_arguments_exit_with_code_2_and_say_what_is_wrong() {
         (&["render", "--spp", "0", "-o", out_png], "--spp"),
         (&["render", "--spp", "5000", "-o", out_png], "--spp"),
         (&["render", "--debug", "wireframe", "-o", out_png], "wireframe"),
-        (&["render", "--shadows", "soft", "-o", out_png], "--shadows must be off, hard, pcf3, pcf5 or pcss"),
+        (&["render", "--shadows", "soft", "-o", out_png], "--shadows must be off, hard, bilinear, pcf3, pcf5 or pcss"),
         (&["render", "--shadow-depth", "d24", "-o", out_png], "--shadow-depth must be d32 or d16"),
         (&["render", "builtin:mirror", "--env-map", "sphere", "-o", out_png], "--env-map must be cube or spherical"),
         (&["render", "builtin:mirror", "--env-res", "0", "-o", out_png], "--env-res must be between 1 and 4096"),

@@ -151,6 +151,15 @@ fn pcf_stays_close_to_the_reference() {
     assert!(e.mean_abs_error < 0.01 && e.misclassified < 0.005, "{e:?}");
 }
 
+/// The bilinear filter (a comparison sampler's) blurs edges over one texel only: it too
+/// classifies as the hard shadow does, and its mean absolute error stays under 1% (measured
+/// 0.05% on the sun, against pcf5's 0.23%).
+#[test]
+fn bilinear_comparisons_stay_close_to_the_reference() {
+    let e = errors(0, ShadowFilter::Bilinear);
+    assert!(e.mean_abs_error < 0.01 && e.misclassified < 0.005, "{e:?}");
+}
+
 /// `--shadows off`: no shadow pass, and the shadow-factor view is 1 everywhere.
 #[test]
 fn shadows_off_runs_no_shadow_pass_and_lights_everything() {

@@ -9,7 +9,7 @@
 
 #include "bindings.glsl"
 
-// --shadows: 0 when no shadow map runs, 1 hard, 3 and 5 PCF, SHADOW_PCSS.
+// --shadows: 0 when no shadow map runs, 1 hard, 2 bilinear, 3 and 5 PCF, SHADOW_PCSS.
 layout(constant_id = 5) const uint SHADOW_KERNEL = 0u;
 #define SHADOW_PCSS 255u
 // HAS_SHADOW_ATLAS (a variant macro, see build.rs): 1 when the scene's descriptor set has
@@ -217,6 +217,9 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
             return 1.0;
         }
         return pcss_filter(tile, x, depth, radius);
+    }
+    if (SHADOW_KERNEL == 2u) {
+        return lit_bilinear(tile, x, depth);
     }
     // Hard: the nearest texel's comparison. PCF: the mean of N x N comparisons around it.
     ivec2 centre = ivec2(floor(x));

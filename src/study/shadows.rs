@@ -22,7 +22,8 @@ use crate::scene::{builtin, Scene};
 use crate::settings::{DebugView, Settings, ShadowBias, ShadowFilter, TargetFormat};
 
 pub const RESOLUTIONS: [u32; 4] = [256, 512, 1024, 2048];
-pub const FILTERS: [ShadowFilter; 4] = [ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
+pub const FILTERS: [ShadowFilter; 5] =
+    [ShadowFilter::Hard, ShadowFilter::Bilinear, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
 /// Extra rows at 2048 texels, hard shadows: no bias at all (acne), and 20 times the default
 /// depth bias with 8 times its normal offset (peter-panning): the README's two pictures.
 pub const BIASES: [(&str, ShadowBias); 2] = [

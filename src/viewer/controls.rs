@@ -46,7 +46,7 @@ pub const KEYS: [(&str, &str, Action); 22] = [
     ("ArrowDown", "pan down", Action::PanDown),
     ("Digit1", "cycle shading: flat, gouraud, phong", Action::CycleShading),
     ("Digit2", "cycle texture filter: the file's, nearest, bilinear, trilinear, aniso16, ewa", Action::CycleFilter),
-    ("Digit3", "cycle shadow filter: hard, pcf3, pcf5, pcss", Action::CycleShadows),
+    ("Digit3", "cycle shadow filter: hard, bilinear, pcf3, pcf5, pcss", Action::CycleShadows),
     ("Digit4", "cycle debug view: none, mip-level, uv, normals, barycentric, shadow-factor", Action::CycleDebug),
     ("Digit5", "toggle shadows", Action::ToggleShadows),
     ("Digit6", "toggle the environment (skybox and reflections)", Action::ToggleEnvironment),
@@ -95,7 +95,13 @@ pub fn apply(action: Action, settings: &mut Settings, environment_on: &mut bool)
             settings.filter = next(&cycle, settings.filter);
         }
         Action::CycleShadows => {
-            let cycle = [ShadowFilter::Hard, ShadowFilter::Pcf3, ShadowFilter::Pcf5, ShadowFilter::Pcss];
+            let cycle = [
+                ShadowFilter::Hard,
+                ShadowFilter::Bilinear,
+                ShadowFilter::Pcf3,
+                ShadowFilter::Pcf5,
+                ShadowFilter::Pcss,
+            ];
             settings.shadows = next(&cycle, settings.shadows);
         }
         Action::CycleDebug => {
