@@ -97,7 +97,7 @@ fn the_manifest_agrees_with_the_plan_and_every_image_it_names_decodes() {
     let shadows: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("builtin-shadows/manifest.json")).unwrap()).unwrap();
     let lamp = shadows["passes"].as_array().unwrap().iter().find(|p| p["name"] == "shadow: light 2").unwrap();
-    assert_eq!(lamp["draws"].as_array().unwrap().len(), 6 * 5, "five casters on each of six faces");
+    assert_eq!(lamp["draws"].as_array().unwrap().len(), 6 * 4, "four casters (not the ground) on each of six faces");
     let checker: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("builtin-checkerboard/manifest.json")).unwrap())
             .unwrap();
@@ -212,13 +212,14 @@ fn renderdoc_replays_the_frame_with_its_labelled_passes_and_blinn_s_pixels() {
         .iter()
         .map(|m| (m["name"].as_str().unwrap().to_string(), m["draws"].as_u64().unwrap()))
         .collect();
-    // builtin:shadows: four shadow passes (the lamp's six faces), the forward pass with its
+    // builtin:shadows: four shadow passes (the lamp's six faces) of the four instances that
+    // can cast (the flat ground under everything is left out), the forward pass with all
     // five instances, then the readback copy.
     let want = [
-        ("shadow: light 0", 5),
-        ("shadow: light 1", 5),
-        ("shadow: light 2", 30),
-        ("shadow: light 3", 5),
+        ("shadow: light 0", 4),
+        ("shadow: light 1", 4),
+        ("shadow: light 2", 24),
+        ("shadow: light 3", 4),
         ("forward", 5),
         ("readback", 0),
     ];

@@ -297,22 +297,31 @@ fn the_shadow_atlas_and_textures_share_the_sampler_limit() {
 }
 
 /// `--debug shadow-map`: the sun's map is one tile, the lamp's six cube faces a 3x2 grid;
-/// depths are normalised into [0.1, 1] where something was drawn and 0 elsewhere, and much
-/// of the sun's map sees the scene (over 30%, measured 40%: the map is the square around
-/// the scene's bounding sphere). A light without a map is a clear error.
+/// depths are normalised into [0.1, 1] where something was drawn and 0 elsewhere. The four
+/// objects cover some of the sun's map (measured 1.2%: the flat ground under everything is
+/// left out); with `--force-all`, which draws the ground too, much of it (over 30%,
+/// measured 40%: the map is the square around the scene's bounding sphere). A light
+/// without a map is a clear error.
 #[test]
 fn the_shadow_map_view_shows_each_light_s_tiles() {
     let ctx = common::validated_context();
     let mut scene = builtin::shadows_scene();
     scene.lights[3].shadow.cast = false;
     let settings = Settings { width: 32, height: 18, shadow_res: 64, ..Settings::default() };
+    let covered = |settings: &Settings| {
+        let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, settings).unwrap();
+        renderer.render().unwrap();
+        let (sun, w, h) = renderer.shadow_map_view(Some(0)).unwrap();
+        assert_eq!((w, h), (64, 64));
+        assert!(sun.chunks_exact(4).all(|p| p[0] == 0.0 || (0.1..=1.0).contains(&p[0])));
+        sun.chunks_exact(4).filter(|p| p[0] > 0.0).count()
+    };
+    let objects = covered(&settings);
+    assert!(objects > 64 * 64 / 100, "{objects} texels covered");
+    let with_ground = covered(&Settings { force_all: true, ..settings.clone() });
+    assert!(with_ground > 64 * 64 * 3 / 10, "{with_ground} texels covered");
     let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
     renderer.render().unwrap();
-    let (sun, w, h) = renderer.shadow_map_view(Some(0)).unwrap();
-    assert_eq!((w, h), (64, 64));
-    let covered = sun.chunks_exact(4).filter(|p| p[0] > 0.0).count();
-    assert!(covered > 64 * 64 * 3 / 10, "{covered} texels covered");
-    assert!(sun.chunks_exact(4).all(|p| p[0] == 0.0 || (0.1..=1.0).contains(&p[0])));
     let (_, w, h) = renderer.shadow_map_view(Some(2)).unwrap();
     assert_eq!((w, h), (192, 128));
     let err = renderer.shadow_map_view(Some(3)).expect_err("light 3 casts no shadow");

@@ -2,7 +2,8 @@
 //! shadow atlas (one, or a point light's six cube faces; reverse-Z, cleared to 0 = far).
 //! Depth-only, both faces drawn, so open and thin meshes cast too; blended materials cast
 //! nothing, and alpha-masked ones cast as if opaque (the pass has no fragment shader to test
-//! the mask). One pipeline serves every light; each pass has its own tiles and matrices.
+//! the mask). Flat instances that can shadow nothing from the light (a ground under
+//! everything) are left out (shadow::casters). One pipeline serves every light; each pass has its own tiles and matrices.
 
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
@@ -11,7 +12,7 @@ use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specializatio
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Context};
 use crate::plan::PassKind;
-use crate::renderer::gpu_scene::GpuScene;
+use crate::renderer::gpu_scene::{DrawRange, GpuScene};
 use crate::renderer::shadow_maps::depth_format;
 use crate::settings::Settings;
 use crate::shaders;
@@ -69,11 +70,21 @@ pub struct ShadowPass {
     pipeline: Rc<ShadowPipeline>,
     light: usize,
     map: usize,
+    /// Per scene instance: whether it is drawn (shadow::casters leaves out flat instances
+    /// that can shadow nothing from this light).
+    casting: Vec<bool>,
 }
 
 impl ShadowPass {
-    pub fn new(pipeline: Rc<ShadowPipeline>, light: usize, map: usize) -> ShadowPass {
-        ShadowPass { pipeline, light, map }
+    pub fn new(pipeline: Rc<ShadowPipeline>, light: usize, map: usize, casting: Vec<bool>) -> ShadowPass {
+        ShadowPass { pipeline, light, map, casting }
+    }
+
+    /// The ranges this pass draws: opaque and masked casters. Blended (transparent)
+    /// surfaces cast no shadow: a shadow map cannot say how much light they let through,
+    /// and a full shadow behind glass is the worse error.
+    fn drawn<'a>(&'a self, scene: &'a GpuScene) -> impl Iterator<Item = &'a DrawRange> + 'a {
+        scene.ranges.iter().filter(|r| !r.blend && self.casting.get(r.draw_index as usize).copied().unwrap_or(true))
     }
 }
 
@@ -97,7 +108,7 @@ impl Pass for ShadowPass {
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
         let scene = frame.scene;
         let tiles = frame.shadows.maps.get(self.map).map_or(0, |m| m.views.len());
-        let per_tile = scene.ranges.iter().filter(|r| !r.blend).map(|range| DrawRecord {
+        let per_tile = self.drawn(scene).map(|range| DrawRecord {
             mesh: scene.mesh_names.get(range.mesh).cloned().unwrap_or_default(),
             material: scene.material_names.get(range.material).cloned().unwrap_or_default(),
             pipeline: self.pipeline.pipeline.name.clone(),
@@ -163,9 +174,7 @@ impl ShadowPass {
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
             ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
-            // Blended (transparent) surfaces cast no shadow: a shadow map cannot say how much
-            // light they let through, and a full shadow behind glass is the worse error.
-            for range in scene.ranges.iter().filter(|r| !r.blend) {
+            for range in self.drawn(scene) {
                 let push = ShadowPush {
                     view_proj: view.view_proj.to_cols_array_2d(),
                     draw_index: range.draw_index,

@@ -74,6 +74,14 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
                 effect: "shadow",
                 reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
             });
+        } else if !casts_anything(scene, settings, i) {
+            skipped.push(SkippedEffect {
+                effect: "shadow",
+                reason: format!(
+                    "nothing can shadow anything from light {i} '{}': every instance is blended, or flat with the light and everything else on one side of its plane",
+                    light.name
+                ),
+            });
         } else {
             casters.push(i);
         }
@@ -166,7 +174,7 @@ impl FramePlan {
             .map(|(map, &light)| PlannedPass {
                 kind: PassKind::Shadow { light, map },
                 reason: format!(
-                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes",
+                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}",
                     scene.lights[light].name,
                     kind_name(&scene.lights[light].kind),
                     if matches!(scene.lights[light].kind, LightKind::Point { .. }) {
@@ -176,6 +184,7 @@ impl FramePlan {
                     },
                     settings.shadow_depth.name().to_uppercase(),
                     settings.shadows.name(),
+                    left_out_casters(scene, settings, light),
                     r = settings.shadow_res
                 ),
                 reads: vec!["scene buffers"],
@@ -302,6 +311,33 @@ impl FramePlan {
     }
 }
 
+/// For a shadow pass's reason: the flat instances the light's map leaves out
+/// (shadow::casters), or nothing.
+fn left_out_casters(scene: &Scene, settings: &Settings, light: usize) -> String {
+    let left_out = casting_instances_for(scene, settings, light).iter().filter(|c| !**c).count();
+    if left_out == 0 {
+        return String::new();
+    }
+    format!("; leaves out {left_out} flat instance(s) that can shadow nothing from it (the light and everything else on one side of their plane)")
+}
+
+/// Whether light `light`'s shadow pass would draw anything: a casting instance that is not
+/// blended (the pass draws no blended instance).
+fn casts_anything(scene: &Scene, settings: &Settings, light: usize) -> bool {
+    let casting = casting_instances_for(scene, settings, light);
+    scene.instances.iter().zip(casting).any(|(inst, casts)| {
+        casts && scene.materials.get(inst.material).is_none_or(|m| m.alpha_mode != crate::scene::AlphaMode::Blend)
+    })
+}
+
+/// shadow::casters::casting_instances, or every instance under --force-all.
+pub fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
+    if settings.force_all {
+        return vec![true; scene.instances.len()];
+    }
+    crate::shadow::casters::casting_instances(scene, light)
+}
+
 /// What the environment pass does: only the images something reads are made.
 fn environment_reason(env: &crate::scene::environment::Environment, b: &SceneBindings) -> String {
     let name = &env.name;
@@ -351,6 +387,22 @@ mod tests {
         assert_eq!(skipped, ["environment"], "{:?}", plan.skipped);
         assert!(plan.once.is_empty());
         assert_eq!(plan.shadow_lights(), [0, 1, 2]);
+    }
+
+    #[test]
+    fn a_flat_ground_under_everything_is_left_out_and_alone_it_makes_no_shadow_pass() {
+        // builtin:default's ground is under every object and every light.
+        let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
+        assert!(plan.passes[0].reason.contains("leaves out 1 flat instance"), "{}", plan.passes[0].reason);
+        // builtin:checkerboard is one flat quad under its light: nothing can cast.
+        let scene = builtin::checkerboard_scene();
+        let plan = FramePlan::build(&scene, &Settings::default());
+        assert!(plan.shadow_lights().is_empty());
+        assert!(plan.skipped.iter().any(|s| s.reason.starts_with("nothing can shadow anything from light 0")));
+        // --force-all draws it anyway.
+        let forced = FramePlan::build(&scene, &Settings { force_all: true, ..Settings::default() });
+        assert_eq!(forced.shadow_lights(), [0]);
+        assert!(!forced.passes[0].reason.contains("leaves out"));
     }
 
     #[test]

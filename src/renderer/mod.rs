@@ -213,7 +213,8 @@ impl Renderer {
                         Some(p) => Rc::clone(p),
                         None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene, settings)?).clone(),
                     };
-                    passes.push(Box::new(ShadowPass::new(pipeline, light, map)));
+                    let casting = crate::plan::casting_instances_for(scene, settings, light);
+                    passes.push(Box::new(ShadowPass::new(pipeline, light, map, casting)));
                 }
             }
         }
