@@ -1,5 +1,5 @@
-//! The frame plan against what the renderer does: for every built-in scene, the passes
-//! recorded in a frame are the plan's, in order; `blinn plan` prints it as text and JSON.
+//! The frame plan against what the renderer does: for every built-in scene, with and
+//! without --force-all, the passes recorded in a frame are the plan's, in order; `blinn plan` prints it as text and JSON.
 
 mod common;
 
@@ -32,6 +32,14 @@ fn every_builtin_records_exactly_its_plan() {
                 assert!(plan.shadow_lights().is_empty(), "the UV view reads no shadow map");
             }
         }
+        // --force-all: every effect on. builtin:wgpu-mipmap's forced shaders once crashed
+        // LLVM (a SIGSEGV in EarlyCSE) while the environment cube's binding followed the
+        // texture array's; bindings.glsl says why it now comes first.
+        let base = Settings { width: 64, height: 36, ..Settings::default() };
+        let (scene, settings) = blinn::plan::force_all(&scene, &base);
+        let plan = FramePlan::build(&scene, &settings);
+        let frame = common::render(&scene, &settings);
+        assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>(), "builtin:{name} forced");
     }
 }
 

@@ -9,9 +9,14 @@
 #define BINDING_DRAWS 2
 #define BINDING_VERTICES 3
 #define BINDING_INDICES 4
+// The environment cube comes before the texture array. lavapipe (Mesa 22.3.6) numbers a
+// set's samplers in binding order, and with the cube's right after the array's (a scene
+// with textures, an environment and no shadow atlas: builtin:wgpu-mipmap under
+// --force-all) LLVM 15 crashed compiling the forward shader, which indexes the array
+// dynamically (a SIGSEGV in EarlyCSE), though that shader does not declare the cube.
+#define BINDING_ENV_CUBE 5
 #define BINDING_TEXTURES 6
 #define BINDING_SHADOW_ATLAS 7
-#define BINDING_ENV_CUBE 8
 #define BINDING_ENV_LAT_LONG 9
 // The draw's material: its own set, rebound at a dynamic offset when the material changes.
 #define SET_MATERIAL 1

@@ -42,7 +42,7 @@ pub struct SceneBindings {
     pub forward_env: EnvRead,
     /// None without an environment (then no skybox pass runs).
     pub skybox_env: EnvRead,
-    /// The cube map exists (binding 8): the forward shader or the skybox reads it.
+    /// The cube map exists (binding 5): the forward shader or the skybox reads it.
     pub env_cube: bool,
     /// The lat-long map is bound (binding 9): the forward shader or the skybox reads it.
     pub env_lat_long_bound: bool,

@@ -229,8 +229,9 @@ impl GpuScene {
         }
         // Gouraud and flat shading light per vertex, shadows included.
         image_bindings.extend(optional(7, all, params.shadows.binding()));
-        // The environment: reflections per pixel, the skybox.
-        image_bindings.extend(optional(8, all, env_cube));
+        // The environment: reflections per pixel, the skybox. The cube's binding comes
+        // before the texture array's (bindings.glsl says why).
+        image_bindings.extend(optional(5, all, env_cube));
         image_bindings.extend(optional(9, all, env_lat_long));
         let descriptors = DescriptorSet::new(
             ctx,
