@@ -48,8 +48,9 @@ impl PassKind {
     }
 }
 
-/// The lights that get a shadow map, in map order, and the effects left out with why.
-pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<SkippedEffect>) {
+/// The lights that get a shadow map, in map order, each with the instances its pass draws
+/// (shadow::casters), and the effects left out with why.
+pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bool>)>, Vec<SkippedEffect>) {
     let mut skipped = Vec::new();
     let mut casters = Vec::new();
     if settings.shadows == ShadowFilter::Off {
@@ -74,7 +75,10 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
                 effect: "shadow",
                 reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
             });
-        } else if !casts_anything(scene, settings, i) {
+            continue;
+        }
+        let casting = casting_instances_for(scene, settings, i);
+        if !casts_anything(scene, &casting) {
             skipped.push(SkippedEffect {
                 effect: "shadow",
                 reason: format!(
@@ -83,7 +87,7 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<usize>, Vec<Sk
                 ),
             });
         } else {
-            casters.push(i);
+            casters.push((i, casting));
         }
     }
     (casters, skipped)
@@ -146,9 +150,17 @@ pub struct FramePlan {
     /// What every frame runs, in order.
     pub passes: Vec<PlannedPass>,
     pub skipped: Vec<SkippedEffect>,
+    /// Per light: the instances its shadow pass draws (None without a shadow pass).
+    casting: Vec<Option<Vec<bool>>>,
 }
 
 impl FramePlan {
+    /// The instances light `light`'s shadow pass draws: all but the flat ones that can shadow
+    /// nothing from it (shadow::casters).
+    pub fn casting_instances(&self, light: usize) -> &[bool] {
+        self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
+    }
+
     pub fn build(scene: &Scene, settings: &Settings) -> FramePlan {
         let reason = if scene.instances.is_empty() {
             "clears the colour target: the scene has no meshes".to_string()
@@ -171,7 +183,7 @@ impl FramePlan {
         let mut passes: Vec<PlannedPass> = casters
             .iter()
             .enumerate()
-            .map(|(map, &light)| PlannedPass {
+            .map(|(map, &(light, ref casting))| PlannedPass {
                 kind: PassKind::Shadow { light, map },
                 reason: format!(
                     "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}",
@@ -184,13 +196,17 @@ impl FramePlan {
                     },
                     settings.shadow_depth.name().to_uppercase(),
                     settings.shadows.name(),
-                    left_out_casters(scene, settings, light),
+                    left_out_casters(casting),
                     r = settings.shadow_res
                 ),
                 reads: vec!["scene buffers"],
                 writes: vec!["shadow map"],
             })
             .collect();
+        let mut casting = vec![None; scene.lights.len()];
+        for (light, instances) in &casters {
+            casting[*light] = Some(instances.clone());
+        }
         let mut forward = forward_pass;
         if !casters.is_empty() {
             forward.reads.push("shadow maps");
@@ -271,7 +287,7 @@ impl FramePlan {
             }),
         }
         passes.push(forward);
-        FramePlan { once, passes, skipped }
+        FramePlan { once, passes, skipped, casting }
     }
 
     /// Keeps at most `maps` shadow passes (the first lights win), moving the others to the
@@ -311,27 +327,26 @@ impl FramePlan {
     }
 }
 
-/// For a shadow pass's reason: the flat instances the light's map leaves out
+/// For a shadow pass's reason: how many flat instances the light's map leaves out
 /// (shadow::casters), or nothing.
-fn left_out_casters(scene: &Scene, settings: &Settings, light: usize) -> String {
-    let left_out = casting_instances_for(scene, settings, light).iter().filter(|c| !**c).count();
+fn left_out_casters(casting: &[bool]) -> String {
+    let left_out = casting.iter().filter(|c| !**c).count();
     if left_out == 0 {
         return String::new();
     }
     format!("; leaves out {left_out} flat instance(s) that can shadow nothing from it (the light and everything else on one side of their plane)")
 }
 
-/// Whether light `light`'s shadow pass would draw anything: a casting instance that is not
-/// blended (the pass draws no blended instance).
-fn casts_anything(scene: &Scene, settings: &Settings, light: usize) -> bool {
-    let casting = casting_instances_for(scene, settings, light);
-    scene.instances.iter().zip(casting).any(|(inst, casts)| {
+/// Whether a shadow pass drawing the instances `casting` says would draw anything: one that
+/// is not blended (the pass draws no blended instance).
+fn casts_anything(scene: &Scene, casting: &[bool]) -> bool {
+    scene.instances.iter().zip(casting).any(|(inst, &casts)| {
         casts && scene.materials.get(inst.material).is_none_or(|m| m.alpha_mode != crate::scene::AlphaMode::Blend)
     })
 }
 
 /// shadow::casters::casting_instances, or every instance under --force-all.
-pub fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
+fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
     if settings.force_all {
         return vec![true; scene.instances.len()];
     }

@@ -213,7 +213,7 @@ impl Renderer {
                         Some(p) => Rc::clone(p),
                         None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene, settings)?).clone(),
                     };
-                    let casting = crate::plan::casting_instances_for(scene, settings, light);
+                    let casting = plan.casting_instances(light).to_vec();
                     passes.push(Box::new(ShadowPass::new(pipeline, light, map, casting)));
                 }
             }

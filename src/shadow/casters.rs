@@ -5,6 +5,7 @@
 //! points from a light off it. Such an instance, a ground under everything, is left out of
 //! that light's shadow pass. No Vulkan in this file.
 
+use super::views::Bounds;
 use crate::scene::{LightKind, Mesh, Scene};
 use glam::{DVec3, Mat4};
 
@@ -15,60 +16,28 @@ struct Plane {
     d: f64,
 }
 
-/// An instance's world-space axis-aligned bounds.
-#[derive(Clone, Copy, Debug)]
-struct Aabb {
-    min: DVec3,
-    max: DVec3,
-}
-
-impl Aabb {
-    const EMPTY: Aabb = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
-
-    fn union(self, o: Aabb) -> Aabb {
-        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
-    }
-
-    fn is_empty(&self) -> bool {
-        self.min.x > self.max.x
-    }
-
-    fn corners(&self) -> impl Iterator<Item = DVec3> + '_ {
-        (0..8).map(|i| {
-            DVec3::new(
-                if i & 1 == 0 { self.min.x } else { self.max.x },
-                if i & 2 == 0 { self.min.y } else { self.max.y },
-                if i & 4 == 0 { self.min.z } else { self.max.z },
-            )
-        })
-    }
-
-    fn diagonal(&self) -> f64 {
-        if self.is_empty() {
-            0.0
-        } else {
-            (self.max - self.min).length()
-        }
-    }
-}
-
 /// What one instance is, seen from the lights: its bounds, and its plane if it is flat.
 struct InstanceShape {
-    bounds: Aabb,
+    bounds: Bounds,
     plane: Option<Plane>,
 }
 
 /// Distances below this fraction of the scene's size count as on the plane.
 const FLAT: f64 = 1e-6;
 
-fn world_points(mesh: &Mesh, transform: Mat4) -> impl Iterator<Item = DVec3> + '_ {
-    mesh.positions.iter().map(move |&p| transform.transform_point3(p).as_dvec3())
+/// The length of a box's diagonal, 0 for an empty one.
+fn diagonal(b: &Bounds) -> f64 {
+    if b.is_empty() {
+        0.0
+    } else {
+        (b.max - b.min).length()
+    }
 }
 
 fn shape(mesh: &Mesh, transform: Mat4) -> InstanceShape {
-    let bounds = world_points(mesh, transform).fold(Aabb::EMPTY, |b, p| b.union(Aabb { min: p, max: p }));
-    let extent = bounds.diagonal();
-    let points: Vec<DVec3> = world_points(mesh, transform).collect();
+    let points: Vec<DVec3> = mesh.positions.iter().map(|&p| transform.transform_point3(p).as_dvec3()).collect();
+    let bounds = points.iter().fold(Bounds::EMPTY, |b, &p| b.union(Bounds { min: p, max: p }));
+    let extent = diagonal(&bounds);
     // The plane of the triangle with the largest area; then every vertex must lie on it.
     let normal = mesh
         .indices
@@ -93,13 +62,13 @@ pub fn casting_instances(scene: &Scene, light: usize) -> Vec<bool> {
         scene.instances.iter().map(|inst| shape(&scene.meshes[inst.mesh], inst.transform)).collect();
     let n = shapes.len();
     // The union of every other instance's bounds, from prefix and suffix unions.
-    let mut before = vec![Aabb::EMPTY; n + 1];
-    let mut after = vec![Aabb::EMPTY; n + 1];
+    let mut before = vec![Bounds::EMPTY; n + 1];
+    let mut after = vec![Bounds::EMPTY; n + 1];
     for i in 0..n {
         before[i + 1] = before[i].union(shapes[i].bounds);
         after[n - 1 - i] = after[n - i].union(shapes[n - 1 - i].bounds);
     }
-    let scene_size = before[n].diagonal().max(1e-30);
+    let scene_size = diagonal(&before[n]).max(1e-30);
     let kind = &scene.lights[light].kind;
     (0..n)
         .map(|i| match shapes[i].plane {
@@ -111,7 +80,7 @@ pub fn casting_instances(scene: &Scene, light: usize) -> Vec<bool> {
 
 /// Whether a flat instance on `plane` can shadow nothing: the light strictly on one side,
 /// and `others` (the rest of the scene's bounds) on that side or on the plane.
-fn shadows_nothing(plane: Plane, light: &LightKind, others: Aabb, scene_size: f64) -> bool {
+fn shadows_nothing(plane: Plane, light: &LightKind, others: Bounds, scene_size: f64) -> bool {
     let tolerance = FLAT * scene_size;
     let side = match *light {
         LightKind::Point { position } | LightKind::Spot { position, .. } => {
@@ -130,7 +99,7 @@ fn shadows_nothing(plane: Plane, light: &LightKind, others: Aabb, scene_size: f6
             s.signum()
         }
     };
-    others.is_empty() || others.corners().all(|c| side * (plane.n.dot(c) - plane.d) >= -tolerance)
+    others.is_empty() || others.corners().iter().all(|c| side * (plane.n.dot(*c) - plane.d) >= -tolerance)
 }
 
 #[cfg(test)]
