@@ -38,18 +38,20 @@ fn shape(mesh: &Mesh, transform: Mat4) -> InstanceShape {
     let points: Vec<DVec3> = mesh.positions.iter().map(|&p| transform.transform_point3(p).as_dvec3()).collect();
     let bounds = points.iter().fold(Bounds::EMPTY, |b, &p| b.union(Bounds { min: p, max: p }));
     let extent = diagonal(&bounds);
-    // The plane of the triangle with the largest area; then every vertex must lie on it.
-    let normal = mesh
+    // The plane of the triangle with the largest area (its normal, and a corner on it);
+    // then every vertex must lie on it.
+    let largest = mesh
         .indices
         .chunks_exact(3)
         .filter_map(|t| {
             let [a, b, c] = [t[0], t[1], t[2]].map(|i| points.get(i as usize).copied());
-            Some((b? - a?).cross(c? - a?))
+            let a = a?;
+            Some(((b? - a).cross(c? - a), a))
         })
-        .max_by(|x, y| x.length_squared().total_cmp(&y.length_squared()));
-    let plane = normal.filter(|n| n.length() > FLAT * extent * extent).and_then(|n| {
+        .max_by(|x, y| x.0.length_squared().total_cmp(&y.0.length_squared()));
+    let plane = largest.filter(|(n, _)| n.length() > FLAT * extent * extent).and_then(|(n, corner)| {
         let n = n.normalize();
-        let d = n.dot(points[mesh.indices[0] as usize]);
+        let d = n.dot(corner);
         points.iter().all(|p| (n.dot(*p) - d).abs() <= FLAT * extent.max(1e-30)).then_some(Plane { n, d })
     });
     InstanceShape { bounds, plane }
