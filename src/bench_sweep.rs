@@ -13,11 +13,14 @@
 use crate::bench::{run, BenchOptions};
 use crate::error::{Error, Result};
 use crate::gpu::Context;
+use crate::named::Named;
 use crate::scene::shapes::{ground_plane, unit_cube, uv_sphere};
 use crate::scene::{builtin, Camera, Light, LightKind, LightShadow, Material, MeshInstance, Scene};
 use crate::settings::{Settings, ShadowFilter};
 use crate::study::report::{Column, PlotSpec, Row, Table};
 use glam::{Mat4, Vec3};
+use std::fmt;
+use std::str::FromStr;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sweep {
@@ -45,6 +48,24 @@ impl Sweep {
             Sweep::Lights => "lights",
             Sweep::Draws => "draws",
         }
+    }
+}
+
+impl Named for Sweep {
+    const ALL: &'static [Sweep] = &[Sweep::Pixels, Sweep::Triangles, Sweep::Lights, Sweep::Draws];
+}
+
+impl fmt::Display for Sweep {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Sweep {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Sweep> {
+        Sweep::parse(s)
     }
 }
 

@@ -7,6 +7,7 @@ pub mod capture;
 pub mod error;
 pub mod gpu;
 pub mod kernels;
+pub mod named;
 pub mod output;
 pub mod passes;
 pub mod plan;

@@ -1,9 +1,12 @@
 //! Render settings: what the user asked for on the command line, independent of Vulkan.
 
 use crate::error::{Error, Result};
+use crate::named::{self, Named};
 use crate::scene::texture::{Filter, SamplerDesc};
 use crate::scene::Camera;
 use glam::Vec3;
+use std::fmt;
+use std::str::FromStr;
 
 /// The shading frequencies of the lecture notes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -38,6 +41,24 @@ impl Shading {
     }
 }
 
+impl Named for Shading {
+    const ALL: &'static [Shading] = &Shading::ALL;
+}
+
+impl fmt::Display for Shading {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Shading {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Shading> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<Shading>("--shading", s)))
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Tonemap {
     /// Clamp to [0, 1].
@@ -49,12 +70,56 @@ pub enum Tonemap {
     Aces,
 }
 
+impl Named for Tonemap {
+    const ALL: &'static [Tonemap] = &[Tonemap::None, Tonemap::Reinhard, Tonemap::Aces];
+}
+
+impl fmt::Display for Tonemap {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Tonemap::None => "none",
+            Tonemap::Reinhard => "reinhard",
+            Tonemap::Aces => "aces",
+        })
+    }
+}
+
+impl FromStr for Tonemap {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Tonemap> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<Tonemap>("--tonemap", s)))
+    }
+}
+
 /// Precision of the HDR colour target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum TargetFormat {
     #[default]
     Rgba16F,
     Rgba32F,
+}
+
+impl Named for TargetFormat {
+    const ALL: &'static [TargetFormat] = &[TargetFormat::Rgba16F, TargetFormat::Rgba32F];
+}
+
+/// The names `--hdr-format` takes.
+impl fmt::Display for TargetFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            TargetFormat::Rgba16F => "rgba16f",
+            TargetFormat::Rgba32F => "rgba32f",
+        })
+    }
+}
+
+impl FromStr for TargetFormat {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<TargetFormat> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<TargetFormat>("--hdr-format", s)))
+    }
 }
 
 /// `--shadows`: how shadow maps are filtered, or none at all.
@@ -115,6 +180,31 @@ impl ShadowFilter {
     }
 }
 
+impl Named for ShadowFilter {
+    const ALL: &'static [ShadowFilter] = &[
+        ShadowFilter::Off,
+        ShadowFilter::Hard,
+        ShadowFilter::Bilinear,
+        ShadowFilter::Pcf3,
+        ShadowFilter::Pcf5,
+        ShadowFilter::Pcss,
+    ];
+}
+
+impl fmt::Display for ShadowFilter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ShadowFilter {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<ShadowFilter> {
+        ShadowFilter::parse(s)
+    }
+}
+
 /// `--env-map`: how the environment is sampled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum EnvMap {
@@ -131,6 +221,24 @@ impl EnvMap {
             EnvMap::Cube => "cube",
             EnvMap::Spherical => "spherical",
         }
+    }
+}
+
+impl Named for EnvMap {
+    const ALL: &'static [EnvMap] = &[EnvMap::Cube, EnvMap::Spherical];
+}
+
+impl fmt::Display for EnvMap {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for EnvMap {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<EnvMap> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<EnvMap>("--env-map", s)))
     }
 }
 
@@ -157,6 +265,24 @@ impl ShadowDepth {
             ShadowDepth::D32 => "d32",
             ShadowDepth::D16 => "d16",
         }
+    }
+}
+
+impl Named for ShadowDepth {
+    const ALL: &'static [ShadowDepth] = &[ShadowDepth::D32, ShadowDepth::D16];
+}
+
+impl fmt::Display for ShadowDepth {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ShadowDepth {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<ShadowDepth> {
+        ShadowDepth::parse(s)
     }
 }
 
@@ -210,6 +336,28 @@ pub enum MipGeneration {
     Blit,
     /// A box filter on the CPU (in linear light for sRGB), for every texture.
     Cpu,
+}
+
+impl Named for MipGeneration {
+    const ALL: &'static [MipGeneration] = &[MipGeneration::Auto, MipGeneration::Blit, MipGeneration::Cpu];
+}
+
+impl fmt::Display for MipGeneration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            MipGeneration::Auto => "auto",
+            MipGeneration::Blit => "blit",
+            MipGeneration::Cpu => "cpu",
+        })
+    }
+}
+
+impl FromStr for MipGeneration {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<MipGeneration> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<MipGeneration>("--mips", s)))
+    }
 }
 
 /// `--debug`: shows one quantity instead of the shading.
@@ -274,6 +422,33 @@ impl DebugView {
     }
 }
 
+impl Named for DebugView {
+    const ALL: &'static [DebugView] = &[
+        DebugView::None,
+        DebugView::MipLevel,
+        DebugView::Uv,
+        DebugView::Normals,
+        DebugView::Barycentric,
+        DebugView::ShadowFactor,
+        DebugView::ShadowMap,
+        DebugView::Env,
+    ];
+}
+
+impl fmt::Display for DebugView {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for DebugView {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<DebugView> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<DebugView>("--debug", s)))
+    }
+}
+
 /// `--filter`: replaces the filtering of every glTF sampler (wrap modes stay the file's).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FilterOverride {
@@ -329,6 +504,34 @@ impl FilterOverride {
             FilterOverride::Ewa => (Filter::Nearest, Some(Filter::Nearest), 1),
         };
         SamplerDesc { mag: filter, min: filter, mipmap, max_anisotropy, ..sampler }
+    }
+}
+
+/// The values `--filter` takes: anisotropic filtering with 2, 4, 8 or 16 samples.
+impl Named for FilterOverride {
+    const ALL: &'static [FilterOverride] = &[
+        FilterOverride::Nearest,
+        FilterOverride::Bilinear,
+        FilterOverride::Trilinear,
+        FilterOverride::Anisotropic(2),
+        FilterOverride::Anisotropic(4),
+        FilterOverride::Anisotropic(8),
+        FilterOverride::Anisotropic(16),
+        FilterOverride::Ewa,
+    ];
+}
+
+impl fmt::Display for FilterOverride {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.name())
+    }
+}
+
+impl FromStr for FilterOverride {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<FilterOverride> {
+        FilterOverride::parse(s)
     }
 }
 

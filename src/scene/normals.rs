@@ -6,7 +6,11 @@
 //! finite f32 range (subnormals up to 3.4e38) give the same directions as unit-sized ones: an f32
 //! cross product would overflow above about 1e19 and underflow below about 1e-19.
 
+use crate::error::Error;
+use crate::named::{self, Named};
 use glam::{DVec3, Vec3};
+use std::fmt;
+use std::str::FromStr;
 
 /// How the faces around a vertex are weighted when their normals are summed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -31,6 +35,24 @@ impl NormalWeighting {
             NormalWeighting::Area => "area",
             NormalWeighting::Angle => "angle",
         }
+    }
+}
+
+impl Named for NormalWeighting {
+    const ALL: &'static [NormalWeighting] = &NormalWeighting::ALL;
+}
+
+impl fmt::Display for NormalWeighting {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for NormalWeighting {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<NormalWeighting, Error> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<NormalWeighting>("--normals", s)))
     }
 }
 

@@ -4,7 +4,10 @@
 
 use crate::error::{Error, Result, VkContext};
 use crate::gpu::Context;
+use crate::named::Named;
 use ash::{khr, vk};
+use std::fmt;
+use std::str::FromStr;
 
 /// `--present-mode`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,6 +33,28 @@ impl PresentMode {
             PresentMode::Mailbox => vk::PresentModeKHR::MAILBOX,
             PresentMode::Immediate => vk::PresentModeKHR::IMMEDIATE,
         }
+    }
+}
+
+impl Named for PresentMode {
+    const ALL: &'static [PresentMode] = &[PresentMode::Fifo, PresentMode::Mailbox, PresentMode::Immediate];
+}
+
+impl fmt::Display for PresentMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            PresentMode::Fifo => "fifo",
+            PresentMode::Mailbox => "mailbox",
+            PresentMode::Immediate => "immediate",
+        })
+    }
+}
+
+impl FromStr for PresentMode {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<PresentMode> {
+        PresentMode::parse(s)
     }
 }
 
