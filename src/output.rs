@@ -83,26 +83,43 @@ pub fn encode(
     op: Tonemap,
 ) -> Result<Vec<u8>> {
     let scale = exposure.exp2();
-    let mut bytes = Vec::new();
-    let mut cursor = std::io::Cursor::new(&mut bytes);
-    let result = match format {
+    match format {
         OutputFormat::Png => {
             let srgb = SrgbThresholds::new();
             let rgb: Vec<u8> =
                 rgba.chunks_exact(4).flat_map(|p| [0, 1, 2].map(|k| srgb.encode(tonemap(p[k] * scale, op)))).collect();
-            let image = image::RgbImage::from_raw(width, height, rgb)
-                .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?;
-            image.write_to(&mut cursor, image::ImageFormat::Png)
+            encode_png_rgb8(rgb, width, height)
         }
         OutputFormat::Exr => {
             let scaled: Vec<f32> =
                 rgba.chunks_exact(4).flat_map(|p| [p[0] * scale, p[1] * scale, p[2] * scale, p[3]]).collect();
-            image::Rgba32FImage::from_raw(width, height, scaled)
-                .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?
-                .write_to(&mut cursor, image::ImageFormat::OpenExr)
+            let image = image::Rgba32FImage::from_raw(width, height, scaled)
+                .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?;
+            let mut bytes = Vec::new();
+            image
+                .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::OpenExr)
+                .map_err(|e| Error::Unsupported(format!("encoding the image failed: {e}")))?;
+            Ok(bytes)
         }
-    };
-    result.map_err(|e| Error::Unsupported(format!("encoding the image failed: {e}")))?;
+    }
+}
+
+/// Encodes 8-bit sRGB RGBA pixels (the viewer's screenshot) as a PNG like `encode`'s: RGB,
+/// the alpha dropped.
+pub fn encode_png_rgba8(rgba8: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
+    if rgba8.len() as u64 != u64::from(width) * u64::from(height) * 4 {
+        return Err(Error::Unsupported("frame size does not match its pixels".into()));
+    }
+    encode_png_rgb8(rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect(), width, height)
+}
+
+fn encode_png_rgb8(rgb: Vec<u8>, width: u32, height: u32) -> Result<Vec<u8>> {
+    let image = image::RgbImage::from_raw(width, height, rgb)
+        .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?;
+    let mut bytes = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .map_err(|e| Error::Unsupported(format!("encoding the image failed: {e}")))?;
     Ok(bytes)
 }
 
@@ -174,6 +191,16 @@ mod tests {
             }
         }
         assert_eq!(tonemap(1.0, Tonemap::Reinhard), 0.5);
+    }
+
+    #[test]
+    fn an_rgba8_png_keeps_the_colour_and_drops_the_alpha() {
+        let rgba8 = [10, 20, 30, 0, 40, 50, 60, 255];
+        let png = encode_png_rgba8(&rgba8, 2, 1).unwrap();
+        let decoded = image::load_from_memory(&png).unwrap();
+        assert_eq!(decoded.color(), image::ColorType::Rgb8);
+        assert_eq!(decoded.into_rgb8().into_raw(), [10, 20, 30, 40, 50, 60]);
+        assert!(encode_png_rgba8(&rgba8, 3, 1).is_err());
     }
 
     #[test]
