@@ -1,0 +1,139 @@
+//! A command's scene and settings from render's flags, shared by render, plan, capture, view
+//! and bench: the scene loaded, --env applied, the settings built and checked.
+
+use super::args::RenderArgs;
+use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
+use blinn::scene::{builtin, Camera, Scene};
+use blinn::settings::{DebugView, Settings, ShadowBias};
+use std::path::Path;
+
+/// A command's scene and settings, with what loading the scene took.
+pub struct Prepared {
+    /// The scene as given on the command line (builtin:default when none was).
+    pub scene_name: String,
+    pub scene: Scene,
+    pub settings: Settings,
+    /// None for a built-in scene.
+    pub load_timings: Option<LoadTimings>,
+}
+
+/// Loads the scene, applies --env and, if `force_all`, --force-all's effects; prints the
+/// warnings.
+pub fn prepare(args: &RenderArgs, force_all: bool) -> anyhow::Result<Prepared> {
+    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
+    let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, args)?;
+    warnings.extend(apply_env_arg(args, &mut scene)?);
+    let mut settings = settings_from(args, &mut scene)?;
+    if force_all && args.force_all {
+        (scene, settings) = blinn::plan::force_all(&scene, &settings);
+    }
+    for warning in &warnings {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    Ok(Prepared { scene_name, scene, settings, load_timings })
+}
+
+/// A loaded scene, with what the user should be told and how long loading took.
+struct LoadedScene {
+    scene: Scene,
+    warnings: Vec<String>,
+    load_timings: Option<LoadTimings>,
+}
+
+fn load_scene(name: &str, args: &RenderArgs) -> blinn::Result<LoadedScene> {
+    if let Some(builtin_name) = name.strip_prefix("builtin:") {
+        if args.scene_index.is_some() {
+            return Err(blinn::Error::Usage("--scene selects a scene of a glTF file, not of a built-in".into()));
+        }
+        let scene = builtin::load(builtin_name)?;
+        return Ok(LoadedScene { scene, warnings: Vec::new(), load_timings: None });
+    }
+    let path = Path::new(name);
+    if !path.exists() {
+        return Err(blinn::Error::bad_input(path, "no such file"));
+    }
+    let options = LoadOptions { scene: args.scene_index, normals: args.normals };
+    let loaded = gltf::load(path, &options)?;
+    Ok(LoadedScene { scene: loaded.scene, warnings: loaded.warnings, load_timings: Some(loaded.timings) })
+}
+
+/// `--env`: replaces (or with `none` drops) the scene's environment; returns any warning.
+fn apply_env_arg(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Option<String>> {
+    match args.env.as_deref() {
+        None => Ok(None),
+        Some("none") => {
+            scene.environment = None;
+            Ok(None)
+        }
+        Some(file) => {
+            let (env, warning) = blinn::scene::environment::load(Path::new(file))?;
+            scene.environment = Some(env);
+            Ok(warning)
+        }
+    }
+}
+
+fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings> {
+    select_camera(args, scene)?;
+    // A camera's aspect ratio sets the default width; the render size always sets the aspect.
+    let aspect = scene.camera.and_then(|c| c.aspect_ratio).filter(|a| a.is_finite() && *a > 0.0);
+    let height = args.height.unwrap_or(720);
+    let width = args.width.unwrap_or_else(|| match aspect {
+        Some(a) => ((height as f32 * a).round() as u32).clamp(1, blinn::settings::MAX_DIMENSION),
+        None => 1280,
+    });
+    let settings = Settings {
+        width,
+        height,
+        filter: args.filter,
+        spp: args.spp,
+        shadows: args.shadows,
+        shadow_res: args.shadow_res,
+        shadow_depth: args.shadow_depth,
+        shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
+        env_map: args.env_map,
+        env_res: args.env_res,
+        debug_light: args.light,
+        free_camera: args.free_camera,
+        mips: args.mips,
+        debug: args.debug.unwrap_or(DebugView::None),
+        shading: args.shading,
+        ambient: args.ambient,
+        exposure: args.exposure,
+        tonemap: args.tonemap,
+        target_format: args.hdr_format,
+        camera: camera_override(args, scene),
+        ..Settings::default()
+    };
+    settings.validate()?;
+    Ok(settings)
+}
+
+/// `--camera N`: the file's camera N becomes the scene's.
+fn select_camera(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<()> {
+    let Some(n) = args.camera else { return Ok(()) };
+    let Some(camera) = scene.cameras.get(n) else {
+        return Err(blinn::Error::Usage(format!(
+            "--camera {n}: the scene has {} camera(s){}",
+            scene.cameras.len(),
+            if scene.cameras.is_empty() { "" } else { ", numbered from 0" }
+        )));
+    };
+    scene.camera = Some(*camera);
+    Ok(())
+}
+
+/// `--eye`, `--target`, `--up` and `--fov`: the scene's camera with those replaced.
+fn camera_override(args: &RenderArgs, scene: &Scene) -> Option<Camera> {
+    if args.eye.is_none() && args.target.is_none() && args.up.is_none() && args.fov.is_none() {
+        return None;
+    }
+    let base = scene.camera_or_default();
+    Some(Camera {
+        eye: args.eye.unwrap_or(base.eye),
+        target: args.target.unwrap_or(base.target),
+        up: args.up.unwrap_or(base.up),
+        yfov_degrees: args.fov.unwrap_or(base.yfov_degrees),
+        ..base
+    })
+}

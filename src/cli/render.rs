@@ -1,0 +1,87 @@
+//! `blinn render`: one frame of a scene, offscreen, to a PNG or an EXR.
+
+use super::args::RenderArgs;
+use super::prepare::{prepare, Prepared};
+use super::timings::{self, RenderTimings};
+use super::{end_renderdoc_capture, renderdoc_if, validation_verdict};
+use anyhow::Context as _;
+use blinn::gpu::Context;
+use blinn::output::{self, OutputFormat};
+use blinn::renderer::Renderer;
+use blinn::scene::builtin;
+use blinn::settings::DebugView;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct RenderCommand {
+    /// Output image: .png (8-bit sRGB) or .exr (linear float32 RGBA).
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    /// Bracket the frame in a RenderDoc capture (run under `renderdoccmd capture`, or with
+    /// RenderDoc's layer enabled), titled with the scene, and print the .rdc path.
+    #[arg(long)]
+    renderdoc: bool,
+    #[command(flatten)]
+    args: RenderArgs,
+}
+
+pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
+    let RenderCommand { output: out_path, renderdoc, args } = cmd;
+    if args.list_builtins {
+        for (name, description) in builtin::BUILTINS {
+            say!("builtin:{name:<10} {description}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let total = Instant::now();
+    let format = OutputFormat::from_path(&out_path)?;
+    output::destination_folder(&out_path)?;
+    let Prepared { scene_name, scene, settings, load_timings } = prepare(&args, true)?;
+
+    let start = Instant::now();
+    let ctx = Context::new(&args.device.context_options())?;
+    let device_ms = timings::ms(start);
+    let rd = renderdoc_if(renderdoc)?;
+    let mut renderer = Renderer::new(&ctx, &scene, &settings)?;
+    for warning in renderer.warnings() {
+        eprintln!("blinn: warning: {scene_name}: {warning}");
+    }
+    let start = Instant::now();
+    if let Some(rd) = &rd {
+        rd.start_frame(&format!("blinn render {scene_name}"));
+    }
+    let rendered = renderer.render();
+    end_renderdoc_capture(rd.as_ref());
+    let mut frame = rendered?;
+    let frame_ms = timings::ms(start);
+    let start = Instant::now();
+    // These two debug views replace the frame with an image of a resource.
+    if settings.debug == DebugView::ShadowMap {
+        (frame.rgba, frame.width, frame.height) = renderer.shadow_map_view(settings.debug_light)?;
+    }
+    if settings.debug == DebugView::Env {
+        (frame.rgba, frame.width, frame.height) = renderer.environment_cross()?;
+    }
+    let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
+    output::write_atomically(&out_path, &bytes).with_context(|| "writing the image")?;
+    let encode_ms = timings::ms(start);
+
+    say!(
+        "wrote {} ({}x{}, {}, {} shading, {})",
+        out_path.display(),
+        frame.width,
+        frame.height,
+        scene.name,
+        settings.shading,
+        ctx.info().name
+    );
+    if args.timings {
+        let measured =
+            RenderTimings { load: load_timings, device_ms, frame_ms, encode_ms, total_ms: timings::ms(total) };
+        timings::print(&ctx, &renderer, &frame, format, &measured);
+    }
+    Ok(validation_verdict(ctx, renderer))
+}

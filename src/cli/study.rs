@@ -1,0 +1,114 @@
+//! `blinn study`: what accuracy costs in time, as tables and plots in a folder.
+
+use super::args::DeviceArgs;
+use super::validation_verdict;
+use blinn::gpu::Context;
+use blinn::scene::environment::Environment;
+use blinn::scene::gltf::{self, LoadOptions};
+use blinn::scene::{builtin, Scene};
+use blinn::settings::Settings;
+use blinn::study;
+use blinn::study::report::{self, PlotSpec, Table};
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The environment study's lat-long map.
+const GARDEN: &str = "assets/env/chinese_garden_1k.hdr";
+
+#[derive(Args)]
+pub struct StudyCommand {
+    /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
+    /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
+    /// filter, and depth bias, on builtin:shadows), environment (cube face size against the
+    /// lat-long map, on builtin:mirror's sky and assets/env/chinese_garden_1k.hdr), savings
+    /// (every built-in scene's frame time with its own plan and with --force-all), or all.
+    #[arg(value_enum)]
+    which: StudyKind,
+    /// Folder for the tables and plots (created if missing).
+    #[arg(short, long, default_value = "study")]
+    output: PathBuf,
+    #[arg(long, default_value_t = 320)]
+    width: u32,
+    #[arg(long, default_value_t = 180)]
+    height: u32,
+    /// The glTF scene of the filtering study.
+    #[arg(long, default_value = "assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf")]
+    gltf: PathBuf,
+    #[command(flatten)]
+    device: DeviceArgs,
+}
+
+/// The studies: blinn::study has a module for each, and no type naming them.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum StudyKind {
+    Filtering,
+    Shading,
+    Shadows,
+    Environment,
+    Savings,
+    All,
+}
+
+impl StudyKind {
+    fn includes(self, study: StudyKind) -> bool {
+        self == study || self == StudyKind::All
+    }
+}
+
+pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
+    let settings = Settings { width: args.width, height: args.height, ..Settings::default() };
+    settings.validate()?;
+    let (width, height) = (args.width, args.height);
+    // Every input is read before the folder is made, so that a bad one creates nothing.
+    let gltf_scene = if args.which.includes(StudyKind::Filtering) { Some(load_gltf(&args.gltf)?) } else { None };
+    let env = if args.which.includes(StudyKind::Environment) { Some(load_env()?) } else { None };
+    report::ensure_folder(&args.output)?;
+    let ctx = Context::new(&args.device.context_options())?;
+    let machine = study::machine_description(ctx.info());
+    let mut written = Vec::new();
+    let mut write = |stem: &str, table: &Table, plot: &PlotSpec| -> anyhow::Result<()> {
+        say!("{}", report::to_markdown(table, &machine));
+        written.extend(report::write_all(&args.output, stem, table, plot, &machine)?);
+        Ok(())
+    };
+    if let Some(gltf_scene) = gltf_scene {
+        let stem = args.gltf.file_stem().map_or("gltf".into(), |s| s.to_string_lossy().to_lowercase());
+        for (name, scene) in [("checkerboard", builtin::checkerboard_scene()), (stem.as_str(), gltf_scene)] {
+            let table = study::filtering::study_scene(&ctx, name, &scene, width, height)?;
+            write(&format!("filtering-{name}"), &table, &study::filtering::plot(name))?;
+        }
+    }
+    if args.which.includes(StudyKind::Shading) {
+        write("shading", &study::shading::study(&ctx, width, height)?, &study::shading::plot())?;
+    }
+    if let Some(env) = env {
+        let sources = [("sky".to_string(), builtin::mirror_environment()), env];
+        let table = study::environment::study(&ctx, &sources, width, height)?;
+        write("environment", &table, &study::environment::plot())?;
+    }
+    if args.which.includes(StudyKind::Savings) {
+        write("savings", &study::savings::study(&ctx, width, height)?, &study::savings::plot())?;
+    }
+    if args.which.includes(StudyKind::Shadows) {
+        write("shadows", &study::shadows::study(&ctx, width, height)?, &study::shadows::plot())?;
+    }
+    for path in &written {
+        say!("wrote {}", path.display());
+    }
+    Ok(validation_verdict(ctx, ()))
+}
+
+/// `--gltf`: the filtering study's scene.
+fn load_gltf(path: &Path) -> blinn::Result<Scene> {
+    if !path.exists() {
+        return Err(blinn::Error::bad_input(path, "no such file (give another with --gltf)"));
+    }
+    Ok(gltf::load(path, &LoadOptions::default())?.scene)
+}
+
+/// The environment study's second map, with the name of its rows.
+fn load_env() -> blinn::Result<(String, Environment)> {
+    let (env, _) = blinn::scene::environment::load(Path::new(GARDEN))?;
+    Ok(("garden".to_string(), env))
+}
