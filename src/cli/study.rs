@@ -13,7 +13,7 @@ use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// The environment study's lat-long map.
+/// The environment study's lat-long map when no --env is given; its rows are named "garden".
 const GARDEN: &str = "assets/env/chinese_garden_1k.hdr";
 
 #[derive(Args)]
@@ -21,8 +21,8 @@ pub struct StudyCommand {
     /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
     /// filter, and depth bias, on builtin:shadows), environment (cube face size against the
-    /// lat-long map, on builtin:mirror's sky and assets/env/chinese_garden_1k.hdr), savings
-    /// (every built-in scene's frame time with its own plan and with --force-all), or all.
+    /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
+    /// scene's frame time with its own plan and with --force-all), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -35,6 +35,10 @@ pub struct StudyCommand {
     /// The glTF scene of the filtering study.
     #[arg(long, default_value = "assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf")]
     gltf: PathBuf,
+    /// The lat-long environment (.hdr or .exr) of the environment study, besides
+    /// builtin:mirror's sky; its rows are named after the file (garden for the default).
+    #[arg(long, value_name = "FILE", default_value = GARDEN)]
+    env: PathBuf,
     #[command(flatten)]
     device: DeviceArgs,
 }
@@ -62,7 +66,7 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     let (width, height) = (args.width, args.height);
     // Every input is read before the folder is made, so that a bad one creates nothing.
     let gltf_scene = if args.which.includes(StudyKind::Filtering) { Some(load_gltf(&args.gltf)?) } else { None };
-    let env = if args.which.includes(StudyKind::Environment) { Some(load_env()?) } else { None };
+    let env = if args.which.includes(StudyKind::Environment) { Some(load_env(&args.env)?) } else { None };
     report::ensure_folder(&args.output)?;
     let ctx = Context::new(&args.device.context_options())?;
     let machine = study::machine_description(ctx.info());
@@ -107,8 +111,16 @@ fn load_gltf(path: &Path) -> blinn::Result<Scene> {
     Ok(gltf::load(path, &LoadOptions::default())?.scene)
 }
 
-/// The environment study's second map, with the name of its rows.
-fn load_env() -> blinn::Result<(String, Environment)> {
-    let (env, _) = blinn::scene::environment::load(Path::new(GARDEN))?;
-    Ok(("garden".to_string(), env))
+/// `--env`: the environment study's second map, with the name of its rows.
+fn load_env(path: &Path) -> blinn::Result<(String, Environment)> {
+    if !path.exists() {
+        return Err(blinn::Error::bad_input(path, "no such file (give another with --env)"));
+    }
+    let (env, _) = blinn::scene::environment::load(path)?;
+    let name = if path == Path::new(GARDEN) {
+        "garden".to_string()
+    } else {
+        path.file_stem().map_or("env".into(), |s| s.to_string_lossy().to_lowercase())
+    };
+    Ok((name, env))
 }
