@@ -48,7 +48,7 @@ pub enum Command {
     /// draws and barriers, the work done once with every mip level, in manifest.json and a
     /// self-contained index.html.
     #[command(
-        after_help = "Examples:\n  blinn capture builtin:mirror -o mirror-capture\n  blinn capture model.gltf --env sky.hdr -o cap --width 640 --height 360\n  blinn capture builtin:shadows -o cap --force\n  renderdoccmd capture -w -c frame blinn capture builtin:default -o cap --renderdoc\n\nThen open DIR/index.html in a browser. manifest.json follows schema blinn-capture/1 (README, Frame capture)."
+        after_help = "Examples:\n  blinn capture builtin:mirror -o mirror-capture\n  blinn capture model.gltf --env sky.hdr -o cap --width 640 --height 360\n  blinn capture builtin:shadows -o cap --force\n  renderdoccmd capture -w -c frame blinn capture builtin:default -o cap --renderdoc\n\nThen open DIR/index.html in a browser. manifest.json follows schema blinn-capture/1 (docs/capture.md)."
     )]
     Capture(Box<capture::CaptureCommand>),
     /// Open the scene in a window: orbit, pan and zoom, and change the quality settings live.
@@ -56,13 +56,13 @@ pub enum Command {
     /// Measure frames of a scene: GPU time per pass and per frame, CPU recording time, wall
     /// time, the first frame, and GPU memory by category.
     #[command(
-        after_help = "Examples:\n  blinn bench builtin:default --frames 100\n  blinn bench --sweep draws -o bench\n  blinn bench builtin:wgpu-shadow --width 1024 --height 768 --shadow-res 512 --redraw-shadows\n  blinn bench builtin:wgpu-mipmap --json > mipmap.json\n\nJSON schema blinn-bench/1 (README, Performance)."
+        after_help = "Examples:\n  blinn bench builtin:default --frames 100\n  blinn bench --sweep draws -o bench\n  blinn bench builtin:wgpu-shadow --width 1024 --height 768 --shadow-res 512 --redraw-shadows\n  blinn bench builtin:wgpu-mipmap --json > mipmap.json\n\nJSON schema blinn-bench/1 (docs/performance.md)."
     )]
     Bench(Box<bench::BenchCommand>),
     /// Show the frame plan: the passes a scene needs with why, what is skipped with why, and
     /// the pipelines and resources they imply. Takes render's scene and effect flags.
     #[command(
-        after_help = "Examples:\n  blinn plan\n  blinn plan builtin:mirror --json\n  blinn plan builtin:shadows --shadows off\n  blinn plan model.gltf --env sky.hdr\n\nJSON schema blinn-plan/1 (see README, Frame plan)."
+        after_help = "Examples:\n  blinn plan\n  blinn plan builtin:mirror --json\n  blinn plan builtin:shadows --shadows off\n  blinn plan model.gltf --env sky.hdr\n\nJSON schema blinn-plan/1 (see docs/plan.md)."
     )]
     Plan(Box<plan::PlanCommand>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
