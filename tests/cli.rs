@@ -219,3 +219,115 @@ fn a_closed_stdout_is_not_a_panic() {
     assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
     assert!(out.status.success());
 }
+
+/// Every enum a flag takes prints the name that parses back to it, no two alike, and any
+/// other name is a usage error (exit code 2) that lists them all.
+#[test]
+fn library_enums_parse_the_names_they_print() {
+    use blinn::named::Named;
+    use std::str::FromStr;
+    fn check<T: Named + FromStr<Err = blinn::Error> + std::fmt::Debug>() {
+        let names = blinn::named::names::<T>();
+        for (value, name) in T::ALL.iter().zip(&names) {
+            assert_eq!(name.parse::<T>().unwrap(), *value, "{name}");
+            assert_eq!(names.iter().filter(|n| *n == name).count(), 1, "{name} is not unique");
+        }
+        let err = "no-such-name".parse::<T>().unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        for name in &names {
+            assert!(err.to_string().contains(name.as_str()), "'{err}' lacks {name}");
+        }
+    }
+    check::<blinn::settings::Shading>();
+    check::<blinn::settings::DebugView>();
+    check::<blinn::settings::MipGeneration>();
+    check::<blinn::settings::Tonemap>();
+    check::<blinn::settings::TargetFormat>();
+    check::<blinn::settings::ShadowFilter>();
+    check::<blinn::settings::ShadowDepth>();
+    check::<blinn::settings::EnvMap>();
+    check::<blinn::settings::FilterOverride>();
+    check::<blinn::scene::normals::NormalWeighting>();
+    check::<blinn::bench_sweep::Sweep>();
+    check::<blinn::viewer::swapchain::PresentMode>();
+    // The spellings the command line has always taken.
+    assert_eq!(blinn::settings::TargetFormat::Rgba16F.to_string(), "rgba16f");
+    assert_eq!(blinn::settings::DebugView::ShadowFactor.to_string(), "shadow-factor");
+    assert_eq!(blinn::settings::DebugView::MipLevel.to_string(), "mip-level");
+    assert_eq!(blinn::settings::FilterOverride::Anisotropic(8).to_string(), "aniso8");
+}
+
+#[test]
+fn a_bad_enum_value_exits_2_before_any_work_and_lists_the_accepted_names() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["render", "--shading", "x"], &["flat", "gouraud", "phong"]),
+        (
+            &["render", "--debug", "x"],
+            &["mip-level", "uv", "normals", "barycentric", "shadow-factor", "shadow-map", "env"],
+        ),
+        (&["render", "--mips", "x"], &["auto", "blit", "cpu"]),
+        (&["render", "--normals", "x"], &["plain", "area", "angle"]),
+        (&["render", "--tonemap", "x"], &["none", "reinhard", "aces"]),
+        (&["render", "--hdr-format", "x"], &["rgba16f", "rgba32f"]),
+        (&["plan", "--shadows", "x"], &["off", "hard", "bilinear", "pcf3", "pcf5", "pcss"]),
+        (&["plan", "--shadow-depth", "x"], &["d32", "d16"]),
+        (&["plan", "--env-map", "x"], &["cube", "spherical"]),
+        (&["plan", "--filter", "x"], &["nearest", "trilinear", "aniso16", "ewa"]),
+        (&["bench", "--sweep", "x"], &["pixels", "triangles", "lights", "draws"]),
+        (&["view", "--present-mode", "x"], &["fifo", "mailbox", "immediate"]),
+    ];
+    for (args, names) in cases {
+        // A scene that does not exist: the flag is refused before the scene is looked for.
+        let args = [*args, &["/no/such/scene.gltf"]].concat();
+        let out = blinn(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "blinn {args:?}:\n{err}");
+        assert!(!err.contains("no such file"), "blinn {args:?} read the scene first:\n{err}");
+        for name in *names {
+            assert!(err.contains(name), "blinn {args:?}: the message should list '{name}':\n{err}");
+        }
+    }
+}
+
+#[test]
+fn help_lists_possible_values_defaults_docs_and_examples() {
+    let help = |args: &[&str]| {
+        let out = blinn(args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        stdout(&out)
+    };
+    let render = help(&["render", "--help"]);
+    for needle in [
+        "[default: rgba16f]",
+        "[default: pcf3]",
+        "[default: phong]",
+        "possible values: none, mip-level, uv, normals, barycentric, shadow-factor, shadow-map, env",
+        "possible values: off, hard, bilinear, pcf3, pcf5, pcss",
+    ] {
+        assert!(render.contains(needle), "render --help lacks '{needle}':\n{render}");
+    }
+    for (command, needle) in [
+        ("capture", "docs/capture.md"),
+        ("bench", "docs/performance.md"),
+        ("plan", "docs/plan.md"),
+        ("study", "[default: assets/env/chinese_garden_1k.hdr]"),
+        ("view", "[default: fifo]"),
+    ] {
+        let text = help(&[command, "--help"]);
+        assert!(text.contains(needle), "{command} --help lacks '{needle}':\n{text}");
+    }
+    for command in ["render", "capture", "view", "bench", "plan", "study", "info"] {
+        let text = help(&[command, "--help"]);
+        assert!(text.contains("Example"), "{command} --help has no example:\n{text}");
+        assert!(!text.contains("README"), "{command} --help still points into the README:\n{text}");
+    }
+}
+
+#[test]
+fn the_environment_study_takes_its_map_from_env() {
+    let dir = scratch_dir("cli-study-env");
+    let out = blinn(&["study", "environment", "--env", "/no/such/sky.hdr", "-o", dir.join("s").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("/no/such/sky.hdr") && stderr(&out).contains("--env"), "{}", stderr(&out));
+    assert!(!dir.join("s").exists(), "a bad --env created the folder");
+}
