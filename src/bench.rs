@@ -91,7 +91,7 @@ const CATEGORIES: [&str; 5] = ["targets", "shadow maps", "environment", "texture
 
 fn memory(ctx: &Context, plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<MemoryCategory> {
     let report = ctx.memory_report();
-    let planned = crate::plan_report::resources(plan, scene, settings);
+    let planned = crate::plan::report::resources(plan, scene, settings);
     CATEGORIES
         .iter()
         .map(|&name| MemoryCategory {

@@ -34,12 +34,7 @@ pub fn tonemap(c: f32, op: Tonemap) -> f32 {
     }
 }
 
-/// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to an 8-bit code.
-pub fn linear_to_srgb8(x: f32) -> u8 {
-    let x = x.clamp(0.0, 1.0);
-    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
-    (s * 255.0 + 0.5).floor() as u8
-}
+pub use crate::scene::texture::linear_to_srgb8;
 
 /// linear_to_srgb8 without a powf per channel: the smallest linear value of each code,
 /// found by bisection on linear_to_srgb8 itself, so the two agree exactly (it is monotonic).
@@ -150,6 +145,23 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// The six faces of a cube (layer after layer, RGBA f32, `n` texels a side) unfolded as a
+/// cross, 4n x 3n: +Y on top, -X +Z +X -Z across, -Y below; transparent elsewhere.
+pub fn cube_cross(faces: &[f32], n: usize) -> (Vec<f32>, u32, u32) {
+    // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
+    let place = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+    let (w, h) = (4 * n, 3 * n);
+    let mut rgba = vec![0.0; w * h * 4];
+    for (face, (col, row)) in place.into_iter().enumerate() {
+        for y in 0..n {
+            let src = &faces[((face * n + y) * n) * 4..][..n * 4];
+            let dst = ((row * n + y) * w + col * n) * 4;
+            rgba[dst..dst + n * 4].copy_from_slice(src);
+        }
+    }
+    (rgba, w as u32, h as u32)
 }
 
 #[cfg(test)]

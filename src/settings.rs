@@ -605,6 +605,9 @@ pub const MAX_SPP: u32 = 4096;
 /// The largest image side blinn renders; beyond it memory use is a mistake, not a wish.
 pub const MAX_DIMENSION: u32 = 16384;
 
+/// The largest `--env-res`.
+pub const MAX_ENV_FACE_SIZE: u32 = 4096;
+
 impl Settings {
     pub fn validate(&self) -> Result<()> {
         for (name, v) in [("--width", self.width), ("--height", self.height)] {
@@ -615,11 +618,8 @@ impl Settings {
         if self.spp == 0 || self.spp > MAX_SPP {
             return Err(Error::Usage(format!("--spp must be between 1 and {MAX_SPP}, got {}", self.spp)));
         }
-        if let Some(n) = self.env_res.filter(|n| *n == 0 || *n > crate::renderer::environment::MAX_FACE_SIZE) {
-            return Err(Error::Usage(format!(
-                "--env-res must be between 1 and {}, got {n}",
-                crate::renderer::environment::MAX_FACE_SIZE
-            )));
+        if let Some(n) = self.env_res.filter(|n| *n == 0 || *n > MAX_ENV_FACE_SIZE) {
+            return Err(Error::Usage(format!("--env-res must be between 1 and {}, got {n}", MAX_ENV_FACE_SIZE)));
         }
         let (lo, hi) = SHADOW_RES_RANGE;
         if !(lo..=hi).contains(&self.shadow_res) {

@@ -90,7 +90,8 @@ fn the_manifest_agrees_with_the_plan_and_every_image_it_names_decodes() {
     // checkerboard's texture has its whole chain.
     let mirror: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("builtin-mirror/manifest.json")).unwrap()).unwrap();
-    let env = &mirror["once"][0]["images"];
+    let cube_chain = mirror["once"].as_array().unwrap().iter().find(|o| o["name"] == "mip chains: environment cube");
+    let env = &cube_chain.expect("the mirror's cube gets its chain once")["images"];
     let crosses = env.as_array().unwrap().iter().filter(|i| i["role"] == "cube cross").count();
     let faces = env.as_array().unwrap().iter().filter(|i| i["role"] == "cube face").count();
     assert_eq!((crosses, faces), (9, 54), "a 256 cube has 9 levels");

@@ -223,19 +223,25 @@ fn broken_and_misshapen_inputs_are_handled() {
 }
 
 /// Without an environment, the plan has no environment or skybox pass and says why; with
-/// one, the environment pass runs once (plan.once) and the skybox every frame, before the
+/// one, the environment's passes run once (plan.once: the lat-long map's chain, the
+/// conversion into the cube and the cube's chain) and the skybox every frame, before the
 /// forward pass, and those are the passes recorded.
 #[test]
 fn the_environment_runs_only_when_the_scene_has_one() {
     let plain = builtin::sphere_scene();
-    let plan = FramePlan::build(&plain, &Settings::default());
+    let plan = FramePlan::build(&plain, &Settings::default(), &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
     assert!(plan.once.is_empty());
     assert!(!plan.has(PassKind::Skybox));
     assert!(plan.skipped.iter().any(|s| s.effect == "environment"), "{:?}", plan.skipped);
     let mirror = builtin::mirror_scene();
     let s = settings(EnvMap::Cube, None);
-    let plan = FramePlan::build(&mirror, &s);
-    assert_eq!(plan.once.iter().map(|p| p.kind).collect::<Vec<_>>(), [PassKind::Environment]);
+    let plan = FramePlan::build(&mirror, &s, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+    let env_once = [
+        PassKind::Mips(blinn::plan::MipTarget::EnvLatLong),
+        PassKind::Environment,
+        PassKind::Mips(blinn::plan::MipTarget::EnvCube),
+    ];
+    assert_eq!(plan.once.iter().map(|p| p.kind).collect::<Vec<_>>(), env_once);
     let frame = common::render(&mirror, &s);
     assert_eq!(frame.recorded, [PassKind::Skybox, PassKind::Forward]);
     assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());

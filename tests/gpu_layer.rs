@@ -65,7 +65,7 @@ fn every_planned_pass_gets_a_gpu_time_and_runs_in_plan_order() {
     let scene = builtin::load("default").unwrap();
     let settings = Settings { width: 64, height: 48, ..Settings::default() };
     let frame = common::render(&scene, &settings);
-    let plan = blinn::plan::FramePlan::build(&scene, &settings);
+    let plan = blinn::plan::FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
     let planned: Vec<_> = plan.passes.iter().map(|p| p.kind).collect();
     assert_eq!(frame.recorded, planned);
     let timed: Vec<_> = frame.pass_gpu_ms.iter().map(|(name, _)| name.as_str()).collect();

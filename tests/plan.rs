@@ -18,7 +18,7 @@ fn every_builtin_records_exactly_its_plan() {
         ];
         for (shadows, debug) in variants {
             let settings = Settings { width: 64, height: 36, shadows, debug, ..Settings::default() };
-            let plan = FramePlan::build(&scene, &settings);
+            let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
             let frame = common::render(&scene, &settings);
             let planned: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
             assert_eq!(
@@ -37,7 +37,7 @@ fn every_builtin_records_exactly_its_plan() {
         // texture array's; bindings.glsl says why it now comes first.
         let base = Settings { width: 64, height: 36, ..Settings::default() };
         let (scene, settings) = blinn::plan::force_all(&scene, &base);
-        let plan = FramePlan::build(&scene, &settings);
+        let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
         let frame = common::render(&scene, &settings);
         assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>(), "builtin:{name} forced");
     }
@@ -51,7 +51,8 @@ fn blinn_plan_prints_text_and_json() {
     assert_eq!(v["schema"], "blinn-plan/1");
     let kinds: Vec<&str> = v["passes"].as_array().unwrap().iter().map(|p| p["kind"].as_str().unwrap()).collect();
     assert_eq!(kinds, ["skybox", "forward"]);
-    assert_eq!(v["once"][0]["kind"], "environment");
+    let once: Vec<&str> = v["once"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(once, ["mip chains: environment lat-long", "environment", "mip chains: environment cube"]);
     let run = common::blinn(&["plan", "builtin:shadows", "--shadows", "off"]);
     let text = String::from_utf8_lossy(&run.stdout);
     assert!(run.status.success());
@@ -129,12 +130,17 @@ fn no_environment_means_no_cube_map_and_no_environment_pass() {
     assert!(!plan.has(PassKind::Skybox));
     let (names, plan) = allocated_with(&builtin::mirror_scene(), &small);
     assert!(env_images(&names).iter().any(|n| n.contains("cube")), "{names:?}");
-    assert_eq!(plan.once[0].kind, PassKind::Environment);
+    assert!(plan.has(PassKind::Environment));
     let spherical = Settings { env_map: EnvMap::Spherical, ..small };
     let (names, plan) = allocated_with(&builtin::mirror_scene(), &spherical);
     let env = env_images(&names);
     assert!(!env.is_empty() && env.iter().all(|n| !n.contains("cube")), "{env:?}");
-    assert!(plan.once[0].reason.contains("no cube map"), "{}", plan.once[0].reason);
+    assert!(!plan.has(PassKind::Environment), "nothing reads a cube, so nothing converts into one");
+    assert!(
+        plan.skipped.iter().any(|s| s.reason.starts_with("nothing reads the environment cube")),
+        "{:?}",
+        plan.skipped
+    );
 }
 
 /// Two emissive quads: a 16x16 texture stretched over most of a 160x90 view (about 0.15
@@ -193,8 +199,8 @@ fn a_texture_that_is_never_minified_gets_no_mip_blits() {
         ..Scene::default()
     };
     let settings = Settings { width: 160, height: 90, shadows: ShadowFilter::Off, ..Settings::default() };
-    let plan = FramePlan::build(&scene, &settings);
-    assert_eq!(plan.once[0].kind, PassKind::MipChains);
+    let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+    assert_eq!(plan.once[0].kind, PassKind::Mips(blinn::plan::MipTarget::Textures));
     assert!(plan.once[0].reason.contains("1 of 2"), "{}", plan.once[0].reason);
     let why = plan.skipped.iter().find(|s| s.effect == "mip chain").expect("the coarse texture's chain is skipped");
     assert!(why.reason.contains("'coarse'") && why.reason.contains("never minified"), "{}", why.reason);
@@ -211,4 +217,56 @@ fn a_texture_that_is_never_minified_gets_no_mip_blits() {
     assert_eq!(levels[0].1, 5, "--force-all builds every chain");
     assert_eq!(derived, all_chains, "a chain the camera never reads changes no pixel");
     common::assert_validation_clean(ctx);
+}
+
+/// `blinn plan` cannot disagree with what runs: the renderer's plan is the one built from the
+/// scene, the settings and the device's limits; `blinn plan --json` prints exactly it; and a
+/// frame records exactly its passes.
+#[test]
+fn blinn_plan_prints_the_plan_that_runs() {
+    use blinn::plan::DeviceLimits;
+    let ctx = common::validated_context();
+    let cases: [(&str, &[&str]); 4] = [
+        ("shadows", &[]),
+        ("shadows", &["--debug", "uv"]),
+        ("mirror", &["--env-map", "spherical"]),
+        ("checkerboard", &["--shading", "gouraud"]),
+    ];
+    for (name, flags) in cases {
+        let scene = builtin::load(name).unwrap();
+        let mut args = vec!["plan", "--json", "--width", "64", "--height", "36"];
+        args.extend_from_slice(flags);
+        let builtin_name = format!("builtin:{name}");
+        args.insert(1, &builtin_name);
+        let settings = settings_of(flags);
+        let limits = blinn::renderer::device_limits(&ctx);
+        assert_ne!(limits, DeviceLimits::UNLIMITED);
+        let (plan, recorded) = {
+            let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
+            let frame = renderer.render().unwrap();
+            (renderer.plan().clone(), frame.recorded)
+        };
+        assert_eq!(plan, FramePlan::build(&scene, &settings, &limits).unwrap(), "{args:?}");
+        assert_eq!(recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>(), "{args:?}");
+        let run = common::blinn(&args);
+        assert!(run.status.success(), "{args:?}: {}", String::from_utf8_lossy(&run.stderr));
+        let printed: serde_json::Value = serde_json::from_slice(&run.stdout).expect("blinn plan --json prints JSON");
+        assert_eq!(printed, blinn::plan::report::to_json(&plan, &scene, &settings), "{args:?}");
+    }
+    common::assert_validation_clean(ctx);
+}
+
+/// The settings the CLI makes from `flags` (with --width 64 --height 36).
+fn settings_of(flags: &[&str]) -> Settings {
+    use blinn::settings::{EnvMap, Shading};
+    let mut settings = Settings { width: 64, height: 36, ..Settings::default() };
+    for pair in flags.chunks(2) {
+        match pair {
+            ["--debug", "uv"] => settings.debug = DebugView::Uv,
+            ["--env-map", "spherical"] => settings.env_map = EnvMap::Spherical,
+            ["--shading", "gouraud"] => settings.shading = Shading::Gouraud,
+            other => panic!("settings_of does not know {other:?}"),
+        }
+    }
+    settings
 }

@@ -4,10 +4,10 @@
 
 mod common;
 
+use blinn::gpu_scene::shadow_maps::{light_size_param, scene_bounds};
 use blinn::plan::{FramePlan, PassKind};
 use blinn::reference::shadow_factor::{shadow_factors_of, Emitter};
 use blinn::reference::visibility::TriangleBvh;
-use blinn::renderer::shadow_maps::{light_size_param, scene_bounds};
 use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance, Scene};
 use blinn::settings::{DebugView, Settings, ShadowDepth, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
@@ -43,7 +43,7 @@ fn errors_with(scene: &Scene, light: usize, base: Settings, emitter: Emitter) ->
         ..base
     };
     let frame = common::render(scene, &settings); // checks validation and NaN/Inf
-    let plan = FramePlan::build(scene, &settings);
+    let plan = FramePlan::build(scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
     assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());
     // Background pixels (alpha 0) are left out; the reference has None there too.
     let test: Vec<f32> = frame.rgba.chunks_exact(4).map(|p| if p[3] > 0.0 { p[0] } else { f32::NAN }).collect();

@@ -4,6 +4,7 @@
 //! manifest, with its path relative to the capture folder.
 
 use crate::error::{Error, Result};
+pub use crate::output::cube_cross;
 use crate::output::{encode, OutputFormat};
 use crate::settings::Tonemap;
 use serde_json::{json, Value};
@@ -132,23 +133,6 @@ pub fn normalised_depth(depth: &[f32]) -> Vec<f32> {
             [v, v, v, 1.0]
         })
         .collect()
-}
-
-/// The six faces of a cube (layer after layer, RGBA f32, `n` texels a side) unfolded as a
-/// cross, 4n x 3n: +Y on top, -X +Z +X -Z across, -Y below; transparent elsewhere.
-pub fn cube_cross(faces: &[f32], n: usize) -> (Vec<f32>, u32, u32) {
-    // (column, row) of each face in Vulkan's order +X, -X, +Y, -Y, +Z, -Z.
-    let place = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
-    let (w, h) = (4 * n, 3 * n);
-    let mut rgba = vec![0.0; w * h * 4];
-    for (face, (col, row)) in place.into_iter().enumerate() {
-        for y in 0..n {
-            let src = &faces[((face * n + y) * n) * 4..][..n * 4];
-            let dst = ((row * n + y) * w + col * n) * 4;
-            rgba[dst..dst + n * 4].copy_from_slice(src);
-        }
-    }
-    (rgba, w as u32, h as u32)
 }
 
 /// The cube-map face names in Vulkan's layer order.

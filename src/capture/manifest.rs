@@ -34,7 +34,7 @@ pub const SCHEMA: &str = "blinn-capture/1";
 pub fn build(capture: &Capture, renderer: &Renderer, scene: &Scene, settings: &Settings, plan: &FramePlan) -> Value {
     let ctx = renderer.context();
     let info = ctx.info();
-    let plan_json = crate::plan_report::to_json(plan, scene, settings);
+    let plan_json = crate::plan::report::to_json(plan, scene, settings);
     let report = ctx.memory_report();
     let passes: Vec<Value> = capture
         .passes

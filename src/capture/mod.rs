@@ -23,9 +23,8 @@ pub mod manifest;
 use crate::error::{Error, Result};
 use crate::gpu::readback::Readback;
 use crate::gpu::{Context, Image};
-use crate::passes::Pass;
-use crate::plan::PassKind;
-use crate::renderer::shadow_maps::compose_view;
+use crate::gpu_scene::shadow_maps::compose_view;
+use crate::plan::{MipTarget, PassKind, PlannedPass};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::settings::Settings;
@@ -153,11 +152,14 @@ fn write_capture(
     for (i, planned) in plan.once.iter().enumerate() {
         progress(&format!("once {}/{}: {}", i + 1, plan.once.len(), planned.kind.label()));
         let writer = ImageWriter::new(root, &format!("once/{:02}-{}", i + 1, slug(&planned.kind.label())))?;
-        let (images, gpu_ms) = match planned.kind {
-            PassKind::Environment => (environment_images(&renderer, &writer)?, renderer.setup.environment_gpu_ms),
-            PassKind::MipChains => (mip_chain_images(&renderer, &writer)?, None),
-            _ => (Vec::new(), None),
+        let images = match planned.kind {
+            PassKind::Environment => cube_images(&renderer, &writer, Some(1))?,
+            PassKind::Mips(MipTarget::EnvCube) => cube_images(&renderer, &writer, None)?,
+            PassKind::Mips(MipTarget::EnvLatLong) => lat_long_images(&renderer, &writer)?,
+            PassKind::Mips(MipTarget::Textures) => mip_chain_images(&renderer, &writer)?,
+            _ => Vec::new(),
         };
+        let gpu_ms = renderer.setup.once_gpu_ms.get(i).map(|(_, ms)| *ms);
         once.push(CapturedOnce {
             name: planned.kind.label(),
             kind: planned.kind,
@@ -172,7 +174,7 @@ fn write_capture(
     let mut log = log.into_iter();
     let mut index = 0;
     renderer.render_pass_by_pass(|pass, frame_resources| {
-        let label = pass.kind().label();
+        let label = pass.kind.label();
         progress(&format!("pass {}/{}: {label}", index + 1, total));
         let writer = ImageWriter::new(root, &format!("passes/{:02}-{}", index + 1, slug(&label)))?;
         let images = pass_images(ctx, pass, frame_resources, &writer)?;
@@ -197,20 +199,21 @@ fn format_name(format: vk::Format) -> String {
     format!("{format:?}")
 }
 
-/// A pass's outputs after it ran: colour targets, the depth buffer, or for a shadow pass
-/// the tiles of its light.
+/// A pass's outputs after it ran (the images of the resources it writes): colour targets,
+/// the depth buffer, or for a shadow pass the tiles of its light.
 fn pass_images(
     ctx: &Context,
-    pass: &dyn Pass,
+    pass: &PlannedPass,
     frame: &crate::passes::FrameResources,
     writer: &ImageWriter,
 ) -> Result<Vec<ImageFile>> {
     let mut out = Vec::new();
-    for image in pass.outputs(frame) {
+    let written = pass.uses.iter().filter(|u| u.access.writes()).flat_map(|u| frame.images.of(u.resource));
+    for image in written {
         let size = (image.extent().width, image.extent().height);
         let format = format_name(image.format());
         let readback = Readback::read_now(ctx, image)?;
-        match pass.kind() {
+        match pass.kind {
             PassKind::Shadow { map, .. } => {
                 let shadows = frame.shadows;
                 let Some(shadow_map) = shadows.maps.get(map) else { continue };
@@ -234,8 +237,8 @@ fn pass_images(
 
 /// A light's tiles of the atlas laid out as compose_view does (three across), raw depths.
 fn tiles_of(
-    shadows: &crate::renderer::shadow_maps::ShadowMaps,
-    map: &crate::renderer::shadow_maps::ShadowMap,
+    shadows: &crate::gpu_scene::shadow_maps::ShadowMaps,
+    map: &crate::gpu_scene::shadow_maps::ShadowMap,
     depth: &[f32],
 ) -> Vec<f32> {
     let tile = shadows.tile as usize;
@@ -256,13 +259,13 @@ fn tiles_of(
     out
 }
 
-/// Every level of the environment's cube (six faces and a cross each) and of its lat-long map.
-fn environment_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
+/// The first `levels` levels (all: None) of the environment's cube, six faces and a cross each.
+fn cube_images(renderer: &Renderer, writer: &ImageWriter, levels: Option<u32>) -> Result<Vec<ImageFile>> {
     let ctx = renderer.context();
-    let (cube, lat_long) = renderer.environment_images();
+    let (cube, _) = renderer.environment_images();
     let mut out = Vec::new();
     if let Some(cube) = cube {
-        for level in 0..cube.mip_levels() {
+        for level in 0..levels.unwrap_or(cube.mip_levels()).min(cube.mip_levels()) {
             let readback = Readback::read_level_now(ctx, cube, level)?;
             let (n, _) = readback.size();
             let faces = readback.rgba_f32()?;
@@ -294,6 +297,14 @@ fn environment_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<I
             out.push(file);
         }
     }
+    Ok(out)
+}
+
+/// Every level of the environment's lat-long map.
+fn lat_long_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
+    let ctx = renderer.context();
+    let (_, lat_long) = renderer.environment_images();
+    let mut out = Vec::new();
     if let Some(map) = lat_long {
         for level in 0..map.mip_levels() {
             let readback = Readback::read_level_now(ctx, map, level)?;

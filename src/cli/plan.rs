@@ -1,7 +1,11 @@
-//! `blinn plan`: the frame plan of a scene, as text or JSON, without a device.
+//! `blinn plan`: the frame plan of a scene, as text or JSON. The plan is built with the
+//! limits of the device a render would use, so it is the plan that runs; without a Vulkan
+//! device it assumes one without limits, and says so.
 
 use super::args::RenderArgs;
 use super::prepare::{prepare, Prepared};
+use blinn::gpu::Context;
+use blinn::plan::{DeviceLimits, FramePlan};
 use clap::Args;
 use std::process::ExitCode;
 
@@ -16,11 +20,18 @@ pub struct PlanCommand {
 
 pub fn run(cmd: PlanCommand) -> anyhow::Result<ExitCode> {
     let Prepared { scene, settings, .. } = prepare(&cmd.render, true)?;
-    let plan = blinn::plan::FramePlan::build(&scene, &settings);
+    let limits = match Context::new(&cmd.render.device.context_options()) {
+        Ok(ctx) => blinn::renderer::device_limits(&ctx),
+        Err(e) => {
+            eprintln!("blinn: no Vulkan device ({e}); the plan assumes a device without limits");
+            DeviceLimits::UNLIMITED
+        }
+    };
+    let plan = FramePlan::build(&scene, &settings, &limits)?;
     if cmd.json {
-        say!("{}", serde_json::to_string_pretty(&blinn::plan_report::to_json(&plan, &scene, &settings))?);
+        say!("{}", serde_json::to_string_pretty(&blinn::plan::report::to_json(&plan, &scene, &settings))?);
     } else {
-        say!("{}", blinn::plan_report::to_text(&plan, &scene, &settings).trim_end());
+        say!("{}", blinn::plan::report::to_text(&plan, &scene, &settings).trim_end());
     }
     Ok(ExitCode::SUCCESS)
 }

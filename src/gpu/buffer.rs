@@ -65,14 +65,9 @@ impl Buffer {
             // SAFETY: both buffers are alive for the submission, which is waited on.
             unsafe { ctx.device().cmd_copy_buffer(cmd, staging.raw, buffer.raw, &region) };
             // Make the copy visible to whatever reads the buffer in later submissions.
-            let barrier = [vk::MemoryBarrier2::default()
-                .src_stage_mask(vk::PipelineStageFlags2::COPY)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
-                .dst_access_mask(vk::AccessFlags2::MEMORY_READ)];
-            let dep = vk::DependencyInfo::default().memory_barriers(&barrier);
-            // SAFETY: recording into a valid command buffer.
-            unsafe { ctx.cmds().pipeline_barrier2(cmd, &dep) };
+            let mut batch = super::barriers::BarrierBatch::default();
+            batch.transfer_to_shaders();
+            batch.record(ctx, cmd);
             Ok(())
         })?;
         Ok(buffer)

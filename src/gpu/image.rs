@@ -1,5 +1,5 @@
 //! 2D images: RAII over a vk::Image, its view and its named allocation. The image remembers
-//! its last declared use so that barriers can be derived (see barriers.rs).
+//! its last declared use, per mip level, so that barriers can be derived (see barriers.rs).
 
 use super::barriers::ImageUse;
 use super::context::Context;
@@ -8,7 +8,7 @@ use crate::error::{Result, VkContext};
 use ash::vk;
 use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
-use std::cell::Cell;
+use std::cell::RefCell;
 
 pub struct ImageDesc<'a> {
     pub name: &'a str,
@@ -39,7 +39,8 @@ pub struct Image {
     mip_levels: u32,
     layers: u32,
     name: String,
-    last_use: Cell<ImageUse>,
+    /// The last declared use of each mip level (every layer of a level shares it).
+    last_use: RefCell<Vec<ImageUse>>,
 }
 
 impl Image {
@@ -85,7 +86,7 @@ impl Image {
             mip_levels: desc.mip_levels.max(1),
             layers,
             name: desc.name.to_string(),
-            last_use: Cell::new(ImageUse::Undefined),
+            last_use: RefCell::new(vec![ImageUse::Undefined; desc.mip_levels.max(1) as usize]),
         };
         bound.vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
@@ -140,12 +141,16 @@ impl Image {
         self.mip_levels
     }
 
-    pub fn last_use(&self) -> ImageUse {
-        self.last_use.get()
+    /// The last declared use of each mip level.
+    pub fn last_uses(&self) -> Vec<ImageUse> {
+        self.last_use.borrow().clone()
     }
 
-    pub(crate) fn set_last_use(&self, next: ImageUse) {
-        self.last_use.set(next);
+    /// Only barriers.rs records uses, as it records the barriers that make them true.
+    pub(super) fn set_last_use(&self, levels: std::ops::Range<u32>, next: ImageUse) {
+        for level in &mut self.last_use.borrow_mut()[levels.start as usize..levels.end as usize] {
+            *level = next;
+        }
     }
 
     /// Bytes of device memory backing the image.

@@ -18,7 +18,7 @@ pub mod readback;
 pub mod renderdoc;
 pub mod sampler;
 pub mod shader;
-pub mod texture;
+pub mod upload;
 pub mod validation;
 
 pub use barriers::{BarrierBatch, ImageUse};

@@ -60,19 +60,12 @@ impl Readback {
         Readback::read_level_now(ctx, image, 0)
     }
 
-    /// As read_now, for mip level `level`. The image goes back to the use it had, so that
-    /// the passes that sample it (which declare no barrier for images made once, such as
-    /// textures and the environment) still find it as they expect.
+    /// As read_now, for mip level `level`. The image is left a copy source: the passes that
+    /// use it next declare their use, and get the barrier back.
     pub fn read_level_now(ctx: &Context, image: &Image, level: u32) -> Result<Readback> {
         let readback = Readback::of_level(ctx, image, level)?;
-        let before = image.last_use();
         ctx.submit_and_wait(&format!("{} readback", image.name()), |cmd| {
             readback.record(ctx, cmd, image);
-            if !matches!(before, ImageUse::Undefined | ImageUse::TransferSrc) {
-                let mut back = BarrierBatch::default();
-                back.use_image(image, before, false);
-                back.record(ctx, cmd);
-            }
             Ok(())
         })?;
         Ok(readback)
@@ -82,7 +75,7 @@ impl Readback {
     /// visible to the host once the submission has completed.
     pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
         let mut batch = BarrierBatch::default();
-        batch.use_image(image, ImageUse::TransferSrc, false);
+        batch.use_levels(image, self.level..self.level + 1, ImageUse::TransferSrc, false);
         batch.record(ctx, cmd);
         let region = [vk::BufferImageCopy::default()
             .image_subresource(
@@ -92,11 +85,8 @@ impl Readback {
                     .layer_count(image.layers()),
             )
             .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
-        let to_host = [vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COPY)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        let mut to_host = BarrierBatch::default();
+        to_host.transfer_to_host();
         // SAFETY: the image is in TRANSFER_SRC_OPTIMAL after the batch; the buffer fits it.
         unsafe {
             ctx.device().cmd_copy_image_to_buffer(
@@ -106,8 +96,8 @@ impl Readback {
                 self.buffer.raw(),
                 &region,
             );
-            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
+        to_host.record(ctx, cmd);
     }
 
     /// The pixels, row-major from the top-left, RGBA linear f32 (layer after layer for a cube

@@ -7,15 +7,10 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::mem::{offset_of, size_of};
 
-pub const LIGHT_POINT: u32 = 0;
-pub const LIGHT_DIRECTIONAL: u32 = 1;
-pub const LIGHT_SPOT: u32 = 2;
-pub const NO_TEXTURE: u32 = u32::MAX;
-pub const MODEL_EXPLICIT: u32 = 0;
-pub const MODEL_METAL_ROUGH: u32 = 1;
-pub const ALPHA_OPAQUE: u32 = 0;
-pub const ALPHA_MASK: u32 = 1;
-pub const ALPHA_BLEND: u32 = 2;
+pub use crate::shader_interface::{
+    ALPHA_BLEND, ALPHA_MASK, ALPHA_OPAQUE, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, MODEL_EXPLICIT,
+    MODEL_METAL_ROUGH, NO_SHADOW_MAP, NO_TEXTURE,
+};
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -36,9 +31,6 @@ pub struct GpuLight {
     /// Worked out here so that the shader does no integer division for lights with one tile.
     pub tile: [i32; 4],
 }
-
-/// GpuLight.kind[1] of a light without a shadow map.
-pub const NO_SHADOW_MAP: u32 = u32::MAX;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -174,7 +166,7 @@ impl GpuLight {
     /// its first view.
     pub fn set_shadow(
         &mut self,
-        map: &crate::renderer::shadow_maps::ShadowMap,
+        map: &crate::gpu_scene::shadow_maps::ShadowMap,
         columns: u32,
         tile_size: u32,
         normal_offset: f32,

@@ -2,20 +2,25 @@
 //! light and frame buffers, the textures with their samplers, and the descriptor set that binds
 //! them (layout in shaders/include/bindings.glsl).
 
-use super::layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
-use super::shadow_maps::ShadowMaps;
+pub mod conv;
+pub mod environment;
+pub mod images;
+pub mod layout;
+pub mod shadow_maps;
+pub mod texture_set;
+pub mod textures;
+
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding, DYNAMIC_SLOTS};
-use crate::gpu::sampler::Sampler;
-use crate::gpu::texture::{upload_textures_timed, TextureUpload};
-use crate::gpu::{Buffer, Context, Image};
+use crate::gpu::{Buffer, Context};
 use crate::projection::view_projection;
-use crate::scene::texture::ImageData;
-use crate::scene::{AlphaMode, Camera, Mesh, SamplerDesc, Scene};
-use crate::settings::{FilterOverride, MipGeneration};
+use crate::scene::{AlphaMode, Camera, Mesh, Scene};
 use ash::vk;
 use glam::{Vec2, Vec3, Vec4};
-use std::collections::HashMap;
+use images::FrameImages;
+use layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
+use shadow_maps::ShadowMaps;
+use texture_set::TextureSet;
 
 /// Where one mesh instance lives in the shared buffers.
 #[derive(Clone, Copy, Debug)]
@@ -36,6 +41,7 @@ pub struct DrawRange {
     pub blend: bool,
 }
 
+/// The scene's buffers and the descriptor sets that bind them with the frame's images.
 pub struct GpuScene {
     pub vertices: Buffer,
     pub indices: Buffer,
@@ -46,49 +52,60 @@ pub struct GpuScene {
     /// Set 1: the draw's material (`material_offset`).
     pub material_set: DescriptorSet,
     pub lights: Buffer,
-    /// How many lights the scene has (the shaders' LIGHT_COUNT).
-    pub light_count: u32,
     pub frame: Buffer,
     /// The frame constants as uploaded without jitter; `set_jitter` rewrites `frame`.
     frame_constants: GpuFrame,
     /// Bytes between the frame-constant slots of `frame`.
     frame_stride: u64,
-    pub textures: Vec<Image>,
-    pub samplers: Vec<Sampler>,
     pub descriptors: DescriptorSet,
+    /// The draws, opaque first, then blended back to front.
     pub ranges: Vec<DrawRange>,
+    /// What the pipelines are specialised on.
+    pub facts: SceneFacts,
+    /// Names for captures, by scene index.
+    pub names: SceneNames,
+    /// Bytes uploaded, for timings.
+    pub uploaded_bytes: u64,
+}
+
+/// What the scene's upload tells the pipelines (specialization constants).
+#[derive(Clone, Copy, Debug)]
+pub struct SceneFacts {
     /// Entries of the shader's texture array (1 when the scene has none, and no array).
     pub texture_count: u32,
-    /// Whether the scene has textures (and the descriptor set their array).
-    pub textured: bool,
     /// Whether some texture filters anisotropically (the forward shader's ANISOTROPIC).
     pub anisotropic: bool,
     /// How many materials the scene has.
     pub material_count: usize,
-    /// plan::features::light_kinds of the scene.
-    pub light_kinds: u32,
-    /// Names for captures, by scene index.
-    pub mesh_names: Vec<String>,
-    pub material_names: Vec<String>,
-    /// Bytes uploaded, for timings.
-    pub uploaded_bytes: u64,
-    /// Things the user should know (textures downscaled to the device's limit).
-    pub warnings: Vec<String>,
-    /// GPU time of the texture uploads with their mip blits (the mip-chain pass).
-    pub textures_gpu_ms: Option<f64>,
+    /// How many lights the scene has (the shaders' LIGHT_COUNT).
+    pub light_count: u32,
+}
+
+/// Mesh and material names, by scene index, for captures.
+#[derive(Clone, Debug, Default)]
+pub struct SceneNames {
+    pub meshes: Vec<String>,
+    pub materials: Vec<String>,
+}
+
+impl SceneNames {
+    pub fn mesh(&self, i: usize) -> String {
+        self.meshes.get(i).cloned().unwrap_or_default()
+    }
+
+    pub fn material(&self, i: usize) -> String {
+        self.materials.get(i).cloned().unwrap_or_default()
+    }
 }
 
 /// What the upload needs beyond the scene.
 pub struct UploadParams<'a> {
-    /// Whether each scene texture gets a mip chain (plan::minification).
-    pub texture_mips: &'a [bool],
     pub camera: &'a Camera,
     pub ambient: Vec3,
     pub aspect: f32,
-    pub filter: Option<FilterOverride>,
-    pub mips: MipGeneration,
     pub shadows: &'a ShadowMaps,
-    pub environment: &'a super::environment::EnvironmentMaps,
+    pub environment: &'a environment::EnvironmentMaps,
+    pub textures: &'a TextureSet,
     /// --shadow-bias's normal offset, in shadow texels.
     pub shadow_normal_offset: f32,
     /// The light `--debug shadow-factor` shows (frame.counts.y).
@@ -110,7 +127,8 @@ fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
 }
 
 impl GpuScene {
-    pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams) -> Result<GpuScene> {
+    /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
+    pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut mesh_ranges = Vec::new();
@@ -206,11 +224,12 @@ impl GpuScene {
         let mut uploaded_bytes =
             vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
 
-        let set = TextureSet::upload(ctx, scene, params)?;
+        let set = params.textures;
         uploaded_bytes += set.bytes;
+        let texture_bindings = set.bindings(&images.textures);
         let vertex = vk::ShaderStageFlags::VERTEX;
         let all = vertex | vk::ShaderStageFlags::FRAGMENT;
-        let [env_cube, env_lat_long] = params.environment.bindings();
+        let [env_cube, env_lat_long] = params.environment.bindings(images);
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         // The image bindings that exist: a scene without textures, shadow maps or an
         // environment has no binding (and no image) for them, and its shaders are the
@@ -219,16 +238,16 @@ impl GpuScene {
             image.map(|i| SampledImagesBinding { binding, stages, images: vec![i], storage: false })
         };
         let mut image_bindings = Vec::new();
-        if !set.bindings.is_empty() {
+        if !texture_bindings.is_empty() {
             image_bindings.push(SampledImagesBinding {
                 binding: 6,
                 stages: vk::ShaderStageFlags::FRAGMENT,
-                images: set.bindings.clone(),
+                images: texture_bindings.clone(),
                 storage: false,
             });
         }
         // Gouraud and flat shading light per vertex, shadows included.
-        image_bindings.extend(optional(7, all, params.shadows.binding()));
+        image_bindings.extend(optional(7, all, params.shadows.binding(images.shadow_atlas.as_ref())));
         // The environment: reflections per pixel, the skybox. The cube's binding comes
         // before the texture array's (bindings.glsl says why).
         image_bindings.extend(optional(5, all, env_cube));
@@ -277,111 +296,24 @@ impl GpuScene {
             material_stride,
             material_set,
             lights,
-            light_count,
             frame,
             frame_constants,
             frame_stride,
-            texture_count: set.bindings.len().max(1) as u32,
-            textured: !scene.textures.is_empty(),
-            anisotropic: set.anisotropic,
-            material_count: scene.materials.len(),
-            light_kinds: crate::plan::features::light_kinds(scene),
-            mesh_names: scene.meshes.iter().map(|m| m.name.clone()).collect(),
-            material_names: scene.materials.iter().map(|m| m.name.clone()).collect(),
-            textures: set.images,
-            samplers: set.samplers,
             descriptors,
             ranges,
+            facts: SceneFacts {
+                texture_count: texture_bindings.len().max(1) as u32,
+                anisotropic: set.anisotropic,
+                material_count: scene.materials.len(),
+                light_count,
+            },
+            names: SceneNames {
+                meshes: scene.meshes.iter().map(|m| m.name.clone()).collect(),
+                materials: scene.materials.iter().map(|m| m.name.clone()).collect(),
+            },
             uploaded_bytes,
-            warnings: set.warnings,
-            textures_gpu_ms: set.gpu_ms,
         })
     }
-}
-
-/// The scene's textures on the GPU: one image per (scene image, colour space), one sampler per
-/// distinct sampler description, and the (view, sampler) pair of each texture slot.
-struct TextureSet {
-    images: Vec<Image>,
-    /// Whether some sampler filters anisotropically.
-    anisotropic: bool,
-    samplers: Vec<Sampler>,
-    bindings: Vec<(vk::ImageView, vk::Sampler)>,
-    bytes: u64,
-    warnings: Vec<String>,
-    /// GPU time of the uploads and mip blits.
-    gpu_ms: Option<f64>,
-}
-
-impl TextureSet {
-    fn upload(ctx: &Context, scene: &Scene, params: &UploadParams) -> Result<TextureSet> {
-        let (filter, mips) = (params.filter, params.mips);
-        let limit = ctx.info().max_image_dimension_2d;
-        let mut warnings = Vec::new();
-        // Images over the device's limit are downscaled once, up front.
-        let fitted: Vec<std::borrow::Cow<ImageData>> = scene
-            .images
-            .iter()
-            .map(|img| {
-                if img.width <= limit && img.height <= limit {
-                    return std::borrow::Cow::Borrowed(img);
-                }
-                let scaled = downscale_to(img, limit);
-                warnings.push(format!(
-                    "image '{}' is {}x{}, over this device's limit of {limit}: downscaled to {}x{}",
-                    img.name, img.width, img.height, scaled.width, scaled.height
-                ));
-                std::borrow::Cow::Owned(scaled)
-            })
-            .collect();
-
-        let mut image_keys: HashMap<(usize, bool), usize> = HashMap::new();
-        let mut uploads = Vec::new();
-        let mut sampler_keys: HashMap<SamplerDesc, usize> = HashMap::new();
-        let mut sampler_descs = Vec::new();
-        let mut slots = Vec::new();
-        for (t, texture) in scene.textures.iter().enumerate() {
-            let desc = filter.map_or(texture.sampler, |f| f.apply(texture.sampler));
-            let image = *image_keys.entry((texture.image, texture.srgb)).or_insert_with(|| {
-                uploads.push(TextureUpload {
-                    name: format!("{} ({})", fitted[texture.image].name, if texture.srgb { "sRGB" } else { "linear" }),
-                    data: &fitted[texture.image],
-                    srgb: texture.srgb,
-                    mipmapped: false,
-                });
-                uploads.len() - 1
-            });
-            // An image shared by several textures gets a chain if any of them needs one.
-            uploads[image].mipmapped |= params.texture_mips.get(t).copied().unwrap_or(true);
-            let sampler = *sampler_keys.entry(desc).or_insert_with(|| {
-                sampler_descs.push(desc);
-                sampler_descs.len() - 1
-            });
-            slots.push((image, sampler));
-        }
-        let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
-        let (images, gpu_ms) = upload_textures_timed(ctx, &uploads, mips)?;
-        let anisotropic = sampler_descs.iter().any(|d| Sampler::is_anisotropic(ctx, d));
-        let samplers = sampler_descs
-            .iter()
-            .enumerate()
-            .map(|(i, d)| Sampler::new(ctx, &format!("sampler {i}"), d))
-            .collect::<Result<Vec<_>>>()?;
-        let bindings = slots.iter().map(|&(i, s)| (images[i].view(), samplers[s].raw)).collect();
-        Ok(TextureSet { images, anisotropic, samplers, bindings, bytes, warnings, gpu_ms })
-    }
-}
-
-/// The image scaled so that neither side exceeds `limit`, keeping the aspect ratio.
-fn downscale_to(img: &ImageData, limit: u32) -> ImageData {
-    let scale = f64::from(limit) / f64::from(img.width.max(img.height));
-    let w = ((f64::from(img.width) * scale).floor() as u32).clamp(1, limit);
-    let h = ((f64::from(img.height) * scale).floor() as u32).clamp(1, limit);
-    let Some(source) = image::RgbaImage::from_raw(img.width, img.height, img.rgba8.clone()) else {
-        return img.clone(); // malformed: upload_textures reports it
-    };
-    let scaled = image::imageops::resize(&source, w, h, image::imageops::FilterType::Triangle);
-    ImageData { name: img.name.clone(), width: w, height: h, rgba8: scaled.into_raw() }
 }
 
 impl GpuScene {
@@ -419,13 +351,6 @@ impl GpuScene {
             ..self.frame_constants
         };
         self.frame.write_bytes_at(self.frame_offset(slot) as usize, bytemuck::bytes_of(&constants))
-    }
-
-    /// Bytes of device memory the textures use, and what their base levels alone would need.
-    pub fn texture_memory(&self) -> (u64, u64) {
-        let with_mips = self.textures.iter().map(|t| t.memory_size()).sum();
-        let base = self.textures.iter().map(|t| u64::from(t.extent().width) * u64::from(t.extent().height) * 4).sum();
-        (with_mips, base)
     }
 }
 
@@ -467,15 +392,6 @@ fn pad_one<T: bytemuck::Zeroable>(v: &mut Vec<T>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn images_over_the_device_limit_shrink_to_fit_keeping_their_aspect() {
-        let img = ImageData { name: "wide".into(), width: 40, height: 20, rgba8: vec![200; 40 * 20 * 4] };
-        let small = downscale_to(&img, 16);
-        assert_eq!((small.width, small.height), (16, 8));
-        assert_eq!(small.rgba8.len(), 16 * 8 * 4);
-        assert!(small.rgba8.iter().all(|&v| v == 200), "a flat image stays flat");
-    }
 
     #[test]
     fn materials_start_at_their_slot_and_the_padding_is_zero() {

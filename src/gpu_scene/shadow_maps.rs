@@ -53,8 +53,6 @@ pub struct ShadowMap {
 
 pub struct ShadowMaps {
     pub maps: Vec<ShadowMap>,
-    /// None when the plan has no shadow pass.
-    pub atlas: Option<Image>,
     /// Tiles per row of the atlas; tile t starts at texel (t % columns, t / columns) * tile.
     pub columns: u32,
     /// A tile's side in texels (--shadow-res).
@@ -63,7 +61,14 @@ pub struct ShadowMaps {
 }
 
 impl ShadowMaps {
-    pub fn new(ctx: &Context, scene: &Scene, settings: &Settings, plan: &FramePlan) -> Result<ShadowMaps> {
+    /// The maps of the plan's shadow lights and the atlas that holds their tiles (None when
+    /// the plan has no shadow pass); the renderer keeps the atlas in its FrameImages.
+    pub fn new(
+        ctx: &Context,
+        scene: &Scene,
+        settings: &Settings,
+        plan: &FramePlan,
+    ) -> Result<(ShadowMaps, Option<Image>)> {
         let bounds = scene_bounds(scene);
         let res = settings.shadow_res;
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
@@ -95,7 +100,7 @@ impl ShadowMaps {
         let (columns, rows) = atlas::grid(tiles);
         let tile = res;
         if maps.is_empty() {
-            return Ok(ShadowMaps { maps, atlas: None, columns, tile, sampler: None });
+            return Ok((ShadowMaps { maps, columns, tile, sampler: None }, None));
         }
         let format = depth_format(settings.shadow_depth);
         // SAFETY: plain query on the context's physical device.
@@ -127,13 +132,13 @@ impl ShadowMaps {
             mipmap: None,
             max_anisotropy: 1,
         };
-        let sampler = Sampler::new(ctx, "shadow atlas sampler", &nearest)?;
-        Ok(ShadowMaps { maps, atlas: Some(atlas), columns, tile, sampler: Some(sampler) })
+        let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow atlas sampler", &nearest)?;
+        Ok((ShadowMaps { maps, columns, tile, sampler: Some(sampler) }, Some(atlas)))
     }
 
     /// The shadow-atlas binding, when there is an atlas.
-    pub fn binding(&self) -> Option<(vk::ImageView, vk::Sampler)> {
-        Some((self.atlas.as_ref()?.view(), self.sampler.as_ref()?.raw))
+    pub fn binding(&self, atlas: Option<&Image>) -> Option<(vk::ImageView, vk::Sampler)> {
+        Some((atlas?.view(), self.sampler.as_ref()?.raw))
     }
 
     /// Where tile `t` starts in the atlas, in texels.

@@ -5,9 +5,8 @@
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::mip_count;
-use crate::gpu::sampler::Sampler;
-use crate::gpu::texture::{upload_textures, TextureUpload};
 use crate::gpu::{Buffer, Context};
+use crate::gpu_scene::textures::{upload_textures, TextureUpload};
 use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
 use crate::settings::MipGeneration;
 use crate::shaders;
@@ -126,7 +125,8 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
         MipGeneration::Blit,
     )?;
-    let texture = &textures[0];
+    let texture = &textures.images[0];
+    crate::passes::mips::build_chain_now(ctx, texture, textures.blit_chain[0], crate::gpu::ImageUse::SampledByCompute)?;
     if texture.mip_levels() != mip_count(image.width, image.height) {
         return Err(Error::Unsupported(format!(
             "the EWA kernel needs a full mip chain; {} has {} of {} levels (no linear blits for RGBA8?)",
@@ -136,7 +136,7 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         )));
     }
     // The kernel reads texels with texelFetch; the sampler's filter and wrap are unused.
-    let sampler = Sampler::new(
+    let sampler = crate::gpu_scene::conv::sampler(
         ctx,
         "ewa cases sampler",
         &SamplerDesc {
@@ -172,8 +172,8 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
             storage: false,
         }],
     )?;
-    // The upload's submission was waited on and left the image in SHADER_READ_ONLY_OPTIMAL, so
-    // the compute reads need no image barrier.
+    // build_chain_now's submission was waited on and left the image sampled by compute
+    // shaders, so the compute reads need no image barrier.
     let count = cases.len() as u32;
     super::dispatch_cases(ctx, "ewa cases", shaders::EWA_CASES_COMP, &set, [count, mode as u32, 0, 0])?;
     let results: &[GpuResult] = bytemuck::cast_slice(output.read_bytes()?);

@@ -23,11 +23,8 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
     let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::new(&[]))?;
     ctx.submit_and_wait(name, |cmd| {
         let device = ctx.device();
-        let to_host = [vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::COMPUTE_SHADER)
-            .src_access_mask(vk::AccessFlags2::SHADER_STORAGE_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        let mut to_host = crate::gpu::BarrierBatch::default();
+        to_host.compute_to_host();
         // SAFETY: every object is alive until the submission completes (it is waited on).
         unsafe {
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
@@ -40,8 +37,8 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
                 bytemuck::cast_slice(&push),
             );
             device.cmd_dispatch(cmd, push[0].div_ceil(WORKGROUP), 1, 1);
-            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
         }
+        to_host.record(ctx, cmd);
         Ok(())
     })
 }

@@ -4,7 +4,7 @@
 use crate::error::Result;
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
 use crate::gpu::{Buffer, Context};
-use crate::renderer::layout::{GpuBlinnPhong, GpuLight};
+use crate::gpu_scene::layout::{GpuBlinnPhong, GpuLight};
 use crate::scene::{Light, Material};
 use crate::shaders;
 use ash::vk;

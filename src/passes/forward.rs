@@ -5,11 +5,11 @@ use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::{BarrierBatch, Context, Image, ImageDesc, ImageUse};
-use crate::plan::features::{EnvRead, ForwardVariant, SceneBindings};
-use crate::plan::PassKind;
-use crate::renderer::gpu_scene::GpuScene;
-use crate::renderer::layout::PushConstants;
+use crate::gpu::Context;
+use crate::gpu_scene::layout::PushConstants;
+use crate::gpu_scene::GpuScene;
+use crate::plan::features::{EnvRead, MaterialFeatures};
+use crate::plan::{FramePlan, PassKind};
 use crate::settings::{DebugView, FilterOverride, Settings, Shading};
 use crate::shaders;
 use ash::vk;
@@ -26,7 +26,6 @@ pub struct ForwardPass {
     pipelines: Vec<Pipeline>,
     /// The pipeline of each scene material (0 for materials no instance uses).
     material_pipeline: Vec<usize>,
-    depth: Image,
     /// The skybox pass filled the target first: load it instead of clearing.
     over_skybox: bool,
 }
@@ -37,16 +36,12 @@ impl ForwardPass {
     pub fn new(
         ctx: &Context,
         settings: &Settings,
-        bindings: &SceneBindings,
-        variants: &[ForwardVariant],
+        plan: &FramePlan,
         scene: &GpuScene,
-        targets: (vk::Format, vk::Extent2D),
+        color_format: vk::Format,
     ) -> Result<ForwardPass> {
-        let light_kinds = scene.light_kinds;
-        let (color_format, extent) = targets;
-        let (shading, debug, filter) = (settings.shading, settings.debug, settings.filter);
-        // With no shadow map the comparison code is compiled out.
-        let shadow_kernel = if bindings.shadow_atlas { settings.shadows.kernel() } else { 0 };
+        let bindings = &plan.bindings;
+        let (shading, debug) = (settings.shading, settings.debug);
         let layout = PipelineLayout::new(
             ctx,
             "forward layout",
@@ -63,28 +58,10 @@ impl ForwardPass {
                 &[shadows, ("HAS_TEXTURES", u32::from(bindings.textures)), ("ENV_SOURCE", bindings.forward_env as u32)],
             ),
         )?;
-        let mut pipelines = Vec::with_capacity(variants.len());
-        let mut material_pipeline = vec![0; scene.material_count];
-        for (index, variant) in variants.iter().enumerate() {
-            let f = variant.features;
-            // Constant ids as in the shaders: 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG,
-            // 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS, 7 NORMAL_MAP, 8 OCCLUSION_MAP,
-            // 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT, 12 ANISOTROPIC.
-            let specialization = Specialization::new(&[
-                shading.shader_id(),
-                scene.texture_count,
-                u32::from(f.textured),
-                debug.shader_id(),
-                u32::from(filter == Some(FilterOverride::Ewa)),
-                shadow_kernel,
-                u32::from(f.reflects),
-                u32::from(f.normal_map),
-                u32::from(f.occlusion_map),
-                light_kinds,
-                u32::from(f.specular),
-                scene.light_count,
-                u32::from(scene.anisotropic),
-            ]);
+        let mut pipelines = Vec::with_capacity(plan.variants.len());
+        let mut material_pipeline = vec![0; scene.facts.material_count];
+        for (index, variant) in plan.variants.iter().enumerate() {
+            let specialization = constants(settings, plan, scene, variant.features);
             pipelines.push(Pipeline::graphics(
                 ctx,
                 &GraphicsDesc {
@@ -105,26 +82,12 @@ impl ForwardPass {
                 material_pipeline[m] = index;
             }
         }
-        let depth = Image::new(
-            ctx,
-            &ImageDesc {
-                name: "depth",
-                format: DEPTH_FORMAT,
-                width: extent.width,
-                height: extent.height,
-                // Captures read it back.
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                mip_levels: 1,
-                cube: false,
-            },
-        )?;
         let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
         Ok(ForwardPass {
             pulls_triangles,
             layout,
             pipelines,
             material_pipeline,
-            depth,
             over_skybox: bindings.skybox_env != EnvRead::None,
         })
     }
@@ -140,19 +103,6 @@ impl Pass for ForwardPass {
         PassKind::Forward
     }
 
-    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
-        // Depth is cleared, and colour too unless the skybox filled it.
-        batch.use_image(frame.color, ImageUse::ColorAttachment, !self.over_skybox);
-        batch.use_image(&self.depth, ImageUse::DepthAttachment, true);
-        if let Some(atlas) = &frame.shadows.atlas {
-            batch.use_image(atlas, ImageUse::SampledByGraphics, false);
-        }
-    }
-
-    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a Image> {
-        vec![frame.color, &self.depth]
-    }
-
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
         let scene = frame.scene;
         scene
@@ -161,8 +111,8 @@ impl Pass for ForwardPass {
             .filter_map(|range| {
                 let pipeline = self.pipelines.get(*self.material_pipeline.get(range.material)?)?;
                 Some(DrawRecord {
-                    mesh: scene.mesh_names.get(range.mesh).cloned().unwrap_or_default(),
-                    material: scene.material_names.get(range.material).cloned().unwrap_or_default(),
+                    mesh: scene.names.mesh(range.mesh),
+                    material: scene.names.material(range.material),
                     pipeline: pipeline.name.clone(),
                     count: range.index_count,
                     instances: 1,
@@ -172,17 +122,18 @@ impl Pass for ForwardPass {
             .collect()
     }
 
-    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
-        let extent = frame.color.extent();
+        let colour = &frame.images.colour;
+        let extent = colour.extent();
         let color = [vk::RenderingAttachmentInfo::default()
-            .image_view(frame.color.view())
+            .image_view(colour.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
             .load_op(if self.over_skybox { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
         let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(self.depth.view())
+            .image_view(frame.images.depth.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::DONT_CARE)
@@ -195,7 +146,7 @@ impl Pass for ForwardPass {
             .depth_attachment(&depth);
         let viewport = whole_viewport(extent);
         let scene = frame.scene;
-        // SAFETY: the barrier batch put both attachments in the layouts used here; every bound
+        // SAFETY: the executor put both attachments in the layouts used here; every bound
         // object outlives the submission, which the renderer waits for.
         unsafe {
             ctx.cmds().begin_rendering(cmd, &rendering);
@@ -263,4 +214,27 @@ impl Pass for ForwardPass {
             ctx.cmds().end_rendering(cmd);
         }
     }
+}
+
+/// The forward shaders' specialization constants for one variant. Ids as in the shaders:
+/// 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG, 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS,
+/// 7 NORMAL_MAP, 8 OCCLUSION_MAP, 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT, 12 ANISOTROPIC.
+fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: MaterialFeatures) -> Specialization {
+    // With no shadow map the comparison code is compiled out.
+    let shadow_kernel = if plan.bindings.shadow_atlas { settings.shadows.kernel() } else { 0 };
+    Specialization::new(&[
+        settings.shading.shader_id(),
+        scene.facts.texture_count,
+        u32::from(f.textured),
+        settings.debug.shader_id(),
+        u32::from(settings.filter == Some(FilterOverride::Ewa)),
+        shadow_kernel,
+        u32::from(f.reflects),
+        u32::from(f.normal_map),
+        u32::from(f.occlusion_map),
+        plan.light_kinds,
+        u32::from(f.specular),
+        scene.facts.light_count,
+        u32::from(scene.facts.anisotropic),
+    ])
 }

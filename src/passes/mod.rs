@@ -1,14 +1,18 @@
-//! One file per pass. A pass declares how it uses images (the renderer derives the barriers)
-//! and records its commands; the renderer wraps it in a label and a timestamp pair.
+//! One file per pass. A pass records its commands; the executor (renderer::record) derives
+//! its barriers from the uses the plan declared for it, and wraps it in a debug label, a
+//! timestamp pair and, in a capture, a pipeline-statistics query.
 
+pub mod environment;
 pub mod forward;
+pub mod mips;
 pub mod shadow;
 pub mod skybox;
 
-use crate::gpu::{BarrierBatch, Context, Image};
+use crate::gpu::{Context, Image, ImageUse};
+use crate::gpu_scene::images::FrameImages;
+use crate::gpu_scene::shadow_maps::ShadowMaps;
+use crate::gpu_scene::GpuScene;
 use crate::plan::PassKind;
-use crate::renderer::gpu_scene::GpuScene;
-use crate::renderer::shadow_maps::ShadowMaps;
 use ash::vk;
 
 /// What a pass may read or write during a frame.
@@ -16,19 +20,41 @@ pub struct FrameResources<'a> {
     pub scene: &'a GpuScene,
     /// The dynamic offset of this frame's constants (GpuScene::frame_offset).
     pub frame_offset: u32,
-    pub color: &'a Image,
+    /// The images, one entry per plan resource.
+    pub images: &'a FrameImages,
     pub shadows: &'a ShadowMaps,
+}
+
+/// One image use of one step of a pass, in the executor's terms.
+pub struct ImageAccess<'a> {
+    pub image: &'a Image,
+    pub usage: ImageUse,
+    pub levels: std::ops::Range<u32>,
+    /// The old contents of these levels are not needed.
+    pub discard: bool,
 }
 
 pub trait Pass {
     fn kind(&self) -> PassKind;
-    /// Declares every image use of the pass, before it records anything.
-    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch);
-    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
-    /// The images the pass writes, for captures.
-    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a Image>;
+
+    /// How many steps the pass records, each after barriers of its own: one, or one per
+    /// level of a mip chain.
+    fn steps(&self, _frame: &FrameResources) -> u32 {
+        1
+    }
+
+    /// The image uses of step `step` where they are finer than the plan's (a mip chain's,
+    /// level by level); None: the plan's uses, which the executor maps to images.
+    fn step_uses<'a>(&self, _step: u32, _frame: &FrameResources<'a>) -> Option<Vec<ImageAccess<'a>>> {
+        None
+    }
+
+    fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
+
     /// The draws `record` records, for captures.
-    fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord>;
+    fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
+        Vec::new()
+    }
 }
 
 /// One draw call as a capture lists it.

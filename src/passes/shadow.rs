@@ -7,13 +7,12 @@
 
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::{BarrierBatch, Context};
+use crate::gpu::Context;
+use crate::gpu_scene::shadow_maps::depth_format;
+use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::PassKind;
-use crate::renderer::gpu_scene::{DrawRange, GpuScene};
-use crate::renderer::shadow_maps::depth_format;
 use crate::settings::Settings;
 use crate::shaders;
 use crate::shadow::views::LightView;
@@ -93,24 +92,12 @@ impl Pass for ShadowPass {
         PassKind::Shadow { light: self.light, map: self.map }
     }
 
-    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
-        // The first shadow pass of a frame renders the atlas from scratch; later ones keep
-        // the tiles the earlier ones wrote.
-        if let Some(atlas) = &frame.shadows.atlas {
-            batch.use_image(atlas, ImageUse::DepthAttachment, self.map == 0);
-        }
-    }
-
-    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a crate::gpu::Image> {
-        frame.shadows.atlas.iter().collect()
-    }
-
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
         let scene = frame.scene;
         let tiles = frame.shadows.maps.get(self.map).map_or(0, |m| m.views.len());
         let per_tile = self.drawn(scene).map(|range| DrawRecord {
-            mesh: scene.mesh_names.get(range.mesh).cloned().unwrap_or_default(),
-            material: scene.material_names.get(range.material).cloned().unwrap_or_default(),
+            mesh: scene.names.mesh(range.mesh),
+            material: scene.names.material(range.material),
             pipeline: self.pipeline.pipeline.name.clone(),
             count: range.index_count,
             instances: 1,
@@ -120,10 +107,10 @@ impl Pass for ShadowPass {
         (0..tiles).flat_map(|_| per_tile.iter().cloned()).collect()
     }
 
-    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let map = &frame.shadows.maps[self.map];
         // A shadow pass exists only for a map of the atlas.
-        let Some(atlas) = &frame.shadows.atlas else { return };
+        let Some(atlas) = &frame.images.shadow_atlas else { return };
         for (face, view) in map.views.iter().enumerate() {
             self.record_tile(ctx, cmd, frame, atlas, map.first_tile + face as u32, view);
         }
@@ -156,7 +143,7 @@ impl ShadowPass {
         let viewport = vk::Viewport { x: origin.x as f32, y: origin.y as f32, ..whole_viewport(extent) };
         let scene = frame.scene;
         let layout = self.pipeline.layout.raw;
-        // SAFETY: the barrier batch put the map in DEPTH_ATTACHMENT_OPTIMAL; every bound object
+        // SAFETY: the executor put the atlas in DEPTH_ATTACHMENT_OPTIMAL; every bound object
         // outlives the submission, which the renderer waits for.
         unsafe {
             ctx.cmds().begin_rendering(cmd, &rendering);

@@ -7,13 +7,12 @@
 
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::barriers::ImageUse;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::{BarrierBatch, Context};
+use crate::gpu::Context;
+use crate::gpu_scene::GpuScene;
 use crate::plan::features::EnvRead;
 use crate::plan::PassKind;
-use crate::renderer::gpu_scene::GpuScene;
 use crate::shaders;
 use ash::vk;
 
@@ -64,14 +63,6 @@ impl Pass for SkyboxPass {
         PassKind::Skybox
     }
 
-    fn declare(&self, frame: &FrameResources, batch: &mut BarrierBatch) {
-        batch.use_image(frame.color, ImageUse::ColorAttachment, true);
-    }
-
-    fn outputs<'a>(&'a self, frame: &FrameResources<'a>) -> Vec<&'a crate::gpu::Image> {
-        vec![frame.color]
-    }
-
     fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
         // One full-screen triangle.
         vec![DrawRecord {
@@ -84,18 +75,19 @@ impl Pass for SkyboxPass {
         }]
     }
 
-    fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
-        let extent = frame.color.extent();
+        let colour = &frame.images.colour;
+        let extent = colour.extent();
         let color = [vk::RenderingAttachmentInfo::default()
-            .image_view(frame.color.view())
+            .image_view(colour.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
             // The triangle covers every pixel: nothing to clear.
             .load_op(vk::AttachmentLoadOp::DONT_CARE)
             .store_op(vk::AttachmentStoreOp::STORE)];
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
-        // SAFETY: the barrier batch put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
+        // SAFETY: the executor put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
         // object outlives the submission, which the renderer waits for.
         unsafe {
             ctx.cmds().begin_rendering(cmd, &rendering);

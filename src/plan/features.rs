@@ -86,10 +86,10 @@ impl SceneBindings {
     }
 }
 
-/// The light kinds a scene has, one bit each (1 << LIGHT_* of layout.rs): specialization
+/// The light kinds a scene has, one bit each (1 << LIGHT_* of shader_interface.rs): specialization
 /// constant 9 of the forward shaders, which then drop the code of the absent kinds.
 pub fn light_kinds(scene: &Scene) -> u32 {
-    use crate::renderer::layout::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+    use crate::shader_interface::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
     scene.lights.iter().fold(0, |bits, l| {
         let kind = match l.kind {
             crate::scene::LightKind::Point { .. } => LIGHT_POINT,

@@ -1,26 +1,51 @@
-//! The frame plan: from a scene and settings to the ordered list of passes that run, each with
-//! the reason it runs. The renderer executes whatever the plan says and nothing else; new
-//! effects add passes here rather than special cases in the renderer. No Vulkan in this file.
+//! The frame plan: from a scene, settings and the device's limits to the passes that run,
+//! each with the resources it uses and the reason it runs, and every decision the renderer,
+//! `blinn plan`, the capture and the viewer need, made once here. Passes are culled by
+//! reachability from the frame's outputs. The renderer executes whatever the plan says and
+//! nothing else. No Vulkan in this module.
 
+pub mod environment;
 pub mod features;
 pub mod minification;
+pub mod reachability;
+pub mod report;
+pub mod resources;
+pub mod shadows;
 
-use crate::scene::environment::EnvSource;
-use crate::scene::{LightKind, Scene};
+use crate::error::{Error, Result};
+use crate::scene::Scene;
 use crate::settings::{DebugView, Settings, ShadowFilter};
-use features::SceneBindings;
+use features::{EnvRead, ForwardVariant, SceneBindings};
+use minification::MipNeed;
+use resources::{Access, Resource, Use};
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The images whose mip chains a once-pass builds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MipTarget {
+    Textures,
+    EnvLatLong,
+    EnvCube,
+}
+
+impl MipTarget {
+    pub fn resource(self) -> Resource {
+        match self {
+            MipTarget::Textures => Resource::Textures,
+            MipTarget::EnvLatLong => Resource::EnvLatLong,
+            MipTarget::EnvCube => Resource::EnvCube,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PassKind {
-    /// Renders the depth of every mesh instance from light `light` into its shadow map
-    /// (`map`, the index among the frame's shadow maps).
+    /// Renders the depth of every casting instance from light `light` into its tiles of the
+    /// shadow atlas (`map`, the index among the frame's shadow maps).
     Shadow { light: usize, map: usize },
-    /// Once per environment, when the renderer is made: the lat-long map into a cube map
-    /// and its mip chain (or six faces uploaded as they are).
+    /// Once: the lat-long map into level 0 of the cube map (a compute dispatch).
     Environment,
-    /// Once, when the textures are uploaded: the mip chains of the textures that the camera
-    /// minifies (plan::minification).
-    MipChains,
+    /// Once: mip levels 1.. of an image from its level 0, by successive linear blits.
+    Mips(MipTarget),
     /// Clears the HDR target and fills it with the environment seen along each view ray.
     Skybox,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
@@ -33,7 +58,7 @@ impl PassKind {
         match self {
             PassKind::Shadow { .. } => "shadow",
             PassKind::Environment => "environment",
-            PassKind::MipChains => "mip chains",
+            PassKind::Mips(_) => "mip chains",
             PassKind::Skybox => "skybox",
             PassKind::Forward => "forward",
         }
@@ -43,54 +68,348 @@ impl PassKind {
     pub fn label(self) -> String {
         match self {
             PassKind::Shadow { light, .. } => format!("shadow: light {light}"),
+            PassKind::Mips(MipTarget::EnvLatLong) => "mip chains: environment lat-long".into(),
+            PassKind::Mips(MipTarget::EnvCube) => "mip chains: environment cube".into(),
             other => other.name().into(),
         }
     }
 }
 
-/// The lights that get a shadow map, in map order, each with the instances its pass draws
-/// (shadow::casters), and the effects left out with why.
-pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bool>)>, Vec<SkippedEffect>) {
-    let mut skipped = Vec::new();
-    let mut casters = Vec::new();
-    if settings.shadows == ShadowFilter::Off {
-        if !scene.lights.is_empty() {
-            skipped.push(SkippedEffect { effect: "shadow", reason: "--shadows off".into() });
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPass {
+    pub kind: PassKind,
+    pub reason: String,
+    /// Every resource the pass reads or writes, and how: the executor derives the barriers
+    /// from these, and reachability culls by them.
+    pub uses: Vec<Use>,
+    /// Runs even when nothing reads what it writes.
+    pub side_effect: bool,
+}
+
+impl PlannedPass {
+    /// The resources read, by name (for `blinn plan` and captures).
+    pub fn reads(&self) -> Vec<String> {
+        self.uses.iter().filter(|u| u.access.reads()).map(Use::describe).collect()
+    }
+
+    pub fn writes(&self) -> Vec<String> {
+        self.uses.iter().filter(|u| u.access.writes()).map(Use::describe).collect()
+    }
+
+    pub fn uses_resource(&self, resource: Resource) -> bool {
+        self.uses.iter().any(|u| u.resource == resource)
+    }
+}
+
+/// An effect that the plan does not run, with why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkippedEffect {
+    pub effect: &'static str,
+    pub reason: String,
+}
+
+/// The device limits that shape a plan, as plain numbers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DeviceLimits {
+    /// maxPerStageDescriptorSampledImages (and samplers): textures, the shadow atlas and the
+    /// environment share it.
+    pub sampled_images_per_stage: u32,
+    /// maxImageDimension2D: bounds the shadow atlas's tiles.
+    pub max_image_dimension_2d: u32,
+}
+
+impl DeviceLimits {
+    /// No limit: what a plan looks like on a device that fits everything.
+    pub const UNLIMITED: DeviceLimits =
+        DeviceLimits { sampled_images_per_stage: u32::MAX, max_image_dimension_2d: 1 << 20 };
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FramePlan {
+    /// What runs once, when the renderer is made, in order.
+    pub once: Vec<PlannedPass>,
+    /// What every frame runs, in order.
+    pub passes: Vec<PlannedPass>,
+    pub skipped: Vec<SkippedEffect>,
+    /// What the frame shows: the final image, and the image a debug view reads back.
+    pub outputs: Vec<Resource>,
+    /// The scene descriptor set's optional bindings and the environment images made.
+    pub bindings: SceneBindings,
+    /// The forward pipelines, one per distinct set of material features.
+    pub variants: Vec<ForwardVariant>,
+    /// Per scene texture: whether and why it gets a mip chain.
+    pub mip_needs: Vec<MipNeed>,
+    /// plan::features::light_kinds of the scene.
+    pub light_kinds: u32,
+    /// The light `--debug shadow-factor` shows.
+    pub debug_light: usize,
+    /// The skybox's footprint never exceeds a texel of level 0 (its shader's MAGNIFIED).
+    pub skybox_magnified: bool,
+    /// Things the user should know (shadow maps dropped by the device's limits).
+    pub warnings: Vec<String>,
+    /// Per light: the instances its shadow pass draws (None without a shadow pass).
+    casting: Vec<Option<Vec<bool>>>,
+}
+
+impl FramePlan {
+    pub fn build(scene: &Scene, settings: &Settings, limits: &DeviceLimits) -> Result<FramePlan> {
+        let (mut casters, mut skipped) = shadows::shadow_casters(scene, settings);
+        let warnings: Vec<String> =
+            shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped).into_iter().collect();
+        let mip_needs = minification::mip_needs(scene, settings);
+        let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
+        let shadow_candidates: Vec<PlannedPass> = casters
+            .iter()
+            .enumerate()
+            .map(|(map, (light, casting))| shadows::shadow_pass(scene, settings, map, *light, casting))
+            .collect();
+        let once_candidates = once_candidates(scene, settings, &mip_needs);
+        let mut frame_candidates = shadow_candidates;
+        if scene.environment.is_some() {
+            frame_candidates.push(skybox_pass(settings, &bindings));
         }
-        return (casters, skipped);
+        frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty()));
+        let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
+        let all: Vec<&PlannedPass> = once_candidates.iter().chain(&frame_candidates).collect();
+        let live = reachability::live(&all, &outputs);
+        let (once_live, frame_live) = live.split_at(once_candidates.len());
+        for (pass, _) in once_candidates.iter().zip(once_live).filter(|(_, l)| !**l) {
+            let reason = match pass.kind {
+                PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
+                kind => environment::unread_reason(kind, settings),
+            };
+            skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
+        }
+        for (pass, _) in frame_candidates.iter().zip(frame_live).filter(|(_, l)| !**l) {
+            skipped.push(SkippedEffect { effect: pass.kind.name(), reason: shadows::unread_reason(settings) });
+        }
+        let keep =
+            |c: Vec<PlannedPass>, l: &[bool]| c.into_iter().zip(l).filter(|(_, l)| **l).map(|(p, _)| p).collect();
+        let once: Vec<PlannedPass> = keep(once_candidates, once_live);
+        let passes: Vec<PlannedPass> = keep(frame_candidates, frame_live);
+        let shadow_lights: Vec<usize> = passes
+            .iter()
+            .filter_map(|p| match p.kind {
+                PassKind::Shadow { light, .. } => Some(light),
+                _ => None,
+            })
+            .collect();
+        bindings.shadow_atlas = !shadow_lights.is_empty();
+        check_sampler_budget(scene, &bindings, limits)?;
+        skipped.extend(effects_left_out(scene, settings, &bindings, &mip_needs, shadow_lights.is_empty()));
+        skipped.sort_by_key(|s| effect_rank(s.effect));
+        let mut casting = vec![None; scene.lights.len()];
+        for (light, instances) in casters.into_iter().filter(|(l, _)| shadow_lights.contains(l)) {
+            casting[light] = Some(instances);
+        }
+        Ok(FramePlan {
+            once,
+            passes,
+            skipped,
+            outputs,
+            bindings,
+            variants: features::forward_variants(scene, settings),
+            mip_needs,
+            light_kinds: features::light_kinds(scene),
+            debug_light: settings.debug_light.or_else(|| shadow_lights.first().copied()).unwrap_or(0),
+            skybox_magnified: skybox_magnified(scene, settings, &bindings),
+            warnings,
+            casting,
+        })
     }
-    if scene.instances.is_empty() {
-        return (casters, skipped);
+
+    /// The instances light `light`'s shadow pass draws: all but the flat ones that can shadow
+    /// nothing from it (shadow::casters).
+    pub fn casting_instances(&self, light: usize) -> &[bool] {
+        self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
     }
-    if !settings.debug.shows_lighting() && !scene.lights.is_empty() {
-        skipped.push(SkippedEffect {
-            effect: "shadow",
-            reason: format!("--debug {} shows no lighting: nothing reads a shadow map", settings.debug.name()),
+
+    /// The light each shadow map belongs to, in map order.
+    pub fn shadow_lights(&self) -> Vec<usize> {
+        self.passes
+            .iter()
+            .filter_map(|p| match p.kind {
+                PassKind::Shadow { light, .. } => Some(light),
+                _ => None,
+            })
+            .collect()
+    }
+
+    pub fn has(&self, kind: PassKind) -> bool {
+        self.passes.iter().chain(&self.once).any(|p| p.kind == kind)
+    }
+
+    /// Whether some pass of the plan, or an output, uses `resource`: the renderer makes an
+    /// image for exactly these.
+    pub fn uses(&self, resource: Resource) -> bool {
+        self.outputs.contains(&resource) || self.once.iter().chain(&self.passes).any(|p| p.uses_resource(resource))
+    }
+
+    /// Per scene texture: whether it gets a mip chain.
+    pub fn texture_mips(&self) -> Vec<bool> {
+        self.mip_needs.iter().map(|n| n.needs_chain()).collect()
+    }
+}
+
+/// The textures' mip chains, then the environment's passes.
+fn once_candidates(scene: &Scene, settings: &Settings, needs: &[MipNeed]) -> Vec<PlannedPass> {
+    let mut once = Vec::new();
+    let chains = needs.iter().filter(|n| n.needs_chain()).count();
+    if chains > 0 {
+        once.push(PlannedPass {
+            kind: PassKind::Mips(MipTarget::Textures),
+            reason: format!(
+                "builds the mip chains of {chains} of {} texture(s) ({}), once",
+                needs.len(),
+                match settings.mips {
+                    crate::settings::MipGeneration::Blit => "linear blits",
+                    crate::settings::MipGeneration::Auto => "blits on a GPU, a box filter on a CPU device",
+                    crate::settings::MipGeneration::Cpu => "box filter on the CPU",
+                }
+            ),
+            uses: vec![Use::new(Resource::Textures, Access::MipBlits)],
+            side_effect: false,
         });
-        return (casters, skipped);
     }
-    for (i, light) in scene.lights.iter().enumerate() {
-        if !light.shadow.cast {
-            skipped.push(SkippedEffect {
-                effect: "shadow",
-                reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
-            });
-            continue;
-        }
-        let casting = casting_instances_for(scene, settings, i);
-        if !casts_anything(scene, &casting) {
-            skipped.push(SkippedEffect {
-                effect: "shadow",
-                reason: format!(
-                    "nothing can shadow anything from light {i} '{}': every instance is blended, or flat with the light and everything else on one side of its plane",
-                    light.name
-                ),
-            });
-        } else {
-            casters.push((i, casting));
-        }
+    if let Some(env) = &scene.environment {
+        once.extend(environment::candidates(env, settings));
     }
-    (casters, skipped)
+    once
+}
+
+fn skybox_pass(settings: &Settings, bindings: &SceneBindings) -> PlannedPass {
+    let env = if bindings.skybox_env == EnvRead::Cube { Resource::EnvCube } else { Resource::EnvLatLong };
+    PlannedPass {
+        kind: PassKind::Skybox,
+        reason: format!("the background is the environment ({} map)", settings.env_map.name()),
+        uses: vec![
+            Use::new(Resource::SceneBuffers, Access::BufferRead),
+            Use::new(env, Access::SampledGraphics),
+            Use::new(Resource::HdrColour, Access::ColourTarget { keep: false }),
+        ],
+        side_effect: false,
+    }
+}
+
+/// The forward pass reads the shadow atlas only where its pixels show lighting (or the
+/// shadow factor), and the environment only where a material reflects.
+fn forward_pass(scene: &Scene, settings: &Settings, bindings: &SceneBindings, shadow_maps: bool) -> PlannedPass {
+    let reason = if scene.instances.is_empty() {
+        "clears the colour target: the scene has no meshes".to_string()
+    } else {
+        format!(
+            "shades {} mesh instance(s), {} triangles, under {} light(s) with {} shading",
+            scene.instances.len(),
+            scene.triangle_count(),
+            scene.lights.len(),
+            settings.shading.name()
+        )
+    };
+    let mut uses = vec![Use::new(Resource::SceneBuffers, Access::BufferRead)];
+    if shadow_maps && settings.debug.shows_lighting() {
+        uses.push(Use::new(Resource::ShadowAtlas, Access::SampledGraphics));
+    }
+    if bindings.textures {
+        uses.push(Use::new(Resource::Textures, Access::SampledFragment));
+    }
+    match bindings.forward_env {
+        EnvRead::Cube => uses.push(Use::new(Resource::EnvCube, Access::SampledGraphics)),
+        EnvRead::LatLong => uses.push(Use::new(Resource::EnvLatLong, Access::SampledGraphics)),
+        EnvRead::None => {}
+    }
+    let over_skybox = bindings.skybox_env != EnvRead::None;
+    uses.push(Use::new(Resource::HdrColour, Access::ColourTarget { keep: over_skybox }));
+    uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
+    PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }
+}
+
+/// The final image, and what a debug view reads back besides it.
+fn outputs(settings: &Settings, shadow_maps: bool, env_cube: bool) -> Vec<Resource> {
+    let mut outputs = vec![Resource::HdrColour];
+    match settings.debug {
+        DebugView::ShadowMap if shadow_maps => outputs.push(Resource::ShadowAtlas),
+        DebugView::Env if env_cube => outputs.push(Resource::EnvCube),
+        _ => {}
+    }
+    outputs
+}
+
+/// Every shadow map is a tile of one depth image, read through one binding; the environment
+/// has up to two (cube and lat-long). They share the per-stage sampler limit (32 on
+/// lavapipe) with the textures.
+fn check_sampler_budget(scene: &Scene, b: &SceneBindings, limits: &DeviceLimits) -> Result<()> {
+    let samplers = limits.sampled_images_per_stage as usize;
+    let textures = scene.textures.len();
+    let others = [b.shadow_atlas, b.env_cube, b.env_lat_long_bound].iter().filter(|b| **b).count();
+    if textures + others > samplers {
+        return Err(Error::Unsupported(format!(
+            "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, {others} of them for the shadow maps and the environment"
+        )));
+    }
+    Ok(())
+}
+
+/// The effects a scene or its settings leave out that are no pass of their own.
+fn effects_left_out(
+    scene: &Scene,
+    settings: &Settings,
+    bindings: &SceneBindings,
+    needs: &[MipNeed],
+    no_shadow_map: bool,
+) -> Vec<SkippedEffect> {
+    let mut skipped = Vec::new();
+    if settings.debug == DebugView::ShadowFactor && no_shadow_map {
+        skipped.push(SkippedEffect {
+            effect: "shadow-factor view",
+            reason: "no shadow map: every pixel shows 1 (fully lit)".into(),
+        });
+    }
+    if scene.lights.is_empty() {
+        skipped.push(SkippedEffect {
+            effect: "direct lighting",
+            reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
+        });
+    }
+    for (t, need) in needs.iter().enumerate().filter(|(_, n)| !n.needs_chain()) {
+        skipped.push(SkippedEffect {
+            effect: "mip chain",
+            reason: format!("texture {t} '{}': {}", scene.textures[t].name, need.reason()),
+        });
+    }
+    match &scene.environment {
+        Some(_) if bindings.forward_env == EnvRead::None => skipped.push(SkippedEffect {
+            effect: "reflection",
+            reason: if settings.debug.shows_lighting() {
+                "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into()
+            } else {
+                format!("--debug {} shows no lighting", settings.debug.name())
+            },
+        }),
+        Some(_) => {}
+        None => skipped.push(SkippedEffect {
+            effect: "environment",
+            reason: "the scene has none (--env FILE or scenes[i].extras.blinn.environment adds one)".into(),
+        }),
+    }
+    skipped
+}
+
+/// The order `blinn plan` lists skipped effects in: the shadows first.
+fn effect_rank(effect: &str) -> u32 {
+    match effect {
+        "shadow" => 0,
+        "shadow-factor view" => 1,
+        "direct lighting" => 2,
+        "mip chain" => 3,
+        _ => 4,
+    }
+}
+
+fn skybox_magnified(scene: &Scene, settings: &Settings, bindings: &SceneBindings) -> bool {
+    let Some(env) = &scene.environment else { return false };
+    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+    environment::face_size(env, settings, bindings.skybox_env)
+        .is_some_and(|n| minification::skybox_magnified(&camera, settings.height, f64::from(n)))
 }
 
 /// `--force-all`: the scene and settings as if the scene called for every effect, to measure
@@ -127,367 +446,5 @@ pub fn force_all(scene: &Scene, settings: &Settings) -> (Scene, Settings) {
     (scene, settings)
 }
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlannedPass {
-    pub kind: PassKind,
-    pub reason: String,
-    /// Resources the pass reads and writes, by name (for `blinn plan` and captures).
-    pub reads: Vec<&'static str>,
-    pub writes: Vec<&'static str>,
-}
-
-/// An effect that the plan does not run, with why.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SkippedEffect {
-    pub effect: &'static str,
-    pub reason: String,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct FramePlan {
-    /// What runs once, when the renderer is made (the environment pass).
-    pub once: Vec<PlannedPass>,
-    /// What every frame runs, in order.
-    pub passes: Vec<PlannedPass>,
-    pub skipped: Vec<SkippedEffect>,
-    /// Per light: the instances its shadow pass draws (None without a shadow pass).
-    casting: Vec<Option<Vec<bool>>>,
-}
-
-impl FramePlan {
-    /// The instances light `light`'s shadow pass draws: all but the flat ones that can shadow
-    /// nothing from it (shadow::casters).
-    pub fn casting_instances(&self, light: usize) -> &[bool] {
-        self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
-    }
-
-    pub fn build(scene: &Scene, settings: &Settings) -> FramePlan {
-        let reason = if scene.instances.is_empty() {
-            "clears the colour target: the scene has no meshes".to_string()
-        } else {
-            format!(
-                "shades {} mesh instance(s), {} triangles, under {} light(s) with {} shading",
-                scene.instances.len(),
-                scene.triangle_count(),
-                scene.lights.len(),
-                settings.shading.name()
-            )
-        };
-        let forward_pass = PlannedPass {
-            kind: PassKind::Forward,
-            reason,
-            reads: vec!["scene buffers"],
-            writes: vec!["hdr colour", "depth"],
-        };
-        let (casters, mut skipped) = shadow_casters(scene, settings);
-        let mut passes: Vec<PlannedPass> = casters
-            .iter()
-            .enumerate()
-            .map(|(map, &(light, ref casting))| PlannedPass {
-                kind: PassKind::Shadow { light, map },
-                reason: format!(
-                    "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}",
-                    scene.lights[light].name,
-                    kind_name(&scene.lights[light].kind),
-                    if matches!(scene.lights[light].kind, LightKind::Point { .. }) {
-                        "six cube-face tiles"
-                    } else {
-                        "one tile"
-                    },
-                    settings.shadow_depth.name().to_uppercase(),
-                    settings.shadows.name(),
-                    left_out_casters(casting),
-                    r = settings.shadow_res
-                ),
-                reads: vec!["scene buffers"],
-                writes: vec!["shadow map"],
-            })
-            .collect();
-        let mut casting = vec![None; scene.lights.len()];
-        for (light, instances) in &casters {
-            casting[*light] = Some(instances.clone());
-        }
-        let mut forward = forward_pass;
-        if !casters.is_empty() {
-            forward.reads.push("shadow maps");
-        }
-        if settings.debug == DebugView::ShadowFactor && casters.is_empty() {
-            skipped.push(SkippedEffect {
-                effect: "shadow-factor view",
-                reason: "no shadow map: every pixel shows 1 (fully lit)".into(),
-            });
-        }
-        if scene.lights.is_empty() {
-            skipped.push(SkippedEffect {
-                effect: "direct lighting",
-                reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
-            });
-        }
-        let mut once = Vec::new();
-        let needs = minification::mip_needs(scene, settings);
-        let chains = needs.iter().filter(|n| n.needs_chain()).count();
-        if chains > 0 {
-            once.push(PlannedPass {
-                kind: PassKind::MipChains,
-                reason: format!(
-                    "builds the mip chains of {chains} of {} texture(s) ({}), once",
-                    needs.len(),
-                    match settings.mips {
-                        crate::settings::MipGeneration::Blit => "linear blits",
-                        crate::settings::MipGeneration::Auto => "blits on a GPU, a box filter on a CPU device",
-                        crate::settings::MipGeneration::Cpu => "box filter on the CPU",
-                    }
-                ),
-                reads: vec!["textures"],
-                writes: vec!["texture mips"],
-            });
-        }
-        for (t, need) in needs.iter().enumerate().filter(|(_, n)| !n.needs_chain()) {
-            skipped.push(SkippedEffect {
-                effect: "mip chain",
-                reason: format!("texture {t} '{}': {}", scene.textures[t].name, need.reason()),
-            });
-        }
-        let bindings = SceneBindings::of(scene, settings, !casters.is_empty());
-        match &scene.environment {
-            Some(env) => {
-                once.push(PlannedPass {
-                    kind: PassKind::Environment,
-                    reason: environment_reason(env, &bindings),
-                    reads: vec!["environment source"],
-                    writes: if bindings.env_cube { vec!["environment cube"] } else { vec!["environment lat-long"] },
-                });
-                let image = if bindings.skybox_env == features::EnvRead::Cube {
-                    "environment cube"
-                } else {
-                    "environment lat-long"
-                };
-                passes.push(PlannedPass {
-                    kind: PassKind::Skybox,
-                    reason: format!("the background is the environment ({} map)", settings.env_map.name()),
-                    reads: vec![image],
-                    writes: vec!["hdr colour"],
-                });
-                match bindings.forward_env {
-                    features::EnvRead::Cube => forward.reads.push("environment cube"),
-                    features::EnvRead::LatLong => forward.reads.push("environment lat-long"),
-                    features::EnvRead::None => skipped.push(SkippedEffect {
-                        effect: "reflection",
-                        reason: if settings.debug.shows_lighting() {
-                            "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into()
-                        } else {
-                            format!("--debug {} shows no lighting", settings.debug.name())
-                        },
-                    }),
-                }
-            }
-            None => skipped.push(SkippedEffect {
-                effect: "environment",
-                reason: "the scene has none (--env FILE or scenes[i].extras.blinn.environment adds one)".into(),
-            }),
-        }
-        passes.push(forward);
-        FramePlan { once, passes, skipped, casting }
-    }
-
-    /// Keeps at most `maps` shadow passes (the first lights win), moving the others to the
-    /// skipped effects with `why`; returns a warning when any was dropped.
-    pub fn limit_shadow_maps(&mut self, maps: usize, why: &str) -> Option<String> {
-        let lights = self.shadow_lights();
-        if lights.len() <= maps {
-            return None;
-        }
-        let dropped = &lights[maps..];
-        self.passes.retain(|p| !matches!(p.kind, PassKind::Shadow { light, .. } if dropped.contains(&light)));
-        // Maps are numbered in light order, so the kept ones keep their numbers.
-        if self.shadow_lights().is_empty() {
-            if let Some(forward) = self.passes.iter_mut().find(|p| p.kind == PassKind::Forward) {
-                forward.reads.retain(|r| *r != "shadow maps");
-            }
-        }
-        for &light in dropped {
-            self.skipped.push(SkippedEffect { effect: "shadow", reason: format!("light {light}: {why}") });
-        }
-        Some(format!("{} light(s) cast no shadow: {why}", dropped.len()))
-    }
-
-    /// The light each shadow map belongs to, in map order.
-    pub fn shadow_lights(&self) -> Vec<usize> {
-        self.passes
-            .iter()
-            .filter_map(|p| match p.kind {
-                PassKind::Shadow { light, .. } => Some(light),
-                _ => None,
-            })
-            .collect()
-    }
-
-    pub fn has(&self, kind: PassKind) -> bool {
-        self.passes.iter().any(|p| p.kind == kind)
-    }
-}
-
-/// For a shadow pass's reason: how many flat instances the light's map leaves out
-/// (shadow::casters), or nothing.
-fn left_out_casters(casting: &[bool]) -> String {
-    let left_out = casting.iter().filter(|c| !**c).count();
-    if left_out == 0 {
-        return String::new();
-    }
-    format!("; leaves out {left_out} flat instance(s) that can shadow nothing from it (the light and everything else on one side of their plane)")
-}
-
-/// Whether a shadow pass drawing the instances `casting` says would draw anything: one that
-/// is not blended (the pass draws no blended instance).
-fn casts_anything(scene: &Scene, casting: &[bool]) -> bool {
-    scene.instances.iter().zip(casting).any(|(inst, &casts)| {
-        casts && scene.materials.get(inst.material).is_none_or(|m| m.alpha_mode != crate::scene::AlphaMode::Blend)
-    })
-}
-
-/// shadow::casters::casting_instances, or every instance under --force-all.
-fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
-    if settings.force_all {
-        return vec![true; scene.instances.len()];
-    }
-    crate::shadow::casters::casting_instances(scene, light)
-}
-
-/// What the environment pass does: only the images something reads are made.
-fn environment_reason(env: &crate::scene::environment::Environment, b: &SceneBindings) -> String {
-    let name = &env.name;
-    match (&env.source, b.env_cube, b.env_lat_long_bound) {
-        (EnvSource::LatLong { width, height, .. }, true, _) => {
-            format!("converts the {width}x{height} lat-long map '{name}' into a cube map with mips, once")
-        }
-        (EnvSource::LatLong { width, height, .. }, false, _) => format!(
-            "uploads the {width}x{height} lat-long map '{name}' with mips, once; no cube map: nothing reads one"
-        ),
-        (EnvSource::Faces { size, .. }, true, false) => {
-            format!("uploads the six {size}x{size} faces '{name}' with mips, once")
-        }
-        (EnvSource::Faces { size, .. }, true, true) => format!(
-            "uploads the six {size}x{size} faces '{name}' with mips, and resamples them into a lat-long map on the CPU, once"
-        ),
-        (EnvSource::Faces { size, .. }, false, _) => format!(
-            "resamples the six {size}x{size} faces '{name}' into a lat-long map on the CPU, once; no cube map: nothing reads one"
-        ),
-    }
-}
-
-fn kind_name(kind: &LightKind) -> &'static str {
-    match kind {
-        LightKind::Point { .. } => "point",
-        LightKind::Directional { .. } => "directional",
-        LightKind::Spot { .. } => "spot",
-    }
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene::builtin;
-
-    #[test]
-    fn default_scene_plans_a_shadow_pass_for_its_directional_light_then_forward() {
-        let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
-        let kinds: Vec<PassKind> = plan.passes.iter().map(|p| p.kind).collect();
-        // Lights 0 and 1 are point lights (six cube faces each), light 2 the directional fill.
-        let shadow = |light, map| PassKind::Shadow { light, map };
-        assert_eq!(kinds, [shadow(0, 0), shadow(1, 1), shadow(2, 2), PassKind::Forward]);
-        assert!(plan.passes[0].reason.contains("six cube-face tiles"), "{}", plan.passes[0].reason);
-        assert!(plan.passes[3].reason.contains("phong"), "{}", plan.passes[3].reason);
-        // The only thing left out is the environment, which the scene has none of.
-        let skipped: Vec<&str> = plan.skipped.iter().map(|s| s.effect).collect();
-        assert_eq!(skipped, ["environment"], "{:?}", plan.skipped);
-        assert!(plan.once.is_empty());
-        assert_eq!(plan.shadow_lights(), [0, 1, 2]);
-    }
-
-    #[test]
-    fn a_flat_ground_under_everything_is_left_out_and_alone_it_makes_no_shadow_pass() {
-        // builtin:default's ground is under every object and every light.
-        let plan = FramePlan::build(&builtin::default_scene(), &Settings::default());
-        assert!(plan.passes[0].reason.contains("leaves out 1 flat instance"), "{}", plan.passes[0].reason);
-        // builtin:checkerboard is one flat quad under its light: nothing can cast.
-        let scene = builtin::checkerboard_scene();
-        let plan = FramePlan::build(&scene, &Settings::default());
-        assert!(plan.shadow_lights().is_empty());
-        assert!(plan.skipped.iter().any(|s| s.reason.starts_with("nothing can shadow anything from light 0")));
-        // --force-all draws it anyway.
-        let forced = FramePlan::build(&scene, &Settings { force_all: true, ..Settings::default() });
-        assert_eq!(forced.shadow_lights(), [0]);
-        assert!(!forced.passes[0].reason.contains("leaves out"));
-    }
-
-    #[test]
-    fn shadow_maps_beyond_a_budget_are_dropped_with_a_reason() {
-        let scene = builtin::shadows_scene();
-        let mut plan = FramePlan::build(&scene, &Settings::default());
-        assert_eq!(plan.shadow_lights(), [0, 1, 2, 3]);
-        assert!(plan.limit_shadow_maps(4, "over budget").is_none());
-        let warning = plan.limit_shadow_maps(1, "over budget").unwrap();
-        assert_eq!(plan.shadow_lights(), [0]);
-        assert!(warning.starts_with("3 light(s)"), "{warning}");
-        assert_eq!(plan.skipped.iter().filter(|s| s.reason.ends_with("over budget")).count(), 3);
-        plan.limit_shadow_maps(0, "none left").unwrap();
-        assert_eq!(plan.passes.len(), 1);
-        assert!(!plan.passes[0].reads.contains(&"shadow maps"));
-    }
-
-    #[test]
-    fn shadows_off_or_no_caster_means_no_shadow_pass_and_says_why() {
-        let scene = builtin::shadows_scene();
-        let off = FramePlan::build(&scene, &Settings { shadows: ShadowFilter::Off, ..Settings::default() });
-        assert_eq!(off.passes.len(), 1);
-        assert_eq!(off.skipped[0].reason, "--shadows off");
-        let mut quiet = scene.clone();
-        for l in &mut quiet.lights {
-            l.shadow.cast = false;
-        }
-        let plan = FramePlan::build(&quiet, &Settings::default());
-        assert!(plan.shadow_lights().is_empty());
-        assert_eq!(plan.skipped.iter().filter(|s| s.effect == "shadow").count(), quiet.lights.len());
-        assert!(plan.skipped[0].reason.contains("cast_shadows = false"), "{:?}", plan.skipped);
-        // builtin:shadows: all four lights cast, the point lamp too.
-        assert_eq!(FramePlan::build(&scene, &Settings::default()).shadow_lights(), [0, 1, 2, 3]);
-    }
-
-    #[test]
-    fn force_all_turns_every_effect_on() {
-        let scene = builtin::mirror_scene();
-        let (forced, settings) = force_all(&scene, &Settings { shadows: ShadowFilter::Off, ..Settings::default() });
-        let plan = FramePlan::build(&forced, &settings);
-        assert_eq!(plan.shadow_lights(), [0]);
-        assert!(plan.has(PassKind::Skybox));
-        assert!(!forced.textures.is_empty());
-        let (forced, _) = force_all(&builtin::sphere_scene(), &Settings::default());
-        let plan = FramePlan::build(&forced, &Settings::default());
-        assert_eq!(plan.once.len(), 1);
-        assert!(plan.skipped.iter().all(|s| s.effect != "environment" && s.effect != "shadow"), "{:?}", plan.skipped);
-    }
-
-    /// A pass whose output nothing reads is culled: the UV view shows no lighting, so no
-    /// shadow map is rendered and no material keeps its reflection; the shadow-factor view
-    /// reads the maps, so they stay.
-    #[test]
-    fn debug_views_without_lighting_cull_the_shadow_passes() {
-        let uv = Settings { debug: DebugView::Uv, ..Settings::default() };
-        let plan = FramePlan::build(&builtin::shadows_scene(), &uv);
-        assert!(plan.shadow_lights().is_empty());
-        assert!(plan.skipped[0].reason.contains("--debug uv shows no lighting"), "{:?}", plan.skipped);
-        let mirror = builtin::mirror_scene();
-        assert!(features::forward_variants(&mirror, &uv).iter().all(|v| !v.features.reflects));
-        let factor = Settings { debug: DebugView::ShadowFactor, ..Settings::default() };
-        assert_eq!(FramePlan::build(&builtin::shadows_scene(), &factor).shadow_lights(), [0, 1, 2, 3]);
-    }
-
-    #[test]
-    fn a_scene_without_lights_says_so() {
-        let mut scene = builtin::sphere_scene();
-        scene.lights.clear();
-        let plan = FramePlan::build(&scene, &Settings::default());
-        let skipped: Vec<&str> = plan.skipped.iter().map(|s| s.effect).collect();
-        assert_eq!(skipped, ["direct lighting", "environment"]);
-    }
-}
+mod tests;

@@ -10,9 +10,8 @@
 //! `passes` every frame, in order. Only what runs has resources: a scene without shadow
 //! casters has no shadow atlas, one without an environment no cube map (plan::features).
 
-use crate::plan::features::{forward_variants, EnvRead, SceneBindings};
-use crate::plan::{FramePlan, PassKind, PlannedPass};
-use crate::scene::environment::EnvSource;
+use crate::plan::features::EnvRead;
+use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use crate::shadow::atlas;
@@ -44,20 +43,14 @@ fn mip_bytes(base: u64) -> u64 {
 
 pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedPipeline> {
     let mut out = Vec::new();
-    let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
+    let bindings = &plan.bindings;
     for p in plan.once.iter().chain(&plan.passes) {
         match p.kind {
-            PassKind::Environment => {
-                let lat_long_source =
-                    matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }));
-                if lat_long_source && bindings.env_cube {
-                    out.push(PlannedPipeline {
-                        name: "environment conversion".into(),
-                        pass: "environment",
-                        specialization: Vec::new(),
-                    });
-                }
-            }
+            PassKind::Environment => out.push(PlannedPipeline {
+                name: "environment conversion".into(),
+                pass: "environment",
+                specialization: Vec::new(),
+            }),
             PassKind::Shadow { map: 0, .. } => out.push(PlannedPipeline {
                 name: "shadow depth".into(),
                 pass: "shadow",
@@ -72,7 +65,7 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                     ),
                 ],
             }),
-            PassKind::Shadow { .. } | PassKind::MipChains => {}
+            PassKind::Shadow { .. } | PassKind::Mips(_) => {}
             PassKind::Skybox => out.push(PlannedPipeline {
                 name: "skybox".into(),
                 pass: "skybox",
@@ -80,7 +73,7 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             }),
             PassKind::Forward => {
                 let shadows = if bindings.shadow_atlas { settings.shadows.name() } else { "none" };
-                for variant in forward_variants(scene, settings) {
+                for variant in &plan.variants {
                     let names: Vec<&str> =
                         variant.materials.iter().map(|&m| scene.materials[m].name.as_str()).collect();
                     let specialization = vec![
@@ -143,7 +136,7 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             used_by: vec!["readback"],
         },
     ];
-    let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
+    let bindings = &plan.bindings;
     let lights = plan.shadow_lights();
     let tiles: u32 = lights.iter().map(|&l| atlas::tiles_for(&scene.lights[l].kind)).sum();
     let (depth_format, depth_bytes) = match settings.shadow_depth {
@@ -163,10 +156,7 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
         });
     }
     if let Some(env) = &scene.environment {
-        let n = match &env.source {
-            EnvSource::Faces { size, .. } => u64::from(*size),
-            EnvSource::LatLong { .. } => u64::from(settings.env_res.unwrap_or_else(|| env.natural_face_size())),
-        };
+        let n = u64::from(crate::plan::environment::cube_size(env, settings));
         // The environment pass writes both; the skybox and the forward pass read one each.
         let readers = |which: EnvRead| {
             let mut users = vec!["environment"];
@@ -190,10 +180,8 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
         }
         if bindings.env_lat_long_image {
             // Six faces get one resampled on the CPU (4N x 2N, at most 4096 x 2048).
-            let (lw, lh) = match &env.source {
-                EnvSource::LatLong { width, height, .. } => (u64::from(*width), u64::from(*height)),
-                EnvSource::Faces { .. } => ((4 * n).min(4096), (2 * n).min(2048)),
-            };
+            let (lw, lh) = crate::plan::environment::lat_long_size(env);
+            let (lw, lh) = (u64::from(lw), u64::from(lh));
             out.push(PlannedResource {
                 name: "environment lat-long".into(),
                 kind: "image",
@@ -207,7 +195,7 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
     if !scene.textures.is_empty() {
         // One image per (scene image, colour space), as the renderer uploads them; a chain
         // where any texture using it is minified.
-        let needs = crate::plan::minification::mip_needs(scene, settings);
+        let needs = &plan.mip_needs;
         let mut images: Vec<((usize, bool), bool)> = Vec::new();
         for (t, texture) in scene.textures.iter().enumerate() {
             let key = (texture.image, texture.srgb);
@@ -235,7 +223,11 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             extent: "as decoded (at most 8192 a side)".into(),
             format: "RGBA8",
             bytes,
-            used_by: if chains > 0 { vec!["mip chains", "forward"] } else { vec!["forward"] },
+            used_by: if plan.has(PassKind::Mips(MipTarget::Textures)) {
+                vec!["mip chains", "forward"]
+            } else {
+                vec!["forward"]
+            },
         });
     }
     let vertices: u64 = scene.meshes.iter().map(|m| m.positions.len() as u64).sum();
@@ -256,8 +248,8 @@ fn pass_json(p: &PlannedPass) -> Value {
         "name": p.kind.label(),
         "kind": p.kind.name(),
         "reason": p.reason,
-        "inputs": p.reads,
-        "outputs": p.writes,
+        "inputs": p.reads(),
+        "outputs": p.writes(),
     })
 }
 
@@ -310,7 +302,7 @@ pub fn to_text(plan: &FramePlan, scene: &Scene, settings: &Settings) -> String {
         }
         for (i, p) in passes.iter().enumerate() {
             out.push_str(&format!("  {}. {}: {}\n", i + 1, p.kind.label(), p.reason));
-            out.push_str(&format!("     reads {}; writes {}\n", p.reads.join(", "), p.writes.join(", ")));
+            out.push_str(&format!("     reads {}; writes {}\n", p.reads().join(", "), p.writes().join(", ")));
         }
     };
     list(&mut out, "once, when the renderer is made", &plan.once);
@@ -354,7 +346,7 @@ mod tests {
     fn the_json_follows_the_schema_and_the_plan() {
         let scene = builtin::shadows_scene();
         let settings = Settings::default();
-        let plan = FramePlan::build(&scene, &settings);
+        let plan = FramePlan::build(&scene, &settings, &crate::plan::DeviceLimits::UNLIMITED).unwrap();
         let v = to_json(&plan, &scene, &settings);
         assert_eq!(v["schema"], "blinn-plan/1");
         let passes = v["passes"].as_array().unwrap();
@@ -384,9 +376,9 @@ mod tests {
     fn the_mirror_plan_explains_itself() {
         let scene = builtin::mirror_scene();
         let settings = Settings::default();
-        let plan = FramePlan::build(&scene, &settings);
+        let plan = FramePlan::build(&scene, &settings, &crate::plan::DeviceLimits::UNLIMITED).unwrap();
         let text = to_text(&plan, &scene, &settings);
-        assert!(text.contains("1. environment: converts the 1024x512 lat-long map"), "{text}");
+        assert!(text.contains("2. environment: converts the 1024x512 lat-long map"), "{text}");
         assert!(text.contains("1. skybox:") && text.contains("2. forward:"), "{text}");
         assert!(text.contains("shadow: skipped, light 0 'sun' has extras.cast_shadows = false"), "{text}");
         assert!(text.contains("environment conversion") && text.contains("skybox (environment cube)"), "{text}");

@@ -146,6 +146,35 @@ fn concentric_disk(u: f64, v: f64) -> DVec2 {
 
 #[cfg(test)]
 mod tests {
+    /// builtin:shadows has what issue 5 asks of it: a directional, a spot and a point light,
+    /// one light within 5 degrees of the horizon, a pole standing on the ground, and shadows
+    /// (by the f64 reference) from the sun on the ground in view.
+    #[test]
+    fn the_shadows_scene_has_every_light_kind_a_grazing_light_and_real_shadows() {
+        use crate::reference::visibility::TriangleBvh;
+        use crate::scene::builtin::shadows_scene;
+        use crate::scene::LightKind;
+        use glam::Vec3;
+        let scene = shadows_scene();
+        let kinds = |f: fn(&LightKind) -> bool| scene.lights.iter().filter(|l| f(&l.kind)).count();
+        assert!(kinds(|k| matches!(k, LightKind::Directional { .. })) >= 1);
+        assert!(kinds(|k| matches!(k, LightKind::Spot { .. })) >= 1);
+        assert!(kinds(|k| matches!(k, LightKind::Point { .. })) >= 1);
+        let grazing = scene.lights.iter().any(|l| match l.kind {
+            LightKind::Directional { direction } => direction.normalize().y.abs() < 5f32.to_radians().sin(),
+            _ => false,
+        });
+        assert!(grazing, "no light within 5 degrees of the horizon");
+        // The pole (the tallest instance) touches the ground.
+        let pole = scene.instances.iter().max_by(|a, b| a.transform.y_axis.y.total_cmp(&b.transform.y_axis.y)).unwrap();
+        let foot = pole.transform.transform_point3(Vec3::new(0.0, -1.0, 0.0));
+        assert!(foot.y.abs() < 1e-6, "the pole's foot is at {foot}");
+        let bvh = TriangleBvh::from_scene(&scene);
+        let factors = shadow_factors(&scene, &bvh, &scene.camera.unwrap(), 64, 36, 0).unwrap();
+        let shadowed = factors.iter().filter(|f| f.is_some_and(|p| p.factor == 0.0)).count();
+        assert!(shadowed > 20, "only {shadowed} of 2304 pixels are in the sun's shadow (45 when written)");
+    }
+
     use super::*;
     use crate::scene::{Light, LightShadow, Material, Mesh, MeshInstance};
     use glam::{Mat4, Vec3};

@@ -2,29 +2,30 @@
 //! target. It knows no window and no capture: it runs the plan's passes in order, each wrapped
 //! in a debug label and a timestamp pair, with the barriers the passes declared.
 
-pub mod environment;
-pub mod gpu_scene;
-pub mod layout;
-pub mod shadow_maps;
+pub mod record;
 pub mod supersample;
 
 use crate::error::Result;
-use crate::gpu::barriers::TransitionRecord;
-use crate::gpu::queries::{PassStatistics, PipelineStatistics, Timestamps};
+use crate::gpu::queries::{PipelineStatistics, Timestamps};
 use crate::gpu::readback::Readback;
-use crate::gpu::{labels, BarrierBatch, Context, Image, ImageDesc};
-use crate::passes::forward::ForwardPass;
+use crate::gpu::{Context, Image, ImageDesc};
+use crate::gpu_scene::environment::EnvironmentMaps;
+use crate::gpu_scene::images::FrameImages;
+use crate::gpu_scene::shadow_maps::{self, ShadowMaps};
+use crate::gpu_scene::texture_set::TextureSet;
+use crate::gpu_scene::{GpuScene, UploadParams};
+use crate::passes::environment::EnvironmentPass;
+use crate::passes::forward::{ForwardPass, DEPTH_FORMAT};
+use crate::passes::mips::MipsPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
-use crate::passes::{DrawRecord, FrameResources, Pass};
-use crate::plan::features::{forward_variants, SceneBindings};
-use crate::plan::{FramePlan, PassKind};
+use crate::passes::{FrameResources, Pass};
+use crate::plan::{DeviceLimits, FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use ash::vk;
-use environment::EnvironmentMaps;
-use gpu_scene::{GpuScene, UploadParams};
-use shadow_maps::ShadowMaps;
+pub use record::PassLog;
+use record::{FrameOptions, Recording, Scheduled, READBACK_SPAN};
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -43,19 +44,6 @@ pub struct Frame {
     pub recorded: Vec<PassKind>,
 }
 
-/// What a capture lists of one recorded pass.
-#[derive(Clone, Debug)]
-pub struct PassLog {
-    pub kind: PassKind,
-    pub label: String,
-    /// The layout transitions recorded before the pass.
-    pub barriers: Vec<TransitionRecord>,
-    pub draws: Vec<DrawRecord>,
-    /// Pipeline statistics, where the device has the query.
-    pub statistics: Option<PassStatistics>,
-    pub gpu_ms: Option<f64>,
-}
-
 /// Wall-clock time of the set-up steps, for `--timings`.
 #[derive(Clone, Debug, Default)]
 pub struct SetupTimings {
@@ -67,9 +55,49 @@ pub struct SetupTimings {
     pub environment_gpu_ms: Option<f64>,
     /// GPU time of the texture uploads and their mip blits (timestamps).
     pub textures_gpu_ms: Option<f64>,
+    /// GPU time of each once-pass (timestamps).
+    pub once_gpu_ms: Vec<(String, f64)>,
 }
 
-const READBACK_SPAN: &str = "readback";
+impl SetupTimings {
+    /// `upload`: wall time and bytes of the uploads, wall time of the pipelines;
+    /// `environment_ms`: wall time of the environment's upload and the once-passes.
+    fn of(
+        plan: &FramePlan,
+        upload: (f64, u64, f64),
+        environment_ms: f64,
+        once_gpu_ms: &[(String, f64)],
+        texture_upload_gpu_ms: Option<f64>,
+    ) -> SetupTimings {
+        let gpu = |keep: fn(PassKind) -> bool| -> Option<f64> {
+            let times: Vec<f64> =
+                plan.once.iter().zip(once_gpu_ms).filter(|(p, _)| keep(p.kind)).map(|(_, (_, ms))| *ms).collect();
+            (!times.is_empty()).then(|| times.iter().sum())
+        };
+        let textures_mips = gpu(|k| k == PassKind::Mips(MipTarget::Textures));
+        SetupTimings {
+            upload_ms: upload.0,
+            upload_bytes: upload.1,
+            pipelines_ms: upload.2,
+            environment_ms: plan
+                .once
+                .iter()
+                .any(|p| {
+                    matches!(p.kind, PassKind::Environment | PassKind::Mips(MipTarget::EnvCube | MipTarget::EnvLatLong))
+                })
+                .then_some(environment_ms),
+            environment_gpu_ms: gpu(|k| {
+                matches!(k, PassKind::Environment | PassKind::Mips(MipTarget::EnvCube | MipTarget::EnvLatLong))
+            }),
+            textures_gpu_ms: match (texture_upload_gpu_ms, textures_mips) {
+                (None, None) => None,
+                (a, b) => Some(a.unwrap_or(0.0) + b.unwrap_or(0.0)),
+            },
+            once_gpu_ms: once_gpu_ms.to_vec(),
+        }
+    }
+}
+
 const FRAME_SPAN: &str = "frame";
 
 /// What `Renderer::timed_frame` measured.
@@ -90,15 +118,20 @@ pub struct Renderer {
     scene: GpuScene,
     shadows: ShadowMaps,
     environment: EnvironmentMaps,
+    /// Owns the textures' samplers, which the descriptor set refers to (the images are in
+    /// `images`).
+    _textures: TextureSet,
+    /// One entry per plan resource.
+    images: FrameImages,
     /// Whether the shadow maps hold this scene's shadows (after the first frame).
     shadows_current: bool,
-    color: Image,
-    passes: Vec<Box<dyn Pass>>,
+    passes: Vec<Scheduled>,
     readback: Readback,
     timestamps: Option<Timestamps>,
     /// Made for the first logged frame (captures).
     statistics: Option<PipelineStatistics>,
     spp: u32,
+    warnings: Vec<String>,
     pub setup: SetupTimings,
 }
 
@@ -107,6 +140,83 @@ pub fn color_format(format: TargetFormat) -> vk::Format {
         TargetFormat::Rgba16F => vk::Format::R16G16B16A16_SFLOAT,
         TargetFormat::Rgba32F => vk::Format::R32G32B32A32_SFLOAT,
     }
+}
+
+/// The limits of `ctx`'s device that shape a frame plan.
+pub fn device_limits(ctx: &Context) -> DeviceLimits {
+    DeviceLimits {
+        sampled_images_per_stage: ctx.info().max_per_stage_samplers,
+        max_image_dimension_2d: ctx.info().max_image_dimension_2d,
+    }
+}
+
+/// The HDR target and the depth buffer.
+fn targets(ctx: &Context, settings: &Settings) -> Result<(Image, Image)> {
+    let target = |name: &str, format, usage| {
+        Image::new(
+            ctx,
+            &ImageDesc {
+                name,
+                format,
+                width: settings.width,
+                height: settings.height,
+                usage,
+                mip_levels: 1,
+                cube: false,
+            },
+        )
+    };
+    let colour = target(
+        "hdr colour",
+        color_format(settings.target_format),
+        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    )?;
+    // Captures read the depth back.
+    let depth = target(
+        "depth",
+        DEPTH_FORMAT,
+        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    )?;
+    Ok((colour, depth))
+}
+
+/// The object that records each planned pass, pipelines made.
+fn schedule(
+    ctx: &Context,
+    settings: &Settings,
+    plan: &FramePlan,
+    planned: &[PlannedPass],
+    parts: (&GpuScene, &EnvironmentMaps, &FrameImages, &[bool]),
+) -> Result<Vec<Scheduled>> {
+    let (scene, environment, images, blit_chain) = parts;
+    let mut scheduled = Vec::with_capacity(planned.len());
+    let mut shadow_pipeline: Option<Rc<ShadowPipeline>> = None;
+    for p in planned {
+        let pass: Box<dyn Pass> = match p.kind {
+            PassKind::Forward => Box::new(ForwardPass::new(ctx, settings, plan, scene, images.colour.format())?),
+            PassKind::Skybox => Box::new(SkyboxPass::new(
+                ctx,
+                plan.bindings.skybox_env,
+                plan.skybox_magnified,
+                scene,
+                images.colour.format(),
+            )?),
+            PassKind::Shadow { light, map } => {
+                let pipeline = match &shadow_pipeline {
+                    Some(p) => Rc::clone(p),
+                    None => shadow_pipeline.insert(ShadowPipeline::new(ctx, scene, settings)?).clone(),
+                };
+                Box::new(ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
+            }
+            PassKind::Environment => Box::new(EnvironmentPass::new(ctx, environment, images)?),
+            PassKind::Mips(target) => {
+                let blitted = if target == MipTarget::Textures { blit_chain.to_vec() } else { Vec::new() };
+                Box::new(MipsPass::new(target, blitted))
+            }
+        };
+        scheduled.push(Scheduled { planned: p.clone(), pass });
+    }
+    Ok(scheduled)
 }
 
 impl Renderer {
@@ -118,138 +228,79 @@ impl Renderer {
                 scene.lights.len()
             )));
         }
-        let mut plan = FramePlan::build(scene, settings);
-        // Every shadow map is a tile (six for a point light) of one depth image, read through
-        // one binding; the environment has up to two (cube and lat-long). They share the
-        // per-stage sampler limit (32 on lavapipe) with the textures. The atlas's side bounds
-        // how many tiles fit.
-        let samplers = ctx.info().max_per_stage_samplers as usize;
-        let textures = scene.textures.len();
-        let wanted = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
-        let others = [wanted.shadow_atlas, wanted.env_cube, wanted.env_lat_long_bound].iter().filter(|b| **b).count();
-        if textures + others > samplers {
-            return Err(crate::Error::Unsupported(format!(
-                "the scene has {textures} textures; this device allows {samplers} sampled images per shader stage, {others} of them for the shadow maps and the environment"
-            )));
-        }
-        let max_tiles = crate::shadow::atlas::max_tiles(settings.shadow_res, ctx.info().max_image_dimension_2d);
-        let fitting = crate::shadow::atlas::maps_within_tiles(scene, &plan.shadow_lights(), max_tiles);
-        let over_budget = plan.limit_shadow_maps(
-            fitting,
-            &format!(
-                "the shadow maps would need more than the {max_tiles} tiles of {r}x{r} that fit in this device's largest image ({d}x{d}); lower --shadow-res",
-                r = settings.shadow_res,
-                d = ctx.info().max_image_dimension_2d
-            ),
-        );
+        let plan = FramePlan::build(scene, settings, &device_limits(ctx))?;
+        let start = Instant::now();
+        let (environment, env_images) = EnvironmentMaps::new(ctx, scene, settings, &plan)?;
+        let environment_upload_ms = start.elapsed().as_secs_f64() * 1e3;
+        let start = Instant::now();
+        let (shadows, atlas) = ShadowMaps::new(ctx, scene, settings, &plan)?;
+        let mut textures = TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips)?;
+        let (colour, depth) = targets(ctx, settings)?;
+        let images = FrameImages {
+            colour,
+            depth,
+            shadow_atlas: atlas,
+            env_cube: env_images.cube,
+            env_lat_long: env_images.lat_long,
+            textures: std::mem::take(&mut textures.images),
+        };
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
-        let ambient = settings.ambient.unwrap_or(scene.ambient);
-        let aspect = settings.width as f32 / settings.height as f32;
-
-        // The environment pass runs here, once (plan.once).
-        let start = Instant::now();
-        let bindings = SceneBindings::of(scene, settings, !plan.shadow_lights().is_empty());
-        let environment = EnvironmentMaps::new(ctx, scene.environment.as_ref(), settings.env_res, &bindings)?;
-        let environment_ms = start.elapsed().as_secs_f64() * 1e3;
-        let variants = forward_variants(scene, settings);
-        let start = Instant::now();
-        let shadows = ShadowMaps::new(ctx, scene, settings, &plan)?;
-        let debug_light = settings.debug_light.or_else(|| plan.shadow_lights().first().copied()).unwrap_or(0);
-        let texture_mips: Vec<bool> =
-            crate::plan::minification::mip_needs(scene, settings).iter().map(|n| n.needs_chain()).collect();
         let params = UploadParams {
-            texture_mips: &texture_mips,
             camera: &camera,
-            ambient,
-            aspect,
-            filter: settings.filter,
-            mips: settings.mips,
+            ambient: settings.ambient.unwrap_or(scene.ambient),
+            aspect: settings.width as f32 / settings.height as f32,
             shadows: &shadows,
             environment: &environment,
+            textures: &textures,
             shadow_normal_offset: settings.shadow_bias.normal,
-            debug_light: debug_light as u32,
+            debug_light: plan.debug_light as u32,
         };
-        let mut gpu_scene = GpuScene::upload(ctx, scene, &params)?;
-        gpu_scene.warnings.extend(over_budget);
-        let setup_upload = start.elapsed();
+        let gpu_scene = GpuScene::upload(ctx, scene, &params, &images)?;
+        let upload_ms = start.elapsed().as_secs_f64() * 1e3;
 
-        let format = color_format(settings.target_format);
-        let color = Image::new(
-            ctx,
-            &ImageDesc {
-                name: "hdr colour",
-                format,
-                width: settings.width,
-                height: settings.height,
-                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                mip_levels: 1,
-                cube: false,
-            },
-        )?;
         let start = Instant::now();
-        let mut passes: Vec<Box<dyn Pass>> = Vec::new();
-        let mut shadow_pipeline: Option<Rc<ShadowPipeline>> = None;
-        for planned in &plan.passes {
-            match planned.kind {
-                PassKind::Forward => passes.push(Box::new(ForwardPass::new(
-                    ctx,
-                    settings,
-                    &bindings,
-                    &variants,
-                    &gpu_scene,
-                    (format, color.extent()),
-                )?)),
-                PassKind::Skybox => {
-                    let magnified = environment.face_size(bindings.skybox_env).is_some_and(|n| {
-                        crate::plan::minification::skybox_magnified(&camera, settings.height, f64::from(n))
-                    });
-                    passes.push(Box::new(SkyboxPass::new(ctx, bindings.skybox_env, magnified, &gpu_scene, format)?))
-                }
-                PassKind::Environment | PassKind::MipChains => {
-                    unreachable!("{} runs once, not per frame", planned.kind.name())
-                }
-                PassKind::Shadow { light, map } => {
-                    let pipeline = match &shadow_pipeline {
-                        Some(p) => Rc::clone(p),
-                        None => shadow_pipeline.insert(ShadowPipeline::new(ctx, &gpu_scene, settings)?).clone(),
-                    };
-                    let casting = plan.casting_instances(light).to_vec();
-                    passes.push(Box::new(ShadowPass::new(pipeline, light, map, casting)));
-                }
-            }
-        }
+        let parts = (&gpu_scene, &environment, &images, textures.blit_chain.as_slice());
+        let once = schedule(ctx, settings, &plan, &plan.once, parts)?;
+        let passes = schedule(ctx, settings, &plan, &plan.passes, parts)?;
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
-        let readback = Readback::new(ctx, &color)?;
+        let start = Instant::now();
+        let frame = FrameResources { scene: &gpu_scene, frame_offset: 0, images: &images, shadows: &shadows };
+        let once_gpu_ms = record::run_once(ctx, &once, &frame)?;
+        let once_ms = start.elapsed().as_secs_f64() * 1e3;
+        let setup = SetupTimings::of(
+            &plan,
+            (upload_ms, gpu_scene.uploaded_bytes, pipelines_ms),
+            environment_upload_ms + once_ms,
+            &once_gpu_ms,
+            textures.gpu_ms,
+        );
+        let readback = Readback::new(ctx, &images.colour)?;
         // One span per pass, and one for the readback copy.
         let timestamps = Timestamps::new(ctx, plan.passes.len() as u32 + 1)?;
-        let setup = SetupTimings {
-            upload_ms: setup_upload.as_secs_f64() * 1e3,
-            upload_bytes: gpu_scene.uploaded_bytes,
-            pipelines_ms,
-            environment_ms: environment.present.then_some(environment_ms),
-            environment_gpu_ms: environment.conversion_ms,
-            textures_gpu_ms: gpu_scene.textures_gpu_ms,
-        };
+        let warnings = plan.warnings.iter().chain(&textures.warnings).cloned().collect();
         Ok(Renderer {
             ctx: ctx.clone(),
             plan,
             scene: gpu_scene,
             shadows,
             environment,
+            _textures: textures,
+            images,
             shadows_current: false,
-            color,
             passes,
             readback,
             timestamps,
             statistics: None,
             spp: settings.spp,
+            warnings,
             setup,
         })
     }
 
-    /// Things the user should know about the upload (downscaled textures).
+    /// Things the user should know: textures downscaled, shadow maps dropped by the device's
+    /// limits.
     pub fn warnings(&self) -> &[String] {
-        &self.scene.warnings
+        &self.warnings
     }
 
     pub fn plan(&self) -> &FramePlan {
@@ -309,7 +360,7 @@ impl Renderer {
                 None => "--debug shadow-map: no light casts a shadow map in this scene".into(),
             }));
         };
-        let Some(atlas) = &self.shadows.atlas else {
+        let Some(atlas) = &self.images.shadow_atlas else {
             return Err(crate::Error::Usage("--debug shadow-map: no light casts a shadow map in this scene".into()));
         };
         let depth = Readback::read_now(&self.ctx, atlas)?.depth_f32()?;
@@ -324,23 +375,26 @@ impl Renderer {
                 "--debug env: the scene has no environment (add one with --env FILE)".into(),
             ));
         }
-        let Some(cube) = &self.environment.cube else {
+        let Some(cube) = &self.images.env_cube else {
             return Err(crate::Error::Usage(
                 "--debug env shows the cube map, and --env-map spherical makes none: drop --env-map spherical".into(),
             ));
         };
         let faces = Readback::read_now(&self.ctx, cube)?.rgba_f32()?;
-        Ok(crate::capture::images::cube_cross(&faces, cube.extent().width as usize))
+        Ok(crate::output::cube_cross(&faces, cube.extent().width as usize))
     }
 
     /// Each uploaded texture image's name and mip level count (1: no chain was built).
     pub fn texture_levels(&self) -> Vec<(String, u32)> {
-        self.scene.textures.iter().map(|t| (t.name().to_string(), t.mip_levels())).collect()
+        self.images.textures.iter().map(|t| (t.name().to_string(), t.mip_levels())).collect()
     }
 
     /// Textures' device memory with mips, and without (base levels only).
     pub fn texture_memory(&self) -> (u64, u64) {
-        self.scene.texture_memory()
+        let textures = &self.images.textures;
+        let with_mips = textures.iter().map(|t| t.memory_size()).sum();
+        let base = textures.iter().map(|t| u64::from(t.extent().width) * u64::from(t.extent().height) * 4).sum();
+        (with_mips, base)
     }
 
     /// Records every planned pass and the readback, submits, waits, and returns the pixels.
@@ -365,23 +419,31 @@ impl Renderer {
         Ok((frame, log))
     }
 
+    fn frame_resources(&self, slot: u32) -> FrameResources<'_> {
+        FrameResources {
+            scene: &self.scene,
+            frame_offset: self.scene.frame_offset(slot),
+            images: &self.images,
+            shadows: &self.shadows,
+        }
+    }
+
     /// Runs the frame's passes one submission each, every shadow pass included, and calls
     /// `after` once each pass has completed: a capture reads the pass's outputs there, as
     /// they are at that point of the frame. The shadow maps are current afterwards.
     pub fn render_pass_by_pass(
         &mut self,
-        mut after: impl FnMut(&dyn Pass, &FrameResources) -> Result<()>,
+        mut after: impl FnMut(&PlannedPass, &FrameResources) -> Result<()>,
     ) -> Result<()> {
         let ctx = self.ctx.clone();
-        let resources =
-            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
-        for pass in &self.passes {
-            ctx.submit_and_wait(&pass.kind().label(), |cmd| {
-                let mut recording = Recording { timestamps: None, statistics: None, log: None };
-                record_passes(&ctx, cmd, std::slice::from_ref(pass), &resources, false, &mut recording);
+        let frame = self.frame_resources(0);
+        for s in &self.passes {
+            ctx.submit_and_wait(&s.planned.kind.label(), |cmd| {
+                let options = FrameOptions::default();
+                record::record_frame(&ctx, cmd, std::slice::from_ref(s), &frame, options, &mut Recording::default());
                 Ok(())
             })?;
-            after(pass.as_ref(), &resources)?;
+            after(&s.planned, &frame)?;
         }
         self.shadows_current = true;
         Ok(())
@@ -397,14 +459,10 @@ impl Renderer {
         slot: u32,
         timestamps: Option<&mut Timestamps>,
     ) -> Vec<PassKind> {
-        let resources = FrameResources {
-            scene: &self.scene,
-            frame_offset: self.scene.frame_offset(slot),
-            color: &self.color,
-            shadows: &self.shadows,
-        };
-        let mut recording = Recording { timestamps, statistics: None, log: None };
-        let recorded = record_passes(&self.ctx, cmd, &self.passes, &resources, self.shadows_current, &mut recording);
+        let frame = self.frame_resources(slot);
+        let options = FrameOptions { skip_shadows: self.shadows_current, ..FrameOptions::default() };
+        let mut rec = Recording { timestamps, ..Recording::default() };
+        let recorded = record::record_frame(&self.ctx, cmd, &self.passes, &frame, options, &mut rec);
         self.shadows_current = true;
         recorded
     }
@@ -414,26 +472,22 @@ impl Renderer {
     /// the whole frame from timestamps.
     pub fn timed_frame(&mut self) -> Result<FrameTiming> {
         let ctx = self.ctx.clone();
-        let skip_shadows = self.shadows_current;
-        let resources =
-            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
-        let passes = &self.passes;
-        let timestamps = &mut self.timestamps;
+        let frame =
+            FrameResources { scene: &self.scene, frame_offset: 0, images: &self.images, shadows: &self.shadows };
+        // The whole frame's span takes the slot the readback's has in a render.
+        let options = FrameOptions {
+            skip_shadows: self.shadows_current,
+            frame_span: Some(FRAME_SPAN),
+            ..FrameOptions::default()
+        };
+        let (passes, timestamps) = (&self.passes, &mut self.timestamps);
         let mut record_ms = 0.0;
         let mut recorded = Vec::new();
         let start = Instant::now();
         ctx.submit_and_wait("bench frame", |cmd| {
             let recording_start = Instant::now();
-            if let Some(ts) = timestamps.as_mut() {
-                ts.reset(cmd);
-            }
-            // The whole frame's span takes the slot the readback's has in a render.
-            let frame_span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, FRAME_SPAN));
-            let mut recording = Recording { timestamps: timestamps.as_mut(), statistics: None, log: None };
-            recorded = record_passes(&ctx, cmd, passes, &resources, skip_shadows, &mut recording);
-            if let (Some(ts), Some(span)) = (timestamps.as_mut(), frame_span) {
-                ts.end(cmd, span);
-            }
+            let mut rec = Recording { timestamps: timestamps.as_mut(), ..Recording::default() };
+            recorded = record::record_frame(&ctx, cmd, passes, &frame, options, &mut rec);
             record_ms = recording_start.elapsed().as_secs_f64() * 1e3;
             Ok(())
         })?;
@@ -452,13 +506,13 @@ impl Renderer {
 
     /// The HDR target the passes draw into.
     pub fn color_image(&self) -> &Image {
-        &self.color
+        &self.images.colour
     }
 
     /// Moves the camera, for frames that use frame-constant slot `slot` (which no frame in
     /// flight may be reading).
     pub fn set_camera(&mut self, slot: u32, camera: &crate::scene::Camera) -> Result<()> {
-        let extent = self.color.extent();
+        let extent = self.images.colour.extent();
         self.scene.set_camera(slot, camera, extent.width as f32 / extent.height.max(1) as f32)
     }
 
@@ -469,12 +523,12 @@ impl Renderer {
 
     /// The environment's cube map and lat-long map, where they exist.
     pub fn environment_images(&self) -> (Option<&Image>, Option<&Image>) {
-        (self.environment.cube.as_ref(), self.environment.lat_long.as_ref())
+        (self.images.env_cube.as_ref(), self.images.env_lat_long.as_ref())
     }
 
     /// The uploaded texture images (one per scene image and colour space).
     pub fn texture_images(&self) -> &[Image] {
-        &self.scene.textures
+        &self.images.textures
     }
 
     /// The shadow maps of the frame (light, tiles) and their atlas.
@@ -487,34 +541,22 @@ impl Renderer {
         if log.is_some() && self.statistics.is_none() {
             self.statistics = PipelineStatistics::new(&ctx, self.passes.len() as u32)?;
         }
-        let statistics = if log.is_some() { self.statistics.as_mut() } else { None };
+        let logging = log.is_some();
         // The shadow maps depend on the lights and the casters only, which a renderer's scene
         // does not change: once rendered, they are current until invalidate_shadows.
-        let skip_shadows = self.shadows_current;
-        let resources =
-            FrameResources { scene: &self.scene, frame_offset: 0, color: &self.color, shadows: &self.shadows };
+        let options = FrameOptions {
+            skip_shadows: self.shadows_current,
+            readback: Some(&self.readback),
+            ..FrameOptions::default()
+        };
+        let frame =
+            FrameResources { scene: &self.scene, frame_offset: 0, images: &self.images, shadows: &self.shadows };
+        let (passes, timestamps) = (&self.passes, &mut self.timestamps);
+        let statistics = if logging { self.statistics.as_mut() } else { None };
+        let mut rec = Recording { timestamps: timestamps.as_mut(), statistics, log: log.as_deref_mut() };
         let mut recorded = Vec::new();
-        let passes = &self.passes;
-        let timestamps = &mut self.timestamps;
-        let readback = &self.readback;
-        let mut statistics = statistics;
         ctx.submit_and_wait("frame", |cmd| {
-            if let Some(ts) = timestamps.as_mut() {
-                ts.reset(cmd);
-            }
-            if let Some(stats) = statistics.as_mut() {
-                stats.reset(cmd);
-            }
-            let mut recording =
-                Recording { timestamps: timestamps.as_mut(), statistics: statistics.take(), log: log.as_deref_mut() };
-            recorded = record_passes(&ctx, cmd, passes, &resources, skip_shadows, &mut recording);
-            labels::begin(&ctx, cmd, READBACK_SPAN);
-            let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, READBACK_SPAN));
-            readback.record(&ctx, cmd, resources.color);
-            if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
-                ts.end(cmd, span);
-            }
-            labels::end(&ctx, cmd);
+            recorded = record::record_frame(&ctx, cmd, passes, &frame, options, &mut rec);
             Ok(())
         })?;
         self.shadows_current = true;
@@ -537,56 +579,4 @@ impl Renderer {
         let host_readback_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }
-}
-
-/// What a recording of the passes also writes: timestamps, statistics, the capture log.
-struct Recording<'a> {
-    timestamps: Option<&'a mut Timestamps>,
-    statistics: Option<&'a mut PipelineStatistics>,
-    log: Option<&'a mut Vec<PassLog>>,
-}
-
-/// Records every pass (the shadow passes unless `skip_shadows`), each in a debug label and a
-/// timestamp span with the barriers it declared; returns the passes recorded.
-fn record_passes(
-    ctx: &Context,
-    cmd: vk::CommandBuffer,
-    passes: &[Box<dyn Pass>],
-    resources: &FrameResources,
-    skip_shadows: bool,
-    rec: &mut Recording,
-) -> Vec<PassKind> {
-    let mut recorded = Vec::new();
-    for pass in passes {
-        if skip_shadows && matches!(pass.kind(), PassKind::Shadow { .. }) {
-            continue;
-        }
-        let label = pass.kind().label();
-        labels::begin(ctx, cmd, &label);
-        let span = rec.timestamps.as_deref_mut().and_then(|ts| ts.begin(cmd, &label));
-        let mut batch = BarrierBatch::default();
-        pass.declare(resources, &mut batch);
-        batch.record(ctx, cmd);
-        let query = rec.statistics.as_deref_mut().and_then(|s| s.begin(cmd));
-        pass.record(ctx, cmd, resources);
-        if let (Some(stats), Some(query)) = (rec.statistics.as_deref_mut(), query) {
-            stats.end(cmd, query);
-        }
-        if let (Some(ts), Some(span)) = (rec.timestamps.as_deref_mut(), span) {
-            ts.end(cmd, span);
-        }
-        if let Some(log) = rec.log.as_deref_mut() {
-            log.push(PassLog {
-                kind: pass.kind(),
-                label: label.clone(),
-                barriers: batch.records.clone(),
-                draws: pass.draws(resources),
-                statistics: None,
-                gpu_ms: None,
-            });
-        }
-        labels::end(ctx, cmd);
-        recorded.push(pass.kind());
-    }
-    recorded
 }

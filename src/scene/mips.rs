@@ -51,7 +51,7 @@ fn decode_table(srgb: bool) -> [f32; 256] {
 }
 
 fn encode(p: &[f32; 4], srgb: bool) -> [u8; 4] {
-    let colour = |c: f32| if srgb { crate::output::linear_to_srgb8(c) } else { unorm8(c) };
+    let colour = |c: f32| if srgb { crate::scene::texture::linear_to_srgb8(c) } else { unorm8(c) };
     [colour(p[0]), colour(p[1]), colour(p[2]), unorm8(p[3])]
 }
 

@@ -183,7 +183,6 @@ mod tests {
         assert!((3400..3800).contains(&triangles), "{triangles} triangles");
         let mipmap = wgpu_mipmap_scene();
         assert_eq!((mipmap.images[0].width, mipmap.images[0].height), (512, 512));
-        assert_eq!(crate::gpu::image::mip_count(512, 512), 10);
     }
 
     #[test]

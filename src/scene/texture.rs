@@ -89,6 +89,13 @@ pub fn texture_transform(offset: Vec2, rotation: f32, scale: Vec2) -> Mat3 {
     translation * rotation * scale
 }
 
+/// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to an 8-bit code.
+pub fn linear_to_srgb8(x: f32) -> u8 {
+    let x = x.clamp(0.0, 1.0);
+    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0 + 0.5).floor() as u8
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

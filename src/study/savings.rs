@@ -6,7 +6,7 @@ use super::report::{Column, PlotSpec, Row, Table};
 use super::timing;
 use crate::error::Result;
 use crate::gpu::Context;
-use crate::plan::{force_all, FramePlan};
+use crate::plan::force_all;
 use crate::renderer::Renderer;
 use crate::scene::builtin;
 use crate::settings::Settings;
@@ -19,8 +19,8 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
         let (forced_scene, forced_settings) = force_all(&scene, &base);
         let mut values = Vec::new();
         for (label, scene, settings) in [("derived", &scene, &base), ("forced", &forced_scene, &forced_settings)] {
-            let passes = FramePlan::build(scene, settings).passes.len() as f64;
             let mut renderer = Renderer::new(ctx, scene, settings)?;
+            let passes = renderer.plan().passes.len() as f64;
             let (_, ms) = timing::median_gpu_ms(&mut renderer, &format!("builtin:{name} {label}"))?;
             values.extend([passes, ms]);
         }

@@ -7,7 +7,7 @@
 
 use super::swapchain::Swapchain;
 use crate::error::{Result, VkContext};
-use crate::gpu::barriers::{BarrierBatch, ImageUse};
+use crate::gpu::barriers::{BarrierBatch, ExternalUse, ImageUse};
 use crate::gpu::queries::Timestamps;
 use crate::gpu::{Buffer, Context};
 use crate::renderer::Renderer;
@@ -179,17 +179,12 @@ impl Presenter {
         if screenshot {
             self.record_screenshot(cmd, image, swapchain)?;
         }
-        let to_present =
-            [image_barrier(image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::PRESENT_SRC_KHR)
-                .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::NONE)
-                .dst_access_mask(vk::AccessFlags2::NONE)];
-        // SAFETY: recording; the image is in TRANSFER_DST_OPTIMAL after the blit (or the copy).
-        unsafe {
-            ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_present));
-            device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
-        }
+        // The image is a blit destination after the blit (or the screenshot's copy).
+        let mut to_present = BarrierBatch::default();
+        to_present.external(image, swapchain_range(), BLIT_DESTINATION, PRESENTED);
+        to_present.record(&ctx, cmd);
+        // SAFETY: recording into the slot's command buffer, begun above.
+        unsafe { device.end_command_buffer(cmd).vk("vkEndCommandBuffer")? };
         let waits = [vk::SemaphoreSubmitInfo::default()
             .semaphore(self.slots[i].acquired)
             .stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)];
@@ -215,13 +210,8 @@ impl Presenter {
         let color = renderer.color_image();
         let mut batch = BarrierBatch::default();
         batch.use_image(color, ImageUse::TransferSrc, false);
+        batch.external(image, swapchain_range(), ACQUIRED, BLIT_DESTINATION);
         batch.record(&self.ctx, cmd);
-        let to_dst = [image_barrier(image, vk::ImageLayout::UNDEFINED, vk::ImageLayout::TRANSFER_DST_OPTIMAL)
-            // Chained to the acquire semaphore's wait, which is at the transfer stage.
-            .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-            .src_access_mask(vk::AccessFlags2::NONE)
-            .dst_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)];
         let src = color.extent();
         let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
         let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
@@ -238,10 +228,7 @@ impl Presenter {
             .regions(&region)
             .filter(vk::Filter::NEAREST);
         // SAFETY: recording; both images are in the layouts named.
-        unsafe {
-            self.ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_dst));
-            self.ctx.cmds().blit_image2(cmd, &blit);
-        }
+        unsafe { self.ctx.cmds().blit_image2(cmd, &blit) };
     }
 
     /// Copies the swapchain image (after the blit) to a host buffer, back in TRANSFER_DST.
@@ -255,40 +242,29 @@ impl Presenter {
             vk::BufferUsageFlags::TRANSFER_DST,
             gpu_allocator::MemoryLocation::GpuToCpu,
         )?;
-        let to_src =
-            [image_barrier(image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-                .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-                .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-                .dst_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-                .dst_access_mask(vk::AccessFlags2::TRANSFER_READ)];
-        let back = [image_barrier(image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL)
-            .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-            .src_access_mask(vk::AccessFlags2::NONE)
-            .dst_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-            .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)];
-        let to_host = [vk::MemoryBarrier2::default()
-            .src_stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-            .src_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags2::HOST)
-            .dst_access_mask(vk::AccessFlags2::HOST_READ)];
+        let mut to_src = BarrierBatch::default();
+        to_src.external(image, swapchain_range(), BLIT_DESTINATION, COPY_SOURCE);
+        // After the copy: the buffer to the host, the image back to what the present expects.
+        let mut back = BarrierBatch::default();
+        back.transfer_to_host();
+        back.external(image, swapchain_range(), COPY_SOURCE, BLIT_DESTINATION);
         let region = [vk::BufferImageCopy::default()
             .image_subresource(
                 vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
             )
             .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 })];
-        // SAFETY: recording; the barriers put the image in the layouts the copy names.
+        to_src.record(&self.ctx, cmd);
+        // SAFETY: recording; the barrier put the image in the layout the copy names.
         unsafe {
-            self.ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&to_src));
             self.ctx.device().cmd_copy_image_to_buffer(
                 cmd,
                 image,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 buffer.raw(),
                 &region,
-            );
-            self.ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&to_host));
-            self.ctx.cmds().pipeline_barrier2(cmd, &vk::DependencyInfo::default().image_memory_barriers(&back));
-        }
+            )
+        };
+        back.record(&self.ctx, cmd);
         self.screenshot = Some((buffer, extent, swapchain.format, self.next));
         Ok(())
     }
@@ -307,16 +283,32 @@ impl Presenter {
     }
 }
 
-fn image_barrier<'a>(image: vk::Image, old: vk::ImageLayout, new: vk::ImageLayout) -> vk::ImageMemoryBarrier2<'a> {
-    vk::ImageMemoryBarrier2::default()
-        .old_layout(old)
-        .new_layout(new)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .image(image)
-        .subresource_range(
-            vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1),
-        )
+/// A swapchain image's uses: acquired (contents undefined; chained to the acquire
+/// semaphore's wait, which is at the transfer stage), blitted into, copied from for a
+/// screenshot, presented.
+const ACQUIRED: ExternalUse = ExternalUse {
+    layout: vk::ImageLayout::UNDEFINED,
+    stages: vk::PipelineStageFlags2::ALL_TRANSFER,
+    access: vk::AccessFlags2::NONE,
+};
+const BLIT_DESTINATION: ExternalUse = ExternalUse {
+    layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+    stages: vk::PipelineStageFlags2::ALL_TRANSFER,
+    access: vk::AccessFlags2::TRANSFER_WRITE,
+};
+const COPY_SOURCE: ExternalUse = ExternalUse {
+    layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+    stages: vk::PipelineStageFlags2::ALL_TRANSFER,
+    access: vk::AccessFlags2::TRANSFER_READ,
+};
+const PRESENTED: ExternalUse = ExternalUse {
+    layout: vk::ImageLayout::PRESENT_SRC_KHR,
+    stages: vk::PipelineStageFlags2::NONE,
+    access: vk::AccessFlags2::NONE,
+};
+
+fn swapchain_range() -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1)
 }
 
 impl Drop for Presenter {

@@ -1,0 +1,113 @@
+//! Uploads through staging buffers: bytes into the first levels of images, every layer of a
+//! level after the other, base level first. The images are left as copy destinations (their
+//! tracked use); whoever reads them next declares its use and gets the barrier.
+
+use super::barriers::{BarrierBatch, ImageUse};
+use super::buffer::Buffer;
+use super::context::Context;
+use super::image::Image;
+use super::queries::Timestamps;
+use crate::error::{Error, Result};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+/// The bytes of `levels` levels of one image.
+pub struct LevelsUpload<'a> {
+    pub image: &'a Image,
+    pub levels: u32,
+    pub bytes: &'a [u8],
+}
+
+fn level_size(image: &Image, level: u32) -> (u32, u32) {
+    let e = image.extent();
+    ((e.width >> level).max(1), (e.height >> level).max(1))
+}
+
+/// Bytes that `levels` levels of `image` take, at `texel` bytes a texel.
+pub fn levels_bytes(image: &Image, levels: u32, texel: u64) -> u64 {
+    (0..levels).map(|l| level_size(image, l)).map(|(w, h)| u64::from(w) * u64::from(h) * texel).sum::<u64>()
+        * u64::from(image.layers())
+}
+
+/// Uploads every image's levels in one submission and waits; returns the GPU time of the
+/// copies where the device has timestamps. `texel`: bytes per texel of every image.
+pub fn upload_levels(ctx: &Context, name: &str, uploads: &[LevelsUpload], texel: u64) -> Result<Option<f64>> {
+    if uploads.is_empty() {
+        return Ok(None);
+    }
+    let mut staging = Vec::with_capacity(uploads.len());
+    for up in uploads {
+        let want = levels_bytes(up.image, up.levels, texel);
+        if up.bytes.len() as u64 != want || up.levels == 0 || up.levels > up.image.mip_levels() {
+            return Err(Error::Unsupported(format!(
+                "{}: {} bytes for {} level(s), which take {want}",
+                up.image.name(),
+                up.bytes.len(),
+                up.levels
+            )));
+        }
+        let mut buffer = Buffer::new(
+            ctx,
+            &format!("{} (staging)", up.image.name()),
+            want,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
+        buffer.write_bytes(up.bytes)?;
+        staging.push(buffer);
+    }
+    let mut timestamps = Timestamps::new(ctx, 1)?;
+    ctx.submit_and_wait(name, |cmd| {
+        if let Some(ts) = timestamps.as_mut() {
+            ts.reset(cmd);
+        }
+        let span = timestamps.as_mut().and_then(|ts| ts.begin(cmd, name));
+        let mut batch = BarrierBatch::default();
+        for up in uploads {
+            batch.use_levels(up.image, 0..up.levels, ImageUse::TransferDst, true);
+        }
+        batch.record(ctx, cmd);
+        for (up, buffer) in uploads.iter().zip(&staging) {
+            record_copies(ctx, cmd, up, buffer, texel);
+        }
+        if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
+            ts.end(cmd, span);
+        }
+        Ok(())
+    })?;
+    Ok(match &timestamps {
+        Some(ts) => ts.read_ms()?.first().map(|(_, ms)| *ms),
+        None => None,
+    })
+}
+
+fn record_copies(ctx: &Context, cmd: vk::CommandBuffer, up: &LevelsUpload, staging: &Buffer, texel: u64) {
+    let mut offset = 0u64;
+    let regions: Vec<_> = (0..up.levels)
+        .map(|level| {
+            let (w, h) = level_size(up.image, level);
+            let region = vk::BufferImageCopy::default()
+                .buffer_offset(offset)
+                .image_subresource(
+                    vk::ImageSubresourceLayers::default()
+                        .aspect_mask(vk::ImageAspectFlags::COLOR)
+                        .mip_level(level)
+                        .layer_count(up.image.layers()),
+                )
+                .image_extent(vk::Extent3D { width: w, height: h, depth: 1 });
+            offset += u64::from(w) * u64::from(h) * texel * u64::from(up.image.layers());
+            region
+        })
+        .collect();
+    // SAFETY: the staging buffer holds every level (checked above); the levels are copy
+    // destinations after the batch.
+    unsafe {
+        ctx.device().cmd_copy_buffer_to_image(
+            cmd,
+            staging.raw(),
+            up.image.raw(),
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            &regions,
+        )
+    };
+}

@@ -1,0 +1,31 @@
+//! The renderer's images, one entry per plan resource: the table the executor maps a pass's
+//! declared uses through. An image exists only where the plan uses its resource.
+
+use crate::gpu::Image;
+use crate::plan::resources::Resource;
+
+pub struct FrameImages {
+    pub colour: Image,
+    pub depth: Image,
+    pub shadow_atlas: Option<Image>,
+    pub env_cube: Option<Image>,
+    pub env_lat_long: Option<Image>,
+    /// One per (scene image, colour space).
+    pub textures: Vec<Image>,
+}
+
+impl FrameImages {
+    /// The images of `resource`: none for the scene buffers, or for a resource the plan does
+    /// not use.
+    pub fn of(&self, resource: Resource) -> Vec<&Image> {
+        match resource {
+            Resource::HdrColour => vec![&self.colour],
+            Resource::Depth => vec![&self.depth],
+            Resource::ShadowAtlas => self.shadow_atlas.iter().collect(),
+            Resource::EnvLatLong => self.env_lat_long.iter().collect(),
+            Resource::EnvCube => self.env_cube.iter().collect(),
+            Resource::Textures => self.textures.iter().collect(),
+            Resource::SceneBuffers => Vec::new(),
+        }
+    }
+}

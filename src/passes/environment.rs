@@ -1,0 +1,95 @@
+//! The environment pass: a lat-long map into level 0 of the cube map, one compute dispatch
+//! over the six faces (shaders/env_convert.comp). Runs once; the mip pass then builds the
+//! cube's chain.
+
+use super::{FrameResources, Pass};
+use crate::error::Result;
+use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
+use crate::gpu::image::LevelView;
+use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::Context;
+use crate::gpu_scene::environment::EnvironmentMaps;
+use crate::gpu_scene::images::FrameImages;
+use crate::plan::PassKind;
+use crate::shaders;
+use ash::vk;
+
+pub struct EnvironmentPass {
+    // Kept alive for the descriptor set that refers to it.
+    _level0: LevelView,
+    set: DescriptorSet,
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+    size: u32,
+    lod: f32,
+}
+
+impl EnvironmentPass {
+    /// The pass over `images`' lat-long map and cube, which the plan made for it.
+    pub fn new(ctx: &Context, maps: &EnvironmentMaps, images: &FrameImages) -> Result<EnvironmentPass> {
+        let (Some(lat_long), Some(cube)) = (&images.env_lat_long, &images.env_cube) else {
+            return Err(crate::Error::Unsupported("the environment pass needs a lat-long map and a cube".into()));
+        };
+        let size = cube.extent().width;
+        // The lat-long level whose texels (2 pi / width radians at the equator) are as large
+        // as a cube texel at a face's centre ((pi / 2) / size).
+        let lod = (f64::from(lat_long.extent().width) / (4.0 * f64::from(size))).log2().max(0.0) as f32;
+        let level0 = cube.level_view(0)?;
+        let set = DescriptorSet::new(
+            ctx,
+            "environment conversion",
+            &[],
+            &[
+                SampledImagesBinding {
+                    binding: 0,
+                    stages: vk::ShaderStageFlags::COMPUTE,
+                    images: vec![(lat_long.view(), maps.lat_long_sampler().raw)],
+                    storage: false,
+                },
+                SampledImagesBinding {
+                    binding: 1,
+                    stages: vk::ShaderStageFlags::COMPUTE,
+                    images: vec![(level0.raw, vk::Sampler::null())],
+                    storage: true,
+                },
+            ],
+        )?;
+        let layout = PipelineLayout::new(ctx, "environment conversion layout", &[set.layout], 16)?;
+        let module = ShaderModule::new(ctx, "env_convert.comp", shaders::ENV_CONVERT_COMP)?;
+        let pipeline = Pipeline::compute(ctx, "environment conversion", &module, &layout, &Specialization::new(&[]))?;
+        Ok(EnvironmentPass { _level0: level0, set, layout, pipeline, size, lod })
+    }
+}
+
+impl Pass for EnvironmentPass {
+    fn kind(&self) -> PassKind {
+        PassKind::Environment
+    }
+
+    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, _frame: &FrameResources) {
+        let device = ctx.device();
+        let push = [self.size, self.lod.to_bits(), 0, 0];
+        // SAFETY: the executor put the lat-long map in SHADER_READ_ONLY_OPTIMAL and the cube's
+        // level 0 in GENERAL; every object outlives the submission, which is waited on.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout.raw,
+                0,
+                &[self.set.set],
+                &[],
+            );
+            device.cmd_push_constants(
+                cmd,
+                self.layout.raw,
+                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::cast_slice(&push),
+            );
+            device.cmd_dispatch(cmd, self.size.div_ceil(8), self.size.div_ceil(8), 6);
+        }
+    }
+}

@@ -1,0 +1,135 @@
+//! The shadow passes a scene calls for: one per light that casts, whose map something could
+//! show a shadow in, within the device's largest image. Whether anything reads the maps is
+//! left to reachability (a debug view without lighting reads none).
+
+use super::resources::{Access, Resource, Use};
+use super::{DeviceLimits, PassKind, PlannedPass, SkippedEffect};
+use crate::scene::{AlphaMode, LightKind, Scene};
+use crate::settings::{Settings, ShadowFilter};
+
+/// The lights that get a shadow map, in map order, each with the instances its pass draws
+/// (shadow::casters), and the effects left out with why.
+pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bool>)>, Vec<SkippedEffect>) {
+    let mut skipped = Vec::new();
+    let mut casters = Vec::new();
+    if settings.shadows == ShadowFilter::Off {
+        if !scene.lights.is_empty() {
+            skipped.push(SkippedEffect { effect: "shadow", reason: "--shadows off".into() });
+        }
+        return (casters, skipped);
+    }
+    if scene.instances.is_empty() {
+        return (casters, skipped);
+    }
+    for (i, light) in scene.lights.iter().enumerate() {
+        if !light.shadow.cast {
+            skipped.push(SkippedEffect {
+                effect: "shadow",
+                reason: format!("light {i} '{}' has extras.cast_shadows = false", light.name),
+            });
+            continue;
+        }
+        let casting = casting_instances_for(scene, settings, i);
+        if !casts_anything(scene, &casting) {
+            skipped.push(SkippedEffect {
+                effect: "shadow",
+                reason: format!(
+                    "nothing can shadow anything from light {i} '{}': every instance is blended, or flat with the light and everything else on one side of its plane",
+                    light.name
+                ),
+            });
+        } else {
+            casters.push((i, casting));
+        }
+    }
+    (casters, skipped)
+}
+
+/// Keeps the casters whose tiles fit in the device's largest image (the first lights win);
+/// the others go to `skipped`, and a warning says how many.
+pub fn within_limits(
+    scene: &Scene,
+    settings: &Settings,
+    limits: &DeviceLimits,
+    casters: &mut Vec<(usize, Vec<bool>)>,
+    skipped: &mut Vec<SkippedEffect>,
+) -> Option<String> {
+    let max_tiles = crate::shadow::atlas::max_tiles(settings.shadow_res, limits.max_image_dimension_2d);
+    let lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
+    let fitting = crate::shadow::atlas::maps_within_tiles(scene, &lights, max_tiles);
+    if lights.len() <= fitting {
+        return None;
+    }
+    let why = format!(
+        "the shadow maps would need more than the {max_tiles} tiles of {r}x{r} that fit in this device's largest image ({d}x{d}); lower --shadow-res",
+        r = settings.shadow_res,
+        d = limits.max_image_dimension_2d
+    );
+    for &light in &lights[fitting..] {
+        skipped.push(SkippedEffect { effect: "shadow", reason: format!("light {light}: {why}") });
+    }
+    casters.truncate(fitting);
+    Some(format!("{} light(s) cast no shadow: {why}", lights.len() - fitting))
+}
+
+/// The shadow pass of map `map`, for `light`. The first map clears the atlas; the others keep
+/// the tiles drawn before them.
+pub fn shadow_pass(scene: &Scene, settings: &Settings, map: usize, light: usize, casting: &[bool]) -> PlannedPass {
+    PlannedPass {
+        kind: PassKind::Shadow { light, map },
+        reason: format!(
+            "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}",
+            scene.lights[light].name,
+            kind_name(&scene.lights[light].kind),
+            if matches!(scene.lights[light].kind, LightKind::Point { .. }) { "six cube-face tiles" } else { "one tile" },
+            settings.shadow_depth.name().to_uppercase(),
+            settings.shadows.name(),
+            left_out_casters(casting),
+            r = settings.shadow_res
+        ),
+        uses: vec![
+            Use::new(Resource::SceneBuffers, Access::BufferRead),
+            Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: map > 0 }),
+        ],
+        side_effect: false,
+    }
+}
+
+/// Why a shadow pass that nothing reads is left out.
+pub fn unread_reason(settings: &Settings) -> String {
+    format!("--debug {} shows no lighting: nothing reads a shadow map", settings.debug.name())
+}
+
+/// For a shadow pass's reason: how many flat instances the light's map leaves out
+/// (shadow::casters), or nothing.
+fn left_out_casters(casting: &[bool]) -> String {
+    let left_out = casting.iter().filter(|c| !**c).count();
+    if left_out == 0 {
+        return String::new();
+    }
+    format!("; leaves out {left_out} flat instance(s) that can shadow nothing from it (the light and everything else on one side of their plane)")
+}
+
+/// Whether a shadow pass drawing the instances `casting` says would draw anything: one that
+/// is not blended (the pass draws no blended instance).
+fn casts_anything(scene: &Scene, casting: &[bool]) -> bool {
+    scene.instances.iter().zip(casting).any(|(inst, &casts)| {
+        casts && scene.materials.get(inst.material).is_none_or(|m| m.alpha_mode != AlphaMode::Blend)
+    })
+}
+
+/// shadow::casters::casting_instances, or every instance under --force-all.
+fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
+    if settings.force_all {
+        return vec![true; scene.instances.len()];
+    }
+    crate::shadow::casters::casting_instances(scene, light)
+}
+
+pub fn kind_name(kind: &LightKind) -> &'static str {
+    match kind {
+        LightKind::Point { .. } => "point",
+        LightKind::Directional { .. } => "directional",
+        LightKind::Spot { .. } => "spot",
+    }
+}

@@ -1,0 +1,203 @@
+//! The layering of src/: which top-level module may use which. Every `crate::NAME` path in a
+//! module's files (in `use` lines, grouped `use crate::{a, b}` included, and inline paths)
+//! must name the module itself or one it may use. The table is the one docs/architecture.md
+//! draws; a new module needs a row here before it can be used.
+//!
+//! The rule behind the table: the modules form layers, lowest first, and a module uses only
+//! modules of lower layers, never one above it, so there is no circle.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// (module, the modules it may use). Lowest layer first.
+const LAYERS: &[(&str, &[&str])] = &[
+    ("error", &[]),
+    ("named", &[]),
+    ("shader_interface", &[]),
+    ("scene", &["error", "named"]),
+    ("projection", &["scene"]),
+    ("shadow", &["scene"]),
+    ("shaders", &[]),
+    ("gpu", &["error"]),
+    ("reference", &["error", "scene", "shadow"]),
+    ("settings", &["error", "named", "scene"]),
+    ("output", &["error", "scene", "settings"]),
+    ("plan", &["error", "scene", "projection", "shadow", "shader_interface", "settings"]),
+    (
+        "gpu_scene",
+        &["error", "scene", "projection", "shadow", "gpu", "reference", "settings", "plan", "shader_interface"],
+    ),
+    ("passes", &["error", "scene", "shadow", "shaders", "gpu", "settings", "plan", "gpu_scene", "shader_interface"]),
+    ("kernels", &["error", "scene", "shaders", "gpu", "settings", "gpu_scene", "passes", "shader_interface"]),
+    (
+        "renderer",
+        &["error", "scene", "projection", "shadow", "gpu", "settings", "output", "plan", "gpu_scene", "passes"],
+    ),
+    ("capture", &["error", "scene", "gpu", "settings", "output", "plan", "gpu_scene", "passes", "renderer"]),
+    (
+        "study",
+        &[
+            "error",
+            "scene",
+            "shadow",
+            "gpu",
+            "reference",
+            "settings",
+            "output",
+            "plan",
+            "gpu_scene",
+            "passes",
+            "kernels",
+            "renderer",
+        ],
+    ),
+    ("bench", &["error", "named", "scene", "gpu", "settings", "output", "plan", "renderer", "study"]),
+    ("viewer", &["error", "named", "scene", "gpu", "settings", "output", "plan", "renderer", "capture"]),
+];
+
+/// The top-level module a file of src/ belongs to: `src/gpu/image.rs` and `src/gpu.rs` are
+/// `gpu`; `bench_sweep.rs` is part of `bench`. None for the crate roots and the binary
+/// (main.rs and cli/ use the library from outside, through `blinn::`).
+fn module_of(relative: &Path) -> Option<String> {
+    let first = relative.components().next()?.as_os_str().to_str()?;
+    let name = first.strip_suffix(".rs").unwrap_or(first);
+    match name {
+        "lib" | "main" | "cli" => None,
+        "bench_sweep" => Some("bench".into()),
+        other => Some(other.into()),
+    }
+}
+
+/// The text with `//` comments removed (doc comments name modules in prose).
+fn without_comments(text: &str) -> String {
+    text.lines().map(|line| line.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n")
+}
+
+/// Every top-level module named by a `crate::` path in `text`.
+fn crate_paths(text: &str) -> BTreeSet<String> {
+    let code = without_comments(text);
+    let mut found = BTreeSet::new();
+    let mut rest = code.as_str();
+    while let Some(at) = rest.find("crate::") {
+        let before = rest[..at].chars().next_back();
+        rest = &rest[at + "crate::".len()..];
+        // `blinn_crate::` or `$crate::` are other paths.
+        if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '$') {
+            continue;
+        }
+        if let Some(group) = rest.strip_prefix('{') {
+            found.extend(group_heads(group));
+        } else {
+            found.insert(identifier(rest));
+        }
+    }
+    found.retain(|m| !m.is_empty() && m != "self");
+    // The crate root re-exports error's Error and Result.
+    found.into_iter().map(|m| if m == "Error" || m == "Result" { "error".into() } else { m }).collect()
+}
+
+/// The first identifiers of the paths in a `{a::b, c, d::{e, f}}` group (from after `{`).
+fn group_heads(group: &str) -> Vec<String> {
+    let mut heads = Vec::new();
+    let mut depth = 0;
+    let mut at_start = true;
+    for (i, c) in group.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => break,
+            '}' => depth -= 1,
+            ',' if depth == 0 => at_start = true,
+            c if at_start && !c.is_whitespace() => {
+                heads.push(identifier(&group[i..]));
+                at_start = false;
+            }
+            _ => {}
+        }
+    }
+    heads
+}
+
+fn identifier(s: &str) -> String {
+    s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect()
+}
+
+/// "FILE: MODULE uses TARGET" for every path that the table does not allow.
+fn violations(files: &[(PathBuf, String)], layers: &[(&str, &[&str])]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (path, text) in files {
+        let Some(module) = module_of(path) else { continue };
+        let Some((_, allowed)) = layers.iter().find(|(m, _)| *m == module) else {
+            out.push(format!("{}: module {module} has no row in the layer table", path.display()));
+            continue;
+        };
+        for target in crate_paths(text) {
+            if target != module && !allowed.contains(&target.as_str()) {
+                out.push(format!("{}: {module} uses {target}, which it may not", path.display()));
+            }
+        }
+    }
+    out
+}
+
+fn source_files(dir: &Path, root: &Path, out: &mut Vec<(PathBuf, String)>) {
+    let mut entries: Vec<_> = std::fs::read_dir(dir).expect("src/ is readable").flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for path in entries {
+        if path.is_dir() {
+            source_files(&path, root, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            let text = std::fs::read_to_string(&path).expect("source files are UTF-8");
+            out.push((path.strip_prefix(root).expect("under src/").to_path_buf(), text));
+        }
+    }
+}
+
+#[test]
+fn every_module_uses_only_the_layers_below_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    source_files(&root, &root, &mut files);
+    assert!(files.len() > 50, "found only {} source files under {}", files.len(), root.display());
+    let found = violations(&files, LAYERS);
+    assert!(found.is_empty(), "forbidden imports:\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_table_is_layered_each_module_uses_only_rows_above_its_own() {
+    for (i, (module, allowed)) in LAYERS.iter().enumerate() {
+        for target in *allowed {
+            let row = LAYERS.iter().position(|(m, _)| m == target);
+            assert!(row.is_some_and(|r| r < i), "{module} may use {target}, which is not in a lower layer");
+        }
+    }
+}
+
+#[test]
+fn the_checker_finds_a_forbidden_import_in_every_form() {
+    let file = |path: &str, text: &str| vec![(PathBuf::from(path), text.to_string())];
+    // A plain use, a grouped use, an inline path and a nested group, each upwards.
+    let forbidden = [
+        "use crate::plan::FramePlan;",
+        "use crate::{error::Result, renderer::Renderer};",
+        "fn f() { let _ = crate::passes::forward::CLEAR_COLOR; }",
+        "use crate::{error::{Error, Result}, scene::{Scene, Camera}};",
+    ];
+    for text in forbidden {
+        let found = violations(&file("gpu/image.rs", text), LAYERS);
+        assert_eq!(found.len(), 1, "{text}: {found:?}");
+        assert!(found[0].starts_with("gpu/image.rs: gpu uses "), "{found:?}");
+    }
+    // Downwards, to itself, in a comment, or another crate's path: allowed.
+    let allowed = [
+        "use crate::error::Result;",
+        "use super::barriers::ImageUse; use crate::gpu::Image;",
+        "// see crate::plan::FramePlan",
+        "macro_rules! m { () => { $crate::plan::x } }",
+    ];
+    for text in allowed {
+        assert_eq!(violations(&file("gpu/image.rs", text), LAYERS), Vec::<String>::new(), "{text}");
+    }
+    // A module without a row is reported, and the binary is outside the table.
+    assert_eq!(violations(&file("newthing.rs", "use crate::error::Result;"), LAYERS).len(), 1);
+    assert!(violations(&file("cli/render.rs", "use crate::cli::args;"), LAYERS).is_empty());
+}
