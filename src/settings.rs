@@ -564,7 +564,15 @@ pub struct Settings {
     pub env_res: Option<u32>,
     /// `--light N`: the light `--debug shadow-factor` shows.
     pub debug_light: Option<usize>,
-    /// `--force-all` (set by plan::force_all): every material's pipeline keeps all its code.
+    /// What is derived from the request rather than asked for with a setting of its own.
+    pub derived: Derived,
+}
+
+/// Settings that follow from how the frames will be used, not from a quality knob: set by
+/// `plan::force_all` and by the viewer (`--force-all` and `--free-camera` ask for the same).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Derived {
+    /// Every effect on (plan::force_all): every material's pipeline keeps all its code.
     pub force_all: bool,
     /// The camera will move (`blinn view`): nothing may depend on where it is now, so
     /// directional shadow maps cover the whole scene and every texture gets its mip chain.
@@ -593,8 +601,7 @@ impl Default for Settings {
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,
-            force_all: false,
-            free_camera: false,
+            derived: Derived::default(),
         }
     }
 }

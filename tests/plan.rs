@@ -212,7 +212,8 @@ fn a_texture_that_is_never_minified_gets_no_mip_blits() {
     };
     let (derived, levels) = render_levels(&settings);
     assert_eq!(levels, [("coarse (linear)".to_string(), 1), ("fine (linear)".to_string(), 9)]);
-    let forced = Settings { force_all: true, ..settings.clone() };
+    let forced =
+        Settings { derived: blinn::settings::Derived { force_all: true, ..Default::default() }, ..settings.clone() };
     let (all_chains, levels) = render_levels(&forced);
     assert_eq!(levels[0].1, 5, "--force-all builds every chain");
     assert_eq!(derived, all_chains, "a chain the camera never reads changes no pixel");

@@ -318,7 +318,10 @@ fn the_shadow_map_view_shows_each_light_s_tiles() {
     };
     let objects = covered(&settings);
     assert!(objects > 64 * 64 / 100, "{objects} texels covered");
-    let with_ground = covered(&Settings { force_all: true, ..settings.clone() });
+    let with_ground = covered(&Settings {
+        derived: blinn::settings::Derived { force_all: true, ..Default::default() },
+        ..settings.clone()
+    });
     assert!(with_ground > 64 * 64 * 3 / 10, "{with_ground} texels covered");
     let mut renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
     renderer.render().unwrap();

@@ -94,7 +94,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         env_map: args.env_map,
         env_res: args.env_res,
         debug_light: args.light,
-        free_camera: args.free_camera,
+        derived: blinn::settings::Derived { free_camera: args.free_camera, ..Default::default() },
         mips: args.mips,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,

@@ -43,7 +43,7 @@ pub fn run(cmd: ViewCommand) -> anyhow::Result<ExitCode> {
     }
     // The viewer applies --force-all itself, at every rebuild (a key toggles it).
     let Prepared { scene_name, scene, mut settings, .. } = prepare(&args, false)?;
-    settings.force_all = args.force_all;
+    settings.derived.force_all = args.force_all;
     let (ctx, event_loop) = blinn::viewer::context_and_loop(args.device.context_options())?;
     say!("blinn view {scene_name} on {}; press h for the keys", ctx.info().name);
     let options = ViewOptions {

@@ -73,7 +73,7 @@ impl ShadowMaps {
         let res = settings.shadow_res;
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         // A camera that will move gets the whole-scene fit, which holds from anywhere.
-        let frustum = if settings.free_camera {
+        let frustum = if settings.derived.free_camera {
             None
         } else {
             camera_frustum(&camera, settings.width as f64 / settings.height as f64)

@@ -130,11 +130,11 @@ impl MaterialFeatures {
     }
 }
 
-/// What material `m` of `scene` needs; `--force-all` (settings.force_all) turns every
+/// What material `m` of `scene` needs; `--force-all` (settings.derived.force_all) turns every
 /// feature on.
 pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> MaterialFeatures {
     let has_env = scene.environment.is_some();
-    if settings.force_all {
+    if settings.derived.force_all {
         return MaterialFeatures {
             textured: !scene.textures.is_empty(),
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,

@@ -76,7 +76,7 @@ pub fn mip_needs(scene: &Scene, settings: &Settings) -> Vec<MipNeed> {
                 MipNeed::SamplerWithoutMips
             } else if image.width <= 1 && image.height <= 1 {
                 MipNeed::SingleTexel
-            } else if settings.force_all || settings.free_camera {
+            } else if settings.derived.force_all || settings.derived.free_camera {
                 MipNeed::Forced
             } else {
                 MipNeed::Unseen

@@ -421,7 +421,7 @@ fn skybox_magnified(scene: &Scene, settings: &Settings, bindings: &SceneBindings
 pub fn force_all(scene: &Scene, settings: &Settings) -> (Scene, Settings) {
     let mut scene = scene.clone();
     let mut settings = settings.clone();
-    settings.force_all = true;
+    settings.derived.force_all = true;
     for light in &mut scene.lights {
         light.shadow.cast = true;
     }

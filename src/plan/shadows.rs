@@ -120,7 +120,7 @@ fn casts_anything(scene: &Scene, casting: &[bool]) -> bool {
 
 /// shadow::casters::casting_instances, or every instance under --force-all.
 fn casting_instances_for(scene: &Scene, settings: &Settings, light: usize) -> Vec<bool> {
-    if settings.force_all {
+    if settings.derived.force_all {
         return vec![true; scene.instances.len()];
     }
     crate::shadow::casters::casting_instances(scene, light)

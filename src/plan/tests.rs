@@ -42,7 +42,13 @@ fn a_flat_ground_under_everything_is_left_out_and_alone_it_makes_no_shadow_pass(
     assert!(checker.shadow_lights().is_empty());
     assert!(checker.skipped.iter().any(|s| s.reason.starts_with("nothing can shadow anything from light 0")));
     // --force-all draws it anyway.
-    let forced = plan(&scene, &Settings { force_all: true, ..Settings::default() });
+    let forced = plan(
+        &scene,
+        &Settings {
+            derived: crate::settings::Derived { force_all: true, ..Default::default() },
+            ..Settings::default()
+        },
+    );
     assert_eq!(forced.shadow_lights(), [0]);
     assert!(!forced.passes[0].reason.contains("leaves out"));
 }

@@ -120,7 +120,7 @@ pub fn apply(action: Action, settings: &mut Settings, environment_on: &mut bool)
                 if settings.shadows == ShadowFilter::Off { ShadowFilter::Pcf3 } else { ShadowFilter::Off };
         }
         Action::ToggleEnvironment => *environment_on = !*environment_on,
-        Action::ToggleForceAll => settings.force_all = !settings.force_all,
+        Action::ToggleForceAll => settings.derived.force_all = !settings.derived.force_all,
         _ => return false,
     }
     true
@@ -135,7 +135,7 @@ pub fn modes(settings: &Settings, environment_on: bool) -> String {
         settings.shadows.name(),
         if environment_on { "on" } else { "off" },
         settings.debug.name(),
-        if settings.force_all { ", force-all" } else { "" }
+        if settings.derived.force_all { ", force-all" } else { "" }
     )
 }
 

@@ -15,7 +15,7 @@ use crate::gpu::Context;
 use crate::renderer::Renderer;
 use crate::scene::environment::Environment;
 use crate::scene::Scene;
-use crate::settings::Settings;
+use crate::settings::{Derived, Settings};
 use controls::Action;
 use orbit::Orbit;
 use present::{Presenter, Screenshot};
@@ -83,7 +83,7 @@ pub fn run(
         ctx: ctx.clone(),
         environment: scene.environment.clone(),
         scene,
-        settings: Settings { free_camera: true, ..settings },
+        settings: Settings { derived: Derived { free_camera: true, ..settings.derived }, ..settings },
         options,
         home: Orbit::from_camera(&camera),
         orbit: Orbit::from_camera(&camera),
@@ -156,7 +156,7 @@ impl App {
         settings.width = extent.0.max(1);
         settings.height = extent.1.max(1);
         settings.camera = Some(self.orbit.camera());
-        if settings.force_all {
+        if settings.derived.force_all {
             (scene, settings) = crate::plan::force_all(&scene, &settings);
         }
         (scene, settings)
