@@ -1,0 +1,243 @@
+//! Making a renderer: the plan, the images it uses, the scene's upload, a pass object for
+//! every planned pass, and the once-passes run.
+
+use super::record::{self, Scheduled};
+use super::Renderer;
+use crate::error::Result;
+use crate::gpu::queries::Timestamps;
+use crate::gpu::readback::Readback;
+use crate::gpu::{Context, Image, ImageDesc};
+use crate::gpu_scene::environment::EnvironmentMaps;
+use crate::gpu_scene::images::FrameImages;
+use crate::gpu_scene::shadow_maps::ShadowMaps;
+use crate::gpu_scene::texture_set::TextureSet;
+use crate::gpu_scene::{GpuScene, UploadParams};
+use crate::passes::environment::EnvironmentPass;
+use crate::passes::forward::{ForwardPass, DEPTH_FORMAT};
+use crate::passes::mips::MipsPass;
+use crate::passes::shadow::{ShadowPass, ShadowPipeline};
+use crate::passes::skybox::SkyboxPass;
+use crate::passes::{FrameResources, Pass};
+use crate::plan::{DeviceLimits, FramePlan, MipTarget, PassKind, PlannedPass};
+use crate::scene::Scene;
+use crate::settings::{Settings, TargetFormat};
+use ash::vk;
+use std::rc::Rc;
+use std::time::Instant;
+
+/// Wall-clock time of the set-up steps, for `--timings`.
+#[derive(Clone, Debug, Default)]
+pub struct SetupTimings {
+    pub upload_ms: f64,
+    pub upload_bytes: u64,
+    pub pipelines_ms: f64,
+    /// Wall time of the environment's upload and pass, and the pass's GPU time (timestamps).
+    pub environment_ms: Option<f64>,
+    pub environment_gpu_ms: Option<f64>,
+    /// GPU time of the texture uploads and their mip blits (timestamps).
+    pub textures_gpu_ms: Option<f64>,
+    /// GPU time of each once-pass (timestamps).
+    pub once_gpu_ms: Vec<(String, f64)>,
+}
+
+impl SetupTimings {
+    /// `upload`: wall time and bytes of the uploads, wall time of the pipelines;
+    /// `environment_ms`: wall time of the environment's upload and the once-passes.
+    fn of(
+        plan: &FramePlan,
+        upload: (f64, u64, f64),
+        environment_ms: f64,
+        once_gpu_ms: &[(String, f64)],
+        texture_upload_gpu_ms: Option<f64>,
+    ) -> SetupTimings {
+        let gpu = |keep: fn(PassKind) -> bool| -> Option<f64> {
+            let times: Vec<f64> =
+                plan.once.iter().zip(once_gpu_ms).filter(|(p, _)| keep(p.kind)).map(|(_, (_, ms))| *ms).collect();
+            (!times.is_empty()).then(|| times.iter().sum())
+        };
+        let textures_mips = gpu(|k| k == PassKind::Mips(MipTarget::Textures));
+        SetupTimings {
+            upload_ms: upload.0,
+            upload_bytes: upload.1,
+            pipelines_ms: upload.2,
+            environment_ms: plan
+                .once
+                .iter()
+                .any(|p| {
+                    matches!(p.kind, PassKind::Environment | PassKind::Mips(MipTarget::EnvCube | MipTarget::EnvLatLong))
+                })
+                .then_some(environment_ms),
+            environment_gpu_ms: gpu(|k| {
+                matches!(k, PassKind::Environment | PassKind::Mips(MipTarget::EnvCube | MipTarget::EnvLatLong))
+            }),
+            textures_gpu_ms: match (texture_upload_gpu_ms, textures_mips) {
+                (None, None) => None,
+                (a, b) => Some(a.unwrap_or(0.0) + b.unwrap_or(0.0)),
+            },
+            once_gpu_ms: once_gpu_ms.to_vec(),
+        }
+    }
+}
+
+pub fn color_format(format: TargetFormat) -> vk::Format {
+    match format {
+        TargetFormat::Rgba16F => vk::Format::R16G16B16A16_SFLOAT,
+        TargetFormat::Rgba32F => vk::Format::R32G32B32A32_SFLOAT,
+    }
+}
+
+/// The limits of `ctx`'s device that shape a frame plan.
+pub fn device_limits(ctx: &Context) -> DeviceLimits {
+    DeviceLimits {
+        sampled_images_per_stage: ctx.info().max_per_stage_samplers,
+        max_image_dimension_2d: ctx.info().max_image_dimension_2d,
+    }
+}
+
+/// The HDR target and the depth buffer.
+fn targets(ctx: &Context, settings: &Settings) -> Result<(Image, Image)> {
+    let target = |name: &str, format, usage| {
+        Image::new(
+            ctx,
+            &ImageDesc {
+                name,
+                format,
+                width: settings.width,
+                height: settings.height,
+                usage,
+                mip_levels: 1,
+                cube: false,
+            },
+        )
+    };
+    let colour = target(
+        "hdr colour",
+        color_format(settings.target_format),
+        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    )?;
+    // Captures read the depth back.
+    let depth = target(
+        "depth",
+        DEPTH_FORMAT,
+        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+    )?;
+    Ok((colour, depth))
+}
+
+/// The object that records each planned pass, pipelines made.
+fn schedule(
+    ctx: &Context,
+    settings: &Settings,
+    plan: &FramePlan,
+    planned: &[PlannedPass],
+    parts: (&GpuScene, &EnvironmentMaps, &FrameImages, &[bool]),
+) -> Result<Vec<Scheduled>> {
+    let (scene, environment, images, blit_chain) = parts;
+    let mut scheduled = Vec::with_capacity(planned.len());
+    let mut shadow_pipeline: Option<Rc<ShadowPipeline>> = None;
+    for p in planned {
+        let pass: Box<dyn Pass> = match p.kind {
+            PassKind::Forward => Box::new(ForwardPass::new(ctx, settings, plan, scene, images.colour.format())?),
+            PassKind::Skybox => Box::new(SkyboxPass::new(
+                ctx,
+                plan.bindings.skybox_env,
+                plan.skybox_magnified,
+                scene,
+                images.colour.format(),
+            )?),
+            PassKind::Shadow { light, map } => {
+                let pipeline = match &shadow_pipeline {
+                    Some(p) => Rc::clone(p),
+                    None => shadow_pipeline.insert(ShadowPipeline::new(ctx, scene, settings)?).clone(),
+                };
+                Box::new(ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
+            }
+            PassKind::Environment => Box::new(EnvironmentPass::new(ctx, environment, images)?),
+            PassKind::Mips(target) => {
+                let blitted = if target == MipTarget::Textures { blit_chain.to_vec() } else { Vec::new() };
+                Box::new(MipsPass::new(target, blitted))
+            }
+        };
+        scheduled.push(Scheduled { planned: p.clone(), pass });
+    }
+    Ok(scheduled)
+}
+
+impl Renderer {
+    pub fn new(ctx: &Context, scene: &Scene, settings: &Settings) -> Result<Renderer> {
+        settings.validate()?;
+        if let Some(light) = settings.debug_light.filter(|&l| l >= scene.lights.len()) {
+            return Err(crate::Error::Usage(format!(
+                "--light {light}: the scene has {} light(s), numbered from 0",
+                scene.lights.len()
+            )));
+        }
+        let plan = FramePlan::build(scene, settings, &device_limits(ctx))?;
+        let start = Instant::now();
+        let (environment, env_images) = EnvironmentMaps::new(ctx, scene, settings, &plan)?;
+        let environment_upload_ms = start.elapsed().as_secs_f64() * 1e3;
+        let start = Instant::now();
+        let (shadows, atlas) = ShadowMaps::new(ctx, scene, settings, &plan)?;
+        let mut textures = TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips)?;
+        let (colour, depth) = targets(ctx, settings)?;
+        let images = FrameImages {
+            colour,
+            depth,
+            shadow_atlas: atlas,
+            env_cube: env_images.cube,
+            env_lat_long: env_images.lat_long,
+            textures: std::mem::take(&mut textures.images),
+        };
+        let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+        let params = UploadParams {
+            camera: &camera,
+            ambient: settings.ambient.unwrap_or(scene.ambient),
+            aspect: settings.width as f32 / settings.height as f32,
+            shadows: &shadows,
+            environment: &environment,
+            textures: &textures,
+            shadow_normal_offset: settings.shadow_bias.normal,
+            debug_light: plan.debug_light as u32,
+        };
+        let gpu_scene = GpuScene::upload(ctx, scene, &params, &images)?;
+        let upload_ms = start.elapsed().as_secs_f64() * 1e3;
+
+        let start = Instant::now();
+        let parts = (&gpu_scene, &environment, &images, textures.blit_chain.as_slice());
+        let once = schedule(ctx, settings, &plan, &plan.once, parts)?;
+        let passes = schedule(ctx, settings, &plan, &plan.passes, parts)?;
+        let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
+        let start = Instant::now();
+        let frame = FrameResources { scene: &gpu_scene, frame_offset: 0, images: &images, shadows: &shadows };
+        let once_gpu_ms = record::run_once(ctx, &once, &frame)?;
+        let once_ms = start.elapsed().as_secs_f64() * 1e3;
+        let setup = SetupTimings::of(
+            &plan,
+            (upload_ms, gpu_scene.uploaded_bytes, pipelines_ms),
+            environment_upload_ms + once_ms,
+            &once_gpu_ms,
+            textures.gpu_ms,
+        );
+        let readback = Readback::new(ctx, &images.colour)?;
+        // One span per pass, and one for the readback copy.
+        let timestamps = Timestamps::new(ctx, plan.passes.len() as u32 + 1)?;
+        let warnings = plan.warnings.iter().chain(&textures.warnings).cloned().collect();
+        Ok(Renderer {
+            ctx: ctx.clone(),
+            plan,
+            scene: gpu_scene,
+            shadows,
+            environment,
+            _textures: textures,
+            images,
+            shadows_current: false,
+            passes,
+            readback,
+            timestamps,
+            statistics: None,
+            spp: settings.spp,
+            warnings,
+            setup,
+        })
+    }
+}
