@@ -103,7 +103,6 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         tonemap: args.tonemap,
         target_format: args.hdr_format,
         camera: camera_override(args, scene),
-        ..Settings::default()
     };
     settings.validate()?;
     Ok(settings)
