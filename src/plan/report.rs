@@ -12,6 +12,7 @@
 
 use crate::plan::features::EnvRead;
 use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
+use crate::scene::environment::Environment;
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use crate::shadow::atlas;
@@ -100,6 +101,18 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
 }
 
 pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedResource> {
+    let mut out = target_resources(plan, settings);
+    out.extend(shadow_atlas(plan, scene, settings));
+    if let Some(env) = &scene.environment {
+        out.extend(environment_images(plan, env, settings));
+    }
+    out.extend(texture_images(plan, scene));
+    out.push(scene_buffers(scene));
+    out
+}
+
+/// The frame's colour and depth targets, and the buffer the colour is read back into.
+fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResource> {
     let (w, h) = (u64::from(settings.width), u64::from(settings.height));
     let (colour_format, colour_bpp) = match settings.target_format {
         TargetFormat::Rgba16F => ("RGBA16F", 8),
@@ -110,7 +123,7 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
         colour_users.push("skybox");
     }
     colour_users.extend(["forward", "readback"]);
-    let mut out = vec![
+    vec![
         PlannedResource {
             name: "hdr colour".into(),
             kind: "image",
@@ -135,112 +148,134 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             bytes: w * h * colour_bpp,
             used_by: vec!["readback"],
         },
-    ];
-    let bindings = &plan.bindings;
+    ]
+}
+
+/// One atlas holds every shadow-casting light's tiles; none when no light casts.
+fn shadow_atlas(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Option<PlannedResource> {
     let lights = plan.shadow_lights();
     let tiles: u32 = lights.iter().map(|&l| atlas::tiles_for(&scene.lights[l].kind)).sum();
+    if tiles == 0 {
+        return None;
+    }
     let (depth_format, depth_bytes) = match settings.shadow_depth {
         crate::settings::ShadowDepth::D32 => ("D32", 4),
         crate::settings::ShadowDepth::D16 => ("D16", 2),
     };
-    if tiles > 0 {
-        let (columns, rows) = atlas::grid(tiles);
-        let (aw, ah) = (u64::from(columns * settings.shadow_res), u64::from(rows * settings.shadow_res));
+    let (columns, rows) = atlas::grid(tiles);
+    let (aw, ah) = (u64::from(columns * settings.shadow_res), u64::from(rows * settings.shadow_res));
+    Some(PlannedResource {
+        name: format!("shadow atlas ({tiles} tile{})", if tiles == 1 { "" } else { "s" }),
+        kind: "image",
+        extent: format!("{aw}x{ah}"),
+        format: depth_format,
+        bytes: aw * ah * depth_bytes,
+        used_by: vec!["shadow", "forward"],
+    })
+}
+
+/// The cube map and the lat-long image the environment pass writes, where the plan binds them.
+fn environment_images(plan: &FramePlan, env: &Environment, settings: &Settings) -> Vec<PlannedResource> {
+    let bindings = &plan.bindings;
+    let n = u64::from(crate::plan::environment::cube_size(env, settings));
+    // The environment pass writes both; the skybox and the forward pass read one each.
+    let readers = |which: EnvRead| {
+        let mut users = vec!["environment"];
+        if bindings.skybox_env == which {
+            users.push("skybox");
+        }
+        if bindings.forward_env == which {
+            users.push("forward");
+        }
+        users
+    };
+    let mut out = Vec::new();
+    if bindings.env_cube {
         out.push(PlannedResource {
-            name: format!("shadow atlas ({tiles} tile{})", if tiles == 1 { "" } else { "s" }),
+            name: "environment cube".into(),
             kind: "image",
-            extent: format!("{aw}x{ah}"),
-            format: depth_format,
-            bytes: aw * ah * depth_bytes,
-            used_by: vec!["shadow", "forward"],
+            extent: format!("6x{n}x{n} with mips"),
+            format: "RGBA16F",
+            bytes: mip_bytes(6 * n * n * 8),
+            used_by: readers(EnvRead::Cube),
         });
     }
-    if let Some(env) = &scene.environment {
-        let n = u64::from(crate::plan::environment::cube_size(env, settings));
-        // The environment pass writes both; the skybox and the forward pass read one each.
-        let readers = |which: EnvRead| {
-            let mut users = vec!["environment"];
-            if bindings.skybox_env == which {
-                users.push("skybox");
-            }
-            if bindings.forward_env == which {
-                users.push("forward");
-            }
-            users
-        };
-        if bindings.env_cube {
-            out.push(PlannedResource {
-                name: "environment cube".into(),
-                kind: "image",
-                extent: format!("6x{n}x{n} with mips"),
-                format: "RGBA16F",
-                bytes: mip_bytes(6 * n * n * 8),
-                used_by: readers(EnvRead::Cube),
-            });
-        }
-        if bindings.env_lat_long_image {
-            // Six faces get one resampled on the CPU (4N x 2N, at most 4096 x 2048).
-            let (lw, lh) = crate::plan::environment::lat_long_size(env);
-            let (lw, lh) = (u64::from(lw), u64::from(lh));
-            out.push(PlannedResource {
-                name: "environment lat-long".into(),
-                kind: "image",
-                extent: format!("{lw}x{lh} with mips"),
-                format: "RGBA16F",
-                bytes: mip_bytes(lw * lh * 8),
-                used_by: readers(EnvRead::LatLong),
-            });
-        }
-    }
-    if !scene.textures.is_empty() {
-        // One image per (scene image, colour space), as the renderer uploads them; a chain
-        // where any texture using it is minified.
-        let needs = &plan.mip_needs;
-        let mut images: Vec<((usize, bool), bool)> = Vec::new();
-        for (t, texture) in scene.textures.iter().enumerate() {
-            let key = (texture.image, texture.srgb);
-            let chain = needs[t].needs_chain();
-            match images.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, c)) => *c |= chain,
-                None => images.push((key, chain)),
-            }
-        }
-        let bytes: u64 = images
-            .iter()
-            .map(|&((i, _), chain)| {
-                let base = u64::from(scene.images[i].width) * u64::from(scene.images[i].height) * 4;
-                if chain {
-                    mip_bytes(base)
-                } else {
-                    base
-                }
-            })
-            .sum();
-        let chains = images.iter().filter(|(_, c)| *c).count();
+    if bindings.env_lat_long_image {
+        // Six faces get one resampled on the CPU (4N x 2N, at most 4096 x 2048).
+        let (lw, lh) = crate::plan::environment::lat_long_size(env);
+        let (lw, lh) = (u64::from(lw), u64::from(lh));
         out.push(PlannedResource {
-            name: format!("textures ({} images, {chains} with mip chains)", images.len()),
+            name: "environment lat-long".into(),
             kind: "image",
-            extent: "as decoded (at most 8192 a side)".into(),
-            format: "RGBA8",
-            bytes,
-            used_by: if plan.has(PassKind::Mips(MipTarget::Textures)) {
-                vec!["mip chains", "forward"]
+            extent: format!("{lw}x{lh} with mips"),
+            format: "RGBA16F",
+            bytes: mip_bytes(lw * lh * 8),
+            used_by: readers(EnvRead::LatLong),
+        });
+    }
+    out
+}
+
+/// The scene's texture images, summed into one entry; none for a scene without textures.
+fn texture_images(plan: &FramePlan, scene: &Scene) -> Option<PlannedResource> {
+    if scene.textures.is_empty() {
+        return None;
+    }
+    let images = texture_uploads(plan, scene);
+    let bytes: u64 = images
+        .iter()
+        .map(|&((i, _), chain)| {
+            let base = u64::from(scene.images[i].width) * u64::from(scene.images[i].height) * 4;
+            if chain {
+                mip_bytes(base)
             } else {
-                vec!["forward"]
-            },
-        });
+                base
+            }
+        })
+        .sum();
+    let chains = images.iter().filter(|(_, c)| *c).count();
+    Some(PlannedResource {
+        name: format!("textures ({} images, {chains} with mip chains)", images.len()),
+        kind: "image",
+        extent: "as decoded (at most 8192 a side)".into(),
+        format: "RGBA8",
+        bytes,
+        used_by: if plan.has(PassKind::Mips(MipTarget::Textures)) {
+            vec!["mip chains", "forward"]
+        } else {
+            vec!["forward"]
+        },
+    })
+}
+
+/// One image per (scene image, colour space), as the renderer uploads them, in first-use
+/// order, each with whether it gets a chain: it does where any texture using it is minified.
+fn texture_uploads(plan: &FramePlan, scene: &Scene) -> Vec<((usize, bool), bool)> {
+    let needs = &plan.mip_needs;
+    let mut images: Vec<((usize, bool), bool)> = Vec::new();
+    for (t, texture) in scene.textures.iter().enumerate() {
+        let key = (texture.image, texture.srgb);
+        let chain = needs[t].needs_chain();
+        match images.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, c)) => *c |= chain,
+            None => images.push((key, chain)),
+        }
     }
+    images
+}
+
+/// The vertex and index storage buffers every mesh shares.
+fn scene_buffers(scene: &Scene) -> PlannedResource {
     let vertices: u64 = scene.meshes.iter().map(|m| m.positions.len() as u64).sum();
     let indices: u64 = scene.meshes.iter().map(|m| m.indices.len() as u64).sum();
-    out.push(PlannedResource {
+    PlannedResource {
         name: "scene buffers".into(),
         kind: "buffer",
         extent: format!("{vertices} vertices, {indices} indices"),
         format: "storage",
         bytes: vertices * 80 + indices * 4,
         used_by: vec!["shadow", "forward"],
-    });
-    out
+    }
 }
 
 fn pass_json(p: &PlannedPass) -> Value {
