@@ -99,56 +99,12 @@ impl Context {
         let instance = Instance::new(options.validation, &options.surface_extensions)?;
         let (physical, candidate, queue_family) = pick_physical_device(&instance, options.device.as_deref())?;
         let mut info = read_device_info(&instance.raw, physical, &candidate);
-
-        let priorities = [1.0f32];
-        let queue_info =
-            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        // SAFETY: plain feature query on a valid physical device.
-        let supported = unsafe { instance.raw.get_physical_device_features(physical) };
-        info.sampler_anisotropy = supported.sampler_anisotropy == vk::TRUE;
-        info.pipeline_statistics = supported.pipeline_statistics_query == vk::TRUE;
-        let features = vk::PhysicalDeviceFeatures::default()
-            .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
-            .pipeline_statistics_query(supported.pipeline_statistics_query == vk::TRUE);
-        let mut features12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
+        let features = optional_features(&instance.raw, physical);
+        info.sampler_anisotropy = features.sampler_anisotropy == vk::TRUE;
+        info.pipeline_statistics = features.pipeline_statistics_query == vk::TRUE;
         let core = candidate.core_1_3();
-        // maintenance4 (required of every 1.3 device) lets a vertex shader write outputs that a
-        // fragment shader variant does not read, without a performance warning.
-        let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
-            .dynamic_rendering(true)
-            .synchronization2(true)
-            .maintenance4(true);
-        // A 1.2 device (RenderDoc on lavapipe) gets the same features from their extensions.
-        let mut dynamic_rendering = vk::PhysicalDeviceDynamicRenderingFeatures::default().dynamic_rendering(true);
-        let mut synchronization2 = vk::PhysicalDeviceSynchronization2Features::default().synchronization2(true);
-        let mut dynamic_state =
-            vk::PhysicalDeviceExtendedDynamicStateFeaturesEXT::default().extended_dynamic_state(true);
-        let mut extension_names: Vec<*const std::ffi::c_char> =
-            if core { Vec::new() } else { device_select::PROMOTED_EXTENSIONS.iter().map(|e| e.as_ptr()).collect() };
-        let mut maintenance4 = vk::PhysicalDeviceMaintenance4Features::default().maintenance4(true);
-        let promoted_maintenance4 =
-            !core && device_select::has_extension(&instance.raw, physical, c"VK_KHR_maintenance4");
-        if promoted_maintenance4 {
-            extension_names.push(c"VK_KHR_maintenance4".as_ptr());
-        }
-        if !options.surface_extensions.is_empty() {
-            extension_names.push(ash::khr::swapchain::NAME.as_ptr());
-        }
-        let mut device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .enabled_features(&features)
-            .enabled_extension_names(&extension_names)
-            .push_next(&mut features12);
-        device_info = if core {
-            device_info.push_next(&mut features13)
-        } else {
-            device_info.push_next(&mut dynamic_rendering).push_next(&mut synchronization2).push_next(&mut dynamic_state)
-        };
-        if promoted_maintenance4 {
-            device_info = device_info.push_next(&mut maintenance4);
-        }
-        // SAFETY: the create info only points at locals; the physical device is valid.
-        let device = unsafe { instance.raw.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
+        let swapchain = !options.surface_extensions.is_empty();
+        let device = create_device(&instance.raw, physical, queue_family, &features, core, swapchain)?;
         let commands = Commands::new(&instance.raw, &device, core);
         // SAFETY: plain query on the chosen physical device.
         let props = unsafe { instance.raw.get_physical_device_properties(physical) };
@@ -160,28 +116,9 @@ impl Context {
         // SAFETY: family and index were requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let debug_utils = instance.debug_utils.as_ref().map(|_| ext::debug_utils::Device::new(&instance.raw, &device));
-
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: instance.raw.clone(),
-            device: device.clone(),
-            physical_device: physical,
-            debug_settings: Default::default(),
-            buffer_device_address: false,
-            allocation_sizes: Default::default(),
-        })
-        .map_err(|e| Error::Unsupported(format!("gpu-allocator: {e}")))?;
-
-        let mut timeline_type =
-            vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
-        // SAFETY: valid device, local create infos.
-        let timeline =
-            unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut timeline_type), None) }
-                .vk("vkCreateSemaphore")?;
-        let pool_info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(queue_family)
-            .flags(vk::CommandPoolCreateFlags::TRANSIENT | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        // SAFETY: as above.
-        let command_pool = unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let allocator = create_allocator(&instance.raw, &device, physical)?;
+        let timeline = create_timeline(&device)?;
+        let command_pool = create_command_pool(&device, queue_family)?;
 
         let ctx = Context {
             shared: Arc::new(Shared {
@@ -412,6 +349,107 @@ impl Drop for Shared {
             self.device.destroy_device(None);
         }
     }
+}
+
+/// The optional features blinn enables where the device has them: anisotropic filtering and
+/// pipeline statistics queries.
+fn optional_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> vk::PhysicalDeviceFeatures {
+    // SAFETY: plain feature query on a valid physical device.
+    let supported = unsafe { instance.get_physical_device_features(physical) };
+    vk::PhysicalDeviceFeatures::default()
+        .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
+        .pipeline_statistics_query(supported.pipeline_statistics_query == vk::TRUE)
+}
+
+/// The logical device with one queue of `queue_family`, the 1.3 features blinn records with
+/// (core on a 1.3 device, else through their extensions), and with `swapchain`, VK_KHR_swapchain.
+fn create_device(
+    instance: &ash::Instance,
+    physical: vk::PhysicalDevice,
+    queue_family: u32,
+    features: &vk::PhysicalDeviceFeatures,
+    core: bool,
+    swapchain: bool,
+) -> Result<ash::Device> {
+    let priorities = [1.0f32];
+    let queue_info =
+        [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+    let mut features12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
+    // maintenance4 (required of every 1.3 device) lets a vertex shader write outputs that a
+    // fragment shader variant does not read, without a performance warning.
+    let mut features13 =
+        vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true).maintenance4(true);
+    // A 1.2 device (RenderDoc on lavapipe) gets the same features from their extensions.
+    let mut dynamic_rendering = vk::PhysicalDeviceDynamicRenderingFeatures::default().dynamic_rendering(true);
+    let mut synchronization2 = vk::PhysicalDeviceSynchronization2Features::default().synchronization2(true);
+    let mut dynamic_state = vk::PhysicalDeviceExtendedDynamicStateFeaturesEXT::default().extended_dynamic_state(true);
+    let mut maintenance4 = vk::PhysicalDeviceMaintenance4Features::default().maintenance4(true);
+    let (extension_names, promoted_maintenance4) = device_extensions(instance, physical, core, swapchain);
+    let mut device_info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queue_info)
+        .enabled_features(features)
+        .enabled_extension_names(&extension_names)
+        .push_next(&mut features12);
+    device_info = if core {
+        device_info.push_next(&mut features13)
+    } else {
+        device_info.push_next(&mut dynamic_rendering).push_next(&mut synchronization2).push_next(&mut dynamic_state)
+    };
+    if promoted_maintenance4 {
+        device_info = device_info.push_next(&mut maintenance4);
+    }
+    // SAFETY: the create info only points at locals; the physical device is valid.
+    unsafe { instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")
+}
+
+/// The device extensions to enable, and whether VK_KHR_maintenance4 is among them (a 1.2
+/// device that has it, which then also needs its feature struct).
+fn device_extensions(
+    instance: &ash::Instance,
+    physical: vk::PhysicalDevice,
+    core: bool,
+    swapchain: bool,
+) -> (Vec<*const std::ffi::c_char>, bool) {
+    let mut extension_names: Vec<*const std::ffi::c_char> =
+        if core { Vec::new() } else { device_select::PROMOTED_EXTENSIONS.iter().map(|e| e.as_ptr()).collect() };
+    let promoted_maintenance4 = !core && device_select::has_extension(instance, physical, c"VK_KHR_maintenance4");
+    if promoted_maintenance4 {
+        extension_names.push(c"VK_KHR_maintenance4".as_ptr());
+    }
+    if swapchain {
+        extension_names.push(ash::khr::swapchain::NAME.as_ptr());
+    }
+    (extension_names, promoted_maintenance4)
+}
+
+fn create_allocator(instance: &ash::Instance, device: &ash::Device, physical: vk::PhysicalDevice) -> Result<Allocator> {
+    Allocator::new(&AllocatorCreateDesc {
+        instance: instance.clone(),
+        device: device.clone(),
+        physical_device: physical,
+        debug_settings: Default::default(),
+        buffer_device_address: false,
+        allocation_sizes: Default::default(),
+    })
+    .map_err(|e| Error::Unsupported(format!("gpu-allocator: {e}")))
+}
+
+/// The submission timeline, at 0: nothing submitted yet.
+fn create_timeline(device: &ash::Device) -> Result<vk::Semaphore> {
+    let mut timeline_type =
+        vk::SemaphoreTypeCreateInfo::default().semaphore_type(vk::SemaphoreType::TIMELINE).initial_value(0);
+    // SAFETY: valid device, local create infos.
+    unsafe { device.create_semaphore(&vk::SemaphoreCreateInfo::default().push_next(&mut timeline_type), None) }
+        .vk("vkCreateSemaphore")
+}
+
+/// The pool `submit_and_wait` takes its short-lived command buffers from.
+fn create_command_pool(device: &ash::Device, queue_family: u32) -> Result<vk::CommandPool> {
+    let pool_info = vk::CommandPoolCreateInfo::default()
+        .queue_family_index(queue_family)
+        .flags(vk::CommandPoolCreateFlags::TRANSIENT | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+    // SAFETY: valid device, local create info.
+    unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")
 }
 
 fn pick_physical_device(
