@@ -13,7 +13,7 @@ pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 
 use crate::error::{Error, Result};
 use crate::scene::normals::NormalWeighting;
-use crate::scene::{Light, LightKind, LightShadow, Material, MeshInstance, Scene};
+use crate::scene::{Light, LightKind, LightShadow, Material, MeshInstance, Scene, Texture};
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -41,6 +41,9 @@ pub struct Loaded {
     pub timings: LoadTimings,
 }
 
+/// A broken element of the file and why: (element, reason).
+type ElementError = (String, String);
+
 /// Ambient light Ia when the file sets none (`scenes[i].extras.blinn.ambient`).
 pub const DEFAULT_AMBIENT: Vec3 = Vec3::splat(0.1);
 
@@ -49,79 +52,28 @@ fn ms(start: Instant) -> f64 {
 }
 
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
-    let bad = |element: &str, reason: &str| {
-        let reason = if element.is_empty() { reason.to_string() } else { format!("{element}: {reason}") };
-        Error::bad_input(path, reason)
-    };
+    let bad = |(element, reason): ElementError| bad_input(path, &element, &reason);
     let start = Instant::now();
-    let (document, blob) = source::parse(path).map_err(|e| bad("", &e))?;
+    let (document, blob) = source::parse(path).map_err(|e| bad_input(path, "", &e))?;
     let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let buffers = source::load_buffers(&document, blob, &base).map_err(|(el, e)| bad(&el, &e))?;
+    let buffers = source::load_buffers(&document, blob, &base).map_err(bad)?;
     let parse_ms = ms(start);
 
     let start = Instant::now();
-    let gltf_scene = match options.scene {
-        Some(n) => Some(document.scenes().nth(n).ok_or_else(|| {
-            Error::Usage(format!("--scene {n}: {} has {} scene(s)", path.display(), document.scenes().len()))
-        })?),
-        None => document.default_scene().or_else(|| document.scenes().next()),
-    };
-    let roots: Vec<gltf::Node> = match &gltf_scene {
-        Some(s) => s.nodes().collect(),
-        // No scenes: every node that is nobody's child.
-        None => {
-            let children: std::collections::HashSet<usize> =
-                document.nodes().flat_map(|n| n.children().map(|c| c.index())).collect();
-            document.nodes().filter(|n| !children.contains(&n.index())).collect()
-        }
-    };
-    let flat = nodes::flatten(&document, &roots).map_err(|(el, e)| bad(&el, &e))?;
-
+    let gltf_scene = chosen_scene(&document, path, options)?;
+    let scene_element = format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index()));
+    let flat = nodes::flatten(&document, &root_nodes(&document, gltf_scene.as_ref())).map_err(bad)?;
     let mut table = materials::TextureTable::default();
-    let mut scene_materials: Vec<Material> = Vec::new();
-    for m in document.materials() {
-        scene_materials.push(materials::convert(&m, &mut table).map_err(|(el, e)| bad(&el, &e))?);
-    }
-
-    let mut scene = Scene {
-        name: path.display().to_string(),
-        ambient: ambient_of(gltf_scene.as_ref())
-            .map_err(|e| bad(&format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index())), &e))?
-            .unwrap_or(DEFAULT_AMBIENT),
-        ..Scene::default()
-    };
-    let mut meshes = MeshTable {
-        buffers: &buffers,
-        weighting: options.normals,
-        materials: scene_materials,
-        default_material: None,
-        meshes: Vec::new(),
-        notes: geometry::GeometryNotes::default(),
-        converted: HashMap::new(),
-    };
-    for node in &flat.meshes {
-        let Some(mesh) = document.meshes().nth(node.mesh) else { continue };
-        for (mesh, material) in meshes.parts_of(&mesh).map_err(|(el, e)| bad(&el, &e))? {
-            scene.instances.push(MeshInstance { mesh, material, transform: node.transform });
-        }
-    }
-    let MeshTable { materials: scene_materials, meshes: scene_meshes, notes, .. } = meshes;
-    scene.meshes = scene_meshes;
-    scene.materials = scene_materials;
+    let scene_materials = convert_materials(&document, &mut table).map_err(bad)?;
+    let ambient = ambient_of(gltf_scene.as_ref()).map_err(|e| bad_input(path, &scene_element, &e))?;
+    let mut scene =
+        Scene { name: path.display().to_string(), ambient: ambient.unwrap_or(DEFAULT_AMBIENT), ..Scene::default() };
+    let notes =
+        add_meshes(&mut scene, &document, &flat.meshes, &buffers, options.normals, scene_materials).map_err(bad)?;
     let geometry_ms = ms(start);
 
-    // Only the images some texture uses are decoded.
     let start = Instant::now();
-    let mut wanted: Vec<usize> = table.textures.iter().map(|t| t.image).collect();
-    wanted.sort_unstable();
-    wanted.dedup();
-    let decoded = images::decode_all(&document, &wanted, &buffers, &base).map_err(|(el, e)| bad(&el, &e))?;
-    let image_slot: HashMap<usize, usize> = wanted.iter().enumerate().map(|(slot, &img)| (img, slot)).collect();
-    scene.images = decoded;
-    scene.textures = table.textures;
-    for t in &mut scene.textures {
-        t.image = image_slot[&t.image];
-    }
+    add_textures(&mut scene, &document, table.textures, &buffers, &base).map_err(bad)?;
     let decode_ms = ms(start);
 
     scene.cameras = flat.cameras;
@@ -132,14 +84,106 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
         scene.lights.push(default_light(&scene));
         warnings.push("the scene has no lights: added a default directional light from above the camera's left".into());
     }
-    let scene_element = format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index()));
-    if let Some(relative) = environment_of(gltf_scene.as_ref()).map_err(|e| bad(&scene_element, &e))? {
+    if let Some(relative) = environment_of(gltf_scene.as_ref()).map_err(|e| bad_input(path, &scene_element, &e))? {
         let file = path.parent().unwrap_or(Path::new(".")).join(&relative);
         let (env, warning) = crate::scene::environment::load(&file)?;
         warnings.extend(warning);
         scene.environment = Some(env);
     }
     Ok(Loaded { scene, warnings, timings: LoadTimings { parse_ms, geometry_ms, decode_ms } })
+}
+
+/// The refusal of a broken file: the file, then the element (where there is one) and the reason.
+fn bad_input(path: &Path, element: &str, reason: &str) -> Error {
+    let reason = if element.is_empty() { reason.to_string() } else { format!("{element}: {reason}") };
+    Error::bad_input(path, reason)
+}
+
+/// `--scene N`, else the file's default scene, else its first; `None` for a file without scenes.
+fn chosen_scene<'a>(
+    document: &'a gltf::Document,
+    path: &Path,
+    options: &LoadOptions,
+) -> Result<Option<gltf::Scene<'a>>> {
+    Ok(match options.scene {
+        Some(n) => Some(document.scenes().nth(n).ok_or_else(|| {
+            Error::Usage(format!("--scene {n}: {} has {} scene(s)", path.display(), document.scenes().len()))
+        })?),
+        None => document.default_scene().or_else(|| document.scenes().next()),
+    })
+}
+
+/// The nodes the hierarchy walk starts from: the scene's roots.
+fn root_nodes<'a>(document: &'a gltf::Document, scene: Option<&gltf::Scene<'a>>) -> Vec<gltf::Node<'a>> {
+    match scene {
+        Some(s) => s.nodes().collect(),
+        // No scenes: every node that is nobody's child.
+        None => {
+            let children: std::collections::HashSet<usize> =
+                document.nodes().flat_map(|n| n.children().map(|c| c.index())).collect();
+            document.nodes().filter(|n| !children.contains(&n.index())).collect()
+        }
+    }
+}
+
+/// Every material of the file, in file order, registering the textures they use in `table`.
+fn convert_materials(
+    document: &gltf::Document,
+    table: &mut materials::TextureTable,
+) -> std::result::Result<Vec<Material>, ElementError> {
+    document.materials().map(|m| materials::convert(&m, table)).collect()
+}
+
+/// Converts the meshes the nodes draw into `scene` (meshes, instances and materials, with
+/// glTF's default material added where a primitive needs it), and says what it left out.
+fn add_meshes(
+    scene: &mut Scene,
+    document: &gltf::Document,
+    mesh_nodes: &[nodes::MeshNode],
+    buffers: &[Vec<u8>],
+    weighting: NormalWeighting,
+    materials: Vec<Material>,
+) -> std::result::Result<geometry::GeometryNotes, ElementError> {
+    let mut meshes = MeshTable {
+        buffers,
+        weighting,
+        materials,
+        default_material: None,
+        meshes: Vec::new(),
+        notes: geometry::GeometryNotes::default(),
+        converted: HashMap::new(),
+    };
+    for node in mesh_nodes {
+        let Some(mesh) = document.meshes().nth(node.mesh) else { continue };
+        for (mesh, material) in meshes.parts_of(&mesh)? {
+            scene.instances.push(MeshInstance { mesh, material, transform: node.transform });
+        }
+    }
+    let MeshTable { materials, meshes, notes, .. } = meshes;
+    scene.meshes = meshes;
+    scene.materials = materials;
+    Ok(notes)
+}
+
+/// Decodes the images `textures` use into `scene` and points each texture at its image there.
+fn add_textures(
+    scene: &mut Scene,
+    document: &gltf::Document,
+    textures: Vec<Texture>,
+    buffers: &[Vec<u8>],
+    base: &Path,
+) -> std::result::Result<(), ElementError> {
+    // Only the images some texture uses are decoded.
+    let mut wanted: Vec<usize> = textures.iter().map(|t| t.image).collect();
+    wanted.sort_unstable();
+    wanted.dedup();
+    scene.images = images::decode_all(document, &wanted, buffers, base)?;
+    let image_slot: HashMap<usize, usize> = wanted.iter().enumerate().map(|(slot, &img)| (img, slot)).collect();
+    scene.textures = textures;
+    for t in &mut scene.textures {
+        t.image = image_slot[&t.image];
+    }
+    Ok(())
 }
 
 /// `scenes[i].extras.blinn.environment = "path"`, relative to the glTF file.
