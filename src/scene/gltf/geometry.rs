@@ -82,80 +82,28 @@ pub fn convert_primitive(
     notes: &mut GeometryNotes,
 ) -> Result<Option<Primitive>, ElementError> {
     let element = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
-    match prim.mode() {
-        Mode::Points => {
-            notes.skipped_points += 1;
-            return Ok(None);
-        }
-        Mode::Lines | Mode::LineLoop | Mode::LineStrip => {
-            notes.skipped_lines += 1;
-            return Ok(None);
-        }
-        _ => {}
+    if skips_mode(prim.mode(), notes) {
+        return Ok(None);
     }
-    let positions = attribute(prim, gltf::Semantic::Positions, buffers, &element, None)?
-        .ok_or_else(|| (element.clone(), "has no POSITION attribute".to_string()))?;
-    if positions.components != 3 {
-        return Err((format!("{element}.attributes.POSITION"), "must be VEC3".into()));
-    }
-    let n = positions.count();
-    let positions = vec3s(&positions);
-    let raw_indices = match prim.indices() {
-        Some(accessor) => {
-            let name = format!("{element}.indices");
-            let indices = read_indices(&accessor, buffers).map_err(|e| (name.clone(), e))?;
-            if let Some((k, &bad)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= n) {
-                return Err((name, format!("index {bad} (at {k}) is not below the vertex count {n}")));
-            }
-            indices
-        }
-        None => (0..n as u32).collect(),
-    };
-    let mut indices = triangulate(prim.mode(), &raw_indices).unwrap_or_default();
-    // Triangles touching a NaN or Inf position are dropped; the rest of the mesh stays.
-    let before = indices.len() / 3;
-    indices = indices
-        .chunks_exact(3)
-        .filter(|t| t.iter().all(|&i| positions[i as usize].is_finite()))
-        .flatten()
-        .copied()
-        .collect();
-    notes.dropped_nonfinite_triangles += before - indices.len() / 3;
+    let positions = read_positions(prim, buffers, &element)?;
+    let n = positions.len();
+    let raw_indices = read_vertex_indices(prim, buffers, &element, n)?;
+    let triangles = triangulate(prim.mode(), &raw_indices).unwrap_or_default();
+    let indices = drop_nonfinite_triangles(triangles, &positions, notes);
     let positions: Vec<Vec3> = finite_or(positions, |p| p.is_finite(), Vec3::ZERO);
 
-    let normals = match attribute(prim, gltf::Semantic::Normals, buffers, &element, Some(n))? {
-        Some(f) if f.components == 3 => finite_or(vec3s(&f), |v| v.is_finite(), Vec3::Y),
-        _ => {
+    let attributes = VertexAttributes { prim, buffers, element: &element, count: n };
+    let normals = match attributes.normals()? {
+        Some(normals) => normals,
+        None => {
             notes.generated_normals += 1;
             vertex_normals_weighted(&positions, &indices, weighting)
         }
     };
-    let uv = |set: u32| -> Result<Vec<Vec2>, ElementError> {
-        Ok(match attribute(prim, gltf::Semantic::TexCoords(set), buffers, &element, Some(n))? {
-            Some(f) if f.components == 2 => {
-                finite_or((0..n).map(|i| Vec2::from_slice(f.element(i))).collect(), |v| v.is_finite(), Vec2::ZERO)
-            }
-            _ => Vec::new(),
-        })
-    };
-    let uv0 = uv(0)?;
-    let uv1 = uv(1)?;
-    let colors = match attribute(prim, gltf::Semantic::Colors(0), buffers, &element, Some(n))? {
-        Some(f) if f.components == 3 || f.components == 4 => (0..n)
-            .map(|i| {
-                let e = f.element(i);
-                Vec4::new(e[0], e[1], e[2], if f.components == 4 { e[3] } else { 1.0 })
-            })
-            .map(|c| if c.is_finite() { c } else { Vec4::ONE })
-            .collect(),
-        _ => Vec::new(),
-    };
-    let mut tangents = match attribute(prim, gltf::Semantic::Tangents, buffers, &element, Some(n))? {
-        Some(f) if f.components == 4 => {
-            finite_or((0..n).map(|i| Vec4::from_slice(f.element(i))).collect(), |v| v.is_finite(), Vec4::ZERO)
-        }
-        _ => Vec::new(),
-    };
+    let uv0 = attributes.uv(0)?;
+    let uv1 = attributes.uv(1)?;
+    let colors = attributes.colors()?;
+    let mut tangents = attributes.tangents()?;
     if tangents.is_empty() && needs_tangents && !uv0.is_empty() {
         notes.generated_tangents += 1;
         tangents = generate_tangents(&positions, &normals, &uv0, &indices);
@@ -165,6 +113,119 @@ pub fn convert_primitive(
         mesh: Mesh { name, positions, normals, tangents, uv0, uv1, colors, indices },
         material: prim.material().index(),
     }))
+}
+
+/// Counts a primitive of points or lines in `notes` and says it is skipped.
+fn skips_mode(mode: Mode, notes: &mut GeometryNotes) -> bool {
+    match mode {
+        Mode::Points => {
+            notes.skipped_points += 1;
+            true
+        }
+        Mode::Lines | Mode::LineLoop | Mode::LineStrip => {
+            notes.skipped_lines += 1;
+            true
+        }
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan => false,
+    }
+}
+
+/// The POSITION attribute, which every drawn primitive has, as it is (NaN and Inf included).
+fn read_positions(prim: &gltf::Primitive, buffers: &[Vec<u8>], element: &str) -> Result<Vec<Vec3>, ElementError> {
+    let positions = attribute(prim, gltf::Semantic::Positions, buffers, element, None)?
+        .ok_or_else(|| (element.to_string(), "has no POSITION attribute".to_string()))?;
+    if positions.components != 3 {
+        return Err((format!("{element}.attributes.POSITION"), "must be VEC3".into()));
+    }
+    Ok(vec3s(&positions))
+}
+
+/// The primitive's indices, each checked against the vertex count `n`; 0..n where it has none.
+fn read_vertex_indices(
+    prim: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    element: &str,
+    n: usize,
+) -> Result<Vec<u32>, ElementError> {
+    let Some(accessor) = prim.indices() else { return Ok((0..n as u32).collect()) };
+    let name = format!("{element}.indices");
+    let indices = read_indices(&accessor, buffers).map_err(|e| (name.clone(), e))?;
+    if let Some((k, &bad)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= n) {
+        return Err((name, format!("index {bad} (at {k}) is not below the vertex count {n}")));
+    }
+    Ok(indices)
+}
+
+/// Triangles touching a NaN or Inf position are dropped (and counted); the rest of the mesh stays.
+fn drop_nonfinite_triangles(indices: Vec<u32>, positions: &[Vec3], notes: &mut GeometryNotes) -> Vec<u32> {
+    let before = indices.len() / 3;
+    let kept: Vec<u32> = indices
+        .chunks_exact(3)
+        .filter(|t| t.iter().all(|&i| positions[i as usize].is_finite()))
+        .flatten()
+        .copied()
+        .collect();
+    notes.dropped_nonfinite_triangles += before - kept.len() / 3;
+    kept
+}
+
+/// The optional per-vertex attributes of one primitive, each checked to have one element per
+/// position; NaN and Inf values are replaced by a harmless default.
+struct VertexAttributes<'a> {
+    prim: &'a gltf::Primitive<'a>,
+    buffers: &'a [Vec<u8>],
+    element: &'a str,
+    count: usize,
+}
+
+impl VertexAttributes<'_> {
+    fn get(&self, semantic: gltf::Semantic) -> Result<Option<Floats>, ElementError> {
+        attribute(self.prim, semantic, self.buffers, self.element, Some(self.count))
+    }
+
+    /// `None` where the file has no usable normals (then they are generated).
+    fn normals(&self) -> Result<Option<Vec<Vec3>>, ElementError> {
+        Ok(match self.get(gltf::Semantic::Normals)? {
+            Some(f) if f.components == 3 => Some(finite_or(vec3s(&f), |v| v.is_finite(), Vec3::Y)),
+            _ => None,
+        })
+    }
+
+    fn uv(&self, set: u32) -> Result<Vec<Vec2>, ElementError> {
+        Ok(match self.get(gltf::Semantic::TexCoords(set))? {
+            Some(f) if f.components == 2 => finite_or(
+                (0..self.count).map(|i| Vec2::from_slice(f.element(i))).collect(),
+                |v| v.is_finite(),
+                Vec2::ZERO,
+            ),
+            _ => Vec::new(),
+        })
+    }
+
+    /// COLOR_0, RGB or RGBA (alpha 1 where RGB).
+    fn colors(&self) -> Result<Vec<Vec4>, ElementError> {
+        Ok(match self.get(gltf::Semantic::Colors(0))? {
+            Some(f) if f.components == 3 || f.components == 4 => (0..self.count)
+                .map(|i| {
+                    let e = f.element(i);
+                    Vec4::new(e[0], e[1], e[2], if f.components == 4 { e[3] } else { 1.0 })
+                })
+                .map(|c| if c.is_finite() { c } else { Vec4::ONE })
+                .collect(),
+            _ => Vec::new(),
+        })
+    }
+
+    fn tangents(&self) -> Result<Vec<Vec4>, ElementError> {
+        Ok(match self.get(gltf::Semantic::Tangents)? {
+            Some(f) if f.components == 4 => finite_or(
+                (0..self.count).map(|i| Vec4::from_slice(f.element(i))).collect(),
+                |v| v.is_finite(),
+                Vec4::ZERO,
+            ),
+            _ => Vec::new(),
+        })
+    }
 }
 
 #[cfg(test)]
