@@ -201,3 +201,26 @@ fn the_checker_finds_a_forbidden_import_in_every_form() {
     assert_eq!(violations(&file("newthing.rs", "use crate::error::Result;"), LAYERS).len(), 1);
     assert!(violations(&file("cli/render.rs", "use crate::cli::args;"), LAYERS).is_empty());
 }
+
+/// docs/architecture.md draws the same table: one row per module, in the same order, with
+/// the same modules it may use.
+#[test]
+fn the_architecture_page_draws_the_same_table() {
+    let page = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md"))
+        .expect("docs/architecture.md is readable");
+    let rows: Vec<String> = page.lines().filter(|l| l.starts_with("| `")).map(str::to_string).collect();
+    let want: Vec<String> = LAYERS
+        .iter()
+        .map(|(module, uses)| {
+            let uses = if uses.is_empty() {
+                "—".to_string()
+            } else {
+                uses.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ")
+            };
+            format!("| `{module}` | {uses} |")
+        })
+        .collect();
+    let table: Vec<&String> =
+        rows.iter().filter(|r| want.iter().any(|w| w.split(" | ").next() == r.split(" | ").next())).collect();
+    assert_eq!(table, want.iter().collect::<Vec<_>>(), "the layer table in docs/architecture.md differs from LAYERS");
+}
