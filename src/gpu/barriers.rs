@@ -102,11 +102,10 @@ impl<'a> BarrierBatch<'a> {
     /// Declares the next use of mip levels `levels` of `image` (every layer). Levels whose
     /// last uses differ get a barrier each; runs of levels in the same use share one.
     pub fn use_levels(&mut self, image: &Image, levels: std::ops::Range<u32>, next: ImageUse, discard: bool) {
-        let last = image.last_uses();
         let mut level = levels.start;
         while level < levels.end {
-            let prev = last[level as usize];
-            let run = (level..levels.end).take_while(|l| last[*l as usize] == prev).count() as u32;
+            let prev = image.last_use_of(level);
+            let run = (level..levels.end).take_while(|l| image.last_use_of(*l) == prev).count() as u32;
             self.transition(image, level..level + run, prev, next, discard);
             level += run;
         }

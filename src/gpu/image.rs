@@ -141,9 +141,9 @@ impl Image {
         self.mip_levels
     }
 
-    /// The last declared use of each mip level.
-    pub fn last_uses(&self) -> Vec<ImageUse> {
-        self.last_use.borrow().clone()
+    /// The last declared use of mip level `level`.
+    pub fn last_use_of(&self, level: u32) -> ImageUse {
+        self.last_use.borrow()[level as usize]
     }
 
     /// Only barriers.rs records uses, as it records the barriers that make them true.

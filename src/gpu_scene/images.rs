@@ -17,15 +17,15 @@ pub struct FrameImages {
 impl FrameImages {
     /// The images of `resource`: none for the scene buffers, or for a resource the plan does
     /// not use.
-    pub fn of(&self, resource: Resource) -> Vec<&Image> {
+    pub fn of(&self, resource: Resource) -> &[Image] {
         match resource {
-            Resource::HdrColour => vec![&self.colour],
-            Resource::Depth => vec![&self.depth],
-            Resource::ShadowAtlas => self.shadow_atlas.iter().collect(),
-            Resource::EnvLatLong => self.env_lat_long.iter().collect(),
-            Resource::EnvCube => self.env_cube.iter().collect(),
-            Resource::Textures => self.textures.iter().collect(),
-            Resource::SceneBuffers => Vec::new(),
+            Resource::HdrColour => std::slice::from_ref(&self.colour),
+            Resource::Depth => std::slice::from_ref(&self.depth),
+            Resource::ShadowAtlas => self.shadow_atlas.as_slice(),
+            Resource::EnvLatLong => self.env_lat_long.as_slice(),
+            Resource::EnvCube => self.env_cube.as_slice(),
+            Resource::Textures => &self.textures,
+            Resource::SceneBuffers => &[],
         }
     }
 }

@@ -23,7 +23,7 @@ impl MipsPass {
 
     fn images<'a>(&self, frame: &FrameResources<'a>) -> Vec<&'a Image> {
         let all = frame.images.of(self.target.resource());
-        all.into_iter()
+        all.iter()
             .zip(self.blitted.iter().chain(std::iter::repeat(&true)))
             .filter(|(_, b)| **b)
             .map(|(i, _)| i)

@@ -7,7 +7,7 @@ use crate::gpu::barriers::TransitionRecord;
 use crate::gpu::queries::{PassStatistics, PipelineStatistics, Timestamps};
 use crate::gpu::readback::Readback;
 use crate::gpu::{labels, BarrierBatch, Context, ImageUse};
-use crate::passes::{DrawRecord, FrameResources, ImageAccess, Pass};
+use crate::passes::{DrawRecord, FrameResources, Pass};
 use crate::plan::resources::Access;
 use crate::plan::{PassKind, PlannedPass};
 use ash::vk;
@@ -67,19 +67,21 @@ fn image_use(access: Access) -> Option<(ImageUse, bool)> {
     }
 }
 
-/// The image uses of step `step` of a pass: its own where it has finer ones, else the plan's.
-fn step_uses<'a>(s: &Scheduled, step: u32, frame: &FrameResources<'a>) -> Vec<ImageAccess<'a>> {
+/// Declares the image uses of step `step` of a pass in `batch`: the pass's own where it has
+/// finer ones, else the plan's, mapped through the frame's image table.
+fn declare_step<'a>(batch: &mut BarrierBatch<'a>, s: &Scheduled, step: u32, frame: &FrameResources<'a>) {
     if let Some(uses) = s.pass.step_uses(step, frame) {
-        return uses;
+        for a in uses {
+            batch.use_levels(a.image, a.levels, a.usage, a.discard);
+        }
+        return;
     }
-    let mut out = Vec::new();
     for u in &s.planned.uses {
         let Some((usage, discard)) = image_use(u.access) else { continue };
         for image in frame.images.of(u.resource) {
-            out.push(ImageAccess { image, usage, levels: u.levels.within(image.mip_levels()), discard });
+            batch.use_levels(image, u.levels.within(image.mip_levels()), usage, discard);
         }
     }
-    out
 }
 
 /// Records one pass: per step its barriers, then its commands; all in one label, span and
@@ -92,11 +94,11 @@ fn record_pass(ctx: &Context, cmd: vk::CommandBuffer, s: &Scheduled, frame: &Fra
     let mut query = None;
     for step in 0..s.pass.steps(frame) {
         let mut batch = BarrierBatch::default();
-        for a in step_uses(s, step, frame) {
-            batch.use_levels(a.image, a.levels, a.usage, a.discard);
-        }
+        declare_step(&mut batch, s, step, frame);
         batch.record(ctx, cmd);
-        barriers.extend(batch.records);
+        if rec.log.is_some() {
+            barriers.extend(batch.records);
+        }
         if step == 0 {
             query = rec.statistics.as_deref_mut().and_then(|stats| stats.begin(cmd));
         }
