@@ -170,23 +170,7 @@ impl FramePlan {
         }
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty()));
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
-        let all: Vec<&PlannedPass> = once_candidates.iter().chain(&frame_candidates).collect();
-        let live = reachability::live(&all, &outputs);
-        let (once_live, frame_live) = live.split_at(once_candidates.len());
-        for (pass, _) in once_candidates.iter().zip(once_live).filter(|(_, l)| !**l) {
-            let reason = match pass.kind {
-                PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
-                kind => environment::unread_reason(kind, settings),
-            };
-            skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
-        }
-        for (pass, _) in frame_candidates.iter().zip(frame_live).filter(|(_, l)| !**l) {
-            skipped.push(SkippedEffect { effect: pass.kind.name(), reason: shadows::unread_reason(settings) });
-        }
-        let keep =
-            |c: Vec<PlannedPass>, l: &[bool]| c.into_iter().zip(l).filter(|(_, l)| **l).map(|(p, _)| p).collect();
-        let once: Vec<PlannedPass> = keep(once_candidates, once_live);
-        let passes: Vec<PlannedPass> = keep(frame_candidates, frame_live);
+        let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
         let shadow_lights: Vec<usize> = passes
             .iter()
             .filter_map(|p| match p.kind {
@@ -249,6 +233,39 @@ impl FramePlan {
     pub fn texture_mips(&self) -> Vec<bool> {
         self.mip_needs.iter().map(|n| n.needs_chain()).collect()
     }
+}
+
+/// The candidates that the outputs need, once-passes and frame passes; the others go to
+/// `skipped` with why nothing reads them.
+fn cull(
+    once: Vec<PlannedPass>,
+    frame: Vec<PlannedPass>,
+    outputs: &[Resource],
+    settings: &Settings,
+    skipped: &mut Vec<SkippedEffect>,
+) -> (Vec<PlannedPass>, Vec<PlannedPass>) {
+    let all: Vec<&PlannedPass> = once.iter().chain(&frame).collect();
+    let live = reachability::live(&all, outputs);
+    let once_count = once.len();
+    let mut kept = (Vec::new(), Vec::new());
+    for (i, (pass, live)) in once.into_iter().chain(frame).zip(live).enumerate() {
+        let is_once = i < once_count;
+        if live {
+            if is_once {
+                kept.0.push(pass)
+            } else {
+                kept.1.push(pass)
+            }
+            continue;
+        }
+        let reason = match pass.kind {
+            PassKind::Shadow { .. } => shadows::unread_reason(settings),
+            PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
+            kind => environment::unread_reason(kind, settings),
+        };
+        skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
+    }
+    kept
 }
 
 /// The textures' mip chains, then the environment's passes.
