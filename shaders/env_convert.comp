@@ -3,12 +3,13 @@
 // per environment. Each cube texel takes the lat-long map at its centre's direction, from
 // the mip level whose texels are about as large as the cube's (push.lod), so a cube smaller
 // than the source averages rather than aliases. Levels below are blitted afterwards.
+#include "interface.glsl"
 #include "environment.glsl"
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
-layout(set = 0, binding = 0) uniform sampler2D lat_long;
-layout(set = 0, binding = 1, rgba16f) uniform writeonly imageCube cube;
+layout(set = SET_COMPUTE, binding = BINDING_CONVERT_LAT_LONG) uniform sampler2D lat_long;
+layout(set = SET_COMPUTE, binding = BINDING_CONVERT_CUBE, rgba16f) uniform writeonly imageCube cube;
 
 layout(push_constant) uniform Push {
     uint size;

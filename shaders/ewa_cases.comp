@@ -14,7 +14,7 @@ struct EwaCase {
     vec2 uv;
     vec2 ddx;
     vec2 ddy;
-    uvec2 wrap; // s, t: 0 repeat, 1 mirrored repeat, 2 clamp to edge
+    uvec2 wrap; // s, t: EWA_WRAP_*
 };
 
 struct EwaResult {
@@ -24,9 +24,9 @@ struct EwaResult {
     float pad;
 };
 
-layout(set = 0, binding = 0, std430) readonly buffer Cases { EwaCase cases[]; };
-layout(set = 0, binding = 1, std430) writeonly buffer Results { EwaResult results[]; };
-layout(set = 0, binding = 2) uniform sampler2D ewa_texture;
+layout(set = SET_COMPUTE, binding = BINDING_CASES, std430) readonly buffer Cases { EwaCase cases[]; };
+layout(set = SET_COMPUTE, binding = BINDING_RESULTS, std430) writeonly buffer Results { EwaResult results[]; };
+layout(set = SET_COMPUTE, binding = BINDING_CASES_TEXTURE) uniform sampler2D ewa_texture;
 layout(push_constant) uniform PushBlock {
     uint count;
     uint mode;

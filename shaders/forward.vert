@@ -8,11 +8,11 @@
 // the fragment shader multiplies them by the textured kd and ks.
 #include "scene.glsl"
 
-layout(constant_id = 0) const uint SHADING = 2u;
-// Debug view (DEBUG_* in bindings.glsl); the barycentric view pulls whole triangles like flat.
-layout(constant_id = 3) const uint DEBUG = 0u;
+layout(constant_id = SPEC_SHADING) const uint SHADING = SHADING_PHONG;
+// Debug view (DEBUG_* in interface.glsl); the barycentric view pulls whole triangles like flat.
+layout(constant_id = SPEC_DEBUG) const uint DEBUG = DEBUG_NONE;
 // False when no material of the scene has a texture (as in surface.glsl): no slot UVs.
-layout(constant_id = 2) const bool TEXTURED = true;
+layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = true;
 
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_normal;
@@ -52,7 +52,7 @@ void main() {
     // The corner of the triangle this vertex is, for the barycentric view: (1,0,0), (0,1,0), (0,0,1).
     uint corner = uint(gl_VertexIndex) % 3u;
     out_barycentric = vec3(corner == 0u, corner == 1u, corner == 2u);
-    if (SHADING == 0u || DEBUG == DEBUG_BARYCENTRIC) {
+    if (SHADING == SHADING_FLAT || DEBUG == DEBUG_BARYCENTRIC) {
         // Non-indexed draw over 3 * triangles: fetch this vertex's triangle from the index buffer.
         uint first = push.first_index + (uint(gl_VertexIndex) / 3u) * 3u;
         vec3 a = vertices[int(indices[first]) + push.base_vertex].position.xyz;
@@ -93,7 +93,7 @@ void main() {
 
     LightSums front = none;
     LightSums back = none;
-    if (SHADING == 1u) {
+    if (SHADING == SHADING_GOURAUD) {
         front = light_sums(world, n, shininess);
         back = two_sided ? light_sums(world, -n, shininess) : none;
     }

@@ -14,8 +14,8 @@ struct ShadingCase {
     BlinnPhong material;
 };
 
-layout(set = 0, binding = 0, std430) readonly buffer Cases { ShadingCase cases[]; };
-layout(set = 0, binding = 1, std430) writeonly buffer Results { vec4 results[]; };
+layout(set = SET_COMPUTE, binding = BINDING_CASES, std430) readonly buffer Cases { ShadingCase cases[]; };
+layout(set = SET_COMPUTE, binding = BINDING_RESULTS, std430) writeonly buffer Results { vec4 results[]; };
 layout(push_constant) uniform PushBlock { uint count; } push;
 
 void main() {

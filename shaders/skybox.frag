@@ -1,5 +1,5 @@
 #version 460
-// variants: ENV_SOURCE=1,2
+// variants: ENV_SOURCE=ENV_CUBE,ENV_LAT_LONG
 // The skybox: every pixel shows the environment along its view ray, E(d), filtered over
 // the pixel's footprint.
 #include "scene.glsl"
@@ -8,7 +8,7 @@
 // Whether every pixel's footprint is under one texel of level 0
 // (plan::minification::skybox_magnified, from the projection): then the level is 0
 // everywhere, without working it out per pixel (a quarter of this pass on llvmpipe).
-layout(constant_id = 0) const bool MAGNIFIED = false;
+layout(constant_id = SPEC_MAGNIFIED) const bool MAGNIFIED = false;
 
 layout(location = 0) in vec2 in_ndc;
 layout(location = 0) out vec4 out_color;

@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::named::{self, Named};
 use crate::scene::texture::{Filter, SamplerDesc};
 use crate::scene::Camera;
+use crate::shader_interface as gl;
 use glam::Vec3;
 use std::fmt;
 use std::str::FromStr;
@@ -34,9 +35,9 @@ impl Shading {
     /// The specialization constant value the shaders read.
     pub fn shader_id(self) -> u32 {
         match self {
-            Shading::Flat => 0,
-            Shading::Gouraud => 1,
-            Shading::Phong => 2,
+            Shading::Flat => gl::SHADING_FLAT,
+            Shading::Gouraud => gl::SHADING_GOURAUD,
+            Shading::Phong => gl::SHADING_PHONG,
         }
     }
 }
@@ -167,15 +168,15 @@ impl ShadowFilter {
     }
 
     /// The SHADOW_KERNEL specialization constant: the width of the comparison kernel, 0 off
-    /// (shadow.glsl's PCSS_KERNEL for PCSS, whose kernel's spacing varies).
+    /// (SHADOW_PCSS for PCSS, whose kernel's spacing varies).
     pub fn kernel(self) -> u32 {
         match self {
-            ShadowFilter::Off => 0,
-            ShadowFilter::Hard => 1,
-            ShadowFilter::Bilinear => 2,
-            ShadowFilter::Pcf3 => 3,
-            ShadowFilter::Pcf5 => 5,
-            ShadowFilter::Pcss => 255,
+            ShadowFilter::Off => gl::SHADOW_OFF,
+            ShadowFilter::Hard => gl::SHADOW_HARD,
+            ShadowFilter::Bilinear => gl::SHADOW_BILINEAR,
+            ShadowFilter::Pcf3 => gl::SHADOW_PCF3,
+            ShadowFilter::Pcf5 => gl::SHADOW_PCF5,
+            ShadowFilter::Pcss => gl::SHADOW_PCSS,
         }
     }
 }
@@ -410,14 +411,14 @@ impl DebugView {
     /// The DEBUG_* specialization constant of the forward shaders.
     pub fn shader_id(self) -> u32 {
         match self {
-            DebugView::None => 0,
-            DebugView::MipLevel => 1,
-            DebugView::Uv => 2,
-            DebugView::Normals => 3,
-            DebugView::Barycentric => 4,
+            DebugView::None => gl::DEBUG_NONE,
+            DebugView::MipLevel => gl::DEBUG_MIP_LEVEL,
+            DebugView::Uv => gl::DEBUG_UV,
+            DebugView::Normals => gl::DEBUG_NORMALS,
+            DebugView::Barycentric => gl::DEBUG_BARYCENTRIC,
             // Read back from the shadow atlas after an ordinary frame.
-            DebugView::ShadowMap | DebugView::Env => 0,
-            DebugView::ShadowFactor => 5,
+            DebugView::ShadowMap | DebugView::Env => gl::DEBUG_NONE,
+            DebugView::ShadowFactor => gl::DEBUG_SHADOW_FACTOR,
         }
     }
 }

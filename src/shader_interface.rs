@@ -1,14 +1,213 @@
-//! Constants that the shaders share with Rust: light kinds, texture and material codes.
-//! Defined here only; the GLSL side reads the same values.
+//! The numbers that Rust and the shaders must agree on, defined here and nowhere else:
+//! descriptor sets and bindings, specialization-constant ids, and the codes that the GPU
+//! structs and specialization constants carry. build.rs compiles this file as a module of its
+//! own (which is why nothing here may `use crate::`) and writes every constant of `SECTIONS`
+//! as a `#define` into the generated include `interface.glsl`; the shaders name them from
+//! there and never repeat a number (the test below checks their layout qualifiers).
 
-pub const LIGHT_POINT: u32 = 0;
-pub const LIGHT_DIRECTIONAL: u32 = 1;
-pub const LIGHT_SPOT: u32 = 2;
-pub const NO_TEXTURE: u32 = u32::MAX;
-pub const MODEL_EXPLICIT: u32 = 0;
-pub const MODEL_METAL_ROUGH: u32 = 1;
-pub const ALPHA_OPAQUE: u32 = 0;
-pub const ALPHA_MASK: u32 = 1;
-pub const ALPHA_BLEND: u32 = 2;
-/// GpuLight.kind[1] of a light without a shadow map.
-pub const NO_SHADOW_MAP: u32 = u32::MAX;
+/// How a constant is spelled in GLSL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Glsl {
+    /// A plain integer, `5`: what layout qualifiers and `#if` take.
+    Int,
+    /// An unsigned integer, `5u`: what comparisons with uint values take.
+    Uint,
+}
+
+/// One constant as build.rs writes it.
+pub struct Constant {
+    pub name: &'static str,
+    pub glsl: Glsl,
+    pub value: u32,
+    /// Its doc comment's lines, copied into the generated file.
+    pub doc: &'static [&'static str],
+}
+
+/// Defines each constant as a `pub const` and lists it, by section, in `SECTIONS`: one
+/// definition gives both the Rust name and the GLSL one.
+macro_rules! constants {
+    ($($section:literal { $($(#[doc = $doc:literal])* $glsl:ident $name:ident = $value:expr;)* })*) => {
+        $($($(#[doc = $doc])* pub const $name: u32 = $value;)*)*
+
+        /// Every constant above, by section (a title and its constants), for build.rs.
+        pub const SECTIONS: &[(&str, &[Constant])] = &[$((
+            $section,
+            &[$(Constant { name: stringify!($name), glsl: Glsl::$glsl, value: $name, doc: &[$($doc),*] }),*],
+        )),*];
+    };
+}
+
+constants! {
+    "Descriptor sets and bindings: the scene's, the material's, each compute shader's one set." {
+        Int SET_SCENE = 0;
+        Int BINDING_FRAME = 0;
+        Int BINDING_LIGHTS = 1;
+        Int BINDING_DRAWS = 2;
+        Int BINDING_VERTICES = 3;
+        Int BINDING_INDICES = 4;
+        /// The environment cube comes before the texture array. lavapipe (Mesa 22.3.6)
+        /// numbers a set's samplers in binding order, and with the cube's right after the
+        /// array's (a scene with textures, an environment and no shadow atlas:
+        /// builtin:wgpu-mipmap under --force-all) LLVM 15 crashed compiling the forward
+        /// shader, which indexes the array dynamically (a SIGSEGV in EarlyCSE), though that
+        /// shader does not declare the cube.
+        Int BINDING_ENV_CUBE = 5;
+        Int BINDING_TEXTURES = 6;
+        Int BINDING_SHADOW_ATLAS = 7;
+        Int BINDING_ENV_LAT_LONG = 9;
+        /// The draw's material: its own set, rebound at a dynamic offset when the material
+        /// changes.
+        Int SET_MATERIAL = 1;
+        Int BINDING_MATERIAL = 0;
+        /// env_convert.comp and the test kernels (src/kernels) have one set each.
+        Int SET_COMPUTE = 0;
+        /// env_convert.comp: the lat-long map it reads and the cube level it writes.
+        Int BINDING_CONVERT_LAT_LONG = 0;
+        Int BINDING_CONVERT_CUBE = 1;
+        /// The test kernels: their cases, their results, and ewa_cases.comp's texture.
+        Int BINDING_CASES = 0;
+        Int BINDING_RESULTS = 1;
+        Int BINDING_CASES_TEXTURE = 2;
+    }
+    "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
+        Int SPEC_SHADING = 0;
+        Int SPEC_TEXTURE_COUNT = 1;
+        Int SPEC_TEXTURED = 2;
+        Int SPEC_DEBUG = 3;
+        Int SPEC_EWA = 4;
+        Int SPEC_SHADOW_KERNEL = 5;
+        Int SPEC_REFLECTS = 6;
+        Int SPEC_NORMAL_MAP = 7;
+        Int SPEC_OCCLUSION_MAP = 8;
+        Int SPEC_LIGHT_KINDS = 9;
+        Int SPEC_SPECULAR = 10;
+        Int SPEC_LIGHT_COUNT = 11;
+        Int SPEC_ANISOTROPIC = 12;
+        /// skybox.frag, a pipeline of its own.
+        Int SPEC_MAGNIFIED = 0;
+    }
+    "Light kinds (Light.kind.x), and their bits in the LIGHT_KINDS specialization constant." {
+        Uint LIGHT_POINT = 0;
+        Uint LIGHT_DIRECTIONAL = 1;
+        Uint LIGHT_SPOT = 2;
+        Uint LIGHT_POINT_BIT = 1 << LIGHT_POINT;
+        Uint LIGHT_DIRECTIONAL_BIT = 1 << LIGHT_DIRECTIONAL;
+        Uint LIGHT_SPOT_BIT = 1 << LIGHT_SPOT;
+        /// Every kind: where the scene's are not known (all but the forward shaders).
+        Uint ALL_LIGHT_KINDS = LIGHT_POINT_BIT | LIGHT_DIRECTIONAL_BIT | LIGHT_SPOT_BIT;
+        /// Light.kind.y of a light without a shadow map.
+        Uint NO_SHADOW_MAP = u32::MAX;
+    }
+    "Materials: TextureSlot.index_uv.x without a texture, Material.flags.x (model), .y (alpha)." {
+        Uint NO_TEXTURE = u32::MAX;
+        Uint MODEL_EXPLICIT = 0;
+        Uint MODEL_METAL_ROUGH = 1;
+        Uint ALPHA_OPAQUE = 0;
+        Uint ALPHA_MASK = 1;
+        Uint ALPHA_BLEND = 2;
+    }
+    "The wrap modes the EWA filter applies to texel coordinates (TextureSlot.index_uv.zw)." {
+        Uint EWA_WRAP_REPEAT = 0;
+        Uint EWA_WRAP_MIRRORED_REPEAT = 1;
+        Uint EWA_WRAP_CLAMP_TO_EDGE = 2;
+    }
+    "The DEBUG specialization constant: --debug views drawn by the forward shaders." {
+        Uint DEBUG_NONE = 0;
+        Uint DEBUG_MIP_LEVEL = 1;
+        Uint DEBUG_UV = 2;
+        Uint DEBUG_NORMALS = 3;
+        Uint DEBUG_BARYCENTRIC = 4;
+        Uint DEBUG_SHADOW_FACTOR = 5;
+    }
+    "The SHADING specialization constant: --shading." {
+        Uint SHADING_FLAT = 0;
+        Uint SHADING_GOURAUD = 1;
+        Uint SHADING_PHONG = 2;
+    }
+    "The SHADOW_KERNEL specialization constant: --shadows; a PCF kernel's value is its width." {
+        /// Also when the frame has no shadow map: the comparison code is compiled out.
+        Uint SHADOW_OFF = 0;
+        Uint SHADOW_HARD = 1;
+        Uint SHADOW_BILINEAR = 2;
+        Uint SHADOW_PCF3 = 3;
+        Uint SHADOW_PCF5 = 5;
+        Uint SHADOW_PCSS = 255;
+    }
+    "ENV_SOURCE, where a shader reads the environment: a variant macro, compared in #if." {
+        Int ENV_NONE = 0;
+        Int ENV_CUBE = 1;
+        Int ENV_LAT_LONG = 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// Every `constant_id = 3`, `binding = 0` or `set = 0` in `text`: a layout number
+    /// written as a literal rather than by its name from interface.glsl.
+    fn literal_layout_numbers(text: &str) -> Vec<String> {
+        let mut found = Vec::new();
+        for key in ["constant_id", "binding", "set"] {
+            let mut rest = text;
+            while let Some(at) = rest.find(key) {
+                // `offset` is not `set`.
+                let part_of_a_word = rest[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_');
+                rest = &rest[at + key.len()..];
+                let Some(value) = rest.trim_start().strip_prefix('=').map(str::trim_start) else { continue };
+                if !part_of_a_word && value.starts_with(|c: char| c.is_ascii_digit()) {
+                    let number: String = value.chars().take_while(char::is_ascii_alphanumeric).collect();
+                    found.push(format!("{key} = {number}"));
+                }
+            }
+        }
+        found
+    }
+
+    fn shader_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).expect("shaders/ is readable").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                shader_files(&path, out);
+            } else {
+                out.push(path);
+            }
+        }
+    }
+
+    #[test]
+    fn no_shader_writes_a_set_binding_or_constant_id_as_a_number() {
+        let mut files = Vec::new();
+        shader_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders"), &mut files);
+        assert!(files.len() > 10, "found only {} files under shaders/", files.len());
+        let mut found = Vec::new();
+        for path in files {
+            let text = std::fs::read_to_string(&path).expect("shaders are UTF-8");
+            found.extend(literal_layout_numbers(&text).into_iter().map(|n| format!("{}: {n}", path.display())));
+        }
+        assert!(found.is_empty(), "numbers that belong in src/shader_interface.rs:\n{}", found.join("\n"));
+    }
+
+    #[test]
+    fn the_checker_finds_literal_layout_numbers_and_nothing_else() {
+        let text = "layout(set = 0, binding=1) uniform A a;\nlayout(constant_id =  12) const uint X = 2u;";
+        assert_eq!(literal_layout_numbers(text), ["constant_id = 12", "binding = 1", "set = 0"]);
+        let named = "layout(set = SET_SCENE, binding = BINDING_FRAME) uniform A a;\n\
+                     layout(constant_id = SPEC_SHADING) const uint SHADING = 2u;\nint offset = 4; int subset=1;";
+        assert_eq!(literal_layout_numbers(named), Vec::<String>::new());
+    }
+
+    #[test]
+    fn the_generated_include_defines_every_constant() {
+        let glsl = include_str!(concat!(env!("OUT_DIR"), "/generated/interface.glsl"));
+        assert!(glsl.starts_with("// Generated by build.rs from src/shader_interface.rs"), "{glsl}");
+        for c in SECTIONS.iter().flat_map(|(_, constants)| constants.iter()) {
+            let value = match c.glsl {
+                Glsl::Int => c.value.to_string(),
+                Glsl::Uint => format!("{}u", c.value),
+            };
+            assert!(glsl.lines().any(|l| l == format!("#define {} {value}", c.name)), "{} = {value}:\n{glsl}", c.name);
+        }
+    }
+}

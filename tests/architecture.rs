@@ -20,7 +20,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("shaders", &[]),
     ("gpu", &["error"]),
     ("reference", &["error", "scene", "shadow"]),
-    ("settings", &["error", "named", "scene"]),
+    ("settings", &["error", "named", "scene", "shader_interface"]),
     ("output", &["error", "scene", "settings"]),
     ("plan", &["error", "scene", "projection", "shadow", "shader_interface", "settings"]),
     (

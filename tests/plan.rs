@@ -34,7 +34,7 @@ fn every_builtin_records_exactly_its_plan() {
         }
         // --force-all: every effect on. builtin:wgpu-mipmap's forced shaders once crashed
         // LLVM (a SIGSEGV in EarlyCSE) while the environment cube's binding followed the
-        // texture array's; bindings.glsl says why it now comes first.
+        // texture array's; src/shader_interface.rs (BINDING_ENV_CUBE) says why it now comes first.
         let base = Settings { width: 64, height: 36, ..Settings::default() };
         let (scene, settings) = blinn::plan::force_all(&scene, &base);
         let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();

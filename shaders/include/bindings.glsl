@@ -1,30 +1,11 @@
-// Set and binding numbers and the struct layouts shared with src/renderer/layout.rs.
-// The host side asserts the same sizes and offsets at compile time.
+// The struct layouts shared with src/gpu_scene/layout.rs, whose host side asserts the same
+// sizes and offsets at compile time. The set and binding numbers and the codes stored in
+// these structs (LIGHT_*, NO_SHADOW_MAP, NO_TEXTURE, MODEL_*, ALPHA_*) are in
+// interface.glsl, generated from src/shader_interface.rs.
 #ifndef BLINN_BINDINGS_GLSL
 #define BLINN_BINDINGS_GLSL
 
-#define SET_SCENE 0
-#define BINDING_FRAME 0
-#define BINDING_LIGHTS 1
-#define BINDING_DRAWS 2
-#define BINDING_VERTICES 3
-#define BINDING_INDICES 4
-// The environment cube comes before the texture array. lavapipe (Mesa 22.3.6) numbers a
-// set's samplers in binding order, and with the cube's right after the array's (a scene
-// with textures, an environment and no shadow atlas: builtin:wgpu-mipmap under
-// --force-all) LLVM 15 crashed compiling the forward shader, which indexes the array
-// dynamically (a SIGSEGV in EarlyCSE), though that shader does not declare the cube.
-#define BINDING_ENV_CUBE 5
-#define BINDING_TEXTURES 6
-#define BINDING_SHADOW_ATLAS 7
-#define BINDING_ENV_LAT_LONG 9
-// The draw's material: its own set, rebound at a dynamic offset when the material changes.
-#define SET_MATERIAL 1
-#define BINDING_MATERIAL 0
-
-#define LIGHT_POINT 0u
-#define LIGHT_DIRECTIONAL 1u
-#define LIGHT_SPOT 2u
+#include "interface.glsl"
 
 // One light; `radiance.rgb` is I = colour * intensity.
 struct Light {
@@ -40,20 +21,20 @@ struct Light {
     ivec4 tile;     // xy: the first atlas tile's origin in texels; z: a tile's side in texels
 };
 
-#define NO_SHADOW_MAP 0xffffffffu
-
-// Which light kinds the scene has, one bit each (1 << LIGHT_*): a specialization constant
-// in the forward shaders (scene.glsl), 7 (all) elsewhere. The tests below then fold to
+// Which light kinds the scene has, one bit each (LIGHT_*_BIT): a specialization constant
+// in the forward shaders (scene.glsl), ALL_LIGHT_KINDS elsewhere. The tests below then fold to
 // false for an absent kind, and its code goes. That matters on llvmpipe, which runs the
 // code of a branch no pixel takes.
 #ifndef LIGHT_KINDS_PRESENT
-#define LIGHT_KINDS_PRESENT 7u
+#define LIGHT_KINDS_PRESENT ALL_LIGHT_KINDS
 #endif
-bool is_directional(Light l) { return (LIGHT_KINDS_PRESENT & 2u) != 0u && l.kind.x == LIGHT_DIRECTIONAL; }
-bool is_point(Light l) { return (LIGHT_KINDS_PRESENT & 1u) != 0u && l.kind.x == LIGHT_POINT; }
-bool is_spot(Light l) { return (LIGHT_KINDS_PRESENT & 4u) != 0u && l.kind.x == LIGHT_SPOT; }
+bool is_directional(Light l) {
+    return (LIGHT_KINDS_PRESENT & LIGHT_DIRECTIONAL_BIT) != 0u && l.kind.x == LIGHT_DIRECTIONAL;
+}
+bool is_point(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_POINT_BIT) != 0u && l.kind.x == LIGHT_POINT; }
+bool is_spot(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_SPOT_BIT) != 0u && l.kind.x == LIGHT_SPOT; }
 // A perspective shadow view (point and spot lights); only directional lights have others.
-bool perspective_shadow(Light l) { return (LIGHT_KINDS_PRESENT & 2u) == 0u || l.kind.z == 1u; }
+bool perspective_shadow(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_DIRECTIONAL_BIT) == 0u || l.kind.z == 1u; }
 
 // Blinn-Phong coefficients; ks_shininess.w is the exponent p.
 struct BlinnPhong {
@@ -61,8 +42,6 @@ struct BlinnPhong {
     vec4 kd;
     vec4 ks_shininess;
 };
-
-#define NO_TEXTURE 0xffffffffu
 
 // A material's use of a texture: index into textures[], UV set, KHR_texture_transform rows.
 struct TextureSlot {
@@ -76,20 +55,6 @@ vec2 slot_uv(TextureSlot s, vec4 uvs) {
     vec3 uv = vec3(s.index_uv.y == 1u ? uvs.zw : uvs.xy, 1.0);
     return vec2(dot(s.row0.xyz, uv), dot(s.row1.xyz, uv));
 }
-
-// --debug views.
-#define DEBUG_NONE 0u
-#define DEBUG_MIP_LEVEL 1u
-#define DEBUG_UV 2u
-#define DEBUG_NORMALS 3u
-#define DEBUG_BARYCENTRIC 4u
-#define DEBUG_SHADOW_FACTOR 5u
-
-#define MODEL_EXPLICIT 0u
-#define MODEL_METAL_ROUGH 1u
-#define ALPHA_OPAQUE 0u
-#define ALPHA_MASK 1u
-#define ALPHA_BLEND 2u
 
 struct Material {
     BlinnPhong coefficients;     // MODEL_EXPLICIT: used as given (kd times the base texture)

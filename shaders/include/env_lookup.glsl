@@ -1,9 +1,10 @@
 // Looking the environment up from the forward and skybox shaders. ENV_SOURCE (a variant
 // macro, see build.rs) says which of the scene's images is read, and only that one is
 // declared:
-//   0: none (the scene has no environment, or no material of it reflects);
-//   1: the cube map;
-//   2: the lat-long map: --env-map spherical, and the forward shader of textured scenes.
+//   ENV_NONE: none (the scene has no environment, or no material of it reflects);
+//   ENV_CUBE: the cube map;
+//   ENV_LAT_LONG: the lat-long map: --env-map spherical, and the forward shader of textured
+//   scenes.
 // Why textured scenes: on lavapipe (Mesa 22.3.6, LLVM 15) a shader that indexes the texture
 // array dynamically and also declares a sampler of another kind (a cube, a 2D array)
 // crashed LLVM when the draw's variant was compiled; a second plain 2D sampler does not
@@ -15,11 +16,11 @@
 #include "environment.glsl"
 
 #ifndef ENV_SOURCE
-#define ENV_SOURCE 0
+#define ENV_SOURCE ENV_NONE
 #endif
-#if ENV_SOURCE == 1
+#if ENV_SOURCE == ENV_CUBE
 layout(set = SET_SCENE, binding = BINDING_ENV_CUBE) uniform samplerCube environment_cube;
-#elif ENV_SOURCE == 2
+#elif ENV_SOURCE == ENV_LAT_LONG
 layout(set = SET_SCENE, binding = BINDING_ENV_LAT_LONG) uniform sampler2D environment_lat_long;
 #endif
 
@@ -27,9 +28,9 @@ layout(set = SET_SCENE, binding = BINDING_ENV_LAT_LONG) uniform sampler2D enviro
 // or for the lat-long map its width / 4 (the same texels per radian at the equator) and
 // two levels fewer than it has (a 4N x 2N map has two more than an N-texel face).
 float env_face_size() {
-#if ENV_SOURCE == 1
+#if ENV_SOURCE == ENV_CUBE
     return float(textureSize(environment_cube, 0).x);
-#elif ENV_SOURCE == 2
+#elif ENV_SOURCE == ENV_LAT_LONG
     return float(textureSize(environment_lat_long, 0).x) / 4.0;
 #else
     return 1.0;
@@ -37,9 +38,9 @@ float env_face_size() {
 }
 
 float env_levels() {
-#if ENV_SOURCE == 1
+#if ENV_SOURCE == ENV_CUBE
     return float(textureQueryLevels(environment_cube));
-#elif ENV_SOURCE == 2
+#elif ENV_SOURCE == ENV_LAT_LONG
     return float(textureQueryLevels(environment_lat_long)) - 2.0;
 #else
     return 1.0;
@@ -51,9 +52,9 @@ float env_levels() {
 // equator, a cube's (pi / 2) / N at a face's centre, and N is width / 4. An explicit level,
 // because u jumps at the seam, where implicit derivatives would pick the coarsest level.
 vec3 environment_radiance(vec3 d, float lod) {
-#if ENV_SOURCE == 1
+#if ENV_SOURCE == ENV_CUBE
     return textureLod(environment_cube, d, lod).rgb;
-#elif ENV_SOURCE == 2
+#elif ENV_SOURCE == ENV_LAT_LONG
     return textureLod(environment_lat_long, lat_long_uv(d), lod).rgb;
 #else
     return vec3(0.0);

@@ -51,10 +51,12 @@
 //   (not reachable with finite input, see above) falls back to the nearest texel.
 //
 // uv, ddx, ddy are in normalized texture coordinates (as for textureGrad). wrap.x and wrap.y
-// are the wrap modes of s and t: 0 repeat, 1 mirrored repeat, 2 clamp to edge (Vulkan's
-// definitions, applied to integer texel coordinates).
+// are the wrap modes of s and t, EWA_WRAP_* of interface.glsl: repeat, mirrored repeat, clamp
+// to edge (Vulkan's definitions, applied to integer texel coordinates).
 #ifndef BLINN_EWA_GLSL
 #define BLINN_EWA_GLSL
+
+#include "interface.glsl"
 
 #define EWA_RADIUS 1.0
 #define EWA_ALPHA 2.0
@@ -68,10 +70,6 @@
 #define EWA_MIN_WEIGHT 1e-4
 // Safety margin, in taps, on the estimate N_k + N_k+1 (f32 rounding of the bound).
 #define EWA_TAP_MARGIN 2.0
-
-#define EWA_WRAP_REPEAT 0u
-#define EWA_WRAP_MIRRORED_REPEAT 1u
-#define EWA_WRAP_CLAMP_TO_EDGE 2u
 
 // Bit tests, so that they hold whatever the implementation does with NaN in comparisons.
 bool ewa_is_nan(float x) {

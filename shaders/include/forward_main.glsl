@@ -4,11 +4,11 @@
 #include "surface.glsl"
 #include "env_lookup.glsl"
 
-layout(constant_id = 0) const uint SHADING = 2u;
-layout(constant_id = 3) const uint DEBUG = 0u;
+layout(constant_id = SPEC_SHADING) const uint SHADING = SHADING_PHONG;
+layout(constant_id = SPEC_DEBUG) const uint DEBUG = DEBUG_NONE;
 // Whether this pipeline's material reflects the environment (which ENV_SOURCE reads).
-layout(constant_id = 6) const bool REFLECTS = false;
-const bool REFLECTION = ENV_SOURCE != 0 && REFLECTS;
+layout(constant_id = SPEC_REFLECTS) const bool REFLECTS = false;
+const bool REFLECTION = ENV_SOURCE != ENV_NONE && REFLECTS;
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 1) in vec3 in_normal;
@@ -107,10 +107,10 @@ void main() {
     LightSums sums;
     // The normal the environment is reflected about: per pixel in every shading mode.
     vec3 n_reflect = safe_normalize(in_normal) * (back ? -1.0 : 1.0);
-    if (SHADING == 0u) {
+    if (SHADING == SHADING_FLAT) {
         sums = back ? LightSums(in_flat_diffuse_back, in_flat_specular_back)
                     : LightSums(in_flat_diffuse_front, in_flat_specular_front);
-    } else if (SHADING == 1u) {
+    } else if (SHADING == SHADING_GOURAUD) {
         sums = back ? LightSums(in_diffuse_back, in_specular_back) : LightSums(in_diffuse_front, in_specular_front);
     } else {
         // Interpolated normals are shorter than unit: renormalise before lighting.

@@ -2,14 +2,16 @@
 #ifndef BLINN_SCENE_GLSL
 #define BLINN_SCENE_GLSL
 
+#include "interface.glsl"
+
 // Which light kinds the scene has (bindings.glsl), and whether this pipeline's material has
-// a specular term: specialization constants 9 and 10, so that the code of the others goes.
-layout(constant_id = 9) const uint LIGHT_KINDS = 7u;
-layout(constant_id = 10) const bool SPECULAR = true;
+// a specular term: specialization constants, so that the code of the others goes.
+layout(constant_id = SPEC_LIGHT_KINDS) const uint LIGHT_KINDS = ALL_LIGHT_KINDS;
+layout(constant_id = SPEC_SPECULAR) const bool SPECULAR = true;
 // How many lights the scene has: the light loop's bound and the size of the light array.
 // A constant bound lets the compiler unroll the loop, and each light's loads then have
 // constant offsets.
-layout(constant_id = 11) const uint LIGHT_COUNT = 0u;
+layout(constant_id = SPEC_LIGHT_COUNT) const uint LIGHT_COUNT = 0u;
 const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot be empty
 #define LIGHT_KINDS_PRESENT LIGHT_KINDS
 

@@ -9,9 +9,9 @@
 
 #include "bindings.glsl"
 
-// --shadows: 0 when no shadow map runs, 1 hard, 2 bilinear, 3 and 5 PCF, SHADOW_PCSS.
-layout(constant_id = 5) const uint SHADOW_KERNEL = 0u;
-#define SHADOW_PCSS 255u
+// --shadows: SHADOW_OFF when no shadow map runs, else SHADOW_HARD, SHADOW_BILINEAR,
+// SHADOW_PCF3, SHADOW_PCF5 (a PCF kernel's value is its width) or SHADOW_PCSS.
+layout(constant_id = SPEC_SHADOW_KERNEL) const uint SHADOW_KERNEL = SHADOW_OFF;
 // HAS_SHADOW_ATLAS (a variant macro, see build.rs): 1 when the scene's descriptor set has
 // the atlas, that is when some light casts. Without it nothing below reads a texture.
 #ifndef HAS_SHADOW_ATLAS
@@ -184,7 +184,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
 #if !HAS_SHADOW_ATLAS
     return 1.0;
 #else
-    if (SHADOW_KERNEL == 0u || light.kind.y == NO_SHADOW_MAP) {
+    if (SHADOW_KERNEL == SHADOW_OFF || light.kind.y == NO_SHADOW_MAP) {
         return 1.0;
     }
     vec3 to_light = is_directional(light) ? light.direction.xyz : light.position.xyz - p;
@@ -218,7 +218,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
         }
         return pcss_filter(tile, x, depth, radius);
     }
-    if (SHADOW_KERNEL == 2u) {
+    if (SHADOW_KERNEL == SHADOW_BILINEAR) {
         return lit_bilinear(tile, x, depth);
     }
     // Hard: the nearest texel's comparison. PCF: the mean of N x N comparisons around it.

@@ -7,21 +7,21 @@
 #include "ewa.glsl"
 
 // The number of textures is a specialization constant, so the array is exactly the scene's.
-layout(constant_id = 1) const uint TEXTURE_COUNT = 1u;
+layout(constant_id = SPEC_TEXTURE_COUNT) const uint TEXTURE_COUNT = 1u;
 // False when this pipeline's material has no texture: the sampling code is compiled out
 // (on llvmpipe it cost a third of the forward pass even with every slot empty).
-layout(constant_id = 2) const bool TEXTURED = true;
+layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = true;
 // Whether the material has a normal texture (Phong shading only), an occlusion texture.
-layout(constant_id = 7) const bool NORMAL_MAP = true;
-layout(constant_id = 8) const bool OCCLUSION_MAP = true;
+layout(constant_id = SPEC_NORMAL_MAP) const bool NORMAL_MAP = true;
+layout(constant_id = SPEC_OCCLUSION_MAP) const bool OCCLUSION_MAP = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
-layout(constant_id = 4) const bool EWA = false;
+layout(constant_id = SPEC_EWA) const bool EWA = false;
 // Whether some texture of the scene filters anisotropically. Then every slot samples with
 // explicit gradients, each clamped to one whole texture per pixel (clamp_footprint says
 // why). Otherwise texture() takes the quad's own derivatives, which are the same gradients
 // unclamped; a footprint over one texture picks the last level either way. On llvmpipe that
 // is a third faster than textureGrad: the level is chosen once per quad.
-layout(constant_id = 12) const bool ANISOTROPIC = true;
+layout(constant_id = SPEC_ANISOTROPIC) const bool ANISOTROPIC = true;
 // HAS_TEXTURES (a variant macro, see build.rs): 1 when the scene's descriptor set has the
 // texture array, that is when the scene has textures.
 #ifndef HAS_TEXTURES

@@ -11,6 +11,7 @@ pub use crate::shader_interface::{
     ALPHA_BLEND, ALPHA_MASK, ALPHA_OPAQUE, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, MODEL_EXPLICIT,
     MODEL_METAL_ROUGH, NO_SHADOW_MAP, NO_TEXTURE,
 };
+use crate::shader_interface::{EWA_WRAP_CLAMP_TO_EDGE, EWA_WRAP_MIRRORED_REPEAT, EWA_WRAP_REPEAT};
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -193,12 +194,12 @@ impl GpuBlinnPhong {
     }
 }
 
-fn wrap_code(w: Wrap) -> u32 {
-    // EWA_WRAP_* in shaders/include/ewa.glsl.
+/// The shader's code for a wrap mode (the EWA filter wraps texel coordinates itself).
+pub fn wrap_code(w: Wrap) -> u32 {
     match w {
-        Wrap::Repeat => 0,
-        Wrap::MirroredRepeat => 1,
-        Wrap::ClampToEdge => 2,
+        Wrap::Repeat => EWA_WRAP_REPEAT,
+        Wrap::MirroredRepeat => EWA_WRAP_MIRRORED_REPEAT,
+        Wrap::ClampToEdge => EWA_WRAP_CLAMP_TO_EDGE,
     }
 }
 

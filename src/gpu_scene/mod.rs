@@ -1,6 +1,6 @@
 //! The GPU copy of a scene: one vertex and one index buffer for all meshes, the draw, material,
 //! light and frame buffers, the textures with their samplers, and the descriptor set that binds
-//! them (layout in shaders/include/bindings.glsl).
+//! them (numbers in src/shader_interface.rs, layouts in shaders/include/bindings.glsl).
 
 pub mod conv;
 pub mod environment;
@@ -15,6 +15,10 @@ use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding
 use crate::gpu::{Buffer, Context};
 use crate::projection::view_projection;
 use crate::scene::{AlphaMode, Camera, Mesh, Scene};
+use crate::shader_interface::{
+    BINDING_DRAWS, BINDING_ENV_CUBE, BINDING_ENV_LAT_LONG, BINDING_FRAME, BINDING_INDICES, BINDING_LIGHTS,
+    BINDING_MATERIAL, BINDING_SHADOW_ATLAS, BINDING_TEXTURES, BINDING_VERTICES,
+};
 use ash::vk;
 use glam::{Vec2, Vec3, Vec4};
 use images::FrameImages;
@@ -240,39 +244,61 @@ impl GpuScene {
         let mut image_bindings = Vec::new();
         if !texture_bindings.is_empty() {
             image_bindings.push(SampledImagesBinding {
-                binding: 6,
+                binding: BINDING_TEXTURES,
                 stages: vk::ShaderStageFlags::FRAGMENT,
                 images: texture_bindings.clone(),
                 storage: false,
             });
         }
         // Gouraud and flat shading light per vertex, shadows included.
-        image_bindings.extend(optional(7, all, params.shadows.binding(images.shadow_atlas.as_ref())));
+        image_bindings.extend(optional(
+            BINDING_SHADOW_ATLAS,
+            all,
+            params.shadows.binding(images.shadow_atlas.as_ref()),
+        ));
         // The environment: reflections per pixel, the skybox. The cube's binding comes
-        // before the texture array's (bindings.glsl says why).
-        image_bindings.extend(optional(5, all, env_cube));
-        image_bindings.extend(optional(9, all, env_lat_long));
+        // before the texture array's (shader_interface.rs says why).
+        image_bindings.extend(optional(BINDING_ENV_CUBE, all, env_cube));
+        image_bindings.extend(optional(BINDING_ENV_LAT_LONG, all, env_lat_long));
         let descriptors = DescriptorSet::new(
             ctx,
             "scene descriptors",
             &[
                 BufferBinding {
-                    binding: 0,
+                    binding: BINDING_FRAME,
                     kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
                     stages: all,
                     buffer: &frame,
                     range: frame_stride,
                 },
                 BufferBinding {
-                    binding: 1,
+                    binding: BINDING_LIGHTS,
                     kind: vk::DescriptorType::UNIFORM_BUFFER,
                     stages: all,
                     buffer: &lights,
                     range: vk::WHOLE_SIZE,
                 },
-                BufferBinding { binding: 2, kind: ssbo, stages: all, buffer: &draws, range: vk::WHOLE_SIZE },
-                BufferBinding { binding: 3, kind: ssbo, stages: vertex, buffer: &vertices, range: vk::WHOLE_SIZE },
-                BufferBinding { binding: 4, kind: ssbo, stages: vertex, buffer: &indices, range: vk::WHOLE_SIZE },
+                BufferBinding {
+                    binding: BINDING_DRAWS,
+                    kind: ssbo,
+                    stages: all,
+                    buffer: &draws,
+                    range: vk::WHOLE_SIZE,
+                },
+                BufferBinding {
+                    binding: BINDING_VERTICES,
+                    kind: ssbo,
+                    stages: vertex,
+                    buffer: &vertices,
+                    range: vk::WHOLE_SIZE,
+                },
+                BufferBinding {
+                    binding: BINDING_INDICES,
+                    kind: ssbo,
+                    stages: vertex,
+                    buffer: &indices,
+                    range: vk::WHOLE_SIZE,
+                },
             ],
             &image_bindings,
         )?;
@@ -280,7 +306,7 @@ impl GpuScene {
             ctx,
             "material descriptors",
             &[BufferBinding {
-                binding: 0,
+                binding: BINDING_MATERIAL,
                 kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
                 stages: all,
                 buffer: &materials,

@@ -6,9 +6,11 @@ use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::mip_count;
 use crate::gpu::{Buffer, Context};
+use crate::gpu_scene::layout::wrap_code;
 use crate::gpu_scene::textures::{upload_textures, TextureUpload};
 use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
 use crate::settings::MipGeneration;
+use crate::shader_interface::{BINDING_CASES, BINDING_CASES_TEXTURE, BINDING_RESULTS};
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -22,20 +24,11 @@ pub struct EwaCase {
     pub uv: [f32; 2],
     pub ddx: [f32; 2],
     pub ddy: [f32; 2],
-    /// 0 repeat, 1 mirrored repeat, 2 clamp to edge (`wrap_code`).
+    /// EWA_WRAP_* of shader_interface.rs (`wrap_code`).
     pub wrap: [u32; 2],
 }
 
 const _: () = assert!(size_of::<EwaCase>() == 32);
-
-/// The shader's code for a wrap mode.
-pub fn wrap_code(w: Wrap) -> u32 {
-    match w {
-        Wrap::Repeat => 0,
-        Wrap::MirroredRepeat => 1,
-        Wrap::ClampToEdge => 2,
-    }
-}
 
 impl EwaCase {
     pub fn new(uv: Vec2, ddx: Vec2, ddy: Vec2, wrap: [Wrap; 2]) -> EwaCase {
@@ -162,11 +155,17 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         ctx,
         "ewa cases",
         &[
-            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
-            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output, range: vk::WHOLE_SIZE },
+            BufferBinding { binding: BINDING_CASES, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
+            BufferBinding {
+                binding: BINDING_RESULTS,
+                kind: ssbo,
+                stages: stage,
+                buffer: &output,
+                range: vk::WHOLE_SIZE,
+            },
         ],
         &[SampledImagesBinding {
-            binding: 2,
+            binding: BINDING_CASES_TEXTURE,
             stages: stage,
             images: vec![(texture.view(), sampler.raw)],
             storage: false,

@@ -9,6 +9,7 @@ use crate::gpu::descriptors::DescriptorSet;
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
+use crate::shader_interface::SET_COMPUTE;
 use ash::vk;
 
 /// Workgroup size of every case kernel (`local_size_x` in their shaders).
@@ -28,7 +29,14 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
         // SAFETY: every object is alive until the submission completes (it is waited on).
         unsafe {
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                layout.raw,
+                SET_COMPUTE,
+                &[set.set],
+                &[],
+            );
             device.cmd_push_constants(
                 cmd,
                 layout.raw,

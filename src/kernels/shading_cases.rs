@@ -6,6 +6,7 @@ use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
 use crate::gpu::{Buffer, Context};
 use crate::gpu_scene::layout::{GpuBlinnPhong, GpuLight};
 use crate::scene::{Light, Material};
+use crate::shader_interface::{BINDING_CASES, BINDING_RESULTS};
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -57,8 +58,14 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         ctx,
         "shading cases",
         &[
-            BufferBinding { binding: 0, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
-            BufferBinding { binding: 1, kind: ssbo, stages: stage, buffer: &output, range: vk::WHOLE_SIZE },
+            BufferBinding { binding: BINDING_CASES, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
+            BufferBinding {
+                binding: BINDING_RESULTS,
+                kind: ssbo,
+                stages: stage,
+                buffer: &output,
+                range: vk::WHOLE_SIZE,
+            },
         ],
         &[],
     )?;

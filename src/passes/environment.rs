@@ -12,6 +12,7 @@ use crate::gpu::Context;
 use crate::gpu_scene::environment::EnvironmentMaps;
 use crate::gpu_scene::images::FrameImages;
 use crate::plan::PassKind;
+use crate::shader_interface::{BINDING_CONVERT_CUBE, BINDING_CONVERT_LAT_LONG, SET_COMPUTE};
 use crate::shaders;
 use ash::vk;
 
@@ -42,13 +43,13 @@ impl EnvironmentPass {
             &[],
             &[
                 SampledImagesBinding {
-                    binding: 0,
+                    binding: BINDING_CONVERT_LAT_LONG,
                     stages: vk::ShaderStageFlags::COMPUTE,
                     images: vec![(lat_long.view(), maps.lat_long_sampler().raw)],
                     storage: false,
                 },
                 SampledImagesBinding {
-                    binding: 1,
+                    binding: BINDING_CONVERT_CUBE,
                     stages: vk::ShaderStageFlags::COMPUTE,
                     images: vec![(level0.raw, vk::Sampler::null())],
                     storage: true,
@@ -78,7 +79,7 @@ impl Pass for EnvironmentPass {
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
                 self.layout.raw,
-                0,
+                SET_COMPUTE,
                 &[self.set.set],
                 &[],
             );

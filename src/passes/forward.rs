@@ -11,6 +11,7 @@ use crate::gpu_scene::GpuScene;
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
 use crate::settings::{DebugView, FilterOverride, Settings, Shading};
+use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use crate::shaders;
 use ash::vk;
 
@@ -156,7 +157,7 @@ impl Pass for ForwardPass {
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layout.raw,
-                0,
+                SET_SCENE,
                 &[scene.descriptors.set],
                 &[frame.frame_offset],
             );
@@ -178,7 +179,7 @@ impl Pass for ForwardPass {
                         cmd,
                         vk::PipelineBindPoint::GRAPHICS,
                         self.layout.raw,
-                        1,
+                        SET_MATERIAL,
                         &[scene.material_set.set],
                         &[scene.material_offset(range.material)],
                     );

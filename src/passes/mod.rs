@@ -13,7 +13,12 @@ use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::GpuScene;
 use crate::plan::PassKind;
+use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
+
+// A pipeline layout numbers its sets in the order it lists them, and every graphics layout
+// here lists the scene's set first and the material's second: the numbers the shaders use.
+const _: () = assert!(SET_SCENE == 0 && SET_MATERIAL == 1);
 
 /// What a pass may read or write during a frame.
 pub struct FrameResources<'a> {

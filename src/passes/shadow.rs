@@ -14,6 +14,7 @@ use crate::gpu_scene::shadow_maps::depth_format;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::PassKind;
 use crate::settings::Settings;
+use crate::shader_interface::SET_SCENE;
 use crate::shaders;
 use crate::shadow::views::LightView;
 use ash::vk;
@@ -154,7 +155,7 @@ impl ShadowPass {
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 layout,
-                0,
+                SET_SCENE,
                 &[scene.descriptors.set],
                 &[frame.frame_offset],
             );

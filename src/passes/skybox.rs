@@ -13,6 +13,7 @@ use crate::gpu::Context;
 use crate::gpu_scene::GpuScene;
 use crate::plan::features::EnvRead;
 use crate::plan::PassKind;
+use crate::shader_interface::SET_SCENE;
 use crate::shaders;
 use ash::vk;
 
@@ -100,7 +101,7 @@ impl Pass for SkyboxPass {
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layout.raw,
-                0,
+                SET_SCENE,
                 &[frame.scene.descriptors.set],
                 &[frame.frame_offset],
             );

@@ -13,13 +13,16 @@
 use crate::scene::environment::EnvSource;
 use crate::scene::{AlphaMode, Material, Scene};
 use crate::settings::{EnvMap, Settings, Shading};
+use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE};
 
-/// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl).
+/// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl);
+/// `as u32` gives its value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
 pub enum EnvRead {
-    None = 0,
-    Cube = 1,
-    LatLong = 2,
+    None = ENV_NONE,
+    Cube = ENV_CUBE,
+    LatLong = ENV_LAT_LONG,
 }
 
 impl EnvRead {
@@ -35,16 +38,16 @@ impl EnvRead {
 /// The scene descriptor set's optional bindings, and the environment images made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SceneBindings {
-    /// The texture array (binding 6): the scene has textures.
+    /// The texture array (BINDING_TEXTURES): the scene has textures.
     pub textures: bool,
-    /// The shadow atlas (binding 7): the plan has a shadow pass.
+    /// The shadow atlas (BINDING_SHADOW_ATLAS): the plan has a shadow pass.
     pub shadow_atlas: bool,
     pub forward_env: EnvRead,
     /// None without an environment (then no skybox pass runs).
     pub skybox_env: EnvRead,
-    /// The cube map exists (binding 5): the forward shader or the skybox reads it.
+    /// The cube map exists (BINDING_ENV_CUBE): the forward shader or the skybox reads it.
     pub env_cube: bool,
-    /// The lat-long map is bound (binding 9): the forward shader or the skybox reads it.
+    /// The lat-long map is bound (BINDING_ENV_LAT_LONG): the forward shader or the skybox reads it.
     pub env_lat_long_bound: bool,
     /// The lat-long image exists: bound, or a lat-long source converted into the cube.
     pub env_lat_long_image: bool,
@@ -86,21 +89,21 @@ impl SceneBindings {
     }
 }
 
-/// The light kinds a scene has, one bit each (1 << LIGHT_* of shader_interface.rs): specialization
-/// constant 9 of the forward shaders, which then drop the code of the absent kinds.
+/// The light kinds a scene has, one bit each (LIGHT_*_BIT of shader_interface.rs): the
+/// forward shaders' LIGHT_KINDS, which then drop the code of the absent kinds.
 pub fn light_kinds(scene: &Scene) -> u32 {
-    use crate::shader_interface::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+    use crate::shader_interface::{LIGHT_DIRECTIONAL_BIT, LIGHT_POINT_BIT, LIGHT_SPOT_BIT};
     scene.lights.iter().fold(0, |bits, l| {
-        let kind = match l.kind {
-            crate::scene::LightKind::Point { .. } => LIGHT_POINT,
-            crate::scene::LightKind::Directional { .. } => LIGHT_DIRECTIONAL,
-            crate::scene::LightKind::Spot { .. } => LIGHT_SPOT,
-        };
-        bits | 1 << kind
+        bits | match l.kind {
+            crate::scene::LightKind::Point { .. } => LIGHT_POINT_BIT,
+            crate::scene::LightKind::Directional { .. } => LIGHT_DIRECTIONAL_BIT,
+            crate::scene::LightKind::Spot { .. } => LIGHT_SPOT_BIT,
+        }
     })
 }
 
-/// The code a material's forward pipeline keeps (specialization constants 2, 6, 7, 8, 10).
+/// The code a material's forward pipeline keeps (the specialization constants TEXTURED,
+/// NORMAL_MAP, OCCLUSION_MAP, REFLECTS, SPECULAR).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MaterialFeatures {
     /// Samples at least one texture.
