@@ -46,18 +46,30 @@ impl Drop for Pipeline {
     }
 }
 
-/// 32-bit specialization constants with ids 0, 1, 2, ... in order.
+/// 32-bit specialization constants, each given with its id (the shader's `constant_id`; the
+/// ids themselves are defined above this module, in shader_interface.rs).
 pub struct Specialization {
     entries: Vec<vk::SpecializationMapEntry>,
     data: Vec<u8>,
 }
 
 impl Specialization {
-    pub fn new(values: &[u32]) -> Specialization {
-        let entries = (0..values.len() as u32)
-            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+    /// None: every constant keeps the shader's default.
+    pub fn none() -> Specialization {
+        Specialization::from_pairs(&[])
+    }
+
+    /// (constant id, value) pairs, stored in the order given. An id given twice is a bug.
+    pub fn from_pairs(pairs: &[(u32, u32)]) -> Specialization {
+        for (i, (id, _)) in pairs.iter().enumerate() {
+            assert!(pairs[..i].iter().all(|(other, _)| other != id), "specialization constant {id} given twice");
+        }
+        let entries = (0u32..)
+            .zip(pairs)
+            .map(|(i, &(constant_id, _))| vk::SpecializationMapEntry { constant_id, offset: i * 4, size: 4 })
             .collect();
-        Specialization { entries, data: bytemuck::cast_slice(values).to_vec() }
+        let values: Vec<u32> = pairs.iter().map(|&(_, value)| value).collect();
+        Specialization { entries, data: bytemuck::cast_slice(&values).to_vec() }
     }
 
     fn info(&self) -> vk::SpecializationInfo<'_> {
@@ -183,5 +195,26 @@ impl Pipeline {
             .vk("vkCreateComputePipelines")?[0];
         ctx.set_name(raw, name);
         Ok(Pipeline { ctx: ctx.clone(), raw, name: name.to_string() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_constant_is_stored_with_its_id_in_the_order_given() {
+        let s = Specialization::from_pairs(&[(5, 7), (0, 1), (12, u32::MAX)]);
+        let entries: Vec<_> = s.entries.iter().map(|e| (e.constant_id, e.offset, e.size)).collect();
+        assert_eq!(entries, [(5, 0, 4), (0, 4, 4), (12, 8, 4)]);
+        let values: &[u32] = bytemuck::cast_slice(&s.data);
+        assert_eq!(values, [7, 1, u32::MAX]);
+        assert!(Specialization::none().entries.is_empty() && Specialization::none().data.is_empty());
+    }
+
+    #[test]
+    #[should_panic(expected = "specialization constant 3 given twice")]
+    fn an_id_given_twice_is_refused() {
+        Specialization::from_pairs(&[(3, 1), (4, 0), (3, 2)]);
     }
 }

@@ -21,7 +21,7 @@ const WORKGROUP: u32 = 64;
 fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, push: [u32; 4]) -> Result<()> {
     let layout = PipelineLayout::new(ctx, &format!("{name} layout"), &[set.layout], 16)?;
     let module = ShaderModule::new(ctx, name, spirv)?;
-    let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::new(&[]))?;
+    let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
     ctx.submit_and_wait(name, |cmd| {
         let device = ctx.device();
         let mut to_host = crate::gpu::BarrierBatch::default();

@@ -1,16 +1,17 @@
 //! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
 
+use super::specialization::ForwardConstants;
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::GpuScene;
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{DebugView, FilterOverride, Settings, Shading};
+use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use crate::shaders;
 use ash::vk;
@@ -62,7 +63,7 @@ impl ForwardPass {
         let mut pipelines = Vec::with_capacity(plan.variants.len());
         let mut material_pipeline = vec![0; scene.facts.material_count];
         for (index, variant) in plan.variants.iter().enumerate() {
-            let specialization = constants(settings, plan, scene, variant.features);
+            let specialization = constants(settings, plan, scene, variant.features).specialization();
             pipelines.push(Pipeline::graphics(
                 ctx,
                 &GraphicsDesc {
@@ -217,25 +218,22 @@ impl Pass for ForwardPass {
     }
 }
 
-/// The forward shaders' specialization constants for one variant. Ids as in the shaders:
-/// 0 SHADING, 1 TEXTURE_COUNT, 2 TEXTURED, 3 DEBUG, 4 EWA, 5 SHADOW_KERNEL, 6 REFLECTS,
-/// 7 NORMAL_MAP, 8 OCCLUSION_MAP, 9 LIGHT_KINDS, 10 SPECULAR, 11 LIGHT_COUNT, 12 ANISOTROPIC.
-fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: MaterialFeatures) -> Specialization {
-    // With no shadow map the comparison code is compiled out.
-    let shadow_kernel = if plan.bindings.shadow_atlas { settings.shadows.kernel() } else { 0 };
-    Specialization::new(&[
-        settings.shading.shader_id(),
-        scene.facts.texture_count,
-        u32::from(f.textured),
-        settings.debug.shader_id(),
-        u32::from(settings.filter == Some(FilterOverride::Ewa)),
-        shadow_kernel,
-        u32::from(f.reflects),
-        u32::from(f.normal_map),
-        u32::from(f.occlusion_map),
-        plan.light_kinds,
-        u32::from(f.specular),
-        scene.facts.light_count,
-        u32::from(scene.facts.anisotropic),
-    ])
+/// The forward shaders' specialization constants for one variant.
+fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: MaterialFeatures) -> ForwardConstants {
+    ForwardConstants {
+        shading: settings.shading,
+        texture_count: scene.facts.texture_count,
+        textured: f.textured,
+        debug: settings.debug,
+        ewa: settings.filter == Some(FilterOverride::Ewa),
+        // With no shadow map the comparison code is compiled out.
+        shadow_kernel: if plan.bindings.shadow_atlas { settings.shadows } else { ShadowFilter::Off },
+        reflects: f.reflects,
+        normal_map: f.normal_map,
+        occlusion_map: f.occlusion_map,
+        light_kinds: plan.light_kinds,
+        specular: f.specular,
+        light_count: scene.facts.light_count,
+        anisotropic: scene.facts.anisotropic,
+    }
 }

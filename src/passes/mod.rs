@@ -7,6 +7,7 @@ pub mod forward;
 pub mod mips;
 pub mod shadow;
 pub mod skybox;
+pub mod specialization;
 
 use crate::gpu::{Context, Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;

@@ -53,7 +53,7 @@ impl ShadowPipeline {
                 name: "shadow depth",
                 vertex: &vertex,
                 fragment: None,
-                specialization: &Specialization::new(&[]),
+                specialization: &Specialization::none(),
                 layout: &layout,
                 color_format: None,
                 depth_format: depth_format(settings.shadow_depth),

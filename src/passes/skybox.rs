@@ -5,9 +5,10 @@
 //! forward pass being split in two; the price is a cube lookup for pixels that geometry
 //! covers later (README, Environment, has the time).
 
+use super::specialization::SkyboxConstants;
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::GpuScene;
@@ -39,7 +40,7 @@ impl SkyboxPass {
             "skybox.frag",
             shaders::variant(shaders::SKYBOX_FRAG, &[("ENV_SOURCE", source as u32)]),
         )?;
-        let specialization = Specialization::new(&[u32::from(magnified)]);
+        let specialization = SkyboxConstants { magnified }.specialization();
         let pipeline = Pipeline::graphics(
             ctx,
             &GraphicsDesc {

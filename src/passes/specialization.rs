@@ -1,0 +1,122 @@
+//! The specialization constants of the forward and skybox pipelines, by name. Each struct
+//! pairs its fields with the constant ids of src/shader_interface.rs (the shaders'
+//! `layout(constant_id = SPEC_*)`), so that no list of values has to follow the ids' order.
+
+use crate::gpu::pipeline::Specialization;
+use crate::settings::{DebugView, Shading, ShadowFilter};
+use crate::shader_interface::{
+    SPEC_ANISOTROPIC, SPEC_DEBUG, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NORMAL_MAP,
+    SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR, SPEC_TEXTURED,
+    SPEC_TEXTURE_COUNT,
+};
+
+/// The constants of forward.vert and forward.frag (one set for both stages).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ForwardConstants {
+    pub shading: Shading,
+    /// Entries of the shader's texture array (1 when the scene has none, and no array).
+    pub texture_count: u32,
+    /// The pipeline's materials sample textures.
+    pub textured: bool,
+    pub debug: DebugView,
+    /// `--filter ewa`: the EWA filter in the shader instead of the sampler's.
+    pub ewa: bool,
+    /// ShadowFilter::Off when the frame has no shadow map: the comparison code goes.
+    pub shadow_kernel: ShadowFilter,
+    pub reflects: bool,
+    pub normal_map: bool,
+    pub occlusion_map: bool,
+    /// The scene's light kinds, LIGHT_*_BIT (plan::features::light_kinds).
+    pub light_kinds: u32,
+    pub specular: bool,
+    pub light_count: u32,
+    /// Some texture of the scene filters anisotropically.
+    pub anisotropic: bool,
+}
+
+impl ForwardConstants {
+    /// (constant id, value) for every constant.
+    pub fn pairs(&self) -> [(u32, u32); 13] {
+        [
+            (SPEC_SHADING, self.shading.shader_id()),
+            (SPEC_TEXTURE_COUNT, self.texture_count),
+            (SPEC_TEXTURED, u32::from(self.textured)),
+            (SPEC_DEBUG, self.debug.shader_id()),
+            (SPEC_EWA, u32::from(self.ewa)),
+            (SPEC_SHADOW_KERNEL, self.shadow_kernel.kernel()),
+            (SPEC_REFLECTS, u32::from(self.reflects)),
+            (SPEC_NORMAL_MAP, u32::from(self.normal_map)),
+            (SPEC_OCCLUSION_MAP, u32::from(self.occlusion_map)),
+            (SPEC_LIGHT_KINDS, self.light_kinds),
+            (SPEC_SPECULAR, u32::from(self.specular)),
+            (SPEC_LIGHT_COUNT, self.light_count),
+            (SPEC_ANISOTROPIC, u32::from(self.anisotropic)),
+        ]
+    }
+
+    pub fn specialization(&self) -> Specialization {
+        Specialization::from_pairs(&self.pairs())
+    }
+}
+
+/// The constant of skybox.frag.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkyboxConstants {
+    /// plan::minification::skybox_magnified: every pixel's footprint is under one texel of
+    /// level 0, so the shader reads level 0 without working the level out.
+    pub magnified: bool,
+}
+
+impl SkyboxConstants {
+    pub fn pairs(&self) -> [(u32, u32); 1] {
+        [(SPEC_MAGNIFIED, u32::from(self.magnified))]
+    }
+
+    pub fn specialization(&self) -> Specialization {
+        Specialization::from_pairs(&self.pairs())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shader_interface::{LIGHT_POINT_BIT, SHADING_GOURAUD, SHADOW_PCF3};
+
+    fn forward() -> ForwardConstants {
+        ForwardConstants {
+            shading: Shading::Gouraud,
+            texture_count: 4,
+            textured: true,
+            debug: DebugView::None,
+            ewa: false,
+            shadow_kernel: ShadowFilter::Pcf3,
+            reflects: false,
+            normal_map: true,
+            occlusion_map: false,
+            light_kinds: LIGHT_POINT_BIT,
+            specular: true,
+            light_count: 2,
+            anisotropic: false,
+        }
+    }
+
+    #[test]
+    fn the_forward_constants_have_ids_0_to_12_once_each() {
+        let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
+        ids.sort_unstable();
+        assert_eq!(ids, (0..13).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn each_field_goes_to_its_own_constant() {
+        let pairs = forward().pairs();
+        let value = |id: u32| pairs.iter().find(|&&(i, _)| i == id).map(|&(_, v)| v);
+        assert_eq!(value(SPEC_SHADING), Some(SHADING_GOURAUD));
+        assert_eq!(value(SPEC_TEXTURE_COUNT), Some(4));
+        assert_eq!(value(SPEC_SHADOW_KERNEL), Some(SHADOW_PCF3));
+        assert_eq!(value(SPEC_LIGHT_KINDS), Some(LIGHT_POINT_BIT));
+        assert_eq!(value(SPEC_LIGHT_COUNT), Some(2));
+        assert_eq!((value(SPEC_NORMAL_MAP), value(SPEC_OCCLUSION_MAP)), (Some(1), Some(0)));
+        assert_eq!(SkyboxConstants { magnified: true }.pairs(), [(SPEC_MAGNIFIED, 1)]);
+    }
+}
