@@ -4,11 +4,11 @@
 //!
 //! A shader whose source has a line `// variants: NAME=a,b NAME2=x,y` is compiled once per
 //! combination of those values, each defined as a preprocessor macro, and its table entry
-//! lists every variant by key (`NAME=a NAME2=x`, names sorted): the permutations for
-//! descriptors that a scene may not have, which specialization constants cannot remove (code
-//! behind a constant still counts as a static use of its binding). A value is a number or a
-//! constant's name from src/shader_interface.rs (`ENV_SOURCE=ENV_NONE,ENV_CUBE`), which stands
-//! for its number in the key.
+//! lists every variant by its macro values (`[("NAME", a), ("NAME2", x)]`, names sorted): the
+//! permutations for descriptors that a scene may not have, which specialization constants
+//! cannot remove (code behind a constant still counts as a static use of its binding). A value
+//! is a number or a constant's name from src/shader_interface.rs (`ENV_SOURCE=ENV_NONE,ENV_CUBE`),
+//! which stands for its number. src/passes/variants.rs gives each table a typed key.
 //!
 //! Before compiling, it writes `generated/interface.glsl` in OUT_DIR: every constant of
 //! src/shader_interface.rs as a `#define`, which the shaders `#include "interface.glsl"` for
@@ -67,6 +67,7 @@ fn main() {
                 options.add_macro_definition(macro_name, Some(value));
             }
             let key = variant_key(defines);
+            let macros = defines.iter().map(|(n, v)| format!("({n:?}, {v})")).collect::<Vec<_>>().join(", ");
             match compiler.compile_into_spirv(&source, kind, &relative, "main", Some(&options)) {
                 Ok(artifact) => {
                     for line in artifact.get_warning_messages().lines() {
@@ -76,7 +77,7 @@ fn main() {
                         if key.is_empty() { String::new() } else { format!(".{}", key.replace([' ', '='], "_")) };
                     let spv = out_dir.join(format!("{}{suffix}.spv", name.replace('/', "_")));
                     std::fs::write(&spv, artifact.as_binary_u8()).expect("write SPIR-V to OUT_DIR");
-                    entries.push((key, spv));
+                    entries.push((macros, spv));
                 }
                 Err(e) => errors.push(if key.is_empty() { e.to_string() } else { format!("({key}) {e}") }),
             }
@@ -88,8 +89,8 @@ fn main() {
             }
         } else {
             writeln!(table, "pub const {ident}: Variants = &[").expect("format shader table");
-            for (key, spv) in &entries {
-                writeln!(table, "    ({key:?}, include_bytes!({:?})),", spv.display().to_string())
+            for (macros, spv) in &entries {
+                writeln!(table, "    (&[{macros}], include_bytes!({:?})),", spv.display().to_string())
                     .expect("format shader table");
             }
             writeln!(table, "];").expect("format shader table");

@@ -25,21 +25,17 @@ pub mod viewer;
 
 /// SPIR-V of every shader, compiled by build.rs.
 pub mod shaders {
-    /// A shader compiled once per combination of its `// variants:` macros: (key, SPIR-V).
-    pub type Variants = &'static [(&'static str, &'static [u8])];
+    /// A shader compiled once per combination of its `// variants:` macros: (the macros'
+    /// values, sorted by name; SPIR-V). passes::variants looks them up by typed keys.
+    pub type Variants = &'static [(&'static [(&'static str, u32)], &'static [u8])];
 
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
-    /// The variant of `table` compiled with exactly these macro values (any order).
-    pub fn variant(table: Variants, defines: &[(&str, u32)]) -> &'static [u8] {
+    /// The variant of `table` compiled with exactly these macro values (any order), if any.
+    pub fn variant(table: Variants, defines: &[(&str, u32)]) -> Option<&'static [u8]> {
         let mut sorted = defines.to_vec();
         sorted.sort();
-        let key = sorted.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(" ");
-        match table.iter().find(|(k, _)| *k == key) {
-            Some((_, spirv)) => spirv,
-            // The tables come from the shaders' own `// variants:` lines: a miss is a bug here.
-            None => panic!("no shader variant {key}; built: {:?}", table.iter().map(|(k, _)| k).collect::<Vec<_>>()),
-        }
+        table.iter().find(|(macros, _)| *macros == sorted.as_slice()).map(|(_, spirv)| *spirv)
     }
 }
 

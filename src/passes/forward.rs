@@ -2,6 +2,7 @@
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
 
 use super::specialization::ForwardConstants;
+use super::variants::{ForwardFragVariant, ForwardVertVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
@@ -13,7 +14,6 @@ use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
 use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
-use crate::shaders;
 use ash::vk;
 
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
@@ -50,16 +50,14 @@ impl ForwardPass {
             &[scene.descriptors.layout, scene.material_set.layout],
             size_of::<PushConstants>() as u32,
         )?;
-        let shadows = ("HAS_SHADOW_ATLAS", u32::from(bindings.shadow_atlas));
-        let vertex = ShaderModule::new(ctx, "forward.vert", shaders::variant(shaders::FORWARD_VERT, &[shadows]))?;
-        let fragment = ShaderModule::new(
-            ctx,
-            "forward.frag",
-            shaders::variant(
-                shaders::FORWARD_FRAG,
-                &[shadows, ("HAS_TEXTURES", u32::from(bindings.textures)), ("ENV_SOURCE", bindings.forward_env as u32)],
-            ),
-        )?;
+        let vertex_variant = ForwardVertVariant { shadow_atlas: bindings.shadow_atlas };
+        let vertex = ShaderModule::new(ctx, "forward.vert", vertex_variant.spirv())?;
+        let fragment_variant = ForwardFragVariant {
+            shadow_atlas: bindings.shadow_atlas,
+            textures: bindings.textures,
+            env: bindings.forward_env,
+        };
+        let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
         let mut pipelines = Vec::with_capacity(plan.variants.len());
         let mut material_pipeline = vec![0; scene.facts.material_count];
         for (index, variant) in plan.variants.iter().enumerate() {

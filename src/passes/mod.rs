@@ -8,6 +8,7 @@ pub mod mips;
 pub mod shadow;
 pub mod skybox;
 pub mod specialization;
+pub mod variants;
 
 use crate::gpu::{Context, Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;

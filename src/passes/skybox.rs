@@ -6,8 +6,9 @@
 //! covers later (README, Environment, has the time).
 
 use super::specialization::SkyboxConstants;
+use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
@@ -33,13 +34,10 @@ impl SkyboxPass {
         scene: &GpuScene,
         color_format: vk::Format,
     ) -> Result<SkyboxPass> {
+        let env = SkyboxEnv::of(source).ok_or_else(|| Error::Unsupported("the skybox needs an environment".into()))?;
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
         let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
-        let fragment = ShaderModule::new(
-            ctx,
-            "skybox.frag",
-            shaders::variant(shaders::SKYBOX_FRAG, &[("ENV_SOURCE", source as u32)]),
-        )?;
+        let fragment = ShaderModule::new(ctx, "skybox.frag", SkyboxFragVariant { env }.spirv())?;
         let specialization = SkyboxConstants { magnified }.specialization();
         let pipeline = Pipeline::graphics(
             ctx,

@@ -1,0 +1,167 @@
+//! The shaders compiled once per set of bindings (build.rs's `// variants:` lines), looked up
+//! by typed keys instead of macro strings. Each key type is the one place that names its
+//! shader's macros, and the tests below check that every value of every key has a compiled
+//! variant and every compiled variant a key: the lookup cannot miss, and nothing is compiled
+//! that no key reaches.
+
+use crate::plan::features::EnvRead;
+use crate::shaders::{self, Variants};
+
+/// The key of one shader's variants.
+pub trait VariantKey: Copy + Sized {
+    /// The shader's compiled variants (shaders.rs).
+    const TABLE: Variants;
+
+    /// The macro values this variant was compiled with.
+    fn macros(self) -> Vec<(&'static str, u32)>;
+
+    /// Every value of the key.
+    fn all() -> Vec<Self>;
+
+    /// The variant's SPIR-V.
+    fn spirv(self) -> &'static [u8] {
+        let macros = self.macros();
+        match shaders::variant(Self::TABLE, &macros) {
+            Some(spirv) => spirv,
+            // The tests below find every key's variant: a miss is a bug here.
+            None => panic!("no shader variant {macros:?}"),
+        }
+    }
+}
+
+/// forward.vert: whether the scene's set has the shadow atlas (HAS_SHADOW_ATLAS).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ForwardVertVariant {
+    pub shadow_atlas: bool,
+}
+
+impl VariantKey for ForwardVertVariant {
+    const TABLE: Variants = shaders::FORWARD_VERT;
+
+    fn macros(self) -> Vec<(&'static str, u32)> {
+        vec![("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas))]
+    }
+
+    fn all() -> Vec<Self> {
+        [false, true].map(|shadow_atlas| ForwardVertVariant { shadow_atlas }).to_vec()
+    }
+}
+
+/// forward.frag: which optional bindings the scene's set has (HAS_SHADOW_ATLAS,
+/// HAS_TEXTURES), and where it reads the environment (ENV_SOURCE).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ForwardFragVariant {
+    pub shadow_atlas: bool,
+    pub textures: bool,
+    pub env: EnvRead,
+}
+
+impl VariantKey for ForwardFragVariant {
+    const TABLE: Variants = shaders::FORWARD_FRAG;
+
+    fn macros(self) -> Vec<(&'static str, u32)> {
+        vec![
+            ("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas)),
+            ("HAS_TEXTURES", u32::from(self.textures)),
+            ("ENV_SOURCE", self.env as u32),
+        ]
+    }
+
+    fn all() -> Vec<Self> {
+        let mut all = Vec::new();
+        for shadow_atlas in [false, true] {
+            for textures in [false, true] {
+                for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
+                    all.push(ForwardFragVariant { shadow_atlas, textures, env });
+                }
+            }
+        }
+        all
+    }
+}
+
+/// Where the skybox reads the environment. Never nowhere: without an environment no skybox
+/// pass runs, and skybox.frag has no variant for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SkyboxEnv {
+    Cube,
+    LatLong,
+}
+
+impl SkyboxEnv {
+    /// None for EnvRead::None.
+    pub fn of(env: EnvRead) -> Option<SkyboxEnv> {
+        match env {
+            EnvRead::None => None,
+            EnvRead::Cube => Some(SkyboxEnv::Cube),
+            EnvRead::LatLong => Some(SkyboxEnv::LatLong),
+        }
+    }
+
+    pub fn env_read(self) -> EnvRead {
+        match self {
+            SkyboxEnv::Cube => EnvRead::Cube,
+            SkyboxEnv::LatLong => EnvRead::LatLong,
+        }
+    }
+}
+
+/// skybox.frag: where it reads the environment (ENV_SOURCE).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkyboxFragVariant {
+    pub env: SkyboxEnv,
+}
+
+impl VariantKey for SkyboxFragVariant {
+    const TABLE: Variants = shaders::SKYBOX_FRAG;
+
+    fn macros(self) -> Vec<(&'static str, u32)> {
+        vec![("ENV_SOURCE", self.env.env_read() as u32)]
+    }
+
+    fn all() -> Vec<Self> {
+        [SkyboxEnv::Cube, SkyboxEnv::LatLong].map(|env| SkyboxFragVariant { env }).to_vec()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every value of `K` finds its own variant, and every compiled variant is some value's.
+    fn keys_and_variants_match<K: VariantKey + std::fmt::Debug>(compiled: usize) {
+        let all = K::all();
+        assert_eq!(K::TABLE.len(), compiled, "the compiled variants");
+        assert_eq!(all.len(), compiled, "{all:?}");
+        let mut reached = Vec::new();
+        for key in all {
+            let mut macros = key.macros();
+            assert!(shaders::variant(K::TABLE, &macros).is_some(), "{key:?} has no variant");
+            macros.sort();
+            assert!(!reached.contains(&macros), "{key:?} has another key's macros");
+            reached.push(macros);
+        }
+        for (macros, _) in K::TABLE {
+            assert!(reached.iter().any(|r| r.as_slice() == *macros), "no key reaches the variant {macros:?}");
+        }
+    }
+
+    #[test]
+    fn every_forward_vertex_key_has_its_variant() {
+        keys_and_variants_match::<ForwardVertVariant>(2);
+    }
+
+    #[test]
+    fn every_forward_fragment_key_has_its_variant() {
+        keys_and_variants_match::<ForwardFragVariant>(12);
+    }
+
+    #[test]
+    fn every_skybox_key_has_its_variant() {
+        keys_and_variants_match::<SkyboxFragVariant>(2);
+        assert_eq!(SkyboxEnv::of(EnvRead::None), None);
+        for env in [SkyboxEnv::Cube, SkyboxEnv::LatLong] {
+            assert_eq!(SkyboxEnv::of(env.env_read()), Some(env));
+        }
+    }
+}
