@@ -18,8 +18,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-// The library's own module, compiled here too; build.rs reads only its SECTIONS.
-#[allow(dead_code)]
+// The library's own module, compiled here too: build.rs writes its SECTIONS as GLSL.
 #[path = "src/shader_interface.rs"]
 mod shader_interface;
 
