@@ -9,6 +9,7 @@ use crate::gpu::descriptors::DescriptorSet;
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
+use crate::shader_interface::SET_COMPUTE;
 use ash::vk;
 
 /// Workgroup size of every case kernel (`local_size_x` in their shaders).
@@ -20,7 +21,7 @@ const WORKGROUP: u32 = 64;
 fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, push: [u32; 4]) -> Result<()> {
     let layout = PipelineLayout::new(ctx, &format!("{name} layout"), &[set.layout], 16)?;
     let module = ShaderModule::new(ctx, name, spirv)?;
-    let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::new(&[]))?;
+    let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
     ctx.submit_and_wait(name, |cmd| {
         let device = ctx.device();
         let mut to_host = crate::gpu::BarrierBatch::default();
@@ -28,7 +29,14 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
         // SAFETY: every object is alive until the submission completes (it is waited on).
         unsafe {
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.set], &[]);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                layout.raw,
+                SET_COMPUTE,
+                &[set.set],
+                &[],
+            );
             device.cmd_push_constants(
                 cmd,
                 layout.raw,

@@ -7,13 +7,20 @@ pub mod forward;
 pub mod mips;
 pub mod shadow;
 pub mod skybox;
+pub mod specialization;
+pub mod variants;
 
 use crate::gpu::{Context, Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::GpuScene;
 use crate::plan::PassKind;
+use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
+
+// A pipeline layout numbers its sets in the order it lists them, and every graphics layout
+// here lists the scene's set first and the material's second: the numbers the shaders use.
+const _: () = assert!(SET_SCENE == 0 && SET_MATERIAL == 1);
 
 /// What a pass may read or write during a frame.
 pub struct FrameResources<'a> {

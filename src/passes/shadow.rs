@@ -14,6 +14,7 @@ use crate::gpu_scene::shadow_maps::depth_format;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::PassKind;
 use crate::settings::Settings;
+use crate::shader_interface::SET_SCENE;
 use crate::shaders;
 use crate::shadow::views::LightView;
 use ash::vk;
@@ -52,7 +53,7 @@ impl ShadowPipeline {
                 name: "shadow depth",
                 vertex: &vertex,
                 fragment: None,
-                specialization: &Specialization::new(&[]),
+                specialization: &Specialization::none(),
                 layout: &layout,
                 color_format: None,
                 depth_format: depth_format(settings.shadow_depth),
@@ -154,7 +155,7 @@ impl ShadowPass {
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 layout,
-                0,
+                SET_SCENE,
                 &[scene.descriptors.set],
                 &[frame.frame_offset],
             );

@@ -5,14 +5,17 @@
 //! forward pass being split in two; the price is a cube lookup for pixels that geometry
 //! covers later (README, Environment, has the time).
 
+use super::specialization::SkyboxConstants;
+use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
-use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::error::{Error, Result};
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::GpuScene;
 use crate::plan::features::EnvRead;
 use crate::plan::PassKind;
+use crate::shader_interface::SET_SCENE;
 use crate::shaders;
 use ash::vk;
 
@@ -31,14 +34,11 @@ impl SkyboxPass {
         scene: &GpuScene,
         color_format: vk::Format,
     ) -> Result<SkyboxPass> {
+        let env = SkyboxEnv::of(source).ok_or_else(|| Error::Unsupported("the skybox needs an environment".into()))?;
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
         let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
-        let fragment = ShaderModule::new(
-            ctx,
-            "skybox.frag",
-            shaders::variant(shaders::SKYBOX_FRAG, &[("ENV_SOURCE", source as u32)]),
-        )?;
-        let specialization = Specialization::new(&[u32::from(magnified)]);
+        let fragment = ShaderModule::new(ctx, "skybox.frag", SkyboxFragVariant { env }.spirv())?;
+        let specialization = SkyboxConstants { magnified }.specialization();
         let pipeline = Pipeline::graphics(
             ctx,
             &GraphicsDesc {
@@ -100,7 +100,7 @@ impl Pass for SkyboxPass {
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layout.raw,
-                0,
+                SET_SCENE,
                 &[frame.scene.descriptors.set],
                 &[frame.frame_offset],
             );
