@@ -8,7 +8,7 @@
 // Why textured scenes: on lavapipe (Mesa 22.3.6, LLVM 15) a shader that indexes the texture
 // array dynamically and also declares a sampler of another kind (a cube, a 2D array)
 // crashed LLVM when the draw's variant was compiled; a second plain 2D sampler does not
-// (the shadow atlas is one, src/renderer/shadow_maps.rs).
+// (the shadow atlas is one, src/gpu_scene/shadow_maps.rs).
 #ifndef BLINN_ENV_LOOKUP_GLSL
 #define BLINN_ENV_LOOKUP_GLSL
 

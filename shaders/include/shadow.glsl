@@ -1,6 +1,6 @@
 // Shadow maps in the lighting: the fraction of a light that reaches a point, from depth
 // comparisons in the light's tiles of the shadow atlas (rendered by shadow.vert, matrices
-// from src/shadow/views.rs; src/renderer/shadow_maps.rs says why an atlas read with
+// from src/shadow/views.rs; src/gpu_scene/shadow_maps.rs says why an atlas read with
 // texelFetch rather than a comparison sampler). Depth is reversed as in the main pass: a
 // stored texel holds the nearest caster (the largest depth), and a point is lit when it is
 // at least as near.
