@@ -3,6 +3,8 @@
 //! them (numbers in src/shader_interface.rs, layouts in shaders/include/bindings.glsl).
 
 pub mod conv;
+pub mod descriptors;
+pub mod draws;
 pub mod environment;
 pub mod images;
 pub mod layout;
@@ -11,39 +13,17 @@ pub mod texture_set;
 pub mod textures;
 
 use crate::error::{Error, Result};
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding, DYNAMIC_SLOTS};
+use crate::gpu::descriptors::{DescriptorSet, DYNAMIC_SLOTS};
 use crate::gpu::{Buffer, Context};
 use crate::projection::view_projection;
-use crate::scene::{AlphaMode, Camera, Mesh, Scene};
-use crate::shader_interface::{
-    BINDING_DRAWS, BINDING_ENV_CUBE, BINDING_ENV_LAT_LONG, BINDING_FRAME, BINDING_INDICES, BINDING_LIGHTS,
-    BINDING_MATERIAL, BINDING_SHADOW_ATLAS, BINDING_TEXTURES, BINDING_VERTICES,
-};
+use crate::scene::{Camera, Scene};
 use ash::vk;
-use glam::{Vec2, Vec3, Vec4};
+pub use draws::DrawRange;
+use glam::Vec3;
 use images::FrameImages;
-use layout::{GpuDraw, GpuFrame, GpuLight, GpuMaterial, GpuVertex};
+use layout::{GpuFrame, GpuLight, GpuMaterial};
 use shadow_maps::ShadowMaps;
 use texture_set::TextureSet;
-
-/// Where one mesh instance lives in the shared buffers.
-#[derive(Clone, Copy, Debug)]
-pub struct DrawRange {
-    pub draw_index: u32,
-    pub first_index: u32,
-    pub index_count: u32,
-    pub base_vertex: i32,
-    /// The scene's material index (which forward pipeline draws it).
-    pub material: usize,
-    /// The scene's mesh index.
-    pub mesh: usize,
-    /// Drawn without culling, back faces shaded with the normal flipped.
-    pub double_sided: bool,
-    /// The transform's determinant is negative: front faces are clockwise.
-    pub mirrored: bool,
-    /// Alpha-blended: drawn after the opaque ranges, back to front.
-    pub blend: bool,
-}
 
 /// The scene's buffers and the descriptor sets that bind them with the frame's images.
 pub struct GpuScene {
@@ -116,204 +96,49 @@ pub struct UploadParams<'a> {
     pub debug_light: u32,
 }
 
-fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
-    let at = |v: &Vec<Vec2>, i: usize| v.get(i).copied().unwrap_or(Vec2::ZERO);
-    (0..mesh.positions.len()).map(move |i| {
-        GpuVertex::new(
-            mesh.positions[i],
-            mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
-            mesh.tangents.get(i).copied().unwrap_or(Vec4::ZERO),
-            at(&mesh.uv0, i),
-            at(&mesh.uv1, i),
-            mesh.colors.get(i).copied().unwrap_or(Vec4::ONE),
-        )
-    })
-}
-
 impl GpuScene {
     /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
-        let mut vertices = Vec::new();
-        let mut indices = Vec::new();
-        let mut mesh_ranges = Vec::new();
-        for mesh in &scene.meshes {
-            mesh_ranges.push((indices.len() as u32, mesh.indices.len() as u32, vertices.len() as i32));
-            vertices.extend(mesh_vertices(mesh));
-            indices.extend_from_slice(&mesh.indices);
-        }
-        let mut draws = Vec::new();
-        let mut ranges = Vec::new();
-        let camera = params.camera;
-        let forward = (camera.target - camera.eye).normalize_or_zero();
-        // Blended instances are sorted back to front by the depth of their bounds' centre.
-        let mut depths = Vec::new();
-        for (i, inst) in scene.instances.iter().enumerate() {
-            draws.push(GpuDraw::new(inst.transform, inst.material as u32));
-            let (first_index, index_count, base_vertex) = mesh_ranges[inst.mesh];
-            let material = &scene.materials[inst.material];
-            ranges.push(DrawRange {
-                draw_index: i as u32,
-                first_index,
-                index_count,
-                base_vertex,
-                material: inst.material,
-                mesh: inst.mesh,
-                double_sided: material.double_sided,
-                mirrored: inst.transform.determinant() < 0.0,
-                blend: material.alpha_mode == AlphaMode::Blend,
-            });
-            let centre = inst.transform.transform_point3(mesh_centre(&scene.meshes[inst.mesh]));
-            depths.push((centre - camera.eye).dot(forward));
-        }
-        let mut order: Vec<usize> = (0..ranges.len()).collect();
-        // Stable: opaque ranges keep the scene's order; blended go last, farthest first.
-        order.sort_by(|&a, &b| match (ranges[a].blend, ranges[b].blend) {
-            (true, true) => depths[b].total_cmp(&depths[a]),
-            (x, y) => x.cmp(&y),
-        });
-        let ranges: Vec<DrawRange> = order.into_iter().map(|i| ranges[i]).collect();
+        let (mut vertices, mut indices, mesh_ranges) = draws::geometry(scene);
+        let (mut draw_constants, ranges) = draws::draws(scene, &mesh_ranges, params.camera);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
-        for map in &params.shadows.maps {
-            lights[map.light].set_shadow(map, params.shadows.columns, params.shadows.tile, params.shadow_normal_offset);
+        let shadows = params.shadows;
+        for map in &shadows.maps {
+            lights[map.light].set_shadow(map, shadows.columns, shadows.tile, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
         check_light_capacity(lights.len(), ctx.info().max_uniform_buffer_range)?;
         // Buffers cannot be empty: pad with one unused element.
         pad_one(&mut vertices);
         pad_one(&mut indices);
-        pad_one(&mut draws);
+        pad_one(&mut draw_constants);
         pad_one(&mut materials);
         pad_one(&mut lights);
-        let view_proj = view_projection(camera, params.aspect);
-        let frame = GpuFrame {
-            view_proj: view_proj.to_cols_array_2d(),
-            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
-            eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
-            ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
-            counts: [light_count, params.debug_light, 0, 0],
-            view_dir: [forward.x, forward.y, forward.z, 0.0],
-        };
+        let frame_constants = frame_constants(params, light_count);
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let vertices = Buffer::upload(ctx, "scene vertices", bytemuck::cast_slice(&vertices), storage)?;
-        let indices = Buffer::upload(
-            ctx,
-            "scene indices",
-            bytemuck::cast_slice(&indices),
-            storage | vk::BufferUsageFlags::INDEX_BUFFER,
-        )?;
-        let draws = Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draws), storage)?;
+        let index_usage = storage | vk::BufferUsageFlags::INDEX_BUFFER;
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let align = ctx.info().min_uniform_buffer_offset_alignment.max(1);
         let material_stride = (size_of::<GpuMaterial>() as u64).div_ceil(align) * align;
-        let materials =
-            Buffer::upload(ctx, "scene materials", &strided(&materials, material_stride as usize), uniform)?;
-        let lights = Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), uniform)?;
-        let frame_constants = frame;
-        // Host-visible: supersampling rewrites the projection's jitter between submissions,
-        // and the viewer the camera. One slot per frame in flight, bound by dynamic offset.
         let frame_stride = (size_of::<GpuFrame>() as u64).div_ceil(align) * align;
-        let mut frame = Buffer::new(
-            ctx,
-            "frame constants",
-            frame_stride * DYNAMIC_SLOTS,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-            gpu_allocator::MemoryLocation::CpuToGpu,
-        )?;
-        for slot in 0..DYNAMIC_SLOTS {
-            frame.write_bytes_at((slot * frame_stride) as usize, bytemuck::bytes_of(&frame_constants))?;
-        }
-        let mut uploaded_bytes =
-            vertices.size() + indices.size() + draws.size() + materials.size() + lights.size() + frame.size();
-
-        let set = params.textures;
-        uploaded_bytes += set.bytes;
-        let texture_bindings = set.bindings(&images.textures);
-        let vertex = vk::ShaderStageFlags::VERTEX;
-        let all = vertex | vk::ShaderStageFlags::FRAGMENT;
-        let [env_cube, env_lat_long] = params.environment.bindings(images);
-        let ssbo = vk::DescriptorType::STORAGE_BUFFER;
-        // The image bindings that exist: a scene without textures, shadow maps or an
-        // environment has no binding (and no image) for them, and its shaders are the
-        // variants that declare none (plan::features).
-        let optional = |binding: u32, stages, image: Option<(vk::ImageView, vk::Sampler)>| {
-            image.map(|i| SampledImagesBinding { binding, stages, images: vec![i], storage: false })
+        let buffers = descriptors::SceneBuffers {
+            vertices: Buffer::upload(ctx, "scene vertices", bytemuck::cast_slice(&vertices), storage)?,
+            indices: Buffer::upload(ctx, "scene indices", bytemuck::cast_slice(&indices), index_usage)?,
+            draws: Buffer::upload(ctx, "scene draws", bytemuck::cast_slice(&draw_constants), storage)?,
+            materials: Buffer::upload(ctx, "scene materials", &strided(&materials, material_stride as usize), uniform)?,
+            lights: Buffer::upload(ctx, "scene lights", bytemuck::cast_slice(&lights), uniform)?,
+            frame: frame_buffer(ctx, &frame_constants, frame_stride)?,
+            frame_stride,
         };
-        let mut image_bindings = Vec::new();
-        if !texture_bindings.is_empty() {
-            image_bindings.push(SampledImagesBinding {
-                binding: BINDING_TEXTURES,
-                stages: vk::ShaderStageFlags::FRAGMENT,
-                images: texture_bindings.clone(),
-                storage: false,
-            });
-        }
-        // Gouraud and flat shading light per vertex, shadows included.
-        image_bindings.extend(optional(
-            BINDING_SHADOW_ATLAS,
-            all,
-            params.shadows.binding(images.shadow_atlas.as_ref()),
-        ));
-        // The environment: reflections per pixel, the skybox. The cube's binding comes
-        // before the texture array's (shader_interface.rs says why).
-        image_bindings.extend(optional(BINDING_ENV_CUBE, all, env_cube));
-        image_bindings.extend(optional(BINDING_ENV_LAT_LONG, all, env_lat_long));
-        let descriptors = DescriptorSet::new(
-            ctx,
-            "scene descriptors",
-            &[
-                BufferBinding {
-                    binding: BINDING_FRAME,
-                    kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                    stages: all,
-                    buffer: &frame,
-                    range: frame_stride,
-                },
-                BufferBinding {
-                    binding: BINDING_LIGHTS,
-                    kind: vk::DescriptorType::UNIFORM_BUFFER,
-                    stages: all,
-                    buffer: &lights,
-                    range: vk::WHOLE_SIZE,
-                },
-                BufferBinding {
-                    binding: BINDING_DRAWS,
-                    kind: ssbo,
-                    stages: all,
-                    buffer: &draws,
-                    range: vk::WHOLE_SIZE,
-                },
-                BufferBinding {
-                    binding: BINDING_VERTICES,
-                    kind: ssbo,
-                    stages: vertex,
-                    buffer: &vertices,
-                    range: vk::WHOLE_SIZE,
-                },
-                BufferBinding {
-                    binding: BINDING_INDICES,
-                    kind: ssbo,
-                    stages: vertex,
-                    buffer: &indices,
-                    range: vk::WHOLE_SIZE,
-                },
-            ],
-            &image_bindings,
-        )?;
-        let material_set = DescriptorSet::new(
-            ctx,
-            "material descriptors",
-            &[BufferBinding {
-                binding: BINDING_MATERIAL,
-                kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                stages: all,
-                buffer: &materials,
-                range: size_of::<GpuMaterial>() as u64,
-            }],
-            &[],
-        )?;
+        let texture_bindings = params.textures.bindings(&images.textures);
+        let image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
+        let descriptors = descriptors::scene_set(ctx, &buffers, &image_bindings)?;
+        let material_set = descriptors::material_set(ctx, &buffers.materials)?;
+        let uploaded_bytes = buffers.bytes() + params.textures.bytes;
+        let descriptors::SceneBuffers { vertices, indices, draws, materials, lights, frame, .. } = buffers;
         Ok(GpuScene {
             vertices,
             indices,
@@ -329,7 +154,7 @@ impl GpuScene {
             ranges,
             facts: SceneFacts {
                 texture_count: texture_bindings.len().max(1) as u32,
-                anisotropic: set.anisotropic,
+                anisotropic: params.textures.anisotropic,
                 material_count: scene.materials.len(),
                 light_count,
             },
@@ -340,6 +165,37 @@ impl GpuScene {
             uploaded_bytes,
         })
     }
+}
+
+/// The frame constants for the upload's camera, without jitter.
+fn frame_constants(params: &UploadParams, light_count: u32) -> GpuFrame {
+    let camera = params.camera;
+    let forward = (camera.target - camera.eye).normalize_or_zero();
+    let view_proj = view_projection(camera, params.aspect);
+    GpuFrame {
+        view_proj: view_proj.to_cols_array_2d(),
+        inv_view_proj: view_proj.inverse().to_cols_array_2d(),
+        eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
+        ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
+        counts: [light_count, params.debug_light, 0, 0],
+        view_dir: [forward.x, forward.y, forward.z, 0.0],
+    }
+}
+
+/// Host-visible: supersampling rewrites the projection's jitter between submissions, and the
+/// viewer the camera. One slot per frame in flight, bound by dynamic offset.
+fn frame_buffer(ctx: &Context, constants: &GpuFrame, stride: u64) -> Result<Buffer> {
+    let mut frame = Buffer::new(
+        ctx,
+        "frame constants",
+        stride * DYNAMIC_SLOTS,
+        vk::BufferUsageFlags::UNIFORM_BUFFER,
+        gpu_allocator::MemoryLocation::CpuToGpu,
+    )?;
+    for slot in 0..DYNAMIC_SLOTS {
+        frame.write_bytes_at((slot * stride) as usize, bytemuck::bytes_of(constants))?;
+    }
+    Ok(frame)
 }
 
 impl GpuScene {
@@ -378,13 +234,6 @@ impl GpuScene {
         };
         self.frame.write_bytes_at(self.frame_offset(slot) as usize, bytemuck::bytes_of(&constants))
     }
-}
-
-fn mesh_centre(mesh: &Mesh) -> Vec3 {
-    let mut points = mesh.positions.iter();
-    let Some(&first) = points.next() else { return Vec3::ZERO };
-    let (lo, hi) = points.fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-    (lo + hi) * 0.5
 }
 
 /// The lights are one uniform buffer: the device's maxUniformBufferRange bounds their number

@@ -9,7 +9,7 @@ use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::layout::PushConstants;
-use crate::gpu_scene::GpuScene;
+use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
 use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
@@ -92,6 +92,67 @@ impl ForwardPass {
         })
     }
 
+    /// One draw: its pipeline and material bound where they change, its cull mode and front
+    /// face, its push constants.
+    fn record_draw(
+        &self,
+        ctx: &Context,
+        cmd: vk::CommandBuffer,
+        scene: &GpuScene,
+        range: &DrawRange,
+        bound: &mut Bound,
+    ) {
+        let device = ctx.device();
+        let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p)) else {
+            return;
+        };
+        let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
+        // glTF: a transform with a negative determinant makes the front faces clockwise.
+        // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
+        // projection flips Y.
+        let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+        let push = PushConstants {
+            draw_index: range.draw_index,
+            first_index: range.first_index,
+            base_vertex: range.base_vertex,
+            pad: 0,
+        };
+        // SAFETY: called inside the pass's rendering, with the scene's set bound; every bound
+        // object outlives the submission.
+        unsafe {
+            if bound.pipeline != Some(pipeline.raw) {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                bound.pipeline = Some(pipeline.raw);
+            }
+            if bound.material != Some(range.material) {
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.layout.raw,
+                    SET_MATERIAL,
+                    &[scene.material_set.set],
+                    &[scene.material_offset(range.material)],
+                );
+                bound.material = Some(range.material);
+            }
+            ctx.cmds().set_cull_mode(cmd, cull);
+            ctx.cmds().set_front_face(cmd, front);
+            device.cmd_push_constants(
+                cmd,
+                self.layout.raw,
+                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::bytes_of(&push),
+            );
+            if self.pulls_triangles {
+                // The vertex shader fetches whole triangles itself: a non-indexed draw.
+                device.cmd_draw(cmd, range.index_count, 1, 0, 0);
+            } else {
+                device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
+            }
+        }
+    }
+
     /// The names of the pipelines built, in variant order.
     pub fn pipeline_names(&self) -> Vec<&str> {
         self.pipelines.iter().map(|p| p.name.as_str()).collect()
@@ -162,54 +223,9 @@ impl Pass for ForwardPass {
             );
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             // The ranges come opaque first, then blended back to front (see GpuScene).
-            let mut bound = None;
-            let mut bound_material = None;
+            let mut bound = Bound::default();
             for range in &scene.ranges {
-                let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p))
-                else {
-                    continue;
-                };
-                if bound != Some(pipeline.raw) {
-                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                    bound = Some(pipeline.raw);
-                }
-                if bound_material != Some(range.material) {
-                    device.cmd_bind_descriptor_sets(
-                        cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        self.layout.raw,
-                        SET_MATERIAL,
-                        &[scene.material_set.set],
-                        &[scene.material_offset(range.material)],
-                    );
-                    bound_material = Some(range.material);
-                }
-                let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
-                ctx.cmds().set_cull_mode(cmd, cull);
-                // glTF: a transform with a negative determinant makes the front faces clockwise.
-                // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
-                // projection flips Y.
-                let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
-                ctx.cmds().set_front_face(cmd, front);
-                let push = PushConstants {
-                    draw_index: range.draw_index,
-                    first_index: range.first_index,
-                    base_vertex: range.base_vertex,
-                    pad: 0,
-                };
-                device.cmd_push_constants(
-                    cmd,
-                    self.layout.raw,
-                    vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
-                if self.pulls_triangles {
-                    // The vertex shader fetches whole triangles itself: a non-indexed draw.
-                    device.cmd_draw(cmd, range.index_count, 1, 0, 0);
-                } else {
-                    device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
-                }
+                self.record_draw(ctx, cmd, scene, range, &mut bound);
             }
             ctx.cmds().end_rendering(cmd);
         }
@@ -234,4 +250,11 @@ fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: Materia
         light_count: scene.facts.light_count,
         anisotropic: scene.facts.anisotropic,
     }
+}
+
+/// What the draws before bound, so that a draw rebinds only what changes.
+#[derive(Default)]
+struct Bound {
+    pipeline: Option<vk::Pipeline>,
+    material: Option<usize>,
 }

@@ -1,0 +1,96 @@
+//! The scene's geometry in the shared buffers: every mesh's vertices and indices one after
+//! another, and a draw range per instance, in drawing order: opaque instances in the scene's
+//! order, then blended ones back to front.
+
+use super::layout::{GpuDraw, GpuVertex};
+use crate::scene::{AlphaMode, Camera, Mesh, Scene};
+use glam::{Vec2, Vec3, Vec4};
+
+/// Where one mesh instance lives in the shared buffers.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawRange {
+    pub draw_index: u32,
+    pub first_index: u32,
+    pub index_count: u32,
+    pub base_vertex: i32,
+    /// The scene's material index (which forward pipeline draws it).
+    pub material: usize,
+    /// The scene's mesh index.
+    pub mesh: usize,
+    /// Drawn without culling, back faces shaded with the normal flipped.
+    pub double_sided: bool,
+    /// The transform's determinant is negative: front faces are clockwise.
+    pub mirrored: bool,
+    /// Alpha-blended: drawn after the opaque ranges, back to front.
+    pub blend: bool,
+}
+
+/// Every mesh's vertices and indices, and where each mesh starts: (first index, index count,
+/// base vertex).
+pub fn geometry(scene: &Scene) -> (Vec<GpuVertex>, Vec<u32>, Vec<(u32, u32, i32)>) {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    let mut mesh_ranges = Vec::new();
+    for mesh in &scene.meshes {
+        mesh_ranges.push((indices.len() as u32, mesh.indices.len() as u32, vertices.len() as i32));
+        vertices.extend(mesh_vertices(mesh));
+        indices.extend_from_slice(&mesh.indices);
+    }
+    (vertices, indices, mesh_ranges)
+}
+
+/// Each instance's draw constants (in scene order, indexed by `draw_index`) and the draw
+/// ranges in drawing order. Blended instances are sorted back to front by the depth of their
+/// bounds' centre along the camera's view direction.
+pub fn draws(scene: &Scene, mesh_ranges: &[(u32, u32, i32)], camera: &Camera) -> (Vec<GpuDraw>, Vec<DrawRange>) {
+    let mut draws = Vec::new();
+    let mut ranges = Vec::new();
+    let forward = (camera.target - camera.eye).normalize_or_zero();
+    let mut depths = Vec::new();
+    for (i, inst) in scene.instances.iter().enumerate() {
+        draws.push(GpuDraw::new(inst.transform, inst.material as u32));
+        let (first_index, index_count, base_vertex) = mesh_ranges[inst.mesh];
+        let material = &scene.materials[inst.material];
+        ranges.push(DrawRange {
+            draw_index: i as u32,
+            first_index,
+            index_count,
+            base_vertex,
+            material: inst.material,
+            mesh: inst.mesh,
+            double_sided: material.double_sided,
+            mirrored: inst.transform.determinant() < 0.0,
+            blend: material.alpha_mode == AlphaMode::Blend,
+        });
+        let centre = inst.transform.transform_point3(mesh_centre(&scene.meshes[inst.mesh]));
+        depths.push((centre - camera.eye).dot(forward));
+    }
+    let mut order: Vec<usize> = (0..ranges.len()).collect();
+    // Stable: opaque ranges keep the scene's order; blended go last, farthest first.
+    order.sort_by(|&a, &b| match (ranges[a].blend, ranges[b].blend) {
+        (true, true) => depths[b].total_cmp(&depths[a]),
+        (x, y) => x.cmp(&y),
+    });
+    (draws, order.into_iter().map(|i| ranges[i]).collect())
+}
+
+fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
+    let at = |v: &Vec<Vec2>, i: usize| v.get(i).copied().unwrap_or(Vec2::ZERO);
+    (0..mesh.positions.len()).map(move |i| {
+        GpuVertex::new(
+            mesh.positions[i],
+            mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
+            mesh.tangents.get(i).copied().unwrap_or(Vec4::ZERO),
+            at(&mesh.uv0, i),
+            at(&mesh.uv1, i),
+            mesh.colors.get(i).copied().unwrap_or(Vec4::ONE),
+        )
+    })
+}
+
+fn mesh_centre(mesh: &Mesh) -> Vec3 {
+    let mut points = mesh.positions.iter();
+    let Some(&first) = points.next() else { return Vec3::ZERO };
+    let (lo, hi) = points.fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    (lo + hi) * 0.5
+}
