@@ -25,31 +25,47 @@ pub struct DrawRange {
     pub blend: bool,
 }
 
-/// Every mesh's vertices and indices, and where each mesh starts: (first index, index count,
-/// base vertex).
-pub fn geometry(scene: &Scene) -> (Vec<GpuVertex>, Vec<u32>, Vec<(u32, u32, i32)>) {
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    let mut mesh_ranges = Vec::new();
+/// Where one mesh lies in the shared buffers.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshRange {
+    pub first_index: u32,
+    pub index_count: u32,
+    pub base_vertex: i32,
+}
+
+/// Every mesh's vertices and indices, one mesh after another.
+pub struct Geometry {
+    pub vertices: Vec<GpuVertex>,
+    pub indices: Vec<u32>,
+    /// Per scene mesh.
+    pub meshes: Vec<MeshRange>,
+}
+
+pub fn geometry(scene: &Scene) -> Geometry {
+    let mut g = Geometry { vertices: Vec::new(), indices: Vec::new(), meshes: Vec::new() };
     for mesh in &scene.meshes {
-        mesh_ranges.push((indices.len() as u32, mesh.indices.len() as u32, vertices.len() as i32));
-        vertices.extend(mesh_vertices(mesh));
-        indices.extend_from_slice(&mesh.indices);
+        g.meshes.push(MeshRange {
+            first_index: g.indices.len() as u32,
+            index_count: mesh.indices.len() as u32,
+            base_vertex: g.vertices.len() as i32,
+        });
+        g.vertices.extend(mesh_vertices(mesh));
+        g.indices.extend_from_slice(&mesh.indices);
     }
-    (vertices, indices, mesh_ranges)
+    g
 }
 
 /// Each instance's draw constants (in scene order, indexed by `draw_index`) and the draw
 /// ranges in drawing order. Blended instances are sorted back to front by the depth of their
 /// bounds' centre along the camera's view direction.
-pub fn draws(scene: &Scene, mesh_ranges: &[(u32, u32, i32)], camera: &Camera) -> (Vec<GpuDraw>, Vec<DrawRange>) {
+pub fn draws(scene: &Scene, meshes: &[MeshRange], camera: &Camera) -> (Vec<GpuDraw>, Vec<DrawRange>) {
     let mut draws = Vec::new();
     let mut ranges = Vec::new();
     let forward = (camera.target - camera.eye).normalize_or_zero();
     let mut depths = Vec::new();
     for (i, inst) in scene.instances.iter().enumerate() {
         draws.push(GpuDraw::new(inst.transform, inst.material as u32));
-        let (first_index, index_count, base_vertex) = mesh_ranges[inst.mesh];
+        let MeshRange { first_index, index_count, base_vertex } = meshes[inst.mesh];
         let material = &scene.materials[inst.material];
         ranges.push(DrawRange {
             draw_index: i as u32,

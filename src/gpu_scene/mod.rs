@@ -99,8 +99,8 @@ pub struct UploadParams<'a> {
 impl GpuScene {
     /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
-        let (mut vertices, mut indices, mesh_ranges) = draws::geometry(scene);
-        let (mut draw_constants, ranges) = draws::draws(scene, &mesh_ranges, params.camera);
+        let draws::Geometry { mut vertices, mut indices, meshes } = draws::geometry(scene);
+        let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
