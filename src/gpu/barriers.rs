@@ -102,6 +102,10 @@ impl<'a> BarrierBatch<'a> {
     /// Declares the next use of mip levels `levels` of `image` (every layer). Levels whose
     /// last uses differ get a barrier each; runs of levels in the same use share one.
     pub fn use_levels(&mut self, image: &Image, levels: std::ops::Range<u32>, next: ImageUse, discard: bool) {
+        // The common case in a frame: an image read again as it was last read.
+        if !next.writes() && image.last_use_is(levels.clone(), next) {
+            return;
+        }
         let mut level = levels.start;
         while level < levels.end {
             let prev = image.last_use_of(level);

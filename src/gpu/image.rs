@@ -141,6 +141,11 @@ impl Image {
         self.mip_levels
     }
 
+    /// Whether every level of `levels` was last declared as `usage`.
+    pub fn last_use_is(&self, levels: std::ops::Range<u32>, usage: ImageUse) -> bool {
+        self.last_use.borrow()[levels.start as usize..levels.end as usize].iter().all(|u| *u == usage)
+    }
+
     /// The last declared use of mip level `level`.
     pub fn last_use_of(&self, level: u32) -> ImageUse {
         self.last_use.borrow()[level as usize]
