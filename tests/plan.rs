@@ -58,6 +58,9 @@ fn blinn_plan_prints_text_and_json() {
     assert!(run.status.success());
     assert!(text.contains("shadow: skipped, --shadows off"), "{text}");
     assert!(text.contains("1. forward:"), "{text}");
+    // The plan is built for a device: naming none that exists is a usage error.
+    let run = common::blinn(&["plan", "--device", "no such device"]);
+    assert_eq!(run.status.code(), Some(2), "{}", String::from_utf8_lossy(&run.stderr));
 }
 
 /// Shadow maps are rendered in the first frame and reused while nothing changes: the second

@@ -22,6 +22,8 @@ pub fn run(cmd: PlanCommand) -> anyhow::Result<ExitCode> {
     let Prepared { scene, settings, .. } = prepare(&cmd.render, true)?;
     let limits = match Context::new(&cmd.render.device.context_options()) {
         Ok(ctx) => blinn::renderer::device_limits(&ctx),
+        // A --device that names no device is the user's to fix.
+        Err(e) if e.exit_code() == 2 => return Err(e.into()),
         Err(e) => {
             eprintln!("blinn: no Vulkan device ({e}); the plan assumes a device without limits");
             DeviceLimits::UNLIMITED
