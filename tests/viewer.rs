@@ -174,3 +174,25 @@ fn a_toggled_effect_stops_its_passes_and_the_capture_key_captures() {
         "FLIP {against_off} against off, {against_on} against on"
     );
 }
+
+/// A library that winit opens at run time and cannot load (here libxkbcommon-x11, hidden
+/// behind an empty stub on LD_LIBRARY_PATH) is an error naming it and its package, exit 1,
+/// never a panic.
+#[test]
+fn a_missing_window_library_is_an_error_not_a_panic() {
+    let stubs = common::scratch_dir("viewer-stub-libs");
+    std::fs::write(stubs.join("libxkbcommon-x11.so.0"), b"").unwrap();
+    let run = Command::new(xvfb_run())
+        .args(["-a", "-s", "-screen 0 640x480x24"])
+        .arg(env!("CARGO_BIN_EXE_blinn"))
+        .args(["view", "builtin:sphere", "--frames", "1"])
+        .env("LD_LIBRARY_PATH", &stubs)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("running xvfb-run");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("libxkbcommon-x11.so.0 (Debian: libxkbcommon-x11-0)"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

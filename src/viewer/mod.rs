@@ -5,6 +5,7 @@
 //! derived again and a disabled effect's passes stop running.
 
 pub mod controls;
+pub mod libraries;
 pub mod orbit;
 pub mod present;
 pub mod swapchain;
@@ -58,6 +59,7 @@ pub struct ViewSummary {
 /// The event loop and the Vulkan context, made together: the instance needs the display's
 /// surface extensions.
 pub fn context_and_loop(mut options: crate::gpu::ContextOptions) -> Result<(Context, EventLoop<()>)> {
+    libraries::check_for_display()?;
     let event_loop = EventLoop::new().map_err(|e| {
         Error::NoDevice(format!(
             "cannot open a window: {e} (is DISPLAY or WAYLAND_DISPLAY set? under CI, use xvfb-run)"
