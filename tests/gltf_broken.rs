@@ -262,6 +262,32 @@ fn with_json(dir: &Path, edit: impl FnOnce(&mut Value)) -> PathBuf {
 fn cases() -> Vec<Case> {
     vec![
         Case {
+            name: "POSITION as UNSIGNED_BYTE without KHR_mesh_quantization",
+            build: |dir| {
+                with_json(dir, |j| {
+                    j["accessors"][0]["componentType"] = json!(5121);
+                    j["accessors"][0]["min"] = json!([0, 0, 0]);
+                    j["accessors"][0]["max"] = json!([255, 255, 255]);
+                })
+            },
+            element: "meshes[0].primitives[0].attributes.POSITION",
+            reason: "accessors[0] is UNSIGNED_BYTE, which glTF allows only with KHR_mesh_quantization",
+        },
+        Case {
+            name: "NORMAL as UNSIGNED_INT even with KHR_mesh_quantization",
+            build: |dir| {
+                with_json(dir, |j| {
+                    j["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
+                    j["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+                    j["accessors"].as_array_mut().unwrap().push(json!(
+                        {"bufferView": 0, "componentType": 5125, "count": 4, "type": "VEC3"}));
+                    j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = json!(3);
+                })
+            },
+            element: "meshes[0].primitives[0].attributes.NORMAL",
+            reason: "accessors[3] is UNSIGNED_INT, which glTF does not allow here",
+        },
+        Case {
             name: "glb cut in the middle of the JSON chunk",
             build: |dir| {
                 let base = Base::new();
@@ -625,4 +651,39 @@ fn the_fuzz_seeds_load() {
         loaded += 1;
     }
     assert!(loaded >= 4, "expected the 4 seeds of fuzz/make_seeds.py, found {loaded}");
+}
+
+/// The same quad with KHR_mesh_quantization declared and its positions as normalized
+/// UNSIGNED_BYTE (0 and 255 for -1 and 1, undone by the node's scale and translation)
+/// renders, and like the float quad.
+#[test]
+fn quantized_positions_render_with_the_extension_declared() {
+    let dir = common::scratch_dir("gltf-quantized-quad");
+    let float = Base::new().write_gltf(&dir);
+    let float_png = dir.join("float.png");
+    let out = render(&float, &float_png);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let quantized_dir = dir.join("q");
+    std::fs::create_dir_all(&quantized_dir).unwrap();
+    let mut base = Base::new();
+    let bytes: Vec<u8> = POSITIONS.iter().flat_map(|p| p.map(|v| if v > 0.0 { 255u8 } else { 0 })).collect();
+    base.patch_bin(POSITIONS_AT, &bytes);
+    base.json["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
+    base.json["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+    base.json["accessors"][0]["componentType"] = json!(5121);
+    base.json["accessors"][0]["normalized"] = json!(true);
+    base.json["accessors"][0]["min"] = json!([0, 0, 0]);
+    base.json["accessors"][0]["max"] = json!([255, 255, 0]);
+    // Normalized 0..1 to -1..1: x * 2 - 1.
+    base.json["nodes"][0]["scale"] = json!([2.0, 2.0, 1.0]);
+    base.json["nodes"][0]["translation"] = json!([-1.0, -1.0, 0.0]);
+    let quantized = base.write_gltf(&quantized_dir);
+    let quantized_png = dir.join("quantized.png");
+    let out = render(&quantized, &quantized_png);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let a = image::open(&float_png).unwrap().into_rgba8();
+    let b = image::open(&quantized_png).unwrap().into_rgba8();
+    assert_eq!(a.dimensions(), b.dimensions());
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(differing * 100 < (a.width() * a.height()) as usize, "{differing} pixels differ");
 }

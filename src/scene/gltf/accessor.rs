@@ -17,6 +17,8 @@ pub const MAX_UNBACKED_ELEMENTS: usize = 1 << 22;
 pub struct Floats {
     pub values: Vec<f32>,
     pub components: usize,
+    /// Read from an integer type (quantized): unit vectors need normalizing again.
+    pub from_integers: bool,
 }
 
 impl Floats {
@@ -194,7 +196,7 @@ pub fn read_floats(accessor: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Flo
             }
         }
     }
-    Ok(Floats { values, components: comps })
+    Ok(Floats { values, components: comps, from_integers: accessor.data_type() != DataType::F32 })
 }
 
 /// Reads an index accessor (unsigned scalar integers) into u32.

@@ -27,15 +27,25 @@ pub struct Primitive {
 
 type ElementError = (String, String);
 
+/// Where one primitive's attributes come from: its buffers, whether the file declares
+/// KHR_mesh_quantization, and its path for error messages.
+#[derive(Clone, Copy)]
+pub struct Source<'a> {
+    pub buffers: &'a [Vec<u8>],
+    pub quantized: bool,
+}
+
 fn attribute(
     prim: &gltf::Primitive,
     semantic: gltf::Semantic,
-    buffers: &[Vec<u8>],
+    source: Source,
     element: &str,
     vertex_count: Option<usize>,
 ) -> Result<Option<Floats>, ElementError> {
+    let buffers = source.buffers;
     let Some(accessor) = prim.get(&semantic) else { return Ok(None) };
     let name = format!("{element}.attributes.{}", semantic.to_string());
+    check_component_type(&semantic, &accessor, source.quantized).map_err(|e| (name.clone(), e))?;
     let floats = read_floats(&accessor, buffers).map_err(|e| (name.clone(), e))?;
     if let Some(n) = vertex_count {
         if floats.count() != n {
@@ -43,6 +53,46 @@ fn attribute(
         }
     }
     Ok(Some(floats))
+}
+
+/// glTF's rule for an attribute's component type: FLOAT positions, normals and tangents, and
+/// FLOAT or normalized unsigned byte and short texture coordinates and colours; with
+/// KHR_mesh_quantization also byte and short positions and texture coordinates (normalized
+/// or not), and normalized byte and short normals and tangents. Anything else would be read
+/// as numbers the file does not mean.
+fn check_component_type(semantic: &gltf::Semantic, accessor: &gltf::Accessor, quantized: bool) -> Result<(), String> {
+    use gltf::accessor::DataType as T;
+    use gltf::Semantic as S;
+    let (t, normalized) = (accessor.data_type(), accessor.normalized());
+    let small = matches!(t, T::I8 | T::U8 | T::I16 | T::U16);
+    let core = match semantic {
+        S::Positions | S::Normals | S::Tangents => t == T::F32,
+        S::TexCoords(_) | S::Colors(_) => t == T::F32 || (normalized && matches!(t, T::U8 | T::U16)),
+        _ => true,
+    };
+    let with_quantization = match semantic {
+        S::Positions | S::TexCoords(_) => small,
+        S::Normals | S::Tangents => normalized && matches!(t, T::I8 | T::I16),
+        _ => false,
+    };
+    if core || (quantized && with_quantization) {
+        return Ok(());
+    }
+    let name = match t {
+        T::I8 => "BYTE",
+        T::U8 => "UNSIGNED_BYTE",
+        T::I16 => "SHORT",
+        T::U16 => "UNSIGNED_SHORT",
+        T::U32 => "UNSIGNED_INT",
+        T::F32 => "FLOAT",
+    };
+    let kind = format!("{}{name}", if normalized { "normalized " } else { "" });
+    let why = if with_quantization {
+        "which glTF allows only with KHR_mesh_quantization, and the file does not declare it"
+    } else {
+        "which glTF does not allow here"
+    };
+    Err(format!("accessors[{}] is {kind}, {why}", accessor.index()))
 }
 
 /// Triangle-list indices for `mode` over `indices`; `None` for points and lines.
@@ -76,7 +126,7 @@ fn finite_or<T: Copy>(values: Vec<T>, ok: impl Fn(&T) -> bool, default: T) -> Ve
 pub fn convert_primitive(
     mesh: &gltf::Mesh,
     prim: &gltf::Primitive,
-    buffers: &[Vec<u8>],
+    source: Source,
     weighting: NormalWeighting,
     needs_tangents: bool,
     notes: &mut GeometryNotes,
@@ -85,14 +135,14 @@ pub fn convert_primitive(
     if skips_mode(prim.mode(), notes) {
         return Ok(None);
     }
-    let positions = read_positions(prim, buffers, &element)?;
+    let positions = read_positions(prim, source, &element)?;
     let n = positions.len();
-    let raw_indices = read_vertex_indices(prim, buffers, &element, n)?;
+    let raw_indices = read_vertex_indices(prim, source.buffers, &element, n)?;
     let triangles = triangulate(prim.mode(), &raw_indices).unwrap_or_default();
     let indices = drop_nonfinite_triangles(triangles, &positions, notes);
     let positions: Vec<Vec3> = finite_or(positions, |p| p.is_finite(), Vec3::ZERO);
 
-    let attributes = VertexAttributes { prim, buffers, element: &element, count: n };
+    let attributes = VertexAttributes { prim, source, element: &element, count: n };
     let normals = match attributes.normals()? {
         Some(normals) => normals,
         None => {
@@ -131,8 +181,8 @@ fn skips_mode(mode: Mode, notes: &mut GeometryNotes) -> bool {
 }
 
 /// The POSITION attribute, which every drawn primitive has, as it is (NaN and Inf included).
-fn read_positions(prim: &gltf::Primitive, buffers: &[Vec<u8>], element: &str) -> Result<Vec<Vec3>, ElementError> {
-    let positions = attribute(prim, gltf::Semantic::Positions, buffers, element, None)?
+fn read_positions(prim: &gltf::Primitive, source: Source, element: &str) -> Result<Vec<Vec3>, ElementError> {
+    let positions = attribute(prim, gltf::Semantic::Positions, source, element, None)?
         .ok_or_else(|| (element.to_string(), "has no POSITION attribute".to_string()))?;
     if positions.components != 3 {
         return Err((format!("{element}.attributes.POSITION"), "must be VEC3".into()));
@@ -173,19 +223,25 @@ fn drop_nonfinite_triangles(indices: Vec<u32>, positions: &[Vec3], notes: &mut G
 /// position; NaN and Inf values are replaced by a harmless default.
 struct VertexAttributes<'a> {
     prim: &'a gltf::Primitive<'a>,
-    buffers: &'a [Vec<u8>],
+    source: Source<'a>,
     element: &'a str,
     count: usize,
 }
 
 impl VertexAttributes<'_> {
     fn get(&self, semantic: gltf::Semantic) -> Result<Option<Floats>, ElementError> {
-        attribute(self.prim, semantic, self.buffers, self.element, Some(self.count))
+        attribute(self.prim, semantic, self.source, self.element, Some(self.count))
     }
 
     /// `None` where the file has no usable normals (then they are generated).
     fn normals(&self) -> Result<Option<Vec<Vec3>>, ElementError> {
         Ok(match self.get(gltf::Semantic::Normals)? {
+            // Quantized normals are unit vectors only to the integers' precision.
+            Some(f) if f.components == 3 && f.from_integers => Some(finite_or(
+                vec3s(&f).into_iter().map(|n| n.normalize_or(Vec3::Y)).collect(),
+                |v| v.is_finite(),
+                Vec3::Y,
+            )),
             Some(f) if f.components == 3 => Some(finite_or(vec3s(&f), |v| v.is_finite(), Vec3::Y)),
             _ => None,
         })
@@ -219,7 +275,10 @@ impl VertexAttributes<'_> {
     fn tangents(&self) -> Result<Vec<Vec4>, ElementError> {
         Ok(match self.get(gltf::Semantic::Tangents)? {
             Some(f) if f.components == 4 => finite_or(
-                (0..self.count).map(|i| Vec4::from_slice(f.element(i))).collect(),
+                (0..self.count)
+                    .map(|i| Vec4::from_slice(f.element(i)))
+                    .map(|t| if f.from_integers { t.truncate().normalize_or_zero().extend(t.w) } else { t })
+                    .collect(),
                 |v| v.is_finite(),
                 Vec4::ZERO,
             ),

@@ -146,6 +146,7 @@ fn add_meshes(
 ) -> std::result::Result<geometry::GeometryNotes, ElementError> {
     let mut meshes = MeshTable {
         buffers,
+        quantized: document.extensions_used().any(|e| e == source::MESH_QUANTIZATION),
         weighting,
         materials,
         default_material: None,
@@ -200,6 +201,8 @@ fn environment_of(scene: Option<&gltf::Scene>) -> std::result::Result<Option<Str
 /// Converts each glTF mesh once, however many nodes use it.
 struct MeshTable<'a> {
     buffers: &'a [Vec<u8>],
+    /// The file declares KHR_mesh_quantization: integer attributes are allowed.
+    quantized: bool,
     weighting: NormalWeighting,
     materials: Vec<Material>,
     /// Index of glTF's default material in `materials`, added when a primitive needs it.
@@ -222,14 +225,9 @@ impl MeshTable<'_> {
         for prim in mesh.primitives() {
             let needs_tangents =
                 prim.material().index().and_then(|i| self.materials.get(i)).is_some_and(|m| m.normal_texture.is_some());
-            let converted = geometry::convert_primitive(
-                mesh,
-                &prim,
-                self.buffers,
-                self.weighting,
-                needs_tangents,
-                &mut self.notes,
-            )?;
+            let source = geometry::Source { buffers: self.buffers, quantized: self.quantized };
+            let converted =
+                geometry::convert_primitive(mesh, &prim, source, self.weighting, needs_tangents, &mut self.notes)?;
             let Some(p) = converted else { continue };
             let material = match p.material {
                 Some(i) => i,

@@ -31,6 +31,12 @@ fn read_file(path: &Path) -> Result<Vec<u8>, String> {
     Ok(data)
 }
 
+pub const MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
+
+/// Required extensions blinn implements itself (the attribute types of
+/// scene::gltf::geometry).
+const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION];
+
 /// Parses the file (JSON or GLB). Errors are the whole-file kind: unreadable, truncated,
 /// not JSON, or invalid glTF with the paths the validator reports.
 pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
@@ -42,8 +48,11 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
     // and `gltf` unwraps some fields its validation lets through. `check_what_gltf_assumes`
     // refuses those first, then the document is validated as `from_slice` would.
     let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe_gltf_error)?;
-    let root = gltf.document.into_json();
+    let mut root = gltf.document.into_json();
     check_what_gltf_assumes(&root)?;
+    // gltf 1.4 does not know these; blinn reads them itself, so gltf's check that it
+    // supports every required extension must not see them.
+    root.extensions_required.retain(|e| !HANDLED_BY_BLINN.contains(&e.as_str()));
     let document = gltf::Document::from_json(root).map_err(describe_gltf_error)?;
     Ok((document, gltf.blob))
 }
@@ -153,8 +162,9 @@ fn describe_gltf_error(e: gltf::Error) -> String {
                     gltf::json::validation::Error::Unsupported if path.as_str().starts_with("extensionsRequired") => {
                         format!(
                             "{path}: the file requires this extension and blinn does not support it \
-                             (supported: {})",
-                            gltf::json::extensions::ENABLED_EXTENSIONS.join(", ")
+                             (supported: {}, {})",
+                            gltf::json::extensions::ENABLED_EXTENSIONS.join(", "),
+                            HANDLED_BY_BLINN.join(", ")
                         )
                     }
                     _ => format!("{path}: {err}"),

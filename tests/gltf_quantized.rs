@@ -1,0 +1,86 @@
+//! Real files as glTF tools write them: the vendored samples passed through Debian's
+//! gltfpack (0.18, KHR_mesh_quantization) render like the originals, by FLIP.
+//! meshopt-compressed files (`gltfpack -c`) need EXT_meshopt_compression, which blinn
+//! refuses by name with exit 2.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn gltfpack() -> PathBuf {
+    let path = PathBuf::from("/usr/bin/gltfpack");
+    assert!(path.is_file(), "this test needs gltfpack: install it with `scripts/install-deps test`");
+    path
+}
+
+/// A copy of sample `name`'s glTF folder in `dir` (gltfpack writes beside its input, and
+/// the images stay where the output names them).
+fn copy_sample(name: &str, dir: &Path) -> PathBuf {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/gltf-samples").join(name).join("glTF");
+    let to = dir.join(name);
+    std::fs::create_dir_all(&to).unwrap();
+    for entry in std::fs::read_dir(&from).unwrap().flatten() {
+        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
+    }
+    to.join(format!("{name}.gltf"))
+}
+
+fn pack(input: &Path, output: &Path, flags: &[&str]) {
+    let run = Command::new(gltfpack()).arg("-i").arg(input).arg("-o").arg(output).args(flags).output().unwrap();
+    assert!(run.status.success(), "gltfpack {flags:?}: {}", String::from_utf8_lossy(&run.stderr));
+}
+
+fn render(file: &Path, png: &Path) -> std::process::Output {
+    common::blinn(&["render", file.to_str().unwrap(), "-o", png.to_str().unwrap(), "--width", "240", "--height", "180"])
+}
+
+fn flip(a: &Path, b: &Path) -> f64 {
+    let a = image::open(a).unwrap().into_rgb8();
+    let b = image::open(b).unwrap().into_rgb8();
+    assert_eq!(a.dimensions(), b.dimensions());
+    let reference = nv_flip::FlipImageRgb8::with_data(a.width(), a.height(), a.as_raw());
+    let test = nv_flip::FlipImageRgb8::with_data(b.width(), b.height(), b.as_raw());
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    f64::from(nv_flip::FlipPool::from_image(&error).mean())
+}
+
+/// Positions, normals, tangents and texture coordinates quantized to 8 to 16 bits move each
+/// vertex by up to about 1/16000 of the mesh's extent, and normals by up to 1/127. Mean FLIP
+/// between the renders at 240x180 measured 0.0005 (Duck) to 0.0017 (BoxTextured); the bound
+/// is three times the largest.
+#[test]
+fn quantized_samples_render_like_the_originals() {
+    let dir = common::scratch_dir("gltf-quantized");
+    for name in ["Duck", "BoxTextured", "NormalTangentMirrorTest", "DamagedHelmet"] {
+        let original = copy_sample(name, &dir);
+        let quantized = original.with_file_name(format!("{name}-quantized.gltf"));
+        pack(&original, &quantized, &[]);
+        let json = std::fs::read_to_string(&quantized).unwrap();
+        assert!(json.contains("\"KHR_mesh_quantization\""), "{name}: gltfpack wrote no quantized file");
+        let (a, b) = (dir.join(format!("{name}.png")), dir.join(format!("{name}-quantized.png")));
+        for (file, png) in [(&original, &a), (&quantized, &b)] {
+            let run = render(file, png);
+            assert!(run.status.success(), "{}: {}", file.display(), String::from_utf8_lossy(&run.stderr));
+        }
+        let error = flip(&a, &b);
+        println!("{name}: FLIP {error:.5}");
+        assert!(error < 0.005, "{name}: FLIP {error} between the original and the quantized file");
+    }
+}
+
+/// `gltfpack -c` needs EXT_meshopt_compression: refused with exit 2, naming the extension,
+/// and no image written.
+#[test]
+fn meshopt_compressed_files_are_refused_by_name() {
+    let dir = common::scratch_dir("gltf-meshopt");
+    let original = copy_sample("Duck", &dir);
+    let packed = dir.join("duck-c.glb");
+    pack(&original, &packed, &["-c"]);
+    let png = dir.join("duck-c.png");
+    let run = render(&packed, &png);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("EXT_meshopt_compression") && stderr.contains("does not support"), "{stderr}");
+    assert!(!png.exists());
+}
