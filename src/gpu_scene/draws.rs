@@ -4,7 +4,7 @@
 
 use super::layout::{GpuDraw, GpuVertex};
 use crate::scene::{AlphaMode, Camera, Mesh, Scene};
-use glam::{Vec2, Vec3, Vec4};
+use glam::{DMat4, DVec3, Vec2, Vec3, Vec4};
 
 /// Where one mesh instance lives in the shared buffers.
 #[derive(Clone, Copy, Debug)]
@@ -55,16 +55,18 @@ pub fn geometry(scene: &Scene) -> Geometry {
     g
 }
 
-/// Each instance's draw constants (in scene order, indexed by `draw_index`) and the draw
-/// ranges in drawing order. Blended instances are sorted back to front by the depth of their
+/// Each instance's draw constants (in scene order, indexed by `draw_index`), its model
+/// matrix taking it to positions relative to `origin` (composed in f64), and the draw ranges
+/// in drawing order. Blended instances are sorted back to front by the depth of their
 /// bounds' centre along the camera's view direction.
-pub fn draws(scene: &Scene, meshes: &[MeshRange], camera: &Camera) -> (Vec<GpuDraw>, Vec<DrawRange>) {
+pub fn draws(scene: &Scene, meshes: &[MeshRange], camera: &Camera, origin: DVec3) -> (Vec<GpuDraw>, Vec<DrawRange>) {
     let mut draws = Vec::new();
     let mut ranges = Vec::new();
     let forward = (camera.target - camera.eye).normalize_or_zero();
     let mut depths = Vec::new();
     for (i, inst) in scene.instances.iter().enumerate() {
-        draws.push(GpuDraw::new(inst.transform, inst.material as u32));
+        let relative = DMat4::from_translation(-origin) * inst.transform.as_dmat4();
+        draws.push(GpuDraw::new(relative.as_mat4(), inst.material as u32));
         let MeshRange { first_index, index_count, base_vertex } = meshes[inst.mesh];
         let material = &scene.materials[inst.material];
         ranges.push(DrawRange {

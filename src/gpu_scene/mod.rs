@@ -19,7 +19,7 @@ use crate::projection::view_projection;
 use crate::scene::{Camera, Scene};
 use ash::vk;
 pub use draws::DrawRange;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use images::FrameImages;
 use layout::{GpuFrame, GpuLight, GpuMaterial};
 use shadow_maps::ShadowMaps;
@@ -50,6 +50,8 @@ pub struct GpuScene {
     pub names: SceneNames,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
+    /// What every position on the GPU is relative to (shadow_maps::render_origin).
+    pub origin: DVec3,
 }
 
 /// What the scene's upload tells the pipelines (specialization constants).
@@ -99,11 +101,12 @@ pub struct UploadParams<'a> {
 impl GpuScene {
     /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
+        let origin = shadow_maps::render_origin(params.camera);
         let draws::Geometry { mut vertices, mut indices, meshes } = draws::geometry(scene);
-        let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera);
+        let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera, origin);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
-        let mut lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::new).collect();
+        let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(l, origin)).collect();
         let shadows = params.shadows;
         for map in &shadows.maps {
             lights[map.light].set_shadow(map, shadows.columns, shadows.tile, params.shadow_normal_offset);
@@ -116,7 +119,7 @@ impl GpuScene {
         pad_one(&mut draw_constants);
         pad_one(&mut materials);
         pad_one(&mut lights);
-        let frame_constants = frame_constants(params, light_count);
+        let frame_constants = frame_constants(params, light_count, origin);
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let index_usage = storage | vk::BufferUsageFlags::INDEX_BUFFER;
@@ -163,13 +166,20 @@ impl GpuScene {
                 materials: scene.materials.iter().map(|m| m.name.clone()).collect(),
             },
             uploaded_bytes,
+            origin,
         })
     }
 }
 
-/// The frame constants for the upload's camera, without jitter.
-fn frame_constants(params: &UploadParams, light_count: u32) -> GpuFrame {
-    let camera = params.camera;
+/// `camera` with its eye and target relative to `origin`, in f64.
+fn relative_camera(camera: &Camera, origin: DVec3) -> Camera {
+    let relative = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
+    Camera { eye: relative(camera.eye), target: relative(camera.target), ..*camera }
+}
+
+/// The frame constants for the upload's camera, without jitter, relative to `origin`.
+fn frame_constants(params: &UploadParams, light_count: u32, origin: DVec3) -> GpuFrame {
+    let camera = &relative_camera(params.camera, origin);
     let forward = (camera.target - camera.eye).normalize_or_zero();
     let view_proj = view_projection(camera, params.aspect);
     GpuFrame {
@@ -223,6 +233,7 @@ impl GpuScene {
 
     /// Writes slot `slot` for `camera` (the viewer, between frames that use that slot).
     pub fn set_camera(&mut self, slot: u32, camera: &Camera, aspect: f32) -> Result<()> {
+        let camera = &relative_camera(camera, self.origin);
         let view_proj = view_projection(camera, aspect);
         let forward = (camera.target - camera.eye).normalize_or_zero();
         let constants = GpuFrame {

@@ -32,7 +32,7 @@ impl ShadingCase {
             position: v(position),
             normal: v(normal),
             eye: v(eye),
-            light: GpuLight::new(light),
+            light: GpuLight::new(light, glam::DVec3::ZERO),
             material: GpuBlinnPhong::of(material),
         }
     }

@@ -21,6 +21,8 @@ use glam::{DMat4, DVec3, DVec4, Mat4};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightView {
     pub view_proj: Mat4,
+    /// The same in f64, for rebasing onto another origin without losing precision.
+    pub view_proj_f64: DMat4,
     /// True for perspective views (spot and point faces), whose depth is near / distance.
     pub perspective: bool,
     /// One texel's size in world units for a map of the resolution the view was made for;
@@ -30,6 +32,15 @@ pub struct LightView {
     /// (distance = near / depth); for an orthographic one the depth range's length in world
     /// units (distance from its light-facing side = (1 - depth) * span).
     pub depth_scale: f32,
+}
+
+impl LightView {
+    /// The view for positions relative to `origin` (camera-relative rendering): composed in
+    /// f64, so a large origin costs no precision.
+    pub fn relative_to(&self, origin: DVec3) -> LightView {
+        let m = self.view_proj_f64 * DMat4::from_translation(origin);
+        LightView { view_proj: m.as_mat4(), view_proj_f64: m, ..*self }
+    }
 }
 
 /// An axis-aligned box, f64.
@@ -198,6 +209,7 @@ fn directional_around(direction: DVec3, centre: DVec3, r: f64, bounds: &Bounds, 
     );
     LightView {
         view_proj: m.as_mat4(),
+        view_proj_f64: m,
         perspective: false,
         texel: (2.0 * half / f64::from(resolution.max(1))) as f32,
         depth_scale: depth_span as f32,
@@ -229,6 +241,7 @@ fn perspective_view(
     );
     LightView {
         view_proj: m.as_mat4(),
+        view_proj_f64: m,
         perspective: true,
         texel: (2.0 * tan_half / f64::from(resolution.max(1))) as f32,
         depth_scale: near as f32,
