@@ -15,7 +15,7 @@ use blinn::reference::blinn_phong::{RefLight, RefMaterial};
 use blinn::scene::{builtin, Camera, LightKind, Scene};
 use blinn::settings::{Settings, TargetFormat};
 use common::compare_sphere;
-use glam::{DVec3, Mat4, Vec3};
+use glam::{Mat4, Vec3};
 
 const SIZE: u32 = 160;
 const MIN_COS_VIEW: f64 = 0.2;
