@@ -359,3 +359,39 @@ fn default_bias_holds_on_the_default_scene_and_the_lamp_sample() {
         }
     }
 }
+
+/// `scene` with every instance, light and the camera moved by `offset`.
+fn moved(scene: &Scene, offset: Vec3) -> Scene {
+    let mut moved = scene.clone();
+    for inst in &mut moved.instances {
+        inst.transform = Mat4::from_translation(offset) * inst.transform;
+    }
+    for light in &mut moved.lights {
+        match &mut light.kind {
+            LightKind::Point { position } | LightKind::Spot { position, .. } => *position += offset,
+            LightKind::Directional { .. } => {}
+        }
+    }
+    let camera = moved.camera.as_mut().expect("builtin:shadows has a camera");
+    camera.eye += offset;
+    camera.target += offset;
+    moved
+}
+
+/// builtin:shadows moved 1e5 and 1e6 out along a diagonal keeps its hard shadows within the
+/// bounds it has at the origin (hard_shadows_match_ray_cast_visibility and the lamp's): the
+/// shadow views are rebased onto the render origin in f64 like everything else. The moved
+/// scene is its own reference, since f32 rounds its positions (by up to 1/16 unit at 1e6).
+#[test]
+fn shadows_far_from_the_origin_hold_the_same_bounds() {
+    for d in [1e5f32, 1e6] {
+        let scene = moved(&builtin::shadows_scene(), Vec3::new(d, d, -d));
+        for (light, bound) in [(0, 0.005), (1, 0.005), (2, 0.01), (3, 0.005)] {
+            let (e, _) = errors_of(&scene, light, ShadowFilter::Hard);
+            println!("at {d:e}, light {light}: {e:?}");
+            assert!(e.pixels > 3_000, "at {d:e}, light {light}: only {} pixels compared", e.pixels);
+            assert!(e.misclassified < bound, "at {d:e}, light {light}: {e:?}");
+            assert!(e.acne < 0.005, "at {d:e}, light {light}: acne {e:?}");
+        }
+    }
+}
