@@ -292,6 +292,24 @@ fn emission_is_factor_times_emissive_strength() {
     assert_eq!(rgba[centre..centre + 3], [1.0, 2.0, 0.5]);
 }
 
+/// KHR_materials_unlit: the base colour exactly, whatever the light and the ambient say.
+#[test]
+fn unlit_materials_show_their_base_colour_alone() {
+    let dir = common::scratch_dir("gltf-unlit");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    doc["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_unlit"]);
+    doc["extensionsRequired"] = json!(["KHR_materials_unlit"]);
+    doc["materials"][0] = json!({
+        "pbrMetallicRoughness": { "baseColorFactor": [0.25, 0.5, 0.125, 1.0], "metallicFactor": 0.0 },
+        "extensions": { "KHR_materials_unlit": {} }
+    });
+    let (scene, rgba) = render(&write(&dir, "unlit.gltf", &serde_json::to_vec(&doc).unwrap()));
+    assert!(!scene.lights.is_empty(), "the file's light is there, and ignored");
+    let centre = ((SIZE / 2 * SIZE + SIZE / 2) * 4) as usize;
+    assert_eq!(rgba[centre..centre + 3], [0.25, 0.5, 0.125]);
+}
+
 #[test]
 fn spot_lights_take_position_direction_and_cones_from_their_node() {
     let dir = common::scratch_dir("gltf-spot");

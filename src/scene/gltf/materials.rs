@@ -153,6 +153,17 @@ pub fn convert(m: &gltf::Material, table: &mut TextureTable) -> Result<Material,
             Some(json_ref(table, &o.texture(), o.tex_coord(), o.extension_value("KHR_texture_transform")));
         material.occlusion_strength = o.strength();
     }
+    if m.unlit() {
+        // KHR_materials_unlit: the base colour alone, lit by nothing. In Blinn-Phong terms
+        // every coefficient is 0 and the base colour (with its texture) is emitted.
+        material.ka = Vec3::ZERO;
+        material.kd = Vec3::ZERO;
+        material.ks = Vec3::ZERO;
+        material.shininess = 1.0;
+        material.emissive = base.truncate();
+        material.emissive_texture = material.base_color_texture.clone();
+        return Ok(material);
+    }
     match blinn_phong_extras(m.extras()).map_err(|e| (element.clone(), e))? {
         Some((ka, kd, ks, p, reflectivity)) => {
             material.ka = ka;
