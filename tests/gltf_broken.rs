@@ -262,6 +262,20 @@ fn with_json(dir: &Path, edit: impl FnOnce(&mut Value)) -> PathBuf {
 fn cases() -> Vec<Case> {
     vec![
         Case {
+            name: "an EXT_meshopt_compression view reading past its buffer",
+            build: |dir| {
+                with_json(dir, |j| {
+                    j["extensionsUsed"] = json!(["EXT_meshopt_compression"]);
+                    j["extensionsRequired"] = json!(["EXT_meshopt_compression"]);
+                    j["bufferViews"][0]["extensions"] = json!({"EXT_meshopt_compression": {
+                        "buffer": 0, "byteOffset": 40, "byteLength": 1000, "byteStride": 12,
+                        "count": 4, "mode": "ATTRIBUTES"}});
+                })
+            },
+            element: "bufferViews[0].extensions.EXT_meshopt_compression",
+            reason: "lie outside buffer 0",
+        },
+        Case {
             name: "POSITION as UNSIGNED_BYTE without KHR_mesh_quantization",
             build: |dir| {
                 with_json(dir, |j| {

@@ -1,7 +1,7 @@
 //! Real files as glTF tools write them: the vendored samples passed through Debian's
-//! gltfpack (0.18, KHR_mesh_quantization) render like the originals, by FLIP.
-//! meshopt-compressed files (`gltfpack -c`) need EXT_meshopt_compression, which blinn
-//! refuses by name with exit 2.
+//! gltfpack (0.18) render like the originals, by FLIP: quantized (KHR_mesh_quantization),
+//! meshopt-compressed (`-c`, EXT_meshopt_compression) and compressed with filters (`-cc`:
+//! octahedral normals and tangents, exponential positions).
 
 mod common;
 
@@ -47,40 +47,35 @@ fn flip(a: &Path, b: &Path) -> f64 {
 
 /// Positions, normals, tangents and texture coordinates quantized to 8 to 16 bits move each
 /// vertex by up to about 1/16000 of the mesh's extent, and normals by up to 1/127. Mean FLIP
-/// between the renders at 240x180 measured 0.0005 (Duck) to 0.0017 (BoxTextured); the bound
-/// is three times the largest.
+/// between the renders at 240x180 measured 0.0005 (Duck) to 0.0017 (BoxTextured) for each
+/// of the three packings; the bound is three times the largest.
 #[test]
-fn quantized_samples_render_like_the_originals() {
-    let dir = common::scratch_dir("gltf-quantized");
+fn packed_samples_render_like_the_originals() {
+    let dir = common::scratch_dir("gltf-packed");
     for name in ["Duck", "BoxTextured", "NormalTangentMirrorTest", "DamagedHelmet"] {
         let original = copy_sample(name, &dir);
-        let quantized = original.with_file_name(format!("{name}-quantized.gltf"));
-        pack(&original, &quantized, &[]);
-        let json = std::fs::read_to_string(&quantized).unwrap();
-        assert!(json.contains("\"KHR_mesh_quantization\""), "{name}: gltfpack wrote no quantized file");
-        let (a, b) = (dir.join(format!("{name}.png")), dir.join(format!("{name}-quantized.png")));
-        for (file, png) in [(&original, &a), (&quantized, &b)] {
-            let run = render(file, png);
-            assert!(run.status.success(), "{}: {}", file.display(), String::from_utf8_lossy(&run.stderr));
+        let a = dir.join(format!("{name}.png"));
+        let run = render(&original, &a);
+        assert!(run.status.success(), "{name}: {}", String::from_utf8_lossy(&run.stderr));
+        for (flags, suffix, extension) in [
+            (&[][..], "quantized.gltf", "KHR_mesh_quantization"),
+            (&["-c"][..], "compressed.glb", "EXT_meshopt_compression"),
+            (&["-cc"][..], "filtered.glb", "EXT_meshopt_compression"),
+        ] {
+            let packed = original.with_file_name(format!("{name}-{suffix}"));
+            pack(&original, &packed, flags);
+            let bytes = std::fs::read(&packed).unwrap();
+            let needle = extension.as_bytes();
+            assert!(
+                bytes.windows(needle.len()).any(|w| w == needle),
+                "{name} {flags:?}: gltfpack wrote no {extension}"
+            );
+            let b = dir.join(format!("{name}-{suffix}.png"));
+            let run = render(&packed, &b);
+            assert!(run.status.success(), "{}: {}", packed.display(), String::from_utf8_lossy(&run.stderr));
+            let error = flip(&a, &b);
+            println!("{name} {flags:?}: FLIP {error:.5}");
+            assert!(error < 0.005, "{name} {flags:?}: FLIP {error} between the original and the packed file");
         }
-        let error = flip(&a, &b);
-        println!("{name}: FLIP {error:.5}");
-        assert!(error < 0.005, "{name}: FLIP {error} between the original and the quantized file");
     }
-}
-
-/// `gltfpack -c` needs EXT_meshopt_compression: refused with exit 2, naming the extension,
-/// and no image written.
-#[test]
-fn meshopt_compressed_files_are_refused_by_name() {
-    let dir = common::scratch_dir("gltf-meshopt");
-    let original = copy_sample("Duck", &dir);
-    let packed = dir.join("duck-c.glb");
-    pack(&original, &packed, &["-c"]);
-    let png = dir.join("duck-c.png");
-    let run = render(&packed, &png);
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("EXT_meshopt_compression") && stderr.contains("does not support"), "{stderr}");
-    assert!(!png.exists());
 }

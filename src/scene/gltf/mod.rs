@@ -6,6 +6,7 @@ mod accessor;
 mod geometry;
 mod images;
 mod materials;
+mod meshopt;
 mod nodes;
 mod source;
 
@@ -56,7 +57,8 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
     let start = Instant::now();
     let (document, blob) = source::parse(path).map_err(|e| bad_input(path, "", &e))?;
     let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let buffers = source::load_buffers(&document, blob, &base).map_err(bad)?;
+    let mut buffers = source::load_buffers(&document, blob, &base).map_err(bad)?;
+    meshopt::decode_views(&document, &mut buffers).map_err(bad)?;
     let parse_ms = ms(start);
 
     let start = Instant::now();

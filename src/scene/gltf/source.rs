@@ -33,9 +33,9 @@ fn read_file(path: &Path) -> Result<Vec<u8>, String> {
 
 pub const MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
 
-/// Required extensions blinn implements itself (the attribute types of
-/// scene::gltf::geometry).
-const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION];
+/// Required extensions blinn implements itself (the attribute types of scene::gltf::geometry,
+/// the buffer views of scene::gltf::meshopt).
+const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION, super::meshopt::EXTENSION];
 
 /// Parses the file (JSON or GLB). Errors are the whole-file kind: unreadable, truncated,
 /// not JSON, or invalid glTF with the paths the validator reports.
@@ -188,6 +188,10 @@ pub fn load_buffers(
     for buffer in document.buffers() {
         let element = format!("buffers[{}]", buffer.index());
         let data = match buffer.source() {
+            // No bytes of its own: the compressed views are decoded into it (meshopt.rs).
+            gltf::buffer::Source::Bin if super::meshopt::is_fallback(&buffer) => {
+                super::meshopt::fallback_bytes(&buffer)?
+            }
             gltf::buffer::Source::Bin => blob
                 .take()
                 .ok_or_else(|| (element.clone(), "refers to the GLB binary chunk, which is missing".into()))?,
