@@ -196,3 +196,20 @@ fn a_missing_window_library_is_an_error_not_a_panic() {
     assert!(stderr.contains("libxkbcommon-x11.so.0 (Debian: libxkbcommon-x11-0)"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// Without a display (no DISPLAY, no WAYLAND_DISPLAY) `blinn view` says so and exits 1.
+#[test]
+fn no_display_is_an_error_not_a_panic() {
+    let run = Command::new(env!("CARGO_BIN_EXE_blinn"))
+        .args(["view", "builtin:sphere", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("running blinn");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("cannot open a window") && stderr.contains("DISPLAY"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
