@@ -1,7 +1,7 @@
 //! Large coordinates: a unit sphere 1e5, 1e6 and 1e7 from the origin, with its light and
 //! camera moved with it, shades as the same sphere at the origin does, against Blinn-Phong in
 //! f64 at the exact ray-sphere hit. The GPU sees positions relative to the camera
-//! (gpu_scene::shadow_maps::render_origin), subtracted in f64 on the CPU; in f32 world
+//! (gpu_scene::render_origin), subtracted in f64 on the CPU; in f32 world
 //! coordinates a position 1e7 out is quantised to a whole unit. Every offset and position
 //! here is a whole number, so the scene itself is exact in f32 and only the renderer's
 //! precision is tested. The sphere casts a shadow map (its point light's six faces) onto

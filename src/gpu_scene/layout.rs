@@ -129,7 +129,6 @@ fn v4(v: Vec3, w: f32) -> [f32; 4] {
 impl GpuLight {
     /// The light with its position relative to `origin` (the render origin), in f64.
     pub fn new(light: &Light, origin: DVec3) -> GpuLight {
-        let relative = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
         let mut gpu = GpuLight {
             position: [0.0; 4],
             direction: [0.0; 4],
@@ -142,14 +141,14 @@ impl GpuLight {
         };
         let range = light.range.filter(|r| *r > 0.0).unwrap_or(0.0);
         match light.kind {
-            LightKind::Point { position } => gpu.position = v4(relative(position), range),
+            LightKind::Point { position } => gpu.position = v4(super::relative_to(position, origin), range),
             LightKind::Directional { direction } => {
                 // The shader wants the unit direction toward the light.
                 gpu.direction = v4(-direction.normalize_or_zero(), 0.0);
                 gpu.kind[0] = LIGHT_DIRECTIONAL;
             }
             LightKind::Spot { position, direction, inner_cone, outer_cone } => {
-                gpu.position = v4(relative(position), range);
+                gpu.position = v4(super::relative_to(position, origin), range);
                 gpu.direction = v4(direction.normalize_or_zero(), 0.0);
                 // KHR_lights_punctual: t = cos_angle * scale + offset, the difference of the
                 // cosines at least 1e-3.

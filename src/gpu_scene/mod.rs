@@ -50,7 +50,7 @@ pub struct GpuScene {
     pub names: SceneNames,
     /// Bytes uploaded, for timings.
     pub uploaded_bytes: u64,
-    /// What every position on the GPU is relative to (shadow_maps::render_origin).
+    /// What every position on the GPU is relative to (render_origin).
     pub origin: DVec3,
 }
 
@@ -101,7 +101,7 @@ pub struct UploadParams<'a> {
 impl GpuScene {
     /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
-        let origin = shadow_maps::render_origin(params.camera);
+        let origin = render_origin(params.camera);
         let draws::Geometry { mut vertices, mut indices, meshes } = draws::geometry(scene);
         let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera, origin);
         let mut materials: Vec<GpuMaterial> =
@@ -171,10 +171,21 @@ impl GpuScene {
     }
 }
 
-/// `camera` with its eye and target relative to `origin`, in f64.
+/// The point the GPU's positions are relative to: the camera's eye as the renderer is made,
+/// in f64. The GPU never sees a large coordinate, so a scene 1e7 from the origin shades as
+/// one at the origin; the viewer moves the camera near it, and the origin stays.
+pub fn render_origin(camera: &Camera) -> DVec3 {
+    camera.eye.as_dvec3()
+}
+
+/// `p` relative to `origin`, subtracted in f64.
+pub fn relative_to(p: Vec3, origin: DVec3) -> Vec3 {
+    (p.as_dvec3() - origin).as_vec3()
+}
+
+/// `camera` with its eye and target relative to `origin`.
 fn relative_camera(camera: &Camera, origin: DVec3) -> Camera {
-    let relative = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
-    Camera { eye: relative(camera.eye), target: relative(camera.target), ..*camera }
+    Camera { eye: relative_to(camera.eye, origin), target: relative_to(camera.target, origin), ..*camera }
 }
 
 /// The frame constants for the upload's camera, without jitter, relative to `origin`.

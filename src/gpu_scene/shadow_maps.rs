@@ -33,13 +33,6 @@ pub const DEFAULT_SUN_DIAMETER_DEG: f64 = 1.0;
 /// A point or spot light's diameter when unset, as a fraction of the scene's diagonal.
 pub const DEFAULT_LIGHT_DIAMETER: f64 = 0.02;
 
-/// The point the GPU's positions are relative to: the camera's eye as the renderer is made,
-/// in f64. The GPU never sees a large coordinate, so a scene 1e7 from the origin shades as
-/// one at the origin; the viewer moves the camera near it, and the origin stays.
-pub fn render_origin(camera: &Camera) -> DVec3 {
-    camera.eye.as_dvec3()
-}
-
 pub fn depth_format(depth: ShadowDepth) -> vk::Format {
     match depth {
         ShadowDepth::D32 => vk::Format::D32_SFLOAT,
@@ -51,7 +44,7 @@ pub fn depth_format(depth: ShadowDepth) -> vk::Format {
 pub struct ShadowMap {
     pub light: usize,
     /// One view, or a point light's six cube faces, for positions relative to the render
-    /// origin (render_origin).
+    /// origin (gpu_scene::render_origin).
     pub views: Vec<LightView>,
     pub first_tile: u32,
     /// PCSS's light size: the tangent of the angular radius for a directional light, the
@@ -86,6 +79,8 @@ impl ShadowMaps {
         } else {
             camera_frustum(&camera, settings.width as f64 / settings.height as f64)
         };
+        // The GPU sees positions relative to the render origin.
+        let origin = super::render_origin(&camera);
         let mut maps = Vec::new();
         let mut tiles = 0;
         for light in plan.shadow_lights() {
@@ -101,8 +96,7 @@ impl ShadowMaps {
                 LightKind::Point { position } => views::point(position.as_dvec3(), &bounds, res).to_vec(),
             };
             let light_size = light_size_param(&l.kind, l.shadow.size.map(f64::from), &bounds) as f32;
-            // The GPU sees positions relative to the render origin (GpuScene::origin).
-            let views: Vec<LightView> = views.iter().map(|v| v.relative_to(render_origin(&camera))).collect();
+            let views: Vec<LightView> = views.iter().map(|v| v.relative_to(origin)).collect();
             let count = views.len() as u32;
             maps.push(ShadowMap { light, first_tile: tiles, light_size, views });
             tiles += count;

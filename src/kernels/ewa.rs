@@ -3,14 +3,14 @@
 //! exactly as the renderer uploads textures (linear UNORM, levels by GPU blits).
 
 use crate::error::{Error, Result};
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
+use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::mip_count;
 use crate::gpu::{Buffer, Context};
 use crate::gpu_scene::layout::wrap_code;
 use crate::gpu_scene::textures::{upload_textures, TextureUpload};
 use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
 use crate::settings::MipGeneration;
-use crate::shader_interface::{BINDING_CASES, BINDING_CASES_TEXTURE, BINDING_RESULTS};
+use crate::shader_interface::BINDING_CASES_TEXTURE;
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -150,20 +150,10 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         MemoryLocation::GpuToCpu,
     )?;
     let stage = vk::ShaderStageFlags::COMPUTE;
-    let ssbo = vk::DescriptorType::STORAGE_BUFFER;
     let set = DescriptorSet::new(
         ctx,
         "ewa cases",
-        &[
-            BufferBinding { binding: BINDING_CASES, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
-            BufferBinding {
-                binding: BINDING_RESULTS,
-                kind: ssbo,
-                stages: stage,
-                buffer: &output,
-                range: vk::WHOLE_SIZE,
-            },
-        ],
+        &super::case_bindings(&input, &output),
         &[SampledImagesBinding {
             binding: BINDING_CASES_TEXTURE,
             stages: stage,

@@ -5,11 +5,12 @@ pub mod ewa;
 pub mod shading_cases;
 
 use crate::error::Result;
-use crate::gpu::descriptors::DescriptorSet;
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
+use crate::gpu::Buffer;
 use crate::gpu::Context;
-use crate::shader_interface::SET_COMPUTE;
+use crate::shader_interface::{BINDING_CASES, BINDING_RESULTS, SET_COMPUTE};
 use ash::vk;
 
 /// Workgroup size of every case kernel (`local_size_x` in their shaders).
@@ -49,4 +50,16 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
         to_host.record(ctx, cmd);
         Ok(())
     })
+}
+
+/// The two storage buffers every case kernel binds: its cases and its results.
+fn case_bindings<'a>(cases: &'a Buffer, results: &'a Buffer) -> [BufferBinding<'a>; 2] {
+    let binding = |binding, buffer| BufferBinding {
+        binding,
+        kind: vk::DescriptorType::STORAGE_BUFFER,
+        stages: vk::ShaderStageFlags::COMPUTE,
+        buffer,
+        range: vk::WHOLE_SIZE,
+    };
+    [binding(BINDING_CASES, cases), binding(BINDING_RESULTS, results)]
 }

@@ -2,11 +2,10 @@
 //! per case, on inputs chosen by the caller (hard cases included).
 
 use crate::error::Result;
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
+use crate::gpu::descriptors::DescriptorSet;
 use crate::gpu::{Buffer, Context};
 use crate::gpu_scene::layout::{GpuBlinnPhong, GpuLight};
 use crate::scene::{Light, Material};
-use crate::shader_interface::{BINDING_CASES, BINDING_RESULTS};
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -52,23 +51,7 @@ pub fn evaluate(ctx: &Context, cases: &[ShadingCase]) -> Result<Vec<Vec3>> {
         vk::BufferUsageFlags::STORAGE_BUFFER,
         MemoryLocation::GpuToCpu,
     )?;
-    let stage = vk::ShaderStageFlags::COMPUTE;
-    let ssbo = vk::DescriptorType::STORAGE_BUFFER;
-    let set = DescriptorSet::new(
-        ctx,
-        "shading cases",
-        &[
-            BufferBinding { binding: BINDING_CASES, kind: ssbo, stages: stage, buffer: &input, range: vk::WHOLE_SIZE },
-            BufferBinding {
-                binding: BINDING_RESULTS,
-                kind: ssbo,
-                stages: stage,
-                buffer: &output,
-                range: vk::WHOLE_SIZE,
-            },
-        ],
-        &[],
-    )?;
+    let set = DescriptorSet::new(ctx, "shading cases", &super::case_bindings(&input, &output), &[])?;
     let count = cases.len() as u32;
     super::dispatch_cases(ctx, "shading cases", shaders::SHADING_CASES_COMP, &set, [count, 0, 0, 0])?;
     let floats: &[f32] = bytemuck::cast_slice(output.read_bytes()?);

@@ -31,7 +31,8 @@ pub struct SetupTimings {
     pub upload_ms: f64,
     pub upload_bytes: u64,
     pub pipelines_ms: f64,
-    /// Wall time of the environment's upload and pass, and the pass's GPU time (timestamps).
+    /// Wall time of the environment's upload and of the once-passes, and the GPU time of the
+    /// environment's once-passes (timestamps).
     pub environment_ms: Option<f64>,
     pub environment_gpu_ms: Option<f64>,
     /// GPU time of the texture uploads and their mip blits (timestamps).
