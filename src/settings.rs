@@ -361,6 +361,40 @@ impl FromStr for MipGeneration {
     }
 }
 
+/// `--transcode`: what a KTX2 (Basis Universal) texture becomes on the GPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Transcode {
+    /// BC7 where the device samples it with linear filtering, else RGBA8.
+    #[default]
+    Auto,
+    /// BC7 blocks (16 bytes per 4x4 texels); a device without BC7 is an error.
+    Bc7,
+    /// RGBA8 texels, 4 bytes each: what the file decodes to, exactly.
+    Rgba8,
+}
+
+impl Named for Transcode {
+    const ALL: &'static [Transcode] = &[Transcode::Auto, Transcode::Bc7, Transcode::Rgba8];
+}
+
+impl fmt::Display for Transcode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Transcode::Auto => "auto",
+            Transcode::Bc7 => "bc7",
+            Transcode::Rgba8 => "rgba8",
+        })
+    }
+}
+
+impl FromStr for Transcode {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Transcode> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<Transcode>("--transcode", s)))
+    }
+}
+
 /// `--debug`: shows one quantity instead of the shading.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DebugView {
@@ -555,6 +589,7 @@ pub struct Settings {
     pub spp: u32,
     pub debug: DebugView,
     pub mips: MipGeneration,
+    pub transcode: Transcode,
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
@@ -595,6 +630,7 @@ impl Default for Settings {
             spp: 1,
             debug: DebugView::None,
             mips: MipGeneration::Auto,
+            transcode: Transcode::Auto,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

@@ -54,7 +54,7 @@ fn texture(name: &str, width: u32, height: u32, seed: u32) -> ImageData {
             }
         }
     }
-    ImageData { name: name.into(), width, height, rgba8 }
+    ImageData::new(name, width, height, rgba8)
 }
 
 struct Case {
@@ -384,7 +384,7 @@ fn ewa_hard_cases_stay_finite_and_bounded() {
 #[test]
 fn ewa_of_a_1x1_texture_is_its_texel() {
     let ctx = common::validated_context();
-    let image = ImageData { name: "1x1".into(), width: 1, height: 1, rgba8: vec![12, 200, 77, 255] };
+    let image = ImageData::new("1x1", 1, 1, vec![12, 200, 77, 255]);
     let pyramids = pyramids(&ctx, &image);
     let want = Vec4::new(12.0, 200.0, 77.0, 255.0) / 255.0;
     let nan = f32::NAN;

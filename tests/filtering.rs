@@ -108,7 +108,7 @@ fn front_camera() -> Camera {
 }
 
 fn solid(width: u32, height: u32, rgba: [u8; 4]) -> ImageData {
-    ImageData { name: "solid".into(), width, height, rgba8: rgba.repeat((width * height) as usize) }
+    ImageData::new("solid", width, height, rgba.repeat((width * height) as usize))
 }
 
 const ALL_FILTERS: [FilterOverride; 5] = [
@@ -201,7 +201,7 @@ fn blinn_srgb_to_linear(v: u8) -> f32 {
 #[test]
 fn every_wrap_mode_at_texel_borders() {
     let columns = [[0u8, 0, 0, 255], [80, 0, 0, 255], [160, 0, 0, 255], [240, 0, 0, 255]];
-    let image = ImageData { name: "columns".into(), width: 4, height: 1, rgba8: columns.concat() };
+    let image = ImageData::new("columns", 4, 1, columns.concat());
     let uvs = [Vec2::new(-1.5, 0.5), Vec2::new(2.5, 0.5), Vec2::new(2.5, 0.5), Vec2::new(-1.5, 0.5)];
     for wrap in [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge] {
         let sampler = SamplerDesc {
@@ -244,7 +244,7 @@ fn every_wrap_mode_at_texel_borders() {
 #[test]
 fn srgb_round_trip_is_exact() {
     let rgba8: Vec<u8> = (0..=255u8).flat_map(|v| [v, 255 - v, v / 2, 255]).collect();
-    let image = ImageData { name: "ramp".into(), width: 256, height: 1, rgba8: rgba8.clone() };
+    let image = ImageData::new("ramp", 256, 1, rgba8.clone());
     let uvs = [Vec2::new(0.0, 0.5), Vec2::new(1.0, 0.5), Vec2::new(1.0, 0.5), Vec2::new(0.0, 0.5)];
     let sampler = SamplerDesc { mag: Filter::Nearest, min: Filter::Nearest, mipmap: None, ..SamplerDesc::default() };
     let mut scene = quad(image, uvs, sampler, Mat3::IDENTITY, front_camera());

@@ -412,7 +412,7 @@ fn cases() -> Vec<Case> {
                 base.write_gltf(dir)
             },
             element: "images[0]",
-            reason: "not a PNG or JPEG image",
+            reason: "not a PNG, JPEG or KTX2 image",
         },
         Case {
             name: "undecodable image: a PNG signature, then random bytes",

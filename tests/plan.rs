@@ -156,13 +156,11 @@ fn a_texture_that_is_never_minified_gets_no_mip_blits() {
     use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
     use blinn::scene::{Camera, Material, Mesh, MeshInstance, Scene};
     use glam::{Mat4, Vec2, Vec3};
-    let pattern = |name: &str, n: u32| ImageData {
-        name: name.into(),
-        width: n,
-        height: n,
-        rgba8: (0..n * n)
+    let pattern = |name: &str, n: u32| {
+        let rgba8 = (0..n * n)
             .flat_map(|i| if (i % n + i / n) % 2 == 0 { [230, 40, 40, 255] } else { [20, 20, 200, 255] })
-            .collect(),
+            .collect();
+        ImageData::new(name, n, n, rgba8)
     };
     let quad = Mesh {
         name: "quad".into(),

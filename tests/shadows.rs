@@ -273,7 +273,7 @@ fn the_shadow_atlas_and_textures_share_the_sampler_limit() {
     let with_textures = |textures: usize| {
         let mut scene = builtin::shadows_scene();
         for i in 0..textures {
-            scene.images.push(ImageData { name: format!("t{i}"), width: 1, height: 1, rgba8: vec![200; 4] });
+            scene.images.push(ImageData::new(format!("t{i}"), 1, 1, vec![200; 4]));
             scene.textures.push(Texture {
                 name: format!("t{i}"),
                 image: i,

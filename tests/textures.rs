@@ -26,7 +26,7 @@ fn checker() -> ImageData {
             rgba8.extend([r, g, b, 255]);
         }
     }
-    ImageData { name: "checker".into(), width: TEXELS, height: TEXELS, rgba8 }
+    ImageData::new("checker", TEXELS, TEXELS, rgba8)
 }
 
 fn quad_scene(transform: Mat3) -> Scene {

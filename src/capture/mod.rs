@@ -327,7 +327,10 @@ fn lat_long_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<Imag
 fn mip_chain_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
     let ctx = renderer.context();
     let mut out = Vec::new();
-    for (t, texture) in renderer.texture_images().iter().enumerate().filter(|(_, t)| t.mip_levels() > 1) {
+    // Block-compressed textures (BC7 from a KTX2) are left out: the page shows RGBA8 levels,
+    // and `--transcode rgba8` captures the same levels decoded.
+    let rgba8 = |t: &Image| matches!(t.format(), vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB);
+    for (t, texture) in renderer.texture_images().iter().enumerate().filter(|(_, t)| t.mip_levels() > 1 && rgba8(t)) {
         out.extend(texture_levels(ctx, t, texture, writer)?);
     }
     Ok(out)

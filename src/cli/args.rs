@@ -4,7 +4,9 @@
 use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
-use blinn::settings::{DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter};
+use blinn::settings::{
+    DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Transcode,
+};
 use blinn::settings::{TargetFormat, Tonemap};
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
@@ -63,6 +65,11 @@ pub struct RenderArgs {
     /// blitted) or cpu (a box filter in linear light, for every texture).
     #[arg(long, value_parser = enum_parser::<MipGeneration>(), default_value_t = MipGeneration::Auto)]
     pub mips: MipGeneration,
+    /// What KTX2 (Basis Universal) textures become on the GPU: auto (BC7 where the device
+    /// samples it, else RGBA8), bc7, or rgba8 (the decoded texels, exactly). Their mip levels
+    /// are the file's own.
+    #[arg(long, value_parser = enum_parser::<Transcode>(), default_value_t = Transcode::Auto)]
+    pub transcode: Transcode,
     /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
     /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows
     /// sized by each light's extras.light_size).

@@ -96,6 +96,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         debug_light: args.light,
         derived: blinn::settings::Derived { free_camera: args.free_camera, ..Default::default() },
         mips: args.mips,
+        transcode: args.transcode,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,
         ambient: args.ambient,

@@ -11,11 +11,32 @@ use crate::error::{Error, Result};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-/// The bytes of `levels` levels of one image.
+/// How a format lays out its texels: blocks of `side` x `side` texels, `bytes` each (a
+/// plain format is 1 x 1 texel blocks; BC7 is 4 x 4 texels in 16 bytes). A level's edge
+/// blocks are whole even where the level's side is not a multiple of `side`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TexelBlocks {
+    pub side: u32,
+    pub bytes: u64,
+}
+
+impl TexelBlocks {
+    pub const RGBA8: TexelBlocks = TexelBlocks { side: 1, bytes: 4 };
+    pub const RGBA16F: TexelBlocks = TexelBlocks { side: 1, bytes: 8 };
+    pub const BC7: TexelBlocks = TexelBlocks { side: 4, bytes: 16 };
+
+    /// Bytes of one w x h layer.
+    pub fn layer_bytes(self, (w, h): (u32, u32)) -> u64 {
+        u64::from(w.div_ceil(self.side)) * u64::from(h.div_ceil(self.side)) * self.bytes
+    }
+}
+
+/// The bytes of `levels` levels of one image, laid out as `blocks`.
 pub struct LevelsUpload<'a> {
     pub image: &'a Image,
     pub levels: u32,
     pub bytes: &'a [u8],
+    pub blocks: TexelBlocks,
 }
 
 fn level_size(image: &Image, level: u32) -> (u32, u32) {
@@ -23,21 +44,20 @@ fn level_size(image: &Image, level: u32) -> (u32, u32) {
     ((e.width >> level).max(1), (e.height >> level).max(1))
 }
 
-/// Bytes that `levels` levels of `image` take, at `texel` bytes a texel.
-pub fn levels_bytes(image: &Image, levels: u32, texel: u64) -> u64 {
-    (0..levels).map(|l| level_size(image, l)).map(|(w, h)| u64::from(w) * u64::from(h) * texel).sum::<u64>()
-        * u64::from(image.layers())
+/// Bytes that `levels` levels of `image` take, laid out as `blocks`.
+pub fn levels_bytes(image: &Image, levels: u32, blocks: TexelBlocks) -> u64 {
+    (0..levels).map(|l| blocks.layer_bytes(level_size(image, l))).sum::<u64>() * u64::from(image.layers())
 }
 
 /// Uploads every image's levels in one submission and waits; returns the GPU time of the
-/// copies where the device has timestamps. `texel`: bytes per texel of every image.
-pub fn upload_levels(ctx: &Context, name: &str, uploads: &[LevelsUpload], texel: u64) -> Result<Option<f64>> {
+/// copies where the device has timestamps.
+pub fn upload_levels(ctx: &Context, name: &str, uploads: &[LevelsUpload]) -> Result<Option<f64>> {
     if uploads.is_empty() {
         return Ok(None);
     }
     let mut staging = Vec::with_capacity(uploads.len());
     for up in uploads {
-        let want = levels_bytes(up.image, up.levels, texel);
+        let want = levels_bytes(up.image, up.levels, up.blocks);
         if up.bytes.len() as u64 != want || up.levels == 0 || up.levels > up.image.mip_levels() {
             return Err(Error::Unsupported(format!(
                 "{}: {} bytes for {} level(s), which take {want}",
@@ -68,7 +88,7 @@ pub fn upload_levels(ctx: &Context, name: &str, uploads: &[LevelsUpload], texel:
         }
         batch.record(ctx, cmd);
         for (up, buffer) in uploads.iter().zip(&staging) {
-            record_copies(ctx, cmd, up, buffer, texel);
+            record_copies(ctx, cmd, up, buffer);
         }
         if let (Some(ts), Some(span)) = (timestamps.as_mut(), span) {
             ts.end(cmd, span);
@@ -81,7 +101,7 @@ pub fn upload_levels(ctx: &Context, name: &str, uploads: &[LevelsUpload], texel:
     })
 }
 
-fn record_copies(ctx: &Context, cmd: vk::CommandBuffer, up: &LevelsUpload, staging: &Buffer, texel: u64) {
+fn record_copies(ctx: &Context, cmd: vk::CommandBuffer, up: &LevelsUpload, staging: &Buffer) {
     let mut offset = 0u64;
     let regions: Vec<_> = (0..up.levels)
         .map(|level| {
@@ -95,7 +115,7 @@ fn record_copies(ctx: &Context, cmd: vk::CommandBuffer, up: &LevelsUpload, stagi
                         .layer_count(up.image.layers()),
                 )
                 .image_extent(vk::Extent3D { width: w, height: h, depth: 1 });
-            offset += u64::from(w) * u64::from(h) * texel * u64::from(up.image.layers());
+            offset += up.blocks.layer_bytes((w, h)) * u64::from(up.image.layers());
             region
         })
         .collect();

@@ -91,10 +91,10 @@ impl EnvironmentMaps {
             let name = format!("environment cube '{}'", env.name);
             images.cube = Some(match &env.source {
                 EnvSource::Faces { faces, .. } => {
-                    let texels = to_half(faces.iter().flat_map(|f| f.iter().copied()));
-                    half_float_image(ctx, &name, (n, n), true, Some(&texels))?
+                    let levels = faces.iter().flatten().chain(env.own_mips.iter().flatten()).copied();
+                    half_float_image(ctx, &name, (n, n), true, Some(&to_half(levels)), env.own_levels())?
                 }
-                EnvSource::LatLong { .. } => half_float_image(ctx, &name, (n, n), true, None)?,
+                EnvSource::LatLong { .. } => half_float_image(ctx, &name, (n, n), true, None, 1)?,
             });
         }
         Ok((maps, images))
@@ -122,7 +122,8 @@ fn lat_long_image(ctx: &Context, env: &Environment) -> Result<Image> {
     match &env.source {
         EnvSource::LatLong { texels, .. } => {
             let name = format!("environment lat-long '{}'", env.name);
-            half_float_image(ctx, &name, (w, h), false, Some(&to_half(texels.iter().copied())))
+            let levels = texels.iter().chain(env.own_mips.iter().flatten()).copied();
+            half_float_image(ctx, &name, (w, h), false, Some(&to_half(levels)), env.own_levels())
         }
         EnvSource::Faces { .. } => {
             let texels = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| {
@@ -130,7 +131,7 @@ fn lat_long_image(ctx: &Context, env: &Environment) -> Result<Image> {
                 radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
             });
             let name = format!("environment lat-long '{}' (from its faces)", env.name);
-            half_float_image(ctx, &name, (w, h), false, Some(&to_half(texels)))
+            half_float_image(ctx, &name, (w, h), false, Some(&to_half(texels)), 1)
         }
     }
 }

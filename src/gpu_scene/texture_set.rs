@@ -9,7 +9,7 @@ use crate::gpu::sampler::Sampler;
 use crate::gpu::{Context, Image};
 use crate::scene::texture::ImageData;
 use crate::scene::{SamplerDesc, Scene};
-use crate::settings::{FilterOverride, MipGeneration};
+use crate::settings::{FilterOverride, MipGeneration, Transcode};
 use ash::vk;
 use std::collections::HashMap;
 
@@ -39,6 +39,7 @@ impl TextureSet {
         texture_mips: &[bool],
         filter: Option<FilterOverride>,
         mips: MipGeneration,
+        transcode: Transcode,
     ) -> Result<TextureSet> {
         let limit = ctx.info().max_image_dimension_2d;
         let mut warnings = Vec::new();
@@ -84,7 +85,7 @@ impl TextureSet {
             slots.push((image, sampler));
         }
         let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
-        let uploaded = upload_textures(ctx, &uploads, mips)?;
+        let uploaded = upload_textures(ctx, &uploads, mips, transcode)?;
         let anisotropic = sampler_descs.iter().any(|d| conv::is_anisotropic(ctx, d));
         let samplers = sampler_descs
             .iter()
@@ -118,7 +119,7 @@ fn downscale_to(img: &ImageData, limit: u32) -> ImageData {
         return img.clone(); // malformed: upload_textures reports it
     };
     let scaled = image::imageops::resize(&source, w, h, image::imageops::FilterType::Triangle);
-    ImageData { name: img.name.clone(), width: w, height: h, rgba8: scaled.into_raw() }
+    ImageData::new(img.name.clone(), w, h, scaled.into_raw())
 }
 
 #[cfg(test)]
@@ -127,7 +128,7 @@ mod tests {
 
     #[test]
     fn images_over_the_device_limit_shrink_to_fit_keeping_their_aspect() {
-        let img = ImageData { name: "wide".into(), width: 40, height: 20, rgba8: vec![200; 40 * 20 * 4] };
+        let img = ImageData::new("wide", 40, 20, vec![200; 40 * 20 * 4]);
         let small = downscale_to(&img, 16);
         assert_eq!((small.width, small.height), (16, 8));
         assert_eq!(small.rgba8.len(), 16 * 8 * 4);

@@ -117,6 +117,7 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         ctx,
         &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
         MipGeneration::Blit,
+        crate::settings::Transcode::Rgba8,
     )?;
     let texture = &textures.images[0];
     crate::passes::mips::build_chain_now(ctx, texture, textures.blit_chain[0], crate::gpu::ImageUse::SampledByCompute)?;

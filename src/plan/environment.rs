@@ -47,8 +47,31 @@ fn mips(target: MipTarget, reason: String) -> PlannedPass {
     }
 }
 
-/// The environment's candidate once-passes, in the order they run.
+/// The environment's candidate once-passes, in the order they run. A source that carries its
+/// own levels (a KTX2) gets no chain built for it: they are uploaded as they are.
 pub fn candidates(env: &Environment, settings: &Settings) -> Vec<PlannedPass> {
+    let own = !env.own_mips.is_empty();
+    let mut passes = chain_candidates(env, settings);
+    passes.retain(|p| match (&env.source, p.kind) {
+        (EnvSource::LatLong { .. }, PassKind::Mips(MipTarget::EnvLatLong)) => !own,
+        (EnvSource::Faces { .. }, PassKind::Mips(MipTarget::EnvCube)) => !own,
+        _ => true,
+    });
+    passes
+}
+
+/// Why no pass builds the source's chain, where the file carries its own levels.
+pub fn own_levels_note(env: &Environment) -> Option<String> {
+    (!env.own_mips.is_empty()).then(|| {
+        format!(
+            "environment '{}': its file carries its own {} mip levels, which are used as they are",
+            env.name,
+            1 + env.own_mips.len()
+        )
+    })
+}
+
+fn chain_candidates(env: &Environment, settings: &Settings) -> Vec<PlannedPass> {
     let name = &env.name;
     let n = cube_size(env, settings);
     match &env.source {

@@ -271,7 +271,9 @@ fn cull(
 /// The textures' mip chains, then the environment's passes.
 fn once_candidates(scene: &Scene, settings: &Settings, needs: &[MipNeed]) -> Vec<PlannedPass> {
     let mut once = Vec::new();
-    let chains = needs.iter().filter(|n| n.needs_chain()).count();
+    // A KTX2 brings its own levels: they are uploaded as they are, and nothing builds them.
+    let own_levels = |t: usize| scene.images[scene.textures[t].image].own_levels();
+    let chains = needs.iter().enumerate().filter(|&(t, n)| n.needs_chain() && own_levels(t) == 1).count();
     if chains > 0 {
         once.push(PlannedPass {
             kind: PassKind::Mips(MipTarget::Textures),
@@ -387,11 +389,20 @@ fn effects_left_out(
             reason: "the scene has no lights: only the ambient term ka*Ia remains".into(),
         });
     }
-    for (t, need) in needs.iter().enumerate().filter(|(_, n)| !n.needs_chain()) {
+    for (t, need) in needs.iter().enumerate() {
+        let levels = scene.images[scene.textures[t].image].own_levels();
+        let reason = match (need.needs_chain(), levels) {
+            (false, _) => need.reason(),
+            (true, 1) => continue,
+            (true, n) => format!("its file carries its own {n} mip levels, which are used as they are"),
+        };
         skipped.push(SkippedEffect {
             effect: "mip chain",
-            reason: format!("texture {t} '{}': {}", scene.textures[t].name, need.reason()),
+            reason: format!("texture {t} '{}': {reason}", scene.textures[t].name),
         });
+    }
+    if let Some(reason) = scene.environment.as_ref().and_then(environment::own_levels_note) {
+        skipped.push(SkippedEffect { effect: "mip chain", reason });
     }
     match &scene.environment {
         Some(_) if bindings.forward_env == EnvRead::None => skipped.push(SkippedEffect {
@@ -452,7 +463,7 @@ pub fn force_all(scene: &Scene, settings: &Settings) -> (Scene, Settings) {
     }
     if scene.textures.is_empty() {
         use crate::scene::texture::{ImageData, SamplerDesc, Texture};
-        scene.images.push(ImageData { name: "forced (unused)".into(), width: 1, height: 1, rgba8: vec![255; 4] });
+        scene.images.push(ImageData::new("forced (unused)", 1, 1, vec![255; 4]));
         scene.textures.push(Texture {
             name: "forced (unused)".into(),
             image: scene.images.len() - 1,

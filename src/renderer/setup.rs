@@ -179,7 +179,8 @@ impl Renderer {
         let environment_upload_ms = start.elapsed().as_secs_f64() * 1e3;
         let start = Instant::now();
         let (shadows, atlas) = ShadowMaps::new(ctx, scene, settings, &plan)?;
-        let mut textures = TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips)?;
+        let mut textures =
+            TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips, settings.transcode)?;
         let (colour, depth) = targets(ctx, settings)?;
         let images = FrameImages {
             colour,

@@ -243,7 +243,7 @@ fn checker_image() -> ImageData {
             rgba8.extend([v, v, v, 255]);
         }
     }
-    ImageData { name: "checker".into(), width: side, height: side, rgba8 }
+    ImageData::new("checker", side, side, rgba8)
 }
 
 /// The notes' moire picture: a plane textured with a fine checker, seen at a grazing angle

@@ -25,6 +25,10 @@ pub enum EnvSource {
 pub struct Environment {
     pub name: String,
     pub source: EnvSource,
+    /// The levels below the base that the file carries (a KTX2's), each laid out as the
+    /// source is (one lat-long image, or six faces one after the other), used as they are.
+    /// Empty where blinn builds the chain.
+    pub own_mips: Vec<Vec<[f32; 3]>>,
 }
 
 /// How many texels loading had to repair.
@@ -89,7 +93,14 @@ impl Environment {
         }
         let mut repairs = Repairs::default();
         sanitise(&mut texels, &mut repairs);
-        Ok((Environment { name: name.into(), source: EnvSource::LatLong { width, height, texels } }, repairs))
+        Ok((
+            Environment {
+                name: name.into(),
+                source: EnvSource::LatLong { width, height, texels },
+                own_mips: Vec::new(),
+            },
+            repairs,
+        ))
     }
 
     /// Six square faces in Vulkan's order, checked and sanitised.
@@ -102,7 +113,12 @@ impl Environment {
         for f in &mut faces {
             sanitise(f, &mut repairs);
         }
-        Ok((Environment { name: name.into(), source: EnvSource::Faces { size, faces } }, repairs))
+        Ok((Environment { name: name.into(), source: EnvSource::Faces { size, faces }, own_mips: Vec::new() }, repairs))
+    }
+
+    /// How many mip levels the file carries, the base included.
+    pub fn own_levels(&self) -> u32 {
+        1 + self.own_mips.len() as u32
     }
 
     /// The cube face size the source suggests: a lat-long image's width / 4 (its texels per
@@ -118,12 +134,16 @@ impl Environment {
 /// The face file names of a six-face folder, in Vulkan's order.
 pub const FACE_NAMES: [&str; 6] = ["posx", "negx", "posy", "negy", "posz", "negz"];
 
-/// Loads `--env PATH`: a Radiance .hdr or OpenEXR lat-long image, or a folder holding six
-/// faces named posx, negx, posy, negy, posz, negz (.png, .jpg, .hdr or .exr; 8-bit images
-/// are sRGB). Returns the environment and, when texels were repaired, one warning.
+/// Loads `--env PATH`: a Radiance .hdr or OpenEXR lat-long image, a KTX2 cube or lat-long
+/// image with its own mip levels (scene::environment_ktx2), or a folder holding six faces
+/// named posx, negx, posy, negy, posz, negz (.png, .jpg, .hdr or .exr; 8-bit images are
+/// sRGB). Returns the environment and, when texels were repaired, one warning.
 pub fn load(path: &Path) -> Result<(Environment, Option<String>)> {
     let name = path.display().to_string();
-    let (env, repairs) = if path.is_dir() {
+    let (env, repairs) = if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ktx2")) {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        super::environment_ktx2::load(path, &bytes)?
+    } else if path.is_dir() {
         let mut faces = Vec::with_capacity(6);
         let mut size = None;
         for face in FACE_NAMES {

@@ -102,7 +102,7 @@ mod tests {
     use super::*;
 
     fn image(width: u32, height: u32, rgba8: Vec<u8>) -> ImageData {
-        ImageData { name: "t".into(), width, height, rgba8 }
+        ImageData::new("t", width, height, rgba8)
     }
 
     #[test]

@@ -1,8 +1,10 @@
 //! The CPU-side scene model: meshes, Blinn-Phong materials, lights and a camera. It never
 //! touches Vulkan, so it is built, validated and tested without a device.
 
+pub mod basis;
 pub mod builtin;
 pub mod environment;
+pub mod environment_ktx2;
 pub mod gltf;
 pub mod material;
 pub mod mips;

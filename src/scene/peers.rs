@@ -136,7 +136,7 @@ fn rings(side: u32) -> ImageData {
             rgba8.extend([c[0], c[1], c[2], 255]);
         }
     }
-    ImageData { name: "rings".into(), width: side, height: side, rgba8 }
+    ImageData::new("rings", side, side, rgba8)
 }
 
 /// wgpu's mipmap example: a 512x512 sRGB texture whose 10-level chain is generated at load,

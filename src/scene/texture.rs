@@ -1,6 +1,8 @@
 //! Images, textures and samplers as the scene describes them (no Vulkan here).
 
+use super::mips::MipLevel;
 use glam::{Mat3, Vec2};
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Wrap {
@@ -50,6 +52,24 @@ pub struct ImageData {
     pub width: u32,
     pub height: u32,
     pub rgba8: Vec<u8>,
+    /// The levels below the base that the file itself carries (a KTX2's mip chain), used as
+    /// they are. Empty for PNG and JPEG, whose chain blinn builds where a sampler needs it.
+    pub own_mips: Vec<MipLevel>,
+    /// A KTX2 file's Basis Universal data, kept so that the upload can transcode it to a
+    /// block format the device samples (BC7) instead of uploading `rgba8`.
+    pub basis: Option<Arc<[u8]>>,
+}
+
+impl ImageData {
+    /// An image decoded to RGBA8 with no levels of its own.
+    pub fn new(name: impl Into<String>, width: u32, height: u32, rgba8: Vec<u8>) -> ImageData {
+        ImageData { name: name.into(), width, height, rgba8, own_mips: Vec::new(), basis: None }
+    }
+
+    /// How many mip levels the file carries, the base included.
+    pub fn own_levels(&self) -> u32 {
+        1 + self.own_mips.len() as u32
+    }
 }
 
 /// An image with a colour space and a sampler: what the shader samples.

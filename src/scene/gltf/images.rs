@@ -13,13 +13,17 @@ pub const MAX_IMAGE_SIDE: u32 = 16384;
 /// And the most pixels (256 MiB of RGBA8).
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 26;
 
-/// Decodes one image to RGBA8; errors describe what is wrong with it.
+/// Decodes one image to RGBA8 (a KTX2 with the levels it carries); errors describe what is
+/// wrong with it.
 pub fn decode(name: &str, bytes: &[u8]) -> Result<ImageData, String> {
+    if crate::scene::basis::is_ktx2(bytes) {
+        return crate::scene::basis::decode(name, bytes);
+    }
     let reader = image::ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| format!("cannot read the image data: {e}"))?;
     if reader.format().is_none() {
-        return Err("not a PNG or JPEG image (unknown format)".into());
+        return Err("not a PNG, JPEG or KTX2 image (unknown format)".into());
     }
     let (w, h) = reader.into_dimensions().map_err(|e| format!("cannot decode the image header: {e}"))?;
     if w == 0 || h == 0 || w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE || u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
@@ -37,7 +41,7 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<ImageData, String> {
     reader.limits(limits);
     let decoded = reader.decode().map_err(|e| format!("cannot decode the image: {e}"))?;
     let rgba = decoded.into_rgba8();
-    Ok(ImageData { name: name.to_string(), width: rgba.width(), height: rgba.height(), rgba8: rgba.into_raw() })
+    Ok(ImageData::new(name.to_string(), rgba.width(), rgba.height(), rgba.into_raw()))
 }
 
 /// Decodes `wanted` images of the document (by index) in parallel. The result has one entry

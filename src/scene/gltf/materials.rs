@@ -20,7 +20,9 @@ impl TextureTable {
         if let Some(&i) = self.keys.get(&key) {
             return i;
         }
-        let image = texture.source().index();
+        // Every texture has an image in range: source::check_what_gltf_assumes.
+        let image =
+            super::source::texture_image(texture.extensions(), texture.source().map(|i| i.index())).unwrap_or(0);
         self.textures.push(Texture {
             name: texture.name().map_or_else(|| format!("textures[{}]", texture.index()), str::to_string),
             image,

@@ -32,6 +32,25 @@ fn read_file(path: &Path) -> Result<Vec<u8>, String> {
 }
 
 pub const MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
+pub const TEXTURE_BASISU: &str = "KHR_texture_basisu";
+
+/// Texture extensions that gltf's `allow_empty_texture` feature lets through unread (it is
+/// on for KHR_texture_basisu) and blinn does not read either: refused when required.
+const UNREAD_TEXTURE_EXTENSIONS: &[&str] = &["EXT_texture_webp", "MSFT_texture_dds"];
+
+/// The image a texture samples: its KHR_texture_basisu source (a KTX2) where it has one,
+/// which blinn prefers, else its plain `source` (usually the PNG or JPEG fallback).
+/// `extensions`: the texture's extension objects gltf does not read itself.
+pub fn texture_image(
+    extensions: Option<&serde_json::Map<String, serde_json::Value>>,
+    source: Option<usize>,
+) -> Option<usize> {
+    let basisu = extensions.and_then(|e| e.get(TEXTURE_BASISU));
+    match basisu.and_then(|b| b.get("source")).and_then(|s| s.as_u64()) {
+        Some(index) => usize::try_from(index).ok(),
+        None => source,
+    }
+}
 
 /// Required extensions blinn implements itself (the attribute types of scene::gltf::geometry,
 /// the buffer views of scene::gltf::meshopt).
@@ -66,6 +85,25 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
 ///   that one of `perspective` and `orthographic` is there).
 fn check_what_gltf_assumes(root: &gltf::json::Root) -> Result<(), String> {
     use gltf::json::validation::Checked;
+    if let Some(e) = root.extensions_required.iter().find(|e| UNREAD_TEXTURE_EXTENSIONS.contains(&e.as_str())) {
+        return Err(format!(
+            "extensionsRequired: the file requires {e} and blinn does not support it (it reads PNG, JPEG and, \
+             through {TEXTURE_BASISU}, KTX2 images)"
+        ));
+    }
+    for (i, texture) in root.textures.iter().enumerate() {
+        let source = (texture.source.value() != u32::MAX as usize).then(|| texture.source.value());
+        match texture_image(texture.extensions.as_ref().map(|e| &e.others), source) {
+            None => return Err(format!("textures[{i}]: has no source (and no {TEXTURE_BASISU} source)")),
+            Some(image) if image >= root.images.len() => {
+                return Err(format!(
+                    "textures[{i}]: its image {image} does not exist (the file has {})",
+                    root.images.len()
+                ))
+            }
+            Some(_) => {}
+        }
+    }
     let positions = Checked::Valid(gltf::Semantic::Positions);
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
@@ -162,9 +200,8 @@ fn describe_gltf_error(e: gltf::Error) -> String {
                     gltf::json::validation::Error::Unsupported if path.as_str().starts_with("extensionsRequired") => {
                         format!(
                             "{path}: the file requires this extension and blinn does not support it \
-                             (supported: {}, {})",
-                            gltf::json::extensions::ENABLED_EXTENSIONS.join(", "),
-                            HANDLED_BY_BLINN.join(", ")
+                             (supported: {})",
+                            supported_extensions().join(", ")
                         )
                     }
                     _ => format!("{path}: {err}"),
@@ -175,6 +212,13 @@ fn describe_gltf_error(e: gltf::Error) -> String {
         }
         other => other.to_string(),
     }
+}
+
+/// The extensions blinn reads, for messages: gltf's, less those it only lets through.
+fn supported_extensions() -> Vec<&'static str> {
+    let gltf_reads =
+        gltf::json::extensions::ENABLED_EXTENSIONS.iter().filter(|e| !UNREAD_TEXTURE_EXTENSIONS.contains(e));
+    gltf_reads.copied().chain(HANDLED_BY_BLINN.iter().copied()).collect()
 }
 
 /// Loads every buffer and checks that each has at least its declared byteLength.
