@@ -85,7 +85,7 @@ void main() {
     if (TEXTURED) {
         out_slot_uv[0] = vec4(slot_uv(m.base_color_tex, vtx.uv), slot_uv(m.metal_rough_tex, vtx.uv));
         out_slot_uv[1] = vec4(slot_uv(m.normal_tex, vtx.uv), slot_uv(m.emissive_tex, vtx.uv));
-        out_slot_uv[2] = vec4(slot_uv(m.occlusion_tex, vtx.uv), 0.0, 0.0);
+        out_slot_uv[2] = vec4(slot_uv(m.occlusion_tex, vtx.uv), slot_uv(m.height_tex, vtx.uv));
     } else {
         out_slot_uv = vec4[3](vec4(0.0), vec4(0.0), vec4(0.0));
     }

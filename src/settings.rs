@@ -404,8 +404,11 @@ pub enum DebugView {
     MipLevel,
     /// TEXCOORD_0 as red and green (fractional part).
     Uv,
-    /// The interpolated normal, n * 0.5 + 0.5.
+    /// The shading normal after the normal or height map (Phong shading; the interpolated
+    /// normal otherwise), n * 0.5 + 0.5.
     Normals,
+    /// The interpolated normal before any map, n * 0.5 + 0.5.
+    NormalsGeometric,
     /// Each triangle's barycentric coordinates as RGB.
     Barycentric,
     /// The shadow factor of one light (`--light N`, default the first that casts shadows):
@@ -428,6 +431,7 @@ impl DebugView {
             DebugView::MipLevel => "mip-level",
             DebugView::Uv => "uv",
             DebugView::Normals => "normals",
+            DebugView::NormalsGeometric => "normals-geometric",
             DebugView::Barycentric => "barycentric",
             DebugView::ShadowFactor => "shadow-factor",
             DebugView::ShadowMap => "shadow-map",
@@ -439,7 +443,14 @@ impl DebugView {
     /// views colour each pixel from one quantity, so nothing reads the shadow maps or the
     /// environment's reflection (the plan culls them).
     pub fn shows_lighting(self) -> bool {
-        !matches!(self, DebugView::MipLevel | DebugView::Uv | DebugView::Normals | DebugView::Barycentric)
+        !matches!(
+            self,
+            DebugView::MipLevel
+                | DebugView::Uv
+                | DebugView::Normals
+                | DebugView::NormalsGeometric
+                | DebugView::Barycentric
+        )
     }
 
     /// The DEBUG_* specialization constant of the forward shaders.
@@ -449,6 +460,7 @@ impl DebugView {
             DebugView::MipLevel => gl::DEBUG_MIP_LEVEL,
             DebugView::Uv => gl::DEBUG_UV,
             DebugView::Normals => gl::DEBUG_NORMALS,
+            DebugView::NormalsGeometric => gl::DEBUG_NORMALS_GEOMETRIC,
             DebugView::Barycentric => gl::DEBUG_BARYCENTRIC,
             // Read back from the shadow atlas after an ordinary frame.
             DebugView::ShadowMap | DebugView::Env => gl::DEBUG_NONE,
@@ -463,6 +475,7 @@ impl Named for DebugView {
         DebugView::MipLevel,
         DebugView::Uv,
         DebugView::Normals,
+        DebugView::NormalsGeometric,
         DebugView::Barycentric,
         DebugView::ShadowFactor,
         DebugView::ShadowMap,

@@ -83,6 +83,7 @@ constants! {
         Int SPEC_SPECULAR = 10;
         Int SPEC_LIGHT_COUNT = 11;
         Int SPEC_ANISOTROPIC = 12;
+        Int SPEC_BUMP_MAP = 13;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }
@@ -118,6 +119,7 @@ constants! {
         Uint DEBUG_NORMALS = 3;
         Uint DEBUG_BARYCENTRIC = 4;
         Uint DEBUG_SHADOW_FACTOR = 5;
+        Uint DEBUG_NORMALS_GEOMETRIC = 6;
     }
     "The SHADING specialization constant: --shading." {
         Uint SHADING_FLAT = 0;

@@ -301,7 +301,7 @@ fn help_lists_possible_values_defaults_docs_and_examples() {
         "[default: rgba16f]",
         "[default: pcf3]",
         "[default: phong]",
-        "possible values: none, mip-level, uv, normals, barycentric, shadow-factor, shadow-map, env",
+        "possible values: none, mip-level, uv, normals, normals-geometric, barycentric, shadow-factor, shadow-map, env",
         "possible values: off, hard, bilinear, pcf3, pcf5, pcss",
     ] {
         assert!(render.contains(needle), "render --help lacks '{needle}':\n{render}");

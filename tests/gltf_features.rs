@@ -386,3 +386,49 @@ fn metallic_roughness_maps_to_blinn_phong_by_the_documented_rule() {
     println!("metallic-roughness quad (p = {p}): {pixels} pixels, max relative error {err:.3e}");
     assert!(pixels > 1000 && err < 1e-4, "{pixels} pixels, error {err}");
 }
+
+/// `extras.blinn_phong.height` is read as documented (texture, texCoord, scale, mode,
+/// difference; the map linear), alone it leaves the glTF coefficients in place, and a bad
+/// value is refused naming the field.
+#[test]
+fn height_map_extras_are_read_and_checked() {
+    use blinn::scene::material::{HeightDifference, HeightMode};
+    let dir = common::scratch_dir("gltf-height");
+    let mut png = Vec::new();
+    image::RgbaImage::from_pixel(2, 2, image::Rgba([128, 128, 128, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    doc["images"] = json!([{ "uri": format!("data:image/png;base64,{}", base64(&png)) }]);
+    doc["textures"] = json!([{ "source": 0 }]);
+    let height =
+        json!({ "texture": { "index": 0, "texCoord": 1 }, "scale": 0.25, "mode": "both", "difference": "central" });
+    doc["materials"][0]["extras"] = json!({ "blinn_phong": { "height": height } });
+    let path = write(&dir, "height.gltf", &serde_json::to_vec(&doc).unwrap());
+    let loaded = load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let material = &loaded.scene.materials[0];
+    let h = material.height.as_ref().expect("the height map");
+    assert_eq!(
+        (h.scale, h.mode, h.difference, h.texture.texcoord),
+        (0.25, HeightMode::Both, HeightDifference::Central, 1)
+    );
+    assert!(!loaded.scene.textures[h.texture.texture].srgb, "a height map is data, read linearly");
+    assert!(material.metal_rough.is_some(), "a blinn_phong holding only a height keeps the glTF material");
+
+    for (field, value, says) in [
+        ("texture", json!({ "index": 7 }), "texture 7 does not exist"),
+        ("mode", json!("wobble"), "bump, displacement, both"),
+        ("scale", json!("big"), "must be a finite number"),
+        ("texture", json!({ "index": 0, "texCoord": 2 }), "must be 0 or 1"),
+    ] {
+        let mut bad = doc.clone();
+        bad["materials"][0]["extras"]["blinn_phong"]["height"][field] = value;
+        let path = write(&dir, "bad.gltf", &serde_json::to_vec(&bad).unwrap());
+        let error = load(&path, &LoadOptions::default()).err().expect("refused").to_string();
+        assert!(
+            error.contains("materials[0]") && error.contains("extras.blinn_phong.height") && error.contains(says),
+            "{error}"
+        );
+    }
+}

@@ -68,6 +68,8 @@ struct Material {
     TextureSlot occlusion_tex;
     TextureSlot emissive_tex;
     vec4 reflectivity;           // rgb: environment reflectivity; w: 1 given, 0 derived (ks)
+    TextureSlot height_tex;
+    vec4 height;                 // x: world units per unit of h; y: 1 bumps; z: 1 central difference
 };
 
 // One draw: object-to-world transform, its inverse transpose for normals.

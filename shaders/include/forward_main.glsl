@@ -39,7 +39,7 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     if (DEBUG == DEBUG_UV) {
         return vec3(fract(in_uv.xy), 0.0);
     }
-    if (DEBUG == DEBUG_NORMALS) {
+    if (DEBUG == DEBUG_NORMALS_GEOMETRIC) {
         return n * 0.5 + 0.5;
     }
     if (DEBUG == DEBUG_BARYCENTRIC) {
@@ -85,10 +85,26 @@ vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
     return reflectivity * environment_radiance(r, clamp(lod, 0.0, env_levels() - 1.0));
 }
 
+// The normal Phong shading lights with: the interpolated one (flipped for a double-sided
+// back face), then the normal texture, then the height map's bump.
+vec3 shading_normal(Material m, Surface s, Uvs uvs, bool back, vec3 pos_dx, vec3 pos_dy) {
+    vec3 n = safe_normalize(in_normal);
+    vec4 t = in_tangent;
+    if (back) {
+        n = -n;
+        t = -t; // tangent and bitangent flip with the normal
+    }
+    n = apply_normal_texture(m, s.normal_texel, n, t);
+    return apply_bump(n, t, s.height_slope, uv_lengths(uvs, pos_dx, pos_dy));
+}
+
 void main() {
     Uvs uvs = uvs_at(in_slot_uv);
+    // Taken here, in uniform control flow, for bump mapping's UV frame.
+    vec3 pos_dx = dFdx(in_world_pos);
+    vec3 pos_dy = dFdy(in_world_pos);
     Material m = material;
-    if (DEBUG != DEBUG_NONE) {
+    if (DEBUG != DEBUG_NONE && DEBUG != DEBUG_NORMALS) {
         out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
         return;
     }
@@ -104,6 +120,12 @@ void main() {
     }
     // Double-sided materials shade back faces with the normal flipped.
     bool back = m.flags.z != 0u && !gl_FrontFacing;
+    if (DEBUG == DEBUG_NORMALS) {
+        vec3 n = SHADING == SHADING_PHONG ? shading_normal(m, s, uvs, back, pos_dx, pos_dy)
+                                          : safe_normalize(in_normal) * (back ? -1.0 : 1.0);
+        out_color = vec4(n * 0.5 + 0.5, 1.0);
+        return;
+    }
     LightSums sums;
     // The normal the environment is reflected about: per pixel in every shading mode.
     vec3 n_reflect = safe_normalize(in_normal) * (back ? -1.0 : 1.0);
@@ -114,13 +136,7 @@ void main() {
         sums = back ? LightSums(in_diffuse_back, in_specular_back) : LightSums(in_diffuse_front, in_specular_front);
     } else {
         // Interpolated normals are shorter than unit: renormalise before lighting.
-        vec3 n = safe_normalize(in_normal);
-        vec4 t = in_tangent;
-        if (back) {
-            n = -n;
-            t = -t; // tangent and bitangent flip with the normal
-        }
-        n = apply_normal_texture(m, s.normal_texel, n, t);
+        vec3 n = shading_normal(m, s, uvs, back, pos_dx, pos_dy);
         n_reflect = n;
         sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
     }

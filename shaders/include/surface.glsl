@@ -14,6 +14,8 @@ layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = true;
 // Whether the material has a normal texture (Phong shading only), an occlusion texture.
 layout(constant_id = SPEC_NORMAL_MAP) const bool NORMAL_MAP = true;
 layout(constant_id = SPEC_OCCLUSION_MAP) const bool OCCLUSION_MAP = true;
+// Whether the material has a height map that bumps the shading normal (Phong shading only).
+layout(constant_id = SPEC_BUMP_MAP) const bool BUMP_MAP = true;
 // --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
 layout(constant_id = SPEC_EWA) const bool EWA = false;
 // Whether some texture of the scene filters anisotropically. Then every slot samples with
@@ -37,6 +39,7 @@ layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[T
 #define SLOT_NORMAL 2u
 #define SLOT_EMISSIVE 3u
 #define SLOT_OCCLUSION 4u
+#define SLOT_HEIGHT 5u
 
 // Every slot's UV at this pixel with its screen-space derivatives, taken at the top of
 // main() in uniform control flow. The vertex shader applies each slot's KHR_texture_transform
@@ -110,7 +113,78 @@ struct Surface {
     // here with the others, before the alpha test's discard, because implicit derivatives
     // need every pixel of the quad.
     vec3 normal_texel;
+    // The height map's slope c dh/du, c dh/dv per unit of the slot's u and v ((0, 0) without
+    // one), read here for the same reason.
+    vec2 height_slope;
 };
+
+// Bump mapping's slope of the height field, as the notes take it: differences of h one
+// texel apart, dp/du = c [h(u + 1) - h(u)], here per unit of u (divided by the step). The
+// texel is that of the mip level the pixel's footprint picks (the trilinear level, clamped
+// to the levels the image has), so a minified height map is differenced over its filtered
+// level and does not alias; magnified, it is one texel of level 0. m.height.z selects the
+// central difference (h(u + 1) - h(u - 1)) / 2.
+vec2 height_slope(Material m, Uvs uvs) {
+#if !HAS_TEXTURES
+    return vec2(0.0);
+#else
+    TextureSlot s = m.height_tex;
+    if (!BUMP_MAP || !TEXTURED || s.index_uv.x == NO_TEXTURE || m.height.y == 0.0) {
+        return vec2(0.0);
+    }
+    vec2 uv = pick(uvs.uv, SLOT_HEIGHT);
+    vec2 size = vec2(textureSize(textures[s.index_uv.x], 0));
+    vec2 gx = clamp_footprint(pick(uvs.ddx, SLOT_HEIGHT)) * size;
+    vec2 gy = clamp_footprint(pick(uvs.ddy, SLOT_HEIGHT)) * size;
+    float last = float(textureQueryLevels(textures[s.index_uv.x]) - 1);
+    float lod = clamp(log2(max(max(length(gx), length(gy)), 1e-30)), 0.0, last);
+    vec2 texel = exp2(lod) / size;
+    float h0 = textureLod(textures[s.index_uv.x], uv, lod).r;
+    float hu = textureLod(textures[s.index_uv.x], uv + vec2(texel.x, 0.0), lod).r;
+    float hv = textureLod(textures[s.index_uv.x], uv + vec2(0.0, texel.y), lod).r;
+    vec2 slope;
+    if (m.height.z > 0.5) {
+        float hu_back = textureLod(textures[s.index_uv.x], uv - vec2(texel.x, 0.0), lod).r;
+        float hv_back = textureLod(textures[s.index_uv.x], uv - vec2(0.0, texel.y), lod).r;
+        slope = vec2(hu - hu_back, hv - hv_back) / (2.0 * texel);
+    } else {
+        slope = vec2(hu - h0, hv - h0) / texel;
+    }
+    return m.height.x * slope;
+#endif
+}
+
+// |dP/du| and |dP/dv| of the height slot's UVs at this pixel, world units per unit of u and
+// v, from the screen derivatives of the world position (pos_dx, pos_dy) and of the UVs:
+// dP/dx = P_u du/dx + P_v dv/dx and the same for y, solved for P_u and P_v. Exact for a
+// triangle with affine UVs. (0, 0) where the UVs do not span the triangle.
+vec2 uv_lengths(Uvs uvs, vec3 pos_dx, vec3 pos_dy) {
+    vec2 uv_dx = pick(uvs.ddx, SLOT_HEIGHT);
+    vec2 uv_dy = pick(uvs.ddy, SLOT_HEIGHT);
+    float det = uv_dx.x * uv_dy.y - uv_dy.x * uv_dx.y;
+    float scale = max(dot(uv_dx, uv_dx), dot(uv_dy, uv_dy));
+    if (!(abs(det) > 1e-12 * scale) || !(scale > 0.0)) {
+        return vec2(0.0);
+    }
+    vec3 p_u = (pos_dx * uv_dy.y - pos_dy * uv_dx.y) / det;
+    vec3 p_v = (pos_dy * uv_dx.x - pos_dx * uv_dy.x) / det;
+    return vec2(length(p_u), length(p_v));
+}
+
+// The bumped normal: tangent-space (-dp/du, -dp/dv, 1), normalised, through the TBN, with
+// dp/du the slope per world unit along the tangent (c dh/du / |dP/du|), so that c is world
+// units per unit of h. glTF's bitangent (scene/tangents.rs) points along decreasing v, image
+// up, so the slope along it is -c dh/dv / |dP/dv|. n, t unit; t.w the bitangent sign.
+// Without a slope, a tangent or a UV frame, n itself.
+vec3 apply_bump(vec3 n, vec4 t, vec2 slope, vec2 lengths) {
+    if (!BUMP_MAP || slope == vec2(0.0) || dot(t.xyz, t.xyz) == 0.0 || !(min(lengths.x, lengths.y) > 0.0)) {
+        return n;
+    }
+    vec3 tangent = safe_normalize(t.xyz - n * dot(n, t.xyz));
+    vec3 bitangent = cross(n, tangent) * (t.w < 0.0 ? -1.0 : 1.0);
+    vec2 dp = vec2(slope.x, -slope.y) / lengths;
+    return safe_normalize(n - dp.x * tangent - dp.y * bitangent);
+}
 
 Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     Surface s;
@@ -128,6 +202,7 @@ Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     s.occlusion = 1.0 + m.params.z * (ao - 1.0);
     s.normal_texel = NORMAL_MAP ? sample_slot(m.normal_tex, SLOT_NORMAL, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz
                                 : vec3(0.5, 0.5, 1.0);
+    s.height_slope = height_slope(m, uvs);
     return s;
 }
 

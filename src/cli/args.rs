@@ -108,7 +108,8 @@ pub struct RenderArgs {
     /// The light `--debug shadow-factor` shows (default: the first that casts shadows).
     #[arg(long, value_name = "N")]
     pub light: Option<usize>,
-    /// Show one quantity instead of the shading.
+    /// Show one quantity instead of the shading (normals: the shading normal after normal
+    /// and height maps; normals-geometric: the interpolated one).
     #[arg(long, value_name = "VIEW", value_parser = enum_parser::<DebugView>())]
     pub debug: Option<DebugView>,
     /// Image width (default 1280, or 720 times the camera's aspect ratio).

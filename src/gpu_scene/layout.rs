@@ -1,6 +1,7 @@
 //! Host mirrors of the GLSL structs in shaders/include/bindings.glsl. Every field is a vec4 or
 //! mat4 so that std140 and std430 agree with #[repr(C)]; the asserts below keep it that way.
 
+use crate::scene::material::HeightDifference;
 use crate::scene::texture::Wrap;
 use crate::scene::{AlphaMode, Light, LightKind, Material, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
@@ -64,6 +65,10 @@ pub struct GpuMaterial {
     pub emissive_tex: GpuTextureSlot,
     /// rgb: environment reflectivity; w: 1 when given, 0 to derive it (ks for metal-rough).
     pub reflectivity: [f32; 4],
+    pub height_tex: GpuTextureSlot,
+    /// x: world units per unit of h; y: 1 to bump the shading normal; z: 1 for the central
+    /// difference, 0 for the forward one.
+    pub height: [f32; 4],
 }
 
 #[repr(C)]
@@ -110,7 +115,8 @@ const _: () = {
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
-    assert!(size_of::<GpuMaterial>() == 368);
+    assert!(size_of::<GpuMaterial>() == 432);
+    assert!(offset_of!(GpuMaterial, height_tex) == 368);
     assert!(offset_of!(GpuMaterial, flags) == 96);
     assert!(offset_of!(GpuMaterial, emissive_tex) == 304);
     assert!(size_of::<GpuDraw>() == 144);
@@ -256,6 +262,16 @@ impl GpuMaterial {
             emissive_tex: GpuTextureSlot::new(m.emissive_texture.as_ref(), textures),
             reflectivity: match m.reflectivity {
                 Some(r) => v4(r, 1.0),
+                None => [0.0; 4],
+            },
+            height_tex: GpuTextureSlot::new(m.height.as_ref().map(|h| &h.texture), textures),
+            height: match &m.height {
+                Some(h) => [
+                    h.scale,
+                    if h.bumps() { 1.0 } else { 0.0 },
+                    if h.difference == HeightDifference::Central { 1.0 } else { 0.0 },
+                    0.0,
+                ],
                 None => [0.0; 4],
             },
         }

@@ -244,6 +244,7 @@ fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: Materia
         shadow_kernel: if plan.bindings.shadow_atlas { settings.shadows } else { ShadowFilter::Off },
         reflects: f.reflects,
         normal_map: f.normal_map,
+        bump_map: f.bump_map,
         occlusion_map: f.occlusion_map,
         light_kinds: plan.light_kinds,
         specular: f.specular,

@@ -5,8 +5,8 @@
 use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, Shading, ShadowFilter};
 use crate::shader_interface::{
-    SPEC_ANISOTROPIC, SPEC_DEBUG, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NORMAL_MAP,
-    SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR, SPEC_TEXTURED,
+    SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED,
+    SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR, SPEC_TEXTURED,
     SPEC_TEXTURE_COUNT,
 };
 
@@ -25,6 +25,8 @@ pub struct ForwardConstants {
     pub shadow_kernel: ShadowFilter,
     pub reflects: bool,
     pub normal_map: bool,
+    /// Has a height map that bumps the shading normal (Phong shading only).
+    pub bump_map: bool,
     pub occlusion_map: bool,
     /// The scene's light kinds, LIGHT_*_BIT (plan::features::light_kinds).
     pub light_kinds: u32,
@@ -36,7 +38,7 @@ pub struct ForwardConstants {
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 13] {
+    pub fn pairs(&self) -> [(u32, u32); 14] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -51,6 +53,7 @@ impl ForwardConstants {
             (SPEC_SPECULAR, u32::from(self.specular)),
             (SPEC_LIGHT_COUNT, self.light_count),
             (SPEC_ANISOTROPIC, u32::from(self.anisotropic)),
+            (SPEC_BUMP_MAP, u32::from(self.bump_map)),
         ]
     }
 
@@ -92,6 +95,7 @@ mod tests {
             shadow_kernel: ShadowFilter::Pcf3,
             reflects: false,
             normal_map: true,
+            bump_map: false,
             occlusion_map: false,
             light_kinds: LIGHT_POINT_BIT,
             specular: true,
@@ -101,10 +105,10 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_12_once_each() {
+    fn the_forward_constants_have_ids_0_to_13_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..13).collect::<Vec<_>>());
+        assert_eq!(ids, (0..14).collect::<Vec<_>>());
     }
 
     #[test]

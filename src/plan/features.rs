@@ -12,7 +12,7 @@
 
 use crate::scene::environment::EnvSource;
 use crate::scene::{AlphaMode, Material, Scene};
-use crate::settings::{EnvMap, Settings, Shading};
+use crate::settings::{DebugView, EnvMap, Settings, Shading};
 use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE};
 
 /// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl);
@@ -110,6 +110,8 @@ pub struct MaterialFeatures {
     pub textured: bool,
     /// Has a normal texture and is shaded per pixel (Phong): flat and Gouraud cannot use one.
     pub normal_map: bool,
+    /// Has a height map that bumps the normal, and is shaded per pixel (Phong).
+    pub bump_map: bool,
     pub occlusion_map: bool,
     /// Adds reflectivity * E(r) (the scene has an environment).
     pub reflects: bool,
@@ -123,6 +125,7 @@ impl MaterialFeatures {
         [
             (self.textured, "textured"),
             (self.normal_map, "normal map"),
+            (self.bump_map, "bump map"),
             (self.occlusion_map, "occlusion map"),
             (self.reflects, "reflection"),
             (self.specular, "specular"),
@@ -141,6 +144,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         return MaterialFeatures {
             textured: !scene.textures.is_empty(),
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
+            bump_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             occlusion_map: !scene.textures.is_empty(),
             reflects: has_env,
             specular: true,
@@ -151,15 +155,19 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             || m.normal_texture.is_some()
             || m.occlusion_texture.is_some()
             || m.emissive_texture.is_some()
+            || m.height.is_some()
             || m.metal_rough.as_ref().is_some_and(|mr| mr.texture.is_some()));
     // Metallic-roughness materials reflect with their ks, which is never zero (F0 >= 0.04).
     let reflective = m.metal_rough.is_some() || m.reflectivity.is_some_and(|r| r.max_element() > 0.0);
     // The debug views without lighting colour pixels from the vertex data and the base
     // texture's size alone.
     let lit = settings.debug.shows_lighting();
+    // The shading normal is what --debug normals shows, so the maps that bend it stay.
+    let bent = (lit || settings.debug == DebugView::Normals) && textured && settings.shading == Shading::Phong;
     MaterialFeatures {
         textured,
-        normal_map: lit && textured && m.normal_texture.is_some() && settings.shading == Shading::Phong,
+        normal_map: bent && m.normal_texture.is_some(),
+        bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()),
         occlusion_map: lit && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
@@ -245,6 +253,6 @@ mod tests {
     fn force_all_turns_every_feature_on() {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
-        assert!(variants.iter().all(|v| v.features.names().len() == 5), "{variants:?}");
+        assert!(variants.iter().all(|v| v.features.names().len() == 6), "{variants:?}");
     }
 }

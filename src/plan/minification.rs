@@ -59,6 +59,7 @@ fn slots(m: &Material) -> impl Iterator<Item = &TextureRef> {
         m.occlusion_texture.as_ref(),
         m.emissive_texture.as_ref(),
         m.metal_rough.as_ref().and_then(|mr| mr.texture.as_ref()),
+        m.height.as_ref().map(|h| &h.texture),
     ]
     .into_iter()
     .flatten()

@@ -2,6 +2,7 @@
 //! shaders and the renderer it judges (it uses only the scene model's plain data).
 
 pub mod blinn_phong;
+pub mod bump;
 pub mod environment;
 pub mod ewa;
 pub mod raycast;

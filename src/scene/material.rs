@@ -24,6 +24,45 @@ pub struct MetalRough {
     pub texture: Option<TextureRef>,
 }
 
+/// What a height map does to the surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum HeightMode {
+    /// Only the shading normal changes (bump mapping): silhouettes and shadows stay flat.
+    #[default]
+    Bump,
+    /// The geometry moves along the normal (tessellation); not drawn yet.
+    Displacement,
+    /// Both: displaced geometry, bump for the detail finer than the tessellation.
+    Both,
+}
+
+/// Which finite difference bump mapping takes of the height map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum HeightDifference {
+    /// The notes' h(u + 1) - h(u), one texel step on.
+    #[default]
+    Forward,
+    /// (h(u + 1) - h(u - 1)) / 2: second-order, one more pair of reads.
+    Central,
+}
+
+/// `extras.blinn_phong.height`: a height field h (the texture's red channel, 0..1) and the
+/// world units per unit of h.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeightMap {
+    pub texture: TextureRef,
+    pub scale: f32,
+    pub mode: HeightMode,
+    pub difference: HeightDifference,
+}
+
+impl HeightMap {
+    /// Whether the shading normal is bumped (Bump or Both).
+    pub fn bumps(&self) -> bool {
+        matches!(self.mode, HeightMode::Bump | HeightMode::Both)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     pub name: String,
@@ -55,6 +94,8 @@ pub struct Material {
     /// added to the Blinn-Phong result (`extras.blinn_phong.reflectivity`). `None`: zero for
     /// explicit coefficients, the specular colour ks for metallic-roughness materials.
     pub reflectivity: Option<Vec3>,
+    /// A height map (`extras.blinn_phong.height`): bump mapping, displacement, or both.
+    pub height: Option<HeightMap>,
 }
 
 impl Default for Material {
@@ -77,6 +118,7 @@ impl Default for Material {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             reflectivity: None,
+            height: None,
         }
     }
 }

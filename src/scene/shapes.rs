@@ -1,20 +1,31 @@
-//! Procedural meshes for the built-in scenes, with analytic normals.
+//! Procedural meshes for the built-in scenes, with analytic normals, texture coordinates and
+//! MikkTSpace tangents (which normal and height maps need).
 
+use super::tangents::generate_tangents;
 use super::Mesh;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
+/// A mesh with its tangents generated from its UVs.
+fn with_tangents(name: &str, positions: Vec<Vec3>, normals: Vec<Vec3>, uv0: Vec<Vec2>, indices: Vec<u32>) -> Mesh {
+    let tangents = generate_tangents(&positions, &normals, &uv0, &indices);
+    Mesh { name: name.to_string(), positions, normals, uv0, tangents, indices, ..Mesh::default() }
+}
+
 /// A unit UV sphere centred at the origin: `segments` around, `rings` from pole to pole.
-/// Counter-clockwise triangles seen from outside.
+/// Counter-clockwise triangles seen from outside. u runs once around with phi (the seam at
+/// phi = 0, +Z, has its own column of vertices), v from 0 at +Y to 1 at -Y.
 pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
     let segments = segments.max(3);
     let rings = rings.max(2);
     let mut positions = Vec::new();
+    let mut uv0 = Vec::new();
     for ring in 0..=rings {
         let theta = PI * ring as f32 / rings as f32; // 0 at +Y
         for seg in 0..=segments {
             let phi = 2.0 * PI * seg as f32 / segments as f32;
             positions.push(Vec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos()));
+            uv0.push(Vec2::new(seg as f32 / segments as f32, ring as f32 / rings as f32));
         }
     }
     let row = segments + 1;
@@ -33,19 +44,22 @@ pub fn uv_sphere(name: &str, segments: u32, rings: u32) -> Mesh {
         }
     }
     let normals = positions.clone();
-    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
+    with_tangents(name, positions, normals, uv0, indices)
 }
 
 /// A square in the XZ plane, facing +Y, `size` wide, split into `cells` x `cells` quads so that
-/// per-vertex (Gouraud) lighting has vertices to work with.
+/// per-vertex (Gouraud) lighting has vertices to work with. UV (0, 0) at (-x, -z), u along +X
+/// and v along +Z, once across the square.
 pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
     let cells = cells.max(1);
     let mut positions = Vec::new();
+    let mut uv0 = Vec::new();
     for z in 0..=cells {
         for x in 0..=cells {
             let u = x as f32 / cells as f32 - 0.5;
             let v = z as f32 / cells as f32 - 0.5;
             positions.push(Vec3::new(u * size, 0.0, v * size));
+            uv0.push(Vec2::new(u + 0.5, v + 0.5));
         }
     }
     let row = cells + 1;
@@ -58,13 +72,14 @@ pub fn ground_plane(name: &str, size: f32, cells: u32) -> Mesh {
         }
     }
     let normals = vec![Vec3::Y; positions.len()];
-    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
+    with_tangents(name, positions, normals, uv0, indices)
 }
 
 /// The cube [-1, 1]^3 with a normal per face (24 vertices, so the edges stay sharp).
 pub fn unit_cube(name: &str) -> Mesh {
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut uv0 = Vec::new();
     let mut indices = Vec::new();
     for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
         for sign in [1.0f32, -1.0] {
@@ -77,11 +92,13 @@ pub fn unit_cube(name: &str) -> Mesh {
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 positions.push(n + u * a + v * b);
                 normals.push(n);
+                // Each face maps the whole texture, u along the face's u axis.
+                uv0.push(Vec2::new((a + 1.0) / 2.0, (1.0 - b) / 2.0));
             }
             indices.extend_from_slice(&[first, first + 1, first + 2, first, first + 2, first + 3]);
         }
     }
-    Mesh { name: name.to_string(), positions, normals, indices, ..Mesh::default() }
+    with_tangents(name, positions, normals, uv0, indices)
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! or `extras.blinn_phong` taken exactly; textures with their samplers, colour spaces, UV
 //! sets and KHR_texture_transform.
 
-use crate::scene::material::{AlphaMode, Material, MetalRough};
+use crate::scene::material::{AlphaMode, HeightDifference, HeightMap, HeightMode, Material, MetalRough};
 use crate::scene::texture::{texture_transform, Filter, SamplerDesc, Texture, TextureRef, Wrap};
 use glam::{Vec2, Vec3, Vec4};
 use std::collections::HashMap;
@@ -106,6 +106,10 @@ fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3,
     let Some(raw) = extras else { return Ok(None) };
     let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
     let Some(bp) = value.get("blinn_phong") else { return Ok(None) };
+    // blinn_phong may hold only a height map: then the material keeps its glTF coefficients.
+    if ["ka", "kd", "ks", "shininess"].iter().all(|k| bp.get(k).is_none()) {
+        return Ok(None);
+    }
     let colour = |key: &str| -> Result<Vec3, String> {
         let v = bp.get(key).ok_or_else(|| format!("extras.blinn_phong.{key} is missing"))?;
         let a: Option<Vec<f32>> = v.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect());
@@ -123,8 +127,62 @@ fn blinn_phong_extras(extras: &gltf::json::Extras) -> Result<Option<(Vec3, Vec3,
     Ok(Some((colour("ka")?, colour("kd")?, colour("ks")?, p as f32, reflectivity)))
 }
 
+/// `material.extras.blinn_phong.height = {texture: {index, texCoord}, scale, mode: "bump" |
+/// "displacement" | "both", difference: "forward" | "central"}`, if present. The height map
+/// is linear data, read from the red channel.
+fn height_extras(
+    document: &gltf::Document,
+    extras: &gltf::json::Extras,
+    table: &mut TextureTable,
+) -> Result<Option<HeightMap>, String> {
+    let Some(raw) = extras else { return Ok(None) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    let Some(h) = value.get("blinn_phong").and_then(|bp| bp.get("height")) else { return Ok(None) };
+    let field = |key: &str| format!("extras.blinn_phong.height.{key}");
+    let index =
+        h["texture"]["index"].as_u64().ok_or_else(|| format!("{} must be a texture index", field("texture.index")))?;
+    let texture = usize::try_from(index).ok().and_then(|i| document.textures().nth(i)).ok_or_else(|| {
+        format!(
+            "{}: texture {index} does not exist (the file has {})",
+            field("texture.index"),
+            document.textures().len()
+        )
+    })?;
+    let tex_coord = match h["texture"].get("texCoord") {
+        None => 0,
+        Some(k) => {
+            k.as_u64().filter(|&k| k <= 1).ok_or_else(|| format!("{} must be 0 or 1", field("texture.texCoord")))?
+        }
+    };
+    let scale = match h.get("scale") {
+        None => 1.0,
+        Some(c) => {
+            c.as_f64().filter(|c| c.is_finite()).ok_or_else(|| format!("{} must be a finite number", field("scale")))?
+        }
+    };
+    let choice = |key: &str, names: &[&str]| -> Result<usize, String> {
+        match h.get(key) {
+            None => Ok(0),
+            Some(v) => v
+                .as_str()
+                .and_then(|s| names.iter().position(|n| *n == s))
+                .ok_or_else(|| format!("{} must be one of {}", field(key), names.join(", "))),
+        }
+    };
+    let mode = [HeightMode::Bump, HeightMode::Displacement, HeightMode::Both]
+        [choice("mode", &["bump", "displacement", "both"])?];
+    let difference =
+        [HeightDifference::Forward, HeightDifference::Central][choice("difference", &["forward", "central"])?];
+    let texture = json_ref(table, &texture, tex_coord as u32, None);
+    Ok(Some(HeightMap { texture, scale: scale as f32, mode, difference }))
+}
+
 /// Converts glTF material `m`; the error is (element, reason).
-pub fn convert(m: &gltf::Material, table: &mut TextureTable) -> Result<Material, (String, String)> {
+pub fn convert(
+    document: &gltf::Document,
+    m: &gltf::Material,
+    table: &mut TextureTable,
+) -> Result<Material, (String, String)> {
     let element = match m.index() {
         Some(i) => format!("materials[{i}]"),
         None => "the default material".to_string(),
@@ -155,6 +213,7 @@ pub fn convert(m: &gltf::Material, table: &mut TextureTable) -> Result<Material,
             Some(json_ref(table, &o.texture(), o.tex_coord(), o.extension_value("KHR_texture_transform")));
         material.occlusion_strength = o.strength();
     }
+    material.height = height_extras(document, m.extras(), table).map_err(|e| (element.clone(), e))?;
     if m.unlit() {
         // KHR_materials_unlit: the base colour alone, lit by nothing. In Blinn-Phong terms
         // every coefficient is 0 and the base colour (with its texture) is emitted.

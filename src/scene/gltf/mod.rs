@@ -133,7 +133,7 @@ fn convert_materials(
     document: &gltf::Document,
     table: &mut materials::TextureTable,
 ) -> std::result::Result<Vec<Material>, ElementError> {
-    document.materials().map(|m| materials::convert(&m, table)).collect()
+    document.materials().map(|m| materials::convert(document, &m, table)).collect()
 }
 
 /// Converts the meshes the nodes draw into `scene` (meshes, instances and materials, with

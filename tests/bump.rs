@@ -1,0 +1,185 @@
+//! Bump mapping as the notes derive it, against the f64 bump normal of an analytic height
+//! field (reference::bump): `--debug normals` shows the shading normal the forward pass
+//! lights with, read back as float and compared per pixel with the exact normal at the
+//! pixel's ray hit. Also the hard cases: a flat field, a 1x1 map, scale 0 and 1e3, UV
+//! triangles of zero area, mirrored UVs.
+
+mod common;
+
+use blinn::reference::bump::bump_normal;
+use blinn::reference::raycast::pixel_ray;
+use blinn::scene::material::{HeightDifference, HeightMap, HeightMode};
+use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
+use blinn::scene::{shapes, Camera, Material, MeshInstance, Scene};
+use blinn::settings::{DebugView, Settings, Shading, ShadowFilter};
+use glam::{DVec3, Mat4, Vec3};
+use std::f64::consts::TAU;
+
+/// The analytic field h(u, v) = 0.5 + 0.4 sin(2 pi 2 u) sin(2 pi 1.5 v) (in 0.1..0.9) and its
+/// derivatives by u and v.
+fn field(u: f64, v: f64) -> (f64, f64, f64) {
+    let (a, fu, fv) = (0.4, 2.0, 1.5);
+    let h = 0.5 + a * (TAU * fu * u).sin() * (TAU * fv * v).sin();
+    let h_u = a * TAU * fu * (TAU * fu * u).cos() * (TAU * fv * v).sin();
+    let h_v = a * TAU * fv * (TAU * fu * u).sin() * (TAU * fv * v).cos();
+    (h, h_u, h_v)
+}
+
+/// The field sampled at texel centres into the red channel, 8 bits.
+fn height_image(side: u32, f: impl Fn(f64, f64) -> f64) -> ImageData {
+    let rgba8 = (0..side * side)
+        .flat_map(|i| {
+            let (x, y) = (i % side, i / side);
+            let h = f((f64::from(x) + 0.5) / f64::from(side), (f64::from(y) + 0.5) / f64::from(side));
+            let r = (h.clamp(0.0, 1.0) * 255.0).round() as u8;
+            [r, r, r, 255]
+        })
+        .collect();
+    ImageData::new("height", side, side, rgba8)
+}
+
+/// builtin's 2x2 ground plane (u along +X, v along +Z) with the height map, seen from above
+/// at an angle.
+fn plane_scene(image: ImageData, scale: f32, difference: HeightDifference) -> Scene {
+    let height = HeightMap { texture: TextureRef::new(0, 0), scale, mode: HeightMode::Bump, difference };
+    let material = Material {
+        height: Some(height),
+        ..Material::blinn_phong("bumped", Vec3::splat(0.1), Vec3::splat(0.7), Vec3::splat(0.2), 32.0)
+    };
+    Scene {
+        name: "bumped plane".into(),
+        meshes: vec![shapes::ground_plane("plane", 2.0, 1)],
+        materials: vec![material],
+        images: vec![image],
+        textures: vec![Texture { name: "height".into(), image: 0, srgb: false, sampler: SamplerDesc::default() }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
+        camera: Some(Camera::look_at(Vec3::new(0.0, 2.2, 1.4), Vec3::ZERO, 50.0, 0.1)),
+        ..Scene::default()
+    }
+}
+
+const SIZE: u32 = 128;
+
+fn settings(debug: DebugView) -> Settings {
+    Settings { width: SIZE, height: SIZE, debug, shadows: ShadowFilter::Off, ..Settings::default() }
+}
+
+/// The normal `--debug normals` shows at each pixel (decoded from n * 0.5 + 0.5).
+fn shown_normals(scene: &Scene, debug: DebugView) -> Vec<DVec3> {
+    let frame = common::render(scene, &settings(debug));
+    frame.rgba.chunks_exact(4).map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into()) * 2.0 - 1.0).collect()
+}
+
+/// Angles in degrees between the shown normals and the f64 bump normal, over the pixels whose
+/// centre ray hits the plane at least 0.05 from its edge.
+fn angle_errors(scene: &Scene, shown: &[DVec3], c: f64) -> Vec<f64> {
+    let camera = scene.camera.unwrap();
+    let mut errors = Vec::new();
+    for y in 0..SIZE {
+        for x in 0..SIZE {
+            let (origin, dir) = pixel_ray(&camera, SIZE, SIZE, x, y);
+            let t = -origin.y / dir.y;
+            let hit = origin + dir * t;
+            if t.is_nan() || t <= 0.0 || hit.x.abs() > 0.95 || hit.z.abs() > 0.95 {
+                continue;
+            }
+            let (u, v) = ((hit.x + 1.0) / 2.0, (hit.z + 1.0) / 2.0);
+            let (_, h_u, h_v) = field(u, v);
+            let want = bump_normal(DVec3::X * 2.0, DVec3::Z * 2.0, DVec3::Y, c, h_u, h_v);
+            let got = shown[(y * SIZE + x) as usize].normalize();
+            errors.push(got.dot(want).clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    errors
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+/// The shading normal of a bump-mapped plane against the f64 bump normal of the analytic
+/// field, forward and central differences. The bumped normals tilt up to 7 degrees from the
+/// plane's (4.3 on average). Differences of an 8-bit, bilinearly filtered map one texel of
+/// the footprint's level apart measured a mean of 0.44 degrees (max 1.49) forward and 0.20
+/// (max 0.78) central on llvmpipe; the bound is mean 0.6, max 2.5 degrees, and the central
+/// difference, second order, must beat the forward one.
+#[test]
+fn bump_mapped_normals_match_the_f64_bump_normal() {
+    let c = 0.05;
+    let mut means = Vec::new();
+    for difference in [HeightDifference::Forward, HeightDifference::Central] {
+        let scene = plane_scene(height_image(256, |u, v| field(u, v).0), c as f32, difference);
+        let shown = shown_normals(&scene, DebugView::Normals);
+        let errors = angle_errors(&scene, &shown, c);
+        assert!(errors.len() > 5000, "{} pixels on the plane", errors.len());
+        let (mean_error, worst) = (mean(&errors), errors.iter().copied().fold(0.0, f64::max));
+        let tilt = mean(&angle_errors(&scene, &vec![DVec3::Y; shown.len()], c));
+        println!("{difference:?}: mean {mean_error:.3} deg, max {worst:.3} deg over {} pixels; the flat normal is off by {tilt:.2} deg on average", errors.len());
+        assert!(mean_error < 0.6 && worst < 2.5, "{difference:?}: mean {mean_error} deg, max {worst} deg");
+        assert!(tilt > 5.0 * mean_error, "the test must be able to tell a bump from none");
+        means.push(mean_error);
+    }
+    assert!(means[1] < means[0], "central {} deg should beat forward {} deg", means[1], means[0]);
+}
+
+/// Hard cases give the geometric normal exactly, and stay finite: a constant field (zero
+/// gradient), a 1x1 map, scale 0, UV triangles of zero area (no UV frame); scale 1e3 is
+/// finite and unit. Mirrored UVs (u running along -X, tangent w = -1) still match f64.
+#[test]
+fn hard_cases_of_bump_mapping() {
+    let geometric = shown_normals(
+        &plane_scene(height_image(4, |_, _| 0.5), 0.05, HeightDifference::Forward),
+        DebugView::NormalsGeometric,
+    );
+    let cases: [(&str, Scene); 3] = [
+        ("constant field", plane_scene(height_image(64, |_, _| 0.7), 0.05, HeightDifference::Forward)),
+        ("1x1 map", plane_scene(height_image(1, |_, _| 0.3), 0.05, HeightDifference::Central)),
+        ("scale 0", plane_scene(height_image(256, |u, v| field(u, v).0), 0.0, HeightDifference::Forward)),
+    ];
+    for (what, scene) in cases {
+        let shown = shown_normals(&scene, DebugView::Normals);
+        assert_eq!(shown, geometric, "{what}: the bumped normal must be the geometric one");
+    }
+    // Every UV the same: no frame, so no bump.
+    let mut collapsed = plane_scene(height_image(256, |u, v| field(u, v).0), 0.05, HeightDifference::Forward);
+    collapsed.meshes[0].uv0.iter_mut().for_each(|uv| *uv = glam::Vec2::splat(0.3));
+    assert_eq!(shown_normals(&collapsed, DebugView::Normals), geometric, "zero-area UV triangles");
+
+    let steep = plane_scene(height_image(256, |u, v| field(u, v).0), 1e3, HeightDifference::Forward);
+    for (n, g) in shown_normals(&steep, DebugView::Normals).iter().zip(&geometric) {
+        // On the plane (where the geometric normal is +Y) a unit normal; the background as it was.
+        let on_plane = (*g - DVec3::Y).length() < 1e-3;
+        assert!(if on_plane { (n.length() - 1.0).abs() < 0.02 } else { n == g }, "scale 1e3: {n}");
+    }
+
+    let c = 0.05;
+    let mut mirrored = plane_scene(height_image(256, |u, v| field(1.0 - u, v).0), c as f32, HeightDifference::Central);
+    let mesh = &mut mirrored.meshes[0];
+    mesh.uv0.iter_mut().for_each(|uv| uv.x = 1.0 - uv.x);
+    mesh.tangents = blinn::scene::tangents::generate_tangents(&mesh.positions, &mesh.normals, &mesh.uv0, &mesh.indices);
+    assert!(mesh.tangents.iter().all(|t| t.w == 1.0 || t.w == -1.0));
+    assert_ne!(mesh.tangents[0].w, shapes::ground_plane("p", 2.0, 1).tangents[0].w, "the mirror flips w");
+    let shown = shown_normals(&mirrored, DebugView::Normals);
+    // The texture is mirrored too, so the field on the plane is the same one.
+    let errors = angle_errors(&mirrored, &shown, c);
+    assert!(mean(&errors) < 0.5, "mirrored UVs: mean {} deg", mean(&errors));
+}
+
+/// A height map costs only where it is used: the plan's forward pipeline has the bump map
+/// feature with Phong shading, and none without a height map or under Gouraud (which has
+/// no per-pixel normal to bump).
+#[test]
+fn bump_mapping_is_planned_only_where_it_shades() {
+    use blinn::plan::{DeviceLimits, FramePlan};
+    let bumped = plane_scene(height_image(64, |u, v| field(u, v).0), 0.05, HeightDifference::Forward);
+    let names = |scene: &Scene, shading: Shading| {
+        let settings = Settings { shading, ..settings(DebugView::None) };
+        let plan = FramePlan::build(scene, &settings, &DeviceLimits::UNLIMITED).unwrap();
+        plan.variants.iter().map(|v| v.name(shading)).collect::<Vec<_>>().join("; ")
+    };
+    assert!(names(&bumped, Shading::Phong).contains("bump map"), "{}", names(&bumped, Shading::Phong));
+    assert!(!names(&bumped, Shading::Gouraud).contains("bump map"));
+    let mut plain = bumped.clone();
+    plain.materials[0].height = None;
+    assert!(!names(&plain, Shading::Phong).contains("bump map"));
+}
