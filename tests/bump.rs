@@ -183,3 +183,153 @@ fn bump_mapping_is_planned_only_where_it_shades() {
     plain.materials[0].height = None;
     assert!(!names(&plain, Shading::Phong).contains("bump map"));
 }
+
+/// The unit sphere's parametrisation as shapes::uv_sphere lays out its UVs: u = phi / 2 pi
+/// around from +Z towards +X, v = theta / pi from +Y. Returns (P_u, P_v) at a point of it.
+fn sphere_frame(p: DVec3) -> (DVec3, DVec3, f64, f64) {
+    let theta = p.y.clamp(-1.0, 1.0).acos();
+    let phi = p.x.atan2(p.z).rem_euclid(TAU);
+    let p_u = TAU * DVec3::new(theta.sin() * phi.cos(), 0.0, -theta.sin() * phi.sin());
+    let p_v = std::f64::consts::PI * DVec3::new(theta.cos() * phi.sin(), -theta.sin(), theta.cos() * phi.cos());
+    (p_u, p_v, phi / TAU, theta / std::f64::consts::PI)
+}
+
+/// A 128x64 UV sphere with one material, seen from +Z (the UV seam, u = 0, runs down the
+/// middle of the view).
+fn sphere_scene(image: ImageData, material: Material) -> Scene {
+    Scene {
+        name: "sphere".into(),
+        meshes: vec![shapes::uv_sphere("sphere", 128, 64)],
+        materials: vec![material],
+        images: vec![image],
+        textures: vec![Texture { name: "map".into(), image: 0, srgb: false, sampler: SamplerDesc::default() }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
+        camera: Some(Camera::look_at(Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO, 45.0, 0.1)),
+        ..Scene::default()
+    }
+}
+
+/// Angle errors over the sphere's pixels away from the poles (|y| < 0.8) and the silhouette
+/// (n.v > 0.3), against `want(hit)`.
+fn sphere_errors(scene: &Scene, shown: &[DVec3], want: impl Fn(DVec3) -> DVec3) -> Vec<f64> {
+    let camera = scene.camera.unwrap();
+    let mut errors = Vec::new();
+    for y in 0..SIZE {
+        for x in 0..SIZE {
+            let (origin, dir) = pixel_ray(&camera, SIZE, SIZE, x, y);
+            let Some(t) = blinn::reference::raycast::intersect_sphere(origin, dir, DVec3::ZERO, 1.0) else { continue };
+            let hit = origin + dir * t;
+            if hit.y.abs() > 0.8 || hit.dot(-dir) < 0.3 {
+                continue;
+            }
+            let got = shown[(y * SIZE + x) as usize].normalize();
+            errors.push(got.dot(want(hit)).clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    errors
+}
+
+/// The f64 bump normal of the field at a point of the unit sphere.
+fn sphere_bump(hit: DVec3, c: f64) -> DVec3 {
+    let (p_u, p_v, u, v) = sphere_frame(hit);
+    let (_, h_u, h_v) = field(u, v);
+    bump_normal(p_u, p_v, hit, c, h_u, h_v)
+}
+
+/// Bump mapping on a sphere, where |dP/du| shrinks towards the poles and the UV seam runs
+/// through the view, against the f64 bump normal (central differences, c = 0.02, a 512x512
+/// map). Measured on llvmpipe: mean 0.080, max 0.252 degrees against 0.80 unbumped; the
+/// bound is about twice that, mean 0.2 and max 0.8.
+#[test]
+fn bump_mapping_on_a_sphere_matches_f64() {
+    let c = 0.02;
+    let height = HeightMap {
+        texture: TextureRef::new(0, 0),
+        scale: c as f32,
+        mode: HeightMode::Bump,
+        difference: HeightDifference::Central,
+    };
+    let material = Material {
+        height: Some(height),
+        ..Material::blinn_phong("bumped", Vec3::splat(0.1), Vec3::splat(0.7), Vec3::splat(0.2), 32.0)
+    };
+    let scene = sphere_scene(height_image(512, |u, v| field(u, v).0), material);
+    let shown = shown_normals(&scene, DebugView::Normals);
+    let errors = sphere_errors(&scene, &shown, |hit| sphere_bump(hit, c));
+    let tilt =
+        mean(&sphere_errors(&scene, &shown_normals(&scene, DebugView::NormalsGeometric), |hit| sphere_bump(hit, c)));
+    let (mean_error, worst) = (mean(&errors), errors.iter().copied().fold(0.0, f64::max));
+    println!(
+        "sphere: mean {mean_error:.3} deg, max {worst:.3} deg over {} pixels; unbumped {tilt:.2} deg",
+        errors.len()
+    );
+    assert!(errors.len() > 4000, "{} pixels", errors.len());
+    assert!(mean_error < 0.2 && worst < 0.8, "sphere: mean {mean_error} deg, max {worst} deg");
+    assert!(tilt > 5.0 * mean_error, "the test must be able to tell a bump from none");
+}
+
+/// A normal map that encodes the field's bump normal in glTF tangent space (+X along u, +Y
+/// image up, that is along decreasing v), on the plane, on the plane with mirrored UVs and
+/// on the sphere across its seam, shows the f64 normal of the field: the normal-map TBN
+/// checked by numbers, not by eye. The 8-bit, filtered normal map leaves, on llvmpipe, mean
+/// 0.23 degrees (max 0.68) on the plane, 0.23 mirrored and 0.18 (max 0.42) on the sphere;
+/// the bound is mean 0.4 and max 1.2.
+#[test]
+fn normal_maps_match_the_f64_normal_they_encode() {
+    let c = 0.05;
+    let encode = |t: DVec3| {
+        let t = t.normalize();
+        [t.x, t.y, t.z].map(|x| ((x * 0.5 + 0.5) * 255.0).round() as u8)
+    };
+    let normal_image = |side: u32, tangent_normal: &dyn Fn(f64, f64) -> DVec3| {
+        let rgba8 = (0..side * side)
+            .flat_map(|i| {
+                let (u, v) =
+                    ((f64::from(i % side) + 0.5) / f64::from(side), (f64::from(i / side) + 0.5) / f64::from(side));
+                let [r, g, b] = encode(tangent_normal(u, v));
+                [r, g, b, 255]
+            })
+            .collect();
+        ImageData::new("normals", side, side, rgba8)
+    };
+    let mapped = |name: &str| Material {
+        normal_texture: Some(TextureRef::new(0, 0)),
+        ..Material::blinn_phong(name, Vec3::splat(0.1), Vec3::splat(0.7), Vec3::splat(0.2), 32.0)
+    };
+    // On the plane |P_u| = |P_v| = 2.
+    let plane_field = |u: f64, v: f64| {
+        let (_, h_u, h_v) = field(u, v);
+        DVec3::new(-c * h_u / 2.0, c * h_v / 2.0, 1.0)
+    };
+    let mut plane = plane_scene(normal_image(256, &plane_field), 0.0, HeightDifference::Forward);
+    plane.materials = vec![mapped("normal-mapped plane")];
+    let errors = angle_errors(&plane, &shown_normals(&plane, DebugView::Normals), c);
+    println!("plane: mean {:.3} deg, max {:.3} deg", mean(&errors), errors.iter().copied().fold(0.0, f64::max));
+    assert!(mean(&errors) < 0.4 && errors.iter().all(|&e| e < 1.2), "plane: mean {} deg", mean(&errors));
+
+    // Mirrored UVs: u runs along -X, the tangent flips (w = -1), and the map is mirrored too.
+    let mut mirrored = plane.clone();
+    mirrored.images = vec![normal_image(256, &|u, v| {
+        let t = plane_field(1.0 - u, v);
+        DVec3::new(-t.x, t.y, t.z)
+    })];
+    let mesh = &mut mirrored.meshes[0];
+    mesh.uv0.iter_mut().for_each(|uv| uv.x = 1.0 - uv.x);
+    mesh.tangents = blinn::scene::tangents::generate_tangents(&mesh.positions, &mesh.normals, &mesh.uv0, &mesh.indices);
+    let errors = angle_errors(&mirrored, &shown_normals(&mirrored, DebugView::Normals), c);
+    println!("mirrored plane: mean {:.3} deg", mean(&errors));
+    assert!(mean(&errors) < 0.4, "mirrored UVs: mean {} deg", mean(&errors));
+
+    // The sphere: |P_u| = 2 pi sin(theta), |P_v| = pi.
+    let c = 0.02;
+    let sphere_field = |u: f64, v: f64| {
+        let (_, h_u, h_v) = field(u, v);
+        let sin_theta = (std::f64::consts::PI * v).sin().max(1e-3);
+        DVec3::new(-c * h_u / (TAU * sin_theta), c * h_v / std::f64::consts::PI, 1.0)
+    };
+    let scene = sphere_scene(normal_image(512, &sphere_field), mapped("normal-mapped sphere"));
+    let errors = sphere_errors(&scene, &shown_normals(&scene, DebugView::Normals), |hit| sphere_bump(hit, c));
+    let (mean_error, worst) = (mean(&errors), errors.iter().copied().fold(0.0, f64::max));
+    println!("sphere: mean {mean_error:.3} deg, max {worst:.3} deg over {} pixels", errors.len());
+    assert!(mean_error < 0.4 && worst < 1.2, "sphere: mean {mean_error} deg, max {worst} deg");
+}
