@@ -395,6 +395,62 @@ impl FromStr for Transcode {
     }
 }
 
+/// `--bump`: how height maps bump the shading normal, over what the materials say.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BumpOverride {
+    /// Each material's own `difference` (the default).
+    #[default]
+    Material,
+    /// No bump: the pipelines compile without the code (displacement is left as it is).
+    Off,
+    /// The notes' forward difference h(u + 1) - h(u) for every height map.
+    Forward,
+    /// The central difference (h(u + 1) - h(u - 1)) / 2 for every height map.
+    Central,
+}
+
+impl BumpOverride {
+    /// Applies the override to the scene's materials, before planning. `off` drops height
+    /// maps that only bump and turns "both" into "displacement".
+    pub fn apply(self, materials: &mut [crate::scene::Material]) {
+        use crate::scene::material::{HeightDifference, HeightMode};
+        for m in materials.iter_mut() {
+            let Some(height) = m.height.as_mut() else { continue };
+            match (self, height.mode) {
+                (BumpOverride::Material, _) | (BumpOverride::Off, HeightMode::Displacement) => {}
+                (BumpOverride::Off, HeightMode::Bump) => m.height = None,
+                (BumpOverride::Off, HeightMode::Both) => height.mode = HeightMode::Displacement,
+                (BumpOverride::Forward, _) => height.difference = HeightDifference::Forward,
+                (BumpOverride::Central, _) => height.difference = HeightDifference::Central,
+            }
+        }
+    }
+}
+
+impl Named for BumpOverride {
+    const ALL: &'static [BumpOverride] =
+        &[BumpOverride::Material, BumpOverride::Off, BumpOverride::Forward, BumpOverride::Central];
+}
+
+impl fmt::Display for BumpOverride {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            BumpOverride::Material => "material",
+            BumpOverride::Off => "off",
+            BumpOverride::Forward => "forward",
+            BumpOverride::Central => "central",
+        })
+    }
+}
+
+impl FromStr for BumpOverride {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<BumpOverride> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<BumpOverride>("--bump", s)))
+    }
+}
+
 /// `--debug`: shows one quantity instead of the shading.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DebugView {
@@ -603,6 +659,8 @@ pub struct Settings {
     pub debug: DebugView,
     pub mips: MipGeneration,
     pub transcode: Transcode,
+    /// Applied to the scene's materials when it is prepared (BumpOverride::apply).
+    pub bump: BumpOverride,
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
@@ -644,6 +702,7 @@ impl Default for Settings {
             debug: DebugView::None,
             mips: MipGeneration::Auto,
             transcode: Transcode::Auto,
+            bump: BumpOverride::Material,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

@@ -333,3 +333,39 @@ fn normal_maps_match_the_f64_normal_they_encode() {
     println!("sphere: mean {mean_error:.3} deg, max {worst:.3} deg over {} pixels", errors.len());
     assert!(mean_error < 0.4 && worst < 1.2, "sphere: mean {mean_error} deg, max {worst} deg");
 }
+
+/// builtin:bumps: `--bump off` takes the bump away from the left pair only (the right pair is
+/// displaced, which is not drawn yet, so it is flat either way); the planned forward
+/// pipelines lose their bump code with it.
+#[test]
+fn builtin_bumps_bumps_its_left_pair_and_bump_off_removes_it() {
+    use blinn::settings::BumpOverride;
+    let (w, h) = (160u32, 90u32);
+    let render = |bump: BumpOverride| {
+        let mut scene = blinn::scene::builtin::load("bumps").unwrap();
+        bump.apply(&mut scene.materials);
+        let settings = Settings { width: w, height: h, bump, ..Settings::default() };
+        let plan = blinn::plan::FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+        let bumped = plan.variants.iter().any(|v| v.features.bump_map);
+        (common::render(&scene, &settings).rgba, bumped)
+    };
+    let (with, planned) = render(BumpOverride::Material);
+    let (without, planned_off) = render(BumpOverride::Off);
+    assert!(planned && !planned_off, "the bump code is planned only while some material bumps");
+    let half_difference = |left: bool| {
+        let mut sum = 0.0f64;
+        for y in 0..h {
+            for x in 0..w {
+                if (x < w / 2) == left {
+                    let i = ((y * w + x) * 4) as usize;
+                    sum += (0..3).map(|c| f64::from((with[i + c] - without[i + c]).abs())).sum::<f64>();
+                }
+            }
+        }
+        sum / f64::from(w * h / 2)
+    };
+    let (left, right) = (half_difference(true), half_difference(false));
+    println!("mean channel difference with and without bump: left {left:.4}, right {right:.6}");
+    assert!(left > 0.01, "the left pair must change: {left}");
+    assert!(right < 1e-6, "the right pair must not: {right}");
+}

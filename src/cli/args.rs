@@ -5,7 +5,7 @@ use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
 use blinn::settings::{
-    DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Transcode,
+    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Transcode,
 };
 use blinn::settings::{TargetFormat, Tonemap};
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -70,6 +70,10 @@ pub struct RenderArgs {
     /// are the file's own.
     #[arg(long, value_parser = enum_parser::<Transcode>(), default_value_t = Transcode::Auto)]
     pub transcode: Transcode,
+    /// Bump mapping of height maps: material (each material's own difference), off, forward
+    /// (the notes' h(u+1) - h(u)) or central ((h(u+1) - h(u-1)) / 2). See docs/surface.md.
+    #[arg(long, value_parser = enum_parser::<BumpOverride>(), default_value_t = BumpOverride::Material)]
+    pub bump: BumpOverride,
     /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
     /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows
     /// sized by each light's extras.light_size).

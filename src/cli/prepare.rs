@@ -75,6 +75,7 @@ fn apply_env_arg(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Option<S
 
 fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings> {
     select_camera(args, scene)?;
+    args.bump.apply(&mut scene.materials);
     // A camera's aspect ratio sets the default width; the render size always sets the aspect.
     let aspect = scene.camera.and_then(|c| c.aspect_ratio).filter(|a| a.is_finite() && *a > 0.0);
     let height = args.height.unwrap_or(720);
@@ -97,6 +98,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         derived: blinn::settings::Derived { free_camera: args.free_camera, ..Default::default() },
         mips: args.mips,
         transcode: args.transcode,
+        bump: args.bump,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,
         ambient: args.ambient,

@@ -13,6 +13,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
     ("checkerboard", "a checkered plane receding to the horizon: the moire picture of texture filtering"),
     ("shadows", "a sphere, cubes and a thin pole on a plane under a sun, a spot, a point lamp and a grazing light"),
     ("mirror", "a mirror, a glossy and a rough sphere under a generated sky environment"),
+    (
+        "bumps",
+        "one height field on two planes and two spheres under a low sun: bump-mapped (left) and displaced (right)",
+    ),
     ("wgpu-shadow", "replica of wgpu's shadow example: four cubes on a plane under two shadowing lights (1024x768)"),
     ("wgpu-skybox", "replica of wgpu's skybox example: a 3,600-triangle mirror under a 256 cube map (1024x768)"),
     ("wgpu-mipmap", "replica of wgpu's mipmap example: a 512x512 texture with its chain on a receding quad"),
@@ -26,6 +30,7 @@ pub fn load(name: &str) -> Result<Scene> {
         "checkerboard" => Ok(checkerboard_scene()),
         "shadows" => Ok(shadows_scene()),
         "mirror" => Ok(mirror_scene()),
+        "bumps" => Ok(super::bumps::bumps_scene()),
         "wgpu-shadow" => Ok(super::peers::wgpu_shadow_scene()),
         "wgpu-skybox" => Ok(super::peers::wgpu_skybox_scene()),
         "wgpu-mipmap" => Ok(super::peers::wgpu_mipmap_scene()),

@@ -3,6 +3,7 @@
 
 pub mod basis;
 pub mod builtin;
+pub mod bumps;
 pub mod environment;
 pub mod environment_ktx2;
 pub mod gltf;
