@@ -27,6 +27,8 @@ use shader_interface::{Glsl, SECTIONS};
 const STAGES: &[(&str, shaderc::ShaderKind)] = &[
     ("vert", shaderc::ShaderKind::Vertex),
     ("frag", shaderc::ShaderKind::Fragment),
+    ("tesc", shaderc::ShaderKind::TessControl),
+    ("tese", shaderc::ShaderKind::TessEvaluation),
     ("comp", shaderc::ShaderKind::Compute),
 ];
 

@@ -451,6 +451,43 @@ impl FromStr for BumpOverride {
     }
 }
 
+/// `--tessellation`: how displaced materials are tessellated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tessellation {
+    /// No tessellation: displacement is not drawn (the geometry stays flat).
+    Off,
+    /// Each edge split into pieces about `--tess-edge` pixels long on screen.
+    #[default]
+    Auto,
+    /// Every edge split into N pieces (clamped to the device's maximum).
+    Level(u32),
+}
+
+impl fmt::Display for Tessellation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Tessellation::Off => f.write_str("off"),
+            Tessellation::Auto => f.write_str("auto"),
+            Tessellation::Level(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+impl FromStr for Tessellation {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Tessellation> {
+        match s {
+            "off" => Ok(Tessellation::Off),
+            "auto" => Ok(Tessellation::Auto),
+            n => match n.parse::<u32>() {
+                Ok(level) if level >= 1 => Ok(Tessellation::Level(level)),
+                _ => Err(Error::Usage(format!("--tessellation {s}: expected off, auto or a level N >= 1"))),
+            },
+        }
+    }
+}
+
 /// `--debug`: shows one quantity instead of the shading.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DebugView {
@@ -661,6 +698,9 @@ pub struct Settings {
     pub transcode: Transcode,
     /// Applied to the scene's materials when it is prepared (BumpOverride::apply).
     pub bump: BumpOverride,
+    pub tessellation: Tessellation,
+    /// `--tess-edge`: the screen length, in pixels, that auto tessellation aims each edge at.
+    pub tess_edge: u32,
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
@@ -703,6 +743,8 @@ impl Default for Settings {
             mips: MipGeneration::Auto,
             transcode: Transcode::Auto,
             bump: BumpOverride::Material,
+            tessellation: Tessellation::Auto,
+            tess_edge: 8,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

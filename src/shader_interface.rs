@@ -84,6 +84,10 @@ constants! {
         Int SPEC_LIGHT_COUNT = 11;
         Int SPEC_ANISOTROPIC = 12;
         Int SPEC_BUMP_MAP = 13;
+        /// forward.tesc: the level (0 for auto), auto's edge in pixels, the device's maximum.
+        Int SPEC_TESS_LEVEL = 14;
+        Int SPEC_TESS_EDGE_PX = 15;
+        Int SPEC_TESS_MAX = 16;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }

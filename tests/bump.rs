@@ -334,9 +334,9 @@ fn normal_maps_match_the_f64_normal_they_encode() {
     assert!(mean_error < 0.4 && worst < 1.2, "sphere: mean {mean_error} deg, max {worst} deg");
 }
 
-/// builtin:bumps: `--bump off` takes the bump away from the left pair only (the right pair is
-/// displaced, which is not drawn yet, so it is flat either way); the planned forward
-/// pipelines lose their bump code with it.
+/// builtin:bumps: `--bump off` takes the bump away from the left pair only (the right pair
+/// is displaced, which `--bump off` leaves as it is); the planned forward pipelines lose
+/// their bump code with it.
 #[test]
 fn builtin_bumps_bumps_its_left_pair_and_bump_off_removes_it() {
     use blinn::settings::BumpOverride;

@@ -5,7 +5,8 @@ use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
 use blinn::settings::{
-    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Transcode,
+    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Tessellation,
+    Transcode,
 };
 use blinn::settings::{TargetFormat, Tonemap};
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -74,6 +75,14 @@ pub struct RenderArgs {
     /// (the notes' h(u+1) - h(u)) or central ((h(u+1) - h(u-1)) / 2). See docs/surface.md.
     #[arg(long, value_parser = enum_parser::<BumpOverride>(), default_value_t = BumpOverride::Material)]
     pub bump: BumpOverride,
+    /// Displacement mapping's tessellation: off (displaced materials stay flat), auto (edges
+    /// about --tess-edge pixels long on screen) or N (every edge in N pieces), clamped to the
+    /// device's maximum.
+    #[arg(long, value_name = "off|auto|N", default_value = "auto")]
+    pub tessellation: Tessellation,
+    /// Auto tessellation's target edge length on screen, in pixels.
+    #[arg(long, value_name = "PX", default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..))]
+    pub tess_edge: u32,
     /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
     /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows
     /// sized by each light's extras.light_size).

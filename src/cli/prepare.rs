@@ -99,6 +99,8 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         mips: args.mips,
         transcode: args.transcode,
         bump: args.bump,
+        tessellation: args.tessellation,
+        tess_edge: args.tess_edge,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,
         ambient: args.ambient,

@@ -19,6 +19,9 @@ pub enum ImageUse {
     /// Sampled in the vertex and the fragment stage (shadow maps: Gouraud and flat shading
     /// light per vertex).
     SampledByGraphics,
+    /// Sampled in the fragment and the tessellation-evaluation stage (textures, where a
+    /// displaced material reads its height map there). Only on devices with tessellation.
+    SampledByTessellation,
     SampledByCompute,
     StorageCompute,
 }
@@ -31,9 +34,10 @@ impl ImageUse {
             ImageUse::DepthAttachment => vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             ImageUse::TransferSrc => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             ImageUse::TransferDst => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            ImageUse::SampledByFragment | ImageUse::SampledByGraphics | ImageUse::SampledByCompute => {
-                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
-            }
+            ImageUse::SampledByFragment
+            | ImageUse::SampledByGraphics
+            | ImageUse::SampledByTessellation
+            | ImageUse::SampledByCompute => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             ImageUse::StorageCompute => vk::ImageLayout::GENERAL,
         }
     }
@@ -47,6 +51,7 @@ impl ImageUse {
             ImageUse::TransferSrc | ImageUse::TransferDst => S::ALL_TRANSFER,
             ImageUse::SampledByFragment => S::FRAGMENT_SHADER,
             ImageUse::SampledByGraphics => S::VERTEX_SHADER | S::FRAGMENT_SHADER,
+            ImageUse::SampledByTessellation => S::TESSELLATION_EVALUATION_SHADER | S::FRAGMENT_SHADER,
             ImageUse::SampledByCompute | ImageUse::StorageCompute => S::COMPUTE_SHADER,
         }
     }
@@ -59,9 +64,10 @@ impl ImageUse {
             ImageUse::DepthAttachment => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ImageUse::TransferSrc => A::TRANSFER_READ,
             ImageUse::TransferDst => A::TRANSFER_WRITE,
-            ImageUse::SampledByFragment | ImageUse::SampledByGraphics | ImageUse::SampledByCompute => {
-                A::SHADER_SAMPLED_READ
-            }
+            ImageUse::SampledByFragment
+            | ImageUse::SampledByGraphics
+            | ImageUse::SampledByTessellation
+            | ImageUse::SampledByCompute => A::SHADER_SAMPLED_READ,
             ImageUse::StorageCompute => A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
         }
     }

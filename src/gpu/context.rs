@@ -59,6 +59,10 @@ pub struct DeviceInfo {
     pub sampler_anisotropy: bool,
     /// The pipelineStatisticsQuery feature (enabled when present).
     pub pipeline_statistics: bool,
+    /// The tessellationShader feature (enabled when present): displacement mapping.
+    pub tessellation: bool,
+    /// maxTessellationGenerationLevel: the largest tessellation level.
+    pub max_tessellation_level: u32,
 }
 
 pub struct Shared {
@@ -102,6 +106,7 @@ impl Context {
         let features = optional_features(&instance.raw, physical);
         info.sampler_anisotropy = features.sampler_anisotropy == vk::TRUE;
         info.pipeline_statistics = features.pipeline_statistics_query == vk::TRUE;
+        info.tessellation = features.tessellation_shader == vk::TRUE;
         let core = candidate.core_1_3();
         let swapchain = !options.surface_extensions.is_empty();
         let device = create_device(&instance.raw, physical, queue_family, &features, core, swapchain)?;
@@ -351,14 +356,15 @@ impl Drop for Shared {
     }
 }
 
-/// The optional features blinn enables where the device has them: anisotropic filtering and
-/// pipeline statistics queries.
+/// The optional features blinn enables where the device has them: anisotropic filtering,
+/// pipeline statistics queries and tessellation shaders.
 fn optional_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> vk::PhysicalDeviceFeatures {
     // SAFETY: plain feature query on a valid physical device.
     let supported = unsafe { instance.get_physical_device_features(physical) };
     vk::PhysicalDeviceFeatures::default()
         .sampler_anisotropy(supported.sampler_anisotropy == vk::TRUE)
         .pipeline_statistics_query(supported.pipeline_statistics_query == vk::TRUE)
+        .tessellation_shader(supported.tessellation_shader == vk::TRUE)
 }
 
 /// The logical device with one queue of `queue_family`, the 1.3 features blinn records with
@@ -529,5 +535,14 @@ fn read_device_info(instance: &ash::Instance, pd: vk::PhysicalDevice, candidate:
             .min(limits.max_per_stage_descriptor_sampled_images),
         sampler_anisotropy: false,
         pipeline_statistics: false,
+        tessellation: false,
+        // llvmpipe (Mesa 22.3.6) reports 64 but drops patches from level 16 up: a sphere
+        // tessellated at 16 loses a band of itself (tests/displacement.rs measured 740 pixels
+        // wrong at 16 against 86 at 15). A CPU device tessellates up to 15.
+        max_tessellation_level: if candidate.kind == DeviceKind::Cpu {
+            limits.max_tessellation_generation_level.min(15)
+        } else {
+            limits.max_tessellation_generation_level
+        },
     }
 }

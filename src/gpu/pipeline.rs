@@ -82,6 +82,8 @@ pub struct GraphicsDesc<'a> {
     pub vertex: &'a ShaderModule,
     /// None for depth-only pipelines (shadow maps).
     pub fragment: Option<&'a ShaderModule>,
+    /// Tessellation control and evaluation stages: the draws are patches of 3 vertices.
+    pub tessellation: Option<(&'a ShaderModule, &'a ShaderModule)>,
     pub specialization: &'a Specialization,
     pub layout: &'a PipelineLayout,
     /// None: no colour attachment.
@@ -111,10 +113,29 @@ impl Pipeline {
                     .specialization_info(&spec),
             );
         }
+        if let Some((control, evaluation)) = desc.tessellation {
+            for (stage, module) in [
+                (vk::ShaderStageFlags::TESSELLATION_CONTROL, control),
+                (vk::ShaderStageFlags::TESSELLATION_EVALUATION, evaluation),
+            ] {
+                stages.push(
+                    vk::PipelineShaderStageCreateInfo::default()
+                        .stage(stage)
+                        .module(module.raw)
+                        .name(c"main")
+                        .specialization_info(&spec),
+                );
+            }
+        }
         // Vertices are pulled from storage buffers in the shader: no vertex input state.
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
-        let assembly =
-            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let topology = if desc.tessellation.is_some() {
+            vk::PrimitiveTopology::PATCH_LIST
+        } else {
+            vk::PrimitiveTopology::TRIANGLE_LIST
+        };
+        let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(topology);
+        let tessellation = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         // Cull mode and front face are dynamic: they change per draw with the material's
         // double-sidedness and the sign of the transform's determinant.
@@ -155,7 +176,7 @@ impl Pipeline {
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
             .color_attachment_formats(&color_formats)
             .depth_attachment_format(desc.depth_format);
-        let info = vk::GraphicsPipelineCreateInfo::default()
+        let mut info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)
             .input_assembly_state(&assembly)
@@ -167,6 +188,9 @@ impl Pipeline {
             .dynamic_state(&dynamic)
             .layout(desc.layout.raw)
             .push_next(&mut rendering);
+        if desc.tessellation.is_some() {
+            info = info.tessellation_state(&tessellation);
+        }
         // SAFETY: every pointer in `info` refers to locals alive for the call.
         let raw = unsafe { ctx.device().create_graphics_pipelines(ctx.pipeline_cache(), &[info], None) }
             .map_err(|(_, e)| e)

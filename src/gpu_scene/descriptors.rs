@@ -38,6 +38,13 @@ impl SceneBuffers {
 const VERTEX: vk::ShaderStageFlags = vk::ShaderStageFlags::VERTEX;
 const GRAPHICS: vk::ShaderStageFlags =
     vk::ShaderStageFlags::from_raw(vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw());
+/// The frame and the material are read by the tessellation stages of displaced materials too
+/// (forward.tesc and forward.tese), and the textures by the evaluation stage (the height).
+const WITH_TESSELLATION: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    GRAPHICS.as_raw()
+        | vk::ShaderStageFlags::TESSELLATION_CONTROL.as_raw()
+        | vk::ShaderStageFlags::TESSELLATION_EVALUATION.as_raw(),
+);
 
 /// The image bindings that exist: a scene without textures, shadow maps or an environment
 /// has no binding (and no image) for them, and its shaders are the variants that declare
@@ -54,7 +61,7 @@ pub fn image_bindings(
     if !textures.is_empty() {
         bindings.push(SampledImagesBinding {
             binding: BINDING_TEXTURES,
-            stages: vk::ShaderStageFlags::FRAGMENT,
+            stages: vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::TESSELLATION_EVALUATION,
             images: textures.to_vec(),
             storage: false,
         });
@@ -81,7 +88,7 @@ pub fn scene_set(ctx: &Context, b: &SceneBuffers, images: &[SampledImagesBinding
             BufferBinding {
                 binding: BINDING_FRAME,
                 kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                stages: GRAPHICS,
+                stages: WITH_TESSELLATION,
                 buffer: &b.frame,
                 range: b.frame_stride,
             },
@@ -102,7 +109,7 @@ pub fn material_set(ctx: &Context, materials: &Buffer) -> Result<DescriptorSet> 
         &[BufferBinding {
             binding: BINDING_MATERIAL,
             kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-            stages: GRAPHICS,
+            stages: WITH_TESSELLATION,
             buffer: materials,
             range: size_of::<GpuMaterial>() as u64,
         }],

@@ -96,6 +96,8 @@ pub struct UploadParams<'a> {
     pub shadow_normal_offset: f32,
     /// The light `--debug shadow-factor` shows (frame.counts.y).
     pub debug_light: u32,
+    /// The target's width and height in pixels (frame.counts.w and .z).
+    pub viewport: (u32, u32),
 }
 
 impl GpuScene {
@@ -198,7 +200,8 @@ fn frame_constants(params: &UploadParams, light_count: u32, origin: DVec3) -> Gp
         inv_view_proj: view_proj.inverse().to_cols_array_2d(),
         eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
         ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
-        counts: [light_count, params.debug_light, 0, 0],
+        // z, w: the target's height and width in pixels, for auto tessellation's edge lengths.
+        counts: [light_count, params.debug_light, params.viewport.1, params.viewport.0],
         view_dir: [forward.x, forward.y, forward.z, 0.0],
     }
 }

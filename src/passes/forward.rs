@@ -12,7 +12,7 @@ use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
+use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
 
@@ -58,16 +58,27 @@ impl ForwardPass {
             env: bindings.forward_env,
         };
         let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
+        // The tessellation stages, where the plan has a displaced material.
+        let tessellation = if plan.variants.iter().any(|v| v.features.displaced) {
+            Some((
+                ShaderModule::new(ctx, "forward.tesc", crate::shaders::FORWARD_TESC)?,
+                ShaderModule::new(ctx, "forward.tese", crate::shaders::FORWARD_TESE)?,
+            ))
+        } else {
+            None
+        };
         let mut pipelines = Vec::with_capacity(plan.variants.len());
         let mut material_pipeline = vec![0; scene.facts.material_count];
         for (index, variant) in plan.variants.iter().enumerate() {
-            let specialization = constants(settings, plan, scene, variant.features).specialization();
+            let tess_max = ctx.info().max_tessellation_level;
+            let specialization = constants(settings, plan, scene, variant.features, tess_max).specialization();
             pipelines.push(Pipeline::graphics(
                 ctx,
                 &GraphicsDesc {
                     name: &variant.name(shading),
                     vertex: &vertex,
                     fragment: Some(&fragment),
+                    tessellation: tessellation.as_ref().filter(|_| variant.features.displaced).map(|(c, e)| (c, e)),
                     specialization: &specialization,
                     layout: &layout,
                     color_format: Some(color_format),
@@ -233,7 +244,13 @@ impl Pass for ForwardPass {
 }
 
 /// The forward shaders' specialization constants for one variant.
-fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: MaterialFeatures) -> ForwardConstants {
+fn constants(
+    settings: &Settings,
+    plan: &FramePlan,
+    scene: &GpuScene,
+    f: MaterialFeatures,
+    tess_max: u32,
+) -> ForwardConstants {
     ForwardConstants {
         shading: settings.shading,
         texture_count: scene.facts.texture_count,
@@ -250,6 +267,12 @@ fn constants(settings: &Settings, plan: &FramePlan, scene: &GpuScene, f: Materia
         specular: f.specular,
         light_count: scene.facts.light_count,
         anisotropic: scene.facts.anisotropic,
+        tess_level: match settings.tessellation {
+            Tessellation::Level(n) => n.min(tess_max),
+            Tessellation::Auto | Tessellation::Off => 0,
+        },
+        tess_edge_px: settings.tess_edge.max(1),
+        tess_max: tess_max.max(1),
     }
 }
 

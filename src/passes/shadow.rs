@@ -53,6 +53,7 @@ impl ShadowPipeline {
                 name: "shadow depth",
                 vertex: &vertex,
                 fragment: None,
+                tessellation: None,
                 specialization: &Specialization::none(),
                 layout: &layout,
                 color_format: None,

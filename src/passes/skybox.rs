@@ -45,6 +45,7 @@ impl SkyboxPass {
                 name: "skybox",
                 vertex: &vertex,
                 fragment: Some(&fragment),
+                tessellation: None,
                 specialization: &specialization,
                 layout: &layout,
                 color_format: Some(color_format),

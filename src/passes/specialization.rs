@@ -6,8 +6,8 @@ use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, Shading, ShadowFilter};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED,
-    SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR, SPEC_TEXTURED,
-    SPEC_TEXTURE_COUNT,
+    SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR,
+    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -34,11 +34,16 @@ pub struct ForwardConstants {
     pub light_count: u32,
     /// Some texture of the scene filters anisotropically.
     pub anisotropic: bool,
+    /// Tessellation of displaced materials: every edge's level (0: auto), auto's target edge
+    /// length on screen in pixels, and the device's largest level.
+    pub tess_level: u32,
+    pub tess_edge_px: u32,
+    pub tess_max: u32,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 14] {
+    pub fn pairs(&self) -> [(u32, u32); 17] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -54,6 +59,9 @@ impl ForwardConstants {
             (SPEC_LIGHT_COUNT, self.light_count),
             (SPEC_ANISOTROPIC, u32::from(self.anisotropic)),
             (SPEC_BUMP_MAP, u32::from(self.bump_map)),
+            (SPEC_TESS_LEVEL, self.tess_level),
+            (SPEC_TESS_EDGE_PX, self.tess_edge_px),
+            (SPEC_TESS_MAX, self.tess_max),
         ]
     }
 
@@ -101,14 +109,17 @@ mod tests {
             specular: true,
             light_count: 2,
             anisotropic: false,
+            tess_level: 0,
+            tess_edge_px: 8,
+            tess_max: 64,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_13_once_each() {
+    fn the_forward_constants_have_ids_0_to_16_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..14).collect::<Vec<_>>());
+        assert_eq!(ids, (0..17).collect::<Vec<_>>());
     }
 
     #[test]

@@ -11,8 +11,9 @@
 //! by specialization constants, one pipeline per distinct set of them.
 
 use crate::scene::environment::EnvSource;
+use crate::scene::material::HeightMode;
 use crate::scene::{AlphaMode, Material, Scene};
-use crate::settings::{DebugView, EnvMap, Settings, Shading};
+use crate::settings::{DebugView, EnvMap, Settings, Shading, Tessellation};
 use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE};
 
 /// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl);
@@ -112,6 +113,9 @@ pub struct MaterialFeatures {
     pub normal_map: bool,
     /// Has a height map that bumps the normal, and is shaded per pixel (Phong).
     pub bump_map: bool,
+    /// Has a height map that displaces the geometry: the pipeline tessellates (Phong, and
+    /// --tessellation not off).
+    pub displaced: bool,
     pub occlusion_map: bool,
     /// Adds reflectivity * E(r) (the scene has an environment).
     pub reflects: bool,
@@ -126,6 +130,7 @@ impl MaterialFeatures {
             (self.textured, "textured"),
             (self.normal_map, "normal map"),
             (self.bump_map, "bump map"),
+            (self.displaced, "displaced (tessellated)"),
             (self.occlusion_map, "occlusion map"),
             (self.reflects, "reflection"),
             (self.specular, "specular"),
@@ -145,6 +150,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             textured: !scene.textures.is_empty(),
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             bump_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
+            displaced: false,
             occlusion_map: !scene.textures.is_empty(),
             reflects: has_env,
             specular: true,
@@ -164,14 +170,49 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     let lit = settings.debug.shows_lighting();
     // The shading normal is what --debug normals shows, so the maps that bend it stay.
     let bent = (lit || settings.debug == DebugView::Normals) && textured && settings.shading == Shading::Phong;
+    // Displaced geometry is drawn in every view under Phong shading; its shading normal is
+    // the displaced surface's, with the map's full detail, so no bump goes on top.
+    let displaced = textured
+        && settings.shading == Shading::Phong
+        && settings.tessellation != Tessellation::Off
+        && m.height.as_ref().is_some_and(|h| h.mode != HeightMode::Bump);
     MaterialFeatures {
         textured,
         normal_map: bent && m.normal_texture.is_some(),
-        bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()),
+        bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()) && !displaced,
+        displaced,
         occlusion_map: lit && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
     }
+}
+
+/// The settings the plan works with: `--tessellation` off where the device has no
+/// tessellation shaders and some material asks for displacement, and a level over the
+/// device's maximum clamped to it, each with a warning.
+pub fn tessellation_within_limits(
+    scene: &Scene,
+    settings: &Settings,
+    limits: &super::DeviceLimits,
+) -> (Settings, Option<String>) {
+    let displaces = scene.materials.iter().any(|m| m.height.as_ref().is_some_and(|h| h.mode != HeightMode::Bump));
+    let mut settings = settings.clone();
+    let warning = match settings.tessellation {
+        Tessellation::Off => None,
+        _ if limits.max_tessellation_level == 0 => {
+            settings.tessellation = Tessellation::Off;
+            displaces.then(|| "this device has no tessellation shaders: displacement is not drawn".to_string())
+        }
+        Tessellation::Level(n) if n > limits.max_tessellation_level => {
+            settings.tessellation = Tessellation::Level(limits.max_tessellation_level);
+            Some(format!(
+                "--tessellation {n}: this device tessellates up to level {}, which is used",
+                limits.max_tessellation_level
+            ))
+        }
+        _ => None,
+    };
+    (settings, warning)
 }
 
 /// One forward pipeline: a set of features, opaque or blended, and the materials drawn with it.
@@ -253,6 +294,7 @@ mod tests {
     fn force_all_turns_every_feature_on() {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
+        // Every feature but displacement, which only a displacing material asks for.
         assert!(variants.iter().all(|v| v.features.names().len() == 6), "{variants:?}");
     }
 }

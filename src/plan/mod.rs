@@ -116,12 +116,17 @@ pub struct DeviceLimits {
     pub sampled_images_per_stage: u32,
     /// maxImageDimension2D: bounds the shadow atlas's tiles.
     pub max_image_dimension_2d: u32,
+    /// The tessellationShader feature and maxTessellationGenerationLevel (0 without it).
+    pub max_tessellation_level: u32,
 }
 
 impl DeviceLimits {
     /// No limit: what a plan looks like on a device that fits everything.
-    pub const UNLIMITED: DeviceLimits =
-        DeviceLimits { sampled_images_per_stage: u32::MAX, max_image_dimension_2d: 1 << 20 };
+    pub const UNLIMITED: DeviceLimits = DeviceLimits {
+        sampled_images_per_stage: u32::MAX,
+        max_image_dimension_2d: 1 << 20,
+        max_tessellation_level: 64,
+    };
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -153,9 +158,11 @@ pub struct FramePlan {
 
 impl FramePlan {
     pub fn build(scene: &Scene, settings: &Settings, limits: &DeviceLimits) -> Result<FramePlan> {
+        let (settings, tessellation_warning) = &features::tessellation_within_limits(scene, settings, limits);
         let (mut casters, mut skipped) = shadows::shadow_casters(scene, settings);
-        let warnings: Vec<String> =
+        let mut warnings: Vec<String> =
             shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped).into_iter().collect();
+        warnings.extend(tessellation_warning.clone());
         let mip_needs = minification::mip_needs(scene, settings);
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         let shadow_candidates: Vec<PlannedPass> = casters
@@ -329,7 +336,9 @@ fn forward_pass(scene: &Scene, settings: &Settings, bindings: &SceneBindings, sh
         uses.push(Use::new(Resource::ShadowAtlas, Access::SampledGraphics));
     }
     if bindings.textures {
-        uses.push(Use::new(Resource::Textures, Access::SampledFragment));
+        let tessellated = features::forward_variants(scene, settings).iter().any(|v| v.features.displaced);
+        let access = if tessellated { Access::SampledTessellation } else { Access::SampledFragment };
+        uses.push(Use::new(Resource::Textures, access));
     }
     match bindings.forward_env {
         EnvRead::Cube => uses.push(Use::new(Resource::EnvCube, Access::SampledGraphics)),

@@ -58,6 +58,9 @@ pub enum Access {
     SampledFragment,
     /// Sampled by vertex and fragment shaders (Gouraud and flat shading light per vertex).
     SampledGraphics,
+    /// Sampled by fragment and tessellation-evaluation shaders (textures, where a displaced
+    /// material reads its height map in the evaluation stage).
+    SampledTessellation,
     /// Sampled by a compute shader.
     SampledCompute,
     /// Written whole by a compute shader as a storage image.

@@ -61,6 +61,7 @@ fn image_use(access: Access) -> Option<(ImageUse, bool)> {
         Access::DepthTarget { keep } => Some((ImageUse::DepthAttachment, !keep)),
         Access::SampledFragment => Some((ImageUse::SampledByFragment, false)),
         Access::SampledGraphics => Some((ImageUse::SampledByGraphics, false)),
+        Access::SampledTessellation => Some((ImageUse::SampledByTessellation, false)),
         Access::SampledCompute => Some((ImageUse::SampledByCompute, false)),
         Access::StorageWrite => Some((ImageUse::StorageCompute, true)),
         Access::MipBlits | Access::BufferRead => None,

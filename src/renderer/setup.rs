@@ -92,6 +92,7 @@ pub fn device_limits(ctx: &Context) -> DeviceLimits {
     DeviceLimits {
         sampled_images_per_stage: ctx.info().max_per_stage_samplers,
         max_image_dimension_2d: ctx.info().max_image_dimension_2d,
+        max_tessellation_level: if ctx.info().tessellation { ctx.info().max_tessellation_level } else { 0 },
     }
 }
 
@@ -200,6 +201,7 @@ impl Renderer {
             textures: &textures,
             shadow_normal_offset: settings.shadow_bias.normal,
             debug_light: plan.debug_light as u32,
+            viewport: (settings.width, settings.height),
         };
         let gpu_scene = GpuScene::upload(ctx, scene, &params, &images)?;
         let upload_ms = start.elapsed().as_secs_f64() * 1e3;

@@ -30,7 +30,7 @@ pub enum HeightMode {
     /// Only the shading normal changes (bump mapping): silhouettes and shadows stay flat.
     #[default]
     Bump,
-    /// The geometry moves along the normal (tessellation); not drawn yet.
+    /// The geometry moves along the normal (tessellation, Phong shading).
     Displacement,
     /// Both: displaced geometry, bump for the detail finer than the tessellation.
     Both,

@@ -1,0 +1,191 @@
+//! Displacement mapping by tessellation against the f64 displaced surface: a coarse sphere
+//! displaced by an analytic field, seen face-on, covers the pixels that a fine f64 mesh of
+//! the displaced surface covers (ray-cast through reference::visibility's BVH), the more so
+//! the higher the tessellation level; it has no cracks; bump mapping alone keeps the round
+//! outline; and only displaced materials get a tessellated pipeline.
+
+mod common;
+
+use blinn::plan::{DeviceLimits, FramePlan};
+use blinn::reference::visibility::TriangleBvh;
+use blinn::scene::material::{HeightDifference, HeightMap, HeightMode};
+use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
+use blinn::scene::{shapes, Camera, Material, MeshInstance, Scene};
+use blinn::settings::{Settings, Shading, ShadowFilter, Tessellation};
+use glam::{DVec3, Mat4, Vec2, Vec3};
+use std::f64::consts::{PI, TAU};
+
+/// builtin:bumps's field (periodic in u, flat at the poles) and the scale.
+fn field(u: f64, v: f64) -> f64 {
+    blinn::scene::bumps::bumps_height(u, v)
+}
+const C: f64 = 0.15;
+const SIZE: u32 = 128;
+/// Half the orthographic view's side, in world units.
+const HALF: f64 = 1.4;
+
+fn height_image(side: u32) -> ImageData {
+    let rgba8 = (0..side * side)
+        .flat_map(|i| {
+            let (u, v) = ((f64::from(i % side) + 0.5) / f64::from(side), (f64::from(i / side) + 0.5) / f64::from(side));
+            let h = (field(u, v) * 255.0).round() as u8;
+            [h, h, h, 255]
+        })
+        .collect();
+    ImageData::new("height", side, side, rgba8)
+}
+
+/// A coarse (32 x 16) unit sphere whose material displaces by the field, seen face-on from +Z
+/// (the UV seam down the middle), orthographic.
+fn sphere(mode: HeightMode) -> Scene {
+    let height =
+        HeightMap { texture: TextureRef::new(0, 0), scale: C as f32, mode, difference: HeightDifference::Forward };
+    let material = Material {
+        height: Some(height),
+        ..Material::blinn_phong("displaced", Vec3::splat(0.1), Vec3::splat(0.7), Vec3::splat(0.2), 32.0)
+    };
+    let mut camera = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 45.0, 0.1);
+    camera.orthographic = Some(Vec2::splat(HALF as f32));
+    Scene {
+        name: "displaced sphere".into(),
+        meshes: vec![shapes::uv_sphere("sphere", 32, 16)],
+        materials: vec![material],
+        images: vec![height_image(512)],
+        textures: vec![Texture { name: "height".into(), image: 0, srgb: false, sampler: SamplerDesc::default() }],
+        instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
+        camera: Some(camera),
+        ..Scene::default()
+    }
+}
+
+/// The f64 displaced surface as a fine mesh: the unit sphere at 512 x 256, each point moved
+/// along its normal by c h(u, v), in uv_sphere's parametrisation.
+fn reference_bvh() -> TriangleBvh {
+    let (segments, rings) = (512u32, 256u32);
+    let point = |seg: u32, ring: u32| {
+        let (u, v) = (f64::from(seg) / f64::from(segments), f64::from(ring) / f64::from(rings));
+        let (theta, phi) = (PI * v, TAU * u);
+        let n = DVec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos());
+        n * (1.0 + C * field(u, v))
+    };
+    let mut triangles = Vec::new();
+    for ring in 0..rings {
+        for seg in 0..segments {
+            let (a, b, c, d) = (point(seg, ring), point(seg, ring + 1), point(seg + 1, ring), point(seg + 1, ring + 1));
+            triangles.push([a, b, c]);
+            triangles.push([c, b, d]);
+        }
+    }
+    TriangleBvh::new(triangles)
+}
+
+/// Which pixels the f64 surface covers: each pixel centre's ray along -Z.
+fn reference_coverage(bvh: &TriangleBvh) -> Vec<bool> {
+    (0..SIZE * SIZE)
+        .map(|i| {
+            let (x, y) = (i % SIZE, i / SIZE);
+            let wx = ((f64::from(x) + 0.5) / f64::from(SIZE) * 2.0 - 1.0) * HALF;
+            let wy = (1.0 - (f64::from(y) + 0.5) / f64::from(SIZE) * 2.0) * HALF;
+            bvh.any_hit(DVec3::new(wx, wy, 5.0), DVec3::NEG_Z, 10.0)
+        })
+        .collect()
+}
+
+fn coverage(scene: &Scene, tessellation: Tessellation) -> Vec<bool> {
+    let settings =
+        Settings { width: SIZE, height: SIZE, tessellation, shadows: ShadowFilter::Off, ..Settings::default() };
+    let frame = common::render(scene, &settings);
+    frame.rgba.chunks_exact(4).map(|p| p[3] > 0.5).collect()
+}
+
+fn differing(a: &[bool], b: &[bool]) -> usize {
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}
+
+/// The silhouette converges to the f64 displaced surface's as the level rises: the pixels
+/// whose coverage differs, printed (measured on llvmpipe in docs/surface.md), fall from level
+/// 1 to 2 to 4 and stay there at 8 and 16 (the rest is the 32 x 16 base mesh's facets and
+/// the pixel grid), and auto (edges about 8 pixels) is within 2% of the outline's pixels.
+/// Bump mapping alone keeps the round outline and misses far more.
+#[test]
+fn displaced_silhouettes_converge_to_the_f64_surface() {
+    let truth = reference_coverage(&reference_bvh());
+    let outline = truth.iter().filter(|&&c| c).count();
+    let displaced = sphere(HeightMode::Displacement);
+    let misses: Vec<(String, usize)> = [1, 2, 4, 8, 16]
+        .map(Tessellation::Level)
+        .into_iter()
+        .chain([Tessellation::Auto])
+        .map(|t| (t.to_string(), differing(&coverage(&displaced, t), &truth)))
+        .collect();
+    let bumped = differing(&coverage(&sphere(HeightMode::Bump), Tessellation::Auto), &truth);
+    println!("{outline} pixels covered by the f64 surface; differing: {misses:?}; bump only {bumped}");
+    let miss = |i: usize| misses[i].1;
+    assert!(miss(0) > miss(1) && miss(1) > miss(2), "the silhouette must converge as the level rises: {misses:?}");
+    assert!(miss(3) <= miss(2) + 5 && miss(4) <= miss(2) + 5, "and stay converged: {misses:?}");
+    assert!(miss(5) * 50 < outline, "auto: {} of {outline} pixels differ", miss(5));
+    assert!(bumped > 3 * miss(5), "bump mapping keeps the round outline: {bumped} against {}", miss(5));
+}
+
+/// No cracks: every pixel well inside the f64 outline (its 7 x 7 neighbourhood all covered
+/// there, a margin wider than the coarse mesh's own error at the outline) is covered by the
+/// displaced mesh, across the UV seam and at the poles, at every level.
+#[test]
+fn displaced_meshes_are_watertight() {
+    let truth = reference_coverage(&reference_bvh());
+    let inside = |i: usize| {
+        let (x, y) = ((i as u32 % SIZE) as i64, (i as u32 / SIZE) as i64);
+        (-3..=3).all(|dy| {
+            (-3..=3).all(|dx| {
+                let (px, py) = (x + dx, y + dy);
+                px >= 0
+                    && py >= 0
+                    && px < i64::from(SIZE)
+                    && py < i64::from(SIZE)
+                    && truth[(py * i64::from(SIZE) + px) as usize]
+            })
+        })
+    };
+    let displaced = sphere(HeightMode::Displacement);
+    for t in [Tessellation::Level(3), Tessellation::Level(7), Tessellation::Level(16), Tessellation::Auto] {
+        let covered = coverage(&displaced, t);
+        let holes = (0..truth.len()).filter(|&i| inside(i) && !covered[i]).count();
+        assert_eq!(holes, 0, "--tessellation {t}: {holes} pixels inside the surface show the background");
+    }
+}
+
+/// Only displaced materials get a tessellated pipeline, and only under Phong shading with
+/// tessellation on; a level above the device's maximum is clamped with a warning (the
+/// pipeline's level constant is clamped the same way; rendering at llvmpipe's maximum, 64,
+/// takes minutes, so it is not rendered here), and a device without tessellation shaders
+/// draws the material flat, saying so.
+#[test]
+fn tessellation_is_planned_only_where_a_material_displaces() {
+    let plan = |scene: &Scene, shading: Shading, tessellation: Tessellation, limits: &DeviceLimits| {
+        let settings = Settings { shading, tessellation, ..Settings::default() };
+        FramePlan::build(scene, &settings, limits).unwrap()
+    };
+    let tessellated = |p: &FramePlan| p.variants.iter().any(|v| v.features.displaced);
+    let all = DeviceLimits::UNLIMITED;
+    let displaced = sphere(HeightMode::Displacement);
+    assert!(tessellated(&plan(&displaced, Shading::Phong, Tessellation::Auto, &all)));
+    assert!(!tessellated(&plan(&displaced, Shading::Phong, Tessellation::Off, &all)));
+    assert!(!tessellated(&plan(&displaced, Shading::Gouraud, Tessellation::Auto, &all)));
+    assert!(!tessellated(&plan(&sphere(HeightMode::Bump), Shading::Phong, Tessellation::Auto, &all)));
+    let clamped = plan(&displaced, Shading::Phong, Tessellation::Level(500), &all);
+    assert!(
+        clamped.warnings.iter().any(|w| w.contains("--tessellation 500") && w.contains("64")),
+        "{:?}",
+        clamped.warnings
+    );
+    // On the test's device the maximum is its own (15 on llvmpipe, see gpu::context).
+    let ctx = common::validated_context();
+    let device = blinn::renderer::device_limits(&ctx);
+    let on_device = plan(&displaced, Shading::Phong, Tessellation::Level(500), &device);
+    let said = format!("up to level {}", device.max_tessellation_level);
+    assert!(on_device.warnings.iter().any(|w| w.contains(&said)), "{:?}", on_device.warnings);
+    common::assert_validation_clean(ctx);
+    let none = DeviceLimits { max_tessellation_level: 0, ..all };
+    let flat = plan(&displaced, Shading::Phong, Tessellation::Auto, &none);
+    assert!(!tessellated(&flat) && flat.warnings.iter().any(|w| w.contains("no tessellation")), "{:?}", flat.warnings);
+}
