@@ -189,3 +189,48 @@ fn tessellation_is_planned_only_where_a_material_displaces() {
     let flat = plan(&displaced, Shading::Phong, Tessellation::Auto, &none);
     assert!(!tessellated(&flat) && flat.warnings.iter().any(|w| w.contains("no tessellation")), "{:?}", flat.warnings);
 }
+
+/// A displaced plane seen at 89.9 degrees from its normal, at every level: finite pixels and
+/// no validation message (common::render checks both), with something drawn.
+#[test]
+fn a_displaced_plane_at_89_9_degrees_stays_finite() {
+    let mut scene = sphere(HeightMode::Displacement);
+    scene.meshes = vec![shapes::ground_plane("plane", 2.0, 8)];
+    let angle = 89.9f32.to_radians();
+    let eye = Vec3::new(0.0, 3.0 * angle.cos(), 3.0 * angle.sin());
+    scene.camera = Some(Camera::look_at(eye, Vec3::ZERO, 45.0, 0.01));
+    for t in [Tessellation::Level(1), Tessellation::Level(8), Tessellation::Auto] {
+        let covered = coverage(&scene, t);
+        assert!(covered.iter().any(|&c| c), "--tessellation {t}: the plane seen edge-on draws nothing");
+    }
+}
+
+/// Where normals split (a cube's hard edges: each corner is three vertices with three
+/// normals), displacement moves the copies of one corner apart, and the cube opens along
+/// its edges: background shows through between the faces. That is what displacement along
+/// the normal does to a mesh with hard edges (docs/surface.md); the smooth sphere above has
+/// no such gaps.
+#[test]
+fn a_displaced_cube_opens_along_its_hard_edges() {
+    let mut scene = sphere(HeightMode::Displacement);
+    scene.meshes = vec![shapes::unit_cube("cube")];
+    scene.instances[0].transform =
+        Mat4::from_rotation_y(0.6) * Mat4::from_rotation_x(0.5) * Mat4::from_scale(Vec3::splat(0.6));
+    let flat = coverage(&scene, Tessellation::Off);
+    let displaced = coverage(&scene, Tessellation::Level(8));
+    // Pixels the flat cube covers well inside its outline that the displaced one leaves open.
+    let inside = |i: usize| {
+        let (x, y) = ((i as u32 % SIZE) as i64, (i as u32 / SIZE) as i64);
+        (-3..=3).all(|d| {
+            let (px, py) = (x + d, y + d);
+            px >= 0
+                && py >= 0
+                && px < i64::from(SIZE)
+                && py < i64::from(SIZE)
+                && flat[(py * i64::from(SIZE) + px) as usize]
+        })
+    };
+    let gaps = (0..flat.len()).filter(|&i| inside(i) && !displaced[i]).count();
+    println!("displaced cube: {gaps} pixels open inside the flat cube's outline");
+    assert!(gaps > 0, "a displaced cube with split normals should open along its edges");
+}
