@@ -696,8 +696,6 @@ pub struct Settings {
     pub debug: DebugView,
     pub mips: MipGeneration,
     pub transcode: Transcode,
-    /// Applied to the scene's materials when it is prepared (BumpOverride::apply).
-    pub bump: BumpOverride,
     pub tessellation: Tessellation,
     /// `--tess-edge`: the screen length, in pixels, that auto tessellation aims each edge at.
     pub tess_edge: u32,
@@ -742,7 +740,6 @@ impl Default for Settings {
             debug: DebugView::None,
             mips: MipGeneration::Auto,
             transcode: Transcode::Auto,
-            bump: BumpOverride::Material,
             tessellation: Tessellation::Auto,
             tess_edge: 8,
             shadows: ShadowFilter::Pcf3,

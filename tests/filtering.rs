@@ -6,7 +6,7 @@ mod common;
 
 use blinn::scene::builtin;
 use blinn::scene::texture::{Filter, ImageData, SamplerDesc, Texture, TextureRef, Wrap};
-use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, MeshInstance, Scene};
 use blinn::settings::{FilterOverride, Settings, TargetFormat};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
@@ -64,19 +64,7 @@ fn on_the_checkerboard_nearest_is_worst_and_aniso16_and_ewa_beat_trilinear() {
 
 /// A screen-filling quad facing the camera with the given texture, UVs and transform.
 fn quad(image: ImageData, uvs: [Vec2; 4], sampler: SamplerDesc, transform: Mat3, camera: Camera) -> Scene {
-    let mesh = Mesh {
-        name: "quad".into(),
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        normals: vec![Vec3::Z; 4],
-        uv0: uvs.to_vec(),
-        indices: vec![0, 1, 2, 0, 2, 3],
-        ..Mesh::default()
-    };
+    let mesh = common::quad_mesh(uvs);
     // Emission only: a pixel is exactly the filtered (linear) texture value.
     let material = Material {
         emissive: Vec3::ONE,

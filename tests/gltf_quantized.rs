@@ -35,16 +35,6 @@ fn render(file: &Path, png: &Path) -> std::process::Output {
     common::blinn(&["render", file.to_str().unwrap(), "-o", png.to_str().unwrap(), "--width", "240", "--height", "180"])
 }
 
-fn flip(a: &Path, b: &Path) -> f64 {
-    let a = image::open(a).unwrap().into_rgb8();
-    let b = image::open(b).unwrap().into_rgb8();
-    assert_eq!(a.dimensions(), b.dimensions());
-    let reference = nv_flip::FlipImageRgb8::with_data(a.width(), a.height(), a.as_raw());
-    let test = nv_flip::FlipImageRgb8::with_data(b.width(), b.height(), b.as_raw());
-    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    f64::from(nv_flip::FlipPool::from_image(&error).mean())
-}
-
 /// Positions, normals, tangents and texture coordinates quantized to 8 to 16 bits move each
 /// vertex by up to about 1/16000 of the mesh's extent, and normals by up to 1/127. Mean FLIP
 /// between the renders at 240x180 measured 0.0005 (Duck) to 0.0017 (BoxTextured) for each
@@ -73,7 +63,7 @@ fn packed_samples_render_like_the_originals() {
             let b = dir.join(format!("{name}-{suffix}.png"));
             let run = render(&packed, &b);
             assert!(run.status.success(), "{}: {}", packed.display(), String::from_utf8_lossy(&run.stderr));
-            let error = flip(&a, &b);
+            let error = common::png_flip(&a, &b);
             println!("{name} {flags:?}: FLIP {error:.5}");
             assert!(error < 0.005, "{name} {flags:?}: FLIP {error} between the original and the packed file");
         }

@@ -10,9 +10,9 @@ mod ktx2_write;
 use basis_universal::{BasisTextureFormat, ColorSpace, Compressor, CompressorParams};
 use blinn::plan::{FramePlan, MipTarget, PassKind};
 use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
-use blinn::scene::{Camera, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Material, MeshInstance, Scene};
 use blinn::settings::{Settings, ShadowFilter, Transcode};
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec3};
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,16 +145,6 @@ fn render(file: &Path, png: &Path, transcode: &str) -> std::process::Output {
     common::blinn(&["render", file, "-o", png, "--width", "240", "--height", "180", "--transcode", transcode])
 }
 
-fn flip(a: &Path, b: &Path) -> f64 {
-    let a = image::open(a).unwrap().into_rgb8();
-    let b = image::open(b).unwrap().into_rgb8();
-    assert_eq!(a.dimensions(), b.dimensions());
-    let reference = nv_flip::FlipImageRgb8::with_data(a.width(), a.height(), a.as_raw());
-    let test = nv_flip::FlipImageRgb8::with_data(b.width(), b.height(), b.as_raw());
-    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    f64::from(nv_flip::FlipPool::from_image(&error).mean())
-}
-
 /// The samples with their textures as ETC1S and UASTC KTX2 render like the PNG originals,
 /// as BC7 (the default on a device that samples it) and as RGBA8. ETC1S is the lossier
 /// codec (a few bits per texel); measured FLIP values are printed, and the bound is
@@ -175,7 +165,7 @@ fn basisu_samples_render_like_the_originals() {
                     let out = file.with_file_name(format!("render-{transcode}.png"));
                     let run = render(&file, &out, transcode);
                     assert!(run.status.success(), "{}: {}", file.display(), String::from_utf8_lossy(&run.stderr));
-                    let error = flip(&reference, &out);
+                    let error = common::png_flip(&reference, &out);
                     println!("{name} {codec:?} fallback={fallback} --transcode {transcode}: FLIP {error:.4}");
                     assert!(error < bound, "{name} {codec:?} {transcode}: FLIP {error} against the PNG original");
                 }
@@ -197,19 +187,7 @@ fn solid_levels() -> Vec<(Vec<u8>, u32, u32)> {
 /// field of view at 64x64 pixels: 64 / (2 x 9.66 x tan 22.5) = 8 pixels a unit, so the
 /// 64 texels span 16 pixels, 4 texels a pixel, and trilinear filtering reads level 2.
 fn far_quad_scene(image: ImageData) -> Scene {
-    let quad = Mesh {
-        name: "quad".into(),
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        normals: vec![Vec3::Z; 4],
-        uv0: vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)],
-        indices: vec![0, 1, 2, 0, 2, 3],
-        ..Mesh::default()
-    };
+    let quad = common::quad_mesh(common::UPRIGHT_UVS);
     let material = Material {
         emissive: Vec3::ONE,
         emissive_texture: Some(TextureRef::new(0, 0)),
@@ -424,7 +402,7 @@ fn ktx2_environments_bring_their_own_levels() {
         let (a, b) = (faithful.with_extension("source.png"), faithful.with_extension("png"));
         render(&source, &a);
         render(&faithful, &b);
-        let error = flip(&a, &b);
+        let error = common::png_flip(&a, &b);
         println!("{}: FLIP {error:.5} between the source and its KTX2", source.display());
         assert!(error < 0.01, "{}: FLIP {error}", source.display());
     }

@@ -154,27 +154,15 @@ fn no_environment_means_no_cube_map_and_no_environment_pass() {
 #[test]
 fn a_texture_that_is_never_minified_gets_no_mip_blits() {
     use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
-    use blinn::scene::{Camera, Material, Mesh, MeshInstance, Scene};
-    use glam::{Mat4, Vec2, Vec3};
+    use blinn::scene::{Camera, Material, MeshInstance, Scene};
+    use glam::{Mat4, Vec3};
     let pattern = |name: &str, n: u32| {
         let rgba8 = (0..n * n)
             .flat_map(|i| if (i % n + i / n) % 2 == 0 { [230, 40, 40, 255] } else { [20, 20, 200, 255] })
             .collect();
         ImageData::new(name, n, n, rgba8)
     };
-    let quad = Mesh {
-        name: "quad".into(),
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        normals: vec![Vec3::Z; 4],
-        uv0: vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)],
-        indices: vec![0, 1, 2, 0, 2, 3],
-        ..Mesh::default()
-    };
+    let quad = common::quad_mesh(common::UPRIGHT_UVS);
     let emissive = |name: &str, texture: usize| Material {
         emissive: Vec3::ONE,
         emissive_texture: Some(TextureRef::new(texture, 0)),

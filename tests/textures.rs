@@ -8,7 +8,7 @@ mod common;
 
 use blinn::reference::raycast::{intersect_triangle, pixel_ray};
 use blinn::scene::texture::{texture_transform, Filter, ImageData, SamplerDesc, Texture, TextureRef, Wrap};
-use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, Mesh, MeshInstance, Scene};
+use blinn::scene::{Camera, Light, LightKind, LightShadow, Material, MeshInstance, Scene};
 use blinn::settings::{Settings, TargetFormat};
 use glam::{DVec2, DVec3, Mat3, Mat4, Vec2, Vec3};
 
@@ -30,20 +30,7 @@ fn checker() -> ImageData {
 }
 
 fn quad_scene(transform: Mat3) -> Scene {
-    let mesh = Mesh {
-        name: "quad".into(),
-        positions: vec![
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        normals: vec![Vec3::Z; 4],
-        // glTF UVs: v grows downward in the image.
-        uv0: vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)],
-        indices: vec![0, 1, 2, 0, 2, 3],
-        ..Mesh::default()
-    };
+    let mesh = common::quad_mesh(common::UPRIGHT_UVS);
     let nearest = SamplerDesc {
         wrap_s: Wrap::Repeat,
         wrap_t: Wrap::Repeat,

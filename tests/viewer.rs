@@ -46,16 +46,6 @@ fn rgb8(path: &Path) -> (u32, u32, Vec<u8>) {
     (image.width(), image.height(), image.into_raw())
 }
 
-fn flip(a: &Path, b: &Path) -> f64 {
-    let (w, h, pa) = rgb8(a);
-    let (w2, h2, pb) = rgb8(b);
-    assert_eq!((w, h), (w2, h2), "{} and {} differ in size", a.display(), b.display());
-    let reference = nv_flip::FlipImageRgb8::with_data(w, h, &pa);
-    let test = nv_flip::FlipImageRgb8::with_data(w, h, &pb);
-    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    nv_flip::FlipPool::from_image(&error).mean() as f64
-}
-
 /// `blinn render SCENE --free-camera` at `size` with 512 shadow maps and `extra` flags, as
 /// the viewer renders it; fails the test if the render fails.
 fn render_as_the_viewer(scene: &str, size: (u32, u32), extra: &[&str], out: &Path) {
@@ -106,14 +96,14 @@ fn the_viewer_presents_survives_a_resize_and_matches_render() {
         let (_, _, b) = rgb8(&shot);
         let steps = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
         assert!(steps <= 2, "{scene}: {steps} sRGB steps apart");
-        let error = flip(&rendered, &shot);
+        let error = common::png_flip(&rendered, &shot);
         // Measured: 0.012 (shadows) and 0.003 (mirror) from those one-step differences. The
         // same view a quarter stop brighter, a just visible difference, scores above 0.02
         // (the control below, measured 0.18 and 0.20), so 0.02 separates the two.
         assert!(error < 0.02, "{scene}: mean FLIP {error} between the screenshot and blinn render");
         let control = dir.join(format!("{}-brighter.png", scene.replace(':', "-")));
         render_as_the_viewer(scene, (400, 240), &["--exposure", "0.25"], &control);
-        let visible = flip(&control, &shot);
+        let visible = common::png_flip(&control, &shot);
         assert!(visible > 0.02, "{scene}: the control differs by only {visible}");
         eprintln!("{scene}: FLIP {error:.4}, control {visible:.4}, {steps} steps");
     }
@@ -168,7 +158,7 @@ fn a_toggled_effect_stops_its_passes_and_the_capture_key_captures() {
     for (path, shadows) in [(&off, "off"), (&on, "pcf3")] {
         render_as_the_viewer("builtin:shadows", (320, 180), &["--shadows", shadows], path);
     }
-    let (against_off, against_on) = (flip(&off, &shot), flip(&on, &shot));
+    let (against_off, against_on) = (common::png_flip(&off, &shot), common::png_flip(&on, &shot));
     assert!(
         against_off < 0.02 && against_on > against_off * 2.0,
         "FLIP {against_off} against off, {against_on} against on"

@@ -98,7 +98,6 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         derived: blinn::settings::Derived { free_camera: args.free_camera, ..Default::default() },
         mips: args.mips,
         transcode: args.transcode,
-        bump: args.bump,
         tessellation: args.tessellation,
         tess_edge: args.tess_edge,
         debug: args.debug.unwrap_or(DebugView::None),

@@ -25,6 +25,15 @@ impl TexelBlocks {
     pub const RGBA16F: TexelBlocks = TexelBlocks { side: 1, bytes: 8 };
     pub const BC7: TexelBlocks = TexelBlocks { side: 4, bytes: 16 };
 
+    /// The layout of the formats blinn uploads: BC7 blocks, RGBA16F, and RGBA8 otherwise.
+    pub fn of(format: vk::Format) -> TexelBlocks {
+        match format {
+            vk::Format::BC7_SRGB_BLOCK | vk::Format::BC7_UNORM_BLOCK => TexelBlocks::BC7,
+            vk::Format::R16G16B16A16_SFLOAT => TexelBlocks::RGBA16F,
+            _ => TexelBlocks::RGBA8,
+        }
+    }
+
     /// Bytes of one w x h layer.
     pub fn layer_bytes(self, (w, h): (u32, u32)) -> u64 {
         u64::from(w.div_ceil(self.side)) * u64::from(h.div_ceil(self.side)) * self.bytes

@@ -142,7 +142,7 @@ fn prepare(ctx: &Context, up: &TextureUpload, generation: MipGeneration, transco
     if let (true, Some(basis)) = (use_bc7, &data.basis) {
         let levels = crate::scene::basis::transcode_bc7(basis).map_err(|e| Error::bad_input(&data.name, e))?;
         let bytes = levels.into_iter().take(copied_levels as usize).flatten().collect();
-        return Ok(Prepared { format: bc7, blocks: TexelBlocks::BC7, source, mip_levels, copied_levels, bytes });
+        return Ok(Prepared { format: bc7, blocks: TexelBlocks::of(bc7), source, mip_levels, copied_levels, bytes });
     }
     let mut bytes = data.rgba8.clone();
     match source {
@@ -150,7 +150,7 @@ fn prepare(ctx: &Context, up: &TextureUpload, generation: MipGeneration, transco
         MipSource::Own => data.own_mips.iter().for_each(|l| bytes.extend_from_slice(&l.rgba8)),
         MipSource::None | MipSource::Blit => {}
     }
-    Ok(Prepared { format: rgba8, blocks: TexelBlocks::RGBA8, source, mip_levels, copied_levels, bytes })
+    Ok(Prepared { format: rgba8, blocks: TexelBlocks::of(rgba8), source, mip_levels, copied_levels, bytes })
 }
 
 fn bc7_format(srgb: bool) -> vk::Format {
@@ -190,7 +190,7 @@ fn supports_linear_blit(ctx: &Context, format: vk::Format) -> bool {
 }
 
 /// Whether the device samples `format` with linear filtering.
-pub fn samples_linearly(ctx: &Context, format: vk::Format) -> bool {
+fn samples_linearly(ctx: &Context, format: vk::Format) -> bool {
     let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
     format_features(ctx, format).contains(needed)
 }

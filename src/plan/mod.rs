@@ -175,7 +175,9 @@ impl FramePlan {
         if scene.environment.is_some() {
             frame_candidates.push(skybox_pass(settings, &bindings));
         }
-        frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty()));
+        let variants = features::forward_variants(scene, settings);
+        let tessellated = variants.iter().any(|v| v.features.displaced);
+        frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
         let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
         let shadow_lights: Vec<usize> = passes
@@ -199,7 +201,7 @@ impl FramePlan {
             skipped,
             outputs,
             bindings,
-            variants: features::forward_variants(scene, settings),
+            variants,
             mip_needs,
             light_kinds: features::light_kinds(scene),
             debug_light: settings.debug_light.or_else(|| shadow_lights.first().copied()).unwrap_or(0),
@@ -319,7 +321,15 @@ fn skybox_pass(settings: &Settings, bindings: &SceneBindings) -> PlannedPass {
 
 /// The forward pass reads the shadow atlas only where its pixels show lighting (or the
 /// shadow factor), and the environment only where a material reflects.
-fn forward_pass(scene: &Scene, settings: &Settings, bindings: &SceneBindings, shadow_maps: bool) -> PlannedPass {
+/// `tessellated`: some forward pipeline displaces, so the textures are read in the
+/// tessellation-evaluation stage too.
+fn forward_pass(
+    scene: &Scene,
+    settings: &Settings,
+    bindings: &SceneBindings,
+    shadow_maps: bool,
+    tessellated: bool,
+) -> PlannedPass {
     let reason = if scene.instances.is_empty() {
         "clears the colour target: the scene has no meshes".to_string()
     } else {
@@ -336,7 +346,6 @@ fn forward_pass(scene: &Scene, settings: &Settings, bindings: &SceneBindings, sh
         uses.push(Use::new(Resource::ShadowAtlas, Access::SampledGraphics));
     }
     if bindings.textures {
-        let tessellated = features::forward_variants(scene, settings).iter().any(|v| v.features.displaced);
         let access = if tessellated { Access::SampledTessellation } else { Access::SampledFragment };
         uses.push(Use::new(Resource::Textures, access));
     }

@@ -18,7 +18,6 @@ use crate::gpu_scene::shadow_maps::{self, ShadowMaps};
 use crate::gpu_scene::texture_set::TextureSet;
 use crate::gpu_scene::GpuScene;
 use crate::plan::FramePlan;
-use ash::vk;
 pub use frames::{Frame, FrameTiming};
 pub use record::PassLog;
 use record::Scheduled;
@@ -104,11 +103,10 @@ impl Renderer {
     pub fn texture_memory(&self) -> (u64, u64) {
         let textures = &self.images.textures;
         let with_mips = textures.iter().map(|t| t.memory_size()).sum();
-        let blocks = |t: &Image| match t.format() {
-            vk::Format::BC7_SRGB_BLOCK | vk::Format::BC7_UNORM_BLOCK => TexelBlocks::BC7,
-            _ => TexelBlocks::RGBA8,
-        };
-        let base = textures.iter().map(|t| blocks(t).layer_bytes((t.extent().width, t.extent().height))).sum();
+        let base = textures
+            .iter()
+            .map(|t| TexelBlocks::of(t.format()).layer_bytes((t.extent().width, t.extent().height)))
+            .sum();
         (with_mips, base)
     }
 

@@ -65,10 +65,16 @@ pub fn flip_mean(test: &[f32], reference: &[f32], width: u32, height: u32) -> Re
             test.len()
         )));
     }
-    let reference = nv_flip::FlipImageRgb8::with_data(width, height, &to_srgb8(reference));
-    let test = nv_flip::FlipImageRgb8::with_data(width, height, &to_srgb8(test));
+    Ok(flip_mean_srgb8(&to_srgb8(test), &to_srgb8(reference), width, height))
+}
+
+/// Mean FLIP between two sRGB8 RGB images of `width` x `height` (3 bytes a pixel, row-major),
+/// such as two PNGs `blinn render` wrote.
+pub fn flip_mean_srgb8(test: &[u8], reference: &[u8], width: u32, height: u32) -> f64 {
+    let reference = nv_flip::FlipImageRgb8::with_data(width, height, reference);
+    let test = nv_flip::FlipImageRgb8::with_data(width, height, test);
     let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    Ok(nv_flip::FlipPool::from_image(&error).mean() as f64)
+    f64::from(nv_flip::FlipPool::from_image(&error).mean())
 }
 
 #[cfg(test)]

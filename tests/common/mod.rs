@@ -59,6 +59,37 @@ pub fn render(scene: &Scene, settings: &Settings) -> Frame {
     frame
 }
 
+/// Mean FLIP between two PNG files of one size (study::metrics::flip_mean_srgb8).
+pub fn png_flip(reference: &std::path::Path, test: &std::path::Path) -> f64 {
+    let open = |p: &std::path::Path| image::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())).into_rgb8();
+    let (a, b) = (open(reference), open(test));
+    assert_eq!(a.dimensions(), b.dimensions(), "{} and {} differ in size", reference.display(), test.display());
+    blinn::study::metrics::flip_mean_srgb8(b.as_raw(), a.as_raw(), a.width(), a.height())
+}
+
+/// The 2x2 quad at z = 0 facing +Z, corners (-1,-1), (1,-1), (1,1), (-1,1) with `uv0` in that
+/// order, as two counter-clockwise triangles.
+pub fn quad_mesh(uv0: [glam::Vec2; 4]) -> blinn::scene::Mesh {
+    use glam::Vec3;
+    blinn::scene::Mesh {
+        name: "quad".into(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        normals: vec![Vec3::Z; 4],
+        uv0: uv0.to_vec(),
+        indices: vec![0, 1, 2, 0, 2, 3],
+        ..blinn::scene::Mesh::default()
+    }
+}
+
+/// glTF's UVs for quad_mesh with the texture upright: v grows downward in the image.
+pub const UPRIGHT_UVS: [glam::Vec2; 4] =
+    [glam::Vec2::new(0.0, 1.0), glam::Vec2::new(1.0, 1.0), glam::Vec2::new(1.0, 0.0), glam::Vec2::new(0.0, 0.0)];
+
 /// No test output may contain NaN or Inf.
 pub fn assert_all_finite(values: &[f32], what: &str) {
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
