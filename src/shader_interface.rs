@@ -88,6 +88,9 @@ constants! {
         Int SPEC_TESS_LEVEL = 14;
         Int SPEC_TESS_EDGE_PX = 15;
         Int SPEC_TESS_MAX = 16;
+        /// forward.frag: the geometry is displaced by tessellation; with a bump map on top,
+        /// shadow lookups offset along the generated triangles' own normal.
+        Int SPEC_DISPLACED = 17;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }

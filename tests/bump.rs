@@ -73,12 +73,17 @@ fn shown_normals(scene: &Scene, debug: DebugView) -> Vec<DVec3> {
 /// Angles in degrees between the shown normals and the f64 bump normal, over the pixels whose
 /// centre ray hits the plane at least 0.05 from its edge.
 fn angle_errors(scene: &Scene, shown: &[DVec3], c: f64) -> Vec<f64> {
+    angle_errors_at(scene, shown, c, 0.0)
+}
+
+/// angle_errors with the plane at height y0 (where displacement moved it).
+fn angle_errors_at(scene: &Scene, shown: &[DVec3], c: f64, y0: f64) -> Vec<f64> {
     let camera = scene.camera.unwrap();
     let mut errors = Vec::new();
     for y in 0..SIZE {
         for x in 0..SIZE {
             let (origin, dir) = pixel_ray(&camera, SIZE, SIZE, x, y);
-            let t = -origin.y / dir.y;
+            let t = (y0 - origin.y) / dir.y;
             let hit = origin + dir * t;
             if t.is_nan() || t <= 0.0 || hit.x.abs() > 0.95 || hit.z.abs() > 0.95 {
                 continue;
@@ -368,4 +373,30 @@ fn builtin_bumps_bumps_its_left_pair_and_bump_off_removes_it() {
     println!("mean channel difference with and without bump: left {left:.4}, right {right:.6}");
     assert!(left > 0.01, "the left pair must change: {left}");
     assert!(right < 1e-6, "the right pair must not: {right}");
+}
+
+/// "both" bumps the shading normal per pixel on top of the displaced geometry, which keeps
+/// the detail finer than the tessellation: on the two-triangle plane at level 1, displacement
+/// alone has only the four corners' normals to interpolate, and shades the plane nearly flat;
+/// both shows the f64 bump normal as bump mapping does. The field is 0.5 at the corners, so
+/// the displaced quad lies at y = c / 2, where the reference rays meet it. Measured on
+/// llvmpipe: mean 4.3 degrees displaced, 0.45 with both; the bounds are those of bump mapping
+/// (mean 0.6) and five times that for displacement alone.
+#[test]
+fn both_keeps_the_detail_finer_than_the_tessellation() {
+    use blinn::settings::Tessellation;
+    let c = 0.05;
+    let shaded = |mode: HeightMode| {
+        let mut scene = plane_scene(height_image(256, |u, v| field(u, v).0), c as f32, HeightDifference::Forward);
+        scene.materials[0].height.as_mut().unwrap().mode = mode;
+        let settings = Settings { tessellation: Tessellation::Level(1), ..settings(DebugView::Normals) };
+        let frame = common::render(&scene, &settings);
+        let shown: Vec<DVec3> =
+            frame.rgba.chunks_exact(4).map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into()) * 2.0 - 1.0).collect();
+        mean(&angle_errors_at(&scene, &shown, c, c * 0.5))
+    };
+    let (displaced, both) = (shaded(HeightMode::Displacement), shaded(HeightMode::Both));
+    println!("level 1: mean {displaced:.3} deg displaced, {both:.3} deg both");
+    assert!(both < 0.6, "both: mean {both} deg");
+    assert!(displaced > 5.0 * 0.6, "displacement alone at level 1 should miss the detail: {displaced} deg");
 }

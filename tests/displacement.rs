@@ -2,18 +2,19 @@
 //! displaced by an analytic field, seen face-on, covers the pixels that a fine f64 mesh of
 //! the displaced surface covers (ray-cast through reference::visibility's BVH), the more so
 //! the higher the tessellation level; it has no cracks; bump mapping alone keeps the round
-//! outline; and only displaced materials get a tessellated pipeline.
+//! outline; and only displaced materials get a tessellated pipeline. On blinn study
+//! surface's sphere, displaced geometry casts the f64 displaced surface's shadow.
 
 mod common;
 
 use blinn::plan::{DeviceLimits, FramePlan};
+use blinn::reference::displaced::DisplacedSphere;
 use blinn::reference::visibility::TriangleBvh;
 use blinn::scene::material::{HeightDifference, HeightMap, HeightMode};
 use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
 use blinn::scene::{shapes, Camera, Material, MeshInstance, Scene};
 use blinn::settings::{Settings, Shading, ShadowFilter, Tessellation};
 use glam::{DVec3, Mat4, Vec2, Vec3};
-use std::f64::consts::{PI, TAU};
 
 /// builtin:bumps's field (periodic in u, flat at the poles) and the scale.
 fn field(u: f64, v: f64) -> f64 {
@@ -59,24 +60,10 @@ fn sphere(mode: HeightMode) -> Scene {
 }
 
 /// The f64 displaced surface as a fine mesh: the unit sphere at 512 x 256, each point moved
-/// along its normal by c h(u, v), in uv_sphere's parametrisation.
+/// along its normal by c h(u, v) (reference::displaced).
 fn reference_bvh() -> TriangleBvh {
-    let (segments, rings) = (512u32, 256u32);
-    let point = |seg: u32, ring: u32| {
-        let (u, v) = (f64::from(seg) / f64::from(segments), f64::from(ring) / f64::from(rings));
-        let (theta, phi) = (PI * v, TAU * u);
-        let n = DVec3::new(theta.sin() * phi.sin(), theta.cos(), theta.sin() * phi.cos());
-        n * (1.0 + C * field(u, v))
-    };
-    let mut triangles = Vec::new();
-    for ring in 0..rings {
-        for seg in 0..segments {
-            let (a, b, c, d) = (point(seg, ring), point(seg, ring + 1), point(seg + 1, ring), point(seg + 1, ring + 1));
-            triangles.push([a, b, c]);
-            triangles.push([c, b, d]);
-        }
-    }
-    TriangleBvh::new(triangles)
+    let exact = DisplacedSphere { centre: DVec3::ZERO, radius: 1.0, c: C, field };
+    TriangleBvh::new(exact.triangles(512, 256))
 }
 
 /// Which pixels the f64 surface covers: each pixel centre's ray along -Z.
@@ -172,6 +159,37 @@ fn tessellation_is_planned_only_where_a_material_displaces() {
     assert!(!tessellated(&plan(&displaced, Shading::Phong, Tessellation::Off, &all)));
     assert!(!tessellated(&plan(&displaced, Shading::Gouraud, Tessellation::Auto, &all)));
     assert!(!tessellated(&plan(&sphere(HeightMode::Bump), Shading::Phong, Tessellation::Auto, &all)));
+    // With a shadow-casting light, the shadow pass gets its own tessellated pipeline, named in
+    // the plan with its reason, and reads the height maps; without displacement it has none.
+    let shadow_pipelines = |scene: &Scene, tessellation: Tessellation| {
+        let settings = Settings { tessellation, ..Settings::default() };
+        let p = FramePlan::build(scene, &settings, &all).unwrap();
+        let names: Vec<String> = blinn::plan::report::pipelines(&p, scene, &settings)
+            .into_iter()
+            .filter(|pipeline| pipeline.pass == "shadow")
+            .map(|pipeline| pipeline.name)
+            .collect();
+        let shadow_reads: Vec<String> =
+            p.passes.iter().filter(|q| q.reason.contains("casts shadows")).flat_map(|q| q.reads()).collect();
+        (names, shadow_reads)
+    };
+    let lit = |mode| {
+        blinn::study::surface::scene(
+            match mode {
+                HeightMode::Bump => blinn::study::surface::Technique::Bump,
+                _ => blinn::study::surface::Technique::Displacement(Tessellation::Auto),
+            },
+            true,
+        )
+    };
+    let (names, reads) = shadow_pipelines(&lit(HeightMode::Displacement), Tessellation::Auto);
+    assert_eq!(names, ["shadow depth", "shadow depth [displaced (tessellated)]"]);
+    assert!(reads.contains(&"textures".to_string()), "{reads:?}");
+    let (names, reads) = shadow_pipelines(&lit(HeightMode::Displacement), Tessellation::Off);
+    assert_eq!(names, ["shadow depth"]);
+    assert!(!reads.contains(&"textures".to_string()), "{reads:?}");
+    let (names, _) = shadow_pipelines(&lit(HeightMode::Bump), Tessellation::Auto);
+    assert_eq!(names, ["shadow depth"]);
     let clamped = plan(&displaced, Shading::Phong, Tessellation::Level(500), &all);
     assert!(
         clamped.warnings.iter().any(|w| w.contains("--tessellation 500") && w.contains("64")),
@@ -233,4 +251,29 @@ fn a_displaced_cube_opens_along_its_hard_edges() {
     let gaps = (0..flat.len()).filter(|&i| inside(i) && !displaced[i]).count();
     println!("displaced cube: {gaps} pixels open inside the flat cube's outline");
     assert!(gaps > 0, "a displaced cube with split normals should open along its edges");
+}
+
+/// blinn study surface's sphere over a ground under a low sun, at 192x108, against the f64
+/// displaced sphere: the displaced geometry casts its own shadow and shades with its own
+/// normal, which bump mapping cannot. Measured on llvmpipe at level 4 (docs/surface.md has the
+/// study at 320x180): 4.4% of shadow pixels misclassified with bump mapping, 0.37% displaced
+/// and 0.47% with both; 2.2% when the shadow pass draws the flat mesh instead (checked once
+/// by disabling its tessellated pipeline). The bound for displaced is 1%, and bump mapping
+/// must miss at least four times as many.
+#[test]
+fn displaced_geometry_casts_the_displaced_surfaces_shadow() {
+    use blinn::study::surface::{errors, Reference, Technique};
+    let ctx = common::validated_context();
+    let reference = Reference::new(192, 108).unwrap();
+    let bump = errors(&ctx, Technique::Bump, &reference).unwrap();
+    let displaced = errors(&ctx, Technique::Displacement(Tessellation::Level(4)), &reference).unwrap();
+    let both = errors(&ctx, Technique::Both(Tessellation::Level(4)), &reference).unwrap();
+    common::assert_validation_clean(ctx);
+    println!("bump {bump:?}\ndisplaced {displaced:?}\nboth {both:?}");
+    for e in [&displaced, &both] {
+        assert!(e.shadow_misclassified < 0.01, "displaced shadows: {e:?}");
+        assert!(bump.shadow_misclassified > 4.0 * e.shadow_misclassified, "bump {bump:?} against {e:?}");
+        assert!(e.silhouette * 5 < bump.silhouette, "silhouettes: {e:?} against bump {bump:?}");
+        assert!(e.shading_mean < 2.5 && e.shading_mean.is_finite(), "shading: {e:?}");
+    }
 }

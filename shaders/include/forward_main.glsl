@@ -9,6 +9,8 @@ layout(constant_id = SPEC_DEBUG) const uint DEBUG = DEBUG_NONE;
 // Whether this pipeline's material reflects the environment (which ENV_SOURCE reads).
 layout(constant_id = SPEC_REFLECTS) const bool REFLECTS = false;
 const bool REFLECTION = ENV_SOURCE != ENV_NONE && REFLECTS;
+// The geometry is displaced by tessellation (a material with HeightMode displacement or both).
+layout(constant_id = SPEC_DISPLACED) const bool DISPLACED = false;
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 1) in vec3 in_normal;
@@ -35,7 +37,23 @@ vec3 level_colour(float d) {
 }
 
 // The debug views: colour from one quantity instead of the shading.
-vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
+// The normal shadow lookups offset along: the shading normal, except on displaced geometry
+// with a bump on top ("both"), whose interpolated normal is the undisplaced patch's and would
+// offset the lookup off the surface that casts; there it is the generated triangle's own
+// (from the position's screen derivatives, on n's side). Displaced geometry without a bump
+// keeps its interpolated normal, the displaced surface's at the vertices: closer to the true
+// surface's than the flat triangles' own (blinn study surface: 0.61% of pixels misclassified
+// at level 1 against 0.78%).
+vec3 shadow_normal(vec3 n, vec3 pos_dx, vec3 pos_dy) {
+    vec3 f = cross(pos_dx, pos_dy);
+    if (!(DISPLACED && BUMP_MAP) || !(dot(f, f) > 0.0)) {
+        return n;
+    }
+    f = normalize(f);
+    return dot(f, n) < 0.0 ? -f : f;
+}
+
+vec3 debug_colour(Material m, Uvs uvs, vec3 n, vec3 pos_dx, vec3 pos_dy) {
     if (DEBUG == DEBUG_UV) {
         return vec3(fract(in_uv.xy), 0.0);
     }
@@ -47,7 +65,8 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n) {
     }
     if (DEBUG == DEBUG_SHADOW_FACTOR) {
         // frame.counts.y: the light shown; a light without a shadow map shows 1.
-        return frame.counts.y < frame.counts.x ? vec3(shadow_factor(lights[frame.counts.y], in_world_pos, n)) : vec3(1.0);
+        vec3 offset = shadow_normal(n, pos_dx, pos_dy);
+        return frame.counts.y < frame.counts.x ? vec3(shadow_factor(lights[frame.counts.y], in_world_pos, offset)) : vec3(1.0);
     }
     // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
     // L from the screen-space derivatives); grey where there is no texture.
@@ -89,13 +108,14 @@ vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
 // back face), then the normal texture, then the height map's bump.
 vec3 shading_normal(Material m, Surface s, Uvs uvs, bool back, vec3 pos_dx, vec3 pos_dy) {
     vec3 n = safe_normalize(in_normal);
+    vec3 geometric = n;
     vec4 t = in_tangent;
     if (back) {
         n = -n;
         t = -t; // tangent and bitangent flip with the normal
     }
     n = apply_normal_texture(m, s.normal_texel, n, t);
-    return apply_bump(n, t, s.height_slope, uv_lengths(uvs, pos_dx, pos_dy));
+    return apply_bump(n, t, s.height_slope, uv_lengths(uvs, pos_dx, pos_dy, geometric));
 }
 
 void main() {
@@ -105,7 +125,7 @@ void main() {
     vec3 pos_dy = dFdy(in_world_pos);
     Material m = material;
     if (DEBUG != DEBUG_NONE && DEBUG != DEBUG_NORMALS) {
-        out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal)), 1.0);
+        out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal), pos_dx, pos_dy), 1.0);
         return;
     }
     // Before any branch that depends on the pixel (the alpha test's discard included):
@@ -138,7 +158,7 @@ void main() {
         // Interpolated normals are shorter than unit: renormalise before lighting.
         vec3 n = shading_normal(m, s, uvs, back, pos_dx, pos_dy);
         n_reflect = n;
-        sums = light_sums(in_world_pos, n, s.coefficients.ks_shininess.w);
+        sums = light_sums_offset(in_world_pos, n, shadow_normal(n, pos_dx, pos_dy), s.coefficients.ks_shininess.w);
     }
     vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
     if (REFLECTION) {

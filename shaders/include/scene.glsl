@@ -54,7 +54,8 @@ struct LightSums {
     vec3 specular;
 };
 
-LightSums light_sums(vec3 p, vec3 n, float shininess) {
+// n lights the point; n_shadow (the surface's own normal) offsets its shadow lookups.
+LightSums light_sums_offset(vec3 p, vec3 n, vec3 n_shadow, float shininess) {
     vec3 v = view_vector(p);
     LightSums sums = LightSums(vec3(0.0), vec3(0.0));
     for (uint i = 0u; i < LIGHT_COUNT; ++i) {
@@ -63,7 +64,7 @@ LightSums light_sums(vec3 p, vec3 n, float shininess) {
         vec3 irradiance;
         light_incidence(light, p, l, irradiance);
         if (any(greaterThan(irradiance, vec3(0.0)))) {
-            irradiance *= shadow_factor(light, p, n);
+            irradiance *= shadow_factor(light, p, n_shadow);
         }
         vec2 f = light_factors(n, v, l, shininess);
         sums.diffuse += irradiance * f.x;
@@ -71,6 +72,10 @@ LightSums light_sums(vec3 p, vec3 n, float shininess) {
         sums.specular += SPECULAR ? irradiance * f.y : vec3(0.0);
     }
     return sums;
+}
+
+LightSums light_sums(vec3 p, vec3 n, float shininess) {
+    return light_sums_offset(p, n, n, shininess);
 }
 
 // L = ka*Ia*occlusion + kd*diffuse + ks*specular.

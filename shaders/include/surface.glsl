@@ -157,8 +157,12 @@ vec2 height_slope(Material m, Uvs uvs) {
 // |dP/du| and |dP/dv| of the height slot's UVs at this pixel, world units per unit of u and
 // v, from the screen derivatives of the world position (pos_dx, pos_dy) and of the UVs:
 // dP/dx = P_u du/dx + P_v dv/dx and the same for y, solved for P_u and P_v. Exact for a
-// triangle with affine UVs. (0, 0) where the UVs do not span the triangle.
-vec2 uv_lengths(Uvs uvs, vec3 pos_dx, vec3 pos_dy) {
+// triangle with affine UVs. (0, 0) where the UVs do not span the triangle. P_u and P_v are
+// taken in the plane normal to n (the interpolated normal), as the bump formula has them:
+// on a displaced surface ("both") that removes the displacement's own slope c h_u n from
+// the derivatives, leaving the undisplaced surface's, and elsewhere it changes nothing
+// beyond the facets' curvature.
+vec2 uv_lengths(Uvs uvs, vec3 pos_dx, vec3 pos_dy, vec3 n) {
     vec2 uv_dx = pick(uvs.ddx, SLOT_HEIGHT);
     vec2 uv_dy = pick(uvs.ddy, SLOT_HEIGHT);
     float det = uv_dx.x * uv_dy.y - uv_dy.x * uv_dx.y;
@@ -168,6 +172,8 @@ vec2 uv_lengths(Uvs uvs, vec3 pos_dx, vec3 pos_dy) {
     }
     vec3 p_u = (pos_dx * uv_dy.y - pos_dy * uv_dx.y) / det;
     vec3 p_v = (pos_dy * uv_dx.x - pos_dx * uv_dy.x) / det;
+    p_u -= n * dot(n, p_u);
+    p_v -= n * dot(n, p_v);
     return vec2(length(p_u), length(p_v));
 }
 

@@ -22,7 +22,9 @@ pub struct StudyCommand {
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
     /// filter, and depth bias, on builtin:shadows), environment (cube face size against the
     /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
-    /// scene's frame time with its own plan and with --force-all), or all.
+    /// scene's frame time with its own plan and with --force-all), surface (bump, normal map
+    /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced
+    /// sphere; with a side-by-side picture), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -51,6 +53,7 @@ enum StudyKind {
     Shadows,
     Environment,
     Savings,
+    Surface,
     All,
 }
 
@@ -96,6 +99,14 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     }
     if args.which.includes(StudyKind::Shadows) {
         write("shadows", &study::shadows::study(&ctx, width, height)?, &study::shadows::plot())?;
+    }
+    if args.which.includes(StudyKind::Surface) {
+        write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;
+        let (rgba, w, h) = study::surface::side_by_side(&ctx, width, height)?;
+        let png = blinn::output::encode(&rgba, w, h, blinn::output::OutputFormat::Png, 0.0, settings.tonemap)?;
+        let path = args.output.join("surface-side-by-side.png");
+        blinn::output::write_atomically(&path, &png)?;
+        written.push(path);
     }
     for path in &written {
         say!("wrote {}", path.display());

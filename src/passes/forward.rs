@@ -1,7 +1,7 @@
 //! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
 
-use super::specialization::ForwardConstants;
+use super::specialization::{ForwardConstants, TessellationConstants};
 use super::variants::{ForwardFragVariant, ForwardVertVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
@@ -12,7 +12,7 @@ use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter, Tessellation};
+use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
 
@@ -251,6 +251,7 @@ fn constants(
     f: MaterialFeatures,
     tess_max: u32,
 ) -> ForwardConstants {
+    let tessellation = TessellationConstants::of(settings, scene.facts.texture_count, tess_max);
     ForwardConstants {
         shading: settings.shading,
         texture_count: scene.facts.texture_count,
@@ -267,12 +268,10 @@ fn constants(
         specular: f.specular,
         light_count: scene.facts.light_count,
         anisotropic: scene.facts.anisotropic,
-        tess_level: match settings.tessellation {
-            Tessellation::Level(n) => n.min(tess_max),
-            Tessellation::Auto | Tessellation::Off => 0,
-        },
-        tess_edge_px: settings.tess_edge.max(1),
-        tess_max: tess_max.max(1),
+        tess_level: tessellation.level,
+        tess_edge_px: tessellation.edge_px,
+        tess_max: tessellation.max,
+        displaced: f.displaced,
     }
 }
 

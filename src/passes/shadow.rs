@@ -3,8 +3,12 @@
 //! Depth-only, both faces drawn, so open and thin meshes cast too; blended materials cast
 //! nothing, and alpha-masked ones cast as if opaque (the pass has no fragment shader to test
 //! the mask). Flat instances that can shadow nothing from the light (a ground under
-//! everything) are left out (shadow::casters). One pipeline serves every light; each pass has its own tiles and matrices.
+//! everything) are left out (shadow::casters). Displaced materials are drawn by a second,
+//! tessellated pipeline that displaces them as the forward pass does, at the camera's levels,
+//! so the shadow is cast by the surface that is seen. The pipelines serve every light; each
+//! pass has its own tiles and matrices.
 
+use super::specialization::TessellationConstants;
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
@@ -12,9 +16,10 @@ use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::shadow_maps::depth_format;
 use crate::gpu_scene::{DrawRange, GpuScene};
-use crate::plan::PassKind;
+use crate::plan::report::{SHADOW_DISPLACED_PIPELINE, SHADOW_PIPELINE};
+use crate::plan::{FramePlan, PassKind};
 use crate::settings::Settings;
-use crate::shader_interface::SET_SCENE;
+use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use crate::shaders;
 use crate::shadow::views::LightView;
 use ash::vk;
@@ -29,14 +34,19 @@ struct ShadowPush {
     pad: [u32; 3],
 }
 
-/// The pipeline every shadow pass shares.
+/// The pipelines every shadow pass shares.
 pub struct ShadowPipeline {
+    /// The scene's set and the material's (read by the tessellated pipeline).
     layout: PipelineLayout,
     pipeline: Pipeline,
+    /// Where some material is displaced (FramePlan::displaced_materials).
+    displaced: Option<Pipeline>,
+    /// Per scene material: drawn by `displaced`.
+    displaced_materials: Vec<bool>,
 }
 
 impl ShadowPipeline {
-    pub fn new(ctx: &Context, scene: &GpuScene, settings: &Settings) -> Result<Rc<ShadowPipeline>> {
+    pub fn new(ctx: &Context, scene: &GpuScene, settings: &Settings, plan: &FramePlan) -> Result<Rc<ShadowPipeline>> {
         // Depth bias (--shadow-bias), in vkCmdSetDepthBias units: with reversed depth a
         // caster is pushed away from the light by making its stored depth smaller, hence the
         // negated factors. The default constant is a few units of the format's resolution at
@@ -44,26 +54,50 @@ impl ShadowPipeline {
         // angle; with the shader's normal offset they keep the built-in scenes free of acne
         // (README, Shadows).
         let bias = settings.shadow_bias;
-        let layout =
-            PipelineLayout::new(ctx, "shadow layout", &[scene.descriptors.layout], size_of::<ShadowPush>() as u32)?;
-        let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;
-        let pipeline = Pipeline::graphics(
+        let layout = PipelineLayout::new(
             ctx,
-            &GraphicsDesc {
-                name: "shadow depth",
-                vertex: &vertex,
-                fragment: None,
-                tessellation: None,
-                specialization: &Specialization::none(),
-                layout: &layout,
-                color_format: None,
-                depth_format: depth_format(settings.shadow_depth),
-                depth_compare: vk::CompareOp::GREATER,
-                blend: false,
-                depth_bias: Some((-bias.constant, -bias.slope)),
-            },
+            "shadow layout",
+            &[scene.descriptors.layout, scene.material_set.layout],
+            size_of::<ShadowPush>() as u32,
         )?;
-        Ok(Rc::new(ShadowPipeline { layout, pipeline }))
+        let desc = |name, vertex, tessellation, specialization| GraphicsDesc {
+            name,
+            vertex,
+            fragment: None,
+            tessellation,
+            specialization,
+            layout: &layout,
+            color_format: None,
+            depth_format: depth_format(settings.shadow_depth),
+            depth_compare: vk::CompareOp::GREATER,
+            blend: false,
+            depth_bias: Some((-bias.constant, -bias.slope)),
+        };
+        let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;
+        let no_constants = Specialization::none();
+        let pipeline = Pipeline::graphics(ctx, &desc(SHADOW_PIPELINE, &vertex, None, &no_constants))?;
+        let displaced_materials = plan.displaced_materials(scene.facts.material_count);
+        let displaced = if displaced_materials.contains(&true) {
+            let vertex = ShaderModule::new(ctx, "shadow_displaced.vert", shaders::SHADOW_DISPLACED_VERT)?;
+            let control = ShaderModule::new(ctx, "forward.tesc", shaders::FORWARD_TESC)?;
+            let evaluation = ShaderModule::new(ctx, "shadow.tese", shaders::SHADOW_TESE)?;
+            let tessellation =
+                TessellationConstants::of(settings, scene.facts.texture_count, ctx.info().max_tessellation_level);
+            let specialization = tessellation.specialization();
+            let stages = Some((&control, &evaluation));
+            Some(Pipeline::graphics(ctx, &desc(SHADOW_DISPLACED_PIPELINE, &vertex, stages, &specialization))?)
+        } else {
+            None
+        };
+        Ok(Rc::new(ShadowPipeline { layout, pipeline, displaced, displaced_materials }))
+    }
+
+    /// The pipeline that draws `material`'s instances.
+    fn for_material(&self, material: usize) -> &Pipeline {
+        match &self.displaced {
+            Some(displaced) if self.displaced_materials.get(material).copied().unwrap_or(false) => displaced,
+            _ => &self.pipeline,
+        }
     }
 }
 
@@ -100,7 +134,7 @@ impl Pass for ShadowPass {
         let per_tile = self.drawn(scene).map(|range| DrawRecord {
             mesh: scene.names.mesh(range.mesh),
             material: scene.names.material(range.material),
-            pipeline: self.pipeline.pipeline.name.clone(),
+            pipeline: self.pipeline.for_material(range.material).name.clone(),
             count: range.index_count,
             instances: 1,
             indexed: true,
@@ -151,7 +185,6 @@ impl ShadowPass {
             ctx.cmds().begin_rendering(cmd, &rendering);
             device.cmd_set_viewport(cmd, 0, &[viewport]);
             device.cmd_set_scissor(cmd, 0, &[area]);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.pipeline.raw);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
@@ -163,7 +196,25 @@ impl ShadowPass {
             device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
             ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
             ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            let (mut bound_pipeline, mut bound_material) = (None, None);
             for range in self.drawn(scene) {
+                let pipeline = self.pipeline.for_material(range.material);
+                if bound_pipeline != Some(pipeline.raw) {
+                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+                    bound_pipeline = Some(pipeline.raw);
+                }
+                // Only the tessellated pipeline reads the material (its height map and scale).
+                if self.pipeline.displaced.is_some() && bound_material != Some(range.material) {
+                    device.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        layout,
+                        SET_MATERIAL,
+                        &[scene.material_set.set],
+                        &[scene.material_offset(range.material)],
+                    );
+                    bound_material = Some(range.material);
+                }
                 let push = ShadowPush {
                     view_proj: view.view_proj.to_cols_array_2d(),
                     draw_index: range.draw_index,

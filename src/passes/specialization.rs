@@ -3,11 +3,11 @@
 //! `layout(constant_id = SPEC_*)`), so that no list of values has to follow the ids' order.
 
 use crate::gpu::pipeline::Specialization;
-use crate::settings::{DebugView, Shading, ShadowFilter};
+use crate::settings::{DebugView, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
-    SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED,
-    SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SPECULAR,
-    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
+    SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS,
+    SPEC_MAGNIFIED, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL,
+    SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -39,11 +39,13 @@ pub struct ForwardConstants {
     pub tess_level: u32,
     pub tess_edge_px: u32,
     pub tess_max: u32,
+    /// The geometry is displaced by tessellation (forward.frag's shadow offset).
+    pub displaced: bool,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 17] {
+    pub fn pairs(&self) -> [(u32, u32); 18] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -62,6 +64,48 @@ impl ForwardConstants {
             (SPEC_TESS_LEVEL, self.tess_level),
             (SPEC_TESS_EDGE_PX, self.tess_edge_px),
             (SPEC_TESS_MAX, self.tess_max),
+            (SPEC_DISPLACED, u32::from(self.displaced)),
+        ]
+    }
+
+    pub fn specialization(&self) -> Specialization {
+        Specialization::from_pairs(&self.pairs())
+    }
+}
+
+/// The constants of the shadow pass's tessellated pipeline (forward.tesc and shadow.tese):
+/// the same levels as the forward pass's, so that the displaced surface that casts is the one
+/// that is seen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TessellationConstants {
+    pub texture_count: u32,
+    /// Every edge's level (0: auto), auto's target edge on screen in pixels, the device's
+    /// largest level.
+    pub level: u32,
+    pub edge_px: u32,
+    pub max: u32,
+}
+
+impl TessellationConstants {
+    /// From --tessellation and --tess-edge, with a level clamped to the device's maximum.
+    pub fn of(settings: &Settings, texture_count: u32, device_max: u32) -> TessellationConstants {
+        TessellationConstants {
+            texture_count,
+            level: match settings.tessellation {
+                Tessellation::Level(n) => n.min(device_max),
+                Tessellation::Auto | Tessellation::Off => 0,
+            },
+            edge_px: settings.tess_edge.max(1),
+            max: device_max.max(1),
+        }
+    }
+
+    pub fn pairs(&self) -> [(u32, u32); 4] {
+        [
+            (SPEC_TEXTURE_COUNT, self.texture_count),
+            (SPEC_TESS_LEVEL, self.level),
+            (SPEC_TESS_EDGE_PX, self.edge_px),
+            (SPEC_TESS_MAX, self.max),
         ]
     }
 
@@ -112,14 +156,15 @@ mod tests {
             tess_level: 0,
             tess_edge_px: 8,
             tess_max: 64,
+            displaced: false,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_16_once_each() {
+    fn the_forward_constants_have_ids_0_to_17_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..17).collect::<Vec<_>>());
+        assert_eq!(ids, (0..18).collect::<Vec<_>>());
     }
 
     #[test]

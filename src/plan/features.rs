@@ -170,8 +170,9 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     let lit = settings.debug.shows_lighting();
     // The shading normal is what --debug normals shows, so the maps that bend it stay.
     let bent = (lit || settings.debug == DebugView::Normals) && textured && settings.shading == Shading::Phong;
-    // Displaced geometry is drawn in every view under Phong shading; its shading normal is
-    // the displaced surface's, with the map's full detail, so no bump goes on top.
+    // Displaced geometry is drawn in every view under Phong shading. "displacement" shades
+    // with the displaced surface's normal at the generated vertices; "both" bumps the
+    // undisplaced normal per pixel on top, which keeps the detail finer than the tessellation.
     let displaced = textured
         && settings.shading == Shading::Phong
         && settings.tessellation != Tessellation::Off
@@ -179,7 +180,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     MaterialFeatures {
         textured,
         normal_map: bent && m.normal_texture.is_some(),
-        bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()) && !displaced,
+        bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()),
         displaced,
         occlusion_map: lit && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,

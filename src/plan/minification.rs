@@ -13,7 +13,7 @@
 
 use crate::projection::view_projection;
 use crate::scene::{Camera, Material, Scene, TextureRef};
-use crate::settings::Settings;
+use crate::settings::{Settings, Tessellation};
 use glam::{DMat3, DVec2, DVec3, DVec4};
 
 /// Why a texture does or does not get a mip chain.
@@ -102,6 +102,16 @@ pub fn mip_needs(scene: &Scene, settings: &Settings) -> Vec<MipNeed> {
         let material = &scene.materials[instance.material];
         let refs: Vec<&TextureRef> = slots(material).filter(|r| needs.get(r.texture).is_some_and(open)).collect();
         if refs.is_empty() {
+            continue;
+        }
+        // A displaced surface moves by up to the reach and tilts its triangles by the height
+        // map's slope, which this estimate of the flat triangles cannot bound: its textures
+        // count as minified.
+        let displaced = settings.tessellation != Tessellation::Off && scene.displacement_reach(instance) > 0.0;
+        if displaced {
+            for r in refs {
+                needs[r.texture] = MipNeed::Minified;
+            }
             continue;
         }
         let mesh = &scene.meshes[instance.mesh];
@@ -244,6 +254,40 @@ mod tests {
         assert!((rate - 0.25).abs() < 1e-12, "{rate}");
         let rate = texels_per_pixel(p, [1.0; 3], uv.map(|u| u * 8.0));
         assert!((rate - 2.0).abs() < 1e-12, "{rate}");
+    }
+
+    /// A texture magnified on a flat plane still gets its chain where the material displaces
+    /// the plane with tessellation on: the tilted, moved triangles are not the ones measured.
+    /// With tessellation off, or bump mapping alone, the estimate stands.
+    #[test]
+    fn a_displaced_surface_counts_as_minified() {
+        use crate::scene::material::{HeightDifference, HeightMap, HeightMode};
+        use crate::scene::texture::{ImageData, SamplerDesc, Texture};
+        use crate::scene::{shapes, MeshInstance};
+        use glam::{Mat4, Vec3};
+        let settings = |tessellation| Settings { width: 640, height: 480, tessellation, ..Settings::default() };
+        let height = HeightMap {
+            texture: TextureRef::new(0, 0),
+            scale: 0.1,
+            mode: HeightMode::Bump,
+            difference: HeightDifference::Forward,
+        };
+        // A 4x4 map on a 2x2 plane seen from straight above: texels far larger than pixels.
+        let bumped = Scene {
+            meshes: vec![shapes::ground_plane("plane", 2.0, 1)],
+            materials: vec![Material { height: Some(height), ..Material::default() }],
+            images: vec![ImageData::new("small", 4, 4, vec![128; 64])],
+            textures: vec![Texture { name: "h".into(), image: 0, srgb: false, sampler: SamplerDesc::default() }],
+            instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
+            camera: Some(Camera::look_at(Vec3::new(0.0, 3.0, 0.01), Vec3::ZERO, 45.0, 0.1)),
+            ..Scene::default()
+        };
+        let needs = |s: &Scene, t| mip_needs(s, &settings(t))[0];
+        assert!(matches!(needs(&bumped, Tessellation::Auto), MipNeed::Magnified(_)));
+        let mut displaced = bumped.clone();
+        displaced.materials[0].height.as_mut().unwrap().mode = HeightMode::Displacement;
+        assert_eq!(needs(&displaced, Tessellation::Auto), MipNeed::Minified);
+        assert!(matches!(needs(&displaced, Tessellation::Off), MipNeed::Magnified(_)));
     }
 
     /// Perspective: a vertex twice as far (q halved) sees its texels at half the size on

@@ -165,18 +165,23 @@ impl FramePlan {
         warnings.extend(tessellation_warning.clone());
         let mip_needs = minification::mip_needs(scene, settings);
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
+        let variants = features::forward_variants(scene, settings);
+        let displaced: Vec<&str> = variants
+            .iter()
+            .filter(|v| v.features.displaced)
+            .flat_map(|v| v.materials.iter().map(|&m| scene.materials[m].name.as_str()))
+            .collect();
         let shadow_candidates: Vec<PlannedPass> = casters
             .iter()
             .enumerate()
-            .map(|(map, (light, casting))| shadows::shadow_pass(scene, settings, map, *light, casting))
+            .map(|(map, (light, casting))| shadows::shadow_pass(scene, settings, map, *light, casting, &displaced))
             .collect();
         let once_candidates = once_candidates(scene, settings, &mip_needs);
         let mut frame_candidates = shadow_candidates;
         if scene.environment.is_some() {
             frame_candidates.push(skybox_pass(settings, &bindings));
         }
-        let variants = features::forward_variants(scene, settings);
-        let tessellated = variants.iter().any(|v| v.features.displaced);
+        let tessellated = !displaced.is_empty();
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
         let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
@@ -215,6 +220,20 @@ impl FramePlan {
     /// nothing from it (shadow::casters).
     pub fn casting_instances(&self, light: usize) -> &[bool] {
         self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
+    }
+
+    /// Per scene material (`count` of them): whether its geometry is displaced by
+    /// tessellation, in the forward pass and in every shadow pass.
+    pub fn displaced_materials(&self, count: usize) -> Vec<bool> {
+        let mut displaced = vec![false; count];
+        for variant in self.variants.iter().filter(|v| v.features.displaced) {
+            for &m in &variant.materials {
+                if let Some(d) = displaced.get_mut(m) {
+                    *d = true;
+                }
+            }
+        }
+        displaced
     }
 
     /// The light each shadow map belongs to, in map order.

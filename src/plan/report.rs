@@ -18,6 +18,11 @@ use crate::settings::{Settings, TargetFormat};
 use crate::shadow::atlas;
 use serde_json::{json, Value};
 
+/// The shadow pass's pipelines: every caster's depth, and the tessellated one of displaced
+/// materials (passes::shadow builds them under these names).
+pub const SHADOW_PIPELINE: &str = "shadow depth";
+pub const SHADOW_DISPLACED_PIPELINE: &str = "shadow depth [displaced (tessellated)]";
+
 /// One pipeline the renderer builds, with the specialization that shapes its code.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannedPipeline {
@@ -52,20 +57,36 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 pass: "environment",
                 specialization: Vec::new(),
             }),
-            PassKind::Shadow { map: 0, .. } => out.push(PlannedPipeline {
-                name: "shadow depth".into(),
-                pass: "shadow",
-                specialization: vec![
-                    ("depth", settings.shadow_depth.name().to_uppercase()),
-                    (
-                        "bias",
-                        format!(
-                            "{},{},{}",
-                            settings.shadow_bias.constant, settings.shadow_bias.slope, settings.shadow_bias.normal
-                        ),
-                    ),
-                ],
-            }),
+            PassKind::Shadow { map: 0, .. } => {
+                let depth = ("depth", settings.shadow_depth.name().to_uppercase());
+                let b = settings.shadow_bias;
+                let bias = ("bias", format!("{},{},{}", b.constant, b.slope, b.normal));
+                out.push(PlannedPipeline {
+                    name: SHADOW_PIPELINE.into(),
+                    pass: "shadow",
+                    specialization: vec![depth.clone(), bias.clone()],
+                });
+                let displaced: Vec<&str> = plan
+                    .displaced_materials(scene.materials.len())
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &d)| d)
+                    .map(|(m, _)| scene.materials[m].name.as_str())
+                    .collect();
+                if !displaced.is_empty() {
+                    out.push(PlannedPipeline {
+                        name: SHADOW_DISPLACED_PIPELINE.into(),
+                        pass: "shadow",
+                        specialization: vec![
+                            depth,
+                            bias,
+                            ("tessellation", format!("{} at the camera's levels", settings.tessellation)),
+                            ("why", "these materials displace their geometry, and the displaced surface casts".into()),
+                            ("materials", displaced.join(", ")),
+                        ],
+                    });
+                }
+            }
             PassKind::Shadow { .. } | PassKind::Mips(_) => {}
             PassKind::Skybox => out.push(PlannedPipeline {
                 name: "skybox".into(),

@@ -74,11 +74,33 @@ pub fn within_limits(
 
 /// The shadow pass of map `map`, for `light`. The first map clears the atlas; the others keep
 /// the tiles drawn before them.
-pub fn shadow_pass(scene: &Scene, settings: &Settings, map: usize, light: usize, casting: &[bool]) -> PlannedPass {
+/// `displaced`: the materials whose geometry is displaced by tessellation; the pass
+/// tessellates them too, reading their height maps.
+pub fn shadow_pass(
+    scene: &Scene,
+    settings: &Settings,
+    map: usize,
+    light: usize,
+    casting: &[bool],
+    displaced: &[&str],
+) -> PlannedPass {
+    let mut uses = vec![
+        Use::new(Resource::SceneBuffers, Access::BufferRead),
+        Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: map > 0 }),
+    ];
+    let tessellates = if displaced.is_empty() {
+        String::new()
+    } else {
+        uses.push(Use::new(Resource::Textures, Access::SampledTessellation));
+        format!(
+            "; tessellates {} at the camera's levels, so the displaced surface that is seen is the one that casts",
+            displaced.join(", ")
+        )
+    };
     PlannedPass {
         kind: PassKind::Shadow { light, map },
         reason: format!(
-            "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}",
+            "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}{tessellates}",
             scene.lights[light].name,
             kind_name(&scene.lights[light].kind),
             if matches!(scene.lights[light].kind, LightKind::Point { .. }) { "six cube-face tiles" } else { "one tile" },
@@ -87,10 +109,7 @@ pub fn shadow_pass(scene: &Scene, settings: &Settings, map: usize, light: usize,
             left_out_casters(casting),
             r = settings.shadow_res
         ),
-        uses: vec![
-            Use::new(Resource::SceneBuffers, Access::BufferRead),
-            Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: map > 0 }),
-        ],
+        uses,
         side_effect: false,
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod blinn_phong;
 pub mod bump;
+pub mod displaced;
 pub mod environment;
 pub mod ewa;
 pub mod raycast;

@@ -150,7 +150,7 @@ fn schedule(
             PassKind::Shadow { light, map } => {
                 let pipeline = match &shadow_pipeline {
                     Some(p) => Rc::clone(p),
-                    None => shadow_pipeline.insert(ShadowPipeline::new(ctx, scene, settings)?).clone(),
+                    None => shadow_pipeline.insert(ShadowPipeline::new(ctx, scene, settings, plan)?).clone(),
                 };
                 Box::new(ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
             }

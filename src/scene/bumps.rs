@@ -1,8 +1,8 @@
 //! builtin:bumps: one analytic height field on two planes and two spheres under a low sun that
 //! casts shadows. The left pair is bump-mapped and the right pair is displaced by
 //! tessellation, so the notes' point is visible side by side: a bump changes the shading
-//! only, not the silhouette. (The shadow pass does not tessellate yet, so both pairs cast
-//! the shadows of their flat geometry.)
+//! only, not the silhouette or the shadow; the displaced pair's outline and shadow are bumpy
+//! (the shadow pass tessellates it as the forward pass does).
 
 use super::material::{HeightDifference, HeightMap, HeightMode};
 use super::shapes::{ground_plane, uv_sphere};

@@ -57,6 +57,16 @@ pub struct HeightMap {
 }
 
 impl HeightMap {
+    /// How far the geometry may move, in world units: |c| (h is in 0..1) where the mode
+    /// displaces, 0 for bump mapping alone.
+    pub fn reach(&self) -> f32 {
+        if self.mode == HeightMode::Bump {
+            0.0
+        } else {
+            self.scale.abs()
+        }
+    }
+
     /// Whether the shading normal is bumped (Bump or Both).
     pub fn bumps(&self) -> bool {
         matches!(self.mode, HeightMode::Bump | HeightMode::Both)

@@ -162,13 +162,55 @@ impl Scene {
         })
     }
 
-    /// World-space bounding box of every instance, if there is any geometry.
+    /// World-space bounding box of every instance, if there is any geometry; an instance
+    /// whose material displaces counts grown by its reach (HeightMap::reach), whether or not
+    /// --tessellation draws the displacement: a box too large only loosens the shadow maps'
+    /// fit, one too small would cut their shadows.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        let mut points = self
-            .instances
-            .iter()
-            .flat_map(|i| self.meshes[i.mesh].positions.iter().map(move |p| i.transform.transform_point3(*p)));
+        self.instances.iter().filter_map(|i| self.instance_bounds(i)).reduce(|(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
+    }
+
+    /// One instance's world-space bounding box, grown by its material's displacement reach;
+    /// None for a mesh without vertices.
+    pub fn instance_bounds(&self, instance: &MeshInstance) -> Option<(Vec3, Vec3)> {
+        let mut points = self.meshes[instance.mesh].positions.iter().map(|p| instance.transform.transform_point3(*p));
         let first = points.next()?;
-        Some(points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+        let (lo, hi) = points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let reach = Vec3::splat(self.displacement_reach(instance));
+        Some((lo - reach, hi + reach))
+    }
+
+    /// How far `instance`'s material may move its geometry (HeightMap::reach), 0 if it does not.
+    pub fn displacement_reach(&self, instance: &MeshInstance) -> f32 {
+        self.materials.get(instance.material).and_then(|m| m.height.as_ref()).map_or(0.0, |h| h.reach())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::material::{HeightDifference, HeightMap, HeightMode};
+    use super::*;
+
+    /// The bounds grow by the reach of a displacing material (|c|: h is in 0..1), in every
+    /// direction, and not for bump mapping.
+    #[test]
+    fn a_displacing_material_grows_the_bounds_by_its_reach() {
+        let height = |mode| HeightMap {
+            texture: TextureRef::new(0, 0),
+            scale: -0.25,
+            mode,
+            difference: HeightDifference::Forward,
+        };
+        let mut scene = Scene {
+            meshes: vec![shapes::unit_cube("cube")],
+            materials: vec![Material { height: Some(height(HeightMode::Bump)), ..Material::default() }],
+            instances: vec![MeshInstance { mesh: 0, material: 0, transform: Mat4::IDENTITY }],
+            ..Scene::default()
+        };
+        let (lo, hi) = scene.bounds().unwrap();
+        scene.materials[0].height = Some(height(HeightMode::Both));
+        let (glo, ghi) = scene.bounds().unwrap();
+        assert_eq!((glo, ghi), (lo - 0.25, hi + 0.25));
+        assert_eq!(Scene::default().bounds(), None);
     }
 }

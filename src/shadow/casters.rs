@@ -3,7 +3,9 @@
 //! other instance on that side too, touching the plane allowed: the segment from any of
 //! their points to the light never crosses the plane, and a plane cannot hide its own
 //! points from a light off it. Such an instance, a ground under everything, is left out of
-//! that light's shadow pass. No Vulkan in this file.
+//! that light's shadow pass. An instance whose material displaces its geometry is never flat,
+//! and its bounds grow by the displacement's reach (Scene::instance_bounds). No Vulkan in this
+//! file.
 
 use super::views::Bounds;
 use crate::scene::{LightKind, Mesh, Scene};
@@ -34,9 +36,17 @@ fn diagonal(b: &Bounds) -> f64 {
     }
 }
 
-fn shape(mesh: &Mesh, transform: Mat4) -> InstanceShape {
+fn shape(mesh: &Mesh, transform: Mat4, reach: f64) -> InstanceShape {
     let points: Vec<DVec3> = mesh.positions.iter().map(|&p| transform.transform_point3(p).as_dvec3()).collect();
     let bounds = points.iter().fold(Bounds::EMPTY, |b, &p| b.union(Bounds { min: p, max: p }));
+    if reach > 0.0 {
+        let grown = if bounds.is_empty() {
+            bounds
+        } else {
+            Bounds { min: bounds.min - DVec3::splat(reach), max: bounds.max + DVec3::splat(reach) }
+        };
+        return InstanceShape { bounds: grown, plane: None };
+    }
     let extent = diagonal(&bounds);
     // The plane of the triangle with the largest area (its normal, and a corner on it);
     // then every vertex must lie on it.
@@ -60,8 +70,11 @@ fn shape(mesh: &Mesh, transform: Mat4) -> InstanceShape {
 /// For each instance of `scene`: whether it goes into the shadow pass of light `light`.
 /// Blended instances are left to the pass itself (it draws none).
 pub fn casting_instances(scene: &Scene, light: usize) -> Vec<bool> {
-    let shapes: Vec<InstanceShape> =
-        scene.instances.iter().map(|inst| shape(&scene.meshes[inst.mesh], inst.transform)).collect();
+    let shapes: Vec<InstanceShape> = scene
+        .instances
+        .iter()
+        .map(|inst| shape(&scene.meshes[inst.mesh], inst.transform, f64::from(scene.displacement_reach(inst))))
+        .collect();
     let n = shapes.len();
     // The union of every other instance's bounds, from prefix and suffix unions.
     let mut before = vec![Bounds::EMPTY; n + 1];
@@ -171,6 +184,34 @@ mod tests {
         assert_eq!(casting_instances(&scene(vec![quad(0.0), cube_at(Vec3::Y)], grazing), 0), [true, true]);
         let sideways = LightKind::Directional { direction: Vec3::X };
         assert_eq!(casting_instances(&scene(vec![quad(0.0), cube_at(Vec3::Y)], sideways), 0), [true, true]);
+    }
+
+    #[test]
+    fn a_displaced_plane_casts_and_grows_the_bounds_of_the_others() {
+        use crate::scene::material::{HeightDifference, HeightMap, HeightMode};
+        use crate::scene::{Material, TextureRef};
+        let displaced = |mode| Material {
+            height: Some(HeightMap {
+                texture: TextureRef::new(0, 0),
+                scale: 0.5,
+                mode,
+                difference: HeightDifference::Forward,
+            }),
+            ..Material::default()
+        };
+        // The ground displaces: its bumps shadow one another, so it casts.
+        let mut s = scene(vec![quad(0.0), cube_at(Vec3::new(0.0, 0.5, 0.0))], ABOVE);
+        s.materials = vec![displaced(HeightMode::Displacement), Material::default()];
+        assert_eq!(casting_instances(&s, 0), [true, true]);
+        // Bump mapping alone leaves it flat.
+        s.materials[0] = displaced(HeightMode::Bump);
+        assert_eq!(casting_instances(&s, 0), [false, true]);
+        // A flat ground under a displaced cube resting on it: the cube may reach 0.5 below
+        // the ground, where the ground can shadow it.
+        let mut s = scene(vec![quad(0.0), cube_at(Vec3::new(0.0, 0.5, 0.0))], ABOVE);
+        s.instances[1].material = 1;
+        s.materials = vec![Material::default(), displaced(HeightMode::Both)];
+        assert_eq!(casting_instances(&s, 0), [true, true]);
     }
 
     #[test]

@@ -11,6 +11,7 @@ pub mod savings;
 pub mod shading;
 pub mod shadow_metrics;
 pub mod shadows;
+pub mod surface;
 pub mod timing;
 
 use crate::gpu::DeviceInfo;
