@@ -6,6 +6,7 @@ pub mod bump;
 pub mod displaced;
 pub mod environment;
 pub mod ewa;
+pub mod noise;
 pub mod raycast;
 pub mod shadow_factor;
 pub mod visibility;
