@@ -2,6 +2,7 @@
 //! studies that need the GPU's exact answer for a given case.
 
 pub mod ewa;
+pub mod noise_cases;
 pub mod shading_cases;
 
 use crate::error::Result;

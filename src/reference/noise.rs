@@ -165,6 +165,24 @@ impl Octaves {
         total
     }
 
+    /// fBm or turbulence with its gradient: octave i adds gain^i lacunarity^i times the
+    /// noise's gradient at its point (times the noise's sign for turbulence).
+    pub fn with_gradient(&self, p: DVec3, turbulence: bool) -> (f64, DVec3) {
+        let (mut total, mut gradient) = (0.0, DVec3::ZERO);
+        let (mut frequency, mut weight) = (1.0, 1.0);
+        for _ in 0..self.count {
+            let (mut n, mut g) = noise_and_gradient(p * frequency);
+            if turbulence && n < 0.0 {
+                (n, g) = (-n, -g);
+            }
+            total += weight * n;
+            gradient += g * (weight * frequency);
+            frequency *= self.lacunarity;
+            weight *= self.gain;
+        }
+        (total, gradient)
+    }
+
     /// fBm: the plain sum.
     pub fn fbm(&self, p: DVec3) -> f64 {
         self.sum(p, |n| n)
@@ -181,6 +199,8 @@ mod tests {
     use super::*;
 
     #[test]
+    // 3.14 is the published input, not an approximation of pi.
+    #[allow(clippy::approx_constant)]
     fn the_published_values_to_the_last_digit() {
         assert_eq!(noise(3.14, 42.0, 7.0), 0.13691995878400012);
         assert_eq!(noise(-4.2, 10.0, 6.0), 0.14208000000000043);

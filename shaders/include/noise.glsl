@@ -1,0 +1,121 @@
+// Ken Perlin's improved noise (2002) in float32: the same permutation, fade and twelve
+// gradients as src/reference/noise.rs, whose f64 values it matches within float rounding
+// (tests/noise.rs measures the bound). noise_grad returns the value and its analytic gradient;
+// a caller that needs only the value lets the compiler drop the gradient's arithmetic.
+//
+// Coordinates: the cell is floor(p) and the fraction p - floor(p), both exact in float32 for
+// every finite p; the hash takes the cell's low eight bits, worked out in float (exact too),
+// so no integer conversion can overflow. Where float32 has no fractional part (|p| >= 2^23)
+// every point is a lattice point and the noise is 0; for |p| near 1e4 the fraction keeps 10
+// bits. A caller that knows more than float32 can hold (a cell computed in integers on the
+// CPU) calls noise_cell with the cell and the fraction separately. Non-finite input gives 0.
+#ifndef BLINN_NOISE_GLSL
+#define BLINN_NOISE_GLSL
+
+// The permutation, four entries a word, the first in the low byte: a 64-word table compiles
+// far faster on llvmpipe than 256 separate entries.
+const uint NOISE_PERMUTATION[64] = uint[64](
+    0x5b89a097u, 0x0d830f5au, 0x35605fc9u, 0xe107e9c2u, 0x1e67248cu, 0x63088e45u, 0x0a15f025u, 0x9406be17u,
+    0x4bea78f7u, 0x3ec51a00u, 0xcbdbfc5eu, 0x200b2375u, 0x5821b139u, 0x573895edu, 0x887d14aeu, 0xaf44a8abu,
+    0x8647a54au, 0xa61b308bu, 0xe79e924du, 0x7ae56f53u, 0xe685d33cu, 0x295c69dcu, 0x28f52e37u, 0x368f66f4u,
+    0xa13f1941u, 0x4950d801u, 0xbb844cd1u, 0xa91259d0u, 0x8287c4c8u, 0x569fbc74u, 0xc66d64a4u, 0x4003baadu,
+    0xfae2d934u, 0xca057b7cu, 0x7e769326u, 0xd45552ffu, 0xe33bcecfu, 0x113a102fu, 0x2a1cbdb6u, 0xd5aab7dfu,
+    0x0298f877u, 0x46a39a2cu, 0x9b6599ddu, 0x09ac2ba7u, 0xfd271681u, 0x6e6c6213u, 0xe8e0714fu, 0x6870b9b2u,
+    0xe461f6dau, 0xc1f222fbu, 0x0c90d2eeu, 0xf1a2b3bfu, 0xeb913351u, 0x6bef0ef9u, 0x1fd6c031u, 0x9d6ac7b5u,
+    0xb0cc54b8u, 0x2d327973u, 0xfe96047fu, 0x5dcdec8au, 0x1d4372deu, 0x8df34818u, 0x424ec380u, 0xb49c3dd7u
+);
+
+uint noise_perm(uint i) {
+    uint index = i & 255u;
+    return (NOISE_PERMUTATION[index >> 2u] >> (8u * (index & 3u))) & 255u;
+}
+
+float noise_fade(float t) {
+    return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
+
+float noise_fade_derivative(float t) {
+    float s = t * (t - 1.0);
+    return 30.0 * s * s;
+}
+
+// The gradient the hash's low four bits pick: u is x for h < 8, else y; v is y for h < 4, x
+// for 12 and 14, else z; bit 0 negates u and bit 1 negates v.
+vec3 noise_gradient(uint hash) {
+    uint h = hash & 15u;
+    vec3 u = h < 8u ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    vec3 v = h < 4u ? vec3(0.0, 1.0, 0.0) : (h == 12u || h == 14u) ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 0.0, 1.0);
+    return ((h & 1u) == 0u ? u : -u) + ((h & 2u) == 0u ? v : -v);
+}
+
+// value, and the derivative, of lerp(t, a, b) with t the fade of axis `axis` (dt its
+// derivative): the product rule on vec4(value, gradient).
+vec4 noise_mix(vec4 a, vec4 b, float t, float dt, int axis) {
+    vec4 r = a + t * (b - a);
+    r[1 + axis] += (b.x - a.x) * dt;
+    return r;
+}
+
+// Noise and gradient in the cell whose corner has low eight bits `cell`, at fraction f.
+vec4 noise_cell(uvec3 cell, vec3 f) {
+    uint x = cell.x & 255u;
+    uint y = cell.y & 255u;
+    uint z = cell.z & 255u;
+    uint a = noise_perm(x) + y;
+    uint aa = noise_perm(a) + z;
+    uint ab = noise_perm(a + 1u) + z;
+    uint b = noise_perm(x + 1u) + y;
+    uint ba = noise_perm(b) + z;
+    uint bb = noise_perm(b + 1u) + z;
+    uint hashes[8] = uint[8](noise_perm(aa), noise_perm(ba), noise_perm(ab), noise_perm(bb),
+                             noise_perm(aa + 1u), noise_perm(ba + 1u), noise_perm(ab + 1u), noise_perm(bb + 1u));
+    vec4 corners[8];
+    for (int i = 0; i < 8; i++) {
+        vec3 offset = vec3(float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1));
+        vec3 g = noise_gradient(hashes[i]);
+        corners[i] = vec4(dot(g, f - offset), g);
+    }
+    vec3 t = vec3(noise_fade(f.x), noise_fade(f.y), noise_fade(f.z));
+    vec3 dt = vec3(noise_fade_derivative(f.x), noise_fade_derivative(f.y), noise_fade_derivative(f.z));
+    vec4 x00 = noise_mix(corners[0], corners[1], t.x, dt.x, 0);
+    vec4 x10 = noise_mix(corners[2], corners[3], t.x, dt.x, 0);
+    vec4 x01 = noise_mix(corners[4], corners[5], t.x, dt.x, 0);
+    vec4 x11 = noise_mix(corners[6], corners[7], t.x, dt.x, 0);
+    return noise_mix(noise_mix(x00, x10, t.y, dt.y, 1), noise_mix(x01, x11, t.y, dt.y, 1), t.z, dt.z, 2);
+}
+
+// Noise and gradient at p (see the coordinates note above).
+vec4 noise_grad(vec3 p) {
+    if (any(isinf(p)) || any(isnan(p))) {
+        return vec4(0.0);
+    }
+    vec3 c = floor(p);
+    vec3 low = c - 256.0 * floor(c / 256.0);
+    return noise_cell(uvec3(low), p - c);
+}
+
+float noise(vec3 p) {
+    return noise_grad(p).x;
+}
+
+// Fractal sums: octave i is noise at p lacunarity^i weighted gain^i, with its gradient (the
+// chain rule brings lacunarity^i). Turbulence sums |noise|, whose gradient is sign(noise)
+// times noise's. High octaves whose points pass 2^23 add 0 (see the coordinates note).
+vec4 noise_octaves(vec3 p, uint count, float lacunarity, float gain, bool turbulence) {
+    vec4 total = vec4(0.0);
+    float frequency = 1.0;
+    float weight = 1.0;
+    for (uint i = 0u; i < count; i++) {
+        vec4 n = noise_grad(p * frequency);
+        n.yzw *= frequency;
+        if (turbulence && n.x < 0.0) {
+            n = -n;
+        }
+        total += weight * n;
+        frequency *= lacunarity;
+        weight *= gain;
+    }
+    return total;
+}
+
+#endif
