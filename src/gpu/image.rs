@@ -1,5 +1,6 @@
-//! 2D images: RAII over a vk::Image, its view and its named allocation. The image remembers
-//! its last declared use, per mip level, so that barriers can be derived (see barriers.rs).
+//! Images: 2D, cube maps and 3D volumes; RAII over a vk::Image, its view and its named
+//! allocation. The image remembers its last declared use, per mip level, so that barriers can
+//! be derived (see barriers.rs).
 
 use super::barriers::ImageUse;
 use super::context::Context;
@@ -16,16 +17,31 @@ pub struct ImageDesc<'a> {
     pub width: u32,
     pub height: u32,
     pub usage: vk::ImageUsageFlags,
-    /// 1 for a plain image; `mip_count(width, height)` for a full chain.
+    /// 1 for a plain image; `mip_count(width, height)` (`mip_count_3d` for a volume) for a
+    /// full chain.
     pub mip_levels: u32,
-    /// A cube map: six square layers in Vulkan's face order (+X, -X, +Y, -Y, +Z, -Z), viewed
-    /// as a cube.
-    pub cube: bool,
+    pub shape: ImageShape,
+}
+
+/// What kind of image: its type, layers and view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageShape {
+    /// One 2D layer.
+    Flat,
+    /// Six square layers in Vulkan's face order (+X, -X, +Y, -Y, +Z, -Z), viewed as a cube.
+    Cube,
+    /// A 3D image of this many slices (1 or more: a 1x1x1 volume is still 3D).
+    Volume { depth: u32 },
 }
 
 /// Levels in a full mip chain down to 1x1.
 pub fn mip_count(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
+}
+
+/// Levels in a full 3D mip chain down to 1x1x1.
+pub fn mip_count_3d(width: u32, height: u32, depth: u32) -> u32 {
+    mip_count(width.max(depth), height)
 }
 
 pub struct Image {
@@ -35,6 +51,9 @@ pub struct Image {
     allocation: Option<Allocation>,
     format: vk::Format,
     extent: vk::Extent2D,
+    /// Slices of a volume; 1 otherwise.
+    depth: u32,
+    volume: bool,
     aspect: vk::ImageAspectFlags,
     mip_levels: u32,
     layers: u32,
@@ -46,13 +65,18 @@ pub struct Image {
 impl Image {
     pub fn new(ctx: &Context, desc: &ImageDesc) -> Result<Image> {
         let device = ctx.device();
-        let layers = if desc.cube { 6 } else { 1 };
-        let flags = if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
+        let cube = desc.shape == ImageShape::Cube;
+        let layers = if cube { 6 } else { 1 };
+        let (image_type, depth) = match desc.shape {
+            ImageShape::Volume { depth } => (vk::ImageType::TYPE_3D, depth.max(1)),
+            ImageShape::Flat | ImageShape::Cube => (vk::ImageType::TYPE_2D, 1),
+        };
+        let flags = if cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
         let info = vk::ImageCreateInfo::default()
             .flags(flags)
-            .image_type(vk::ImageType::TYPE_2D)
+            .image_type(image_type)
             .format(desc.format)
-            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth })
             .mip_levels(desc.mip_levels.max(1))
             .array_layers(layers)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -82,6 +106,8 @@ impl Image {
             allocation: Some(allocation),
             format: desc.format,
             extent: vk::Extent2D { width: desc.width, height: desc.height },
+            depth,
+            volume: image_type == vk::ImageType::TYPE_3D,
             aspect,
             mip_levels: desc.mip_levels.max(1),
             layers,
@@ -91,7 +117,7 @@ impl Image {
         bound.vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
-            .view_type(if desc.cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D })
+            .view_type(image.view_type())
             .format(desc.format)
             .subresource_range(image.full_range());
         // SAFETY: the image is bound to memory.
@@ -115,6 +141,31 @@ impl Image {
 
     pub fn extent(&self) -> vk::Extent2D {
         self.extent
+    }
+
+    /// Slices: the depth of a volume, 1 for 2D images and cubes.
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+
+    pub fn is_volume(&self) -> bool {
+        self.volume
+    }
+
+    /// Width, height and depth of mip level `level` (each halved, at least 1).
+    pub fn level_extent(&self, level: u32) -> (u32, u32, u32) {
+        let half = |v: u32| (v >> level).max(1);
+        (half(self.extent.width), half(self.extent.height), half(self.depth))
+    }
+
+    fn view_type(&self) -> vk::ImageViewType {
+        if self.volume {
+            vk::ImageViewType::TYPE_3D
+        } else if self.layers == 6 {
+            vk::ImageViewType::CUBE
+        } else {
+            vk::ImageViewType::TYPE_2D
+        }
     }
 
     pub fn name(&self) -> &str {
@@ -182,12 +233,11 @@ pub struct LevelView {
 }
 
 impl Image {
-    /// A view of one mip level over every layer (a cube view for a cube map).
+    /// A view of one mip level over every layer (a cube view for a cube map, 3D for a volume).
     pub fn level_view(&self, level: u32) -> Result<LevelView> {
-        let view_type = if self.layers == 6 { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D };
         let info = vk::ImageViewCreateInfo::default()
             .image(self.raw)
-            .view_type(view_type)
+            .view_type(self.view_type())
             .format(self.format)
             .subresource_range(self.full_range().base_mip_level(level).level_count(1));
         // SAFETY: the image is alive and bound; the level exists (checked by validation).
@@ -222,5 +272,7 @@ mod tests {
         assert_eq!(super::mip_count(256, 256), 9);
         assert_eq!(super::mip_count(211, 211), 8);
         assert_eq!(super::mip_count(2048, 1), 12);
+        assert_eq!(super::mip_count_3d(4, 4, 64), 7);
+        assert_eq!(super::mip_count_3d(1, 1, 1), 1);
     }
 }

@@ -2,6 +2,7 @@
 //! commands, barriers, queries and debug names.
 
 pub mod barriers;
+pub mod blit;
 pub mod buffer;
 pub mod commands;
 pub mod context;
@@ -24,5 +25,5 @@ pub mod validation;
 pub use barriers::{BarrierBatch, ImageUse};
 pub use buffer::Buffer;
 pub use context::{Context, ContextOptions, DeviceInfo};
-pub use image::{Image, ImageDesc};
+pub use image::{Image, ImageDesc, ImageShape};
 pub use validation::ValidationCounts;

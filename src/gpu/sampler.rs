@@ -19,6 +19,10 @@ pub struct SamplerInfo {
     pub mipmap: Option<vk::SamplerMipmapMode>,
     pub address_u: vk::SamplerAddressMode,
     pub address_v: vk::SamplerAddressMode,
+    /// The third axis, for volumes (2D images ignore it).
+    pub address_w: vk::SamplerAddressMode,
+    /// The colour CLAMP_TO_BORDER returns outside the image.
+    pub border: vk::BorderColor,
     /// 1 for none; 2..16 for anisotropic filtering.
     pub max_anisotropy: u32,
 }
@@ -45,7 +49,8 @@ impl Sampler {
             .mipmap_mode(mipmap_mode)
             .address_mode_u(desc.address_u)
             .address_mode_v(desc.address_v)
-            .address_mode_w(vk::SamplerAddressMode::REPEAT)
+            .address_mode_w(desc.address_w)
+            .border_color(desc.border)
             .anisotropy_enable(anisotropic)
             .max_anisotropy(if anisotropic { max_anisotropy } else { 1.0 })
             .min_lod(0.0)

@@ -36,6 +36,9 @@ pub fn sampler_info(desc: &SamplerDesc) -> SamplerInfo {
         mipmap: desc.mipmap.map(mipmap_mode),
         address_u: address(desc.wrap_s),
         address_v: address(desc.wrap_t),
+        // glTF samplers are 2D: the third axis and the border are never read.
+        address_w: vk::SamplerAddressMode::REPEAT,
+        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
         max_anisotropy: desc.max_anisotropy,
     }
 }

@@ -11,6 +11,7 @@ pub mod layout;
 pub mod shadow_maps;
 pub mod texture_set;
 pub mod textures;
+pub mod volumes;
 
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{DescriptorSet, DYNAMIC_SLOTS};

@@ -15,7 +15,7 @@
 //! for one, and its shaders are the variants that declare none (plan::features).
 
 use crate::error::{Error, Result};
-use crate::gpu::image::{Image, ImageDesc};
+use crate::gpu::image::{Image, ImageDesc, ImageShape};
 use crate::gpu::sampler::Sampler;
 use crate::gpu::Context;
 use crate::plan::FramePlan;
@@ -124,7 +124,7 @@ impl ShadowMaps {
                     | vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: 1,
-                cube: false,
+                shape: ImageShape::Flat,
             },
         )?;
         // The shader reads texels with texelFetch: the sampler only has to exist.

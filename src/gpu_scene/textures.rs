@@ -7,7 +7,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::context::Context;
-use crate::gpu::image::{mip_count, Image, ImageDesc};
+use crate::gpu::image::{mip_count, Image, ImageDesc, ImageShape};
 use crate::gpu::upload::{upload_levels, LevelsUpload, TexelBlocks};
 use crate::scene::mips;
 use crate::scene::texture::ImageData;
@@ -91,7 +91,7 @@ pub fn upload_textures(
                     | vk::ImageUsageFlags::TRANSFER_DST
                     | vk::ImageUsageFlags::TRANSFER_SRC,
                 mip_levels: p.mip_levels,
-                cube: false,
+                shape: ImageShape::Flat,
             },
         )?;
         images.push(image);
@@ -182,7 +182,7 @@ fn format_features(ctx: &Context, format: vk::Format) -> vk::FormatFeatureFlags 
     props.optimal_tiling_features
 }
 
-fn supports_linear_blit(ctx: &Context, format: vk::Format) -> bool {
+pub(crate) fn supports_linear_blit(ctx: &Context, format: vk::Format) -> bool {
     let needed = vk::FormatFeatureFlags::BLIT_SRC
         | vk::FormatFeatureFlags::BLIT_DST
         | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
@@ -230,7 +230,7 @@ pub fn half_float_image(
                 | vk::ImageUsageFlags::TRANSFER_SRC
                 | storage,
             mip_levels: if levels > 1 { levels } else { mip_count(w, h) },
-            cube,
+            shape: if cube { ImageShape::Cube } else { ImageShape::Flat },
         },
     )?;
     if let Some(texels) = texels {

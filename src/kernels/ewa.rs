@@ -120,7 +120,7 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         crate::settings::Transcode::Rgba8,
     )?;
     let texture = &textures.images[0];
-    crate::passes::mips::build_chain_now(ctx, texture, textures.blit_chain[0], crate::gpu::ImageUse::SampledByCompute)?;
+    crate::gpu::blit::build_chain_now(ctx, texture, textures.blit_chain[0], crate::gpu::ImageUse::SampledByCompute)?;
     if texture.mip_levels() != mip_count(image.width, image.height) {
         return Err(Error::Unsupported(format!(
             "the EWA kernel needs a full mip chain; {} has {} of {} levels (no linear blits for RGBA8?)",

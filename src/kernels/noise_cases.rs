@@ -5,7 +5,6 @@
 use crate::error::Result;
 use crate::gpu::descriptors::DescriptorSet;
 use crate::gpu::{Buffer, Context};
-use crate::reference::noise::Octaves;
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -43,14 +42,11 @@ impl NoiseCase {
         NoiseCase { point: [f.x, f.y, f.z, PATH_SPLIT], cell: [low(c.x), low(c.y), low(c.z), 0], octave: [0.0; 4] }
     }
 
-    /// fBm, or turbulence, of `octaves` at `p` (float path).
-    pub fn octaves(p: Vec3, octaves: &Octaves, turbulence: bool) -> NoiseCase {
+    /// fBm, or turbulence, of `count` octaves at `p` (float path): octave i at p lacunarity^i,
+    /// weighted gain^i.
+    pub fn octaves(p: Vec3, (count, lacunarity, gain): (u32, f32, f32), turbulence: bool) -> NoiseCase {
         let path = if turbulence { PATH_TURBULENCE } else { PATH_FBM };
-        NoiseCase {
-            point: [p.x, p.y, p.z, path],
-            cell: [0, 0, 0, octaves.count],
-            octave: [octaves.lacunarity as f32, octaves.gain as f32, 0.0, 0.0],
-        }
+        NoiseCase { point: [p.x, p.y, p.z, path], cell: [0, 0, 0, count], octave: [lacunarity, gain, 0.0, 0.0] }
     }
 }
 

@@ -5,6 +5,7 @@
 //! the GPU, the environment's cube and its lat-long map.
 
 use super::{FrameResources, ImageAccess, Pass};
+use crate::gpu::blit::blit_level;
 use crate::gpu::{Context, Image, ImageUse};
 use crate::plan::{MipTarget, PassKind};
 use ash::vk;
@@ -55,54 +56,4 @@ impl Pass for MipsPass {
             blit_level(ctx, cmd, image, step + 1);
         }
     }
-}
-
-/// Level `level` of every layer from level `level - 1`.
-fn blit_level(ctx: &Context, cmd: vk::CommandBuffer, image: &Image, level: u32) {
-    let extent = image.extent();
-    let corner = |l: u32| {
-        let (w, h) = ((extent.width >> l).max(1), (extent.height >> l).max(1));
-        [vk::Offset3D::default(), vk::Offset3D { x: w as i32, y: h as i32, z: 1 }]
-    };
-    let layers = |mip| {
-        vk::ImageSubresourceLayers::default()
-            .aspect_mask(vk::ImageAspectFlags::COLOR)
-            .mip_level(mip)
-            .layer_count(image.layers())
-    };
-    let blits = [vk::ImageBlit2::default()
-        .src_subresource(layers(level - 1))
-        .src_offsets(corner(level - 1))
-        .dst_subresource(layers(level))
-        .dst_offsets(corner(level))];
-    let info = vk::BlitImageInfo2::default()
-        .src_image(image.raw())
-        .src_image_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-        .dst_image(image.raw())
-        .dst_image_layout(vk::ImageLayout::TRANSFER_DST_OPTIMAL)
-        .regions(&blits)
-        .filter(vk::Filter::LINEAR);
-    // SAFETY: source and destination are different levels of the same live image, in the
-    // layouts the executor's barriers for this step put them in.
-    unsafe { ctx.cmds().blit_image2(cmd, &info) };
-}
-
-/// Outside a frame (compute kernels that sample a chain): builds `image`'s chain (when
-/// `blit`; a chain uploaded whole needs none) in a submission of its own, in the pass's steps
-/// with the same derived barriers, and leaves the whole image in use `then`.
-pub fn build_chain_now(ctx: &Context, image: &Image, blit: bool, then: ImageUse) -> crate::Result<()> {
-    let steps = if blit { image.mip_levels() - 1 } else { 0 };
-    ctx.submit_and_wait(&format!("{} mip chain", image.name()), |cmd| {
-        for step in 0..steps {
-            let mut batch = crate::gpu::BarrierBatch::default();
-            batch.use_levels(image, step..step + 1, ImageUse::TransferSrc, false);
-            batch.use_levels(image, step + 1..step + 2, ImageUse::TransferDst, true);
-            batch.record(ctx, cmd);
-            blit_level(ctx, cmd, image, step + 1);
-        }
-        let mut batch = crate::gpu::BarrierBatch::default();
-        batch.use_image(image, then, false);
-        batch.record(ctx, cmd);
-        Ok(())
-    })
 }

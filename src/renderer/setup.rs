@@ -6,7 +6,7 @@ use super::Renderer;
 use crate::error::Result;
 use crate::gpu::queries::Timestamps;
 use crate::gpu::readback::Readback;
-use crate::gpu::{Context, Image, ImageDesc};
+use crate::gpu::{Context, Image, ImageDesc, ImageShape};
 use crate::gpu_scene::environment::EnvironmentMaps;
 use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
@@ -108,7 +108,7 @@ fn targets(ctx: &Context, settings: &Settings) -> Result<(Image, Image)> {
                 height: settings.height,
                 usage,
                 mip_levels: 1,
-                cube: false,
+                shape: ImageShape::Flat,
             },
         )
     };

@@ -61,7 +61,7 @@ fn unorm8(c: f32) -> u8 {
 
 /// The weights of the source texels under destination texel `i` along one axis: the source
 /// interval [i * src / dst, (i + 1) * src / dst), each texel weighted by its overlap.
-fn axis_weights(i: u32, src: u32, dst: u32) -> Vec<(usize, f32)> {
+pub(crate) fn axis_weights(i: u32, src: u32, dst: u32) -> Vec<(usize, f32)> {
     let scale = src as f64 / dst as f64;
     let (lo, hi) = (i as f64 * scale, (i + 1) as f64 * scale);
     let mut weights = Vec::with_capacity(3);

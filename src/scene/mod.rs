@@ -14,6 +14,7 @@ pub mod peers;
 pub mod shapes;
 pub mod tangents;
 pub mod texture;
+pub mod volume;
 
 pub use material::{AlphaMode, Material, MetalRough};
 pub use texture::{ImageData, SamplerDesc, Texture, TextureRef};
