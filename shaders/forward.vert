@@ -31,6 +31,8 @@ layout(location = 13) out vec3 out_barycentric;
 // Each texture slot's UV, transformed here (see surface.glsl): base colour and
 // metallic-roughness, normal and emissive, occlusion.
 layout(location = 14) out vec4 out_slot_uv[3];
+// The vertex in the object's own coordinates, where solid textures are evaluated.
+layout(location = 17) out vec3 out_object_pos;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -77,6 +79,7 @@ void main() {
     vec3 world = to_world(d, vtx.position.xyz);
     vec3 n = normal_to_world(d, vtx.normal.xyz);
     out_world_pos = world;
+    out_object_pos = vtx.position.xyz;
     out_normal = n;
     // A mirroring transform flips the bitangent's handedness.
     float mirror = d.info.y != 0u ? -1.0 : 1.0;

@@ -3,6 +3,9 @@
 // float path (a point) or the split path (an integer cell and a fraction), against
 // src/reference/noise.rs.
 #include "interface.glsl"
+
+layout(set = SET_COMPUTE, binding = BINDING_CASES_TABLE, std140) uniform TableBlock { uvec4 permutation[16]; } table;
+#define NOISE_TABLE table.permutation
 #include "noise.glsl"
 
 layout(local_size_x = 64) in;
@@ -10,7 +13,7 @@ layout(local_size_x = 64) in;
 struct NoiseCase {
     vec4 point;   // xyz: the point, or the fraction in the split path; w: the path, below
     uvec4 cell;   // xyz: the cell's corner (its low eight bits matter) in the split path; w: octaves
-    vec4 octave;  // x: lacunarity, y: gain
+    vec4 octave;  // x: lacunarity, y: gain, z: footprint
 };
 
 // NoiseCase.point.w: which function runs.
@@ -32,7 +35,7 @@ void main() {
     if (c.point.w == PATH_SPLIT) {
         results[i] = noise_cell(c.cell.xyz, c.point.xyz);
     } else if (c.point.w == PATH_FBM || c.point.w == PATH_TURBULENCE) {
-        results[i] = noise_octaves(c.point.xyz, c.cell.w, c.octave.x, c.octave.y, c.point.w == PATH_TURBULENCE);
+        results[i] = noise_octaves(c.point.xyz, c.cell.w, c.octave.x, c.octave.y, c.point.w == PATH_TURBULENCE, c.octave.z);
     } else {
         results[i] = noise_grad(c.point.xyz);
     }

@@ -451,6 +451,38 @@ impl FromStr for BumpOverride {
     }
 }
 
+/// `--noise-aa`: whether solid textures fade the noise octaves that a pixel's footprint
+/// cannot resolve (reference::noise::octave_fade).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NoiseAa {
+    /// Every octave, whatever the footprint: the pattern aliases where it is minified.
+    Off,
+    /// Octaves fade out between a quarter and half a cell per pixel (their Nyquist limit).
+    #[default]
+    Clamp,
+}
+
+impl Named for NoiseAa {
+    const ALL: &'static [NoiseAa] = &[NoiseAa::Off, NoiseAa::Clamp];
+}
+
+impl fmt::Display for NoiseAa {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            NoiseAa::Off => "off",
+            NoiseAa::Clamp => "clamp",
+        })
+    }
+}
+
+impl FromStr for NoiseAa {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<NoiseAa> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<NoiseAa>("--noise-aa", s)))
+    }
+}
+
 /// `--tessellation`: how displaced materials are tessellated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Tessellation {
@@ -514,6 +546,9 @@ pub enum DebugView {
     /// The environment's cube map (level 0) instead of the frame, unfolded as a cross: +Y
     /// on top, -X +Z +X -Z across the middle, -Y below.
     Env,
+    /// One octave of raw improved noise n(p) at p = the object-space point times the solid
+    /// material's scale, unscaled (-1..1), in all three channels (0 without a solid texture).
+    Noise,
 }
 
 impl DebugView {
@@ -529,6 +564,7 @@ impl DebugView {
             DebugView::ShadowFactor => "shadow-factor",
             DebugView::ShadowMap => "shadow-map",
             DebugView::Env => "env",
+            DebugView::Noise => "noise",
         }
     }
 
@@ -543,6 +579,7 @@ impl DebugView {
                 | DebugView::Normals
                 | DebugView::NormalsGeometric
                 | DebugView::Barycentric
+                | DebugView::Noise
         )
     }
 
@@ -558,6 +595,7 @@ impl DebugView {
             // Read back from the shadow atlas after an ordinary frame.
             DebugView::ShadowMap | DebugView::Env => gl::DEBUG_NONE,
             DebugView::ShadowFactor => gl::DEBUG_SHADOW_FACTOR,
+            DebugView::Noise => gl::DEBUG_NOISE,
         }
     }
 }
@@ -573,6 +611,7 @@ impl Named for DebugView {
         DebugView::ShadowFactor,
         DebugView::ShadowMap,
         DebugView::Env,
+        DebugView::Noise,
     ];
 }
 
@@ -699,6 +738,7 @@ pub struct Settings {
     pub tessellation: Tessellation,
     /// `--tess-edge`: the screen length, in pixels, that auto tessellation aims each edge at.
     pub tess_edge: u32,
+    pub noise_aa: NoiseAa,
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
@@ -742,6 +782,7 @@ impl Default for Settings {
             transcode: Transcode::Auto,
             tessellation: Tessellation::Auto,
             tess_edge: 8,
+            noise_aa: NoiseAa::Clamp,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

@@ -68,6 +68,8 @@ constants! {
         Int BINDING_CASES = 0;
         Int BINDING_RESULTS = 1;
         Int BINDING_CASES_TEXTURE = 2;
+        /// noise_cases.comp: the noise permutation (uniform buffer).
+        Int BINDING_CASES_TABLE = 3;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;
@@ -91,6 +93,10 @@ constants! {
         /// forward.frag: the geometry is displaced by tessellation; with a bump map on top,
         /// shadow lookups offset along the generated triangles' own normal.
         Int SPEC_DISPLACED = 17;
+        /// forward.frag: the material has a solid texture (SOLID), and its octaves fade at
+        /// the pixel footprint (`--noise-aa clamp`, NOISE_AA).
+        Int SPEC_SOLID = 18;
+        Int SPEC_NOISE_AA = 19;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }
@@ -127,6 +133,12 @@ constants! {
         Uint DEBUG_BARYCENTRIC = 4;
         Uint DEBUG_SHADOW_FACTOR = 5;
         Uint DEBUG_NORMALS_GEOMETRIC = 6;
+        Uint DEBUG_NOISE = 7;
+        /// Material.solid_info.y: the solid pattern (scene::solid::SolidPattern::code).
+        Uint SOLID_FBM = 0;
+        Uint SOLID_MARBLE = 1;
+        Uint SOLID_WOOD = 2;
+        Uint SOLID_GRANITE = 3;
     }
     "The SHADING specialization constant: --shading." {
         Uint SHADING_FLAT = 0;

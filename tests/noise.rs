@@ -118,7 +118,7 @@ fn fbm_and_turbulence_match_f64() {
         let octaves = Octaves { count, lacunarity: 2.0, gain: 0.5 };
         for turbulence in [false, true] {
             let cases: Vec<NoiseCase> =
-                at.iter().map(|p| NoiseCase::octaves(p.as_vec3(), (count, 2.0, 0.5), turbulence)).collect();
+                at.iter().map(|p| NoiseCase::octaves(p.as_vec3(), (count, 2.0, 0.5), turbulence, 0.0)).collect();
             let gpu = evaluate(&ctx, &cases).unwrap();
             let (mut value, mut gradient) = (0.0f64, 0.0f64);
             for (g, p) in gpu.iter().zip(&at) {

@@ -70,6 +70,10 @@ struct Material {
     vec4 reflectivity;           // rgb: environment reflectivity; w: 1 given, 0 derived (ks)
     TextureSlot height_tex;
     vec4 height;                 // x: world units per unit of h; y: 1 bumps; z: 1 central difference
+    uvec4 solid_info;            // x: 1 with a solid texture; y: SOLID_* pattern; z: octaves; w: 1 ks follows t
+    vec4 solid_noise;            // x: scale, y: lacunarity, z: gain, w: frequency
+    vec4 solid_shape;            // x: amplitude, y: bump, z: ramp colours
+    vec4 solid_ramp[4];          // linear RGB
 };
 
 // One draw: object-to-world transform, its inverse transpose for normals.
@@ -95,6 +99,7 @@ struct Frame {
     uvec4 counts;  // x: number of lights
     vec4 view_dir; // xyz: the direction an orthographic camera looks
     mat4 inv_view_proj; // clip space to world space
+    uvec4 noise_permutation[16]; // improved noise's table, four entries a word (noise.glsl)
 };
 
 #endif

@@ -27,6 +27,7 @@ layout(location = 11) flat in vec3 in_flat_diffuse_back;
 layout(location = 12) flat in vec3 in_flat_specular_back;
 layout(location = 13) in vec3 in_barycentric;
 layout(location = 14) in vec4 in_slot_uv[3];
+layout(location = 17) in vec3 in_object_pos;
 
 layout(location = 0) out vec4 out_color;
 
@@ -62,6 +63,9 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n, vec3 pos_dx, vec3 pos_dy) {
     }
     if (DEBUG == DEBUG_BARYCENTRIC) {
         return in_barycentric;
+    }
+    if (DEBUG == DEBUG_NOISE) {
+        return SOLID && m.solid_info.x != 0u ? vec3(noise(in_object_pos * m.solid_noise.x)) : vec3(0.0);
     }
     if (DEBUG == DEBUG_SHADOW_FACTOR) {
         // frame.counts.y: the light shown; a light without a shadow map shows 1.
@@ -115,7 +119,8 @@ vec3 shading_normal(Material m, Surface s, Uvs uvs, bool back, vec3 pos_dx, vec3
         t = -t; // tangent and bitangent flip with the normal
     }
     n = apply_normal_texture(m, s.normal_texel, n, t);
-    return apply_bump(n, t, s.height_slope, uv_lengths(uvs, pos_dx, pos_dy, geometric));
+    n = apply_bump(n, t, s.height_slope, uv_lengths(uvs, pos_dx, pos_dy, geometric));
+    return apply_solid_bump(n, s.solid_height_gradient);
 }
 
 void main() {
@@ -123,6 +128,8 @@ void main() {
     // Taken here, in uniform control flow, for bump mapping's UV frame.
     vec3 pos_dx = dFdx(in_world_pos);
     vec3 pos_dy = dFdy(in_world_pos);
+    // And for a solid texture's footprint: one pixel's extent in object space.
+    float object_footprint = max(length(dFdx(in_object_pos)), length(dFdy(in_object_pos)));
     Material m = material;
     if (DEBUG != DEBUG_NONE && DEBUG != DEBUG_NORMALS) {
         out_color = vec4(debug_colour(m, uvs, safe_normalize(in_normal), pos_dx, pos_dy), 1.0);
@@ -135,6 +142,10 @@ void main() {
         ? env_footprint_lod(reflect(-view_vector(in_world_pos), safe_normalize(in_normal)))
         : 0.0;
     Surface s = evaluate_surface(m, uvs, in_color);
+    if (SOLID && m.solid_info.x != 0u) {
+        vec4 solid = solid_pattern(m, in_object_pos, object_footprint * abs(m.solid_noise.x));
+        apply_solid(m, solid, mat3(draws[push.draw_index].normal_matrix), s);
+    }
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;
     }

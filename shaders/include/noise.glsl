@@ -12,22 +12,17 @@
 #ifndef BLINN_NOISE_GLSL
 #define BLINN_NOISE_GLSL
 
-// The permutation, four entries a word, the first in the low byte: a 64-word table compiles
-// far faster on llvmpipe than 256 separate entries.
-const uint NOISE_PERMUTATION[64] = uint[64](
-    0x5b89a097u, 0x0d830f5au, 0x35605fc9u, 0xe107e9c2u, 0x1e67248cu, 0x63088e45u, 0x0a15f025u, 0x9406be17u,
-    0x4bea78f7u, 0x3ec51a00u, 0xcbdbfc5eu, 0x200b2375u, 0x5821b139u, 0x573895edu, 0x887d14aeu, 0xaf44a8abu,
-    0x8647a54au, 0xa61b308bu, 0xe79e924du, 0x7ae56f53u, 0xe685d33cu, 0x295c69dcu, 0x28f52e37u, 0x368f66f4u,
-    0xa13f1941u, 0x4950d801u, 0xbb844cd1u, 0xa91259d0u, 0x8287c4c8u, 0x569fbc74u, 0xc66d64a4u, 0x4003baadu,
-    0xfae2d934u, 0xca057b7cu, 0x7e769326u, 0xd45552ffu, 0xe33bcecfu, 0x113a102fu, 0x2a1cbdb6u, 0xd5aab7dfu,
-    0x0298f877u, 0x46a39a2cu, 0x9b6599ddu, 0x09ac2ba7u, 0xfd271681u, 0x6e6c6213u, 0xe8e0714fu, 0x6870b9b2u,
-    0xe461f6dau, 0xc1f222fbu, 0x0c90d2eeu, 0xf1a2b3bfu, 0xeb913351u, 0x6bef0ef9u, 0x1fd6c031u, 0x9d6ac7b5u,
-    0xb0cc54b8u, 0x2d327973u, 0xfe96047fu, 0x5dcdec8au, 0x1d4372deu, 0x8df34818u, 0x424ec380u, 0xb49c3dd7u
-);
+// The permutation comes from a uniform buffer, four entries a word, the first in the low
+// byte (scene::noise_table::packed_words): the includer defines NOISE_TABLE as its
+// `uvec4[16]`. A constant array indexed per pixel compiles, on llvmpipe, into a chain of
+// selects per lookup, many times slower than the buffer's load.
+#ifndef NOISE_TABLE
+#error "noise.glsl needs NOISE_TABLE, the packed permutation's uvec4[16]"
+#endif
 
 uint noise_perm(uint i) {
     uint index = i & 255u;
-    return (NOISE_PERMUTATION[index >> 2u] >> (8u * (index & 3u))) & 255u;
+    return (NOISE_TABLE[index >> 4u][(index >> 2u) & 3u] >> (8u * (index & 3u))) & 255u;
 }
 
 float noise_fade(float t) {
@@ -98,10 +93,19 @@ float noise(vec3 p) {
     return noise_grad(p).x;
 }
 
+// How much of an octave is kept when one pixel spans `cycles` of its lattice cells: all of it
+// up to a quarter cell, none from half a cell (its Nyquist limit), linearly between
+// (reference::noise::octave_fade).
+float noise_octave_fade(float cycles) {
+    return clamp(2.0 - 4.0 * cycles, 0.0, 1.0);
+}
+
 // Fractal sums: octave i is noise at p lacunarity^i weighted gain^i, with its gradient (the
 // chain rule brings lacunarity^i). Turbulence sums |noise|, whose gradient is sign(noise)
 // times noise's. High octaves whose points pass 2^23 add 0 (see the coordinates note).
-vec4 noise_octaves(vec3 p, uint count, float lacunarity, float gain, bool turbulence) {
+// `footprint`: one pixel's extent in units of p, which fades each octave by
+// noise_octave_fade; 0 keeps them all.
+vec4 noise_octaves(vec3 p, uint count, float lacunarity, float gain, bool turbulence, float footprint) {
     vec4 total = vec4(0.0);
     float frequency = 1.0;
     float weight = 1.0;
@@ -111,7 +115,7 @@ vec4 noise_octaves(vec3 p, uint count, float lacunarity, float gain, bool turbul
         if (turbulence && n.x < 0.0) {
             n = -n;
         }
-        total += weight * n;
+        total += weight * noise_octave_fade(frequency * footprint) * n;
         frequency *= lacunarity;
         weight *= gain;
     }

@@ -5,6 +5,7 @@
 
 #include "scene.glsl"
 #include "ewa.glsl"
+#include "solid.glsl"
 
 // The number of textures is a specialization constant, so the array is exactly the scene's.
 layout(constant_id = SPEC_TEXTURE_COUNT) const uint TEXTURE_COUNT = 1u;
@@ -116,6 +117,9 @@ struct Surface {
     // The height map's slope c dh/du, c dh/dv per unit of the slot's u and v ((0, 0) without
     // one), read here for the same reason.
     vec2 height_slope;
+    // The solid texture's world-space gradient of t times its bump (zero without either):
+    // the gradient of the height the pattern bumps the normal by.
+    vec3 solid_height_gradient;
 };
 
 // Bump mapping's slope of the height field, as the notes take it: differences of h one
@@ -209,6 +213,7 @@ Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     s.normal_texel = NORMAL_MAP ? sample_slot(m.normal_tex, SLOT_NORMAL, uvs, vec4(0.5, 0.5, 1.0, 1.0)).xyz
                                 : vec3(0.5, 0.5, 1.0);
     s.height_slope = height_slope(m, uvs);
+    s.solid_height_gradient = vec3(0.0);
     return s;
 }
 
@@ -227,3 +232,24 @@ vec3 apply_normal_texture(Material m, vec3 normal_texel, vec3 n, vec4 t) {
 }
 
 #endif
+
+// A solid texture's effect on the surface (scene::solid): kd becomes the ramp's colour at t,
+// ks is scaled by t where the material asks, and the bump's height gradient is kept for
+// the shading normal. `solid`: (t, dt/dp in object space); `normal_matrix` takes object-space
+// gradients to world space (they transform as normals do).
+void apply_solid(Material m, vec4 solid, mat3 normal_matrix, inout Surface s) {
+    s.coefficients.kd.rgb = solid_ramp(m, solid.x);
+    if (m.solid_info.w != 0u) {
+        s.coefficients.ks_shininess.rgb *= solid.x;
+    }
+    s.solid_height_gradient = m.solid_shape.y == 0.0 ? vec3(0.0) : m.solid_shape.y * (normal_matrix * solid.yzw);
+}
+
+// The normal bumped by a height whose world gradient is g: n - (g - n (n . g)), normalised
+// (Blinn's bump of a height defined in space, first order).
+vec3 apply_solid_bump(vec3 n, vec3 g) {
+    if (!SOLID || g == vec3(0.0)) {
+        return n;
+    }
+    return safe_normalize(n - (g - n * dot(n, g)));
+}

@@ -11,6 +11,7 @@
     layout(location = 3) DIR vec4 PREFIX##uv ARRAY;             \
     layout(location = 4) DIR vec4 PREFIX##color ARRAY;          \
     layout(location = 13) DIR vec3 PREFIX##barycentric ARRAY;   \
-    layout(location = 14) DIR vec4 PREFIX##slot_uv ARRAY[3];
+    layout(location = 14) DIR vec4 PREFIX##slot_uv ARRAY[3];    \
+    layout(location = 17) DIR vec3 PREFIX##object_pos ARRAY;
 
 #endif

@@ -5,8 +5,8 @@ use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
 use blinn::settings::{
-    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, Shading, ShadowDepth, ShadowFilter, Tessellation,
-    Transcode,
+    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, NoiseAa, Shading, ShadowDepth, ShadowFilter,
+    Tessellation, Transcode,
 };
 use blinn::settings::{TargetFormat, Tonemap};
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -83,6 +83,10 @@ pub struct RenderArgs {
     /// Auto tessellation's target edge length on screen, in pixels.
     #[arg(long, value_name = "PX", default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..))]
     pub tess_edge: u32,
+    /// Solid textures' antialiasing: clamp (noise octaves finer than the pixel's footprint
+    /// fade out) or off (every octave, aliasing where minified). See docs/solid.md.
+    #[arg(long, value_parser = enum_parser::<NoiseAa>(), default_value_t = NoiseAa::Clamp)]
+    pub noise_aa: NoiseAa,
     /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
     /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows
     /// sized by each light's extras.light_size).

@@ -100,6 +100,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         transcode: args.transcode,
         tessellation: args.tessellation,
         tess_edge: args.tess_edge,
+        noise_aa: args.noise_aa,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,
         ambient: args.ambient,

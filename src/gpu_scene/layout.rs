@@ -2,6 +2,7 @@
 //! mat4 so that std140 and std430 agree with #[repr(C)]; the asserts below keep it that way.
 
 use crate::scene::material::HeightDifference;
+use crate::scene::solid::{SolidPattern, MAX_OCTAVES, MAX_RAMP};
 use crate::scene::texture::Wrap;
 use crate::scene::{AlphaMode, Light, LightKind, Material, Texture, TextureRef};
 use bytemuck::{Pod, Zeroable};
@@ -69,6 +70,15 @@ pub struct GpuMaterial {
     /// x: world units per unit of h; y: 1 to bump the shading normal; z: 1 for the central
     /// difference, 0 for the forward one.
     pub height: [f32; 4],
+    /// The solid texture (scene::solid): x: 1 when there is one; y: the pattern's code; z:
+    /// octaves; w: 1 when ks follows the pattern.
+    pub solid_info: [u32; 4],
+    /// x: scale, y: lacunarity, z: gain, w: frequency.
+    pub solid_noise: [f32; 4],
+    /// x: amplitude, y: bump (world units per unit of t), z: the ramp's colour count.
+    pub solid_shape: [f32; 4],
+    /// The colour ramp, linear RGB.
+    pub solid_ramp: [[f32; 4]; MAX_RAMP],
 }
 
 #[repr(C)]
@@ -99,6 +109,8 @@ pub struct GpuFrame {
     pub view_dir: [f32; 4],
     /// Clip space back to world space (the skybox's view rays).
     pub inv_view_proj: [[f32; 4]; 4],
+    /// Improved noise's permutation, packed (scene::noise_table::packed_words).
+    pub noise_permutation: [[u32; 4]; 16],
 }
 
 #[repr(C)]
@@ -115,14 +127,16 @@ const _: () = {
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
-    assert!(size_of::<GpuMaterial>() == 432);
+    assert!(size_of::<GpuMaterial>() == 544);
     assert!(offset_of!(GpuMaterial, height_tex) == 368);
+    assert!(offset_of!(GpuMaterial, solid_ramp) == 480);
     assert!(offset_of!(GpuMaterial, flags) == 96);
     assert!(offset_of!(GpuMaterial, emissive_tex) == 304);
     assert!(size_of::<GpuDraw>() == 144);
     assert!(offset_of!(GpuDraw, info) == 128);
     assert!(size_of::<GpuVertex>() == 80);
-    assert!(size_of::<GpuFrame>() == 192);
+    assert!(size_of::<GpuFrame>() == 448);
+    assert!(offset_of!(GpuFrame, noise_permutation) == 192);
     assert!(offset_of!(GpuFrame, eye) == 64);
     assert!(offset_of!(GpuFrame, counts) == 96);
     assert!(size_of::<PushConstants>() == 16);
@@ -274,7 +288,29 @@ impl GpuMaterial {
                 ],
                 None => [0.0; 4],
             },
+            solid_info: m.solid.as_ref().map_or([0; 4], |s| {
+                [1, solid_code(s.pattern), s.octaves.min(MAX_OCTAVES), u32::from(s.specular_from_pattern)]
+            }),
+            solid_noise: m.solid.as_ref().map_or([0.0; 4], |s| [s.scale, s.lacunarity, s.gain, s.frequency]),
+            solid_shape: m
+                .solid
+                .as_ref()
+                .map_or([0.0; 4], |s| [s.amplitude, s.bump, s.colors.len().min(MAX_RAMP) as f32, 0.0]),
+            solid_ramp: std::array::from_fn(|i| {
+                m.solid.as_ref().and_then(|s| s.colors.get(i)).map_or([0.0; 4], |c| v4(*c, 1.0))
+            }),
         }
+    }
+}
+
+/// The shader's code for a solid pattern (SOLID_* in shader_interface).
+fn solid_code(pattern: SolidPattern) -> u32 {
+    use crate::shader_interface as gl;
+    match pattern {
+        SolidPattern::Fbm => gl::SOLID_FBM,
+        SolidPattern::Marble => gl::SOLID_MARBLE,
+        SolidPattern::Wood => gl::SOLID_WOOD,
+        SolidPattern::Granite => gl::SOLID_GRANITE,
     }
 }
 

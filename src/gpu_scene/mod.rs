@@ -204,6 +204,7 @@ fn frame_constants(params: &UploadParams, light_count: u32, origin: DVec3) -> Gp
         // z, w: the target's height and width in pixels, for auto tessellation's edge lengths.
         counts: [light_count, params.debug_light, params.viewport.1, params.viewport.0],
         view_dir: [forward.x, forward.y, forward.z, 0.0],
+        noise_permutation: crate::scene::noise_table::packed_words(),
     }
 }
 

@@ -3,8 +3,9 @@
 //! in integers.
 
 use crate::error::Result;
-use crate::gpu::descriptors::DescriptorSet;
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
 use crate::gpu::{Buffer, Context};
+use crate::shader_interface::BINDING_CASES_TABLE;
 use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -43,10 +44,10 @@ impl NoiseCase {
     }
 
     /// fBm, or turbulence, of `count` octaves at `p` (float path): octave i at p lacunarity^i,
-    /// weighted gain^i.
-    pub fn octaves(p: Vec3, (count, lacunarity, gain): (u32, f32, f32), turbulence: bool) -> NoiseCase {
+    /// weighted gain^i and faded at `footprint` (0: not at all).
+    pub fn octaves(p: Vec3, (count, lacunarity, gain): (u32, f32, f32), turbulence: bool, footprint: f32) -> NoiseCase {
         let path = if turbulence { PATH_TURBULENCE } else { PATH_FBM };
-        NoiseCase { point: [p.x, p.y, p.z, path], cell: [0, 0, 0, count], octave: [lacunarity, gain, 0.0, 0.0] }
+        NoiseCase { point: [p.x, p.y, p.z, path], cell: [0, 0, 0, count], octave: [lacunarity, gain, footprint, 0.0] }
     }
 }
 
@@ -63,7 +64,18 @@ pub fn evaluate(ctx: &Context, cases: &[NoiseCase]) -> Result<Vec<Vec4>> {
         vk::BufferUsageFlags::STORAGE_BUFFER,
         MemoryLocation::GpuToCpu,
     )?;
-    let set = DescriptorSet::new(ctx, "noise cases", &super::case_bindings(&input, &output), &[])?;
+    let words = crate::scene::noise_table::packed_words();
+    let table =
+        Buffer::upload(ctx, "noise permutation", bytemuck::cast_slice(&words), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
+    let [cases_binding, results_binding] = super::case_bindings(&input, &output);
+    let table_binding = BufferBinding {
+        binding: BINDING_CASES_TABLE,
+        kind: vk::DescriptorType::UNIFORM_BUFFER,
+        stages: vk::ShaderStageFlags::COMPUTE,
+        buffer: &table,
+        range: vk::WHOLE_SIZE,
+    };
+    let set = DescriptorSet::new(ctx, "noise cases", &[cases_binding, results_binding, table_binding], &[])?;
     let count = cases.len() as u32;
     super::dispatch_cases(ctx, "noise cases", shaders::NOISE_CASES_COMP, &set, [count, 0, 0, 0])?;
     let floats: &[f32] = bytemuck::cast_slice(output.read_bytes()?);

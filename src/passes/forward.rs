@@ -12,7 +12,7 @@ use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{DebugView, FilterOverride, Settings, Shading, ShadowFilter};
+use crate::settings::{DebugView, FilterOverride, NoiseAa, Settings, Shading, ShadowFilter};
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
 
@@ -272,6 +272,8 @@ fn constants(
         tess_edge_px: tessellation.edge_px,
         tess_max: tessellation.max,
         displaced: f.displaced,
+        solid: f.solid,
+        noise_aa: settings.noise_aa == NoiseAa::Clamp,
     }
 }
 

@@ -6,8 +6,9 @@ use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS,
-    SPEC_MAGNIFIED, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL,
-    SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
+    SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING,
+    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED,
+    SPEC_TEXTURE_COUNT,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -41,11 +42,14 @@ pub struct ForwardConstants {
     pub tess_max: u32,
     /// The geometry is displaced by tessellation (forward.frag's shadow offset).
     pub displaced: bool,
+    /// A solid texture, and whether its octaves fade at the footprint (--noise-aa).
+    pub solid: bool,
+    pub noise_aa: bool,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 18] {
+    pub fn pairs(&self) -> [(u32, u32); 20] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -65,6 +69,8 @@ impl ForwardConstants {
             (SPEC_TESS_EDGE_PX, self.tess_edge_px),
             (SPEC_TESS_MAX, self.tess_max),
             (SPEC_DISPLACED, u32::from(self.displaced)),
+            (SPEC_SOLID, u32::from(self.solid)),
+            (SPEC_NOISE_AA, u32::from(self.noise_aa)),
         ]
     }
 
@@ -157,14 +163,16 @@ mod tests {
             tess_edge_px: 8,
             tess_max: 64,
             displaced: false,
+            solid: false,
+            noise_aa: true,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_17_once_each() {
+    fn the_forward_constants_have_ids_0_to_19_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..18).collect::<Vec<_>>());
+        assert_eq!(ids, (0..20).collect::<Vec<_>>());
     }
 
     #[test]

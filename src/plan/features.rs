@@ -116,6 +116,8 @@ pub struct MaterialFeatures {
     /// Has a height map that displaces the geometry: the pipeline tessellates (Phong, and
     /// --tessellation not off).
     pub displaced: bool,
+    /// Has a solid texture (procedural noise pattern) that the view shows.
+    pub solid: bool,
     pub occlusion_map: bool,
     /// Adds reflectivity * E(r) (the scene has an environment).
     pub reflects: bool,
@@ -131,6 +133,7 @@ impl MaterialFeatures {
             (self.normal_map, "normal map"),
             (self.bump_map, "bump map"),
             (self.displaced, "displaced (tessellated)"),
+            (self.solid, "solid texture"),
             (self.occlusion_map, "occlusion map"),
             (self.reflects, "reflection"),
             (self.specular, "specular"),
@@ -151,6 +154,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             bump_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             displaced: false,
+            solid: true,
             occlusion_map: !scene.textures.is_empty(),
             reflects: has_env,
             specular: true,
@@ -182,6 +186,9 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         normal_map: bent && m.normal_texture.is_some(),
         bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()),
         displaced,
+        // The pattern colours the lit views, bumps the normal --debug normals shows, and is
+        // what --debug noise shows.
+        solid: m.solid.is_some() && (lit || matches!(settings.debug, DebugView::Normals | DebugView::Noise)),
         occlusion_map: lit && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
@@ -296,6 +303,6 @@ mod tests {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
         // Every feature but displacement, which only a displacing material asks for.
-        assert!(variants.iter().all(|v| v.features.names().len() == 6), "{variants:?}");
+        assert!(variants.iter().all(|v| v.features.names().len() == 7), "{variants:?}");
     }
 }

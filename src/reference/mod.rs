@@ -9,4 +9,5 @@ pub mod ewa;
 pub mod noise;
 pub mod raycast;
 pub mod shadow_factor;
+pub mod solid;
 pub mod visibility;

@@ -106,6 +106,8 @@ pub struct Material {
     pub reflectivity: Option<Vec3>,
     /// A height map (`extras.blinn_phong.height`): bump mapping, displacement, or both.
     pub height: Option<HeightMap>,
+    /// A solid texture (`extras.blinn_phong.solid`): a procedural pattern that drives kd.
+    pub solid: Option<super::solid::SolidTexture>,
 }
 
 impl Default for Material {
@@ -129,6 +131,7 @@ impl Default for Material {
             double_sided: false,
             reflectivity: None,
             height: None,
+            solid: None,
         }
     }
 }

@@ -3,6 +3,7 @@
 //! sets and KHR_texture_transform.
 
 use crate::scene::material::{AlphaMode, HeightDifference, HeightMap, HeightMode, Material, MetalRough};
+use crate::scene::solid::{SolidPattern, SolidTexture, MAX_OCTAVES, MAX_RAMP};
 use crate::scene::texture::{texture_transform, Filter, SamplerDesc, Texture, TextureRef, Wrap};
 use glam::{Vec2, Vec3, Vec4};
 use std::collections::HashMap;
@@ -177,6 +178,69 @@ fn height_extras(
     Ok(Some(HeightMap { texture, scale: scale as f32, mode, difference }))
 }
 
+/// `extras.blinn_phong.solid` (scene::solid): the pattern's name, and optionally its numbers,
+/// ramp, specular and bump; every value is checked, and the error names the field.
+fn solid_extras(extras: &gltf::json::Extras) -> Result<Option<SolidTexture>, String> {
+    let Some(raw) = extras else { return Ok(None) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    let Some(s) = value.get("blinn_phong").and_then(|bp| bp.get("solid")) else { return Ok(None) };
+    let field = |key: &str| format!("extras.blinn_phong.solid.{key}");
+    let names: Vec<&str> = SolidPattern::ALL.iter().map(|p| p.name()).collect();
+    let pattern = s["pattern"]
+        .as_str()
+        .and_then(|name| SolidPattern::ALL.into_iter().find(|p| p.name() == name))
+        .ok_or_else(|| format!("{} must be one of {}", field("pattern"), names.join(", ")))?;
+    let mut solid = SolidTexture::new(pattern);
+    let number = |key: &str, default: f32| -> Result<f32, String> {
+        match s.get(key) {
+            None => Ok(default),
+            Some(v) => v
+                .as_f64()
+                .map(|x| x as f32)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("{} must be a finite number", field(key))),
+        }
+    };
+    solid.scale = number("scale", solid.scale)?;
+    solid.lacunarity = number("lacunarity", solid.lacunarity)?;
+    solid.gain = number("gain", solid.gain)?;
+    solid.frequency = number("frequency", solid.frequency)?;
+    solid.amplitude = number("amplitude", solid.amplitude)?;
+    solid.bump = number("bump", solid.bump)?;
+    if let Some(o) = s.get("octaves") {
+        solid.octaves = o
+            .as_u64()
+            .filter(|&o| o <= u64::from(MAX_OCTAVES))
+            .ok_or_else(|| format!("{} must be a whole number from 0 to {MAX_OCTAVES}", field("octaves")))?
+            as u32;
+    }
+    if let Some(c) = s.get("colors") {
+        let bad = || format!("{} must be 1 to {MAX_RAMP} colours, each [r, g, b] of finite numbers", field("colors"));
+        let list = c.as_array().filter(|l| (1..=MAX_RAMP).contains(&l.len())).ok_or_else(bad)?;
+        solid.colors = list
+            .iter()
+            .map(|rgb| {
+                let a = rgb.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
+                let v: Vec<f32> =
+                    a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).filter(|x| x.is_finite()).collect();
+                if v.len() == 3 {
+                    Ok(Vec3::new(v[0], v[1], v[2]))
+                } else {
+                    Err(bad())
+                }
+            })
+            .collect::<Result<_, _>>()?;
+    }
+    if let Some(spec) = s.get("specular") {
+        solid.specular_from_pattern = match spec.as_str() {
+            Some("constant") => false,
+            Some("pattern") => true,
+            _ => return Err(format!("{} must be \"constant\" or \"pattern\"", field("specular"))),
+        };
+    }
+    Ok(Some(solid))
+}
+
 /// Converts glTF material `m`; the error is (element, reason).
 pub fn convert(
     document: &gltf::Document,
@@ -214,6 +278,7 @@ pub fn convert(
         material.occlusion_strength = o.strength();
     }
     material.height = height_extras(document, m.extras(), table).map_err(|e| (element.clone(), e))?;
+    material.solid = solid_extras(m.extras()).map_err(|e| (element.clone(), e))?;
     if m.unlit() {
         // KHR_materials_unlit: the base colour alone, lit by nothing. In Blinn-Phong terms
         // every coefficient is 0 and the base colour (with its texture) is emitted.
