@@ -432,3 +432,42 @@ fn height_map_extras_are_read_and_checked() {
         );
     }
 }
+
+/// `extras.blinn_phong.solid`: the pattern, its numbers, ramp and options are read; a bad
+/// value is refused with the material and the field named.
+#[test]
+fn solid_texture_extras_are_read_and_checked() {
+    use blinn::scene::solid::SolidPattern;
+    let dir = common::scratch_dir("gltf-solid");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    let solid = json!({
+        "pattern": "wood", "scale": 2.5, "octaves": 6, "lacunarity": 2.2, "gain": 0.4, "frequency": 3.0,
+        "amplitude": 0.7, "colors": [[1, 0.5, 0], [0.2, 0.1, 0]], "specular": "pattern", "bump": 0.01
+    });
+    doc["materials"][0]["extras"] = json!({ "blinn_phong": { "solid": solid } });
+    let path = write(&dir, "solid.gltf", &serde_json::to_vec(&doc).unwrap());
+    let loaded = load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let s = loaded.scene.materials[0].solid.as_ref().expect("the solid texture");
+    assert_eq!(s.pattern, SolidPattern::Wood);
+    assert_eq!((s.scale, s.octaves, s.lacunarity, s.gain, s.frequency, s.amplitude), (2.5, 6, 2.2, 0.4, 3.0, 0.7));
+    assert_eq!(s.colors, [Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.2, 0.1, 0.0)]);
+    assert!(s.specular_from_pattern && s.bump == 0.01);
+    for (field, value, says) in [
+        ("pattern", json!("plaid"), "fbm, marble, wood, granite"),
+        ("octaves", json!(33), "from 0 to 32"),
+        ("scale", json!("big"), "must be a finite number"),
+        ("colors", json!([]), "1 to 4 colours"),
+        ("colors", json!([[1, 2]]), "1 to 4 colours"),
+        ("specular", json!("shiny"), "\"constant\" or \"pattern\""),
+    ] {
+        let mut bad = doc.clone();
+        bad["materials"][0]["extras"]["blinn_phong"]["solid"][field] = value;
+        let path = write(&dir, "bad.gltf", &serde_json::to_vec(&bad).unwrap());
+        let error = load(&path, &LoadOptions::default()).err().expect("refused").to_string();
+        assert!(
+            error.contains("materials[0]") && error.contains("extras.blinn_phong.solid") && error.contains(says),
+            "{error}"
+        );
+    }
+}
