@@ -110,12 +110,17 @@ vec4 noise_octaves(vec3 p, uint count, float lacunarity, float gain, bool turbul
     float frequency = 1.0;
     float weight = 1.0;
     for (uint i = 0u; i < count; i++) {
+        float fade = noise_octave_fade(frequency * footprint);
+        // The octaves only grow finer: once one is faded out, so are the rest (lacunarity > 1).
+        if (fade == 0.0 && lacunarity > 1.0) {
+            break;
+        }
         vec4 n = noise_grad(p * frequency);
         n.yzw *= frequency;
         if (turbulence && n.x < 0.0) {
             n = -n;
         }
-        total += weight * noise_octave_fade(frequency * footprint) * n;
+        total += weight * fade * n;
         frequency *= lacunarity;
         weight *= gain;
     }

@@ -24,7 +24,8 @@ pub struct StudyCommand {
     /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
     /// scene's frame time with its own plan and with --force-all), surface (bump, normal map
     /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced
-    /// sphere; with a side-by-side picture), or all.
+    /// sphere; with a side-by-side picture), noise (solid-texture octaves with --noise-aa
+    /// off and clamp against a 256-sample truth), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -54,6 +55,7 @@ enum StudyKind {
     Environment,
     Savings,
     Surface,
+    Noise,
     All,
 }
 
@@ -99,6 +101,9 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     }
     if args.which.includes(StudyKind::Shadows) {
         write("shadows", &study::shadows::study(&ctx, width, height)?, &study::shadows::plot())?;
+    }
+    if args.which.includes(StudyKind::Noise) {
+        write("noise", &study::noise::study(&ctx, width, height)?, &study::noise::plot())?;
     }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;

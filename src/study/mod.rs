@@ -6,6 +6,7 @@
 pub mod environment;
 pub mod filtering;
 pub mod metrics;
+pub mod noise;
 pub mod report;
 pub mod savings;
 pub mod shading;
