@@ -70,6 +70,9 @@ constants! {
         Int BINDING_CASES_TEXTURE = 2;
         /// noise_cases.comp: the noise permutation (uniform buffer).
         Int BINDING_CASES_TABLE = 3;
+        /// solid_bake.comp: the volume it writes and its parameters (material, box, table).
+        Int BINDING_BAKE_VOLUME = 0;
+        Int BINDING_BAKE_PARAMS = 1;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;

@@ -231,3 +231,63 @@ fn hard_cases_stay_finite() {
     sphere.camera = Some(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 45.0, 0.1));
     common::render(&sphere, &s);
 }
+
+/// Baking on the GPU (passes::solid_bake): every texel of an 8^3 volume over [-1, 1]^3 holds
+/// the f64 pattern and its gradient at its centre, to half-float precision (t within 1e-3,
+/// the gradient within 1e-3 of its size); a 1^3 bake holds the value at the box's centre.
+/// Measured on llvmpipe: t within 4.9e-4, the gradient within 9e-4 relative.
+#[test]
+fn baking_stores_the_f64_pattern_at_every_texel_centre() {
+    use blinn::gpu::sampler::{Sampler, SamplerInfo};
+    use blinn::kernels::volume_cases::{read, VolumeRead};
+    use blinn::passes::solid_bake::bake_now;
+    let ctx = common::validated_context();
+    let nearest = SamplerInfo {
+        mag: ash::vk::Filter::NEAREST,
+        min: ash::vk::Filter::NEAREST,
+        mipmap: None,
+        address_u: ash::vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        address_v: ash::vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        address_w: ash::vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        border: ash::vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+        max_anisotropy: 1,
+    };
+    let sampler = Sampler::new(&ctx, "bake test", &nearest).unwrap();
+    let (lo, hi) = (Vec3::splat(-1.0), Vec3::splat(1.0));
+    for p in SolidPattern::ALL {
+        let solid = SolidTexture { scale: 1.3, ..SolidTexture::new(p) };
+        let material = Material { solid: Some(solid.clone()), ..Material::default() };
+        for n in [1u32, 8] {
+            let baked = bake_now(&ctx, &material, (lo, hi), n, blinn::gpu::ImageUse::SampledByCompute).unwrap();
+            let texels: Vec<[u32; 3]> = (0..n * n * n).map(|i| [i % n, (i / n) % n, i / (n * n)]).collect();
+            let reads: Vec<VolumeRead> = texels.iter().map(|&t| VolumeRead::Fetch { texel: t, level: 0 }).collect();
+            let got = read(&ctx, &baked.image, &sampler, &reads).unwrap();
+            let (mut worst_t, mut worst_g) = (0.0f64, 0.0f64);
+            for (t, g) in texels.iter().zip(&got) {
+                let centre =
+                    lo.as_dvec3() + (DVec3::new(t[0].into(), t[1].into(), t[2].into()) + 0.5) / f64::from(n) * 2.0;
+                let (want, grad) = pattern(&solid, centre, 0.0);
+                worst_t = worst_t.max((f64::from(g.x) - want).abs());
+                let got_grad = DVec3::new(g.y.into(), g.z.into(), g.w.into());
+                // Turbulence sums |noise|, whose gradient flips where an octave crosses 0: where
+                // one is within float rounding of 0 (texel centres on the half-lattice of the
+                // finest octave hit -2.8e-7), the sign is a coin toss and only t is compared.
+                let q = centre * f64::from(solid.scale);
+                let octave_near_zero = (0..solid.octaves).any(|i| {
+                    let s = f64::from(solid.lacunarity).powi(i as i32);
+                    blinn::reference::noise::noise(q.x * s, q.y * s, q.z * s).abs() < 1e-5
+                });
+                let turbulent = matches!(p, SolidPattern::Marble | SolidPattern::Granite);
+                let e = if turbulent && octave_near_zero {
+                    0.0
+                } else {
+                    (got_grad - grad).length() / grad.length().max(1.0)
+                };
+                worst_g = worst_g.max(e);
+            }
+            println!("{} baked at {n}^3: t within {worst_t:.2e}, gradient within {worst_g:.2e}", p.name());
+            assert!(worst_t < 1e-3 && worst_g < 1e-3, "{} at {n}^3: t {worst_t:e}, gradient {worst_g:e}", p.name());
+        }
+    }
+    common::assert_validation_clean(ctx);
+}

@@ -5,7 +5,10 @@
 #ifndef BLINN_SOLID_GLSL
 #define BLINN_SOLID_GLSL
 
+// The forward shaders read the permutation from the frame; a compute shader defines its own.
+#ifndef NOISE_TABLE
 #define NOISE_TABLE frame.noise_permutation
+#endif
 #include "noise.glsl"
 
 // Whether the pipeline's material has a solid texture (else the code goes).

@@ -7,6 +7,7 @@ pub mod forward;
 pub mod mips;
 pub mod shadow;
 pub mod skybox;
+pub mod solid_bake;
 pub mod specialization;
 pub mod variants;
 
