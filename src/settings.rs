@@ -483,6 +483,48 @@ impl FromStr for NoiseAa {
     }
 }
 
+/// `--solid`: how solid textures are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SolidMode {
+    /// The noise per pixel, every frame.
+    #[default]
+    Computed,
+    /// Baked once, on the GPU, into an N^3 volume per material, sampled trilinearly.
+    Baked(u32),
+}
+
+/// The largest N of `--solid baked N`: a 256^3 RGBA16F volume is 128 MiB.
+pub const MAX_BAKE_SIZE: u32 = 256;
+
+impl SolidMode {
+    /// From `--solid`'s one or two words: `computed`, or `baked N`.
+    pub fn parse(words: &[String]) -> Result<SolidMode> {
+        let usage = || {
+            Error::Usage(format!(
+                "--solid {}: expected computed, or baked N with N from 1 to {MAX_BAKE_SIZE}",
+                words.join(" ")
+            ))
+        };
+        match words {
+            [mode] if mode == "computed" => Ok(SolidMode::Computed),
+            [mode, n] if mode == "baked" => match n.parse::<u32>() {
+                Ok(n) if (1..=MAX_BAKE_SIZE).contains(&n) => Ok(SolidMode::Baked(n)),
+                _ => Err(usage()),
+            },
+            _ => Err(usage()),
+        }
+    }
+}
+
+impl fmt::Display for SolidMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolidMode::Computed => f.write_str("computed"),
+            SolidMode::Baked(n) => write!(f, "baked {n}"),
+        }
+    }
+}
+
 /// `--tessellation`: how displaced materials are tessellated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Tessellation {
@@ -739,6 +781,7 @@ pub struct Settings {
     /// `--tess-edge`: the screen length, in pixels, that auto tessellation aims each edge at.
     pub tess_edge: u32,
     pub noise_aa: NoiseAa,
+    pub solid: SolidMode,
     pub shadows: ShadowFilter,
     /// Width and height of every shadow map, in texels.
     pub shadow_res: u32,
@@ -783,6 +826,7 @@ impl Default for Settings {
             tessellation: Tessellation::Auto,
             tess_edge: 8,
             noise_aa: NoiseAa::Clamp,
+            solid: SolidMode::Computed,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,

@@ -55,6 +55,8 @@ constants! {
         Int BINDING_TEXTURES = 6;
         Int BINDING_SHADOW_ATLAS = 7;
         Int BINDING_ENV_LAT_LONG = 9;
+        /// `--solid baked`: the baked solid textures, a sampler3D array.
+        Int BINDING_SOLID_VOLUMES = 10;
         /// The draw's material: its own set, rebound at a dynamic offset when the material
         /// changes.
         Int SET_MATERIAL = 1;
@@ -100,6 +102,8 @@ constants! {
         /// the pixel footprint (`--noise-aa clamp`, NOISE_AA).
         Int SPEC_SOLID = 18;
         Int SPEC_NOISE_AA = 19;
+        /// forward.frag with HAS_SOLID_VOLUMES: the baked volumes' array size.
+        Int SPEC_SOLID_VOLUME_COUNT = 20;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }

@@ -291,3 +291,50 @@ fn baking_stores_the_f64_pattern_at_every_texel_centre() {
     }
     common::assert_validation_clean(ctx);
 }
+
+/// `--solid baked N` draws the pattern from its baked volume: against the computed pattern
+/// (both with every octave), the error falls as N rises, and at 128^3 it is small. The
+/// plane's box is 4 x 0.004 x 4 object units (a flat mesh, grown by a thousandth), so N
+/// texels span 4 / N units of a pattern with 1.5 cells a unit. Measured on llvmpipe: RMSE
+/// 0.058 at 16^3, 0.012 at 64^3, 0.0039 at 128^3; bounds: falling, and under 0.01 at 128^3.
+#[test]
+fn baked_solid_textures_converge_to_the_computed_pattern() {
+    use blinn::settings::SolidMode;
+    let scene = plane(SolidTexture { scale: 1.5, ..SolidTexture::new(SolidPattern::Fbm) });
+    let frame = |solid: SolidMode| {
+        let s = Settings { solid, ..settings(DebugView::None, NoiseAa::Off) };
+        common::render(&scene, &s).rgba
+    };
+    let computed = frame(SolidMode::Computed);
+    let rmse: Vec<f64> =
+        [16, 64, 128].map(|n| blinn::study::metrics::rmse(&frame(SolidMode::Baked(n)), &computed).unwrap()).to_vec();
+    println!("baked against computed: RMSE {rmse:?} at 16^3, 64^3, 128^3");
+    assert!(rmse[0] > rmse[1] && rmse[1] > rmse[2], "{rmse:?}");
+    assert!(rmse[2] < 0.01, "{rmse:?}");
+}
+
+/// Baking is planned only with `--solid baked N` and a solid material that a view shows: one
+/// once pass, one volume a material; otherwise no pass and no 3D image.
+#[test]
+fn baking_is_planned_only_where_a_baked_pattern_shows() {
+    use blinn::plan::PassKind;
+    use blinn::settings::SolidMode;
+    let marble = blinn::scene::builtin::load("marble").unwrap();
+    let plan = |scene: &Scene, solid: SolidMode, debug: DebugView| {
+        let settings = Settings { solid, debug, ..Settings::default() };
+        FramePlan::build(scene, &settings, &DeviceLimits::UNLIMITED).unwrap()
+    };
+    let bakes = |p: &FramePlan| p.once.iter().filter(|q| q.kind == PassKind::SolidBake).count();
+    let baked = plan(&marble, SolidMode::Baked(32), DebugView::None);
+    assert_eq!((bakes(&baked), baked.baked.len(), baked.bindings.solid_volumes), (1, 3, 3));
+    let computed = plan(&marble, SolidMode::Computed, DebugView::None);
+    assert_eq!((bakes(&computed), computed.baked.len(), computed.bindings.solid_volumes), (0, 0, 0));
+    let hidden = plan(&marble, SolidMode::Baked(32), DebugView::Uv);
+    assert_eq!((bakes(&hidden), hidden.baked.len()), (0, 0));
+    let plain = plan(&blinn::scene::builtin::load("default").unwrap(), SolidMode::Baked(32), DebugView::None);
+    assert_eq!((bakes(&plain), plain.baked.len()), (0, 0));
+    assert!(SolidMode::parse(&["baked".into(), "0".into()]).is_err());
+    assert!(SolidMode::parse(&["baked".into(), "257".into()]).is_err());
+    assert!(SolidMode::parse(&["baked".into()]).is_err());
+    assert_eq!(SolidMode::parse(&["baked".into(), "64".into()]).unwrap(), SolidMode::Baked(64));
+}

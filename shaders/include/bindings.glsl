@@ -74,6 +74,8 @@ struct Material {
     vec4 solid_noise;            // x: scale, y: lacunarity, z: gain, w: frequency
     vec4 solid_shape;            // x: amplitude, y: bump, z: ramp colours
     vec4 solid_ramp[4];          // linear RGB
+    vec4 solid_box_min;          // --solid baked: xyz the box's corner in object space; w: volume index + 1, 0 computed
+    vec4 solid_box_size;         // xyz: the box's size
 };
 
 // One draw: object-to-world transform, its inverse transpose for normals.

@@ -148,7 +148,7 @@ void main() {
         : 0.0;
     Surface s = evaluate_surface(m, uvs, in_color);
     if (SOLID && m.solid_info.x != 0u) {
-        vec4 solid = solid_pattern(m, in_object_pos, object_footprint * abs(m.solid_noise.x));
+        vec4 solid = solid_value(m, in_object_pos, object_footprint * abs(m.solid_noise.x));
         apply_solid(m, solid, mat3(draws[push.draw_index].normal_matrix), s);
     }
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {

@@ -51,6 +51,25 @@ vec4 solid_pattern(Material m, vec3 p, float footprint) {
     return r;
 }
 
+#if HAS_SOLID_VOLUMES
+// --solid baked: each baked material's (t, dt/dp) over its object-space box.
+layout(constant_id = SPEC_SOLID_VOLUME_COUNT) const uint SOLID_VOLUME_COUNT = 1u;
+layout(set = SET_SCENE, binding = BINDING_SOLID_VOLUMES) uniform sampler3D solid_volumes[SOLID_VOLUME_COUNT];
+#endif
+
+// (t, dt/dp) at object-space point p: the baked volume's trilinear sample where the material
+// has one (Material.solid_box_min.w), else the pattern computed here.
+vec4 solid_value(Material m, vec3 p, float footprint) {
+#if HAS_SOLID_VOLUMES
+    uint volume = uint(m.solid_box_min.w);
+    if (volume > 0u && volume <= SOLID_VOLUME_COUNT) {
+        vec3 at = (p - m.solid_box_min.xyz) / m.solid_box_size.xyz;
+        return textureLod(solid_volumes[volume - 1u], at, 0.0);
+    }
+#endif
+    return solid_pattern(m, p, footprint);
+}
+
 // The ramp's colour at t: piecewise linear between equally spaced entries.
 vec3 solid_ramp(Material m, float t) {
     int n = int(m.solid_shape.z);

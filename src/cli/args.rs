@@ -87,6 +87,10 @@ pub struct RenderArgs {
     /// fade out) or off (every octave, aliasing where minified). See docs/solid.md.
     #[arg(long, value_parser = enum_parser::<NoiseAa>(), default_value_t = NoiseAa::Clamp)]
     pub noise_aa: NoiseAa,
+    /// Solid textures: computed (the noise per pixel) or baked N (once, on the GPU, into an
+    /// N^3 volume per material, sampled trilinearly; N up to 256). See docs/solid.md.
+    #[arg(long, num_args = 1..=2, value_names = ["computed|baked", "N"], default_values_t = ["computed".to_string()])]
+    pub solid: Vec<String>,
     /// Shadow maps: off, hard (one comparison), bilinear (the four around, bilinearly
     /// weighted), pcf3 or pcf5 (the mean of 3x3 or 5x5 comparisons), or pcss (soft shadows
     /// sized by each light's extras.light_size).

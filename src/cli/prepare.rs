@@ -101,6 +101,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         tessellation: args.tessellation,
         tess_edge: args.tess_edge,
         noise_aa: args.noise_aa,
+        solid: blinn::settings::SolidMode::parse(&args.solid)?,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,
         ambient: args.ambient,

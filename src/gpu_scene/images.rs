@@ -12,6 +12,8 @@ pub struct FrameImages {
     pub env_lat_long: Option<Image>,
     /// One per (scene image, colour space).
     pub textures: Vec<Image>,
+    /// One per baked solid material, in FramePlan::baked's order.
+    pub solid_volumes: Vec<Image>,
 }
 
 impl FrameImages {
@@ -26,6 +28,7 @@ impl FrameImages {
             Resource::EnvCube => self.env_cube.as_slice(),
             Resource::Textures => &self.textures,
             Resource::SceneBuffers => &[],
+            Resource::SolidVolumes => &self.solid_volumes,
         }
     }
 }

@@ -79,6 +79,10 @@ pub struct GpuMaterial {
     pub solid_shape: [f32; 4],
     /// The colour ramp, linear RGB.
     pub solid_ramp: [[f32; 4]; MAX_RAMP],
+    /// `--solid baked`: xyz the object-space box's corner, w the volume's index + 1 (0: the
+    /// pattern is computed); and the box's size.
+    pub solid_box_min: [f32; 4],
+    pub solid_box_size: [f32; 4],
 }
 
 #[repr(C)]
@@ -127,7 +131,7 @@ const _: () = {
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
-    assert!(size_of::<GpuMaterial>() == 544);
+    assert!(size_of::<GpuMaterial>() == 576);
     assert!(offset_of!(GpuMaterial, height_tex) == 368);
     assert!(offset_of!(GpuMaterial, solid_ramp) == 480);
     assert!(offset_of!(GpuMaterial, flags) == 96);
@@ -299,6 +303,8 @@ impl GpuMaterial {
             solid_ramp: std::array::from_fn(|i| {
                 m.solid.as_ref().and_then(|s| s.colors.get(i)).map_or([0.0; 4], |c| v4(*c, 1.0))
             }),
+            solid_box_min: [0.0; 4],
+            solid_box_size: [0.0; 4],
         }
     }
 }

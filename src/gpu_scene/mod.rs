@@ -53,6 +53,8 @@ pub struct GpuScene {
     pub uploaded_bytes: u64,
     /// What every position on the GPU is relative to (render_origin).
     pub origin: DVec3,
+    /// The baked solid volumes' sampler (trilinear within level 0, clamped to the box).
+    pub solid_sampler: Option<crate::gpu::sampler::Sampler>,
 }
 
 /// What the scene's upload tells the pipelines (specialization constants).
@@ -99,6 +101,8 @@ pub struct UploadParams<'a> {
     pub debug_light: u32,
     /// The target's width and height in pixels (frame.counts.w and .z).
     pub viewport: (u32, u32),
+    /// `--solid baked`: per baked volume, its material and object-space box (corner, size).
+    pub baked: &'a [(usize, Vec3, Vec3)],
 }
 
 impl GpuScene {
@@ -109,6 +113,10 @@ impl GpuScene {
         let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera, origin);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
+        for (volume, &(m, corner, size)) in params.baked.iter().enumerate() {
+            materials[m].solid_box_min = [corner.x, corner.y, corner.z, (volume + 1) as f32];
+            materials[m].solid_box_size = [size.x, size.y, size.z, 0.0];
+        }
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(l, origin)).collect();
         let shadows = params.shadows;
         for map in &shadows.maps {
@@ -140,7 +148,30 @@ impl GpuScene {
             frame_stride,
         };
         let texture_bindings = params.textures.bindings(&images.textures);
-        let image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
+        let solid_sampler = if images.solid_volumes.is_empty() {
+            None
+        } else {
+            let linear = crate::gpu::sampler::SamplerInfo {
+                mag: vk::Filter::LINEAR,
+                min: vk::Filter::LINEAR,
+                mipmap: None,
+                address_u: vk::SamplerAddressMode::CLAMP_TO_EDGE,
+                address_v: vk::SamplerAddressMode::CLAMP_TO_EDGE,
+                address_w: vk::SamplerAddressMode::CLAMP_TO_EDGE,
+                border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+                max_anisotropy: 1,
+            };
+            Some(crate::gpu::sampler::Sampler::new(ctx, "baked solid sampler", &linear)?)
+        };
+        let mut image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
+        if let Some(sampler) = &solid_sampler {
+            image_bindings.push(crate::gpu::descriptors::SampledImagesBinding {
+                binding: crate::shader_interface::BINDING_SOLID_VOLUMES,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+                images: images.solid_volumes.iter().map(|v| (v.view(), sampler.raw)).collect(),
+                storage: false,
+            });
+        }
         let descriptors = descriptors::scene_set(ctx, &buffers, &image_bindings)?;
         let material_set = descriptors::material_set(ctx, &buffers.materials)?;
         let uploaded_bytes = buffers.bytes() + params.textures.bytes;
@@ -157,6 +188,7 @@ impl GpuScene {
             frame_constants,
             frame_stride,
             descriptors,
+            solid_sampler,
             ranges,
             facts: SceneFacts {
                 texture_count: texture_bindings.len().max(1) as u32,

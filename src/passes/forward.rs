@@ -56,6 +56,7 @@ impl ForwardPass {
             shadow_atlas: bindings.shadow_atlas,
             textures: bindings.textures,
             env: bindings.forward_env,
+            solid_volumes: bindings.solid_volumes > 0,
         };
         let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.
@@ -274,6 +275,7 @@ fn constants(
         displaced: f.displaced,
         solid: f.solid,
         noise_aa: settings.noise_aa == NoiseAa::Clamp,
+        solid_volume_count: plan.bindings.solid_volumes,
     }
 }
 

@@ -1,8 +1,9 @@
-//! Baking a solid texture into a volume on the GPU (shaders/solid_bake.comp): an N x N x N
-//! RGBA16F image of (t, dt/dp) over an object-space box, one compute dispatch. `bake_now` runs
-//! it in a submission of its own; sampling the baked volume in the forward pass is not built
-//! yet (docs/solid.md).
+//! Baking solid textures into volumes on the GPU (shaders/solid_bake.comp): per material, an
+//! N x N x N RGBA16F image of (t, dt/dp) over the object-space box its instances' meshes span,
+//! one compute dispatch. The solid bake pass runs once (`--solid baked N`); `bake_now` bakes
+//! one material in a submission of its own.
 
+use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::{Image, ImageDesc, ImageShape};
@@ -10,7 +11,8 @@ use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Buffer, Context, ImageUse};
 use crate::gpu_scene::layout::GpuMaterial;
-use crate::scene::Material;
+use crate::plan::PassKind;
+use crate::scene::{Material, Scene};
 use crate::shader_interface::{BINDING_BAKE_PARAMS, BINDING_BAKE_VOLUME, SET_COMPUTE};
 use crate::shaders;
 use ash::vk;
@@ -36,22 +38,23 @@ pub struct BakedSolid {
     pub box_size: Vec3,
 }
 
-/// Bakes `material`'s solid texture over the box `min..max` into an n^3 volume, and leaves it
-/// in use `then`.
-pub fn bake_now(
-    ctx: &Context,
-    material: &Material,
-    (min, max): (Vec3, Vec3),
-    n: u32,
-    then: ImageUse,
-) -> Result<BakedSolid> {
-    if material.solid.is_none() || n == 0 || !(min.is_finite() && max.is_finite()) {
-        return Err(Error::Unsupported(format!(
-            "baking material '{}': it needs a solid texture, a size of at least 1 and a finite box",
-            material.name
-        )));
+/// The object-space box that material `m`'s instances' meshes span (a unit box around the
+/// origin when none has a vertex), grown by a thousandth so that no surface point sits on
+/// its faces, and its size (at least 1e-6 on every axis, for a flat mesh).
+pub fn bake_box(scene: &Scene, m: usize) -> (Vec3, Vec3) {
+    let points = scene.instances.iter().filter(|i| i.material == m).flat_map(|i| scene.meshes[i.mesh].positions.iter());
+    let (lo, hi) = points.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (Vec3::splat(-1.0), Vec3::splat(2.0));
     }
-    let image = Image::new(
+    let margin = (hi - lo).max_element().max(1e-6) * 1e-3;
+    let (lo, hi) = (lo - margin, hi + margin);
+    (lo, (hi - lo).max(Vec3::splat(1e-6)))
+}
+
+/// An n^3 volume for a baked solid texture, named after its material.
+pub fn volume_image(ctx: &Context, material: &Material, n: u32) -> Result<Image> {
+    Image::new(
         ctx,
         &ImageDesc {
             name: &format!("{} baked solid ({n}^3)", material.name),
@@ -62,11 +65,26 @@ pub fn bake_now(
             mip_levels: 1,
             shape: ImageShape::Volume { depth: n },
         },
-    )?;
-    let size = (max - min).max(Vec3::splat(1e-30));
+    )
+}
+
+/// One material's bake: its parameters and the set that binds them with its volume.
+struct Job {
+    _uniform: Buffer,
+    set: DescriptorSet,
+    n: u32,
+}
+
+fn job(ctx: &Context, material: &Material, (corner, size): (Vec3, Vec3), image: &Image) -> Result<Job> {
+    if material.solid.is_none() || !(corner.is_finite() && size.is_finite()) {
+        return Err(Error::Unsupported(format!(
+            "baking material '{}': it needs a solid texture and a finite box",
+            material.name
+        )));
+    }
     let params = BakeParams {
         material: GpuMaterial::new(material, &[]),
-        box_min: min.extend(0.0).to_array(),
+        box_min: corner.extend(0.0).to_array(),
         box_size: size.extend(0.0).to_array(),
         permutation: crate::scene::noise_table::packed_words(),
     };
@@ -74,7 +92,7 @@ pub fn bake_now(
         Buffer::upload(ctx, "bake parameters", bytemuck::bytes_of(&params), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
     let set = DescriptorSet::new(
         ctx,
-        "solid bake",
+        &format!("solid bake: {}", material.name),
         &[BufferBinding {
             binding: BINDING_BAKE_PARAMS,
             kind: vk::DescriptorType::UNIFORM_BUFFER,
@@ -89,29 +107,83 @@ pub fn bake_now(
             storage: true,
         }],
     )?;
-    let layout = PipelineLayout::new(ctx, "solid bake layout", &[set.layout], 0)?;
-    let module = ShaderModule::new(ctx, "solid_bake.comp", shaders::SOLID_BAKE_COMP)?;
-    let pipeline = Pipeline::compute(ctx, "solid bake", &module, &layout, &Specialization::none())?;
+    Ok(Job { _uniform: uniform, set, n: image.extent().width })
+}
+
+/// The once pass of `--solid baked N`: every baked material's volume, one dispatch each.
+pub struct SolidBakePass {
+    jobs: Vec<Job>,
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+}
+
+impl SolidBakePass {
+    /// `baked`: per volume of `volumes` (in order), its material and box.
+    pub fn new(ctx: &Context, baked: &[(&Material, (Vec3, Vec3))], volumes: &[Image]) -> Result<SolidBakePass> {
+        let jobs: Vec<Job> =
+            baked.iter().zip(volumes).map(|((m, bounds), image)| job(ctx, m, *bounds, image)).collect::<Result<_>>()?;
+        let Some(first) = jobs.first() else {
+            return Err(Error::Unsupported("the solid bake pass needs a baked material".into()));
+        };
+        // Every job's set has the same bindings, so one pipeline layout serves them all.
+        let layout = PipelineLayout::new(ctx, "solid bake layout", &[first.set.layout], 0)?;
+        let module = ShaderModule::new(ctx, "solid_bake.comp", shaders::SOLID_BAKE_COMP)?;
+        let pipeline = Pipeline::compute(ctx, "solid bake", &module, &layout, &Specialization::none())?;
+        Ok(SolidBakePass { jobs, layout, pipeline })
+    }
+
+    fn record_jobs(&self, ctx: &Context, cmd: vk::CommandBuffer) {
+        let device = ctx.device();
+        // SAFETY: every object outlives the submission, which is waited on; the volumes are in
+        // GENERAL for storage writes (the executor's barrier, or bake_now's).
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            for job in &self.jobs {
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    self.layout.raw,
+                    SET_COMPUTE,
+                    &[job.set.set],
+                    &[],
+                );
+                let groups = job.n.div_ceil(4);
+                device.cmd_dispatch(cmd, groups, groups, groups);
+            }
+        }
+    }
+}
+
+impl Pass for SolidBakePass {
+    fn kind(&self) -> PassKind {
+        PassKind::SolidBake
+    }
+
+    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, _frame: &FrameResources) {
+        self.record_jobs(ctx, cmd);
+    }
+}
+
+/// Bakes `material`'s solid texture over the box `min..max` into an n^3 volume in a
+/// submission of its own, and leaves it in use `then`.
+pub fn bake_now(
+    ctx: &Context,
+    material: &Material,
+    (min, max): (Vec3, Vec3),
+    n: u32,
+    then: ImageUse,
+) -> Result<BakedSolid> {
+    if n == 0 {
+        return Err(Error::Unsupported(format!("baking material '{}': a size of at least 1", material.name)));
+    }
+    let image = volume_image(ctx, material, n)?;
+    let size = (max - min).max(Vec3::splat(1e-30));
+    let pass = SolidBakePass::new(ctx, &[(material, (min, size))], std::slice::from_ref(&image))?;
     ctx.submit_and_wait("solid bake", |cmd| {
         let mut batch = BarrierBatch::default();
         batch.use_image(&image, ImageUse::StorageCompute, true);
         batch.record(ctx, cmd);
-        let groups = n.div_ceil(4);
-        // SAFETY: every object outlives the submission, which is waited on; the volume is in
-        // GENERAL for the storage writes after the batch.
-        unsafe {
-            let device = ctx.device();
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                layout.raw,
-                SET_COMPUTE,
-                &[set.set],
-                &[],
-            );
-            device.cmd_dispatch(cmd, groups, groups, groups);
-        }
+        pass.record_jobs(ctx, cmd);
         let mut batch = BarrierBatch::default();
         batch.use_image(&image, then, false);
         batch.record(ctx, cmd);

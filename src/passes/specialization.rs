@@ -7,8 +7,8 @@ use crate::settings::{DebugView, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS,
     SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING,
-    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED,
-    SPEC_TEXTURE_COUNT,
+    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL,
+    SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -45,11 +45,13 @@ pub struct ForwardConstants {
     /// A solid texture, and whether its octaves fade at the footprint (--noise-aa).
     pub solid: bool,
     pub noise_aa: bool,
+    /// Entries of the baked solid volumes' array (1 when there is none, and no array).
+    pub solid_volume_count: u32,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 20] {
+    pub fn pairs(&self) -> [(u32, u32); 21] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -71,6 +73,7 @@ impl ForwardConstants {
             (SPEC_DISPLACED, u32::from(self.displaced)),
             (SPEC_SOLID, u32::from(self.solid)),
             (SPEC_NOISE_AA, u32::from(self.noise_aa)),
+            (SPEC_SOLID_VOLUME_COUNT, self.solid_volume_count.max(1)),
         ]
     }
 
@@ -165,14 +168,15 @@ mod tests {
             displaced: false,
             solid: false,
             noise_aa: true,
+            solid_volume_count: 1,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_19_once_each() {
+    fn the_forward_constants_have_ids_0_to_20_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..20).collect::<Vec<_>>());
+        assert_eq!(ids, (0..21).collect::<Vec<_>>());
     }
 
     #[test]

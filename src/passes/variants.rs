@@ -48,12 +48,13 @@ impl VariantKey for ForwardVertVariant {
 }
 
 /// forward.frag: which optional bindings the scene's set has (HAS_SHADOW_ATLAS,
-/// HAS_TEXTURES), and where it reads the environment (ENV_SOURCE).
+/// HAS_TEXTURES, HAS_SOLID_VOLUMES), and where it reads the environment (ENV_SOURCE).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ForwardFragVariant {
     pub shadow_atlas: bool,
     pub textures: bool,
     pub env: EnvRead,
+    pub solid_volumes: bool,
 }
 
 impl VariantKey for ForwardFragVariant {
@@ -64,6 +65,7 @@ impl VariantKey for ForwardFragVariant {
             ("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas)),
             ("HAS_TEXTURES", u32::from(self.textures)),
             ("ENV_SOURCE", self.env as u32),
+            ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
         ]
     }
 
@@ -72,7 +74,9 @@ impl VariantKey for ForwardFragVariant {
         for shadow_atlas in [false, true] {
             for textures in [false, true] {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
-                    all.push(ForwardFragVariant { shadow_atlas, textures, env });
+                    for solid_volumes in [false, true] {
+                        all.push(ForwardFragVariant { shadow_atlas, textures, env, solid_volumes });
+                    }
                 }
             }
         }
@@ -153,7 +157,7 @@ mod tests {
 
     #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(12);
+        keys_and_variants_match::<ForwardFragVariant>(24);
     }
 
     #[test]

@@ -52,6 +52,9 @@ pub struct SceneBindings {
     pub env_lat_long_bound: bool,
     /// The lat-long image exists: bound, or a lat-long source converted into the cube.
     pub env_lat_long_image: bool,
+    /// How many baked solid textures the forward shader samples (BINDING_SOLID_VOLUMES, one
+    /// volume each); 0 for none, and no binding.
+    pub solid_volumes: u32,
 }
 
 impl SceneBindings {
@@ -86,6 +89,7 @@ impl SceneBindings {
             env_cube,
             env_lat_long_bound,
             env_lat_long_image: env_lat_long_bound || (env_cube && lat_long_source),
+            solid_volumes: 0,
         }
     }
 }

@@ -46,6 +46,8 @@ pub enum PassKind {
     Environment,
     /// Once: mip levels 1.. of an image from its level 0, by successive linear blits.
     Mips(MipTarget),
+    /// Once: the baked solid materials' patterns into their volumes (a compute dispatch each).
+    SolidBake,
     /// Clears the HDR target and fills it with the environment seen along each view ray.
     Skybox,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
@@ -59,6 +61,7 @@ impl PassKind {
             PassKind::Shadow { .. } => "shadow",
             PassKind::Environment => "environment",
             PassKind::Mips(_) => "mip chains",
+            PassKind::SolidBake => "solid bake",
             PassKind::Skybox => "skybox",
             PassKind::Forward => "forward",
         }
@@ -154,6 +157,9 @@ pub struct FramePlan {
     pub warnings: Vec<String>,
     /// Per light: the instances its shadow pass draws (None without a shadow pass).
     casting: Vec<Option<Vec<bool>>>,
+    /// `--solid baked N`: the materials whose solid textures are baked, in volume order, and N.
+    pub baked: Vec<usize>,
+    pub bake_size: u32,
 }
 
 impl FramePlan {
@@ -176,7 +182,30 @@ impl FramePlan {
             .enumerate()
             .map(|(map, (light, casting))| shadows::shadow_pass(scene, settings, map, *light, casting, &displaced))
             .collect();
-        let once_candidates = once_candidates(scene, settings, &mip_needs);
+        let mut once_candidates = once_candidates(scene, settings, &mip_needs);
+        // Baked solid textures: the materials whose pipelines show one.
+        let (baked, bake_size) = match settings.solid {
+            crate::settings::SolidMode::Baked(n) => {
+                let mut baked: Vec<usize> =
+                    variants.iter().filter(|v| v.features.solid).flat_map(|v| v.materials.iter().copied()).collect();
+                baked.sort_unstable();
+                (baked, n)
+            }
+            crate::settings::SolidMode::Computed => (Vec::new(), 0),
+        };
+        bindings.solid_volumes = baked.len() as u32;
+        if !baked.is_empty() {
+            let names: Vec<&str> = baked.iter().map(|&m| scene.materials[m].name.as_str()).collect();
+            once_candidates.push(PlannedPass {
+                kind: PassKind::SolidBake,
+                reason: format!(
+                    "--solid baked {bake_size}: bakes the solid textures of {} into {bake_size}^3 volumes, once",
+                    names.join(", ")
+                ),
+                uses: vec![Use::levels(Resource::SolidVolumes, Access::StorageWrite, resources::Levels::BASE)],
+                side_effect: false,
+            });
+        }
         let mut frame_candidates = shadow_candidates;
         if scene.environment.is_some() {
             frame_candidates.push(skybox_pass(settings, &bindings));
@@ -213,6 +242,8 @@ impl FramePlan {
             skybox_magnified: skybox_magnified(scene, settings, &bindings),
             warnings,
             casting,
+            baked,
+            bake_size,
         })
     }
 
@@ -367,6 +398,9 @@ fn forward_pass(
     if bindings.textures {
         let access = if tessellated { Access::SampledTessellation } else { Access::SampledFragment };
         uses.push(Use::new(Resource::Textures, access));
+    }
+    if bindings.solid_volumes > 0 {
+        uses.push(Use::new(Resource::SolidVolumes, Access::SampledFragment));
     }
     match bindings.forward_env {
         EnvRead::Cube => uses.push(Use::new(Resource::EnvCube, Access::SampledGraphics)),

@@ -52,6 +52,11 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
     let bindings = &plan.bindings;
     for p in plan.once.iter().chain(&plan.passes) {
         match p.kind {
+            PassKind::SolidBake => out.push(PlannedPipeline {
+                name: "solid bake".into(),
+                pass: "solid bake",
+                specialization: vec![("size", format!("{}^3 RGBA16F", plan.bake_size))],
+            }),
             PassKind::Environment => out.push(PlannedPipeline {
                 name: "environment conversion".into(),
                 pass: "environment",
@@ -128,6 +133,17 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
         out.extend(environment_images(plan, env, settings));
     }
     out.extend(texture_images(plan, scene));
+    out.extend(plan.baked.iter().map(|&m| {
+        let n = plan.bake_size;
+        PlannedResource {
+            name: format!("{} baked solid", scene.materials[m].name),
+            kind: "3D image",
+            extent: format!("{n}x{n}x{n}"),
+            format: "RGBA16F",
+            bytes: u64::from(n).pow(3) * 8,
+            used_by: vec!["solid bake", "forward"],
+        }
+    }));
     out.push(scene_buffers(scene));
     out
 }
@@ -358,7 +374,8 @@ pub fn to_text(plan: &FramePlan, scene: &Scene, settings: &Settings) -> String {
         }
         for (i, p) in passes.iter().enumerate() {
             out.push_str(&format!("  {}. {}: {}\n", i + 1, p.kind.label(), p.reason));
-            out.push_str(&format!("     reads {}; writes {}\n", p.reads().join(", "), p.writes().join(", ")));
+            let reads = if p.reads().is_empty() { "nothing".to_string() } else { p.reads().join(", ") };
+            out.push_str(&format!("     reads {reads}; writes {}\n", p.writes().join(", ")));
         }
     };
     list(&mut out, "once, when the renderer is made", &plan.once);

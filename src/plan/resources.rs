@@ -21,10 +21,12 @@ pub enum Resource {
     Textures,
     /// The vertex, index, draw, material, light and frame buffers.
     SceneBuffers,
+    /// `--solid baked N`: one N^3 volume per baked solid material.
+    SolidVolumes,
 }
 
 impl Resource {
-    pub const ALL: [Resource; 7] = [
+    pub const ALL: [Resource; 8] = [
         Resource::HdrColour,
         Resource::Depth,
         Resource::ShadowAtlas,
@@ -32,6 +34,7 @@ impl Resource {
         Resource::EnvCube,
         Resource::Textures,
         Resource::SceneBuffers,
+        Resource::SolidVolumes,
     ];
 
     pub fn name(self) -> &'static str {
@@ -43,6 +46,7 @@ impl Resource {
             Resource::EnvCube => "environment cube",
             Resource::Textures => "textures",
             Resource::SceneBuffers => "scene buffers",
+            Resource::SolidVolumes => "baked solid textures",
         }
     }
 }

@@ -133,6 +133,7 @@ fn schedule(
     plan: &FramePlan,
     planned: &[PlannedPass],
     parts: (&GpuScene, &EnvironmentMaps, &FrameImages, &[bool]),
+    baked: &[(&crate::scene::Material, (glam::Vec3, glam::Vec3))],
 ) -> Result<Vec<Scheduled>> {
     let (scene, environment, images, blit_chain) = parts;
     let mut scheduled = Vec::with_capacity(planned.len());
@@ -155,6 +156,9 @@ fn schedule(
                 Box::new(ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
             }
             PassKind::Environment => Box::new(EnvironmentPass::new(ctx, environment, images)?),
+            PassKind::SolidBake => {
+                Box::new(crate::passes::solid_bake::SolidBakePass::new(ctx, baked, &images.solid_volumes)?)
+            }
             PassKind::Mips(target) => {
                 let blitted = if target == MipTarget::Textures { blit_chain.to_vec() } else { Vec::new() };
                 Box::new(MipsPass::new(target, blitted))
@@ -190,7 +194,22 @@ impl Renderer {
             env_cube: env_images.cube,
             env_lat_long: env_images.lat_long,
             textures: std::mem::take(&mut textures.images),
+            solid_volumes: plan
+                .baked
+                .iter()
+                .map(|&m| crate::passes::solid_bake::volume_image(ctx, &scene.materials[m], plan.bake_size))
+                .collect::<Result<_>>()?,
         };
+        let bake_boxes: Vec<(usize, glam::Vec3, glam::Vec3)> = plan
+            .baked
+            .iter()
+            .map(|&m| {
+                let (corner, size) = crate::passes::solid_bake::bake_box(scene, m);
+                (m, corner, size)
+            })
+            .collect();
+        let bake_jobs: Vec<(&crate::scene::Material, (glam::Vec3, glam::Vec3))> =
+            bake_boxes.iter().map(|&(m, corner, size)| (&scene.materials[m], (corner, size))).collect();
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         let params = UploadParams {
             camera: &camera,
@@ -202,14 +221,15 @@ impl Renderer {
             shadow_normal_offset: settings.shadow_bias.normal,
             debug_light: plan.debug_light as u32,
             viewport: (settings.width, settings.height),
+            baked: &bake_boxes,
         };
         let gpu_scene = GpuScene::upload(ctx, scene, &params, &images)?;
         let upload_ms = start.elapsed().as_secs_f64() * 1e3;
 
         let start = Instant::now();
         let parts = (&gpu_scene, &environment, &images, textures.blit_chain.as_slice());
-        let once = schedule(ctx, settings, &plan, &plan.once, parts)?;
-        let passes = schedule(ctx, settings, &plan, &plan.passes, parts)?;
+        let once = schedule(ctx, settings, &plan, &plan.once, parts, &bake_jobs)?;
+        let passes = schedule(ctx, settings, &plan, &plan.passes, parts, &bake_jobs)?;
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
         let start = Instant::now();
         let frame = FrameResources { scene: &gpu_scene, frame_offset: 0, images: &images, shadows: &shadows };

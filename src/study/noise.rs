@@ -3,8 +3,9 @@
 //! octaves) at 1, 2, 4 and 8 octaves, computed per pixel with `--noise-aa off` and `clamp`,
 //! against the same pattern supersampled at 256 jittered samples a pixel with every octave
 //! (the truth): RMSE and PSNR in linear light, mean FLIP, the frame's GPU time (the forward
-//! pass is its only pass), and the memory the technique adds (none for computed noise;
-//! baked patterns, which need an N^3 volume each, are not measured yet).
+//! pass is its only pass), and the memory the technique adds; and the same pattern baked
+//! into 64^3, 128^3 and 256^3 volumes (`--solid baked N`, sampled trilinearly), with the
+//! once-only bake's GPU time and its volume's bytes.
 
 use super::report::{Column, PlotSpec, Row, Table};
 use super::{metrics, timing};
@@ -13,12 +14,14 @@ use crate::gpu::Context;
 use crate::renderer::Renderer;
 use crate::scene::solid::{SolidPattern, SolidTexture};
 use crate::scene::{shapes, Camera, Light, LightKind, LightShadow, Material, MeshInstance, Scene};
-use crate::settings::{NoiseAa, Settings, ShadowFilter, TargetFormat};
+use crate::settings::{NoiseAa, Settings, ShadowFilter, SolidMode, TargetFormat};
 use glam::{Mat4, Vec3};
 
 pub const OCTAVES: [u32; 4] = [1, 2, 4, 8];
 /// Samples a pixel of the truth.
 pub const TRUTH_SPP: u32 = 256;
+/// The baked rows' volume sides.
+pub const BAKE_SIZES: [u32; 3] = [64, 128, 256];
 
 /// The floor: a 60-unit fBm plane under a light straight down, the camera low over it.
 pub fn scene(octaves: u32) -> Scene {
@@ -49,6 +52,7 @@ fn settings(width: u32, height: u32, noise_aa: NoiseAa, spp: u32) -> Settings {
         height,
         noise_aa,
         spp,
+        solid: SolidMode::Computed,
         shadows: ShadowFilter::Off,
         target_format: TargetFormat::Rgba32F,
         ..Settings::default()
@@ -61,19 +65,31 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
         let scene = scene(octaves);
         timing::step(&format!("truth: {octaves} octaves at {TRUTH_SPP} samples a pixel"));
         let truth = Renderer::new(ctx, &scene, &settings(width, height, NoiseAa::Off, TRUTH_SPP))?.render()?.rgba;
-        for aa in [NoiseAa::Off, NoiseAa::Clamp] {
-            let label = format!("{octaves} octaves, computed, --noise-aa {aa}");
-            let mut renderer = Renderer::new(ctx, &scene, &settings(width, height, aa, 1))?;
+        let mut configs: Vec<(String, Settings)> = [NoiseAa::Off, NoiseAa::Clamp]
+            .map(|aa| (format!("{octaves} octaves, computed, --noise-aa {aa}"), settings(width, height, aa, 1)))
+            .to_vec();
+        for n in BAKE_SIZES {
+            let baked = Settings { solid: SolidMode::Baked(n), ..settings(width, height, NoiseAa::Off, 1) };
+            configs.push((format!("{octaves} octaves, baked {n}^3"), baked));
+        }
+        for (label, s) in configs {
+            let mut renderer = Renderer::new(ctx, &scene, &s)?;
+            let bake_ms: f64 = renderer.setup.once_gpu_ms.iter().map(|(_, ms)| *ms).sum();
+            let memory = match s.solid {
+                SolidMode::Baked(n) => f64::from(n).powi(3) * 8.0,
+                SolidMode::Computed => 0.0,
+            };
             let (frame, gpu_ms) = timing::median_gpu_ms(&mut renderer, &label)?;
             rows.push(Row {
                 label,
                 values: vec![
                     f64::from(octaves),
                     gpu_ms,
+                    bake_ms,
                     metrics::rmse(&frame.rgba, &truth)?,
                     metrics::psnr(&frame.rgba, &truth)?,
                     metrics::flip_mean(&frame.rgba, &truth, width, height)?,
-                    0.0,
+                    memory,
                 ],
             });
         }
@@ -87,6 +103,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
         columns: vec![
             column("octaves", ""),
             column("GPU time", "ms"),
+            column("bake GPU time (once)", "ms"),
             column("RMSE", "linear"),
             column("PSNR", "dB"),
             column("FLIP mean", ""),
@@ -99,9 +116,9 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
 pub fn plot() -> PlotSpec {
     PlotSpec {
         x_column: 1,
-        y_column: 2,
+        y_column: 3,
         log_x: true,
         log_y: true,
-        title: "Solid textures: RMSE against GPU time (octaves x --noise-aa)".into(),
+        title: "Solid textures: RMSE against GPU time (octaves x computed, clamped, baked)".into(),
     }
 }
