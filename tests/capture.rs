@@ -257,3 +257,26 @@ fn renderdoc_without_renderdoc_says_how_to_attach_it() {
     assert!(stderr.contains("RenderDoc is not attached") && stderr.contains("renderdoccmd capture"), "{stderr}");
     assert!(!out.exists(), "nothing is rendered");
 }
+
+/// `--solid baked N` volumes appear in the capture: the solid bake pass lists, per baked
+/// material, each slice of its level 0 (t as grey PNG, the raw values as EXR; all N of them
+/// at N = 8, under the 16-slice cap) and a strip of them, and every file decodes at its
+/// size; the page folds the single slices away and shows the strip.
+#[test]
+fn baked_volumes_appear_in_captures_as_slices_and_a_strip() {
+    let dir = common::scratch_dir("capture-volumes").join("marble");
+    let manifest = capture("builtin:marble", &dir, &["--solid", "baked", "8"]);
+    let bake = manifest["once"].as_array().unwrap().iter().find(|p| p["name"] == "solid bake").expect("the bake pass");
+    let images = bake["images"].as_array().unwrap();
+    let role = |r: &str| images.iter().filter(|i| i["role"] == r).count();
+    assert_eq!((role("volume slice"), role("volume strip")), (3 * 8, 3), "{images:#?}");
+    for image in images {
+        let (w, h) = (image["width"].as_u64().unwrap(), image["height"].as_u64().unwrap());
+        assert_decodes(&dir, image["png"].as_str().unwrap(), w, h);
+        assert_decodes(&dir, image["exr"].as_str().unwrap(), w, h);
+        let expected = if image["role"] == "volume strip" { (64, 8) } else { (8, 8) };
+        assert_eq!((w, h), expected, "{image}");
+    }
+    let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(page.contains("volume slices") && page.contains("slices 0, 1, 2"), "the page shows the strips");
+}

@@ -75,17 +75,19 @@ fn figure(image: &Value) -> String {
     )
 }
 
-/// The images, with mip levels past the first folded away (a cube has dozens).
+/// The images, with mip levels past the first and a volume's single slices folded away (a
+/// cube has dozens of levels; a volume shows as its strip).
 fn images(list: &Value) -> String {
     let all = list.as_array().cloned().unwrap_or_default();
-    let (first, finer): (Vec<&Value>, Vec<&Value>) = all.iter().partition(|i| i["level"].as_u64().unwrap_or(0) == 0);
+    let (first, finer): (Vec<&Value>, Vec<&Value>) =
+        all.iter().partition(|i| i["level"].as_u64().unwrap_or(0) == 0 && i["role"].as_str() != Some("volume slice"));
     let shown: String = first.iter().map(|i| figure(i)).collect();
     if finer.is_empty() {
         return format!(r#"<div class="images">{shown}</div>"#);
     }
     let folded: String = finer.iter().map(|i| figure(i)).collect();
     format!(
-        r#"<div class="images">{shown}</div><details><summary>{} more images: the other mip levels</summary><div class="images">{folded}</div></details>"#,
+        r#"<div class="images">{shown}</div><details><summary>{} more images: the other mip levels and volume slices</summary><div class="images">{folded}</div></details>"#,
         finer.len()
     )
 }

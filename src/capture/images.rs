@@ -1,6 +1,6 @@
 //! The files a capture writes for one image: colour as PNG (sRGB, clamped) and EXR (linear
 //! float), depth as a normalised PNG and the raw depths as EXR, cube maps as six faces and
-//! a cross, texture levels as stored. Each file is recorded as an `ImageFile` for the
+//! a cross, texture levels as stored, volumes as slices and a strip of them. Each file is recorded as an `ImageFile` for the
 //! manifest, with its path relative to the capture folder.
 
 use crate::error::{Error, Result};
@@ -99,6 +99,33 @@ impl ImageWriter {
         let (exr_path, exr) = self.path(&format!("{stem}.exr"));
         write(&exr_path, &encode(&raw, size.0, size.1, OutputFormat::Exr, 0.0, Tonemap::None)?)?;
         Ok(exr)
+    }
+
+    /// One slice of a volume: `raw` as the GPU holds it as `stem.exr`, and its first channel
+    /// (for a baked solid texture, the pattern's t) as a grey `stem.png`.
+    pub fn volume_slice(
+        &self,
+        stem: &str,
+        name: &str,
+        raw: &[f32],
+        size: (u32, u32),
+        format: &str,
+    ) -> Result<ImageFile> {
+        let grey: Vec<f32> = raw.chunks_exact(4).flat_map(|p| [p[0], p[0], p[0], 1.0]).collect();
+        let (png_path, png) = self.path(&format!("{stem}.png"));
+        write(&png_path, &encode(&grey, size.0, size.1, OutputFormat::Png, 0.0, Tonemap::None)?)?;
+        let (exr_path, exr) = self.path(&format!("{stem}.exr"));
+        write(&exr_path, &encode(raw, size.0, size.1, OutputFormat::Exr, 0.0, Tonemap::None)?)?;
+        Ok(ImageFile {
+            name: name.into(),
+            role: "volume slice",
+            width: size.0,
+            height: size.1,
+            format: format.into(),
+            level: Some(0),
+            png,
+            exr: Some(exr),
+        })
     }
 
     /// 8-bit RGBA as stored (a texture level) as `stem.png`; no EXR.

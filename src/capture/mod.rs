@@ -157,6 +157,7 @@ fn write_capture(
             PassKind::Mips(MipTarget::EnvCube) => cube_images(&renderer, &writer, None)?,
             PassKind::Mips(MipTarget::EnvLatLong) => lat_long_images(&renderer, &writer)?,
             PassKind::Mips(MipTarget::Textures) => mip_chain_images(&renderer, &writer)?,
+            PassKind::SolidBake => volume_images(&renderer, &writer)?,
             _ => Vec::new(),
         };
         let gpu_ms = renderer.setup.once_gpu_ms.get(i).map(|(_, ms)| *ms);
@@ -319,6 +320,43 @@ fn lat_long_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<Imag
             file.level = Some(level);
             out.push(file);
         }
+    }
+    Ok(out)
+}
+
+/// The most slices of a volume a capture writes: evenly spaced, first and last included.
+pub const MAX_SLICES: u32 = 16;
+
+/// Level 0 of every baked solid volume: up to MAX_SLICES slices (grey t as PNG, the raw
+/// (t, gradient) as EXR) and a strip of them side by side.
+fn volume_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
+    let ctx = renderer.context();
+    let mut out = Vec::new();
+    for (v, volume) in renderer.solid_volume_images().iter().enumerate() {
+        let readback = Readback::read_level_now(ctx, volume, 0)?;
+        let (w, h) = readback.size();
+        let depth = readback.depth();
+        let texels = readback.rgba_f32()?;
+        let per_slice = (w * h * 4) as usize;
+        let format = format_name(volume.format());
+        let count = depth.min(MAX_SLICES);
+        let picked: Vec<u32> = (0..count).map(|i| if count == 1 { 0 } else { i * (depth - 1) / (count - 1) }).collect();
+        let mut strip = vec![0.0f32; per_slice * picked.len()];
+        for (k, &z) in picked.iter().enumerate() {
+            let slice = &texels[z as usize * per_slice..(z as usize + 1) * per_slice];
+            let stem = format!("volume{v}-{}-slice{z}", slug(volume.name()));
+            out.push(writer.volume_slice(&stem, &format!("{} slice {z}", volume.name()), slice, (w, h), &format)?);
+            for row in 0..h as usize {
+                let (from, to) = (row * w as usize * 4, (row * picked.len() + k) * w as usize * 4);
+                strip[to..to + w as usize * 4].copy_from_slice(&slice[from..from + w as usize * 4]);
+            }
+        }
+        let stem = format!("volume{v}-{}-strip", slug(volume.name()));
+        let name =
+            format!("{} slices {}", volume.name(), picked.iter().map(u32::to_string).collect::<Vec<_>>().join(", "));
+        let mut file = writer.volume_slice(&stem, &name, &strip, (w * picked.len() as u32, h), &format)?;
+        file.role = "volume strip";
+        out.push(file);
     }
     Ok(out)
 }

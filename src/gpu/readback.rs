@@ -1,5 +1,5 @@
 //! Reading an image back to the CPU: a colour target as linear RGBA f32, a depth image as
-//! f32 depths, a texture's level as its RGBA8 bytes.
+//! f32 depths, a texture's level as its RGBA8 bytes, a volume's level slice after slice.
 
 use super::barriers::{BarrierBatch, ImageUse};
 use super::buffer::Buffer;
@@ -14,6 +14,8 @@ pub struct Readback {
     format: vk::Format,
     width: u32,
     height: u32,
+    /// Slices of a volume's level; 1 otherwise.
+    depth: u32,
     level: u32,
 }
 
@@ -38,11 +40,12 @@ impl Readback {
         if level >= image.mip_levels() {
             return Err(Error::Unsupported(format!("{} has no level {level}", image.name())));
         }
-        let base = image.extent();
-        let extent = vk::Extent2D { width: (base.width >> level).max(1), height: (base.height >> level).max(1) };
+        let (width, height, depth) = image.level_extent(level);
+        let extent = vk::Extent2D { width, height };
         let size = bytes_per_pixel(image.format())?
             * u64::from(extent.width)
             * u64::from(extent.height)
+            * u64::from(depth)
             * u64::from(image.layers());
         let buffer = Buffer::new(
             ctx,
@@ -51,7 +54,7 @@ impl Readback {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height, level })
+        Ok(Readback { buffer, format: image.format(), width: extent.width, height: extent.height, depth, level })
     }
 
     /// Copies `image` (level 0, every layer) to the host in a submission of its own and waits
@@ -84,7 +87,7 @@ impl Readback {
                     .mip_level(self.level)
                     .layer_count(image.layers()),
             )
-            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
+            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: self.depth })];
         let mut to_host = BarrierBatch::default();
         to_host.transfer_to_host();
         // SAFETY: the image is in TRANSFER_SRC_OPTIMAL after the batch; the buffer fits it.
@@ -139,5 +142,10 @@ impl Readback {
 
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)
+    }
+
+    /// Slices read (a volume's depth at the level; 1 for 2D images).
+    pub fn depth(&self) -> u32 {
+        self.depth
     }
 }

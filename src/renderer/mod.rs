@@ -132,6 +132,11 @@ impl Renderer {
         (self.images.env_cube.as_ref(), self.images.env_lat_long.as_ref())
     }
 
+    /// The baked solid textures' volumes (`--solid baked N`), in FramePlan::baked's order.
+    pub fn solid_volume_images(&self) -> &[Image] {
+        &self.images.solid_volumes
+    }
+
     /// The uploaded texture images (one per scene image and colour space).
     pub fn texture_images(&self) -> &[Image] {
         &self.images.textures
