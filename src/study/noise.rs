@@ -74,7 +74,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
         }
         for (label, s) in configs {
             let mut renderer = Renderer::new(ctx, &scene, &s)?;
-            let bake_ms: f64 = renderer.setup.once_gpu_ms.iter().map(|(_, ms)| *ms).sum();
+            let bake_ms = renderer.setup.once_gpu_ms.iter().fold(0.0, |sum, (_, ms)| sum + ms);
             let memory = match s.solid {
                 SolidMode::Baked(n) => f64::from(n).powi(3) * 8.0,
                 SolidMode::Computed => 0.0,
