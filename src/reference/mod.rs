@@ -1,6 +1,7 @@
 //! The f64 oracle: Blinn-Phong and ray casting in double precision, written independently of the
 //! shaders and the renderer it judges (it uses only the scene model's plain data).
 
+pub mod ao;
 pub mod blinn_phong;
 pub mod bump;
 pub mod displaced;
