@@ -13,23 +13,10 @@
 //! rays^(-3/4) (`tests` below, one draw of that error: 0.035 at 16 rays, 4.1e-3 at 256 and
 //! 3.7e-3 at 4096).
 
+use super::shadow_factor::concentric_disk;
 use super::visibility::TriangleBvh;
 use crate::shadow::views::basis;
-use glam::{DVec2, DVec3};
-
-/// Shirley and Chiu's concentric map from the unit square to the unit disk.
-fn concentric_disk(u: f64, v: f64) -> DVec2 {
-    let (a, b) = (2.0 * u - 1.0, 2.0 * v - 1.0);
-    if a == 0.0 && b == 0.0 {
-        return DVec2::ZERO;
-    }
-    let (r, phi) = if a.abs() > b.abs() {
-        (a, std::f64::consts::FRAC_PI_4 * (b / a))
-    } else {
-        (b, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b))
-    };
-    DVec2::new(r * phi.cos(), r * phi.sin())
-}
+use glam::DVec3;
 
 /// splitmix64: a well-mixed 64-bit hash, for reproducible jitter.
 fn mix(mut x: u64) -> u64 {

@@ -131,7 +131,7 @@ fn reaches(kind: &LightKind, range: Option<f32>, p: DVec3, n: DVec3, view: DVec3
 
 /// Shirley and Chiu's concentric map from the unit square to the unit disk: equal areas
 /// to equal areas, so stratified square samples stay stratified on the disk.
-fn concentric_disk(u: f64, v: f64) -> DVec2 {
+pub(crate) fn concentric_disk(u: f64, v: f64) -> DVec2 {
     let (a, b) = (2.0 * u - 1.0, 2.0 * v - 1.0);
     if a == 0.0 && b == 0.0 {
         return DVec2::ZERO;
