@@ -176,6 +176,8 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     // The debug views without lighting colour pixels from the vertex data and the base
     // texture's size alone.
     let lit = settings.debug.shows_lighting();
+    // Occlusion scales only the ambient term: without ambient light it changes nothing.
+    let ambient_light = settings.ambient.unwrap_or(scene.ambient).max_element() > 0.0;
     // The shading normal is what --debug normals shows, so the maps that bend it stay.
     let bent = (lit || settings.debug == DebugView::Normals) && textured && settings.shading == Shading::Phong;
     // Displaced geometry is drawn in every view under Phong shading. "displacement" shades
@@ -193,7 +195,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         // The pattern colours the lit views, bumps the normal --debug normals shows, and is
         // what --debug noise shows.
         solid: m.solid.is_some() && (lit || matches!(settings.debug, DebugView::Normals | DebugView::Noise)),
-        occlusion_map: lit && textured && m.occlusion_texture.is_some(),
+        occlusion_map: lit && ambient_light && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
     }

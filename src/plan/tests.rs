@@ -168,3 +168,32 @@ fn a_scene_without_lights_says_so() {
     let skipped: Vec<&str> = lightless.skipped.iter().map(|s| s.effect).collect();
     assert_eq!(skipped, ["direct lighting", "environment"]);
 }
+
+#[test]
+fn the_occlusion_map_is_sampled_only_under_ambient_light() {
+    let mut scene = builtin::sphere_scene();
+    scene.images.push(crate::scene::texture::ImageData::new("ao", 1, 1, vec![128, 0, 0, 255]));
+    scene.textures.push(crate::scene::texture::Texture {
+        name: "ao".into(),
+        image: scene.images.len() - 1,
+        srgb: false,
+        sampler: Default::default(),
+    });
+    for m in &mut scene.materials {
+        m.occlusion_texture = Some(crate::scene::texture::TextureRef {
+            texture: scene.textures.len() - 1,
+            texcoord: 0,
+            transform: glam::Mat3::IDENTITY,
+        });
+    }
+    let occlusion = |scene: &Scene, settings: &Settings| {
+        scene.materials.iter().any(|m| features::material_features(m, scene, settings).occlusion_map)
+    };
+    scene.ambient = glam::Vec3::splat(0.1);
+    assert!(occlusion(&scene, &Settings::default()));
+    // --ambient 0 0 0 and a scene without ambient light both leave it out.
+    assert!(!occlusion(&scene, &Settings { ambient: Some(glam::Vec3::ZERO), ..Settings::default() }));
+    scene.ambient = glam::Vec3::ZERO;
+    assert!(!occlusion(&scene, &Settings::default()));
+    assert!(occlusion(&scene, &Settings { ambient: Some(glam::Vec3::ONE), ..Settings::default() }));
+}
