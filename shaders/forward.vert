@@ -33,6 +33,7 @@ layout(location = 13) out vec3 out_barycentric;
 layout(location = 14) out vec4 out_slot_uv[3];
 // The vertex in the object's own coordinates, where solid textures are evaluated.
 layout(location = 17) out vec3 out_object_pos;
+layout(location = 18) out float out_vertex_ao;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -80,6 +81,7 @@ void main() {
     vec3 n = normal_to_world(d, vtx.normal.xyz);
     out_world_pos = world;
     out_object_pos = vtx.position.xyz;
+    out_vertex_ao = vtx.normal.w;
     out_normal = n;
     // A mirroring transform flips the bitangent's handedness.
     float mirror = d.info.y != 0u ? -1.0 : 1.0;

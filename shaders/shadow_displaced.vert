@@ -30,6 +30,7 @@ void main() {
     out_color = vtx.color;
     out_barycentric = vec3(0.0);
     out_object_pos = vtx.position.xyz;
+    out_vertex_ao = 1.0;
     // Only the height slot is read downstream.
     out_slot_uv = vec4[3](vec4(0.0), vec4(0.0), vec4(0.0, 0.0, slot_uv(m.height_tex, vtx.uv)));
     gl_Position = vec4(world, 1.0);

@@ -1,6 +1,7 @@
 //! blinn: an explicit Vulkan 1.3 renderer with Blinn-Phong shading, offscreen renders for CI,
 //! and accuracy measured against an f64 reference.
 
+pub mod bake;
 pub mod bench;
 pub mod bench_sweep;
 pub mod capture;

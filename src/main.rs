@@ -15,6 +15,7 @@ fn main() -> ExitCode {
         Command::Plan(cmd) => cli::plan::run(*cmd),
         Command::Info(args) => cli::info::run(args),
         Command::Study(cmd) => cli::study::run(cmd),
+        Command::BakeAo(cmd) => cli::bake_ao::run(cmd),
     };
     match result {
         Ok(code) => code,

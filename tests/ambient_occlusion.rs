@@ -147,3 +147,23 @@ fn occlusion_scales_the_ambient_term_but_not_the_environment_reflection() {
     assert_all_near(&occluded_left, KA * AMBIENT * AO_LEFT + reflection, "ao 0.2: only ka*Ia scaled");
     assert_all_near(&occluded_right, KA * AMBIENT + reflection, "ao 1");
 }
+
+#[test]
+fn baked_vertex_ao_multiplies_the_ambient_term_and_the_occlusion_map() {
+    // _AO = 0.5 at every vertex: 0.5 * ka * Ia where the map is open, 0.5 * 0.2 where not.
+    let mut scene = ambient_quad(spanning(), spanning(), 0, 1.0);
+    scene.meshes[0].ao = vec![0.5; 4];
+    let (left, right) = halves(&common::render(&scene, &settings()).rgba);
+    assert_all_near(&left, KA * AMBIENT * AO_LEFT * 0.5, "vertex AO times the map");
+    assert_all_near(&right, KA * AMBIENT * 0.5, "vertex AO alone");
+    // Interpolated: 0 at the left corners, 1 at the right ones.
+    scene.meshes[0].ao = vec![0.0, 1.0, 1.0, 0.0];
+    scene.materials[0].occlusion_texture = None;
+    let frame = common::render(&scene, &settings());
+    let row = SIZE / 2;
+    let at = |x: u32| frame.rgba[((row * SIZE + x) * 4) as usize];
+    // Left of centre is darker than right of it, and the centre is half way.
+    let centre = (at(SIZE / 2 - 1) + at(SIZE / 2)) * 0.5;
+    assert!((centre - KA.x * AMBIENT.x * 0.5).abs() < 0.01, "centre {centre}");
+    assert!(at(SIZE / 4) < at(3 * SIZE / 4));
+}

@@ -28,6 +28,8 @@ layout(location = 12) flat in vec3 in_flat_specular_back;
 layout(location = 13) in vec3 in_barycentric;
 layout(location = 14) in vec4 in_slot_uv[3];
 layout(location = 17) in vec3 in_object_pos;
+// Baked per-vertex ambient occlusion (the mesh's _AO attribute; 1 where it has none).
+layout(location = 18) in float in_vertex_ao;
 
 layout(location = 0) out vec4 out_color;
 
@@ -176,7 +178,8 @@ void main() {
         n_reflect = n;
         sums = light_sums_offset(in_world_pos, n, shadow_normal(n, pos_dx, pos_dy), s.coefficients.ks_shininess.w);
     }
-    vec3 color = combine(s.coefficients, sums, s.occlusion) + s.emission;
+    // The occlusion map and baked vertex AO are both visibility: they multiply.
+    vec3 color = combine(s.coefficients, sums, s.occlusion * in_vertex_ao) + s.emission;
     if (REFLECTION) {
         color += environment_reflection(m, s, n_reflect, env_footprint);
     }

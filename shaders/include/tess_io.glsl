@@ -12,6 +12,7 @@
     layout(location = 4) DIR vec4 PREFIX##color ARRAY;          \
     layout(location = 13) DIR vec3 PREFIX##barycentric ARRAY;   \
     layout(location = 14) DIR vec4 PREFIX##slot_uv ARRAY[3];    \
-    layout(location = 17) DIR vec3 PREFIX##object_pos ARRAY;
+    layout(location = 17) DIR vec3 PREFIX##object_pos ARRAY;     \
+    layout(location = 18) DIR float PREFIX##vertex_ao ARRAY;
 
 #endif

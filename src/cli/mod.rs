@@ -10,6 +10,7 @@ macro_rules! say {
 }
 
 pub mod args;
+pub mod bake_ao;
 pub mod bench;
 pub mod capture;
 pub mod info;
@@ -70,6 +71,10 @@ pub enum Command {
         after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study environment -o study --env sky.hdr\n  blinn study savings -o study --width 1280 --height 720\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
     )]
     Study(study::StudyCommand),
+    /// Bake ambient occlusion by ray casting on the CPU into a copy of a glTF file: an
+    /// occlusion texture where a UV set maps the mesh one to one, a per-vertex _AO otherwise.
+    #[command(after_help = bake_ao::AFTER_HELP)]
+    BakeAo(bake_ao::BakeAoCommand),
     /// Show the Vulkan devices, which one blinn picks, and whether validation is available.
     #[command(after_help = "Example:\n  blinn info\n  BLINN_DEVICE=llvmpipe blinn info")]
     Info(args::DeviceArgs),

@@ -99,9 +99,9 @@ fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
             mesh.positions[i],
             mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
             mesh.tangents.get(i).copied().unwrap_or(Vec4::ZERO),
-            at(&mesh.uv0, i),
-            at(&mesh.uv1, i),
+            [at(&mesh.uv0, i), at(&mesh.uv1, i)],
             mesh.colors.get(i).copied().unwrap_or(Vec4::ONE),
+            mesh.ao.get(i).copied().unwrap_or(1.0),
         )
     })
 }

@@ -335,10 +335,12 @@ impl GpuDraw {
 }
 
 impl GpuVertex {
-    pub fn new(position: Vec3, normal: Vec3, tangent: Vec4, uv0: Vec2, uv1: Vec2, color: Vec4) -> GpuVertex {
+    /// `ao`: the baked vertex AO, carried in the normal's w.
+    pub fn new(position: Vec3, normal: Vec3, tangent: Vec4, uvs: [Vec2; 2], color: Vec4, ao: f32) -> GpuVertex {
+        let [uv0, uv1] = uvs;
         GpuVertex {
             position: v4(position, 1.0),
-            normal: v4(normal, 0.0),
+            normal: v4(normal, ao),
             tangent: tangent.to_array(),
             uv: [uv0.x, uv0.y, uv1.x, uv1.y],
             color: color.to_array(),

@@ -31,8 +31,17 @@ fn unit(k: u64) -> f64 {
     (mix(k) >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// The `rays` stratified cosine-weighted directions about the unit normal `n`.
+/// The `rays` stratified cosine-weighted directions about the unit normal `n` (seed 0).
 pub fn hemisphere_directions(n: DVec3, rays: u32) -> Vec<DVec3> {
+    hemisphere_directions_seeded(n, rays, 0)
+}
+
+/// As hemisphere_directions, with the jitter drawn from `seed`: a bake gives each point its
+/// own seed, so that neighbouring texels' errors are independent noise instead of one
+/// pattern repeated (which shows as bands).
+pub fn hemisphere_directions_seeded(n: DVec3, rays: u32, seed: u64) -> Vec<DVec3> {
+    // Seed 0 keeps the keys 2k, 2k + 1 of the unseeded directions.
+    let salt = seed.wrapping_mul(0xd1b5_4a32_d192_ed03);
     let rays = rays.max(1);
     let m = (f64::from(rays).sqrt().floor() as u32).max(1);
     let columns = rays.div_ceil(m);
@@ -40,8 +49,8 @@ pub fn hemisphere_directions(n: DVec3, rays: u32) -> Vec<DVec3> {
     (0..rays)
         .map(|k| {
             let (i, j) = (k % columns, k / columns);
-            let u = (f64::from(i) + unit(2 * u64::from(k))) / f64::from(columns);
-            let v = (f64::from(j) + unit(2 * u64::from(k) + 1)) / f64::from(m);
+            let u = (f64::from(i) + unit((2 * u64::from(k)) ^ salt)) / f64::from(columns);
+            let v = (f64::from(j) + unit((2 * u64::from(k) + 1) ^ salt)) / f64::from(m);
             let d = concentric_disk(u, v);
             let z = (1.0 - d.length_squared()).max(0.0).sqrt();
             (t * d.x + b * d.y + n * z).normalize()
@@ -53,13 +62,30 @@ pub fn hemisphere_directions(n: DVec3, rays: u32) -> Vec<DVec3> {
 /// directions whose ray, leaving `offset` along n (against self-hits), meets no triangle of
 /// `bvh` within `distance`. Distance 0 (or less) sees nothing: 1.
 pub fn ambient_occlusion(bvh: &TriangleBvh, p: DVec3, n: DVec3, rays: u32, distance: f64, offset: f64) -> f64 {
+    ambient_occlusion_seeded(bvh, p, n, AoRays { count: rays, distance, offset, seed: 0 })
+}
+
+/// How ambient_occlusion_seeded casts its rays.
+#[derive(Clone, Copy, Debug)]
+pub struct AoRays {
+    pub count: u32,
+    pub distance: f64,
+    /// How far along n the rays start (against self-hits).
+    pub offset: f64,
+    /// The jitter's seed (hemisphere_directions_seeded).
+    pub seed: u64,
+}
+
+/// As ambient_occlusion, with the directions of `rays.seed`.
+pub fn ambient_occlusion_seeded(bvh: &TriangleBvh, p: DVec3, n: DVec3, rays: AoRays) -> f64 {
+    let AoRays { count: rays, distance, offset, seed } = rays;
     // NaN counts as 0 too.
     if distance.is_nan() || distance <= 0.0 {
         return 1.0;
     }
     let n = n.normalize_or(DVec3::Z);
     let origin = p + n * offset;
-    let directions = hemisphere_directions(n, rays);
+    let directions = hemisphere_directions_seeded(n, rays, seed);
     let escaped = directions.iter().filter(|&&d| !bvh.any_hit(origin, d, distance)).count();
     escaped as f64 / directions.len() as f64
 }

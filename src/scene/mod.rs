@@ -38,6 +38,9 @@ pub struct Mesh {
     pub uv1: Vec<Vec2>,
     /// COLOR_0 as linear RGBA.
     pub colors: Vec<Vec4>,
+    /// Baked ambient occlusion per vertex (glTF `_AO`, 0 closed to 1 open); it multiplies
+    /// the occlusion map.
+    pub ao: Vec<f32>,
     pub indices: Vec<u32>,
 }
 
@@ -142,6 +145,17 @@ pub struct Scene {
     pub textures: Vec<Texture>,
     /// The surroundings (skybox, reflections); `None` for none.
     pub environment: Option<environment::Environment>,
+    /// For a scene loaded from glTF, where each instance came from (one per instance, in
+    /// order): `blinn bake-ao` writes its results back there. Empty for built-in scenes.
+    pub sources: Vec<InstanceSource>,
+}
+
+/// The glTF node, mesh and primitive an instance was converted from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct InstanceSource {
+    pub node: usize,
+    pub mesh: usize,
+    pub primitive: usize,
 }
 
 impl Scene {

@@ -153,6 +153,7 @@ pub fn convert_primitive(
     let uv0 = attributes.uv(0)?;
     let uv1 = attributes.uv(1)?;
     let colors = attributes.colors()?;
+    let ao = attributes.ao()?;
     let mut tangents = attributes.tangents()?;
     if tangents.is_empty() && needs_tangents && !uv0.is_empty() {
         notes.generated_tangents += 1;
@@ -160,7 +161,7 @@ pub fn convert_primitive(
     }
     let name = mesh.name().map_or_else(|| element.clone(), |m| format!("{m}[{}]", prim.index()));
     Ok(Some(Primitive {
-        mesh: Mesh { name, positions, normals, tangents, uv0, uv1, colors, indices },
+        mesh: Mesh { name, positions, normals, tangents, uv0, uv1, colors, ao, indices },
         material: prim.material().index(),
     }))
 }
@@ -267,6 +268,17 @@ impl VertexAttributes<'_> {
                     Vec4::new(e[0], e[1], e[2], if f.components == 4 { e[3] } else { 1.0 })
                 })
                 .map(|c| if c.is_finite() { c } else { Vec4::ONE })
+                .collect(),
+            _ => Vec::new(),
+        })
+    }
+
+    /// `_AO`, blinn's baked per-vertex ambient occlusion: a scalar, clamped to [0, 1] (NaN: 1).
+    fn ao(&self) -> Result<Vec<f32>, ElementError> {
+        Ok(match self.get(gltf::Semantic::Extras("AO".into()))? {
+            Some(f) if f.components == 1 => (0..self.count)
+                .map(|i| f.element(i)[0])
+                .map(|a| if a.is_nan() { 1.0 } else { a.clamp(0.0, 1.0) })
                 .collect(),
             _ => Vec::new(),
         })

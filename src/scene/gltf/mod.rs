@@ -8,13 +8,14 @@ mod images;
 mod materials;
 mod meshopt;
 mod nodes;
+pub mod packed;
 mod source;
 
 pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 
 use crate::error::{Error, Result};
 use crate::scene::normals::NormalWeighting;
-use crate::scene::{Light, LightKind, LightShadow, Material, MeshInstance, Scene, Texture};
+use crate::scene::{InstanceSource, Light, LightKind, LightShadow, Material, MeshInstance, Scene, Texture};
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -158,8 +159,9 @@ fn add_meshes(
     };
     for node in mesh_nodes {
         let Some(mesh) = document.meshes().nth(node.mesh) else { continue };
-        for (mesh, material) in meshes.parts_of(&mesh)? {
-            scene.instances.push(MeshInstance { mesh, material, transform: node.transform });
+        for (part, material, primitive) in meshes.parts_of(&mesh)? {
+            scene.instances.push(MeshInstance { mesh: part, material, transform: node.transform });
+            scene.sources.push(InstanceSource { node: node.node, mesh: mesh.index(), primitive });
         }
     }
     let MeshTable { materials, meshes, notes, .. } = meshes;
@@ -200,7 +202,11 @@ fn environment_of(scene: Option<&gltf::Scene>) -> std::result::Result<Option<Str
     }
 }
 
-/// Converts each glTF mesh once, however many nodes use it.
+/// A converted primitive: (scene mesh, scene material, primitive index in the glTF mesh).
+type Part = (usize, usize, usize);
+
+/// Converts each glTF mesh once, however many nodes use it; `converted` maps a glTF mesh
+/// index to its parts.
 struct MeshTable<'a> {
     buffers: &'a [Vec<u8>],
     /// The file declares KHR_mesh_quantization: integer attributes are allowed.
@@ -211,12 +217,11 @@ struct MeshTable<'a> {
     default_material: Option<usize>,
     meshes: Vec<crate::scene::Mesh>,
     notes: geometry::GeometryNotes,
-    /// glTF mesh index -> [(scene mesh, scene material)].
-    converted: HashMap<usize, Vec<(usize, usize)>>,
+    converted: HashMap<usize, Vec<Part>>,
 }
 
 impl MeshTable<'_> {
-    fn parts_of(&mut self, mesh: &gltf::Mesh) -> std::result::Result<Vec<(usize, usize)>, (String, String)> {
+    fn parts_of(&mut self, mesh: &gltf::Mesh) -> std::result::Result<Vec<Part>, (String, String)> {
         if let Some(parts) = self.converted.get(&mesh.index()) {
             return Ok(parts.clone());
         }
@@ -239,7 +244,7 @@ impl MeshTable<'_> {
                 }),
             };
             self.meshes.push(p.mesh);
-            parts.push((self.meshes.len() - 1, material));
+            parts.push((self.meshes.len() - 1, material, prim.index()));
         }
         self.converted.insert(mesh.index(), parts.clone());
         Ok(parts)

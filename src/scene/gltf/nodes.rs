@@ -6,6 +6,7 @@ use glam::{Mat4, Vec2, Vec3};
 
 /// A node that draws a mesh, with its world transform.
 pub struct MeshNode {
+    pub node: usize,
     pub mesh: usize,
     pub transform: Mat4,
 }
@@ -62,7 +63,7 @@ pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flatte
         }
         let world = parent * local;
         if let Some(mesh) = node.mesh() {
-            out.meshes.push(MeshNode { mesh: mesh.index(), transform: world });
+            out.meshes.push(MeshNode { node: i, mesh: mesh.index(), transform: world });
         }
         if let Some(camera) = node.camera() {
             out.cameras.push(camera_at(&camera, world));
