@@ -483,6 +483,74 @@ impl FromStr for NoiseAa {
     }
 }
 
+/// `--ao`: where the ambient term's occlusion comes from (docs/ambient-occlusion.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AoMode {
+    /// None: the ambient term is ka * Ia everywhere.
+    Off,
+    /// The scene's own: glTF occlusion textures and baked `_AO` vertex values.
+    #[default]
+    Map,
+    /// Screen-space AO computed every frame from a depth and normal pre-pass (the scene's
+    /// maps are not used).
+    Ssao,
+}
+
+impl Named for AoMode {
+    const ALL: &'static [AoMode] = &[AoMode::Off, AoMode::Map, AoMode::Ssao];
+}
+
+impl fmt::Display for AoMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            AoMode::Off => "off",
+            AoMode::Map => "map",
+            AoMode::Ssao => "ssao",
+        })
+    }
+}
+
+impl FromStr for AoMode {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<AoMode> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<AoMode>("--ao", s)))
+    }
+}
+
+/// `--ao-resolution`: the size of the SSAO images against the frame's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum AoResolution {
+    #[default]
+    Full,
+    /// Half width and height: a quarter of the rays, upsampled bilinearly.
+    Half,
+}
+
+impl Named for AoResolution {
+    const ALL: &'static [AoResolution] = &[AoResolution::Full, AoResolution::Half];
+}
+
+impl fmt::Display for AoResolution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            AoResolution::Full => "full",
+            AoResolution::Half => "half",
+        })
+    }
+}
+
+impl FromStr for AoResolution {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<AoResolution> {
+        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<AoResolution>("--ao-resolution", s)))
+    }
+}
+
+/// The most rays per pixel `--ao-samples` takes.
+pub const MAX_AO_SAMPLES: u32 = 256;
+
 /// `--solid`: how solid textures are evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SolidMode {
@@ -792,6 +860,13 @@ pub struct Settings {
     pub env_res: Option<u32>,
     /// `--light N`: the light `--debug shadow-factor` shows.
     pub debug_light: Option<usize>,
+    pub ao: AoMode,
+    /// `--ao-radius`: how far SSAO's rays look, in scene units; None: a tenth of the scene's
+    /// bounding-box diagonal (bake-ao's default distance too).
+    pub ao_radius: Option<f32>,
+    /// `--ao-samples`: SSAO's rays per pixel.
+    pub ao_samples: u32,
+    pub ao_resolution: AoResolution,
     /// What is derived from the request rather than asked for with a setting of its own.
     pub derived: Derived,
 }
@@ -834,6 +909,10 @@ impl Default for Settings {
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,
+            ao: AoMode::Map,
+            ao_radius: None,
+            ao_samples: 16,
+            ao_resolution: AoResolution::Full,
             derived: Derived::default(),
         }
     }
@@ -875,6 +954,15 @@ impl Settings {
         }
         if let Some(c) = &self.camera {
             validate_camera(c)?;
+        }
+        if self.ao_samples == 0 || self.ao_samples > MAX_AO_SAMPLES {
+            return Err(Error::Usage(format!(
+                "--ao-samples must be between 1 and {MAX_AO_SAMPLES}, got {}",
+                self.ao_samples
+            )));
+        }
+        if let Some(r) = self.ao_radius.filter(|r| !(r.is_finite() && *r > 0.0)) {
+            return Err(Error::Usage(format!("--ao-radius must be a positive distance, got {r}")));
         }
         Ok(())
     }

@@ -57,6 +57,8 @@ constants! {
         Int BINDING_ENV_LAT_LONG = 9;
         /// `--solid baked`: the baked solid textures, a sampler3D array.
         Int BINDING_SOLID_VOLUMES = 10;
+        /// `--ao ssao`: the blurred screen-space AO the forward pass multiplies ka * Ia by.
+        Int BINDING_SSAO = 11;
         /// The draw's material: its own set, rebound at a dynamic offset when the material
         /// changes.
         Int SET_MATERIAL = 1;
@@ -75,6 +77,13 @@ constants! {
         /// solid_bake.comp: the volume it writes and its parameters (material, box, table).
         Int BINDING_BAKE_VOLUME = 0;
         Int BINDING_BAKE_PARAMS = 1;
+        /// ssao.comp and ssao_blur.comp: the frame constants, the depth buffer, the
+        /// pre-pass's normals, the AO they read (the blur) and the AO they write.
+        Int BINDING_AO_FRAME = 0;
+        Int BINDING_AO_DEPTH = 1;
+        Int BINDING_AO_NORMALS = 2;
+        Int BINDING_AO_INPUT = 3;
+        Int BINDING_AO_OUTPUT = 4;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;
@@ -104,6 +113,10 @@ constants! {
         Int SPEC_NOISE_AA = 19;
         /// forward.frag with HAS_SOLID_VOLUMES: the baked volumes' array size.
         Int SPEC_SOLID_VOLUME_COUNT = 20;
+        /// forward.frag: where the ambient term's occlusion comes from (AO_SOURCE_*), and
+        /// whether this pipeline is the SSAO pre-pass's (it writes the geometric normal).
+        Int SPEC_AO_SOURCE = 21;
+        Int SPEC_AO_PREPASS = 22;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }
@@ -131,6 +144,12 @@ constants! {
         Uint EWA_WRAP_REPEAT = 0;
         Uint EWA_WRAP_MIRRORED_REPEAT = 1;
         Uint EWA_WRAP_CLAMP_TO_EDGE = 2;
+    }
+    "The AO_SOURCE specialization constant: what scales the ambient term (--ao)." {
+        Uint AO_SOURCE_OFF = 0;
+        /// The occlusion texture and the baked vertex AO.
+        Uint AO_SOURCE_MAP = 1;
+        Uint AO_SOURCE_SSAO = 2;
     }
     "The DEBUG specialization constant: --debug views drawn by the forward shaders." {
         Uint DEBUG_NONE = 0;

@@ -11,6 +11,12 @@ layout(constant_id = SPEC_REFLECTS) const bool REFLECTS = false;
 const bool REFLECTION = ENV_SOURCE != ENV_NONE && REFLECTS;
 // The geometry is displaced by tessellation (a material with HeightMode displacement or both).
 layout(constant_id = SPEC_DISPLACED) const bool DISPLACED = false;
+// What scales the ambient term (--ao), and whether this is the SSAO pre-pass's pipeline.
+layout(constant_id = SPEC_AO_SOURCE) const uint AO_SOURCE = AO_SOURCE_MAP;
+layout(constant_id = SPEC_AO_PREPASS) const bool AO_PREPASS = false;
+#if HAS_SSAO
+layout(set = SET_SCENE, binding = BINDING_SSAO) uniform sampler2D ssao_image;
+#endif
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 1) in vec3 in_normal;
@@ -91,6 +97,33 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n, vec3 pos_dx, vec3 pos_dy) {
 #endif
 }
 
+// The ambient term's occlusion: the map's and the baked vertex AO's product, or the blurred
+// screen-space AO at this pixel (frame.counts.wz: the frame's width and height; a
+// half-resolution AO image is upsampled bilinearly).
+float ambient_occlusion(Surface s) {
+    if (AO_SOURCE == AO_SOURCE_MAP) {
+        return s.occlusion * in_vertex_ao;
+    }
+#if HAS_SSAO
+    if (AO_SOURCE == AO_SOURCE_SSAO) {
+        return textureLod(ssao_image, gl_FragCoord.xy / vec2(frame.counts.wz), 0.0).r;
+    }
+#endif
+    return 1.0;
+}
+
+// The pre-pass's output: the triangle's own normal (from the position's screen derivatives),
+// turned towards the eye, as n * 0.5 + 0.5 with alpha 1. The AO's truth is the geometric
+// surface's, and an interpolated normal would tilt the hemisphere into the facet.
+vec4 prepass_normal(vec3 pos_dx, vec3 pos_dy) {
+    vec3 f = cross(pos_dx, pos_dy);
+    f = dot(f, f) > 0.0 ? normalize(f) : safe_normalize(in_normal);
+    if (dot(f, view_vector(in_world_pos)) < 0.0) {
+        f = -f;
+    }
+    return vec4(f * 0.5 + 0.5, 1.0);
+}
+
 // reflectivity * E(reflect(-v, n)). Reflectivity: the material's extras, else ks for
 // metallic-roughness materials, else none. Rougher surfaces read blurrier levels: a
 // Blinn-Phong lobe of exponent p is about 2 / sqrt(p) radians wide around the mirror
@@ -156,6 +189,10 @@ void main() {
     if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;
     }
+    if (AO_PREPASS) {
+        out_color = prepass_normal(pos_dx, pos_dy);
+        return;
+    }
     // Double-sided materials shade back faces with the normal flipped.
     bool back = m.flags.z != 0u && !gl_FrontFacing;
     if (DEBUG == DEBUG_NORMALS) {
@@ -178,8 +215,7 @@ void main() {
         n_reflect = n;
         sums = light_sums_offset(in_world_pos, n, shadow_normal(n, pos_dx, pos_dy), s.coefficients.ks_shininess.w);
     }
-    // The occlusion map and baked vertex AO are both visibility: they multiply.
-    vec3 color = combine(s.coefficients, sums, s.occlusion * in_vertex_ao) + s.emission;
+    vec3 color = combine(s.coefficients, sums, ambient_occlusion(s)) + s.emission;
     if (REFLECTION) {
         color += environment_reflection(m, s, n_reflect, env_footprint);
     }

@@ -5,8 +5,8 @@ use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
 use blinn::settings::{
-    BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, NoiseAa, Shading, ShadowDepth, ShadowFilter,
-    Tessellation, Transcode,
+    AoMode, AoResolution, BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, NoiseAa, Shading,
+    ShadowDepth, ShadowFilter, Tessellation, Transcode,
 };
 use blinn::settings::{TargetFormat, Tonemap};
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -87,6 +87,21 @@ pub struct RenderArgs {
     /// fade out) or off (every octave, aliasing where minified). See docs/solid.md.
     #[arg(long, value_parser = enum_parser::<NoiseAa>(), default_value_t = NoiseAa::Clamp)]
     pub noise_aa: NoiseAa,
+    /// Ambient occlusion on the ambient term: map (the scene's occlusion textures and baked
+    /// _AO), ssao (screen-space, every frame, from a depth and normal pre-pass; needs ambient
+    /// light), or off. See docs/ambient-occlusion.md.
+    #[arg(long, value_parser = enum_parser::<AoMode>(), default_value_t = AoMode::Map)]
+    pub ao: AoMode,
+    /// How far SSAO's rays look, in scene units [default: a tenth of the scene's
+    /// bounding-box diagonal].
+    #[arg(long, value_name = "D")]
+    pub ao_radius: Option<f32>,
+    /// SSAO's rays per pixel (1 to 256).
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub ao_samples: u32,
+    /// SSAO at full or half resolution (a quarter of the rays, upsampled).
+    #[arg(long, value_parser = enum_parser::<AoResolution>(), default_value_t = AoResolution::Full)]
+    pub ao_resolution: AoResolution,
     /// Solid textures: computed (the noise per pixel) or baked N (once, on the GPU, into an
     /// N^3 volume per material, sampled trilinearly; N up to 256). See docs/solid.md.
     #[arg(long, num_args = 1..=2, value_names = ["computed|baked", "N"], default_values_t = ["computed".to_string()])]

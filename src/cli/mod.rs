@@ -68,7 +68,7 @@ pub enum Command {
     Plan(Box<plan::PlanCommand>),
     /// Measure what accuracy costs in time: error against ground truth and GPU time per frame.
     #[command(
-        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study environment -o study --env sky.hdr\n  blinn study savings -o study --width 1280 --height 720\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
+        after_help = "Examples:\n  blinn study filtering -o study\n  blinn study shading -o study --width 256 --height 256\n  blinn study shadows -o study\n  blinn study environment -o study\n  blinn study environment -o study --env sky.hdr\n  blinn study ao -o study --width 320 --height 180\n  blinn study savings -o study --width 1280 --height 720\n  blinn study all -o study\n\nWrites STUDY-SCENE.md, .csv, .json, .svg and .png into the folder."
     )]
     Study(study::StudyCommand),
     /// Bake ambient occlusion by ray casting on the CPU into a copy of a glTF file: an

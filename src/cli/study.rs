@@ -25,7 +25,8 @@ pub struct StudyCommand {
     /// scene's frame time with its own plan and with --force-all), surface (bump, normal map
     /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced
     /// sphere; with a side-by-side picture), noise (solid-texture octaves with --noise-aa
-    /// off and clamp against a 256-sample truth), or all.
+    /// off and clamp against a 256-sample truth), ao (off, baked maps at 4-256 rays and SSAO
+    /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -56,6 +57,7 @@ enum StudyKind {
     Savings,
     Surface,
     Noise,
+    Ao,
     All,
 }
 
@@ -104,6 +106,9 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     }
     if args.which.includes(StudyKind::Noise) {
         write("noise", &study::noise::study(&ctx, width, height)?, &study::noise::plot())?;
+    }
+    if args.which.includes(StudyKind::Ao) {
+        write("ao", &study::ao::study(&ctx, width, height)?, &study::ao::plot())?;
     }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;

@@ -14,6 +14,10 @@ pub struct FrameImages {
     pub textures: Vec<Image>,
     /// One per baked solid material, in FramePlan::baked's order.
     pub solid_volumes: Vec<Image>,
+    /// `--ao ssao`: the pre-pass's normals, the AO before and after its blur.
+    pub ao_normals: Option<Image>,
+    pub ao_raw: Option<Image>,
+    pub ao: Option<Image>,
 }
 
 impl FrameImages {
@@ -29,6 +33,9 @@ impl FrameImages {
             Resource::Textures => &self.textures,
             Resource::SceneBuffers => &[],
             Resource::SolidVolumes => &self.solid_volumes,
+            Resource::AoNormals => self.ao_normals.as_slice(),
+            Resource::AoRaw => self.ao_raw.as_slice(),
+            Resource::Ao => self.ao.as_slice(),
         }
     }
 }

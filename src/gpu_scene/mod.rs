@@ -55,6 +55,8 @@ pub struct GpuScene {
     pub origin: DVec3,
     /// The baked solid volumes' sampler (trilinear within level 0, clamped to the box).
     pub solid_sampler: Option<crate::gpu::sampler::Sampler>,
+    /// The SSAO image's sampler (bilinear, clamped): a half-resolution AO is upsampled.
+    pub ao_sampler: Option<crate::gpu::sampler::Sampler>,
 }
 
 /// What the scene's upload tells the pipelines (specialization constants).
@@ -163,7 +165,32 @@ impl GpuScene {
             };
             Some(crate::gpu::sampler::Sampler::new(ctx, "baked solid sampler", &linear)?)
         };
+        let ao_sampler = match &images.ao {
+            None => None,
+            Some(_) => {
+                let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
+                let linear = crate::gpu::sampler::SamplerInfo {
+                    mag: vk::Filter::LINEAR,
+                    min: vk::Filter::LINEAR,
+                    mipmap: None,
+                    address_u: clamp,
+                    address_v: clamp,
+                    address_w: clamp,
+                    border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+                    max_anisotropy: 1,
+                };
+                Some(crate::gpu::sampler::Sampler::new(ctx, "ssao sampler", &linear)?)
+            }
+        };
         let mut image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
+        if let (Some(ao), Some(sampler)) = (&images.ao, &ao_sampler) {
+            image_bindings.push(crate::gpu::descriptors::SampledImagesBinding {
+                binding: crate::shader_interface::BINDING_SSAO,
+                stages: vk::ShaderStageFlags::FRAGMENT,
+                images: vec![(ao.view(), sampler.raw)],
+                storage: false,
+            });
+        }
         if let Some(sampler) = &solid_sampler {
             image_bindings.push(crate::gpu::descriptors::SampledImagesBinding {
                 binding: crate::shader_interface::BINDING_SOLID_VOLUMES,
@@ -189,6 +216,7 @@ impl GpuScene {
             frame_stride,
             descriptors,
             solid_sampler,
+            ao_sampler,
             ranges,
             facts: SceneFacts {
                 texture_count: texture_bindings.len().max(1) as u32,
@@ -270,6 +298,11 @@ impl GpuScene {
     }
 
     /// The dynamic offset of frame-constant slot `slot` (0 for offscreen renders).
+    /// Bytes between the frame-constant slots of `frame` (a dynamic binding's range).
+    pub fn frame_stride(&self) -> u64 {
+        self.frame_stride
+    }
+
     pub fn frame_offset(&self, slot: u32) -> u32 {
         (u64::from(slot) * self.frame_stride) as u32
     }

@@ -1,5 +1,6 @@
 //! The forward pass: dynamic rendering into the HDR target with reverse-Z D32 depth, back-face
-//! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency.
+//! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency. The same
+//! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
 use super::specialization::{ForwardConstants, TessellationConstants};
 use super::variants::{ForwardFragVariant, ForwardVertVariant, VariantKey};
@@ -12,15 +13,27 @@ use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::features::{EnvRead, MaterialFeatures};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{DebugView, FilterOverride, NoiseAa, Settings, Shading, ShadowFilter};
-use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
+use crate::settings::{AoMode, DebugView, FilterOverride, NoiseAa, Settings, Shading, ShadowFilter};
+use crate::shader_interface::{AO_SOURCE_MAP, AO_SOURCE_OFF, AO_SOURCE_SSAO, SET_MATERIAL, SET_SCENE};
 use ash::vk;
 
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// The SSAO pre-pass's normal target.
+pub const AO_NORMALS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+
+/// Which pass a ForwardPass records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForwardRole {
+    /// Shades into the HDR target.
+    Shade,
+    /// `--ao ssao`'s pre-pass: depth and geometric normals of the opaque draws.
+    AoPrepass,
+}
 /// Linear-space background; alpha 0 marks pixels no geometry covered.
 pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
 
 pub struct ForwardPass {
+    role: ForwardRole,
     /// Flat shading and the barycentric view draw non-indexed and pull whole triangles.
     pulls_triangles: bool,
     layout: PipelineLayout,
@@ -40,9 +53,10 @@ impl ForwardPass {
         settings: &Settings,
         plan: &FramePlan,
         scene: &GpuScene,
-        color_format: vk::Format,
+        (role, color_format): (ForwardRole, vk::Format),
     ) -> Result<ForwardPass> {
         let bindings = &plan.bindings;
+        let prepass = role == ForwardRole::AoPrepass;
         let (shading, debug) = (settings.shading, settings.debug);
         let layout = PipelineLayout::new(
             ctx,
@@ -50,13 +64,16 @@ impl ForwardPass {
             &[scene.descriptors.layout, scene.material_set.layout],
             size_of::<PushConstants>() as u32,
         )?;
-        let vertex_variant = ForwardVertVariant { shadow_atlas: bindings.shadow_atlas };
+        // The pre-pass declares only the bindings it reads: the textures (a displaced
+        // material's height map), not the shadow atlas, the environment or the AO it feeds.
+        let vertex_variant = ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass };
         let vertex = ShaderModule::new(ctx, "forward.vert", vertex_variant.spirv())?;
         let fragment_variant = ForwardFragVariant {
-            shadow_atlas: bindings.shadow_atlas,
+            shadow_atlas: bindings.shadow_atlas && !prepass,
             textures: bindings.textures,
-            env: bindings.forward_env,
-            solid_volumes: bindings.solid_volumes > 0,
+            env: if prepass { EnvRead::None } else { bindings.forward_env },
+            solid_volumes: bindings.solid_volumes > 0 && !prepass,
+            ssao: bindings.ssao && !prepass,
         };
         let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.
@@ -72,11 +89,19 @@ impl ForwardPass {
         let mut material_pipeline = vec![0; scene.facts.material_count];
         for (index, variant) in plan.variants.iter().enumerate() {
             let tess_max = ctx.info().max_tessellation_level;
-            let specialization = constants(settings, plan, scene, variant.features, tess_max).specialization();
+            let mut constants = constants(settings, plan, scene, variant.features, tess_max);
+            if prepass {
+                constants = prepass_constants(constants);
+            }
+            let specialization = constants.specialization();
+            let name = match role {
+                ForwardRole::Shade => variant.name(shading),
+                ForwardRole::AoPrepass => format!("ao pre-pass: {}", variant.name(shading)),
+            };
             pipelines.push(Pipeline::graphics(
                 ctx,
                 &GraphicsDesc {
-                    name: &variant.name(shading),
+                    name: &name,
                     vertex: &vertex,
                     fragment: Some(&fragment),
                     tessellation: tessellation.as_ref().filter(|_| variant.features.displaced).map(|(c, e)| (c, e)),
@@ -87,7 +112,7 @@ impl ForwardPass {
                     depth_bias: None,
                     // Reverse-Z: nearer is larger.
                     depth_compare: vk::CompareOp::GREATER,
-                    blend: variant.blend,
+                    blend: variant.blend && !prepass,
                 },
             )?);
             for &m in &variant.materials {
@@ -96,6 +121,7 @@ impl ForwardPass {
         }
         let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
         Ok(ForwardPass {
+            role,
             pulls_triangles,
             layout,
             pipelines,
@@ -118,6 +144,10 @@ impl ForwardPass {
         let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p)) else {
             return;
         };
+        // Blended surfaces occlude nothing in the AO: the pre-pass draws the opaque ones.
+        if self.role == ForwardRole::AoPrepass && range.blend {
+            return;
+        }
         let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
         // glTF: a transform with a negative determinant makes the front faces clockwise.
         // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
@@ -173,7 +203,10 @@ impl ForwardPass {
 
 impl Pass for ForwardPass {
     fn kind(&self) -> PassKind {
-        PassKind::Forward
+        match self.role {
+            ForwardRole::Shade => PassKind::Forward,
+            ForwardRole::AoPrepass => PassKind::AoPrepass,
+        }
     }
 
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
@@ -181,6 +214,7 @@ impl Pass for ForwardPass {
         scene
             .ranges
             .iter()
+            .filter(|range| self.role == ForwardRole::Shade || !range.blend)
             .filter_map(|range| {
                 let pipeline = self.pipelines.get(*self.material_pipeline.get(range.material)?)?;
                 Some(DrawRecord {
@@ -197,19 +231,31 @@ impl Pass for ForwardPass {
 
     fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
-        let colour = &frame.images.colour;
+        let prepass = self.role == ForwardRole::AoPrepass;
+        let colour = match &frame.images.ao_normals {
+            Some(normals) if prepass => normals,
+            _ => &frame.images.colour,
+        };
         let extent = colour.extent();
+        // The pre-pass clears to alpha 0: no geometry there.
+        let clear = if prepass { [0.0; 4] } else { CLEAR_COLOR };
         let color = [vk::RenderingAttachmentInfo::default()
             .image_view(colour.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(if self.over_skybox { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
+            .load_op(if self.over_skybox && !prepass {
+                vk::AttachmentLoadOp::LOAD
+            } else {
+                vk::AttachmentLoadOp::CLEAR
+            })
             .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: CLEAR_COLOR } })];
+            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
+        // The pre-pass's depth is what the AO reads.
+        let depth_store = if prepass { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::DONT_CARE };
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(frame.images.depth.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .store_op(depth_store)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let rendering = vk::RenderingInfo::default()
@@ -276,6 +322,30 @@ fn constants(
         solid: f.solid,
         noise_aa: settings.noise_aa == NoiseAa::Clamp,
         solid_volume_count: plan.bindings.solid_volumes,
+        ao_source: if plan.bindings.ssao {
+            AO_SOURCE_SSAO
+        } else if settings.ao == AoMode::Map {
+            AO_SOURCE_MAP
+        } else {
+            AO_SOURCE_OFF
+        },
+        ao_prepass: false,
+    }
+}
+
+/// A forward variant's constants as the pre-pass needs them: no lighting, shadows,
+/// reflection or solid texture (it writes the normal and stops), the geometry as forward
+/// draws it (displacement and its levels kept).
+fn prepass_constants(shade: ForwardConstants) -> ForwardConstants {
+    ForwardConstants {
+        debug: DebugView::None,
+        shadow_kernel: ShadowFilter::Off,
+        reflects: false,
+        solid: false,
+        solid_volume_count: 1,
+        ao_source: AO_SOURCE_OFF,
+        ao_prepass: true,
+        ..shade
     }
 }
 

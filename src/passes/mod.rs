@@ -9,6 +9,7 @@ pub mod shadow;
 pub mod skybox;
 pub mod solid_bake;
 pub mod specialization;
+pub mod ssao;
 pub mod variants;
 
 use crate::gpu::{Context, Image, ImageUse};

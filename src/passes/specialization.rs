@@ -5,10 +5,10 @@
 use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
-    SPEC_ANISOTROPIC, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS,
-    SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_REFLECTS, SPEC_SHADING,
-    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL,
-    SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
+    SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA,
+    SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP,
+    SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR,
+    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -47,11 +47,15 @@ pub struct ForwardConstants {
     pub noise_aa: bool,
     /// Entries of the baked solid volumes' array (1 when there is none, and no array).
     pub solid_volume_count: u32,
+    /// AO_SOURCE_*: what scales the ambient term.
+    pub ao_source: u32,
+    /// The SSAO pre-pass's pipeline: it writes the geometric normal instead of shading.
+    pub ao_prepass: bool,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 21] {
+    pub fn pairs(&self) -> [(u32, u32); 23] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -74,6 +78,8 @@ impl ForwardConstants {
             (SPEC_SOLID, u32::from(self.solid)),
             (SPEC_NOISE_AA, u32::from(self.noise_aa)),
             (SPEC_SOLID_VOLUME_COUNT, self.solid_volume_count.max(1)),
+            (SPEC_AO_SOURCE, self.ao_source),
+            (SPEC_AO_PREPASS, u32::from(self.ao_prepass)),
         ]
     }
 
@@ -169,14 +175,16 @@ mod tests {
             solid: false,
             noise_aa: true,
             solid_volume_count: 1,
+            ao_source: crate::shader_interface::AO_SOURCE_MAP,
+            ao_prepass: false,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_20_once_each() {
+    fn the_forward_constants_have_ids_0_to_22_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..21).collect::<Vec<_>>());
+        assert_eq!(ids, (0..23).collect::<Vec<_>>());
     }
 
     #[test]

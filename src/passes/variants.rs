@@ -55,6 +55,8 @@ pub struct ForwardFragVariant {
     pub textures: bool,
     pub env: EnvRead,
     pub solid_volumes: bool,
+    /// The blurred SSAO image (HAS_SSAO).
+    pub ssao: bool,
 }
 
 impl VariantKey for ForwardFragVariant {
@@ -66,6 +68,7 @@ impl VariantKey for ForwardFragVariant {
             ("HAS_TEXTURES", u32::from(self.textures)),
             ("ENV_SOURCE", self.env as u32),
             ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
+            ("HAS_SSAO", u32::from(self.ssao)),
         ]
     }
 
@@ -75,7 +78,9 @@ impl VariantKey for ForwardFragVariant {
             for textures in [false, true] {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
                     for solid_volumes in [false, true] {
-                        all.push(ForwardFragVariant { shadow_atlas, textures, env, solid_volumes });
+                        for ssao in [false, true] {
+                            all.push(ForwardFragVariant { shadow_atlas, textures, env, solid_volumes, ssao });
+                        }
                     }
                 }
             }
@@ -157,7 +162,7 @@ mod tests {
 
     #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(24);
+        keys_and_variants_match::<ForwardFragVariant>(48);
     }
 
     #[test]

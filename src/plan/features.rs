@@ -55,6 +55,8 @@ pub struct SceneBindings {
     /// How many baked solid textures the forward shader samples (BINDING_SOLID_VOLUMES, one
     /// volume each); 0 for none, and no binding.
     pub solid_volumes: u32,
+    /// The blurred SSAO image (BINDING_SSAO): the plan has the SSAO passes.
+    pub ssao: bool,
 }
 
 impl SceneBindings {
@@ -90,6 +92,7 @@ impl SceneBindings {
             env_lat_long_bound,
             env_lat_long_image: env_lat_long_bound || (env_cube && lat_long_source),
             solid_volumes: 0,
+            ssao: false,
         }
     }
 }
@@ -178,6 +181,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     let lit = settings.debug.shows_lighting();
     // Occlusion scales only the ambient term: without ambient light it changes nothing.
     let ambient_light = settings.ambient.unwrap_or(scene.ambient).max_element() > 0.0;
+    let maps = settings.ao == crate::settings::AoMode::Map;
     // The shading normal is what --debug normals shows, so the maps that bend it stay.
     let bent = (lit || settings.debug == DebugView::Normals) && textured && settings.shading == Shading::Phong;
     // Displaced geometry is drawn in every view under Phong shading. "displacement" shades
@@ -195,7 +199,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         // The pattern colours the lit views, bumps the normal --debug normals shows, and is
         // what --debug noise shows.
         solid: m.solid.is_some() && (lit || matches!(settings.debug, DebugView::Normals | DebugView::Noise)),
-        occlusion_map: lit && ambient_light && textured && m.occlusion_texture.is_some(),
+        occlusion_map: lit && ambient_light && maps && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
     }

@@ -4,6 +4,7 @@
 //! reachability from the frame's outputs. The renderer executes whatever the plan says and
 //! nothing else. No Vulkan in this module.
 
+pub mod ao;
 pub mod environment;
 pub mod features;
 pub mod minification;
@@ -50,6 +51,12 @@ pub enum PassKind {
     SolidBake,
     /// Clears the HDR target and fills it with the environment seen along each view ray.
     Skybox,
+    /// `--ao ssao`: depth and geometric normals of the opaque geometry.
+    AoPrepass,
+    /// Screen-space AO ray-marched against the pre-pass's depth (a compute dispatch).
+    Ssao,
+    /// The AO's bilateral blur (a compute dispatch).
+    SsaoBlur,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
     /// instance with Blinn-Phong.
     Forward,
@@ -63,6 +70,9 @@ impl PassKind {
             PassKind::Mips(_) => "mip chains",
             PassKind::SolidBake => "solid bake",
             PassKind::Skybox => "skybox",
+            PassKind::AoPrepass => "ao pre-pass",
+            PassKind::Ssao => "ssao",
+            PassKind::SsaoBlur => "ssao blur",
             PassKind::Forward => "forward",
         }
     }
@@ -160,6 +170,8 @@ pub struct FramePlan {
     /// `--solid baked N`: the materials whose solid textures are baked, in volume order, and N.
     pub baked: Vec<usize>,
     pub bake_size: u32,
+    /// `--ao ssao` where it runs: its radius, rays and resolution.
+    pub ao: Option<ao::AoPlan>,
 }
 
 impl FramePlan {
@@ -211,6 +223,17 @@ impl FramePlan {
             frame_candidates.push(skybox_pass(settings, &bindings));
         }
         let tessellated = !displaced.is_empty();
+        let ao_plan = match ao::ssao(scene, settings, &bindings, tessellated) {
+            Ok((plan, passes)) => {
+                frame_candidates.extend(passes);
+                bindings.ssao = true;
+                Some(plan)
+            }
+            Err(why) => {
+                skipped.push(why);
+                None
+            }
+        };
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
         let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
@@ -244,6 +267,7 @@ impl FramePlan {
             casting,
             baked,
             bake_size,
+            ao: ao_plan,
         })
     }
 
@@ -320,6 +344,7 @@ fn cull(
         let reason = match pass.kind {
             PassKind::Shadow { .. } => shadows::unread_reason(settings),
             PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
+            PassKind::AoPrepass | PassKind::Ssao | PassKind::SsaoBlur => "nothing reads the AO".into(),
             kind => environment::unread_reason(kind, settings),
         };
         skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
@@ -401,6 +426,9 @@ fn forward_pass(
     }
     if bindings.solid_volumes > 0 {
         uses.push(Use::new(Resource::SolidVolumes, Access::SampledFragment));
+    }
+    if bindings.ssao {
+        uses.push(Use::new(Resource::Ao, Access::SampledFragment));
     }
     match bindings.forward_env {
         EnvRead::Cube => uses.push(Use::new(Resource::EnvCube, Access::SampledGraphics)),

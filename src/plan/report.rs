@@ -93,6 +93,28 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 }
             }
             PassKind::Shadow { .. } | PassKind::Mips(_) => {}
+            PassKind::AoPrepass => out.push(PlannedPipeline {
+                name: "ao pre-pass".into(),
+                pass: "ao pre-pass",
+                specialization: vec![("writes", "depth and geometric normals of the opaque materials".into())],
+            }),
+            PassKind::Ssao => {
+                let ao = plan.ao.expect("an ssao pass has its plan");
+                out.push(PlannedPipeline {
+                    name: "ssao".into(),
+                    pass: "ssao",
+                    specialization: vec![
+                        ("rays", ao.samples.to_string()),
+                        ("radius", format!("{:.4}", ao.radius)),
+                        ("resolution", ao.resolution.to_string()),
+                    ],
+                })
+            }
+            PassKind::SsaoBlur => out.push(PlannedPipeline {
+                name: "ssao blur".into(),
+                pass: "ssao blur",
+                specialization: vec![("kernel", "5x5, depth and normal weighted".into())],
+            }),
             PassKind::Skybox => out.push(PlannedPipeline {
                 name: "skybox".into(),
                 pass: "skybox",
@@ -144,6 +166,21 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             used_by: vec!["solid bake", "forward"],
         }
     }));
+    if let Some(ao) = &plan.ao {
+        let (w, h) = (settings.width, settings.height);
+        let (aw, ah) = super::ao::ao_extent(ao, w, h);
+        let image = |name: &str, (w, h): (u32, u32), used_by: Vec<&'static str>| PlannedResource {
+            name: name.into(),
+            kind: "image",
+            extent: format!("{w}x{h}"),
+            format: "RGBA16F",
+            bytes: u64::from(w) * u64::from(h) * 8,
+            used_by,
+        };
+        out.push(image("ao normals", (w, h), vec!["ao pre-pass", "ssao", "ssao blur"]));
+        out.push(image("ao (unblurred)", (aw, ah), vec!["ssao", "ssao blur"]));
+        out.push(image("ao", (aw, ah), vec!["ssao blur", "forward"]));
+    }
     out.push(scene_buffers(scene));
     out
 }
@@ -175,7 +212,11 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
             extent: format!("{w}x{h}"),
             format: "D32",
             bytes: w * h * 4,
-            used_by: vec!["forward"],
+            used_by: if plan.ao.is_some() {
+                vec!["ao pre-pass", "ssao", "ssao blur", "forward"]
+            } else {
+                vec!["forward"]
+            },
         },
         PlannedResource {
             name: "readback".into(),

@@ -23,10 +23,17 @@ pub enum Resource {
     SceneBuffers,
     /// `--solid baked N`: one N^3 volume per baked solid material.
     SolidVolumes,
+    /// `--ao ssao`: the pre-pass's geometric normals (RGB, n * 0.5 + 0.5; alpha 0 where
+    /// nothing was drawn).
+    AoNormals,
+    /// The AO as ray-marched, before the blur.
+    AoRaw,
+    /// The blurred AO the forward pass samples.
+    Ao,
 }
 
 impl Resource {
-    pub const ALL: [Resource; 8] = [
+    pub const ALL: [Resource; 11] = [
         Resource::HdrColour,
         Resource::Depth,
         Resource::ShadowAtlas,
@@ -35,6 +42,9 @@ impl Resource {
         Resource::Textures,
         Resource::SceneBuffers,
         Resource::SolidVolumes,
+        Resource::AoNormals,
+        Resource::AoRaw,
+        Resource::Ao,
     ];
 
     pub fn name(self) -> &'static str {
@@ -47,6 +57,9 @@ impl Resource {
             Resource::Textures => "textures",
             Resource::SceneBuffers => "scene buffers",
             Resource::SolidVolumes => "baked solid textures",
+            Resource::AoNormals => "ao normals",
+            Resource::AoRaw => "ao (unblurred)",
+            Resource::Ao => "ao",
         }
     }
 }

@@ -23,9 +23,10 @@ fn default_scene_plans_a_shadow_pass_for_each_light_then_forward() {
     assert_eq!(plan.passes[0].uses[1], Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: false }));
     assert_eq!(plan.passes[1].uses[1], Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: true }));
     assert!(plan.passes[3].reads().contains(&"shadow atlas".to_string()));
-    // The only thing left out is the environment, which the scene has none of.
+    // Left out: screen-space AO (not asked for) and the environment, which the scene has
+    // none of.
     let skipped: Vec<&str> = plan.skipped.iter().map(|s| s.effect).collect();
-    assert_eq!(skipped, ["environment"], "{:?}", plan.skipped);
+    assert_eq!(skipped, ["screen-space AO", "environment"], "{:?}", plan.skipped);
     assert!(plan.once.is_empty());
     assert_eq!(plan.shadow_lights(), [0, 1, 2]);
     assert!(plan.bindings.shadow_atlas && !plan.uses(Resource::EnvCube));
@@ -166,7 +167,7 @@ fn a_scene_without_lights_says_so() {
     scene.lights.clear();
     let lightless = plan(&scene, &Settings::default());
     let skipped: Vec<&str> = lightless.skipped.iter().map(|s| s.effect).collect();
-    assert_eq!(skipped, ["direct lighting", "environment"]);
+    assert_eq!(skipped, ["direct lighting", "screen-space AO", "environment"]);
 }
 
 #[test]

@@ -153,4 +153,24 @@ mod tests {
         assert!(errors[0] > 4.0 * errors[2] && errors[1] > errors[2], "{errors:?}");
         assert!(errors[2] < 1e-2, "{errors:?}");
     }
+
+    /// At the middle of the bottom of a long slot of width w and depth h, the open fraction of
+    /// the cosine-weighted hemisphere is the view factor to the opening, an infinite strip of
+    /// half-width w/2 at height h: (w/2) / sqrt((w/2)^2 + h^2). A thin crevice makes it small
+    /// (0.0286 for builtin:ao's, w = 0.08, h = 1.4), where relative errors grow.
+    #[test]
+    fn the_bottom_of_a_thin_crevice_sees_only_its_opening() {
+        let (w, h, length) = (0.08, 1.4, 400.0);
+        // The two walls: planes x = -w/2 and x = +w/2, from the floor to h, very long in z.
+        let wall = |x: f64| {
+            let c = |y: f64, z: f64| DVec3::new(x, y, z);
+            vec![[c(0.0, -length), c(h, -length), c(h, length)], [c(0.0, -length), c(h, length), c(0.0, length)]]
+        };
+        let slot = TriangleBvh::new([wall(-w / 2.0), wall(w / 2.0)].concat());
+        let want = (w / 2.0) / ((w / 2.0) * (w / 2.0) + h * h).sqrt();
+        let got = ambient_occlusion(&slot, DVec3::ZERO, DVec3::Y, 4096, 1e3, 1e-9);
+        println!("crevice bottom: want {want:.5}, got {got:.5}");
+        // One draw's error, binomial at worst: sqrt(p (1 - p) / 4096) = 2.6e-3.
+        assert!((got - want).abs() < 5e-3, "want {want}, got {got}");
+    }
 }

@@ -13,10 +13,11 @@ use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::texture_set::TextureSet;
 use crate::gpu_scene::{GpuScene, UploadParams};
 use crate::passes::environment::EnvironmentPass;
-use crate::passes::forward::{ForwardPass, DEPTH_FORMAT};
+use crate::passes::forward::{ForwardPass, ForwardRole, AO_NORMALS_FORMAT, DEPTH_FORMAT};
 use crate::passes::mips::MipsPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
+use crate::passes::ssao::{SsaoPass, AO_FORMAT};
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{DeviceLimits, FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::Scene;
@@ -97,7 +98,8 @@ pub fn device_limits(ctx: &Context) -> DeviceLimits {
 }
 
 /// The HDR target and the depth buffer.
-fn targets(ctx: &Context, settings: &Settings) -> Result<(Image, Image)> {
+/// `sampled_depth`: the SSAO passes read the depth buffer.
+fn targets(ctx: &Context, settings: &Settings, sampled_depth: bool) -> Result<(Image, Image)> {
     let target = |name: &str, format, usage| {
         Image::new(
             ctx,
@@ -118,12 +120,34 @@ fn targets(ctx: &Context, settings: &Settings) -> Result<(Image, Image)> {
         vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
     )?;
     // Captures read the depth back.
+    let sampled = if sampled_depth { vk::ImageUsageFlags::SAMPLED } else { vk::ImageUsageFlags::empty() };
     let depth = target(
         "depth",
         DEPTH_FORMAT,
-        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC | sampled,
     )?;
     Ok((colour, depth))
+}
+
+/// `--ao ssao`'s images: the pre-pass's normals at the frame's size, the AO before and after
+/// its blur at the AO's (ao_normals, ao_raw, ao).
+type AoImages = (Option<Image>, Option<Image>, Option<Image>);
+
+fn ao_images(ctx: &Context, settings: &Settings, plan: &FramePlan) -> Result<AoImages> {
+    let Some(ao) = &plan.ao else { return Ok((None, None, None)) };
+    let image = |name: &str, format, (width, height): (u32, u32), usage| {
+        let desc = ImageDesc { name, format, width, height, usage, mip_levels: 1, shape: ImageShape::Flat };
+        Image::new(ctx, &desc).map(Some)
+    };
+    let read = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
+    let frame = (settings.width, settings.height);
+    let extent = crate::plan::ao::ao_extent(ao, settings.width, settings.height);
+    let storage = read | vk::ImageUsageFlags::STORAGE;
+    Ok((
+        image("ao normals", AO_NORMALS_FORMAT, frame, read | vk::ImageUsageFlags::COLOR_ATTACHMENT)?,
+        image("ao (unblurred)", AO_FORMAT, extent, storage)?,
+        image("ao", AO_FORMAT, extent, storage)?,
+    ))
 }
 
 /// The object that records each planned pass, pipelines made.
@@ -140,7 +164,16 @@ fn schedule(
     let mut shadow_pipeline: Option<Rc<ShadowPipeline>> = None;
     for p in planned {
         let pass: Box<dyn Pass> = match p.kind {
-            PassKind::Forward => Box::new(ForwardPass::new(ctx, settings, plan, scene, images.colour.format())?),
+            PassKind::Forward => {
+                Box::new(ForwardPass::new(ctx, settings, plan, scene, (ForwardRole::Shade, images.colour.format()))?)
+            }
+            PassKind::AoPrepass => {
+                Box::new(ForwardPass::new(ctx, settings, plan, scene, (ForwardRole::AoPrepass, AO_NORMALS_FORMAT))?)
+            }
+            PassKind::Ssao | PassKind::SsaoBlur => {
+                let ao = plan.ao.as_ref().expect("the plan has SSAO passes only with an AO plan");
+                Box::new(SsaoPass::new(ctx, p.kind, ao, scene, images)?)
+            }
             PassKind::Skybox => Box::new(SkyboxPass::new(
                 ctx,
                 plan.bindings.skybox_env,
@@ -186,7 +219,8 @@ impl Renderer {
         let (shadows, atlas) = ShadowMaps::new(ctx, scene, settings, &plan)?;
         let mut textures =
             TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips, settings.transcode)?;
-        let (colour, depth) = targets(ctx, settings)?;
+        let (colour, depth) = targets(ctx, settings, plan.ao.is_some())?;
+        let (ao_normals, ao_raw, ao) = ao_images(ctx, settings, &plan)?;
         let images = FrameImages {
             colour,
             depth,
@@ -199,6 +233,9 @@ impl Renderer {
                 .iter()
                 .map(|&m| crate::passes::solid_bake::volume_image(ctx, &scene.materials[m], plan.bake_size))
                 .collect::<Result<_>>()?,
+            ao_normals,
+            ao_raw,
+            ao,
         };
         let bake_boxes: Vec<(usize, glam::Vec3, glam::Vec3)> = plan
             .baked

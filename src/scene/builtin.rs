@@ -18,6 +18,10 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "one height field on two planes and two spheres under a low sun: bump-mapped (left) and displaced (right)",
     ),
     ("marble", "solid textures: a marble sphere, a wooden box and a granite floor, from 3D improved noise"),
+    (
+        "ao",
+        "ambient occlusion: a sphere on a floor, a thin crevice, an open box and a wall, lit mostly by ambient light",
+    ),
     ("wgpu-shadow", "replica of wgpu's shadow example: four cubes on a plane under two shadowing lights (1024x768)"),
     ("wgpu-skybox", "replica of wgpu's skybox example: a 3,600-triangle mirror under a 256 cube map (1024x768)"),
     ("wgpu-mipmap", "replica of wgpu's mipmap example: a 512x512 texture with its chain on a receding quad"),
@@ -33,6 +37,7 @@ pub fn load(name: &str) -> Result<Scene> {
         "mirror" => Ok(mirror_scene()),
         "bumps" => Ok(super::bumps::bumps_scene()),
         "marble" => Ok(super::marble::marble_scene()),
+        "ao" => Ok(super::ao_scene::ao_scene()),
         "wgpu-shadow" => Ok(super::peers::wgpu_shadow_scene()),
         "wgpu-skybox" => Ok(super::peers::wgpu_skybox_scene()),
         "wgpu-mipmap" => Ok(super::peers::wgpu_mipmap_scene()),

@@ -1,6 +1,7 @@
 //! The CPU-side scene model: meshes, Blinn-Phong materials, lights and a camera. It never
 //! touches Vulkan, so it is built, validated and tested without a device.
 
+pub mod ao_scene;
 pub mod basis;
 pub mod builtin;
 pub mod bumps;

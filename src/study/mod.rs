@@ -3,6 +3,7 @@
 //! FLIP); [`report`] writes a study's table as Markdown, CSV and JSON and its scatter plot as
 //! SVG and PNG; [`machine_description`] names the GPU and CPU the numbers were measured on.
 
+pub mod ao;
 pub mod environment;
 pub mod filtering;
 pub mod metrics;
