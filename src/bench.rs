@@ -80,7 +80,8 @@ fn category(name: &str) -> &'static str {
         "environment"
     } else if name.starts_with("scene ") || name == "frame constants" {
         "scene buffers"
-    } else if name.starts_with("hdr colour") || name == "depth" {
+    } else if name.starts_with("hdr colour") || name == "depth" || name == "ao" || name.starts_with("ao ") {
+        // The SSAO pre-pass's normals and the AO images are per-frame targets too.
         "targets"
     } else {
         "textures"
@@ -254,6 +255,10 @@ mod tests {
         assert_eq!(category("environment cube 'sky'"), "environment");
         assert_eq!(category("scene vertices"), "scene buffers");
         assert_eq!(category("hdr colour readback"), "targets");
+        assert_eq!(
+            (category("ao normals"), category("ao (unblurred)"), category("ao")),
+            ("targets", "targets", "targets")
+        );
         assert_eq!(category("Duck (sRGB)"), "textures");
     }
 }

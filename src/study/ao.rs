@@ -188,7 +188,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
             column("AO resolution", "of the frame's"),
             column("bake time (CPU, once)", "ms"),
             column("AO GPU time", "ms"),
-            column("frame GPU time", "ms"),
+            column("GPU time", "ms"),
             column("RMSE", "AO"),
             column("FLIP mean", ""),
         ],

@@ -34,7 +34,10 @@ fn timed_frames(renderer: &mut Renderer, label: &str, prefixes: &[&str]) -> Resu
         let frame = renderer.render()?;
         if i >= WARMUP_FRAMES {
             for (prefix, times) in prefixes.iter().zip(&mut samples) {
-                times.push(frame.pass_gpu_ms.iter().filter(|(l, _)| l.starts_with(prefix)).map(|(_, ms)| ms).sum());
+                // fold, not sum: an empty f64 sum is -0.0, which the reports would print as "-0".
+                times.push(
+                    frame.pass_gpu_ms.iter().filter(|(l, _)| l.starts_with(prefix)).fold(0.0, |sum, (_, ms)| sum + ms),
+                );
             }
         }
         last = Some(frame);
