@@ -84,6 +84,13 @@ constants! {
         Int BINDING_AO_NORMALS = 2;
         Int BINDING_AO_INPUT = 3;
         Int BINDING_AO_OUTPUT = 4;
+        /// volume.comp: the frame constants, its parameters, the depth buffer, the volume,
+        /// the HDR target it composites into.
+        Int BINDING_VOLUME_FRAME = 0;
+        Int BINDING_VOLUME_PARAMS = 1;
+        Int BINDING_VOLUME_DEPTH = 2;
+        Int BINDING_VOLUME_DATA = 3;
+        Int BINDING_VOLUME_TARGET = 4;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;

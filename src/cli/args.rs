@@ -102,6 +102,8 @@ pub struct RenderArgs {
     /// SSAO at full or half resolution (a quarter of the rays, upsampled).
     #[arg(long, value_parser = enum_parser::<AoResolution>(), default_value_t = AoResolution::Full)]
     pub ao_resolution: AoResolution,
+    #[command(flatten)]
+    pub volume: super::volume_args::VolumeArgs,
     /// Solid textures: computed (the noise per pixel) or baked N (once, on the GPU, into an
     /// N^3 volume per material, sampled trilinearly; N up to 256). See docs/solid.md.
     #[arg(long, num_args = 1..=2, value_names = ["computed|baked", "N"], default_values_t = ["computed".to_string()])]

@@ -20,6 +20,7 @@ pub mod render;
 pub mod study;
 pub mod timings;
 pub mod view;
+pub mod volume_args;
 
 use blinn::gpu::renderdoc::{self, RenderDoc};
 use blinn::gpu::Context;

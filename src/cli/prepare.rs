@@ -20,8 +20,23 @@ pub struct Prepared {
 /// Loads the scene, applies --env and, if `force_all`, --force-all's effects; prints the
 /// warnings.
 pub fn prepare(args: &RenderArgs, force_all: bool) -> anyhow::Result<Prepared> {
-    let scene_name = args.scene.clone().unwrap_or_else(|| "builtin:default".into());
-    let LoadedScene { mut scene, mut warnings, load_timings } = load_scene(&scene_name, args)?;
+    // --volume without a scene: the volume alone.
+    let alone = args.scene.is_none() && args.volume.volume.is_some();
+    let scene_name = match (&args.scene, &args.volume.volume) {
+        (Some(s), _) => s.clone(),
+        (None, Some(v)) => v.display().to_string(),
+        (None, None) => "builtin:default".into(),
+    };
+    let LoadedScene { mut scene, mut warnings, load_timings } = if alone {
+        LoadedScene {
+            scene: Scene { name: scene_name.clone(), ..Scene::default() },
+            warnings: Vec::new(),
+            load_timings: None,
+        }
+    } else {
+        load_scene(&scene_name, args)?
+    };
+    args.volume.add_to(&mut scene)?;
     warnings.extend(apply_env_arg(args, &mut scene)?);
     let mut settings = settings_from(args, &mut scene)?;
     if force_all && args.force_all {
@@ -105,6 +120,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         ao_radius: args.ao_radius,
         ao_samples: args.ao_samples,
         ao_resolution: args.ao_resolution,
+        volume: args.volume.settings()?,
         solid: blinn::settings::SolidMode::parse(&args.solid)?,
         debug: args.debug.unwrap_or(DebugView::None),
         shading: args.shading,

@@ -18,6 +18,8 @@ pub struct FrameImages {
     pub ao_normals: Option<Image>,
     pub ao_raw: Option<Image>,
     pub ao: Option<Image>,
+    /// One 3D image per scene volume, in scene order.
+    pub volumes: Vec<Image>,
 }
 
 impl FrameImages {
@@ -36,6 +38,7 @@ impl FrameImages {
             Resource::AoNormals => self.ao_normals.as_slice(),
             Resource::AoRaw => self.ao_raw.as_slice(),
             Resource::Ao => self.ao.as_slice(),
+            Resource::Volumes => &self.volumes,
         }
     }
 }

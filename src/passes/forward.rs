@@ -249,8 +249,8 @@ impl Pass for ForwardPass {
             })
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
-        // The pre-pass's depth is what the AO reads.
-        let depth_store = if prepass { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::DONT_CARE };
+        // Kept: the AO reads the pre-pass's, the volume pass forward's, and captures both.
+        let depth_store = vk::AttachmentStoreOp::STORE;
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(frame.images.depth.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)

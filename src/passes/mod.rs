@@ -11,6 +11,7 @@ pub mod solid_bake;
 pub mod specialization;
 pub mod ssao;
 pub mod variants;
+pub mod volume;
 
 use crate::gpu::{Context, Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;

@@ -133,6 +133,25 @@ impl VariantKey for SkyboxFragVariant {
     }
 }
 
+/// volume.comp: whether the HDR target it composites into is RGBA32F (TARGET_RGBA32F; a
+/// storage image's format is in the shader).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct VolumeCompVariant {
+    pub rgba32f: bool,
+}
+
+impl VariantKey for VolumeCompVariant {
+    const TABLE: Variants = shaders::VOLUME_COMP;
+
+    fn macros(self) -> Vec<(&'static str, u32)> {
+        vec![("TARGET_RGBA32F", u32::from(self.rgba32f))]
+    }
+
+    fn all() -> Vec<Self> {
+        [false, true].map(|rgba32f| VolumeCompVariant { rgba32f }).to_vec()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,6 +172,11 @@ mod tests {
         for (macros, _) in K::TABLE {
             assert!(reached.iter().any(|r| r.as_slice() == *macros), "no key reaches the variant {macros:?}");
         }
+    }
+
+    #[test]
+    fn every_volume_key_has_its_variant() {
+        keys_and_variants_match::<VolumeCompVariant>(2);
     }
 
     #[test]

@@ -57,6 +57,9 @@ pub enum PassKind {
     Ssao,
     /// The AO's bilateral blur (a compute dispatch).
     SsaoBlur,
+    /// After the opaque geometry: every volume ray-marched and composited over the colour
+    /// target (a compute dispatch each).
+    Volume,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
     /// instance with Blinn-Phong.
     Forward,
@@ -73,6 +76,7 @@ impl PassKind {
             PassKind::AoPrepass => "ao pre-pass",
             PassKind::Ssao => "ssao",
             PassKind::SsaoBlur => "ssao blur",
+            PassKind::Volume => "volume",
             PassKind::Forward => "forward",
         }
     }
@@ -235,6 +239,11 @@ impl FramePlan {
             }
         };
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
+        match volume_pass(scene, settings) {
+            Some(Ok(pass)) => frame_candidates.push(pass),
+            Some(Err(why)) => skipped.push(why),
+            None => {}
+        }
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
         let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
         let shadow_lights: Vec<usize> = passes
@@ -345,6 +354,7 @@ fn cull(
             PassKind::Shadow { .. } => shadows::unread_reason(settings),
             PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
             PassKind::AoPrepass | PassKind::Ssao | PassKind::SsaoBlur => "nothing reads the AO".into(),
+            PassKind::Volume => "nothing shows the volumes".into(),
             kind => environment::unread_reason(kind, settings),
         };
         skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
@@ -439,6 +449,52 @@ fn forward_pass(
     uses.push(Use::new(Resource::HdrColour, Access::ColourTarget { keep: over_skybox }));
     uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
     PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }
+}
+
+/// The volume pass, after the forward pass, or why a scene's volumes are not drawn; None
+/// for a scene without volumes (nothing to say).
+fn volume_pass(scene: &Scene, settings: &Settings) -> Option<std::result::Result<PlannedPass, SkippedEffect>> {
+    if scene.volumes.is_empty() {
+        return None;
+    }
+    if !settings.debug.shows_lighting() {
+        let reason = format!("--debug {} shows no volumes", settings.debug.name());
+        return Some(Err(SkippedEffect { effect: "volume rendering", reason }));
+    }
+    let names: Vec<String> = scene
+        .volumes
+        .iter()
+        .map(|v| format!("{} ({}x{}x{})", v.name, v.data.width, v.data.height, v.data.depth))
+        .collect();
+    let v = &settings.volume;
+    Some(Ok(PlannedPass {
+        kind: PassKind::Volume,
+        reason: format!(
+            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}",
+            names.join(", "),
+            match v.compositing {
+                crate::settings::VolumeCompositing::FrontToBack => format!("front to back to alpha {}", v.cutoff),
+                crate::settings::VolumeCompositing::BackToFront => "back to front".into(),
+            },
+            match v.sampling {
+                crate::settings::VolumeSampling::Trilinear => "trilinear",
+                crate::settings::VolumeSampling::Nearest => "nearest",
+            },
+            match v.step {
+                crate::settings::VolumeStep::Voxels(n) => format!("{n} voxel(s)"),
+                crate::settings::VolumeStep::World(w) => format!("{w} world units"),
+            },
+            v.max_steps,
+            if v.correction.is_some() { ", opacity corrected" } else { "" },
+        ),
+        uses: vec![
+            Use::new(Resource::SceneBuffers, Access::BufferRead),
+            Use::new(Resource::Depth, Access::SampledCompute),
+            Use::new(Resource::Volumes, Access::SampledCompute),
+            Use::new(Resource::HdrColour, Access::StorageReadWrite),
+        ],
+        side_effect: false,
+    }))
 }
 
 /// The final image, and what a debug view reads back besides it.

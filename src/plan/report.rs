@@ -110,6 +110,11 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                     ],
                 })
             }
+            PassKind::Volume => out.push(PlannedPipeline {
+                name: "volume".into(),
+                pass: "volume",
+                specialization: vec![("target", settings.target_format.to_string())],
+            }),
             PassKind::SsaoBlur => out.push(PlannedPipeline {
                 name: "ssao blur".into(),
                 pass: "ssao blur",
@@ -166,6 +171,19 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
             used_by: vec!["solid bake", "forward"],
         }
     }));
+    if plan.has(PassKind::Volume) {
+        out.extend(scene.volumes.iter().map(|v| {
+            let d = &v.data;
+            PlannedResource {
+                name: v.name.clone(),
+                kind: "3D image",
+                extent: format!("{}x{}x{}", d.width, d.height, d.depth),
+                format: d.format.name(),
+                bytes: (d.texel_count() * d.format.texel_bytes()) as u64,
+                used_by: vec!["volume"],
+            }
+        }));
+    }
     if let Some(ao) = &plan.ao {
         let (w, h) = (settings.width, settings.height);
         let (aw, ah) = super::ao::ao_extent(ao, w, h);

@@ -30,10 +30,12 @@ pub enum Resource {
     AoRaw,
     /// The blurred AO the forward pass samples.
     Ao,
+    /// The scene's volumes, one 3D image each.
+    Volumes,
 }
 
 impl Resource {
-    pub const ALL: [Resource; 11] = [
+    pub const ALL: [Resource; 12] = [
         Resource::HdrColour,
         Resource::Depth,
         Resource::ShadowAtlas,
@@ -45,6 +47,7 @@ impl Resource {
         Resource::AoNormals,
         Resource::AoRaw,
         Resource::Ao,
+        Resource::Volumes,
     ];
 
     pub fn name(self) -> &'static str {
@@ -60,6 +63,7 @@ impl Resource {
             Resource::AoNormals => "ao normals",
             Resource::AoRaw => "ao (unblurred)",
             Resource::Ao => "ao",
+            Resource::Volumes => "volumes",
         }
     }
 }
@@ -82,6 +86,9 @@ pub enum Access {
     SampledCompute,
     /// Written whole by a compute shader as a storage image.
     StorageWrite,
+    /// Read and written by a compute shader as a storage image (the volume pass composites
+    /// over the colour target).
+    StorageReadWrite,
     /// A mip chain built by blits: each level read once written, the next written from it.
     MipBlits,
     /// Read by shaders as vertex, index, uniform or storage buffers.
@@ -100,7 +107,11 @@ impl Access {
     pub fn writes(self) -> bool {
         matches!(
             self,
-            Access::ColourTarget { .. } | Access::DepthTarget { .. } | Access::StorageWrite | Access::MipBlits
+            Access::ColourTarget { .. }
+                | Access::DepthTarget { .. }
+                | Access::StorageWrite
+                | Access::StorageReadWrite
+                | Access::MipBlits
         )
     }
 }

@@ -12,3 +12,4 @@ pub mod raycast;
 pub mod shadow_factor;
 pub mod solid;
 pub mod visibility;
+pub mod volume;

@@ -64,6 +64,7 @@ fn image_use(access: Access) -> Option<(ImageUse, bool)> {
         Access::SampledTessellation => Some((ImageUse::SampledByTessellation, false)),
         Access::SampledCompute => Some((ImageUse::SampledByCompute, false)),
         Access::StorageWrite => Some((ImageUse::StorageCompute, true)),
+        Access::StorageReadWrite => Some((ImageUse::StorageCompute, false)),
         Access::MipBlits | Access::BufferRead => None,
     }
 }

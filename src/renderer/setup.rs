@@ -18,6 +18,7 @@ use crate::passes::mips::MipsPass;
 use crate::passes::shadow::{ShadowPass, ShadowPipeline};
 use crate::passes::skybox::SkyboxPass;
 use crate::passes::ssao::{SsaoPass, AO_FORMAT};
+use crate::passes::volume::VolumePass;
 use crate::passes::{FrameResources, Pass};
 use crate::plan::{DeviceLimits, FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::Scene;
@@ -98,8 +99,13 @@ pub fn device_limits(ctx: &Context) -> DeviceLimits {
 }
 
 /// The HDR target and the depth buffer.
-/// `sampled_depth`: the SSAO passes read the depth buffer.
-fn targets(ctx: &Context, settings: &Settings, sampled_depth: bool) -> Result<(Image, Image)> {
+/// `sampled_depth`: a compute pass reads the depth buffer (SSAO, the volume pass);
+/// `storage_colour`: the volume pass composites into the colour target.
+fn targets(
+    ctx: &Context,
+    settings: &Settings,
+    (sampled_depth, storage_colour): (bool, bool),
+) -> Result<(Image, Image)> {
     let target = |name: &str, format, usage| {
         Image::new(
             ctx,
@@ -114,10 +120,11 @@ fn targets(ctx: &Context, settings: &Settings, sampled_depth: bool) -> Result<(I
             },
         )
     };
+    let storage = if storage_colour { vk::ImageUsageFlags::STORAGE } else { vk::ImageUsageFlags::empty() };
     let colour = target(
         "hdr colour",
         color_format(settings.target_format),
-        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC | storage,
     )?;
     // Captures read the depth back.
     let sampled = if sampled_depth { vk::ImageUsageFlags::SAMPLED } else { vk::ImageUsageFlags::empty() };
@@ -150,6 +157,9 @@ fn ao_images(ctx: &Context, settings: &Settings, plan: &FramePlan) -> Result<AoI
     ))
 }
 
+/// A baked solid material and its box (corner, size).
+type BakeJob<'a> = (&'a crate::scene::Material, (glam::Vec3, glam::Vec3));
+
 /// The object that records each planned pass, pipelines made.
 fn schedule(
     ctx: &Context,
@@ -157,7 +167,7 @@ fn schedule(
     plan: &FramePlan,
     planned: &[PlannedPass],
     parts: (&GpuScene, &EnvironmentMaps, &FrameImages, &[bool]),
-    baked: &[(&crate::scene::Material, (glam::Vec3, glam::Vec3))],
+    (baked, volumes): (&[BakeJob], &[crate::scene::volume_look::SceneVolume]),
 ) -> Result<Vec<Scheduled>> {
     let (scene, environment, images, blit_chain) = parts;
     let mut scheduled = Vec::with_capacity(planned.len());
@@ -170,6 +180,13 @@ fn schedule(
             PassKind::AoPrepass => {
                 Box::new(ForwardPass::new(ctx, settings, plan, scene, (ForwardRole::AoPrepass, AO_NORMALS_FORMAT))?)
             }
+            PassKind::Volume => Box::new(VolumePass::new(
+                ctx,
+                (volumes, &images.volumes),
+                &settings.volume,
+                scene,
+                (&images.colour, &images.depth),
+            )?),
             PassKind::Ssao | PassKind::SsaoBlur => {
                 let ao = plan.ao.as_ref().expect("the plan has SSAO passes only with an AO plan");
                 Box::new(SsaoPass::new(ctx, p.kind, ao, scene, images)?)
@@ -219,7 +236,26 @@ impl Renderer {
         let (shadows, atlas) = ShadowMaps::new(ctx, scene, settings, &plan)?;
         let mut textures =
             TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips, settings.transcode)?;
-        let (colour, depth) = targets(ctx, settings, plan.ao.is_some())?;
+        let volumes = plan.has(PassKind::Volume);
+        let (colour, depth) = targets(ctx, settings, (plan.ao.is_some() || volumes, volumes))?;
+        let volume_images = if volumes {
+            scene
+                .volumes
+                .iter()
+                .map(|v| {
+                    let uploaded = crate::gpu_scene::volumes::upload_volume(
+                        ctx,
+                        &v.data,
+                        false,
+                        settings.mips,
+                        crate::gpu::ImageUse::SampledByCompute,
+                    )?;
+                    Ok(uploaded.image)
+                })
+                .collect::<Result<Vec<_>>>()?
+        } else {
+            Vec::new()
+        };
         let (ao_normals, ao_raw, ao) = ao_images(ctx, settings, &plan)?;
         let images = FrameImages {
             colour,
@@ -236,6 +272,7 @@ impl Renderer {
             ao_normals,
             ao_raw,
             ao,
+            volumes: volume_images,
         };
         let bake_boxes: Vec<(usize, glam::Vec3, glam::Vec3)> = plan
             .baked
@@ -265,8 +302,8 @@ impl Renderer {
 
         let start = Instant::now();
         let parts = (&gpu_scene, &environment, &images, textures.blit_chain.as_slice());
-        let once = schedule(ctx, settings, &plan, &plan.once, parts, &bake_jobs)?;
-        let passes = schedule(ctx, settings, &plan, &plan.passes, parts, &bake_jobs)?;
+        let once = schedule(ctx, settings, &plan, &plan.once, parts, (&bake_jobs, &scene.volumes))?;
+        let passes = schedule(ctx, settings, &plan, &plan.passes, parts, (&bake_jobs, &scene.volumes))?;
         let pipelines_ms = start.elapsed().as_secs_f64() * 1e3;
         let start = Instant::now();
         let frame = FrameResources { scene: &gpu_scene, frame_offset: 0, images: &images, shadows: &shadows };

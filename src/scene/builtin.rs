@@ -18,6 +18,7 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "one height field on two planes and two spheres under a low sun: bump-mapped (left) and displaced (right)",
     ),
     ("marble", "solid textures: a marble sphere, a wooden box and a granite floor, from 3D improved noise"),
+    ("volume", "volume rendering: NVIDIA's 32^3 Bucky as CUDA's volumeRender sample draws it"),
     (
         "ao",
         "ambient occlusion: a sphere on a floor, a thin crevice, an open box and a wall, lit mostly by ambient light",
@@ -38,6 +39,7 @@ pub fn load(name: &str) -> Result<Scene> {
         "bumps" => Ok(super::bumps::bumps_scene()),
         "marble" => Ok(super::marble::marble_scene()),
         "ao" => Ok(super::ao_scene::ao_scene()),
+        "volume" => Ok(super::volume_builtin::volume_scene()),
         "wgpu-shadow" => Ok(super::peers::wgpu_shadow_scene()),
         "wgpu-skybox" => Ok(super::peers::wgpu_skybox_scene()),
         "wgpu-mipmap" => Ok(super::peers::wgpu_mipmap_scene()),
@@ -389,9 +391,14 @@ mod tests {
     fn every_builtin_loads_and_is_well_formed() {
         for (name, _) in BUILTINS {
             let scene = load(name).unwrap();
-            assert!(!scene.instances.is_empty(), "{name}");
-            // Lit by something: lights, the environment, or (the mipmap replica) ambient.
-            let lit = !scene.lights.is_empty() || scene.environment.is_some() || scene.ambient != Vec3::ZERO;
+            // Something to draw: meshes, or volumes.
+            assert!(!scene.instances.is_empty() || !scene.volumes.is_empty(), "{name}");
+            // Lit by something: lights, the environment, or (the mipmap replica) ambient; a
+            // volume emits its transfer function's colour and needs no light.
+            let lit = !scene.lights.is_empty()
+                || scene.environment.is_some()
+                || scene.ambient != Vec3::ZERO
+                || !scene.volumes.is_empty();
             assert!(lit, "{name}");
             for mesh in &scene.meshes {
                 assert_eq!(mesh.positions.len(), mesh.normals.len());

@@ -19,6 +19,9 @@ pub mod solid;
 pub mod tangents;
 pub mod texture;
 pub mod volume;
+pub mod volume_builtin;
+pub mod volume_files;
+pub mod volume_look;
 
 pub use material::{AlphaMode, Material, MetalRough};
 pub use texture::{ImageData, SamplerDesc, Texture, TextureRef};
@@ -149,6 +152,8 @@ pub struct Scene {
     /// For a scene loaded from glTF, where each instance came from (one per instance, in
     /// order): `blinn bake-ao` writes its results back there. Empty for built-in scenes.
     pub sources: Vec<InstanceSource>,
+    /// Volumes the volume pass ray-marches after the opaque geometry.
+    pub volumes: Vec<volume_look::SceneVolume>,
 }
 
 /// The glTF node, mesh and primitive an instance was converted from.
@@ -186,7 +191,18 @@ impl Scene {
     /// --tessellation draws the displacement: a box too large only loosens the shadow maps'
     /// fit, one too small would cut their shadows.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        self.instances.iter().filter_map(|i| self.instance_bounds(i)).reduce(|(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
+        let volumes = self.volumes.iter().map(|v| {
+            let corners = (0..8).map(|c| {
+                let t = glam::DVec3::new(f64::from(c & 1), f64::from((c >> 1) & 1), f64::from((c >> 2) & 1));
+                v.box_matrix.transform_point3(t).as_vec3()
+            });
+            corners.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)))
+        });
+        self.instances
+            .iter()
+            .filter_map(|i| self.instance_bounds(i))
+            .chain(volumes)
+            .reduce(|(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
     }
 
     /// One instance's world-space bounding box, grown by its material's displacement reach;

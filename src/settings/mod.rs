@@ -1,5 +1,8 @@
 //! Render settings: what the user asked for on the command line, independent of Vulkan.
 
+pub mod volume;
+pub use volume::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
+
 use crate::error::{Error, Result};
 use crate::named::{self, Named};
 use crate::scene::texture::{Filter, SamplerDesc};
@@ -867,6 +870,8 @@ pub struct Settings {
     /// `--ao-samples`: SSAO's rays per pixel.
     pub ao_samples: u32,
     pub ao_resolution: AoResolution,
+    /// The volume pass's march and the overrides of the volumes' looks (`--volume-*`).
+    pub volume: VolumeSettings,
     /// What is derived from the request rather than asked for with a setting of its own.
     pub derived: Derived,
 }
@@ -913,6 +918,7 @@ impl Default for Settings {
             ao_radius: None,
             ao_samples: 16,
             ao_resolution: AoResolution::Full,
+            volume: VolumeSettings::default(),
             derived: Derived::default(),
         }
     }

@@ -1,0 +1,158 @@
+#version 460
+// The volume pass: each pixel's view ray marched through one volume's box after the opaque
+// geometry, stopping at the opaque surface the depth buffer holds, and composited over the
+// HDR target (premultiplied: colour = volume + (1 - volume alpha) * colour). The same march
+// as src/reference/volume.rs: samples every `step` world units from the box's near side
+// (front to back, stopping once alpha passes the cutoff) or its far side (back to front,
+// sum = mix(sum, tf, a)), each the transfer function of the trilinear or nearest value
+// (the sampler decides), its opacity tf.a * density, optionally corrected for the step.
+// variants: TARGET_RGBA32F=0,1
+#include "bindings.glsl"
+
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_FRAME, std140) uniform FrameBlock { Frame frame; };
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_PARAMS, std140) uniform ParamsBlock {
+    mat4 world_to_box;   // world (camera-relative) to the unit cube of texture coordinates
+    vec4 look;           // x: density, y: brightness, z: lookup offset, w: lookup scale
+    vec4 march;          // x: step (world units), y: cutoff, z: reference step for the
+                         // opacity correction (0: none), w: jitter (1: on)
+    uvec4 counts;        // x: max steps, y: transfer points, z: back to front (1), w: transfer
+                         // before interpolation (1)
+    vec4 transfer_x[4];  // the points' x, four to a vec4
+    vec4 transfer_rgba[16];
+    uvec4 dims;          // the volume's size in voxels
+} params;
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_DEPTH) uniform sampler2D depth_buffer;
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_DATA) uniform sampler3D volume;
+#if TARGET_RGBA32F
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba32f) uniform image2D target;
+#else
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba16f) uniform image2D target;
+#endif
+
+float transfer_point_x(uint i) {
+    return params.transfer_x[i / 4u][i % 4u];
+}
+
+vec4 transfer(float x) {
+    uint n = params.counts.y;
+    if (n == 0u) {
+        return vec4(0.0);
+    }
+    if (x <= transfer_point_x(0u)) {
+        return params.transfer_rgba[0];
+    }
+    for (uint i = 1u; i < n; ++i) {
+        float x1 = transfer_point_x(i);
+        if (x <= x1) {
+            float x0 = transfer_point_x(i - 1u);
+            float t = x1 > x0 ? (x - x0) / (x1 - x0) : 1.0;
+            return mix(params.transfer_rgba[i - 1u], params.transfer_rgba[i], t);
+        }
+    }
+    return params.transfer_rgba[n - 1u];
+}
+
+// The transfer function's RGBA at texture coordinate t, and the sample's opacity.
+vec4 lookup(vec3 t, out float alpha) {
+    vec4 c;
+    if (params.counts.w == 1u) {
+        // Before interpolation: the transfer function of each of the eight voxels, mixed.
+        vec3 u = t * vec3(params.dims.xyz) - 0.5;
+        vec3 base = floor(u);
+        vec3 f = u - base;
+        c = vec4(0.0);
+        for (int k = 0; k < 8; ++k) {
+            vec3 corner = vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+            vec3 w3 = mix(1.0 - f, f, corner);
+            vec3 voxel = clamp(base + corner, vec3(0.0), vec3(params.dims.xyz) - 1.0);
+            float v = texelFetch(volume, ivec3(voxel), 0).r;
+            c += w3.x * w3.y * w3.z * transfer((v - params.look.z) * params.look.w);
+        }
+    } else {
+        float v = textureLod(volume, t, 0.0).r;
+        c = transfer((v - params.look.z) * params.look.w);
+    }
+    alpha = c.a * params.look.x;
+    if (params.march.z > 0.0) {
+        alpha = 1.0 - pow(1.0 - clamp(alpha, 0.0, 1.0), params.march.x / params.march.z);
+    }
+    return c;
+}
+
+vec3 world_at(vec2 uv, float d) {
+    vec4 w = frame.inv_view_proj * vec4(uv * 2.0 - 1.0, d, 1.0);
+    return w.xyz / w.w;
+}
+
+// A blue-noise-like offset in [0, 1) per pixel: interleaved gradient noise (Jimenez 2014).
+float pixel_jitter(vec2 p) {
+    return fract(52.9829189 * fract(dot(p, vec2(0.06711056, 0.00583715))));
+}
+
+void main() {
+    ivec2 size = imageSize(target);
+    ivec2 id = ivec2(gl_GlobalInvocationID.xy);
+    if (id.x >= size.x || id.y >= size.y) {
+        return;
+    }
+    vec2 uv = (vec2(id) + 0.5) / vec2(size);
+    // The ray from the near plane (reverse-Z: depth 1) through the pixel.
+    vec3 origin = world_at(uv, 1.0);
+    vec3 dir = normalize(world_at(uv, 0.5) - origin);
+    float d = textureLod(depth_buffer, uv, 0.0).r;
+    float t_opaque = d > 0.0 ? dot(world_at(uv, d) - origin, dir) : 3.4e38;
+    // The box interval, in the unit cube's coordinates (slabs).
+    vec3 o = (params.world_to_box * vec4(origin, 1.0)).xyz;
+    vec3 v = (params.world_to_box * vec4(dir, 0.0)).xyz;
+    float near = 0.0;
+    float far = 3.4e38;
+    for (int k = 0; k < 3; ++k) {
+        if (v[k] == 0.0) {
+            if (o[k] < 0.0 || o[k] > 1.0) {
+                return;
+            }
+            continue;
+        }
+        float a = (0.0 - o[k]) / v[k];
+        float b = (1.0 - o[k]) / v[k];
+        near = max(near, min(a, b));
+        far = min(far, max(a, b));
+    }
+    far = min(far, t_opaque);
+    if (!(far > near)) {
+        return;
+    }
+    float step = params.march.x;
+    float jitter = params.march.w > 0.5 ? pixel_jitter(vec2(id)) * step : 0.0;
+    uint max_steps = params.counts.x;
+    vec4 sum = vec4(0.0);
+    // As the reference (and CUDA's volumeRender): sample, then step, and stop past the end.
+    if (params.counts.z == 0u) {
+        float t = near + jitter;
+        for (uint i = 0u; i < max_steps; ++i) {
+            float a;
+            vec4 c = lookup(o + v * t, a);
+            sum += vec4(c.rgb * a, a) * (1.0 - sum.a);
+            t += step;
+            if (sum.a > params.march.y || t > far) {
+                break;
+            }
+        }
+    } else {
+        float t = far - jitter;
+        for (uint i = 0u; i < max_steps; ++i) {
+            float a;
+            vec4 c = lookup(o + v * t, a);
+            sum = mix(sum, c, a);
+            t -= step;
+            if (t < near) {
+                break;
+            }
+        }
+    }
+    sum *= params.look.y;
+    vec4 under = imageLoad(target, id);
+    imageStore(target, id, vec4(sum.rgb + (1.0 - clamp(sum.a, 0.0, 1.0)) * under.rgb, max(under.a, clamp(sum.a, 0.0, 1.0))));
+}

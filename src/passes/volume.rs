@@ -1,0 +1,237 @@
+//! The volume pass (shaders/volume.comp): after the opaque geometry, every scene volume's
+//! box ray-marched per pixel and composited over the HDR target, stopping at the opaque
+//! depth. One dispatch per volume, in scene order. Its parameters (the box, the look, the
+//! march) are a uniform buffer per volume, written once; the camera comes from the frame
+//! constants at the frame's dynamic offset, so a moving camera and jittered sub-frames see
+//! their own rays.
+
+use super::variants::{VariantKey, VolumeCompVariant};
+use super::{FrameResources, ImageAccess, Pass};
+use crate::error::{Error, Result};
+use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
+use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::sampler::{Sampler, SamplerInfo};
+use crate::gpu::shader::ShaderModule;
+use crate::gpu::{Buffer, Context, Image, ImageUse};
+use crate::gpu_scene::GpuScene;
+use crate::plan::PassKind;
+use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
+use crate::settings::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
+use crate::shader_interface::{
+    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET,
+    SET_COMPUTE,
+};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat4, DVec3};
+
+/// shaders/volume.comp's ParamsBlock.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct VolumeParams {
+    world_to_box: [[f32; 4]; 4],
+    look: [f32; 4],
+    march: [f32; 4],
+    counts: [u32; 4],
+    transfer_x: [[f32; 4]; 4],
+    transfer_rgba: [[f32; 4]; MAX_TRANSFER_POINTS],
+    dims: [u32; 4],
+}
+
+/// The march's step in world units: `--volume-step` in world units as it is, in voxels
+/// times the smallest voxel side along the box's axes.
+pub fn world_step(volume: &SceneVolume, step: VolumeStep) -> f64 {
+    match step {
+        VolumeStep::World(s) => f64::from(s),
+        VolumeStep::Voxels(n) => {
+            let m = volume.box_matrix;
+            let dims = [volume.data.width, volume.data.height, volume.data.depth];
+            let voxel = (0..3).map(|k| m.col(k).truncate().length() / f64::from(dims[k])).fold(f64::INFINITY, f64::min);
+            f64::from(n) * voxel
+        }
+    }
+}
+
+fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Result<VolumeParams> {
+    let look = settings.look_of(&volume.look);
+    if look.transfer.len() > MAX_TRANSFER_POINTS {
+        return Err(Error::Unsupported(format!(
+            "volume {}: {} transfer points, more than {MAX_TRANSFER_POINTS}",
+            volume.name,
+            look.transfer.len()
+        )));
+    }
+    // Camera-relative, as every position on the GPU (GpuScene::origin).
+    let world_to_box = (DMat4::from_translation(-origin) * volume.box_matrix).inverse().as_mat4();
+    let step = world_step(volume, settings.step);
+    let mut transfer_x = [[0.0f32; 4]; 4];
+    let mut transfer_rgba = [[0.0f32; 4]; MAX_TRANSFER_POINTS];
+    for (i, (x, rgba)) in look.transfer.iter().enumerate() {
+        transfer_x[i / 4][i % 4] = *x;
+        transfer_rgba[i] = rgba.to_array();
+    }
+    Ok(VolumeParams {
+        world_to_box: world_to_box.to_cols_array_2d(),
+        look: [look.density, look.brightness, look.offset, look.scale],
+        march: [
+            step as f32,
+            settings.cutoff,
+            settings.correction.map_or(0.0, |r| world_step(volume, r) as f32),
+            if settings.jitter { 1.0 } else { 0.0 },
+        ],
+        counts: [
+            settings.max_steps,
+            look.transfer.len() as u32,
+            u32::from(settings.compositing == VolumeCompositing::BackToFront),
+            u32::from(settings.transfer_before_interpolation),
+        ],
+        transfer_x,
+        transfer_rgba,
+        dims: [volume.data.width, volume.data.height, volume.data.depth, 0],
+    })
+}
+
+/// One volume's dispatch: its parameters and the set binding them with its image.
+struct Job {
+    _params: Buffer,
+    set: DescriptorSet,
+}
+
+pub struct VolumePass {
+    jobs: Vec<Job>,
+    _samplers: [Sampler; 2],
+    layout: PipelineLayout,
+    pipeline: Pipeline,
+    extent: vk::Extent2D,
+}
+
+fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler> {
+    let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
+    let info = SamplerInfo {
+        mag: filter,
+        min: filter,
+        mipmap: None,
+        address_u: clamp,
+        address_v: clamp,
+        address_w: clamp,
+        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+        max_anisotropy: 1,
+    };
+    Sampler::new(ctx, name, &info)
+}
+
+impl VolumePass {
+    /// The pass over `volumes` (uploaded as `images`, in the same order), compositing into
+    /// `colour` and reading `depth`.
+    pub fn new(
+        ctx: &Context,
+        (volumes, images): (&[SceneVolume], &[Image]),
+        settings: &VolumeSettings,
+        scene: &GpuScene,
+        (colour, depth): (&Image, &Image),
+    ) -> Result<VolumePass> {
+        let nearest = sampler(ctx, vk::Filter::NEAREST, "volume nearest")?;
+        let linear = sampler(ctx, vk::Filter::LINEAR, "volume trilinear")?;
+        let data_sampler = if settings.sampling == VolumeSampling::Nearest { nearest.raw } else { linear.raw };
+        let compute = vk::ShaderStageFlags::COMPUTE;
+        let mut jobs = Vec::with_capacity(volumes.len());
+        for (volume, image) in volumes.iter().zip(images) {
+            let p = params(volume, settings, scene.origin)?;
+            let uniform = Buffer::upload(
+                ctx,
+                &format!("volume parameters: {}", volume.name),
+                bytemuck::bytes_of(&p),
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            )?;
+            let set = DescriptorSet::new(
+                ctx,
+                &format!("volume: {}", volume.name),
+                &[
+                    BufferBinding {
+                        binding: BINDING_VOLUME_FRAME,
+                        kind: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                        stages: compute,
+                        buffer: &scene.frame,
+                        range: scene.frame_stride(),
+                    },
+                    BufferBinding {
+                        binding: BINDING_VOLUME_PARAMS,
+                        kind: vk::DescriptorType::UNIFORM_BUFFER,
+                        stages: compute,
+                        buffer: &uniform,
+                        range: vk::WHOLE_SIZE,
+                    },
+                ],
+                &[
+                    SampledImagesBinding {
+                        binding: BINDING_VOLUME_DEPTH,
+                        stages: compute,
+                        images: vec![(depth.view(), nearest.raw)],
+                        storage: false,
+                    },
+                    SampledImagesBinding {
+                        binding: BINDING_VOLUME_DATA,
+                        stages: compute,
+                        images: vec![(image.view(), data_sampler)],
+                        storage: false,
+                    },
+                    SampledImagesBinding {
+                        binding: BINDING_VOLUME_TARGET,
+                        stages: compute,
+                        images: vec![(colour.view(), vk::Sampler::null())],
+                        storage: true,
+                    },
+                ],
+            )?;
+            jobs.push(Job { _params: uniform, set });
+        }
+        let Some(first) = jobs.first() else {
+            return Err(Error::Unsupported("the volume pass needs a volume".into()));
+        };
+        let layout = PipelineLayout::new(ctx, "volume layout", &[first.set.layout], 0)?;
+        let variant = VolumeCompVariant { rgba32f: colour.format() == vk::Format::R32G32B32A32_SFLOAT };
+        let module = ShaderModule::new(ctx, "volume.comp", variant.spirv())?;
+        let pipeline = Pipeline::compute(ctx, "volume", &module, &layout, &Specialization::none())?;
+        Ok(VolumePass { jobs, _samplers: [nearest, linear], layout, pipeline, extent: colour.extent() })
+    }
+}
+
+impl Pass for VolumePass {
+    fn kind(&self) -> PassKind {
+        PassKind::Volume
+    }
+
+    /// One step per volume: each composites over the one before, so the executor's barrier
+    /// between steps orders their writes.
+    fn steps(&self, _frame: &FrameResources) -> u32 {
+        self.jobs.len() as u32
+    }
+
+    fn step_uses<'a>(&self, _step: u32, frame: &FrameResources<'a>) -> Option<Vec<ImageAccess<'a>>> {
+        let access = |image: &'a Image, usage| ImageAccess { image, usage, levels: 0..1, discard: false };
+        Some(vec![
+            access(&frame.images.depth, ImageUse::SampledByCompute),
+            access(&frame.images.colour, ImageUse::StorageCompute),
+        ])
+    }
+
+    fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+        let device = ctx.device();
+        let Some(job) = self.jobs.get(step as usize) else { return };
+        // SAFETY: the executor put the depth in SHADER_READ_ONLY_OPTIMAL and the colour
+        // target in GENERAL; the volumes stay sampled from their upload on; every object
+        // outlives the submission, which is waited on.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout.raw,
+                SET_COMPUTE,
+                &[job.set.set],
+                &[frame.frame_offset],
+            );
+            device.cmd_dispatch(cmd, self.extent.width.div_ceil(8), self.extent.height.div_ceil(8), 1);
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! A volume in a scene, for volume rendering: its voxels (values normalised, see
+//! scene::volume_files), the box they fill in the world, and how they look: a transfer
+//! function from value to colour and opacity, density, brightness, and the lookup's offset
+//! and scale.
+
+use super::volume::VolumeData;
+use glam::{DMat4, Vec4};
+
+/// The most points a transfer function may have (the volume shader's array).
+pub const MAX_TRANSFER_POINTS: usize = 16;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct VolumeLook {
+    /// (x, RGBA) points sorted by x: linear between them, clamped outside.
+    pub transfer: Vec<(f32, Vec4)>,
+    /// Opacity per sample = transfer alpha * density.
+    pub density: f32,
+    /// The composited colour is multiplied by it.
+    pub brightness: f32,
+    /// The transfer function is read at (value - offset) * scale.
+    pub offset: f32,
+    pub scale: f32,
+}
+
+impl Default for VolumeLook {
+    /// A grey ramp, transparent at 0 and half opaque at 1.
+    fn default() -> Self {
+        VolumeLook {
+            transfer: vec![(0.0, Vec4::ZERO), (1.0, Vec4::new(1.0, 1.0, 1.0, 0.5))],
+            density: 1.0,
+            brightness: 1.0,
+            offset: 0.0,
+            scale: 1.0,
+        }
+    }
+}
+
+impl VolumeLook {
+    /// CUDA volumeRender's transfer function (nine texels with linear filtering: point i at
+    /// (i + 0.5) / 9), density 0.05 and brightness 1.
+    pub fn cuda_volume_render() -> VolumeLook {
+        let rgba = [
+            [0.0, 0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 1.0],
+            [1.0, 0.5, 0.0, 1.0],
+            [1.0, 1.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0, 1.0],
+            [0.0, 1.0, 1.0, 1.0],
+            [0.0, 0.0, 1.0, 1.0],
+            [1.0, 0.0, 1.0, 1.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ];
+        VolumeLook {
+            transfer: rgba.iter().enumerate().map(|(i, c)| ((i as f32 + 0.5) / 9.0, Vec4::from_array(*c))).collect(),
+            density: 0.05,
+            ..VolumeLook::default()
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SceneVolume {
+    pub name: String,
+    pub data: VolumeData,
+    /// The unit cube of texture coordinates to the world (voxel i's centre at (i + 0.5) / n).
+    pub box_matrix: DMat4,
+    pub look: VolumeLook,
+}

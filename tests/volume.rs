@@ -1,0 +1,344 @@
+//! Volumes from files (raw + sidecar, NRRD, vtk.js .vti) and the f64 volume march
+//! (reference::volume) against NVIDIA's own render of Bucky (ref_volume.ppm), with the
+//! sample's settings. Bad files are refused naming the file and the field.
+
+mod common;
+
+use blinn::reference::volume::{march, Compositing, March, Sampling, Transfer};
+use blinn::scene::volume_files;
+use glam::{DMat4, DVec3, DVec4};
+use std::path::{Path, PathBuf};
+
+fn asset(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/volumes").join(relative)
+}
+
+/// CUDA volumeRender's transfer function: nine texels read with linear filtering.
+pub fn cuda_transfer() -> Transfer {
+    let t = |r, g, b, a| DVec4::new(r, g, b, a);
+    Transfer::from_texels(&[
+        t(0.0, 0.0, 0.0, 0.0),
+        t(1.0, 0.0, 0.0, 1.0),
+        t(1.0, 0.5, 0.0, 1.0),
+        t(1.0, 1.0, 0.0, 1.0),
+        t(0.0, 1.0, 0.0, 1.0),
+        t(0.0, 1.0, 1.0, 1.0),
+        t(0.0, 0.0, 1.0, 1.0),
+        t(1.0, 0.0, 1.0, 1.0),
+        t(0.0, 0.0, 0.0, 0.0),
+    ])
+}
+
+fn cuda_march(compositing: Compositing) -> March {
+    March {
+        step: 0.01,
+        max_steps: 500,
+        density: 0.05,
+        brightness: 1.0,
+        offset: 0.0,
+        scale: 1.0,
+        transfer: cuda_transfer(),
+        compositing,
+        sampling: Sampling::Trilinear,
+        cutoff: 0.95,
+        correction: None,
+    }
+}
+
+/// The box [-1, 1]^3 the sample draws the volume in.
+fn cuda_box() -> DMat4 {
+    DMat4::from_translation(DVec3::splat(-1.0)) * DMat4::from_scale(DVec3::splat(2.0))
+}
+
+/// The sample's eye ray for pixel (x, y) of a w x h image, y counted from the bottom row: from
+/// (0, 0, 4) through (u, v, -2) with u = x / w * 2 - 1 (its pixel corners).
+fn cuda_ray(x: f64, y: f64, w: f64, h: f64) -> (DVec3, DVec3) {
+    let (u, v) = (x / w * 2.0 - 1.0, y / h * 2.0 - 1.0);
+    (DVec3::new(0.0, 0.0, 4.0), DVec3::new(u, v, -2.0).normalize())
+}
+
+fn read_ppm(path: &Path) -> (u32, u32, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    // P6, comment lines, width height, maxval, one whitespace byte, then RGB.
+    let mut fields = Vec::new();
+    let mut at = 0;
+    while fields.len() < 4 {
+        if bytes[at] == b'#' {
+            while bytes[at] != b'\n' {
+                at += 1;
+            }
+        } else if bytes[at].is_ascii_whitespace() {
+            at += 1;
+        } else {
+            let start = at;
+            while !bytes[at].is_ascii_whitespace() {
+                at += 1;
+            }
+            fields.push(String::from_utf8_lossy(&bytes[start..at]).to_string());
+        }
+    }
+    assert_eq!(fields[0], "P6");
+    let (w, h): (u32, u32) = (fields[1].parse().unwrap(), fields[2].parse().unwrap());
+    (w, h, bytes[at + 1..].to_vec())
+}
+
+#[test]
+fn the_f64_march_reproduces_nvidias_bucky_render_back_to_front() {
+    let bucky = volume_files::load(&asset("bucky/Bucky.json")).unwrap();
+    assert_eq!((bucky.data.width, bucky.data.height, bucky.data.depth), (32, 32, 32));
+    let (w, h, ppm) = read_ppm(&asset("bucky/ref_volume.ppm"));
+    assert_eq!((w, h), (512, 512));
+    let march_settings = cuda_march(Compositing::BackToFront);
+    // Every 4th pixel each way: 16384 of them. The PPM's first row is the sample's y = 0
+    // (the bottom row on its screen).
+    let (mut worst, mut sum, mut n) = (0.0f64, 0.0, 0);
+    for py in (0..h).step_by(4) {
+        for px in (0..w).step_by(4) {
+            let ray = cuda_ray(f64::from(px), f64::from(py), f64::from(w), f64::from(h));
+            let c = march(&bucky.data, &cuda_box(), ray, f64::INFINITY, &march_settings);
+            let i = ((py * w + px) * 3) as usize;
+            for k in 0..3 {
+                let ours = (c[k].clamp(0.0, 1.0) * 255.0).round();
+                let d = (ours - f64::from(ppm[i + k])).abs();
+                worst = worst.max(d);
+                sum += d;
+                n += 1;
+            }
+        }
+    }
+    let mean = sum / n as f64;
+    println!("f64 back-to-front against ref_volume.ppm: mean {mean:.4}, worst {worst} of 255");
+    // Measured: mean 0.12, worst 1 (rounding).
+    assert!(mean < 0.2 && worst <= 1.0, "mean {mean}, worst {worst}");
+}
+
+/// builtin:volume on the GPU with the CUDA sample's settings, as linear RGB on black (the
+/// volume pass composites over the clear colour: out = volume + (1 - alpha) clear).
+fn gpu_bucky(compositing: blinn::settings::VolumeCompositing, size: u32) -> Vec<[f64; 3]> {
+    use blinn::settings::{Settings, TargetFormat, VolumeSettings, VolumeStep};
+    let scene = blinn::scene::builtin::load("volume").unwrap();
+    let settings = Settings {
+        width: size,
+        height: size,
+        target_format: TargetFormat::Rgba32F,
+        volume: VolumeSettings {
+            step: VolumeStep::World(0.01),
+            max_steps: 500,
+            correction: None,
+            compositing,
+            ..VolumeSettings::default()
+        },
+        ..Settings::default()
+    };
+    let frame = common::render(&scene, &settings);
+    let clear = blinn::passes::forward::CLEAR_COLOR;
+    frame
+        .rgba
+        .chunks_exact(4)
+        .map(|p| {
+            let a = f64::from(p[3]);
+            [0, 1, 2].map(|k| f64::from(p[k]) - (1.0 - a) * f64::from(clear[k]))
+        })
+        .collect()
+}
+
+#[test]
+fn the_volume_pass_renders_bucky_as_nvidias_reference_does() {
+    let (w, h, ppm) = read_ppm(&asset("bucky/ref_volume.ppm"));
+    let gpu = gpu_bucky(blinn::settings::VolumeCompositing::BackToFront, w);
+    // blinn's row 0 is the top; the PPM's is the sample's bottom row. blinn samples pixel
+    // centres, the sample pixel corners: half a pixel apart, which shows at sharp edges.
+    let (mut sum, mut worst, mut n, mut off) = (0.0f64, 0.0f64, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let ours = gpu[(y * w + x) as usize];
+            let i = (((h - 1 - y) * w + x) * 3) as usize;
+            for k in 0..3 {
+                let d = ((ours[k].clamp(0.0, 1.0) * 255.0).round() - f64::from(ppm[i + k])).abs();
+                sum += d;
+                worst = worst.max(d);
+                off += usize::from(d > 8.0);
+                n += 1;
+            }
+        }
+    }
+    let mean = sum / n as f64;
+    println!("GPU back-to-front against ref_volume.ppm: mean {mean:.3} of 255, worst {worst}, {off} of {n} values off by more than 8");
+    // Measured: mean 0.78, 1.94% of the values off by more than 8 (all along sharp edges:
+    // the half pixel). The f64 march with the sample's own pixel corners agrees to a mean
+    // of 0.12 and at most 1 (the test above), and the GPU with the f64 march at its pixel
+    // centres to 2.8e-4 (the test below).
+    assert!(mean < 1.0 && (off as f64) < 0.025 * n as f64, "mean {mean}, {off} values off by more than 8");
+}
+
+#[test]
+fn the_volume_pass_matches_the_f64_march_at_its_pixel_centres_front_to_back() {
+    let size = 128u32;
+    let gpu = gpu_bucky(blinn::settings::VolumeCompositing::FrontToBack, size);
+    let bucky = volume_files::load(&asset("bucky/Bucky.json")).unwrap();
+    let m = cuda_march(Compositing::FrontToBack);
+    let (mut worst, mut sum) = (0.0f64, 0.0);
+    for y in 0..size {
+        for x in 0..size {
+            // blinn's pixel (x, y) from the top is the sample's (x + 0.5, size - 0.5 - y).
+            let ray = cuda_ray(f64::from(x) + 0.5, f64::from(size - y) - 0.5, f64::from(size), f64::from(size));
+            let want = march(&bucky.data, &cuda_box(), ray, f64::INFINITY, &m);
+            let got = gpu[(y * size + x) as usize];
+            for k in 0..3 {
+                let d = (got[k] - want[k]).abs();
+                worst = worst.max(d);
+                sum += d;
+            }
+        }
+    }
+    let mean = sum / f64::from(size * size * 3);
+    println!("GPU front-to-back against the f64 march: mean {mean:.2e}, worst {worst:.2e}");
+    // Measured: mean 2.8e-4, worst 1.2e-2 (f32 against f64 steps at an opacity edge).
+    assert!(mean < 1e-3 && worst < 0.03, "mean {mean}, worst {worst}");
+}
+
+#[test]
+fn headsq_loads_with_its_spacing_and_thirty_degree_direction() {
+    let head = volume_files::load(&asset("headsq/headsq.vti")).unwrap();
+    let d = &head.data;
+    assert_eq!((d.width, d.height, d.depth), (64, 64, 93));
+    assert_eq!(head.stored, volume_files::VoxelType::I16);
+    assert_eq!(head.stored_range, (0.0, 3926.0));
+    assert_eq!(head.spacing, DVec3::new(3.2, 3.2, 1.5));
+    // The i axis turned 30 degrees about z, towards +y (vtk.js stores the axes as columns).
+    let i_axis = head.direction.x_axis;
+    assert!((i_axis - DVec3::new(0.866, 0.5, 0.0).normalize()).length() < 1e-12, "{i_axis}");
+    assert!((i_axis.angle_between(DVec3::X).to_degrees() - 30.0).abs() < 0.01);
+    // The box: 64 x 3.2 = 204.8 along i and j, 93 x 1.5 = 139.5 along k.
+    let m = head.box_matrix();
+    let sides = [0, 1, 2].map(|k| m.col(k).truncate().length());
+    assert!(sides.iter().zip([204.8, 204.8, 139.5]).all(|(s, want)| (s - want).abs() < 1e-9), "{sides:?}");
+}
+
+/// Every voxel opaque, so the render shows the volume's box: its mask against the f64 box
+/// seen through each pixel centre.
+fn box_mask_agreement(volume: &Path, camera: blinn::scene::Camera) -> (usize, usize) {
+    use blinn::settings::{Settings, TargetFormat, VolumeSettings};
+    let size = 96;
+    let file = volume_files::load(volume).unwrap();
+    let mut scene = blinn::scene::Scene { name: "box".into(), camera: Some(camera), ..Default::default() };
+    let box_matrix = file.box_matrix();
+    scene.volumes.push(blinn::scene::volume_look::SceneVolume {
+        name: "v".into(),
+        data: file.data,
+        box_matrix,
+        look: blinn::scene::volume_look::VolumeLook {
+            transfer: vec![(0.0, DVec4::ONE.as_vec4()), (1.0, DVec4::ONE.as_vec4())],
+            density: 1.0,
+            ..Default::default()
+        },
+    });
+    let settings = Settings {
+        width: size,
+        height: size,
+        target_format: TargetFormat::Rgba32F,
+        volume: VolumeSettings::default(),
+        ..Settings::default()
+    };
+    let frame = common::render(&scene, &settings);
+    let to_box = box_matrix.inverse();
+    let (mut pixels, mut wrong) = (0, 0);
+    for y in 0..size {
+        for x in 0..size {
+            let (o, d) = blinn::reference::raycast::pixel_ray(&camera, size, size, x, y);
+            let inside = blinn::reference::volume::box_interval(&to_box, o, d).is_some_and(|(n, f)| f - n > 1e-3);
+            let drawn = frame.rgba[((y * size + x) * 4 + 3) as usize] > 0.5;
+            pixels += usize::from(inside);
+            wrong += usize::from(inside != drawn);
+        }
+    }
+    (pixels, wrong)
+}
+
+#[test]
+fn headsq_renders_with_its_aspect_and_orientation() {
+    let head = asset("headsq/headsq.vti");
+    let file = volume_files::load(&head).unwrap();
+    let centre = file.box_matrix().transform_point3(DVec3::splat(0.5)).as_vec3();
+    // From above (down -z, the turned square) and from the side (204.8 wide, 139.5 tall).
+    for eye in [glam::Vec3::new(0.0, 0.0, 600.0), glam::Vec3::new(0.0, -600.0, 0.0)] {
+        let mut camera = blinn::scene::Camera::look_at(centre + eye, centre, 40.0, 1.0);
+        if eye.y != 0.0 {
+            camera.up = glam::Vec3::Z;
+        }
+        let (pixels, wrong) = box_mask_agreement(&head, camera);
+        println!("headsq's box from {eye}: {pixels} pixels, {wrong} disagree");
+        // Only pixels whose centre lies within rounding of the box's edge may differ.
+        assert!(pixels > 1000 && wrong * 50 < pixels, "{wrong} of {pixels}");
+    }
+}
+
+#[test]
+fn nrrd_raw_and_gzip_read_as_the_raw_sidecar_does() {
+    let dir = common::scratch_dir("volume-nrrd");
+    let bucky = volume_files::load(&asset("bucky/Bucky.json")).unwrap();
+    let raw = std::fs::read(asset("bucky/Bucky_32x32x32_uint8.raw")).unwrap();
+    let header = |encoding: &str| {
+        format!("NRRD0004\n# a comment\ntype: uchar\ndimension: 3\nsizes: 32 32 32\nencoding: {encoding}\nspace directions: (2,0,0) (0,2,0) (0,0,2)\nspace origin: (1,2,3)\n\n")
+    };
+    let mut plain = header("raw").into_bytes();
+    plain.extend(&raw);
+    std::fs::write(dir.join("b.nrrd"), &plain).unwrap();
+    let mut gz = header("gzip").into_bytes();
+    let mut encoder = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    std::io::Write::write_all(&mut encoder, &raw).unwrap();
+    gz.extend(encoder.finish().unwrap());
+    std::fs::write(dir.join("g.nrrd"), &gz).unwrap();
+    for name in ["b.nrrd", "g.nrrd"] {
+        let v = volume_files::load(&dir.join(name)).unwrap();
+        assert_eq!(v.data.texels, bucky.data.texels, "{name}");
+        assert_eq!((v.spacing, v.origin), (DVec3::splat(2.0), DVec3::new(1.0, 2.0, 3.0)), "{name}");
+    }
+}
+
+#[test]
+fn bad_volume_files_exit_2_naming_the_file_and_field_and_write_nothing() {
+    let dir = common::scratch_dir("volume-bad");
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    };
+    write("four.raw", &[0, 1, 2, 3]);
+    write("nan.raw", &[f32::NAN.to_le_bytes(), 1.0f32.to_le_bytes()].concat());
+    let sidecar = |name: &str, json: &str| write(name, json.as_bytes());
+    let cases = [
+        (sidecar("short.json", r#"{"raw": "four.raw", "dims": [2, 2, 2], "type": "u8"}"#), "truncated"),
+        (sidecar("long.json", r#"{"raw": "four.raw", "dims": [1, 1, 2], "type": "u8"}"#), "more than the dims hold"),
+        (sidecar("type.json", r#"{"raw": "four.raw", "dims": [2, 2, 1], "type": "u12"}"#), "type"),
+        (sidecar("zero.json", r#"{"raw": "four.raw", "dims": [0, 2, 2], "type": "u8"}"#), "zero size"),
+        (
+            sidecar("huge.json", r#"{"raw": "four.raw", "dims": [4294967296, 4294967296, 4294967296], "type": "u8"}"#),
+            "overflows",
+        ),
+        (sidecar("nan.json", r#"{"raw": "nan.raw", "dims": [2, 1, 1], "type": "f32"}"#), "is NaN"),
+        (sidecar("dims.json", r#"{"raw": "four.raw", "dims": [2, 2], "type": "u8"}"#), "dims"),
+        (sidecar("missing.json", r#"{"raw": "nothere.raw", "dims": [1, 1, 1], "type": "u8"}"#), "nothere.raw"),
+        (write("bad.nrrd", b"NRRD0004\ntype: uchar\ndimension: 3\nencoding: raw\n\n\x00"), "sizes: missing"),
+        (write("gz.nrrd", b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nencoding: gzip\n\nnot gzip"), "gzip"),
+    ];
+    let out = dir.join("out.png");
+    for (file, expect) in cases {
+        let result = common::blinn(&[
+            "render",
+            "--volume",
+            file.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "16",
+        ]);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{}: {stderr}", file.display());
+        assert!(stderr.contains(expect), "{}: {stderr}", file.display());
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(!out.exists(), "{}: an image was written", file.display());
+    }
+}
