@@ -342,3 +342,262 @@ fn bad_volume_files_exit_2_naming_the_file_and_field_and_write_nothing() {
         assert!(!out.exists(), "{}: an image was written", file.display());
     }
 }
+
+/// The f64 march the volume pass should equal for `volume` under `settings`.
+fn reference_march(
+    volume: &blinn::scene::volume_look::SceneVolume,
+    settings: &blinn::settings::VolumeSettings,
+) -> March {
+    use blinn::passes::volume::world_step;
+    use blinn::settings::{VolumeCompositing, VolumeSampling};
+    let look = settings.look_of(&volume.look);
+    March {
+        step: world_step(volume, settings.step),
+        max_steps: settings.max_steps,
+        density: f64::from(look.density),
+        brightness: f64::from(look.brightness),
+        offset: f64::from(look.offset),
+        scale: f64::from(look.scale),
+        transfer: Transfer { points: look.transfer.iter().map(|(x, c)| (f64::from(*x), c.as_dvec4())).collect() },
+        compositing: match settings.compositing {
+            VolumeCompositing::FrontToBack => Compositing::FrontToBack,
+            VolumeCompositing::BackToFront => Compositing::BackToFront,
+        },
+        sampling: match settings.sampling {
+            VolumeSampling::Trilinear => Sampling::Trilinear,
+            VolumeSampling::Nearest => Sampling::Nearest,
+        },
+        cutoff: f64::from(settings.cutoff),
+        correction: settings.correction.map(|r| world_step(volume, r)),
+    }
+}
+
+/// The render of `scene` (its first volume) against the f64 march at every pixel centre,
+/// from the near plane (where the pass's rays start) to the first opaque triangle: (mean,
+/// worst) absolute difference of the linear RGB on black.
+fn against_f64(scene: &blinn::scene::Scene, volume_settings: blinn::settings::VolumeSettings, size: u32) -> (f64, f64) {
+    use blinn::settings::{Settings, TargetFormat};
+    let settings = Settings {
+        width: size,
+        height: size,
+        target_format: TargetFormat::Rgba32F,
+        volume: volume_settings.clone(),
+        ..Settings::default()
+    };
+    let frame = common::render(scene, &settings);
+    let camera = scene.camera_or_default();
+    let volume = &scene.volumes[0];
+    let m = reference_march(volume, &volume_settings);
+    let bvh = blinn::reference::visibility::TriangleBvh::from_scene(scene);
+    let forward = (camera.target - camera.eye).normalize().as_dvec3();
+    let clear = blinn::passes::forward::CLEAR_COLOR;
+    let (mut sum, mut worst, mut n) = (0.0f64, 0.0f64, 0usize);
+    for y in 0..size {
+        for x in 0..size {
+            let (eye, dir) = blinn::reference::raycast::pixel_ray(&camera, size, size, x, y);
+            let near = f64::from(camera.znear) / dir.dot(forward);
+            let origin = eye + dir * near;
+            let hit = bvh.closest_hit(origin, dir);
+            let t_opaque = hit.map_or(f64::INFINITY, |h| h.0);
+            let want = march(&volume.data, &volume.box_matrix, (origin, dir), t_opaque, &m);
+            let p = &frame.rgba[((y * size + x) * 4) as usize..][..4];
+            // The pass composites over what is there: the clear colour, or (the tests'
+            // opaque objects are black) nothing.
+            let under = if hit.is_some() { 0.0 } else { 1.0 };
+            for k in 0..3 {
+                let expected = want[k] + (1.0 - want.w.clamp(0.0, 1.0)) * under * f64::from(clear[k]);
+                let got = f64::from(p[k]);
+                let d = (got - expected).abs();
+                sum += d;
+                worst = worst.max(d);
+                n += 1;
+            }
+        }
+    }
+    (sum / n as f64, worst)
+}
+
+/// A scene with one volume: `data` in the box `box_matrix`, the default grey ramp at
+/// `density`, seen by `camera`; and black opaque `meshes` (mesh, transform).
+fn volume_scene(
+    data: blinn::scene::volume::VolumeData,
+    box_matrix: DMat4,
+    density: f32,
+    camera: blinn::scene::Camera,
+    meshes: Vec<(blinn::scene::Mesh, glam::Mat4)>,
+) -> blinn::scene::Scene {
+    use blinn::scene::{Material, MeshInstance, Scene};
+    let mut scene = Scene { name: "volume case".into(), camera: Some(camera), ..Scene::default() };
+    scene.materials.push(Material::blinn_phong("black", glam::Vec3::ZERO, glam::Vec3::ZERO, glam::Vec3::ZERO, 1.0));
+    for (mesh, transform) in meshes {
+        scene.meshes.push(mesh);
+        scene.instances.push(MeshInstance { mesh: scene.meshes.len() - 1, material: 0, transform });
+    }
+    let look = blinn::scene::volume_look::VolumeLook { density, ..Default::default() };
+    scene.volumes.push(blinn::scene::volume_look::SceneVolume { name: "case".into(), data, box_matrix, look });
+    scene
+}
+
+fn bucky_data() -> blinn::scene::volume::VolumeData {
+    blinn::scene::volume_builtin::bucky()
+}
+
+fn unit_box_at(centre: DVec3, side: f64) -> DMat4 {
+    DMat4::from_translation(centre - DVec3::splat(side / 2.0)) * DMat4::from_scale(DVec3::splat(side))
+}
+
+#[test]
+fn hard_cases_match_the_f64_march() {
+    use blinn::scene::Camera;
+    use blinn::settings::{VolumeSettings, VolumeStep};
+    use glam::Vec3;
+    let look_at = |eye: Vec3, target: Vec3| Camera::look_at(eye, target, 50.0, 0.05);
+    let one_voxel = blinn::scene::volume::VolumeData::from_fn(
+        "one",
+        (1, 1, 1),
+        blinn::scene::volume::VolumeFormat::R8,
+        |_, _, _| [0.6; 4],
+    );
+    let far = DVec3::new(1e6, -2e6, 5e5);
+    let sphere = blinn::scene::shapes::uv_sphere("sphere", 48, 24);
+    let cases: Vec<(&str, blinn::scene::Scene, VolumeSettings)> = vec![
+        // Rays in the plane of the box's top face (y = 1).
+        (
+            "parallel to a face",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.0, 0.0)),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        // Along the box's top front edge.
+        (
+            "grazing an edge",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(-5.0, 1.0, 1.0), Vec3::new(0.0, 1.0, 1.0)),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "the camera inside the box",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.0, 0.0, -1.0)),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "a step larger than the box",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
+                vec![],
+            ),
+            VolumeSettings { step: VolumeStep::World(3.0), ..Default::default() },
+        ),
+        (
+            "a 1x1x1 volume",
+            volume_scene(
+                one_voxel,
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(1.0, 2.0, 5.0), Vec3::ZERO),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "zero density",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                0.0,
+                look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "opacity saturating in the first step",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1e4,
+                look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "far from the origin",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(far, 2.0),
+                1.0,
+                look_at(far.as_vec3() + Vec3::new(0.0, 0.0, 5.0), far.as_vec3()),
+                vec![],
+            ),
+            VolumeSettings::default(),
+        ),
+        (
+            "an opaque object cutting through",
+            volume_scene(
+                bucky_data(),
+                unit_box_at(DVec3::ZERO, 2.0),
+                1.0,
+                look_at(Vec3::new(0.0, 0.5, 5.0), Vec3::ZERO),
+                vec![(sphere, glam::Mat4::from_scale(Vec3::splat(0.6)))],
+            ),
+            VolumeSettings::default(),
+        ),
+    ];
+    for (name, scene, settings) in cases {
+        let (mean, worst) = against_f64(&scene, settings, 64);
+        println!("{name}: mean {mean:.2e}, worst {worst:.2e}");
+        // Measured: means 0 to 5.0e-4 (inside the box), worsts up to 9.1e-3 (far from the
+        // origin), f32 steps against f64 ones at opacity edges.
+        assert!(mean < 1e-3 && worst < 0.02, "{name}: mean {mean}, worst {worst}");
+    }
+}
+
+#[test]
+fn the_volume_pass_exists_only_with_a_volume_and_a_capture_shows_its_slices() {
+    use blinn::plan::{DeviceLimits, FramePlan, PassKind};
+    use blinn::settings::Settings;
+    let with = blinn::scene::builtin::load("volume").unwrap();
+    let plan = FramePlan::build(&with, &Settings::default(), &DeviceLimits::UNLIMITED).unwrap();
+    let pass = plan.passes.iter().find(|p| p.kind == PassKind::Volume).expect("a volume pass");
+    assert!(
+        pass.reason.contains("Bucky (32x32x32)") && pass.reads().contains(&"volumes".to_string()),
+        "{}",
+        pass.reason
+    );
+    let without = blinn::scene::builtin::load("sphere").unwrap();
+    let plan = FramePlan::build(&without, &Settings::default(), &DeviceLimits::UNLIMITED).unwrap();
+    assert!(!plan.has(PassKind::Volume) && !plan.uses(blinn::plan::resources::Resource::Volumes));
+    let debug = Settings { debug: blinn::settings::DebugView::Uv, ..Settings::default() };
+    let plan = FramePlan::build(&with, &debug, &DeviceLimits::UNLIMITED).unwrap();
+    assert!(!plan.has(PassKind::Volume));
+    assert!(plan.skipped.iter().any(|s| s.effect == "volume rendering" && s.reason.contains("--debug uv")));
+    let dir = common::scratch_dir("volume-capture");
+    let out = dir.join("cap");
+    let result =
+        common::blinn(&["capture", "builtin:volume", "-o", out.to_str().unwrap(), "--width", "48", "--height", "48"]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let pass_dir = out.join("passes/02-volume");
+    for file in ["hdr-colour.png", "volume0-bucky-slice0.png", "volume0-bucky-slice31.png", "volume0-bucky-strip.png"] {
+        assert!(pass_dir.join(file).exists(), "the capture lacks {file}");
+    }
+}

@@ -157,7 +157,7 @@ fn write_capture(
             PassKind::Mips(MipTarget::EnvCube) => cube_images(&renderer, &writer, None)?,
             PassKind::Mips(MipTarget::EnvLatLong) => lat_long_images(&renderer, &writer)?,
             PassKind::Mips(MipTarget::Textures) => mip_chain_images(&renderer, &writer)?,
-            PassKind::SolidBake => volume_images(&renderer, &writer)?,
+            PassKind::SolidBake => volume_images(renderer.context(), renderer.solid_volume_images(), &writer)?,
             _ => Vec::new(),
         };
         let gpu_ms = renderer.setup.once_gpu_ms.get(i).map(|(_, ms)| *ms);
@@ -178,7 +178,11 @@ fn write_capture(
         let label = pass.kind.label();
         progress(&format!("pass {}/{}: {label}", index + 1, total));
         let writer = ImageWriter::new(root, &format!("passes/{:02}-{}", index + 1, slug(&label)))?;
-        let images = pass_images(ctx, pass, frame_resources, &writer)?;
+        let mut images = pass_images(ctx, pass, frame_resources, &writer)?;
+        if pass.kind == PassKind::Volume {
+            // What the pass marched through, as well as what it drew.
+            images.extend(volume_images(ctx, &frame_resources.images.volumes, &writer)?);
+        }
         let entry = log.next().ok_or_else(|| Error::Unsupported("the logged frame had fewer passes".into()))?;
         let reason = plan.passes.get(index).map(|p| p.reason.clone()).unwrap_or_default();
         passes.push(CapturedPass { index, log: entry, reason, images });
@@ -327,12 +331,12 @@ fn lat_long_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<Imag
 /// The most slices of a volume a capture writes: evenly spaced, first and last included.
 pub const MAX_SLICES: u32 = 16;
 
-/// Level 0 of every baked solid volume: up to MAX_SLICES slices (grey t as PNG, the raw
-/// (t, gradient) as EXR) and a strip of them side by side.
-fn volume_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
-    let ctx = renderer.context();
+/// Level 0 of every volume of `volumes`: up to MAX_SLICES slices (grey as PNG, the raw
+/// values as EXR: for a baked solid texture t and its gradient) and a strip of them side by
+/// side.
+fn volume_images(ctx: &Context, volumes: &[Image], writer: &ImageWriter) -> Result<Vec<ImageFile>> {
     let mut out = Vec::new();
-    for (v, volume) in renderer.solid_volume_images().iter().enumerate() {
+    for (v, volume) in volumes.iter().enumerate() {
         let readback = Readback::read_level_now(ctx, volume, 0)?;
         let (w, h) = readback.size();
         let depth = readback.depth();

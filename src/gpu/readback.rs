@@ -19,6 +19,10 @@ pub struct Readback {
     level: u32,
 }
 
+fn grey(v: f32) -> [f32; 4] {
+    [v, v, v, 1.0]
+}
+
 fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
     match format {
         vk::Format::R16G16B16A16_SFLOAT => Ok(8),
@@ -26,6 +30,9 @@ fn bytes_per_pixel(format: vk::Format) -> Result<u64> {
         vk::Format::D32_SFLOAT => Ok(4),
         vk::Format::D16_UNORM => Ok(2),
         vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => Ok(4),
+        // Volumes' one-channel formats.
+        vk::Format::R8_UNORM => Ok(1),
+        vk::Format::R32_SFLOAT => Ok(4),
         other => Err(Error::Unsupported(format!("readback of {other:?}"))),
     }
 }
@@ -113,6 +120,11 @@ impl Readback {
             }
             vk::Format::R32G32B32A32_SFLOAT => {
                 bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
+            }
+            // One channel: grey, opaque.
+            vk::Format::R8_UNORM => bytes.iter().flat_map(|&b| grey(f32::from(b) / 255.0)).collect(),
+            vk::Format::R32_SFLOAT => {
+                bytes.chunks_exact(4).flat_map(|c| grey(f32::from_le_bytes([c[0], c[1], c[2], c[3]]))).collect()
             }
             other => return Err(Error::Unsupported(format!("float readback of {other:?}"))),
         })

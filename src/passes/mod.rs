@@ -65,6 +65,12 @@ pub trait Pass {
     fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
         Vec::new()
     }
+
+    /// Whether a capture may wrap the pass in a pipeline-statistics query (see VolumePass
+    /// for the one that may not).
+    fn takes_statistics(&self) -> bool {
+        true
+    }
 }
 
 /// One draw call as a capture lists it.

@@ -98,6 +98,10 @@ struct Job {
 }
 
 pub struct VolumePass {
+    /// lavapipe (Mesa 22.3.6) crashes in its worker thread when this dispatch runs inside a
+    /// pipeline-statistics query and the rays march the whole box (builtin:volume's capture,
+    /// no geometry in front): on a CPU device a capture lists the pass without statistics.
+    statistics: bool,
     jobs: Vec<Job>,
     _samplers: [Sampler; 2],
     layout: PipelineLayout,
@@ -192,13 +196,18 @@ impl VolumePass {
         let variant = VolumeCompVariant { rgba32f: colour.format() == vk::Format::R32G32B32A32_SFLOAT };
         let module = ShaderModule::new(ctx, "volume.comp", variant.spirv())?;
         let pipeline = Pipeline::compute(ctx, "volume", &module, &layout, &Specialization::none())?;
-        Ok(VolumePass { jobs, _samplers: [nearest, linear], layout, pipeline, extent: colour.extent() })
+        let statistics = ctx.info().kind != crate::gpu::device_select::DeviceKind::Cpu;
+        Ok(VolumePass { statistics, jobs, _samplers: [nearest, linear], layout, pipeline, extent: colour.extent() })
     }
 }
 
 impl Pass for VolumePass {
     fn kind(&self) -> PassKind {
         PassKind::Volume
+    }
+
+    fn takes_statistics(&self) -> bool {
+        self.statistics
     }
 
     /// One step per volume: each composites over the one before, so the executor's barrier

@@ -101,7 +101,7 @@ fn record_pass(ctx: &Context, cmd: vk::CommandBuffer, s: &Scheduled, frame: &Fra
         if rec.log.is_some() {
             barriers.extend(batch.records);
         }
-        if step == 0 {
+        if step == 0 && s.pass.takes_statistics() {
             query = rec.statistics.as_deref_mut().and_then(|stats| stats.begin(cmd));
         }
         s.pass.record(step, ctx, cmd, frame);
