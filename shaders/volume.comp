@@ -8,51 +8,21 @@
 // (the sampler decides), its opacity tf.a * density, optionally corrected for the step.
 // variants: TARGET_RGBA32F=0,1
 #include "bindings.glsl"
+#include "volume.glsl"
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_FRAME, std140) uniform FrameBlock { Frame frame; };
-layout(set = SET_COMPUTE, binding = BINDING_VOLUME_PARAMS, std140) uniform ParamsBlock {
-    mat4 world_to_box;   // world (camera-relative) to the unit cube of texture coordinates
-    vec4 look;           // x: density, y: brightness, z: lookup offset, w: lookup scale
-    vec4 march;          // x: step (world units), y: cutoff, z: reference step for the
-                         // opacity correction (0: none), w: jitter (1: on)
-    uvec4 counts;        // x: max steps, y: transfer points, z: back to front (1), w: transfer
-                         // before interpolation (1)
-    vec4 transfer_x[4];  // the points' x, four to a vec4
-    vec4 transfer_rgba[16];
-    uvec4 dims;          // the volume's size in voxels
-} params;
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_DEPTH) uniform sampler2D depth_buffer;
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_DATA) uniform sampler3D volume;
+// Per block of VOLUME_BLOCK^3 voxels: 1 where the transfer function shows something (its
+// voxels and a one-voxel apron), 0 where every sample would be transparent.
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_OCCUPANCY) uniform sampler3D occupancy;
 #if TARGET_RGBA32F
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba32f) uniform image2D target;
 #else
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba16f) uniform image2D target;
 #endif
-
-float transfer_point_x(uint i) {
-    return params.transfer_x[i / 4u][i % 4u];
-}
-
-vec4 transfer(float x) {
-    uint n = params.counts.y;
-    if (n == 0u) {
-        return vec4(0.0);
-    }
-    if (x <= transfer_point_x(0u)) {
-        return params.transfer_rgba[0];
-    }
-    for (uint i = 1u; i < n; ++i) {
-        float x1 = transfer_point_x(i);
-        if (x <= x1) {
-            float x0 = transfer_point_x(i - 1u);
-            float t = x1 > x0 ? (x - x0) / (x1 - x0) : 1.0;
-            return mix(params.transfer_rgba[i - 1u], params.transfer_rgba[i], t);
-        }
-    }
-    return params.transfer_rgba[n - 1u];
-}
 
 // The transfer function's RGBA at texture coordinate t, and the sample's opacity.
 vec4 lookup(vec3 t, out float alpha) {
@@ -129,28 +99,49 @@ void main() {
     uint max_steps = params.counts.x;
     vec4 sum = vec4(0.0);
     // As the reference (and CUDA's volumeRender): sample, then step, and stop past the end.
-    if (params.counts.z == 0u) {
-        float t = near + jitter;
-        for (uint i = 0u; i < max_steps; ++i) {
-            float a;
-            vec4 c = lookup(o + v * t, a);
+    // Sample i is at near + jitter + i step (or far - jitter - i step), computed from i and
+    // not accumulated, so that skipping empty blocks (whole steps at a time, past samples
+    // whose alpha is exactly 0) leaves every other sample, and the image, bit for bit as
+    // without it.
+    bool skipping = params.dims.w == 1u;
+    float sign = params.counts.z == 0u ? 1.0 : -1.0;
+    float start = params.counts.z == 0u ? near + jitter : far - jitter;
+    for (uint i = 0u; i < max_steps;) {
+        float t = start + sign * float(i) * step;
+        if (sign > 0.0 ? t > far : t < near) {
+            break;
+        }
+        vec3 p = o + v * t;
+        if (skipping) {
+            vec3 grid = vec3(textureSize(occupancy, 0));
+            vec3 block = min(floor(clamp(p, 0.0, 1.0) * vec3(params.dims.xyz) / float(VOLUME_BLOCK)), grid - 1.0);
+            if (texelFetch(occupancy, ivec3(block), 0).r == 0.0) {
+                // Leave the block: the t where the ray crosses its far face (near face going
+                // back to front), in whole steps.
+                vec3 lo = block * float(VOLUME_BLOCK) / vec3(params.dims.xyz);
+                vec3 hi = (block + 1.0) * float(VOLUME_BLOCK) / vec3(params.dims.xyz);
+                float exit = 3.4e38;
+                for (int k = 0; k < 3; ++k) {
+                    float vk = v[k] * sign;
+                    if (vk != 0.0) {
+                        exit = min(exit, ((vk > 0.0 ? hi[k] : lo[k]) - p[k]) / vk);
+                    }
+                }
+                i += uint(max(1.0, ceil(exit / step)));
+                continue;
+            }
+        }
+        float a;
+        vec4 c = lookup(p, a);
+        if (params.counts.z == 0u) {
             sum += vec4(c.rgb * a, a) * (1.0 - sum.a);
-            t += step;
-            if (sum.a > params.march.y || t > far) {
+            if (sum.a > params.march.y) {
                 break;
             }
-        }
-    } else {
-        float t = far - jitter;
-        for (uint i = 0u; i < max_steps; ++i) {
-            float a;
-            vec4 c = lookup(o + v * t, a);
+        } else {
             sum = mix(sum, c, a);
-            t -= step;
-            if (t < near) {
-                break;
-            }
         }
+        ++i;
     }
     sum *= params.look.y;
     vec4 under = imageLoad(target, id);

@@ -91,6 +91,8 @@ constants! {
         Int BINDING_VOLUME_DEPTH = 2;
         Int BINDING_VOLUME_DATA = 3;
         Int BINDING_VOLUME_TARGET = 4;
+        /// volume.comp reads, volume_occupancy.comp writes: empty-space skipping's grid.
+        Int BINDING_VOLUME_OCCUPANCY = 5;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;

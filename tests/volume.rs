@@ -601,3 +601,59 @@ fn the_volume_pass_exists_only_with_a_volume_and_a_capture_shows_its_slices() {
         assert!(pass_dir.join(file).exists(), "the capture lacks {file}");
     }
 }
+
+#[test]
+fn empty_space_skipping_changes_no_pixel() {
+    use blinn::settings::{Settings, TargetFormat, VolumeCompositing, VolumeSampling, VolumeSettings};
+    let head = volume_files::load(&asset("headsq/headsq.vti")).unwrap();
+    let mut headsq = blinn::scene::Scene { name: "headsq".into(), ..Default::default() };
+    let box_matrix = head.box_matrix();
+    headsq.volumes.push(blinn::scene::volume_look::SceneVolume {
+        name: "headsq".into(),
+        data: head.data,
+        box_matrix,
+        // Air (below 0.51) transparent: most blocks are empty.
+        look: blinn::scene::volume_look::VolumeLook {
+            transfer: vec![
+                (0.51, DVec4::ZERO.as_vec4()),
+                (0.53, glam::Vec4::new(1.0, 0.8, 0.7, 0.4)),
+                (0.56, glam::Vec4::ONE),
+            ],
+            ..Default::default()
+        },
+    });
+    let scenes = [blinn::scene::builtin::load("volume").unwrap(), headsq];
+    for scene in &scenes {
+        for (compositing, sampling, before) in [
+            (VolumeCompositing::FrontToBack, VolumeSampling::Trilinear, false),
+            (VolumeCompositing::BackToFront, VolumeSampling::Nearest, false),
+            (VolumeCompositing::FrontToBack, VolumeSampling::Trilinear, true),
+        ] {
+            let render = |skipping| {
+                let volume = VolumeSettings {
+                    skipping,
+                    compositing,
+                    sampling,
+                    transfer_before_interpolation: before,
+                    ..Default::default()
+                };
+                let settings = Settings {
+                    width: 96,
+                    height: 96,
+                    target_format: TargetFormat::Rgba32F,
+                    volume,
+                    ..Settings::default()
+                };
+                common::render(scene, &settings).rgba
+            };
+            let (with, without) = (render(true), render(false));
+            let differ = with.iter().zip(&without).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            let largest = with.iter().zip(&without).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            println!("largest difference {largest}");
+            let shown = without.chunks_exact(4).filter(|p| p[3] > 0.0).count();
+            println!("{}: {compositing:?} {sampling:?} before {before}: {differ} values differ, {shown} pixels show the volume", scene.name);
+            assert!(shown > 500, "{}: the volume must show", scene.name);
+            assert_eq!(differ, 0, "{}: {compositing:?} {sampling:?}: skipping changed {differ} values", scene.name);
+        }
+    }
+}

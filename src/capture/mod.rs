@@ -158,6 +158,9 @@ fn write_capture(
             PassKind::Mips(MipTarget::EnvLatLong) => lat_long_images(&renderer, &writer)?,
             PassKind::Mips(MipTarget::Textures) => mip_chain_images(&renderer, &writer)?,
             PassKind::SolidBake => volume_images(renderer.context(), renderer.solid_volume_images(), &writer)?,
+            PassKind::VolumeOccupancy => {
+                volume_images(renderer.context(), renderer.volume_occupancy_images(), &writer)?
+            }
             _ => Vec::new(),
         };
         let gpu_ms = renderer.setup.once_gpu_ms.get(i).map(|(_, ms)| *ms);

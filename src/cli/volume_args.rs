@@ -57,6 +57,10 @@ pub struct VolumeArgs {
     /// before.
     #[arg(long, value_parser = ["after", "before"], default_value = "after")]
     pub volume_transfer_order: String,
+    /// Empty-space skipping: rays step over blocks of 8^3 voxels the transfer function makes
+    /// fully transparent (the image is the same either way).
+    #[arg(long, value_parser = ["on", "off"], default_value = "on")]
+    pub volume_skipping: String,
 }
 
 fn parse_box(s: &str) -> Result<[f64; 6], String> {
@@ -144,6 +148,7 @@ impl VolumeArgs {
             correction: (self.volume_correction == "on").then_some(VolumeStep::Voxels(1.0)),
             jitter: self.volume_jitter == "on",
             transfer_before_interpolation: self.volume_transfer_order == "before",
+            skipping: self.volume_skipping == "on",
             density: self.volume_density,
             brightness: self.volume_brightness,
             offset: self.volume_transfer_offset,

@@ -20,6 +20,8 @@ pub struct FrameImages {
     pub ao: Option<Image>,
     /// One 3D image per scene volume, in scene order.
     pub volumes: Vec<Image>,
+    /// Empty-space skipping's grids, in the same order (none with --volume-skipping off).
+    pub volume_occupancy: Vec<Image>,
 }
 
 impl FrameImages {
@@ -39,6 +41,7 @@ impl FrameImages {
             Resource::AoRaw => self.ao_raw.as_slice(),
             Resource::Ao => self.ao.as_slice(),
             Resource::Volumes => &self.volumes,
+            Resource::VolumeOccupancy => &self.volume_occupancy,
         }
     }
 }

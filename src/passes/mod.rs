@@ -12,6 +12,7 @@ pub mod specialization;
 pub mod ssao;
 pub mod variants;
 pub mod volume;
+pub mod volume_occupancy;
 
 use crate::gpu::{Context, Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;

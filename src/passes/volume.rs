@@ -18,8 +18,8 @@ use crate::plan::PassKind;
 use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
 use crate::settings::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 use crate::shader_interface::{
-    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET,
-    SET_COMPUTE,
+    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_OCCUPANCY, BINDING_VOLUME_PARAMS,
+    BINDING_VOLUME_TARGET, SET_COMPUTE,
 };
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -87,8 +87,19 @@ fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Res
         ],
         transfer_x,
         transfer_rgba,
-        dims: [volume.data.width, volume.data.height, volume.data.depth, 0],
+        dims: [volume.data.width, volume.data.height, volume.data.depth, u32::from(settings.skipping)],
     })
+}
+
+/// `volume`'s parameters as a uniform buffer (the volume and occupancy passes' binding).
+pub fn params_buffer(ctx: &Context, volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Result<Buffer> {
+    let p = params(volume, settings, origin)?;
+    Buffer::upload(
+        ctx,
+        &format!("volume parameters: {}", volume.name),
+        bytemuck::bytes_of(&p),
+        vk::BufferUsageFlags::UNIFORM_BUFFER,
+    )
 }
 
 /// One volume's dispatch: its parameters and the set binding them with its image.
@@ -109,7 +120,7 @@ pub struct VolumePass {
     extent: vk::Extent2D,
 }
 
-fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler> {
+pub fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler> {
     let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
     let info = SamplerInfo {
         mag: filter,
@@ -129,7 +140,7 @@ impl VolumePass {
     /// `colour` and reading `depth`.
     pub fn new(
         ctx: &Context,
-        (volumes, images): (&[SceneVolume], &[Image]),
+        (volumes, images, grids): (&[SceneVolume], &[Image], &[Image]),
         settings: &VolumeSettings,
         scene: &GpuScene,
         (colour, depth): (&Image, &Image),
@@ -139,14 +150,10 @@ impl VolumePass {
         let data_sampler = if settings.sampling == VolumeSampling::Nearest { nearest.raw } else { linear.raw };
         let compute = vk::ShaderStageFlags::COMPUTE;
         let mut jobs = Vec::with_capacity(volumes.len());
-        for (volume, image) in volumes.iter().zip(images) {
-            let p = params(volume, settings, scene.origin)?;
-            let uniform = Buffer::upload(
-                ctx,
-                &format!("volume parameters: {}", volume.name),
-                bytemuck::bytes_of(&p),
-                vk::BufferUsageFlags::UNIFORM_BUFFER,
-            )?;
+        for (i, (volume, image)) in volumes.iter().zip(images).enumerate() {
+            let uniform = params_buffer(ctx, volume, settings, scene.origin)?;
+            // Without skipping the shader never reads the grid; the volume stands in for it.
+            let grid = grids.get(i).unwrap_or(image);
             let set = DescriptorSet::new(
                 ctx,
                 &format!("volume: {}", volume.name),
@@ -185,6 +192,12 @@ impl VolumePass {
                         images: vec![(colour.view(), vk::Sampler::null())],
                         storage: true,
                     },
+                    SampledImagesBinding {
+                        binding: BINDING_VOLUME_OCCUPANCY,
+                        stages: compute,
+                        images: vec![(grid.view(), nearest.raw)],
+                        storage: false,
+                    },
                 ],
             )?;
             jobs.push(Job { _params: uniform, set });
@@ -218,10 +231,12 @@ impl Pass for VolumePass {
 
     fn step_uses<'a>(&self, _step: u32, frame: &FrameResources<'a>) -> Option<Vec<ImageAccess<'a>>> {
         let access = |image: &'a Image, usage| ImageAccess { image, usage, levels: 0..1, discard: false };
-        Some(vec![
+        let grids = frame.images.volume_occupancy.iter().map(|g| access(g, ImageUse::SampledByCompute));
+        let targets = [
             access(&frame.images.depth, ImageUse::SampledByCompute),
             access(&frame.images.colour, ImageUse::StorageCompute),
-        ])
+        ];
+        Some(targets.into_iter().chain(grids).collect())
     }
 
     fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {

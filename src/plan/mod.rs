@@ -60,6 +60,8 @@ pub enum PassKind {
     /// After the opaque geometry: every volume ray-marched and composited over the colour
     /// target (a compute dispatch each).
     Volume,
+    /// Once: each volume's empty-space grid under its transfer function.
+    VolumeOccupancy,
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
     /// instance with Blinn-Phong.
     Forward,
@@ -77,6 +79,7 @@ impl PassKind {
             PassKind::Ssao => "ssao",
             PassKind::SsaoBlur => "ssao blur",
             PassKind::Volume => "volume",
+            PassKind::VolumeOccupancy => "volume occupancy",
             PassKind::Forward => "forward",
         }
     }
@@ -240,7 +243,22 @@ impl FramePlan {
         };
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         match volume_pass(scene, settings) {
-            Some(Ok(pass)) => frame_candidates.push(pass),
+            Some(Ok(pass)) => {
+                if settings.volume.skipping {
+                    once_candidates.push(PlannedPass {
+                        kind: PassKind::VolumeOccupancy,
+                        reason: "empty-space skipping: per block of 8^3 voxels (and a one-voxel apron), whether the \
+                                 transfer function shows any of its values; rays step over the empty ones, once"
+                            .into(),
+                        uses: vec![
+                            Use::new(Resource::Volumes, Access::SampledCompute),
+                            Use::new(Resource::VolumeOccupancy, Access::StorageWrite),
+                        ],
+                        side_effect: false,
+                    });
+                }
+                frame_candidates.push(pass)
+            }
             Some(Err(why)) => skipped.push(why),
             None => {}
         }
@@ -354,7 +372,7 @@ fn cull(
             PassKind::Shadow { .. } => shadows::unread_reason(settings),
             PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
             PassKind::AoPrepass | PassKind::Ssao | PassKind::SsaoBlur => "nothing reads the AO".into(),
-            PassKind::Volume => "nothing shows the volumes".into(),
+            PassKind::Volume | PassKind::VolumeOccupancy => "nothing shows the volumes".into(),
             kind => environment::unread_reason(kind, settings),
         };
         skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
@@ -470,7 +488,7 @@ fn volume_pass(scene: &Scene, settings: &Settings) -> Option<std::result::Result
     Some(Ok(PlannedPass {
         kind: PassKind::Volume,
         reason: format!(
-            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}",
+            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}{}",
             names.join(", "),
             match v.compositing {
                 crate::settings::VolumeCompositing::FrontToBack => format!("front to back to alpha {}", v.cutoff),
@@ -486,13 +504,17 @@ fn volume_pass(scene: &Scene, settings: &Settings) -> Option<std::result::Result
             },
             v.max_steps,
             if v.correction.is_some() { ", opacity corrected" } else { "" },
+            if v.skipping { ", skipping empty blocks" } else { "" },
         ),
         uses: vec![
             Use::new(Resource::SceneBuffers, Access::BufferRead),
             Use::new(Resource::Depth, Access::SampledCompute),
             Use::new(Resource::Volumes, Access::SampledCompute),
             Use::new(Resource::HdrColour, Access::StorageReadWrite),
-        ],
+        ]
+        .into_iter()
+        .chain(v.skipping.then(|| Use::new(Resource::VolumeOccupancy, Access::SampledCompute)))
+        .collect(),
         side_effect: false,
     }))
 }

@@ -110,6 +110,11 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                     ],
                 })
             }
+            PassKind::VolumeOccupancy => out.push(PlannedPipeline {
+                name: "volume occupancy".into(),
+                pass: "volume occupancy",
+                specialization: vec![("block", "8^3 voxels".into())],
+            }),
             PassKind::Volume => out.push(PlannedPipeline {
                 name: "volume".into(),
                 pass: "volume",
@@ -183,6 +188,20 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 used_by: vec!["volume"],
             }
         }));
+        if plan.has(PassKind::VolumeOccupancy) {
+            out.extend(scene.volumes.iter().map(|v| {
+                // One texel per block of 8^3 voxels (passes::volume_occupancy::BLOCK).
+                let [w, h, d] = [v.data.width, v.data.height, v.data.depth].map(|n| n.div_ceil(8));
+                PlannedResource {
+                    name: format!("{} occupancy", v.name),
+                    kind: "3D image",
+                    extent: format!("{w}x{h}x{d} blocks"),
+                    format: "R32F",
+                    bytes: u64::from(w * h * d) * 4,
+                    used_by: vec!["volume occupancy", "volume"],
+                }
+            }));
+        }
     }
     if let Some(ao) = &plan.ao {
         let (w, h) = (settings.width, settings.height);

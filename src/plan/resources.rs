@@ -32,10 +32,12 @@ pub enum Resource {
     Ao,
     /// The scene's volumes, one 3D image each.
     Volumes,
+    /// Empty-space skipping's grid per volume: 1 per block of 8^3 voxels that shows something.
+    VolumeOccupancy,
 }
 
 impl Resource {
-    pub const ALL: [Resource; 12] = [
+    pub const ALL: [Resource; 13] = [
         Resource::HdrColour,
         Resource::Depth,
         Resource::ShadowAtlas,
@@ -48,6 +50,7 @@ impl Resource {
         Resource::AoRaw,
         Resource::Ao,
         Resource::Volumes,
+        Resource::VolumeOccupancy,
     ];
 
     pub fn name(self) -> &'static str {
@@ -64,6 +67,7 @@ impl Resource {
             Resource::AoRaw => "ao (unblurred)",
             Resource::Ao => "ao",
             Resource::Volumes => "volumes",
+            Resource::VolumeOccupancy => "volume occupancy",
         }
     }
 }

@@ -137,6 +137,11 @@ impl Renderer {
         &self.images.solid_volumes
     }
 
+    /// Empty-space skipping's grids, one per volume (none without skipping).
+    pub fn volume_occupancy_images(&self) -> &[Image] {
+        &self.images.volume_occupancy
+    }
+
     /// The uploaded texture images (one per scene image and colour space).
     pub fn texture_images(&self) -> &[Image] {
         &self.images.textures

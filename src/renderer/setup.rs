@@ -180,9 +180,15 @@ fn schedule(
             PassKind::AoPrepass => {
                 Box::new(ForwardPass::new(ctx, settings, plan, scene, (ForwardRole::AoPrepass, AO_NORMALS_FORMAT))?)
             }
+            PassKind::VolumeOccupancy => Box::new(crate::passes::volume_occupancy::VolumeOccupancyPass::new(
+                ctx,
+                (volumes, &images.volumes, &images.volume_occupancy),
+                &settings.volume,
+                scene,
+            )?),
             PassKind::Volume => Box::new(VolumePass::new(
                 ctx,
-                (volumes, &images.volumes),
+                (volumes, &images.volumes, &images.volume_occupancy),
                 &settings.volume,
                 scene,
                 (&images.colour, &images.depth),
@@ -273,6 +279,15 @@ impl Renderer {
             ao_raw,
             ao,
             volumes: volume_images,
+            volume_occupancy: if plan.has(PassKind::VolumeOccupancy) {
+                scene
+                    .volumes
+                    .iter()
+                    .map(|v| crate::passes::volume_occupancy::grid_image(ctx, v))
+                    .collect::<Result<_>>()?
+            } else {
+                Vec::new()
+            },
         };
         let bake_boxes: Vec<(usize, glam::Vec3, glam::Vec3)> = plan
             .baked

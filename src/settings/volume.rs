@@ -43,6 +43,8 @@ pub struct VolumeSettings {
     /// The transfer function of each voxel, then interpolated (instead of the interpolated
     /// value's).
     pub transfer_before_interpolation: bool,
+    /// Step over blocks the transfer function makes fully transparent (the occupancy grid).
+    pub skipping: bool,
     pub density: Option<f32>,
     pub brightness: Option<f32>,
     pub offset: Option<f32>,
@@ -62,6 +64,7 @@ impl Default for VolumeSettings {
             correction: Some(VolumeStep::Voxels(1.0)),
             jitter: false,
             transfer_before_interpolation: false,
+            skipping: true,
             density: None,
             brightness: None,
             offset: None,
