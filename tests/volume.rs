@@ -657,3 +657,51 @@ fn empty_space_skipping_changes_no_pixel() {
         }
     }
 }
+
+#[test]
+fn a_gltf_scene_places_its_volumes_from_extras() {
+    use blinn::settings::{Settings, TargetFormat};
+    let dir = common::scratch_dir("volume-gltf");
+    let bucky = asset("bucky/Bucky.json");
+    // Bucky.json's grid is 32 units from -0.5 (spacing 1): scaled by 1/16 and moved by
+    // -0.96875 it fills [-1, 1]^3, as builtin:volume's does.
+    let transfer: Vec<[f32; 5]> = blinn::scene::volume_look::VolumeLook::cuda_volume_render()
+        .transfer
+        .iter()
+        .map(|(x, c)| [*x, c.x, c.y, c.z, c.w])
+        .collect();
+    let gltf = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [], "extras": {"blinn": {"volumes": [{
+            "file": bucky.to_str().unwrap(),
+            "translation": [-0.96875, -0.96875, -0.96875],
+            "scale": [0.0625, 0.0625, 0.0625],
+            "transfer": transfer,
+            "density": 0.05
+        }]}}}]
+    });
+    let path = dir.join("bucky.gltf");
+    std::fs::write(&path, serde_json::to_vec(&gltf).unwrap()).unwrap();
+    let loaded = blinn::scene::gltf::load(&path, &Default::default()).unwrap().scene;
+    let builtin = blinn::scene::builtin::load("volume").unwrap();
+    assert_eq!(loaded.volumes.len(), 1);
+    assert!(loaded.volumes[0].box_matrix.abs_diff_eq(builtin.volumes[0].box_matrix, 1e-12));
+    let settings = Settings {
+        width: 64,
+        height: 64,
+        target_format: TargetFormat::Rgba32F,
+        camera: builtin.camera,
+        ..Settings::default()
+    };
+    let a = common::render(&loaded, &settings).rgba;
+    let b = common::render(&builtin, &settings).rgba;
+    let largest = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+    assert!(largest < 1e-6, "the glTF's volume renders as builtin:volume's: largest difference {largest}");
+    // A broken entry names its field.
+    let mut broken = gltf.clone();
+    broken["scenes"][0]["extras"]["blinn"]["volumes"][0]["density"] = serde_json::json!("thick");
+    std::fs::write(&path, serde_json::to_vec(&broken).unwrap()).unwrap();
+    let e = blinn::scene::gltf::load(&path, &Default::default()).err().unwrap().to_string();
+    assert!(e.contains("extras.blinn.volumes[0].density"), "{e}");
+}

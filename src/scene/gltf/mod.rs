@@ -10,6 +10,7 @@ mod meshopt;
 mod nodes;
 pub mod packed;
 mod source;
+mod volumes;
 
 pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 
@@ -87,6 +88,8 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
         scene.lights.push(default_light(&scene));
         warnings.push("the scene has no lights: added a default directional light from above the camera's left".into());
     }
+    scene.volumes =
+        volumes::volumes_of(gltf_scene.as_ref(), &base)?.map_err(|e| bad_input(path, &scene_element, &e))?;
     if let Some(relative) = environment_of(gltf_scene.as_ref()).map_err(|e| bad_input(path, &scene_element, &e))? {
         let file = path.parent().unwrap_or(Path::new(".")).join(&relative);
         let (env, warning) = crate::scene::environment::load(&file)?;
