@@ -343,35 +343,6 @@ fn bad_volume_files_exit_2_naming_the_file_and_field_and_write_nothing() {
     }
 }
 
-/// The f64 march the volume pass should equal for `volume` under `settings`.
-fn reference_march(
-    volume: &blinn::scene::volume_look::SceneVolume,
-    settings: &blinn::settings::VolumeSettings,
-) -> March {
-    use blinn::passes::volume::world_step;
-    use blinn::settings::{VolumeCompositing, VolumeSampling};
-    let look = settings.look_of(&volume.look);
-    March {
-        step: world_step(volume, settings.step),
-        max_steps: settings.max_steps,
-        density: f64::from(look.density),
-        brightness: f64::from(look.brightness),
-        offset: f64::from(look.offset),
-        scale: f64::from(look.scale),
-        transfer: Transfer { points: look.transfer.iter().map(|(x, c)| (f64::from(*x), c.as_dvec4())).collect() },
-        compositing: match settings.compositing {
-            VolumeCompositing::FrontToBack => Compositing::FrontToBack,
-            VolumeCompositing::BackToFront => Compositing::BackToFront,
-        },
-        sampling: match settings.sampling {
-            VolumeSampling::Trilinear => Sampling::Trilinear,
-            VolumeSampling::Nearest => Sampling::Nearest,
-        },
-        cutoff: f64::from(settings.cutoff),
-        correction: settings.correction.map(|r| world_step(volume, r)),
-    }
-}
-
 /// The render of `scene` (its first volume) against the f64 march at every pixel centre,
 /// from the near plane (where the pass's rays start) to the first opaque triangle: (mean,
 /// worst) absolute difference of the linear RGB on black.
@@ -387,7 +358,7 @@ fn against_f64(scene: &blinn::scene::Scene, volume_settings: blinn::settings::Vo
     let frame = common::render(scene, &settings);
     let camera = scene.camera_or_default();
     let volume = &scene.volumes[0];
-    let m = reference_march(volume, &volume_settings);
+    let m = blinn::study::volume::march_for(volume, &volume_settings);
     let bvh = blinn::reference::visibility::TriangleBvh::from_scene(scene);
     let forward = (camera.target - camera.eye).normalize().as_dvec3();
     let clear = blinn::passes::forward::CLEAR_COLOR;
@@ -704,4 +675,38 @@ fn a_gltf_scene_places_its_volumes_from_extras() {
     std::fs::write(&path, serde_json::to_vec(&broken).unwrap()).unwrap();
     let e = blinn::scene::gltf::load(&path, &Default::default()).err().unwrap().to_string();
     assert!(e.contains("extras.blinn.volumes[0].density"), "{e}");
+}
+
+#[test]
+fn the_error_falls_as_the_step_shrinks_with_opacity_correction() {
+    use blinn::settings::{Settings, TargetFormat, VolumeSettings, VolumeStep};
+    use blinn::study::volume::{truth_image, TRUTH_STEP};
+    let scene = blinn::scene::builtin::load("volume").unwrap();
+    let size = 48;
+    let under = blinn::passes::forward::CLEAR_COLOR;
+    let truth_settings =
+        VolumeSettings { step: VolumeStep::Voxels(TRUTH_STEP), max_steps: 1 << 20, ..Default::default() };
+    let truth = truth_image(&scene, &truth_settings, size, under);
+    let errors: Vec<f64> = [2.0f32, 1.0, 0.5, 0.25]
+        .iter()
+        .map(|&step| {
+            let volume = VolumeSettings { step: VolumeStep::Voxels(step), ..Default::default() };
+            let settings = Settings {
+                width: size,
+                height: size,
+                target_format: TargetFormat::Rgba32F,
+                volume,
+                ..Settings::default()
+            };
+            let rgba = common::render(&scene, &settings).rgba;
+            let rgb: Vec<f32> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2], 1.0]).collect();
+            blinn::study::metrics::rmse(&rgb, &truth).unwrap()
+        })
+        .collect();
+    println!("RMSE against the 1/16-voxel truth at steps 2, 1, 1/2, 1/4 voxels: {errors:?}");
+    // Each halving of the step cuts the error by 40% or more; blinn study volume measured
+    // about 2.5x per halving.
+    for pair in errors.windows(2) {
+        assert!(pair[1] < 0.6 * pair[0], "{errors:?}");
+    }
 }

@@ -26,7 +26,9 @@ pub struct StudyCommand {
     /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced
     /// sphere; with a side-by-side picture), noise (solid-texture octaves with --noise-aa
     /// off and clamp against a 256-sample truth), ao (off, baked maps at 4-256 rays and SSAO
-    /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), or all.
+    /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), volume
+    /// (step x opacity correction x skipping x sampling on builtin:volume against the f64
+    /// march at 1/16 voxel, in a square of the smaller side), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -58,6 +60,7 @@ enum StudyKind {
     Surface,
     Noise,
     Ao,
+    Volume,
     All,
 }
 
@@ -109,6 +112,10 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     }
     if args.which.includes(StudyKind::Ao) {
         write("ao", &study::ao::study(&ctx, width, height)?, &study::ao::plot())?;
+    }
+    if args.which.includes(StudyKind::Volume) {
+        // A square frame: the volume's box is.
+        write("volume", &study::volume::study(&ctx, width.min(height))?, &study::volume::plot())?;
     }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;

@@ -15,6 +15,7 @@ pub mod shadow_metrics;
 pub mod shadows;
 pub mod surface;
 pub mod timing;
+pub mod volume;
 
 use crate::gpu::DeviceInfo;
 

@@ -1,0 +1,158 @@
+//! `blinn study volume`: what a volume's accuracy costs. builtin:volume (Bucky, CUDA's
+//! transfer function) at steps of 2 to 1/8 voxel, with opacity correction on and off,
+//! empty-space skipping on and off, trilinear and nearest sampling, against the f64 march at
+//! 1/16 of a voxel, trilinear and corrected (the volume as its transfer function and density
+//! define it; without correction the picture changes with the step, so it cannot converge to
+//! it): RMSE and mean FLIP of the linear RGB, and the volume pass's GPU time.
+
+use super::report::{Column, PlotSpec, Row, Table};
+use super::{metrics, timing};
+use crate::error::Result;
+use crate::gpu::Context;
+use crate::passes::volume::world_step;
+use crate::reference::raycast::pixel_ray;
+use crate::reference::volume::{march, Compositing, March, Sampling, Transfer};
+use crate::renderer::Renderer;
+use crate::scene::volume_look::SceneVolume;
+use crate::scene::Scene;
+use crate::settings::{Settings, TargetFormat, VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
+
+pub const STEPS: [f32; 5] = [2.0, 1.0, 0.5, 0.25, 0.125];
+/// The truth's step, in voxels.
+pub const TRUTH_STEP: f32 = 1.0 / 16.0;
+
+/// The f64 march the volume pass does for `volume` under `settings`.
+pub fn march_for(volume: &SceneVolume, settings: &VolumeSettings) -> March {
+    let look = settings.look_of(&volume.look);
+    March {
+        step: world_step(volume, settings.step),
+        max_steps: settings.max_steps,
+        density: f64::from(look.density),
+        brightness: f64::from(look.brightness),
+        offset: f64::from(look.offset),
+        scale: f64::from(look.scale),
+        transfer: Transfer { points: look.transfer.iter().map(|(x, c)| (f64::from(*x), c.as_dvec4())).collect() },
+        compositing: match settings.compositing {
+            VolumeCompositing::FrontToBack => Compositing::FrontToBack,
+            VolumeCompositing::BackToFront => Compositing::BackToFront,
+        },
+        sampling: match settings.sampling {
+            VolumeSampling::Trilinear => Sampling::Trilinear,
+            VolumeSampling::Nearest => Sampling::Nearest,
+        },
+        cutoff: f64::from(settings.cutoff),
+        correction: settings.correction.map(|r| world_step(volume, r)),
+    }
+}
+
+/// The f64 march of `scene`'s first volume at every pixel centre of a `size` x `size` frame,
+/// from the near plane as the pass's rays start, composited over `under` (the clear colour)
+/// as the pass does: linear RGBA, row-major from the top.
+pub fn truth_image(scene: &Scene, settings: &VolumeSettings, size: u32, under: [f32; 4]) -> Vec<f32> {
+    let camera = scene.camera_or_default();
+    let volume = &scene.volumes[0];
+    let m = march_for(volume, settings);
+    let forward = (camera.target - camera.eye).normalize().as_dvec3();
+    let pixel = |i: u32| {
+        let (eye, dir) = pixel_ray(&camera, size, size, i % size, i / size);
+        let origin = eye + dir * (f64::from(camera.znear) / dir.dot(forward));
+        let c = march(&volume.data, &volume.box_matrix, (origin, dir), f64::INFINITY, &m);
+        let a = c.w.clamp(0.0, 1.0);
+        [0, 1, 2].map(|k| (c[k] + (1.0 - a) * f64::from(under[k])) as f32)
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()) as u32;
+    let count = size * size;
+    let chunk = count.div_ceil(threads).max(1);
+    let parts: Vec<Vec<[f32; 3]>> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..count)
+            .step_by(chunk as usize)
+            .map(|first| s.spawn(move || (first..(first + chunk).min(count)).map(pixel).collect::<Vec<_>>()))
+            .collect();
+        workers.into_iter().map(|w| w.join().expect("a truth worker panicked")).collect()
+    });
+    parts.into_iter().flatten().flat_map(|[r, g, b]| [r, g, b, 1.0]).collect()
+}
+
+/// The render's RGB with alpha set to 1, as the truth image has it.
+fn opaque(rgba: &[f32]) -> Vec<f32> {
+    rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2], 1.0]).collect()
+}
+
+pub fn study(ctx: &Context, size: u32) -> Result<Table> {
+    let scene = crate::scene::builtin::load("volume")?;
+    let under = crate::passes::forward::CLEAR_COLOR;
+    timing::step(&format!("truth: the f64 march at 1/16 voxel, {size}x{size}"));
+    let truth_settings =
+        VolumeSettings { step: VolumeStep::Voxels(TRUTH_STEP), max_steps: 1 << 20, ..VolumeSettings::default() };
+    let truth = truth_image(&scene, &truth_settings, size, under);
+    let mut rows = Vec::new();
+    for sampling in [VolumeSampling::Trilinear, VolumeSampling::Nearest] {
+        for corrected in [true, false] {
+            for skipping in [true, false] {
+                for step in STEPS {
+                    let volume = VolumeSettings {
+                        step: VolumeStep::Voxels(step),
+                        sampling,
+                        correction: corrected.then_some(VolumeStep::Voxels(1.0)),
+                        skipping,
+                        ..VolumeSettings::default()
+                    };
+                    let settings = Settings {
+                        width: size,
+                        height: size,
+                        target_format: TargetFormat::Rgba32F,
+                        volume,
+                        ..Settings::default()
+                    };
+                    let label = format!(
+                        "{} voxel, {}, correction {}, skipping {}",
+                        step,
+                        if sampling == VolumeSampling::Trilinear { "trilinear" } else { "nearest" },
+                        if corrected { "on" } else { "off" },
+                        if skipping { "on" } else { "off" }
+                    );
+                    let mut renderer = Renderer::new(ctx, &scene, &settings)?;
+                    let times = timing::median_pass_ms(&mut renderer, &label, &["", "volume"])?;
+                    let frame = renderer.render()?;
+                    let rgb = opaque(&frame.rgba);
+                    rows.push(Row {
+                        label,
+                        values: vec![
+                            f64::from(step),
+                            times[0],
+                            times[1],
+                            metrics::rmse(&rgb, &truth)?,
+                            metrics::flip_mean(&rgb, &truth, size, size)?,
+                        ],
+                    });
+                }
+            }
+        }
+    }
+    timing::progress_done();
+    let column = |name: &str, unit: &str| Column { name: name.into(), unit: unit.into() };
+    Ok(Table {
+        title: format!(
+            "Volume rendering at {size}x{size}: builtin:volume against the f64 march at 1/16 voxel (trilinear, opacity corrected)"
+        ),
+        columns: vec![
+            column("step", "voxels"),
+            column("GPU time", "ms"),
+            column("volume pass GPU time", "ms"),
+            column("RMSE", "linear"),
+            column("FLIP mean", ""),
+        ],
+        rows,
+    })
+}
+
+pub fn plot() -> PlotSpec {
+    PlotSpec {
+        x_column: 2,
+        y_column: 3,
+        log_x: true,
+        log_y: true,
+        title: "Volume rendering: RMSE against the volume pass's GPU time (step x correction x skipping x sampling)"
+            .into(),
+    }
+}
