@@ -13,20 +13,10 @@ fn asset(relative: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/volumes").join(relative)
 }
 
-/// CUDA volumeRender's transfer function: nine texels read with linear filtering.
-pub fn cuda_transfer() -> Transfer {
-    let t = |r, g, b, a| DVec4::new(r, g, b, a);
-    Transfer::from_texels(&[
-        t(0.0, 0.0, 0.0, 0.0),
-        t(1.0, 0.0, 0.0, 1.0),
-        t(1.0, 0.5, 0.0, 1.0),
-        t(1.0, 1.0, 0.0, 1.0),
-        t(0.0, 1.0, 0.0, 1.0),
-        t(0.0, 1.0, 1.0, 1.0),
-        t(0.0, 0.0, 1.0, 1.0),
-        t(1.0, 0.0, 1.0, 1.0),
-        t(0.0, 0.0, 0.0, 0.0),
-    ])
+/// CUDA volumeRender's transfer function (builtin:volume's), in f64.
+fn cuda_transfer() -> Transfer {
+    let look = blinn::scene::volume_look::VolumeLook::cuda_volume_render();
+    Transfer { points: look.transfer.iter().map(|(x, c)| (f64::from(*x), c.as_dvec4())).collect() }
 }
 
 fn cuda_march(compositing: Compositing) -> March {

@@ -9,7 +9,7 @@
 pub mod gltf_copy;
 pub mod uv_layout;
 
-use crate::reference::ao::{ambient_occlusion_seeded, AoRays};
+use crate::reference::ao::{ambient_occlusion_seeded, mix, AoRays};
 use crate::reference::visibility::TriangleBvh;
 use crate::scene::{Mesh, MeshInstance, Scene};
 use glam::{DMat3, DMat4, DVec3};
@@ -135,14 +135,6 @@ fn points_of(mesh: &Mesh, instance: &MeshInstance, layout: &Layout) -> Vec<Point
             })
             .collect(),
     }
-}
-
-/// splitmix64, for the per-point seeds.
-fn mix(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    x ^ (x >> 31)
 }
 
 /// The AO distance `options` gives for `scene`: the flag's, else a tenth of the diagonal.

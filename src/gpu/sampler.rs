@@ -27,6 +27,24 @@ pub struct SamplerInfo {
     pub max_anisotropy: u32,
 }
 
+impl SamplerInfo {
+    /// Level 0 only, `filter` both ways, clamped to the edge on every axis: how the passes
+    /// read their own images (AO, volumes, depth).
+    pub fn clamped(filter: vk::Filter) -> SamplerInfo {
+        let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
+        SamplerInfo {
+            mag: filter,
+            min: filter,
+            mipmap: None,
+            address_u: clamp,
+            address_v: clamp,
+            address_w: clamp,
+            border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
+            max_anisotropy: 1,
+        }
+    }
+}
+
 impl Sampler {
     /// Whether a sampler made from `desc` filters anisotropically: only when the device has
     /// the feature, clamped to its limit.

@@ -150,37 +150,16 @@ impl GpuScene {
             frame_stride,
         };
         let texture_bindings = params.textures.bindings(&images.textures);
+        let linear = crate::gpu::sampler::SamplerInfo::clamped(vk::Filter::LINEAR);
         let solid_sampler = if images.solid_volumes.is_empty() {
             None
         } else {
-            let linear = crate::gpu::sampler::SamplerInfo {
-                mag: vk::Filter::LINEAR,
-                min: vk::Filter::LINEAR,
-                mipmap: None,
-                address_u: vk::SamplerAddressMode::CLAMP_TO_EDGE,
-                address_v: vk::SamplerAddressMode::CLAMP_TO_EDGE,
-                address_w: vk::SamplerAddressMode::CLAMP_TO_EDGE,
-                border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
-                max_anisotropy: 1,
-            };
             Some(crate::gpu::sampler::Sampler::new(ctx, "baked solid sampler", &linear)?)
         };
+        // Bilinear: a half-resolution AO is upsampled.
         let ao_sampler = match &images.ao {
             None => None,
-            Some(_) => {
-                let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
-                let linear = crate::gpu::sampler::SamplerInfo {
-                    mag: vk::Filter::LINEAR,
-                    min: vk::Filter::LINEAR,
-                    mipmap: None,
-                    address_u: clamp,
-                    address_v: clamp,
-                    address_w: clamp,
-                    border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
-                    max_anisotropy: 1,
-                };
-                Some(crate::gpu::sampler::Sampler::new(ctx, "ssao sampler", &linear)?)
-            }
+            Some(_) => Some(crate::gpu::sampler::Sampler::new(ctx, "ssao sampler", &linear)?),
         };
         let mut image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
         if let (Some(ao), Some(sampler)) = (&images.ao, &ao_sampler) {

@@ -35,18 +35,7 @@ pub struct SsaoPass {
 }
 
 fn nearest(ctx: &Context) -> Result<Sampler> {
-    let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
-    let info = SamplerInfo {
-        mag: vk::Filter::NEAREST,
-        min: vk::Filter::NEAREST,
-        mipmap: None,
-        address_u: clamp,
-        address_v: clamp,
-        address_w: clamp,
-        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
-        max_anisotropy: 1,
-    };
-    Sampler::new(ctx, "ssao nearest", &info)
+    Sampler::new(ctx, "ssao nearest", &SamplerInfo::clamped(vk::Filter::NEAREST))
 }
 
 impl SsaoPass {

@@ -121,18 +121,7 @@ pub struct VolumePass {
 }
 
 pub fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler> {
-    let clamp = vk::SamplerAddressMode::CLAMP_TO_EDGE;
-    let info = SamplerInfo {
-        mag: filter,
-        min: filter,
-        mipmap: None,
-        address_u: clamp,
-        address_v: clamp,
-        address_w: clamp,
-        border: vk::BorderColor::FLOAT_TRANSPARENT_BLACK,
-        max_anisotropy: 1,
-    };
-    Sampler::new(ctx, name, &info)
+    Sampler::new(ctx, name, &SamplerInfo::clamped(filter))
 }
 
 impl VolumePass {

@@ -71,16 +71,7 @@ pub fn truth(
         let seed = (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0xa0;
         Some(ambient_occlusion_seeded(&bvh, origin + dir * t, n, AoRays { count: rays, distance, offset, seed }))
     };
-    let count = (width * height) as usize;
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let chunk = count.div_ceil(threads).max(1);
-    std::thread::scope(|s| {
-        let workers: Vec<_> = (0..count)
-            .step_by(chunk)
-            .map(|first| s.spawn(move || (first..(first + chunk).min(count)).map(pixel).collect::<Vec<_>>()))
-            .collect();
-        workers.into_iter().flat_map(|w| w.join().expect("a truth worker panicked")).collect()
-    })
+    super::per_pixel((width * height) as usize, pixel)
 }
 
 /// RMSE of a render's red channel against the truth over the pixels that show geometry,

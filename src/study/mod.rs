@@ -19,6 +19,20 @@ pub mod volume;
 
 use crate::gpu::DeviceInfo;
 
+/// `f` of 0..count on every core, in order: the f64 truths, one pixel per call.
+pub fn per_pixel<T: Send>(count: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = count.div_ceil(threads).max(1);
+    let f = &f;
+    std::thread::scope(|s| {
+        let workers: Vec<_> = (0..count)
+            .step_by(chunk)
+            .map(|first| s.spawn(move || (first..(first + chunk).min(count)).map(f).collect::<Vec<_>>()))
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().expect("a truth worker panicked")).collect()
+    })
+}
+
 /// One line naming what a study ran on, for the report's machine line: the Vulkan device, its
 /// driver, and the host CPU, e.g. `llvmpipe (LLVM 15.0.6, 256 bits), Mesa 22.3.6 (LLVM
 /// 15.0.6); CPU: AMD EPYC 7B13, 2 cores`. The CPU comes from /proc/cpuinfo where there is one

@@ -60,17 +60,8 @@ pub fn truth_image(scene: &Scene, settings: &VolumeSettings, size: u32, under: [
         let a = c.w.clamp(0.0, 1.0);
         [0, 1, 2].map(|k| (c[k] + (1.0 - a) * f64::from(under[k])) as f32)
     };
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()) as u32;
-    let count = size * size;
-    let chunk = count.div_ceil(threads).max(1);
-    let parts: Vec<Vec<[f32; 3]>> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..count)
-            .step_by(chunk as usize)
-            .map(|first| s.spawn(move || (first..(first + chunk).min(count)).map(pixel).collect::<Vec<_>>()))
-            .collect();
-        workers.into_iter().map(|w| w.join().expect("a truth worker panicked")).collect()
-    });
-    parts.into_iter().flatten().flat_map(|[r, g, b]| [r, g, b, 1.0]).collect()
+    let pixels = super::per_pixel((size * size) as usize, |i| pixel(i as u32));
+    pixels.into_iter().flat_map(|[r, g, b]| [r, g, b, 1.0]).collect()
 }
 
 /// The render's RGB with alpha set to 1, as the truth image has it.

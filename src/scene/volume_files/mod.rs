@@ -213,6 +213,19 @@ fn gunzip(path: &Path, compressed: &[u8], limit: usize) -> Result<Vec<u8>> {
     Ok(out)
 }
 
+/// `json[field]` as N numbers (None when absent), refused naming the file and field when it
+/// is anything else.
+fn numbers<const N: usize>(path: &Path, json: &serde_json::Value, field: &str) -> Result<Option<[f64; N]>> {
+    let Some(value) = json.get(field) else { return Ok(None) };
+    let bad = || Error::bad_input(path, format!("{field}: must be a list of {N} numbers, got {value}"));
+    let list = value.as_array().filter(|a| a.len() == N).ok_or_else(bad)?;
+    let mut out = [0.0; N];
+    for (o, v) in out.iter_mut().zip(list) {
+        *o = v.as_f64().ok_or_else(bad)?;
+    }
+    Ok(Some(out))
+}
+
 fn read(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| Error::bad_input(path, format!("cannot read it: {e}")))
 }

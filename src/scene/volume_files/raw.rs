@@ -4,22 +4,11 @@
 //! spacing defaults to 1 and endian to little; `origin` ([x, y, z]) and `direction` (nine
 //! numbers, the i, j and k axes one after the other) are optional.
 
-use super::{decode, read, Endian, VolumeFile, VoxelType};
+use super::{decode, numbers, read, Endian, VolumeFile, VoxelType};
 use crate::error::{Error, Result};
 use glam::{DMat3, DVec3};
 use serde_json::Value;
 use std::path::Path;
-
-fn numbers<const N: usize>(path: &Path, json: &Value, field: &str) -> Result<Option<[f64; N]>> {
-    let Some(value) = json.get(field) else { return Ok(None) };
-    let bad = || Error::bad_input(path, format!("{field}: must be a list of {N} numbers, got {value}"));
-    let list = value.as_array().filter(|a| a.len() == N).ok_or_else(bad)?;
-    let mut out = [0.0; N];
-    for (o, v) in out.iter_mut().zip(list) {
-        *o = v.as_f64().ok_or_else(bad)?;
-    }
-    Ok(Some(out))
-}
 
 pub fn load(path: &Path) -> Result<VolumeFile> {
     let text = read(path)?;

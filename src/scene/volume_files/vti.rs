@@ -5,22 +5,11 @@
 //! Int16Array, Float32Array), `ref.basepath` and `ref.id` (the file `basepath/id`, or
 //! `basepath/id.gz` gzip'd), `ref.encode` (LittleEndian or BigEndian) and `size`.
 
-use super::{decode, gunzip, read, voxel_count, Endian, VolumeFile, VoxelType};
+use super::{decode, gunzip, numbers, read, voxel_count, Endian, VolumeFile, VoxelType};
 use crate::error::{Error, Result};
 use glam::{DMat3, DVec3};
 use serde_json::Value;
 use std::path::Path;
-
-fn array<const N: usize>(index: &Path, json: &Value, field: &str) -> Result<Option<[f64; N]>> {
-    let Some(value) = json.get(field) else { return Ok(None) };
-    let bad = || Error::bad_input(index, format!("{field}: must be {N} numbers, got {value}"));
-    let list = value.as_array().filter(|a| a.len() == N).ok_or_else(bad)?;
-    let mut out = [0.0; N];
-    for (o, v) in out.iter_mut().zip(list) {
-        *o = v.as_f64().ok_or_else(bad)?;
-    }
-    Ok(Some(out))
-}
 
 pub fn load(folder: &Path) -> Result<VolumeFile> {
     let index = folder.join("index.json");
@@ -29,15 +18,15 @@ pub fn load(folder: &Path) -> Result<VolumeFile> {
     }
     let json: Value =
         serde_json::from_slice(&read(&index)?).map_err(|e| Error::bad_input(&index, format!("not JSON: {e}")))?;
-    let extent = array::<6>(&index, &json, "extent")?.ok_or_else(|| Error::bad_input(&index, "extent: missing"))?;
+    let extent = numbers::<6>(&index, &json, "extent")?.ok_or_else(|| Error::bad_input(&index, "extent: missing"))?;
     let dims = [0, 2, 4].map(|a| extent[a + 1] - extent[a] + 1.0);
     if dims.iter().any(|d| !(d.is_finite() && *d >= 1.0 && d.fract() == 0.0)) {
         return Err(Error::bad_input(&index, format!("extent: {extent:?} gives no whole, positive sizes")));
     }
     let dims = dims.map(|d| d as u64);
-    let spacing = array::<3>(&index, &json, "spacing")?.map_or(DVec3::ONE, DVec3::from);
-    let origin = array::<3>(&index, &json, "origin")?.map_or(DVec3::ZERO, DVec3::from);
-    let direction = array::<9>(&index, &json, "direction")?.map_or(DMat3::IDENTITY, |d| DMat3::from_cols_array(&d));
+    let spacing = numbers::<3>(&index, &json, "spacing")?.map_or(DVec3::ONE, DVec3::from);
+    let origin = numbers::<3>(&index, &json, "origin")?.map_or(DVec3::ZERO, DVec3::from);
+    let direction = numbers::<9>(&index, &json, "direction")?.map_or(DMat3::IDENTITY, |d| DMat3::from_cols_array(&d));
     // The image's grid starts at the extent's first index.
     let start = DVec3::new(extent[0], extent[2], extent[4]);
     let origin = origin + direction * (spacing * start);
