@@ -5,10 +5,27 @@
 // as src/reference/volume.rs: samples every `step` world units from the box's near side
 // (front to back, stopping once alpha passes the cutoff) or its far side (back to front,
 // sum = mix(sum, tf, a)), each the transfer function of the trilinear or nearest value
-// (the sampler decides), its opacity tf.a * density, optionally corrected for the step.
+// (the sampler decides), its opacity tf.a * density, optionally corrected for the step, and
+// its colour optionally lit by the scene's lights (Blinn-Phong, the value's gradient as the
+// normal; reference::volume::shade_sample).
 // variants: TARGET_RGBA32F=0,1
+#include "interface.glsl"
+
+// Whether the samples are lit, and the scene's light kinds: specialization constants, so that
+// an unlit volume's pipeline has no lighting code (llvmpipe runs the code of a branch no
+// invocation takes) and a lit one only its kinds'.
+layout(constant_id = SPEC_VOLUME_SHADED) const bool SHADED = false;
+layout(constant_id = SPEC_LIGHT_KINDS) const uint LIGHT_KINDS = ALL_LIGHT_KINDS;
+#define LIGHT_KINDS_PRESENT LIGHT_KINDS
+// How many lights the scene has: the light array's size and the light loop's bound.
+layout(constant_id = SPEC_LIGHT_COUNT) const uint LIGHT_COUNT = 0u;
+const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot be empty
+
 #include "bindings.glsl"
+#include "blinn_phong.glsl"
 #include "volume.glsl"
+
+layout(set = SET_COMPUTE, binding = BINDING_VOLUME_LIGHTS, std140) uniform LightBlock { Light lights[LIGHT_SLOTS]; };
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
@@ -49,6 +66,37 @@ vec4 lookup(vec3 t, out float alpha) {
         alpha = 1.0 - pow(1.0 - clamp(alpha, 0.0, 1.0), params.march.x / params.march.z);
     }
     return c;
+}
+
+// The value's gradient at texture coordinate t, per world unit: central differences one voxel
+// apart along each texture axis, through the transpose of the world-to-box matrix.
+vec3 value_gradient(vec3 t) {
+    vec3 dims = vec3(params.dims.xyz);
+    vec3 g;
+    for (int k = 0; k < 3; ++k) {
+        vec3 h = vec3(0.0);
+        h[k] = 1.0 / dims[k];
+        g[k] = (textureLod(volume, t + h, 0.0).r - textureLod(volume, t - h, 0.0).r) * dims[k] * 0.5;
+    }
+    return transpose(mat3(params.world_to_box)) * g;
+}
+
+// A sample's lit colour at world point p: ka = kd = rgb, ks grey; the normal the gradient's
+// opposite turned to face the viewer (two-sided), none (ambient only) where it is zero.
+vec3 shade_sample(vec3 rgb, vec3 gradient, vec3 p, vec3 v) {
+    vec3 n = safe_normalize(-gradient);
+    if (dot(n, v) < 0.0) {
+        n = -n;
+    }
+    vec3 lit = rgb * frame.ambient.rgb;
+    for (uint i = 0u; i < LIGHT_COUNT; ++i) {
+        vec3 l;
+        vec3 irradiance;
+        light_incidence(lights[i], p, l, irradiance);
+        vec2 f = light_factors(n, v, l, params.shading.y);
+        lit += irradiance * (rgb * f.x + params.shading.x * f.y);
+    }
+    return lit;
 }
 
 vec3 world_at(vec2 uv, float d) {
@@ -133,6 +181,9 @@ void main() {
         }
         float a;
         vec4 c = lookup(p, a);
+        if (SHADED && a != 0.0) {
+            c.rgb = shade_sample(c.rgb, value_gradient(p), origin + dir * t, -dir);
+        }
         if (params.counts.z == 0u) {
             sum += vec4(c.rgb * a, a) * (1.0 - sum.a);
             if (sum.a > params.march.y) {

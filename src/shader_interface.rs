@@ -93,6 +93,8 @@ constants! {
         Int BINDING_VOLUME_TARGET = 4;
         /// volume.comp reads, volume_occupancy.comp writes: empty-space skipping's grid.
         Int BINDING_VOLUME_OCCUPANCY = 5;
+        /// volume.comp: the scene's lights, for shaded samples.
+        Int BINDING_VOLUME_LIGHTS = 6;
     }
     "Specialization-constant ids: the forward shaders', then the skybox's (src/passes/specialization.rs)." {
         Int SPEC_SHADING = 0;
@@ -126,6 +128,9 @@ constants! {
         /// whether this pipeline is the SSAO pre-pass's (it writes the geometric normal).
         Int SPEC_AO_SOURCE = 21;
         Int SPEC_AO_PREPASS = 22;
+        /// volume.comp: whether its samples are lit (it also takes SPEC_LIGHT_COUNT and
+        /// SPEC_LIGHT_KINDS).
+        Int SPEC_VOLUME_SHADED = 23;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
     }

@@ -32,6 +32,7 @@ fn cuda_march(compositing: Compositing) -> March {
         sampling: Sampling::Trilinear,
         cutoff: 0.95,
         correction: None,
+        shading: None,
     }
 }
 
@@ -183,7 +184,8 @@ fn the_volume_pass_matches_the_f64_march_at_its_pixel_centres_front_to_back() {
     }
     let mean = sum / f64::from(size * size * 3);
     println!("GPU front-to-back against the f64 march: mean {mean:.2e}, worst {worst:.2e}");
-    // Measured: mean 2.8e-4, worst 1.2e-2 (f32 against f64 steps at an opacity edge).
+    // Measured: mean 2.8e-4, worst 1.2e-2: the filter's weights on R8 texels at an opacity
+    // edge (bucky_f32 below).
     assert!(mean < 1e-3 && worst < 0.03, "mean {mean}, worst {worst}");
 }
 
@@ -331,6 +333,14 @@ fn bad_volume_files_exit_2_naming_the_file_and_field_and_write_nothing() {
         assert!(!stderr.contains("panicked"), "{stderr}");
         assert!(!out.exists(), "{}: an image was written", file.display());
     }
+    // Bad look flags too: the flag named, exit 2, nothing written.
+    for (flag, value) in [("--volume-shininess", "-1"), ("--volume-specular", "nan"), ("--volume-density", "-0.5")] {
+        let result = common::blinn(&["render", "builtin:volume", flag, value, "-o", out.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{flag} {value}: {stderr}");
+        assert!(stderr.contains(flag) && !stderr.contains("panicked"), "{flag} {value}: {stderr}");
+        assert!(!out.exists(), "{flag} {value}: an image was written");
+    }
 }
 
 /// The render of `scene` (its first volume) against the f64 march at every pixel centre,
@@ -348,7 +358,7 @@ fn against_f64(scene: &blinn::scene::Scene, volume_settings: blinn::settings::Vo
     let frame = common::render(scene, &settings);
     let camera = scene.camera_or_default();
     let volume = &scene.volumes[0];
-    let m = blinn::study::volume::march_for(volume, &volume_settings);
+    let m = blinn::study::volume::march_for(scene, volume, &volume_settings);
     let bvh = blinn::reference::visibility::TriangleBvh::from_scene(scene);
     let forward = (camera.target - camera.eye).normalize().as_dvec3();
     let clear = blinn::passes::forward::CLEAR_COLOR;
@@ -403,6 +413,13 @@ fn bucky_data() -> blinn::scene::volume::VolumeData {
     blinn::scene::volume_builtin::bucky()
 }
 
+/// Bucky's values as R32F texels: the GPU's trilinear filter then weighs them in f32, where
+/// it weighs R8 texels with fewer bits (llvmpipe), which puts the R8 render up to 1e-2 from
+/// the f64 march at an opacity edge. With R32F the pass and the march agree to 1e-6.
+fn bucky_f32() -> blinn::scene::volume::VolumeData {
+    blinn::scene::volume::VolumeData { format: blinn::scene::volume::VolumeFormat::R32F, ..bucky_data() }
+}
+
 fn unit_box_at(centre: DVec3, side: f64) -> DMat4 {
     DMat4::from_translation(centre - DVec3::splat(side / 2.0)) * DMat4::from_scale(DVec3::splat(side))
 }
@@ -426,7 +443,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "parallel to a face",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1.0,
                 look_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.0, 0.0)),
@@ -438,7 +455,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "grazing an edge",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1.0,
                 look_at(Vec3::new(-5.0, 1.0, 1.0), Vec3::new(0.0, 1.0, 1.0)),
@@ -449,7 +466,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "the camera inside the box",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1.0,
                 look_at(Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.0, 0.0, -1.0)),
@@ -460,7 +477,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "a step larger than the box",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1.0,
                 look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
@@ -482,7 +499,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "zero density",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 0.0,
                 look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
@@ -493,7 +510,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "opacity saturating in the first step",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1e4,
                 look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
@@ -504,7 +521,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "far from the origin",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(far, 2.0),
                 1.0,
                 look_at(far.as_vec3() + Vec3::new(0.0, 0.0, 5.0), far.as_vec3()),
@@ -515,7 +532,7 @@ fn hard_cases_match_the_f64_march() {
         (
             "an opaque object cutting through",
             volume_scene(
-                bucky_data(),
+                bucky_f32(),
                 unit_box_at(DVec3::ZERO, 2.0),
                 1.0,
                 look_at(Vec3::new(0.0, 0.5, 5.0), Vec3::ZERO),
@@ -527,10 +544,127 @@ fn hard_cases_match_the_f64_march() {
     for (name, scene, settings) in cases {
         let (mean, worst) = against_f64(&scene, settings, 64);
         println!("{name}: mean {mean:.2e}, worst {worst:.2e}");
-        // Measured: means 0 to 5.0e-4 (inside the box), worsts up to 9.1e-3 (far from the
-        // origin), f32 steps against f64 ones at opacity edges.
-        assert!(mean < 1e-3 && worst < 0.02, "{name}: mean {mean}, worst {worst}");
+        // Measured: means 0 to 1.9e-7 (inside the box), worsts up to 1.6e-6 (the opaque
+        // sphere); with R8 texels, means up to 5.0e-4 and worsts up to 9.1e-3.
+        assert!(mean < 1e-6 && worst < 2e-5, "{name}: mean {mean}, worst {worst}");
     }
+}
+
+/// `scene` lit: CUDA's colours at density 0.3, Blinn-Phong on, a point light with a range, a
+/// spot and a directional light around `centre`, and a little ambient.
+fn lit(mut scene: blinn::scene::Scene, centre: glam::Vec3) -> blinn::scene::Scene {
+    use blinn::scene::{Light, LightKind, LightShadow};
+    use glam::Vec3;
+    let light = |name: &str, kind, color: Vec3, intensity, range| Light {
+        name: name.into(),
+        kind,
+        color,
+        intensity,
+        range,
+        shadow: LightShadow { cast: false, size: None },
+    };
+    scene.lights = vec![
+        light(
+            "point",
+            LightKind::Point { position: centre + Vec3::new(2.0, 1.5, 2.5) },
+            Vec3::new(1.0, 0.9, 0.8),
+            9.0,
+            Some(12.0),
+        ),
+        light(
+            "spot",
+            LightKind::Spot {
+                position: centre + Vec3::new(-2.5, 2.0, 1.0),
+                direction: Vec3::new(2.5, -2.0, -1.0).normalize(),
+                inner_cone: 0.2,
+                outer_cone: 0.45,
+            },
+            Vec3::new(0.5, 0.7, 1.0),
+            8.0,
+            None,
+        ),
+        light(
+            "sun",
+            LightKind::Directional { direction: Vec3::new(0.3, -1.0, -0.2).normalize() },
+            Vec3::ONE,
+            0.4,
+            None,
+        ),
+    ];
+    scene.ambient = Vec3::splat(0.1);
+    let look = &mut scene.volumes[0].look;
+    let cuda = blinn::scene::volume_look::VolumeLook::cuda_volume_render();
+    look.transfer = cuda.transfer;
+    look.density = 0.3;
+    look.shading = Some(blinn::scene::volume_look::VolumeShading::default());
+    scene
+}
+
+#[test]
+fn shaded_samples_match_the_f64_march_under_point_spot_and_directional_lights() {
+    use blinn::scene::Camera;
+    use blinn::settings::VolumeSettings;
+    use glam::Vec3;
+    let look_at = |eye: Vec3, target: Vec3| Camera::look_at(eye, target, 50.0, 0.05);
+    let far = DVec3::new(1e6, -2e6, 5e5);
+    let one_voxel = blinn::scene::volume::VolumeData::from_fn(
+        "one",
+        (1, 1, 1),
+        blinn::scene::volume::VolumeFormat::R8,
+        |_, _, _| [0.6; 4],
+    );
+    // Bucky's values as R8 (as the file has them) or R32F: the GPU's trilinear filter weighs
+    // 8-bit texels with fewer bits than f32 (llvmpipe), which the gradient's differences
+    // magnify; with R32F texels only f32 arithmetic is left.
+    let bucky_at = |centre: DVec3, format| {
+        let c = centre.as_vec3();
+        let camera = look_at(c + Vec3::new(1.5, 1.0, 3.5), c);
+        let data = blinn::scene::volume::VolumeData { format, ..bucky_f32() };
+        lit(volume_scene(data, unit_box_at(centre, 2.0), 1.0, camera, vec![]), c)
+    };
+    use blinn::scene::volume::VolumeFormat::{R32F, R8};
+    let camera = look_at(Vec3::new(1.0, 2.0, 5.0), Vec3::ZERO);
+    let one_voxel = volume_scene(one_voxel, unit_box_at(DVec3::ZERO, 2.0), 1.0, camera, vec![]);
+    // (case, mean bound, worst bound).
+    let cases = [
+        // Measured: mean 1.2e-7, worst 7.4e-6 (llvmpipe, R32F).
+        ("lit Bucky, R32F", bucky_at(DVec3::ZERO, R32F), 1e-6, 1e-4),
+        ("lit Bucky far from the origin, R32F", bucky_at(far, R32F), 1e-6, 1e-4),
+        // A constant volume: its gradient is zero, so ambient alone lights it.
+        ("a lit 1x1x1 volume", lit(one_voxel, Vec3::ZERO), 1e-6, 1e-4),
+        // Measured: mean 5.9e-4, worst 8.3e-2; unlit at ambient 1 the same scene's worst is
+        // 1.4e-2 (the filter's weights alone).
+        ("lit Bucky, R8", bucky_at(DVec3::ZERO, R8), 2e-3, 0.15),
+    ];
+    for (name, scene, mean_bound, worst_bound) in cases {
+        let (mean, worst) = against_f64(&scene, VolumeSettings::default(), 64);
+        println!("{name}: mean {mean:.2e}, worst {worst:.2e}");
+        assert!(mean < mean_bound && worst < worst_bound, "{name}: mean {mean}, worst {worst}");
+    }
+    // The lighting is there to be got wrong: unlit, the same render is far from the lit truth.
+    let scene = bucky_at(DVec3::ZERO, R32F);
+    let unlit = VolumeSettings { shading: Some(false), ..VolumeSettings::default() };
+    let (lit_mean, _) = against_f64(&scene, VolumeSettings::default(), 32);
+    let gpu_unlit = {
+        use blinn::settings::{Settings, TargetFormat};
+        let settings = Settings {
+            width: 32,
+            height: 32,
+            target_format: TargetFormat::Rgba32F,
+            volume: unlit,
+            ..Settings::default()
+        };
+        common::render(&scene, &settings).rgba
+    };
+    let gpu_lit = {
+        use blinn::settings::{Settings, TargetFormat};
+        let settings = Settings { width: 32, height: 32, target_format: TargetFormat::Rgba32F, ..Settings::default() };
+        common::render(&scene, &settings).rgba
+    };
+    let change =
+        gpu_lit.iter().zip(&gpu_unlit).map(|(a, b)| f64::from((a - b).abs())).sum::<f64>() / gpu_lit.len() as f64;
+    println!("lighting changes the render by {change:.3e} per channel on average; lit error {lit_mean:.2e}");
+    assert!(change > 20.0 * lit_mean, "the lighting changes the render by {change}, its error is {lit_mean}");
 }
 
 #[test]
@@ -542,6 +676,19 @@ fn the_volume_pass_exists_only_with_a_volume_and_a_capture_shows_its_slices() {
     let pass = plan.passes.iter().find(|p| p.kind == PassKind::Volume).expect("a volume pass");
     assert!(
         pass.reason.contains("Bucky (32x32x32)") && pass.reads().contains(&"volumes".to_string()),
+        "{}",
+        pass.reason
+    );
+    // Unlit by default; --volume-shading on says so, with the lights.
+    assert!(!pass.reason.contains("lit"), "{}", pass.reason);
+    let shaded = Settings {
+        volume: blinn::settings::VolumeSettings { shading: Some(true), ..Default::default() },
+        ..Settings::default()
+    };
+    let plan = FramePlan::build(&with, &shaded, &DeviceLimits::UNLIMITED).unwrap();
+    let pass = plan.passes.iter().find(|p| p.kind == PassKind::Volume).unwrap();
+    assert!(
+        pass.reason.contains("samples lit (Blinn-Phong") && pass.reason.contains("by 1 light(s)"),
         "{}",
         pass.reason
     );
@@ -665,6 +812,17 @@ fn a_gltf_scene_places_its_volumes_from_extras() {
     std::fs::write(&path, serde_json::to_vec(&broken).unwrap()).unwrap();
     let e = blinn::scene::gltf::load(&path, &Default::default()).err().unwrap().to_string();
     assert!(e.contains("extras.blinn.volumes[0].density"), "{e}");
+    // "shading" lights the samples, its fields defaulted or given; a bad one names itself.
+    let mut shaded = gltf.clone();
+    shaded["scenes"][0]["extras"]["blinn"]["volumes"][0]["shading"] = serde_json::json!({"specular": 0.5});
+    std::fs::write(&path, serde_json::to_vec(&shaded).unwrap()).unwrap();
+    let loaded = blinn::scene::gltf::load(&path, &Default::default()).unwrap().scene;
+    let want = blinn::scene::volume_look::VolumeShading { specular: 0.5, ..Default::default() };
+    assert_eq!(loaded.volumes[0].look.shading, Some(want));
+    shaded["scenes"][0]["extras"]["blinn"]["volumes"][0]["shading"] = serde_json::json!({"shininess": -1});
+    std::fs::write(&path, serde_json::to_vec(&shaded).unwrap()).unwrap();
+    let e = blinn::scene::gltf::load(&path, &Default::default()).err().unwrap().to_string();
+    assert!(e.contains("extras.blinn.volumes[0].shading.shininess"), "{e}");
 }
 
 #[test]

@@ -13,6 +13,7 @@ layout(set = SET_COMPUTE, binding = BINDING_VOLUME_PARAMS, std140) uniform Param
     vec4 transfer_x[4];  // the points' x, four to a vec4
     vec4 transfer_rgba[16];
     uvec4 dims;          // xyz: the volume's size in voxels; w: empty-space skipping (1)
+    vec4 shading;        // lit samples (volume.comp's SHADED): x: ks, y: p
 } params;
 
 // Empty-space skipping's blocks: VOLUME_BLOCK voxels a side.

@@ -43,7 +43,7 @@ struct Cli {
 pub enum Command {
     /// Render a scene offscreen to a PNG (8-bit sRGB) or an EXR (linear float32).
     #[command(
-        after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render --list-builtins"
+        after_help = "Examples:\n  blinn render -o default.png\n  blinn render builtin:default --shading flat --width 640 --height 360 -o flat.png\n  blinn render builtin:sphere -o sphere.exr --hdr-format rgba32f\n  blinn render --eye 0,3,8 --target 0,0.5,0 --fov 35 --tonemap aces --exposure 0.5 -o look.png\n  blinn render builtin:volume --volume-shading on --volume-density 0.3 -o bucky.png\n  blinn render --volume head.vti --volume-transfer ramp.json -o head.png\n  blinn render --list-builtins"
     )]
     Render(Box<render::RenderCommand>),
     /// Capture one frame: every pass's outputs (PNG and EXR), GPU time, pipeline statistics,

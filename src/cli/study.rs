@@ -27,7 +27,7 @@ pub struct StudyCommand {
     /// sphere; with a side-by-side picture), noise (solid-texture octaves with --noise-aa
     /// off and clamp against a 256-sample truth), ao (off, baked maps at 4-256 rays and SSAO
     /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), volume
-    /// (step x opacity correction x skipping x sampling on builtin:volume against the f64
+    /// (step x opacity correction x skipping x sampling, and lit, on builtin:volume against the f64
     /// march at 1/16 voxel, in a square of the smaller side), or all.
     #[arg(value_enum)]
     which: StudyKind,

@@ -24,14 +24,14 @@ pub struct VolumeArgs {
     #[arg(long, value_name = "FILE.json")]
     pub volume_transfer: Option<PathBuf>,
     /// Opacity per sample = transfer alpha * density.
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
     pub volume_density: Option<f32>,
-    #[arg(long, value_name = "B")]
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
     pub volume_brightness: Option<f32>,
     /// The transfer function is read at (value - offset) * scale.
-    #[arg(long, value_name = "O")]
+    #[arg(long, value_name = "O", allow_negative_numbers = true)]
     pub volume_transfer_offset: Option<f32>,
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub volume_transfer_scale: Option<f32>,
     /// The step between samples: N voxels, or N world units with the suffix "world"
     /// (0.01world).
@@ -61,6 +61,17 @@ pub struct VolumeArgs {
     /// fully transparent (the image is the same either way).
     #[arg(long, value_parser = ["on", "off"], default_value = "on")]
     pub volume_skipping: String,
+    /// Light the samples with Blinn-Phong, the value's gradient as the normal, by the scene's
+    /// lights and ambient (unshadowed) [default: as the volume says; builtin and --volume
+    /// volumes: off].
+    #[arg(long, value_parser = ["on", "off"])]
+    pub volume_shading: Option<String>,
+    /// The shaded samples' grey specular coefficient ks [default: 0.25].
+    #[arg(long, value_name = "KS", allow_negative_numbers = true)]
+    pub volume_specular: Option<f32>,
+    /// The shaded samples' Blinn-Phong exponent p [default: 32].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub volume_shininess: Option<f32>,
 }
 
 fn parse_box(s: &str) -> Result<[f64; 6], String> {
@@ -123,13 +134,21 @@ impl VolumeArgs {
             ("--volume-brightness", self.volume_brightness),
             ("--volume-transfer-offset", self.volume_transfer_offset),
             ("--volume-transfer-scale", self.volume_transfer_scale),
+            ("--volume-specular", self.volume_specular),
+            ("--volume-shininess", self.volume_shininess),
         ] {
             if v.is_some_and(|v| !v.is_finite()) {
                 return Err(blinn::Error::Usage(format!("{name} must be a finite number")));
             }
         }
-        if self.volume_density.is_some_and(|d| d < 0.0) {
-            return Err(blinn::Error::Usage("--volume-density must be 0 or more".into()));
+        for (name, v) in [
+            ("--volume-density", self.volume_density),
+            ("--volume-specular", self.volume_specular),
+            ("--volume-shininess", self.volume_shininess),
+        ] {
+            if v.is_some_and(|v| v < 0.0) {
+                return Err(blinn::Error::Usage(format!("{name} must be 0 or more")));
+            }
         }
         Ok(VolumeSettings {
             step: self.volume_step,
@@ -154,6 +173,9 @@ impl VolumeArgs {
             offset: self.volume_transfer_offset,
             scale: self.volume_transfer_scale,
             transfer: self.volume_transfer.as_deref().map(read_transfer).transpose()?,
+            shading: self.volume_shading.as_deref().map(|s| s == "on"),
+            specular: self.volume_specular,
+            shininess: self.volume_shininess,
         })
     }
 

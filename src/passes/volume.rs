@@ -1,6 +1,7 @@
 //! The volume pass (shaders/volume.comp): after the opaque geometry, every scene volume's
 //! box ray-marched per pixel and composited over the HDR target, stopping at the opaque
-//! depth. One dispatch per volume, in scene order. Its parameters (the box, the look, the
+//! depth, its samples lit by the scene's lights where the volume's look asks for it. One
+//! dispatch per volume, in scene order. Its parameters (the box, the look, the
 //! march) are a uniform buffer per volume, written once; the camera comes from the frame
 //! constants at the frame's dynamic offset, so a moving camera and jittered sub-frames see
 //! their own rays.
@@ -18,8 +19,8 @@ use crate::plan::PassKind;
 use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
 use crate::settings::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 use crate::shader_interface::{
-    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_OCCUPANCY, BINDING_VOLUME_PARAMS,
-    BINDING_VOLUME_TARGET, SET_COMPUTE,
+    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_LIGHTS, BINDING_VOLUME_OCCUPANCY,
+    BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET, SET_COMPUTE, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_VOLUME_SHADED,
 };
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -36,6 +37,7 @@ struct VolumeParams {
     transfer_x: [[f32; 4]; 4],
     transfer_rgba: [[f32; 4]; MAX_TRANSFER_POINTS],
     dims: [u32; 4],
+    shading: [f32; 4],
 }
 
 /// The march's step in world units: `--volume-step` in world units as it is, in voxels
@@ -88,6 +90,7 @@ fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Res
         transfer_x,
         transfer_rgba,
         dims: [volume.data.width, volume.data.height, volume.data.depth, u32::from(settings.skipping)],
+        shading: look.shading.map_or([0.0; 4], |s| [s.specular, s.shininess, 0.0, 0.0]),
     })
 }
 
@@ -102,10 +105,12 @@ pub fn params_buffer(ctx: &Context, volume: &SceneVolume, settings: &VolumeSetti
     )
 }
 
-/// One volume's dispatch: its parameters and the set binding them with its image.
+/// One volume's dispatch: its parameters, the set binding them with its image, and which of
+/// the pass's pipelines it uses.
 struct Job {
     _params: Buffer,
     set: DescriptorSet,
+    pipeline: usize,
 }
 
 pub struct VolumePass {
@@ -116,7 +121,8 @@ pub struct VolumePass {
     jobs: Vec<Job>,
     _samplers: [Sampler; 2],
     layout: PipelineLayout,
-    pipeline: Pipeline,
+    /// Unlit and lit, each where some volume uses it.
+    pipelines: [Option<Pipeline>; 2],
     extent: vk::Extent2D,
 }
 
@@ -126,12 +132,12 @@ pub fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler>
 
 impl VolumePass {
     /// The pass over `volumes` (uploaded as `images`, in the same order), compositing into
-    /// `colour` and reading `depth`.
+    /// `colour` and reading `depth`; `light_kinds` is plan::features::light_kinds.
     pub fn new(
         ctx: &Context,
         (volumes, images, grids): (&[SceneVolume], &[Image], &[Image]),
         settings: &VolumeSettings,
-        scene: &GpuScene,
+        (scene, light_kinds): (&GpuScene, u32),
         (colour, depth): (&Image, &Image),
     ) -> Result<VolumePass> {
         let nearest = sampler(ctx, vk::Filter::NEAREST, "volume nearest")?;
@@ -159,6 +165,13 @@ impl VolumePass {
                         kind: vk::DescriptorType::UNIFORM_BUFFER,
                         stages: compute,
                         buffer: &uniform,
+                        range: vk::WHOLE_SIZE,
+                    },
+                    BufferBinding {
+                        binding: BINDING_VOLUME_LIGHTS,
+                        kind: vk::DescriptorType::UNIFORM_BUFFER,
+                        stages: compute,
+                        buffer: &scene.lights,
                         range: vk::WHOLE_SIZE,
                     },
                 ],
@@ -189,7 +202,8 @@ impl VolumePass {
                     },
                 ],
             )?;
-            jobs.push(Job { _params: uniform, set });
+            let lit = settings.look_of(&volume.look).shading.is_some();
+            jobs.push(Job { _params: uniform, set, pipeline: usize::from(lit) });
         }
         let Some(first) = jobs.first() else {
             return Err(Error::Unsupported("the volume pass needs a volume".into()));
@@ -197,9 +211,23 @@ impl VolumePass {
         let layout = PipelineLayout::new(ctx, "volume layout", &[first.set.layout], 0)?;
         let variant = VolumeCompVariant { rgba32f: colour.format() == vk::Format::R32G32B32A32_SFLOAT };
         let module = ShaderModule::new(ctx, "volume.comp", variant.spirv())?;
-        let pipeline = Pipeline::compute(ctx, "volume", &module, &layout, &Specialization::none())?;
+        // The lightings the volumes use, each with the light array's size and loop bound, as
+        // in the forward shaders.
+        let mut pipelines = [None, None];
+        for lit in [false, true] {
+            if !jobs.iter().any(|j| j.pipeline == usize::from(lit)) {
+                continue;
+            }
+            let constants = Specialization::from_pairs(&[
+                (SPEC_VOLUME_SHADED, u32::from(lit)),
+                (SPEC_LIGHT_COUNT, scene.facts.light_count),
+                (SPEC_LIGHT_KINDS, light_kinds),
+            ]);
+            let name = if lit { "volume (lit)" } else { "volume" };
+            pipelines[usize::from(lit)] = Some(Pipeline::compute(ctx, name, &module, &layout, &constants)?);
+        }
         let statistics = ctx.info().kind != crate::gpu::device_select::DeviceKind::Cpu;
-        Ok(VolumePass { statistics, jobs, _samplers: [nearest, linear], layout, pipeline, extent: colour.extent() })
+        Ok(VolumePass { statistics, jobs, _samplers: [nearest, linear], layout, pipelines, extent: colour.extent() })
     }
 }
 
@@ -231,11 +259,12 @@ impl Pass for VolumePass {
     fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
         let device = ctx.device();
         let Some(job) = self.jobs.get(step as usize) else { return };
+        let Some(pipeline) = &self.pipelines[job.pipeline] else { return };
         // SAFETY: the executor put the depth in SHADER_READ_ONLY_OPTIMAL and the colour
         // target in GENERAL; the volumes stay sampled from their upload on; every object
         // outlives the submission, which is waited on.
         unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
             device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,

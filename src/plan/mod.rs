@@ -485,10 +485,18 @@ fn volume_pass(scene: &Scene, settings: &Settings) -> Option<std::result::Result
         .map(|v| format!("{} ({}x{}x{})", v.name, v.data.width, v.data.height, v.data.depth))
         .collect();
     let v = &settings.volume;
+    let lit = scene.volumes.iter().filter(|volume| v.look_of(&volume.look).shading.is_some()).count();
+    let lighting = match (lit, scene.lights.len()) {
+        (0, _) => String::new(),
+        (_, lights) => format!(
+            ", {} lit (Blinn-Phong, the value's gradient as the normal) by {lights} light(s) and the ambient, unshadowed",
+            if lit == scene.volumes.len() { "samples".to_string() } else { format!("{lit} volume(s)' samples") }
+        ),
+    };
     Some(Ok(PlannedPass {
         kind: PassKind::Volume,
         reason: format!(
-            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}{}",
+            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}{}{lighting}",
             names.join(", "),
             match v.compositing {
                 crate::settings::VolumeCompositing::FrontToBack => format!("front to back to alpha {}", v.cutoff),

@@ -115,11 +115,20 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 pass: "volume occupancy",
                 specialization: vec![("block", "8^3 voxels".into())],
             }),
-            PassKind::Volume => out.push(PlannedPipeline {
-                name: "volume".into(),
-                pass: "volume",
-                specialization: vec![("target", settings.target_format.to_string())],
-            }),
+            PassKind::Volume => {
+                let lit =
+                    |v: &crate::scene::volume_look::SceneVolume| settings.volume.look_of(&v.look).shading.is_some();
+                for shaded in [false, true] {
+                    if scene.volumes.iter().any(|v| lit(v) == shaded) {
+                        let mut specialization = vec![("target", settings.target_format.to_string())];
+                        if shaded {
+                            specialization.push(("lights", scene.lights.len().to_string()));
+                        }
+                        let name = if shaded { "volume (lit)" } else { "volume" };
+                        out.push(PlannedPipeline { name: name.into(), pass: "volume", specialization });
+                    }
+                }
+            }
             PassKind::SsaoBlur => out.push(PlannedPipeline {
                 name: "ssao blur".into(),
                 pass: "ssao blur",

@@ -190,7 +190,7 @@ fn schedule(
                 ctx,
                 (volumes, &images.volumes, &images.volume_occupancy),
                 &settings.volume,
-                scene,
+                (scene, plan.light_kinds),
                 (&images.colour, &images.depth),
             )?),
             PassKind::Ssao | PassKind::SsaoBlur => {

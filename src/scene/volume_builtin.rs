@@ -2,10 +2,12 @@
 //! in the box [-1, 1]^3, seen as that sample sees it: from (0, 0, 4) down -Z with the image
 //! plane at distance 2 (a vertical field of view of 2 atan(1/2)), with its transfer function,
 //! density and brightness. The voxels are compiled in, so no file is needed at run time.
+//! A key light from the upper left and a little ambient light the volume only under
+//! `--volume-shading on` (CUDA's sample has no lighting).
 
 use super::volume::{VolumeData, VolumeFormat};
 use super::volume_look::{SceneVolume, VolumeLook};
-use super::{Camera, Scene};
+use super::{Camera, Light, LightKind, LightShadow, Scene};
 use glam::{DMat4, DVec3, Vec3};
 
 const BUCKY: &[u8] = include_bytes!("../../assets/volumes/bucky/Bucky_32x32x32_uint8.raw");
@@ -36,6 +38,16 @@ pub fn volume_scene() -> Scene {
             box_matrix,
             look: VolumeLook::cuda_volume_render(),
         }],
+        lights: vec![Light {
+            name: "key".into(),
+            kind: LightKind::Directional { direction: Vec3::new(0.5, -0.6, -0.62).normalize() },
+            color: Vec3::ONE,
+            intensity: 1.0,
+            range: None,
+            // Nothing in the scene casts a shadow.
+            shadow: LightShadow { cast: false, size: None },
+        }],
+        ambient: Vec3::splat(0.2),
         camera: Some(Camera {
             aspect_ratio: None,
             ..Camera::look_at(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, cuda_fov_degrees(), 0.1)

@@ -1,7 +1,7 @@
 //! A volume in a scene, for volume rendering: its voxels (values normalised, see
 //! scene::volume_files), the box they fill in the world, and how they look: a transfer
-//! function from value to colour and opacity, density, brightness, and the lookup's offset
-//! and scale.
+//! function from value to colour and opacity, density, brightness, the lookup's offset
+//! and scale, and whether its samples are lit.
 
 use super::volume::VolumeData;
 use glam::{DMat4, Vec4};
@@ -20,6 +20,24 @@ pub struct VolumeLook {
     /// The transfer function is read at (value - offset) * scale.
     pub offset: f32,
     pub scale: f32,
+    /// Blinn-Phong lighting of each sample by the scene's lights; None: the transfer
+    /// function's colour as it is (emission only).
+    pub shading: Option<VolumeShading>,
+}
+
+/// Blinn-Phong for a volume's samples (docs/volumes.md, Shading): the normal is the value's
+/// gradient (central differences one voxel apart), turned to face the viewer; ka and kd are
+/// the transfer function's colour, ks this grey specular, p this exponent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolumeShading {
+    pub specular: f32,
+    pub shininess: f32,
+}
+
+impl Default for VolumeShading {
+    fn default() -> Self {
+        VolumeShading { specular: 0.25, shininess: 32.0 }
+    }
 }
 
 impl Default for VolumeLook {
@@ -31,6 +49,7 @@ impl Default for VolumeLook {
             brightness: 1.0,
             offset: 0.0,
             scale: 1.0,
+            shading: None,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The volume pass's settings (`--volume-*`): how rays march and composite, and the
 //! overrides of a volume's own look.
 
-use crate::scene::volume_look::VolumeLook;
+use crate::scene::volume_look::{VolumeLook, VolumeShading};
 use glam::Vec4;
 
 /// `--volume-step`: in voxels (the smallest voxel side along the box's axes) or world units.
@@ -50,6 +50,11 @@ pub struct VolumeSettings {
     pub offset: Option<f32>,
     pub scale: Option<f32>,
     pub transfer: Option<Vec<(f32, Vec4)>>,
+    /// `--volume-shading on|off`: light every volume's samples or none (None: as each
+    /// volume says).
+    pub shading: Option<bool>,
+    pub specular: Option<f32>,
+    pub shininess: Option<f32>,
 }
 
 impl Default for VolumeSettings {
@@ -70,6 +75,9 @@ impl Default for VolumeSettings {
             offset: None,
             scale: None,
             transfer: None,
+            shading: None,
+            specular: None,
+            shininess: None,
         }
     }
 }
@@ -83,6 +91,18 @@ impl VolumeSettings {
             brightness: self.brightness.unwrap_or(own.brightness),
             offset: self.offset.unwrap_or(own.offset),
             scale: self.scale.unwrap_or(own.scale),
+            shading: self.shading_of(own.shading),
         }
+    }
+
+    fn shading_of(&self, own: Option<VolumeShading>) -> Option<VolumeShading> {
+        let on = self.shading.unwrap_or(own.is_some());
+        on.then(|| {
+            let base = own.unwrap_or_default();
+            VolumeShading {
+                specular: self.specular.unwrap_or(base.specular),
+                shininess: self.shininess.unwrap_or(base.shininess),
+            }
+        })
     }
 }

@@ -1,12 +1,14 @@
 //! `scenes[i].extras.blinn.volumes`: volumes a glTF scene places in the world,
 //! `[{"file": "bucky/Bucky.json", "matrix": [16 numbers] | "translation"/"rotation"/"scale",
 //!    "transfer": [[x, r, g, b, a], ...], "density": d, "brightness": b,
-//!    "transfer_offset": o, "transfer_scale": s}]` (the lookup at (v - o) * s). `file` is relative to the glTF file; the transform (glTF's conventions:
+//!    "transfer_offset": o, "transfer_scale": s, "shading": {"specular": ks, "shininess": p}}]`
+//! (the lookup at (v - o) * s; "shading", with either field or none, lights the samples).
+//! `file` is relative to the glTF file; the transform (glTF's conventions:
 //! a column-major matrix, or TRS with an [x, y, z, w] quaternion) places the volume's own
 //! grid (its file's origin, spacing and direction) in the scene.
 
 use crate::scene::volume_files;
-use crate::scene::volume_look::{SceneVolume, VolumeLook, MAX_TRANSFER_POINTS};
+use crate::scene::volume_look::{SceneVolume, VolumeLook, VolumeShading, MAX_TRANSFER_POINTS};
 use glam::{DMat4, DQuat, DVec3, Vec4};
 use serde_json::Value;
 use std::path::Path;
@@ -66,7 +68,25 @@ fn look(entry: &Value, field: &str) -> Result<VolumeLook, String> {
     if look.density < 0.0 {
         return Err(format!("{field}.density: must be 0 or more"));
     }
+    if let Some(shading) = entry.get("shading") {
+        look.shading = Some(shading_of(shading, &format!("{field}.shading"))?);
+    }
     Ok(look)
+}
+
+fn shading_of(value: &Value, field: &str) -> Result<VolumeShading, String> {
+    let object =
+        value.as_object().ok_or(format!("{field}: must be an object {{\"specular\": ks, \"shininess\": p}}"))?;
+    let mut shading = VolumeShading::default();
+    for (name, slot) in [("specular", &mut shading.specular), ("shininess", &mut shading.shininess)] {
+        if let Some(v) = object.get(name) {
+            *slot = v
+                .as_f64()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or(format!("{field}.{name}: must be a number, 0 or more"))? as f32;
+        }
+    }
+    Ok(shading)
 }
 
 /// The volumes of `scene`'s extras; `base` is the glTF file's folder. Errors are
