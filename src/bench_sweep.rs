@@ -82,6 +82,7 @@ fn point(i: usize, n: usize) -> Light {
         intensity: 8.0 / n as f32,
         range: None,
         shadow: LightShadow { cast: false, ..LightShadow::default() },
+        attenuation: Default::default(),
     }
 }
 

@@ -143,6 +143,7 @@ fn quad_error_with(rgba: &[f32], scene: &Scene, material: &RefMaterial) -> (f64,
         kind: blinn::reference::blinn_phong::RefLightKind::Point(DVec3::new(0.3, 0.6, 1.2)),
         radiance: DVec3::new(1.0, 0.9, 0.8) * 6.0,
         range: Some(5.0),
+        attenuation: Default::default(),
     };
     let ambient = DVec3::new(0.05, 0.04, 0.03);
     let camera = scene.camera.expect("the file's camera");
@@ -343,18 +344,26 @@ fn light_extras_say_whether_and_how_a_light_casts_shadows() {
     let mut doc = quad_document(Some(uri), perspective());
     doc["extensions"]["KHR_lights_punctual"]["lights"] = json!([
         { "type": "point", "intensity": 5.0, "extras": { "cast_shadows": false, "light_size": 0.25 } },
-        { "type": "directional", "intensity": 2.0 }
+        { "type": "directional", "intensity": 2.0 },
+        { "type": "spot", "spot": {}, "extras": { "blinn": { "falloff": "none", "cone": false } } }
     ]);
     doc["nodes"][2]["extensions"] = json!({ "KHR_lights_punctual": { "light": 1 } });
+    doc["nodes"].as_array_mut().unwrap().push(json!({ "extensions": { "KHR_lights_punctual": { "light": 2 } } }));
+    doc["scenes"][0]["nodes"] = json!([0, 1, 2, 3]);
     let path = write(&dir, "extras.gltf", &serde_json::to_vec(&doc).unwrap());
     let scene = load(&path, &LoadOptions::default()).unwrap().scene;
     let shadows: Vec<_> = scene.lights.iter().map(|l| (l.shadow.cast, l.shadow.size)).collect();
-    assert_eq!(shadows, [(false, Some(0.25)), (true, None)]);
+    assert_eq!(shadows, [(false, Some(0.25)), (true, None), (true, None)]);
+    // extras.blinn.falloff and .cone: the third light has neither; the others keep glTF's.
+    let attenuation: Vec<_> = scene.lights.iter().map(|l| (l.attenuation.inverse_square, l.attenuation.cone)).collect();
+    assert_eq!(attenuation, [(true, true), (true, true), (false, false)]);
 
     for (extras, needle) in [
         (json!({ "cast_shadows": "no" }), "extras.cast_shadows must be true or false"),
         (json!({ "light_size": -1.0 }), "extras.light_size must be a positive number"),
         (json!({ "light_size": 0 }), "extras.light_size must be a positive number"),
+        (json!({ "blinn": { "falloff": "linear" } }), "extras.blinn.falloff must be"),
+        (json!({ "blinn": { "cone": 1 } }), "extras.blinn.cone must be true or false"),
     ] {
         doc["extensions"]["KHR_lights_punctual"]["lights"][0]["extras"] = extras;
         let path = write(&dir, "bad-extras.gltf", &serde_json::to_vec(&doc).unwrap());
@@ -470,4 +479,28 @@ fn solid_texture_extras_are_read_and_checked() {
             "{error}"
         );
     }
+}
+
+/// `scenes[i].extras.blinn.background`: the clear colour where nothing is drawn, linear;
+/// without it the default; a bad one is bad input naming the scene and the field.
+#[test]
+fn a_scene_background_is_the_clear_colour() {
+    let dir = common::scratch_dir("gltf-background");
+    let uri = format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()));
+    let mut doc = quad_document(Some(uri), perspective());
+    let settings = Settings { width: 32, height: 32, target_format: TargetFormat::Rgba32F, ..Settings::default() };
+    let corner = |doc: &Value| {
+        let path = write(&dir, "background.gltf", &serde_json::to_vec(doc).unwrap());
+        let frame = common::render(&load(&path, &LoadOptions::default()).unwrap().scene, &settings);
+        Vec3::from_slice(&frame.rgba[..3])
+    };
+    let default = Vec3::from_slice(&blinn::passes::forward::CLEAR_COLOR[..3]);
+    assert!((corner(&doc) - default).abs().max_element() < 1e-6, "{}", corner(&doc));
+    doc["scenes"][0]["extras"]["blinn"]["background"] = json!([0.1, 0.2, 0.3]);
+    let got = corner(&doc);
+    assert!((got - Vec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6, "{got}");
+    doc["scenes"][0]["extras"]["blinn"]["background"] = json!([0.1, "blue", 0.3]);
+    let path = write(&dir, "bad-background.gltf", &serde_json::to_vec(&doc).unwrap());
+    let message = load(&path, &LoadOptions::default()).err().expect("a bad background loads").to_string();
+    assert!(message.contains("scenes[0]") && message.contains("extras.blinn.background must be"), "{message}");
 }

@@ -21,6 +21,7 @@ fn point(position: Vec3, intensity: f32) -> Light {
         intensity,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }
 }
 
@@ -32,6 +33,7 @@ fn spot(position: Vec3, direction: Vec3) -> Light {
         intensity: 10.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }
 }
 
@@ -44,6 +46,11 @@ fn ranged(position: Vec3, range: f32) -> Light {
     Light { range: Some(range), ..point(position, 10.0) }
 }
 
+/// `light` without 1/r^2 (extras.blinn.falloff "none") and, for a spot, without its cone.
+fn unattenuated(light: Light, cone: bool) -> Light {
+    Light { attenuation: blinn::scene::Attenuation { inverse_square: false, cone }, ..light }
+}
+
 fn directional(direction: Vec3) -> Light {
     Light {
         name: "sun".into(),
@@ -52,6 +59,7 @@ fn directional(direction: Vec3) -> Light {
         intensity: 2.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }
 }
 
@@ -183,6 +191,34 @@ fn cases() -> Vec<Case> {
         c("spot: outside the outer cone", o, up, eye, spot_off_axis(0.7), 16.0, Expect::Zero),
         c("point light within its range", o, up, eye, ranged(Vec3::new(0.0, 2.0, 0.0), 3.0), 16.0, Expect::Positive),
         c("point light beyond its range", o, up, eye, ranged(Vec3::new(0.0, 2.0, 0.0), 1.9), 16.0, Expect::Zero),
+        // Without falloff, I at any distance; without a cone, a spot lights outside it too.
+        c(
+            "point light without falloff, 4 away",
+            o,
+            up,
+            eye,
+            unattenuated(point(Vec3::new(0.0, 4.0, 0.0), 2.0), true),
+            16.0,
+            Expect::Positive,
+        ),
+        c(
+            "spot without a cone, far outside it",
+            o,
+            up,
+            eye,
+            unattenuated(spot_off_axis(1.2), false),
+            16.0,
+            Expect::Positive,
+        ),
+        c(
+            "spot without falloff, outside its cone",
+            o,
+            up,
+            eye,
+            unattenuated(spot_off_axis(0.7), true),
+            16.0,
+            Expect::Zero,
+        ),
         c(
             "unnormalised normal",
             o,
@@ -243,6 +279,13 @@ fn hard_cases_follow_the_documented_rules_on_the_gpu() {
     let on_axis = reference(&cases[cases.iter().position(|c| c.name == "spot: inside the inner cone").unwrap()]).1.x;
     let band = reference(&cases[cases.iter().position(|c| c.name == "spot: in the falloff band").unwrap()]).1.x;
     assert!(band > 0.1 * on_axis && band < 0.9 * on_axis, "falloff {band} vs full {on_axis}");
+    // Unattenuated lights give E = I exactly.
+    for (name, intensity) in
+        [("point light without falloff, 4 away", 2.0), ("spot without a cone, far outside it", 10.0)]
+    {
+        let e = reference(&cases[cases.iter().position(|c| c.name == name).unwrap()]).1;
+        assert_eq!(e, DVec3::splat(intensity), "{name}");
+    }
     // The clamp case really hit the clamp: E = 1 / R2_MIN.
     let clamp = cases.iter().position(|c| c.name.contains("clamped")).unwrap();
     assert!((reference(&cases[clamp]).1.x - 1.0 / R2_MIN).abs() < 1e-6 / R2_MIN);

@@ -61,6 +61,7 @@ fn triangle_scene() -> Scene {
                 intensity: 3.0,
                 range: None,
                 shadow: LightShadow::default(),
+                attenuation: Default::default(),
             },
             Light {
                 name: "sun".into(),
@@ -69,6 +70,7 @@ fn triangle_scene() -> Scene {
                 intensity: 1.0,
                 range: None,
                 shadow: LightShadow::default(),
+                attenuation: Default::default(),
             },
         ],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
@@ -244,6 +246,7 @@ fn many_lights() -> Vec<Light> {
             intensity: 1.5 + 0.25 * i as f32,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         });
     }
     for i in 0..5 {
@@ -255,6 +258,7 @@ fn many_lights() -> Vec<Light> {
             intensity: 0.35,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         });
     }
     lights
@@ -326,6 +330,7 @@ fn degenerate_triangles_render_without_nan_in_every_frequency() {
             intensity: 1.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         }],
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.0))),
         ambient: Vec3::splat(0.1),

@@ -194,6 +194,7 @@ fn sun(direction: Vec3) -> Light {
         intensity: 1.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }
 }
 

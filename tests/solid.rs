@@ -36,6 +36,7 @@ fn plane(solid: SolidTexture) -> Scene {
             intensity: 1.0,
             range: None,
             shadow: LightShadow { cast: false, ..LightShadow::default() },
+            attenuation: Default::default(),
         }],
         ambient: Vec3::ZERO,
         camera: Some(Camera::look_at(Vec3::new(0.3, 3.0, 2.0), Vec3::new(0.0, 0.0, 0.2), 50.0, 0.1)),

@@ -40,6 +40,7 @@ fn quad_scene() -> Scene {
             intensity: 0.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         }],
         camera: Some(camera),
         ambient: Vec3::ONE,

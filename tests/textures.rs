@@ -57,6 +57,7 @@ fn quad_scene(transform: Mat3) -> Scene {
             intensity: 1.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         }],
         camera: Some(Camera::look_at(Vec3::new(0.0, 0.0, 2.6), Vec3::ZERO, 50.0, 0.1)),
         images: vec![checker()],

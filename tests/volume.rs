@@ -562,6 +562,7 @@ fn lit(mut scene: blinn::scene::Scene, centre: glam::Vec3) -> blinn::scene::Scen
         intensity,
         range,
         shadow: LightShadow { cast: false, size: None },
+        attenuation: Default::default(),
     };
     scene.lights = vec![
         light(

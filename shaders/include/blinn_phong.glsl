@@ -33,7 +33,8 @@ void light_incidence(Light light, vec3 p, out vec3 l, out vec3 irradiance) {
     vec3 d = light.position.xyz - p;
     float r2 = dot(d, d);
     l = safe_normalize(d);
-    float falloff = 1.0 / max(r2, R2_MIN);
+    // radiance.w: 1 for a light without 1/r^2 falloff (extras.blinn.falloff "none").
+    float falloff = light.radiance.w > 0.5 ? 1.0 : 1.0 / max(r2, R2_MIN);
     float range = light.position.w;
     if (range > 0.0) {
         float x = r2 / (range * range); // (r/range)^2

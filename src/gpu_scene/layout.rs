@@ -156,7 +156,8 @@ impl GpuLight {
         let mut gpu = GpuLight {
             position: [0.0; 4],
             direction: [0.0; 4],
-            radiance: v4(light.radiance(), 0.0),
+            // w: 1 where the light does not fall off with distance (shaders' light_incidence).
+            radiance: v4(light.radiance(), if light.attenuation.inverse_square { 0.0 } else { 1.0 }),
             spot: [0.0; 4],
             kind: [LIGHT_POINT, NO_SHADOW_MAP, 0, 0],
             shadow_view_proj: [[0.0; 4]; 4],
@@ -178,7 +179,9 @@ impl GpuLight {
                 // cosines at least 1e-3.
                 let (cos_inner, cos_outer) = (inner_cone.cos(), outer_cone.cos());
                 let scale = 1.0 / (cos_inner - cos_outer).max(1e-3);
-                gpu.spot = [scale, -cos_outer * scale, 0.0, 0.0];
+                // Without a cone, t = 1 in every direction.
+                gpu.spot =
+                    if light.attenuation.cone { [scale, -cos_outer * scale, 0.0, 0.0] } else { [0.0, 1.0, 0.0, 0.0] };
                 gpu.kind[0] = LIGHT_SPOT;
             }
         }

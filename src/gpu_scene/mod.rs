@@ -53,6 +53,8 @@ pub struct GpuScene {
     pub uploaded_bytes: u64,
     /// What every position on the GPU is relative to (render_origin).
     pub origin: DVec3,
+    /// The forward pass's clear colour (Scene::background, else forward::CLEAR_COLOR).
+    pub clear_colour: [f32; 4],
     /// The baked solid volumes' sampler (trilinear within level 0, clamped to the box).
     pub solid_sampler: Option<crate::gpu::sampler::Sampler>,
     /// The SSAO image's sampler (bilinear, clamped): a half-resolution AO is upsampled.
@@ -209,6 +211,7 @@ impl GpuScene {
             },
             uploaded_bytes,
             origin,
+            clear_colour: scene.background.map_or(crate::passes::forward::CLEAR_COLOR, |b| b.extend(0.0).to_array()),
         })
     }
 }

@@ -29,7 +29,8 @@ pub enum ForwardRole {
     /// `--ao ssao`'s pre-pass: depth and geometric normals of the opaque draws.
     AoPrepass,
 }
-/// Linear-space background; alpha 0 marks pixels no geometry covered.
+/// The default background, linear (a scene's own is Scene::background); alpha 0 marks
+/// pixels no geometry covered.
 pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
 
 pub struct ForwardPass {
@@ -43,6 +44,8 @@ pub struct ForwardPass {
     material_pipeline: Vec<usize>,
     /// The skybox pass filled the target first: load it instead of clearing.
     over_skybox: bool,
+    /// The scene's background, linear RGB, alpha 0.
+    clear_colour: [f32; 4],
 }
 
 impl ForwardPass {
@@ -127,6 +130,7 @@ impl ForwardPass {
             pipelines,
             material_pipeline,
             over_skybox: bindings.skybox_env != EnvRead::None,
+            clear_colour: scene.clear_colour,
         })
     }
 
@@ -238,7 +242,7 @@ impl Pass for ForwardPass {
         };
         let extent = colour.extent();
         // The pre-pass clears to alpha 0: no geometry there.
-        let clear = if prepass { [0.0; 4] } else { CLEAR_COLOR };
+        let clear = if prepass { [0.0; 4] } else { self.clear_colour };
         let color = [vk::RenderingAttachmentInfo::default()
             .image_view(colour.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)

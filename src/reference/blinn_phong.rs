@@ -2,7 +2,7 @@
 //! zero-length vectors normalise to zero, n.l <= 0 adds nothing, |v+l|^2 <= 1e-8 has no
 //! specular, p = 0 gives a specular factor of 1, r^2 is clamped below at 1e-8.
 
-use crate::scene::{Light, LightKind, Material};
+use crate::scene::{Attenuation, Light, LightKind, Material};
 use glam::DVec3;
 
 pub const R2_MIN: f64 = 1e-8;
@@ -43,11 +43,12 @@ pub struct RefLight {
     /// I = colour * intensity.
     pub radiance: DVec3,
     pub range: Option<f64>,
+    pub attenuation: Attenuation,
 }
 
 impl RefLight {
     pub fn point(position: DVec3, radiance: DVec3) -> RefLight {
-        RefLight { kind: RefLightKind::Point(position), radiance, range: None }
+        RefLight { kind: RefLightKind::Point(position), radiance, range: None, attenuation: Attenuation::default() }
     }
 }
 
@@ -63,7 +64,12 @@ impl From<&Light> for RefLight {
                 cos_outer: f64::from(outer_cone).cos(),
             },
         };
-        RefLight { kind, radiance: l.color.as_dvec3() * f64::from(l.intensity), range: l.range.map(f64::from) }
+        RefLight {
+            kind,
+            radiance: l.color.as_dvec3() * f64::from(l.intensity),
+            range: l.range.map(f64::from),
+            attenuation: l.attenuation,
+        }
     }
 }
 
@@ -91,12 +97,14 @@ pub fn safe_normalize(x: DVec3) -> DVec3 {
     }
 }
 
-/// Unit direction toward the light and I/r^2 at `p` (times the range window and spot cone).
+/// Unit direction toward the light and I/r^2 at `p` (times the range window and spot cone;
+/// I alone, or no cone, where the light's attenuation says so).
 pub fn incidence(light: &RefLight, p: DVec3) -> (DVec3, DVec3) {
     let toward = |position: DVec3| {
         let d = position - p;
         let r2 = d.length_squared();
-        let falloff = range_window(r2.sqrt(), light.range) / r2.max(R2_MIN);
+        let distance = if light.attenuation.inverse_square { 1.0 / r2.max(R2_MIN) } else { 1.0 };
+        let falloff = range_window(r2.sqrt(), light.range) * distance;
         (safe_normalize(d), light.radiance * falloff)
     };
     match light.kind {
@@ -104,6 +112,9 @@ pub fn incidence(light: &RefLight, p: DVec3) -> (DVec3, DVec3) {
         RefLightKind::Point(position) => toward(position),
         RefLightKind::Spot { position, direction, cos_inner, cos_outer } => {
             let (l, e) = toward(position);
+            if !light.attenuation.cone {
+                return (l, e);
+            }
             (l, e * spot_attenuation(safe_normalize(direction).dot(-l), cos_inner, cos_outer))
         }
     }

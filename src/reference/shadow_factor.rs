@@ -222,6 +222,7 @@ mod tests {
                 intensity: 1.0,
                 range: None,
                 shadow: LightShadow::default(),
+                attenuation: Default::default(),
             }],
             ..Scene::default()
         };

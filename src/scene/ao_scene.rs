@@ -88,6 +88,7 @@ pub fn ao_scene() -> Scene {
         intensity: 0.35,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }];
     scene.camera = Some(Camera::look_at(Vec3::new(0.3, 3.0, 6.2), Vec3::new(0.2, 0.5, -0.6), 45.0, 0.1));
     scene

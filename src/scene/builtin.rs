@@ -23,9 +23,15 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "ao",
         "ambient occlusion: a sphere on a floor, a thin crevice, an open box and a wall, lit mostly by ambient light",
     ),
-    ("wgpu-shadow", "replica of wgpu's shadow example: four cubes on a plane under two shadowing lights (1024x768)"),
-    ("wgpu-skybox", "replica of wgpu's skybox example: a 3,600-triangle mirror under a 256 cube map (1024x768)"),
-    ("wgpu-mipmap", "replica of wgpu's mipmap example: a 512x512 texture with its chain on a receding quad"),
+    (
+        "wgpu-shadow",
+        "wgpu's shadow example: four cubes on a plane under two shadowing lights without falloff (1024x768)",
+    ),
+    (
+        "wgpu-skybox",
+        "wgpu's skybox example: the 3,616-triangle Cybertruck half-mirror under its 256 cube map (1024x768)",
+    ),
+    ("wgpu-mipmap", "wgpu's mipmap example: its 512x512 Julia texture and chain, unlit, on a receding quad (1024x768)"),
 ];
 
 /// Loads `builtin:NAME` (the prefix already removed).
@@ -97,6 +103,7 @@ pub fn default_scene() -> Scene {
             intensity: 50.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         },
         Light {
             name: "cool rim".into(),
@@ -105,6 +112,7 @@ pub fn default_scene() -> Scene {
             intensity: 22.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         },
         Light {
             name: "sky fill".into(),
@@ -113,6 +121,7 @@ pub fn default_scene() -> Scene {
             intensity: 0.12,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         },
     ];
     scene.camera = Some(Camera {
@@ -176,6 +185,7 @@ pub fn shadows_scene() -> Scene {
         intensity,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     };
     let spot_position = Vec3::new(-3.0, 4.0, 2.5);
     scene.lights = vec![
@@ -226,6 +236,7 @@ pub fn sphere_scene() -> Scene {
         intensity: 25.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     });
     scene.camera = Some(Camera {
         eye: Vec3::new(0.0, 0.0, 3.5),
@@ -300,6 +311,7 @@ pub fn checkerboard_scene() -> Scene {
         intensity: 1.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     });
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 0.0, -6.0), 60.0, 0.05));
     scene
@@ -377,6 +389,7 @@ pub fn mirror_scene() -> Scene {
         intensity: 2.0,
         range: None,
         shadow: LightShadow { cast: false, size: None },
+        attenuation: Default::default(),
     });
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 0.8, 6.5), Vec3::ZERO, 40.0, 0.1));
     scene.environment = Some(mirror_environment());
@@ -393,12 +406,14 @@ mod tests {
             let scene = load(name).unwrap();
             // Something to draw: meshes, or volumes.
             assert!(!scene.instances.is_empty() || !scene.volumes.is_empty(), "{name}");
-            // Lit by something: lights, the environment, or (the mipmap replica) ambient; a
-            // volume emits its transfer function's colour and needs no light.
+            // Lit by something: lights, the environment, or ambient; a volume emits its
+            // transfer function's colour and an emissive material (the mipmap replica's
+            // unlit quad) its own, and those need no light.
             let lit = !scene.lights.is_empty()
                 || scene.environment.is_some()
                 || scene.ambient != Vec3::ZERO
-                || !scene.volumes.is_empty();
+                || !scene.volumes.is_empty()
+                || scene.materials.iter().any(|m| m.emissive != Vec3::ZERO);
             assert!(lit, "{name}");
             for mesh in &scene.meshes {
                 assert_eq!(mesh.positions.len(), mesh.normals.len());

@@ -57,6 +57,7 @@ pub fn bumps_scene() -> Scene {
         intensity: 2.4,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }];
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 2.6, 4.6), Vec3::new(0.0, 0.35, 0.0), 45.0, 0.1));
     scene

@@ -189,7 +189,8 @@ fn read_linear(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>)> {
     Ok((w, h, texels))
 }
 
-fn srgb_to_linear(c: f32) -> f32 {
+/// The sRGB transfer function's inverse, for a code in [0, 1].
+pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
         c / 12.92
     } else {

@@ -1,42 +1,63 @@
 //! `--env FILE.ktx2`: an environment map with the mip levels it was made with, parsed with the
 //! `ktx2` crate. A cube (six faces, Vulkan's order) or a 2:1 lat-long image, in
-//! R16G16B16A16_SFLOAT or R32G32B32A32_SFLOAT, uncompressed. Its levels below the base are
+//! R16G16B16A16_SFLOAT, R32G32B32A32_SFLOAT, or R8G8B8A8 SRGB or UNORM (decoded to linear;
+//! an 8-bit environment has no HDR range), uncompressed. Its levels below the base are
 //! kept in `Environment::own_mips` and uploaded as they are; no chain is built for it.
 
-use super::environment::{sanitise, Environment, Repairs};
+use super::environment::{sanitise, srgb_to_linear, Environment, Repairs};
 use super::gltf::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::error::{Error, Result};
 use half::f16;
 use ktx2::{Format, Reader};
 use std::path::Path;
 
-/// The texel formats blinn reads, with their bytes per texel.
-fn texel_bytes(format: Option<Format>) -> std::result::Result<usize, String> {
-    match format {
-        Some(Format::R16G16B16A16_SFLOAT) => Ok(8),
-        Some(Format::R32G32B32A32_SFLOAT) => Ok(16),
-        Some(Format::BC6H_UFLOAT_BLOCK | Format::BC6H_SFLOAT_BLOCK) => {
-            Err("is BC6H; blinn reads KTX2 environments as R16G16B16A16_SFLOAT or R32G32B32A32_SFLOAT (it has no BC6H \
-             decoder for the CPU side, which the references and the lat-long resampling read)"
-                .into())
-        }
-        None => Err("has no texel format (a Basis Universal texture?); an environment is \
-                     R16G16B16A16_SFLOAT or R32G32B32A32_SFLOAT"
-            .into()),
-        Some(other) => {
-            Err(format!("is {other:?}; blinn reads KTX2 environments as R16G16B16A16_SFLOAT or R32G32B32A32_SFLOAT"))
+/// How a texel format's RGBA is stored.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Texels {
+    Half,
+    Float,
+    Srgb8,
+    Unorm8,
+}
+
+impl Texels {
+    fn bytes(self) -> usize {
+        match self {
+            Texels::Half => 8,
+            Texels::Float => 16,
+            Texels::Srgb8 | Texels::Unorm8 => 4,
         }
     }
 }
 
-/// RGB of every RGBA texel, little-endian halves or floats.
-fn rgb_texels(data: &[u8], bytes: usize) -> Vec<[f32; 3]> {
-    let channel = |c: &[u8]| match bytes {
-        8 => f16::from_le_bytes([c[0], c[1]]).to_f32(),
-        _ => f32::from_le_bytes([c[0], c[1], c[2], c[3]]),
+const FORMATS: &str = "R16G16B16A16_SFLOAT, R32G32B32A32_SFLOAT, R8G8B8A8_SRGB or R8G8B8A8_UNORM";
+
+/// The texel formats blinn reads.
+fn texel_kind(format: Option<Format>) -> std::result::Result<Texels, String> {
+    match format {
+        Some(Format::R16G16B16A16_SFLOAT) => Ok(Texels::Half),
+        Some(Format::R32G32B32A32_SFLOAT) => Ok(Texels::Float),
+        Some(Format::R8G8B8A8_SRGB) => Ok(Texels::Srgb8),
+        Some(Format::R8G8B8A8_UNORM) => Ok(Texels::Unorm8),
+        Some(Format::BC6H_UFLOAT_BLOCK | Format::BC6H_SFLOAT_BLOCK) => Err(format!(
+            "is BC6H; blinn reads KTX2 environments as {FORMATS} (it has no BC6H decoder for the CPU side, which \
+                 the references and the lat-long resampling read)"
+        )),
+        None => Err(format!("has no texel format (a Basis Universal texture?); an environment is {FORMATS}")),
+        Some(other) => Err(format!("is {other:?}; blinn reads KTX2 environments as {FORMATS}")),
+    }
+}
+
+/// Linear RGB of every RGBA texel: little-endian halves or floats, or 8-bit codes.
+fn rgb_texels(data: &[u8], kind: Texels) -> Vec<[f32; 3]> {
+    let channel = |c: &[u8]| match kind {
+        Texels::Half => f16::from_le_bytes([c[0], c[1]]).to_f32(),
+        Texels::Float => f32::from_le_bytes([c[0], c[1], c[2], c[3]]),
+        Texels::Srgb8 => srgb_to_linear(f32::from(c[0]) / 255.0),
+        Texels::Unorm8 => f32::from(c[0]) / 255.0,
     };
-    let step = bytes / 4;
-    data.chunks_exact(bytes).map(|t| [channel(&t[0..]), channel(&t[step..]), channel(&t[2 * step..])]).collect()
+    let step = kind.bytes() / 4;
+    data.chunks_exact(kind.bytes()).map(|t| [channel(&t[0..]), channel(&t[step..]), channel(&t[2 * step..])]).collect()
 }
 
 /// Reads a KTX2 environment. `path` names the file in errors.
@@ -44,7 +65,8 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<(Environment, Repairs)> {
     let bad = |m: String| Error::bad_input(path, m);
     let reader = Reader::new(bytes).map_err(|e| bad(format!("not a readable KTX2 file: {e}")))?;
     let header = reader.header();
-    let bytes_per_texel = texel_bytes(header.format).map_err(|m| bad(format!("its format {m}")))?;
+    let kind = texel_kind(header.format).map_err(|m| bad(format!("its format {m}")))?;
+    let bytes_per_texel = kind.bytes();
     if let Some(scheme) = header.supercompression_scheme {
         return Err(bad(format!("its levels are supercompressed ({scheme:?}); blinn reads uncompressed levels")));
     }
@@ -74,7 +96,7 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<(Environment, Repairs)> {
                 level.data.len()
             )));
         }
-        levels.push(rgb_texels(level.data, bytes_per_texel));
+        levels.push(rgb_texels(level.data, kind));
     }
     let name = path.display().to_string();
     let mut own_mips = levels.split_off(1);

@@ -53,6 +53,7 @@ pub fn marble_scene() -> Scene {
             intensity: 2.2,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         },
         Light {
             name: "fill".into(),
@@ -61,6 +62,7 @@ pub fn marble_scene() -> Scene {
             intensity: 0.5,
             range: None,
             shadow: LightShadow { cast: false, ..LightShadow::default() },
+            attenuation: Default::default(),
         },
     ];
     scene.camera = Some(Camera::look_at(Vec3::new(0.3, 2.2, 4.6), Vec3::new(0.1, 0.5, 0.0), 42.0, 0.1));

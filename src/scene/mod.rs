@@ -77,6 +77,26 @@ pub struct Light {
     /// `None`: pure 1/r^2.
     pub range: Option<f32>,
     pub shadow: LightShadow,
+    /// How the light weakens with distance and, for a spot, off its axis.
+    pub attenuation: Attenuation,
+}
+
+/// A light's attenuation: glTF's (1/r^2, and a spot's cone) by default; either can be turned
+/// off to match renderers that leave it out (wgpu's examples), through the light's
+/// `extras.blinn.falloff = "none"` and `extras.blinn.cone = false`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Attenuation {
+    /// I / r^2; false: I at every distance (the range window still applies).
+    pub inverse_square: bool,
+    /// A spot's cone; false: the spot lights every direction, and its cone only bounds its
+    /// shadow map (outside it, points count as lit).
+    pub cone: bool,
+}
+
+impl Default for Attenuation {
+    fn default() -> Self {
+        Attenuation { inverse_square: true, cone: true }
+    }
 }
 
 /// How a light casts shadows (glTF: the light's `extras.cast_shadows` and `extras.light_size`).
@@ -145,6 +165,9 @@ pub struct Scene {
     pub cameras: Vec<Camera>,
     /// Ia, the ambient light.
     pub ambient: Vec3,
+    /// The clear colour where no geometry or sky covers a pixel, linear RGB
+    /// (`scenes[i].extras.blinn.background`); None: passes::forward::CLEAR_COLOR.
+    pub background: Option<Vec3>,
     pub images: Vec<ImageData>,
     pub textures: Vec<Texture>,
     /// The surroundings (skybox, reflections); `None` for none.

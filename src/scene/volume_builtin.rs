@@ -46,6 +46,7 @@ pub fn volume_scene() -> Scene {
             range: None,
             // Nothing in the scene casts a shadow.
             shadow: LightShadow { cast: false, size: None },
+            attenuation: Default::default(),
         }],
         ambient: Vec3::splat(0.2),
         camera: Some(Camera {

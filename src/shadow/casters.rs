@@ -156,6 +156,7 @@ mod tests {
             intensity: 1.0,
             range: None,
             shadow: LightShadow::default(),
+            attenuation: Default::default(),
         };
         Scene { meshes, instances, lights: vec![light], ..Scene::default() }
     }

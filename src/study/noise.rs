@@ -40,6 +40,7 @@ pub fn scene(octaves: u32) -> Scene {
             intensity: 1.0,
             range: None,
             shadow: LightShadow { cast: false, ..LightShadow::default() },
+            attenuation: Default::default(),
         }],
         camera: Some(Camera::look_at(Vec3::new(0.0, 0.6, 4.0), Vec3::new(0.0, 0.2, -4.0), 50.0, 0.1)),
         ..Scene::default()

@@ -171,6 +171,7 @@ pub fn scene(technique: Technique, ground: bool) -> Scene {
         intensity: 2.4,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }];
     scene.camera = Some(Camera::look_at(Vec3::new(0.0, 1.1, 3.9), Vec3::new(0.0, -0.25, 0.0), 45.0, 0.1));
     scene

@@ -69,9 +69,15 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
     let flat = nodes::flatten(&document, &root_nodes(&document, gltf_scene.as_ref())).map_err(bad)?;
     let mut table = materials::TextureTable::default();
     let scene_materials = convert_materials(&document, &mut table).map_err(bad)?;
-    let ambient = ambient_of(gltf_scene.as_ref()).map_err(|e| bad_input(path, &scene_element, &e))?;
-    let mut scene =
-        Scene { name: path.display().to_string(), ambient: ambient.unwrap_or(DEFAULT_AMBIENT), ..Scene::default() };
+    let colour =
+        |field: &str| colour_extra(gltf_scene.as_ref(), field).map_err(|e| bad_input(path, &scene_element, &e));
+    let (ambient, background) = (colour("ambient")?, colour("background")?);
+    let mut scene = Scene {
+        name: path.display().to_string(),
+        ambient: ambient.unwrap_or(DEFAULT_AMBIENT),
+        background,
+        ..Scene::default()
+    };
     let notes =
         add_meshes(&mut scene, &document, &flat.meshes, &buffers, options.normals, scene_materials).map_err(bad)?;
     let geometry_ms = ms(start);
@@ -254,16 +260,16 @@ impl MeshTable<'_> {
     }
 }
 
-/// `scenes[i].extras.blinn.ambient = [r, g, b]`.
-fn ambient_of(scene: Option<&gltf::Scene>) -> std::result::Result<Option<Vec3>, String> {
+/// `scenes[i].extras.blinn.FIELD = [r, g, b]` (ambient, background): linear RGB.
+fn colour_extra(scene: Option<&gltf::Scene>, field: &str) -> std::result::Result<Option<Vec3>, String> {
     let Some(raw) = scene.and_then(|s| s.extras().as_ref()) else { return Ok(None) };
     let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
-    let Some(ambient) = value.get("blinn").and_then(|b| b.get("ambient")) else { return Ok(None) };
+    let Some(colour) = value.get("blinn").and_then(|b| b.get(field)) else { return Ok(None) };
     let rgb: Option<Vec<f32>> =
-        ambient.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect());
+        colour.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect());
     match rgb {
         Some(v) if v.len() == 3 && v.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Some(Vec3::from_slice(&v))),
-        _ => Err("extras.blinn.ambient must be three non-negative numbers [r, g, b]".into()),
+        _ => Err(format!("extras.blinn.{field} must be three non-negative numbers [r, g, b]")),
     }
 }
 
@@ -281,6 +287,7 @@ fn default_light(scene: &Scene) -> Light {
         intensity: 1.0,
         range: None,
         shadow: LightShadow::default(),
+        attenuation: Default::default(),
     }
 }
 

@@ -1,7 +1,7 @@
 //! The node hierarchy: world transforms (TRS or matrix), mesh instances, cameras and
 //! KHR_lights_punctual lights, with cycles refused instead of followed forever.
 
-use crate::scene::{Camera, Light, LightKind, LightShadow};
+use crate::scene::{Attenuation, Camera, Light, LightKind, LightShadow};
 use glam::{Mat4, Vec2, Vec3};
 
 /// A node that draws a mesh, with its world transform.
@@ -181,9 +181,34 @@ fn light_at(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Result<Lig
         color: Vec3::from(light.color()),
         intensity: light.intensity(),
         range: light.range(),
-        shadow: shadow_extras(light.extras())
-            .map_err(|e| (format!("extensions.KHR_lights_punctual.lights[{}]", light.index()), e))?,
+        shadow: shadow_extras(light.extras()).map_err(|e| (element(light), e))?,
+        attenuation: attenuation_extras(light.extras()).map_err(|e| (element(light), e))?,
     })
+}
+
+fn element(light: &gltf::khr_lights_punctual::Light) -> String {
+    format!("extensions.KHR_lights_punctual.lights[{}]", light.index())
+}
+
+/// A light's `extras.blinn.falloff` ("inverse-square", the default, or "none") and
+/// `extras.blinn.cone` (false: a spot lights every direction; its cone bounds only its
+/// shadow map).
+fn attenuation_extras(extras: &gltf::json::Extras) -> Result<Attenuation, String> {
+    let mut attenuation = Attenuation::default();
+    let Some(raw) = extras else { return Ok(attenuation) };
+    let value: serde_json::Value = serde_json::from_str(raw.get()).map_err(|e| format!("extras: {e}"))?;
+    let Some(blinn) = value.get("blinn") else { return Ok(attenuation) };
+    if let Some(falloff) = blinn.get("falloff") {
+        attenuation.inverse_square = match falloff.as_str() {
+            Some("inverse-square") => true,
+            Some("none") => false,
+            _ => return Err(format!("extras.blinn.falloff must be \"inverse-square\" or \"none\", not {falloff}")),
+        };
+    }
+    if let Some(cone) = blinn.get("cone") {
+        attenuation.cone = cone.as_bool().ok_or("extras.blinn.cone must be true or false")?;
+    }
+    Ok(attenuation)
 }
 
 /// A light's `extras.cast_shadows` (a boolean, default true) and `extras.light_size` (a
