@@ -224,8 +224,8 @@ fn broken_and_misshapen_inputs_are_handled() {
 
 /// Without an environment, the plan has no environment or skybox pass and says why; with
 /// one, the environment's passes run once (plan.once: the lat-long map's chain, the
-/// conversion into the cube and the cube's chain) and the skybox every frame, before the
-/// forward pass, and those are the passes recorded.
+/// conversion into the cube and the cube's chain) and the skybox every frame, after the
+/// forward pass (before it where a material blends), and those are the passes recorded.
 #[test]
 fn the_environment_runs_only_when_the_scene_has_one() {
     let plain = builtin::sphere_scene();
@@ -243,8 +243,25 @@ fn the_environment_runs_only_when_the_scene_has_one() {
     ];
     assert_eq!(plan.once.iter().map(|p| p.kind).collect::<Vec<_>>(), env_once);
     let frame = common::render(&mirror, &s);
-    assert_eq!(frame.recorded, [PassKind::Skybox, PassKind::Forward]);
+    assert_eq!(frame.recorded, [PassKind::Forward, PassKind::Skybox]);
     assert_eq!(frame.recorded, plan.passes.iter().map(|p| p.kind).collect::<Vec<_>>());
+    // A blended material, even one out of sight (behind the camera), puts the sky first;
+    // the picture is the same either way, to the last bit.
+    let mut blended = mirror.clone();
+    let mut glass = blended.materials[0].clone();
+    glass.alpha_mode = blinn::scene::AlphaMode::Blend;
+    blended.materials.push(glass);
+    let behind =
+        blended.camera_or_default().eye + (blended.camera_or_default().eye - blended.camera_or_default().target);
+    blended.instances.push(blinn::scene::MeshInstance {
+        mesh: 0,
+        material: blended.materials.len() - 1,
+        transform: glam::Mat4::from_scale_rotation_translation(glam::Vec3::splat(0.01), glam::Quat::IDENTITY, behind),
+    });
+    let first = common::render(&blended, &s);
+    assert_eq!(first.recorded, [PassKind::Skybox, PassKind::Forward]);
+    let differing = frame.rgba.iter().zip(&first.rgba).filter(|(a, b)| a != b).count();
+    assert_eq!(differing, 0, "values that differ between the sky drawn first and after");
 }
 
 /// The mirror sphere's pixels (its centre ray hits it well inside the silhouette), as RGB.

@@ -50,7 +50,7 @@ fn blinn_plan_prints_text_and_json() {
     let v: serde_json::Value = serde_json::from_slice(&run.stdout).expect("blinn plan --json prints JSON");
     assert_eq!(v["schema"], "blinn-plan/1");
     let kinds: Vec<&str> = v["passes"].as_array().unwrap().iter().map(|p| p["kind"].as_str().unwrap()).collect();
-    assert_eq!(kinds, ["skybox", "forward"]);
+    assert_eq!(kinds, ["forward", "skybox"]);
     let once: Vec<&str> = v["once"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(once, ["mip chains: environment lat-long", "environment", "mip chains: environment cube"]);
     let run = common::blinn(&["plan", "builtin:shadows", "--shadows", "off"]);

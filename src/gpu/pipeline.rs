@@ -94,6 +94,8 @@ pub struct GraphicsDesc<'a> {
     pub depth_compare: vk::CompareOp,
     /// Alpha blending over the target, without depth writes (for transparent surfaces).
     pub blend: bool,
+    /// Depth writes (where there is a depth attachment and no blending); false tests only.
+    pub depth_write: bool,
 }
 
 impl Pipeline {
@@ -148,7 +150,7 @@ impl Pipeline {
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(true)
-            .depth_write_enable(!desc.blend)
+            .depth_write_enable(desc.depth_write && !desc.blend)
             .depth_compare_op(desc.depth_compare);
         let mut attachment =
             vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);

@@ -116,6 +116,7 @@ impl ForwardPass {
                     // Reverse-Z: nearer is larger.
                     depth_compare: vk::CompareOp::GREATER,
                     blend: variant.blend && !prepass,
+                    depth_write: true,
                 },
             )?);
             for &m in &variant.materials {
@@ -129,7 +130,7 @@ impl ForwardPass {
             layout,
             pipelines,
             material_pipeline,
-            over_skybox: bindings.skybox_env != EnvRead::None,
+            over_skybox: bindings.skybox_env != EnvRead::None && !bindings.sky_after_geometry,
             clear_colour: scene.clear_colour,
         })
     }

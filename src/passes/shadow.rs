@@ -71,6 +71,7 @@ impl ShadowPipeline {
             depth_format: depth_format(settings.shadow_depth),
             depth_compare: vk::CompareOp::GREATER,
             blend: false,
+            depth_write: true,
             depth_bias: Some((-bias.constant, -bias.slope)),
         };
         let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;

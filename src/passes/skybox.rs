@@ -1,9 +1,9 @@
-//! The skybox pass: fills the HDR target with the environment along each
-//! pixel's view ray, before the forward pass draws the scene over it (with its colour
-//! loaded, not cleared). Drawn first rather than after the opaque geometry at the far
-//! plane: the result is the same, and blended surfaces then blend over the sky without the
-//! forward pass being split in two; the price is a cube lookup for pixels that geometry
-//! covers later (README, Environment, has the time).
+//! The skybox pass: the environment along each pixel's view ray. Where no drawn material
+//! blends, it runs after the forward pass, depth-tested (EQUAL, no writes) against the far
+//! plane (reverse-Z: depth 0), so only the pixels geometry left open look up the sky, as
+//! wgpu's skybox example does. Where something blends it runs first and fills the target,
+//! and the forward pass loads it: blended surfaces then blend over the sky without the
+//! forward pass being split in two, at the price of a lookup for every pixel.
 
 use super::specialization::SkyboxConstants;
 use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
@@ -22,17 +22,20 @@ use ash::vk;
 pub struct SkyboxPass {
     layout: PipelineLayout,
     pipeline: Pipeline,
+    /// After the forward pass, tested against its depth (SceneBindings::sky_after_geometry).
+    after_geometry: bool,
 }
 
 impl SkyboxPass {
     /// `source`: where the environment is read (never EnvRead::None: then no skybox runs).
     /// `magnified`: plan::minification::skybox_magnified, the shader's MAGNIFIED.
+    /// `depth_format`: the forward pass's depth, when the sky is drawn after it.
     pub fn new(
         ctx: &Context,
-        source: EnvRead,
-        magnified: bool,
+        (source, magnified): (EnvRead, bool),
         scene: &GpuScene,
         color_format: vk::Format,
+        depth_format: Option<vk::Format>,
     ) -> Result<SkyboxPass> {
         let env = SkyboxEnv::of(source).ok_or_else(|| Error::Unsupported("the skybox needs an environment".into()))?;
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
@@ -49,13 +52,15 @@ impl SkyboxPass {
                 specialization: &specialization,
                 layout: &layout,
                 color_format: Some(color_format),
-                depth_format: vk::Format::UNDEFINED,
+                depth_format: depth_format.unwrap_or(vk::Format::UNDEFINED),
                 depth_bias: None,
-                depth_compare: vk::CompareOp::ALWAYS,
+                // The triangle lies at depth 0, the far plane, where the clear left it.
+                depth_compare: if depth_format.is_some() { vk::CompareOp::EQUAL } else { vk::CompareOp::ALWAYS },
                 blend: false,
+                depth_write: false,
             },
         )?;
-        Ok(SkyboxPass { layout, pipeline })
+        Ok(SkyboxPass { layout, pipeline, after_geometry: depth_format.is_some() })
     }
 }
 
@@ -83,11 +88,21 @@ impl Pass for SkyboxPass {
         let color = [vk::RenderingAttachmentInfo::default()
             .image_view(colour.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            // The triangle covers every pixel: nothing to clear.
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
+            // First, the triangle covers every pixel: nothing to clear or keep. After the
+            // geometry, it fills in around it.
+            .load_op(if self.after_geometry { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE })
             .store_op(vk::AttachmentStoreOp::STORE)];
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(frame.images.depth.view())
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            // Later passes (the volume pass) read it.
+            .store_op(vk::AttachmentStoreOp::STORE);
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
+        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
+        if self.after_geometry {
+            rendering = rendering.depth_attachment(&depth);
+        }
         // SAFETY: the executor put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
         // object outlives the submission, which the renderer waits for.
         unsafe {

@@ -46,6 +46,10 @@ pub struct SceneBindings {
     pub forward_env: EnvRead,
     /// None without an environment (then no skybox pass runs).
     pub skybox_env: EnvRead,
+    /// The skybox is drawn after the forward pass, depth-tested against the far plane, so
+    /// only the pixels geometry leaves open look up the sky: when no drawn material blends
+    /// (blended surfaces need the sky under them first, and then it is drawn before).
+    pub sky_after_geometry: bool,
     /// The cube map exists (BINDING_ENV_CUBE): the forward shader or the skybox reads it.
     pub env_cube: bool,
     /// The lat-long map is bound (BINDING_ENV_LAT_LONG): the forward shader or the skybox reads it.
@@ -83,11 +87,16 @@ impl SceneBindings {
             || (has_env && settings.debug == crate::settings::DebugView::Env);
         let env_lat_long_bound = forward_env == EnvRead::LatLong || skybox_env == EnvRead::LatLong;
         let lat_long_source = matches!(scene.environment.as_ref().map(|e| &e.source), Some(EnvSource::LatLong { .. }));
+        let blends = scene
+            .instances
+            .iter()
+            .any(|i| scene.materials.get(i.material).is_some_and(|m| m.alpha_mode == AlphaMode::Blend));
         SceneBindings {
             textures,
             shadow_atlas: shadow_maps,
             forward_env,
             skybox_env,
+            sky_after_geometry: skybox_env != EnvRead::None && !blends,
             env_cube,
             env_lat_long_bound,
             env_lat_long_image: env_lat_long_bound || (env_cube && lat_long_source),

@@ -226,7 +226,7 @@ impl FramePlan {
             });
         }
         let mut frame_candidates = shadow_candidates;
-        if scene.environment.is_some() {
+        if scene.environment.is_some() && !bindings.sky_after_geometry {
             frame_candidates.push(skybox_pass(settings, &bindings));
         }
         let tessellated = !displaced.is_empty();
@@ -242,6 +242,9 @@ impl FramePlan {
             }
         };
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
+        if scene.environment.is_some() && bindings.sky_after_geometry {
+            frame_candidates.push(skybox_pass(settings, &bindings));
+        }
         match volume_pass(scene, settings) {
             Some(Ok(pass)) => {
                 if settings.volume.skipping {
@@ -410,16 +413,27 @@ fn once_candidates(scene: &Scene, settings: &Settings, needs: &[MipNeed]) -> Vec
 
 fn skybox_pass(settings: &Settings, bindings: &SceneBindings) -> PlannedPass {
     let env = if bindings.skybox_env == EnvRead::Cube { Resource::EnvCube } else { Resource::EnvLatLong };
-    PlannedPass {
-        kind: PassKind::Skybox,
-        reason: format!("the background is the environment ({} map)", settings.env_map.name()),
-        uses: vec![
-            Use::new(Resource::SceneBuffers, Access::BufferRead),
-            Use::new(env, Access::SampledGraphics),
-            Use::new(Resource::HdrColour, Access::ColourTarget { keep: false }),
-        ],
-        side_effect: false,
-    }
+    let after = bindings.sky_after_geometry;
+    let mut uses = vec![
+        Use::new(Resource::SceneBuffers, Access::BufferRead),
+        Use::new(env, Access::SampledGraphics),
+        Use::new(Resource::HdrColour, Access::ColourTarget { keep: after }),
+    ];
+    let reason = if after {
+        // Tested against the depth the forward pass left: only the far plane's pixels.
+        uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: true }));
+        format!(
+            "the background is the environment ({} map), drawn after the opaque geometry where the depth is the far \
+             plane's",
+            settings.env_map.name()
+        )
+    } else {
+        format!(
+            "the background is the environment ({} map), drawn first: blended surfaces blend over it",
+            settings.env_map.name()
+        )
+    };
+    PlannedPass { kind: PassKind::Skybox, reason, uses, side_effect: false }
 }
 
 /// The forward pass reads the shadow atlas only where its pixels show lighting (or the
@@ -463,7 +477,7 @@ fn forward_pass(
         EnvRead::LatLong => uses.push(Use::new(Resource::EnvLatLong, Access::SampledGraphics)),
         EnvRead::None => {}
     }
-    let over_skybox = bindings.skybox_env != EnvRead::None;
+    let over_skybox = bindings.skybox_env != EnvRead::None && !bindings.sky_after_geometry;
     uses.push(Use::new(Resource::HdrColour, Access::ColourTarget { keep: over_skybox }));
     uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
     PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }

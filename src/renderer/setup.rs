@@ -199,10 +199,10 @@ fn schedule(
             }
             PassKind::Skybox => Box::new(SkyboxPass::new(
                 ctx,
-                plan.bindings.skybox_env,
-                plan.skybox_magnified,
+                (plan.bindings.skybox_env, plan.skybox_magnified),
                 scene,
                 images.colour.format(),
+                plan.bindings.sky_after_geometry.then(|| images.depth.format()),
             )?),
             PassKind::Shadow { light, map } => {
                 let pipeline = match &shadow_pipeline {
