@@ -271,7 +271,7 @@ fn a_bad_enum_value_exits_2_before_any_work_and_lists_the_accepted_names() {
         (&["render", "--mips", "x"], &["auto", "blit", "cpu"]),
         (&["render", "--normals", "x"], &["plain", "area", "angle"]),
         (&["render", "--tonemap", "x"], &["none", "reinhard", "aces"]),
-        (&["render", "--hdr-format", "x"], &["rgba16f", "rgba32f"]),
+        (&["render", "--hdr-format", "x"], &["rgba16f", "rgba32f", "srgb8"]),
         (&["plan", "--shadows", "x"], &["off", "hard", "bilinear", "pcf3", "pcf5", "pcss"]),
         (&["plan", "--shadow-depth", "x"], &["d32", "d16"]),
         (&["plan", "--env-map", "x"], &["cube", "spherical"]),
@@ -301,7 +301,7 @@ fn help_lists_possible_values_defaults_docs_and_examples() {
     };
     let render = help(&["render", "--help"]);
     for needle in [
-        "[default: rgba16f]",
+        "[default: srgb8 where the frame ends as 8-bit sRGB",
         "[default: pcf3]",
         "[default: phong]",
         "possible values: none, mip-level, uv, normals, normals-geometric, barycentric, shadow-factor, shadow-map, env",

@@ -180,9 +180,11 @@ pub struct RenderArgs {
     /// Tone mapping for PNG output (EXR stays linear).
     #[arg(long, value_parser = enum_parser::<Tonemap>(), default_value_t = Tonemap::None)]
     pub tonemap: Tonemap,
-    /// Precision of the HDR colour target.
-    #[arg(long, value_parser = enum_parser::<TargetFormat>(), default_value_t = TargetFormat::Rgba16F)]
-    pub hdr_format: TargetFormat,
+    /// Precision of the colour target [default: srgb8 where the frame ends as 8-bit sRGB
+    /// with nothing HDR after the forward pass (a PNG or a bench without tone mapping,
+    /// exposure, --spp, volumes or a debug view), else rgba16f].
+    #[arg(long, value_parser = enum_parser::<TargetFormat>())]
+    pub hdr_format: Option<TargetFormat>,
     /// Print where the time went: device setup, upload, pipelines, GPU time per pass, readback, encode.
     #[arg(long)]
     pub timings: bool,

@@ -46,7 +46,8 @@ pub fn run(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
     if let Some(sweep) = sweep {
         return run_sweep(sweep, options, &out_dir, &args);
     }
-    let Prepared { scene, settings, .. } = prepare(&args, true)?;
+    // Timed as the frame of a PNG render would be.
+    let Prepared { scene, settings, .. } = prepare(&args, true)?.choose_eight_bit(&args);
     let ctx = Context::new(&args.device.context_options())?;
     let mut progress = |done: u32| {
         if done % 25 == 0 || done == frames {

@@ -17,6 +17,19 @@ pub struct Prepared {
     pub load_timings: Option<LoadTimings>,
 }
 
+impl Prepared {
+    /// --hdr-format's default for a frame that ends as 8-bit sRGB (a PNG, or a bench
+    /// standing for one): srgb8 where nothing HDR follows the forward pass, so the target
+    /// holds the PNG's codes at half RGBA16F's bytes; "only what the scene calls for"
+    /// applies to precision too. A given --hdr-format stays.
+    pub fn choose_eight_bit(mut self, args: &RenderArgs) -> Prepared {
+        if args.hdr_format.is_none() && self.settings.eight_bit_suffices(&self.scene) {
+            self.settings.target_format = blinn::settings::TargetFormat::Srgb8;
+        }
+        self
+    }
+}
+
 /// Loads the scene, applies --env and, if `force_all`, --force-all's effects; prints the
 /// warnings.
 pub fn prepare(args: &RenderArgs, force_all: bool) -> anyhow::Result<Prepared> {
@@ -127,7 +140,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         ambient: args.ambient,
         exposure: args.exposure,
         tonemap: args.tonemap,
-        target_format: args.hdr_format,
+        target_format: args.hdr_format.unwrap_or_default(),
         camera: camera_override(args, scene),
     };
     settings.validate()?;

@@ -39,7 +39,9 @@ pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
     let total = Instant::now();
     let format = OutputFormat::from_path(&out_path)?;
     output::destination_folder(&out_path)?;
-    let Prepared { scene_name, scene, settings, load_timings } = prepare(&args, true)?;
+    let prepared = prepare(&args, true)?;
+    let prepared = if format == OutputFormat::Png { prepared.choose_eight_bit(&args) } else { prepared };
+    let Prepared { scene_name, scene, settings, load_timings } = prepared;
 
     let start = Instant::now();
     let ctx = Context::new(&args.device.context_options())?;

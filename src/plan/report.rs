@@ -237,6 +237,7 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
     let (colour_format, colour_bpp) = match settings.target_format {
         TargetFormat::Rgba16F => ("RGBA16F", 8),
         TargetFormat::Rgba32F => ("RGBA32F", 16),
+        TargetFormat::Srgb8 => ("RGBA8 sRGB", 4),
     };
     let mut colour_users = Vec::new();
     if plan.has(PassKind::Skybox) {

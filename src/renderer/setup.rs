@@ -86,6 +86,7 @@ pub fn color_format(format: TargetFormat) -> vk::Format {
     match format {
         TargetFormat::Rgba16F => vk::Format::R16G16B16A16_SFLOAT,
         TargetFormat::Rgba32F => vk::Format::R32G32B32A32_SFLOAT,
+        TargetFormat::Srgb8 => vk::Format::R8G8B8A8_SRGB,
     }
 }
 

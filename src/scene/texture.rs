@@ -121,6 +121,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_srgb8_code_survives_decoding_to_linear_and_back() {
+        // An 8-bit sRGB colour target is read back as linear f32 and written to PNG again.
+        for code in 0..=255u8 {
+            let linear = crate::scene::environment::srgb_to_linear(f32::from(code) / 255.0);
+            assert_eq!(linear_to_srgb8(linear), code);
+        }
+    }
+
+    #[test]
     fn texture_transform_matches_the_extension_example() {
         // Offset (0, 1), rotation pi/2, scale (0.5, 0.5): uv (1, 0) scales to (0.5, 0), the
         // rotation's first column takes it to (0.5 cos, 0.5 sin) = (0, 0.5), plus the offset.

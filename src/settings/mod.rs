@@ -96,16 +96,20 @@ impl FromStr for Tonemap {
     }
 }
 
-/// Precision of the HDR colour target.
+/// Precision of the colour target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum TargetFormat {
     #[default]
     Rgba16F,
     Rgba32F,
+    /// 8-bit sRGB: the forward pass's output is the PNG's codes, half the bytes of RGBA16F
+    /// and no HDR range; for frames that end as 8-bit sRGB with nothing HDR after the
+    /// forward pass (Settings::eight_bit_suffices).
+    Srgb8,
 }
 
 impl Named for TargetFormat {
-    const ALL: &'static [TargetFormat] = &[TargetFormat::Rgba16F, TargetFormat::Rgba32F];
+    const ALL: &'static [TargetFormat] = &[TargetFormat::Rgba16F, TargetFormat::Rgba32F, TargetFormat::Srgb8];
 }
 
 /// The names `--hdr-format` takes.
@@ -114,6 +118,7 @@ impl fmt::Display for TargetFormat {
         f.write_str(match self {
             TargetFormat::Rgba16F => "rgba16f",
             TargetFormat::Rgba32F => "rgba32f",
+            TargetFormat::Srgb8 => "srgb8",
         })
     }
 }
@@ -971,6 +976,18 @@ impl Settings {
             return Err(Error::Usage(format!("--ao-radius must be a positive distance, got {r}")));
         }
         Ok(())
+    }
+
+    /// Whether an 8-bit sRGB colour target loses nothing for `scene`, given that the frame
+    /// ends as 8-bit sRGB (a PNG, not an EXR): no tone mapping or exposure to apply to HDR
+    /// values afterwards, one sample per pixel (more are averaged in linear float), no
+    /// volume (the volume pass composites into a float storage image), no debug view.
+    pub fn eight_bit_suffices(&self, scene: &crate::scene::Scene) -> bool {
+        self.tonemap == Tonemap::None
+            && self.exposure == 0.0
+            && self.spp == 1
+            && self.debug == DebugView::None
+            && scene.volumes.is_empty()
     }
 }
 
