@@ -128,11 +128,14 @@ constants! {
         /// whether this pipeline is the SSAO pre-pass's (it writes the geometric normal).
         Int SPEC_AO_SOURCE = 21;
         Int SPEC_AO_PREPASS = 22;
-        /// volume.comp: whether its samples are lit (it also takes SPEC_LIGHT_COUNT and
-        /// SPEC_LIGHT_KINDS).
-        Int SPEC_VOLUME_SHADED = 23;
+        /// forward.frag: which of the base colour, metal-rough and emissive slots have a
+        /// texture (one bit per surface.glsl SLOT_*; plan::features::TEXTURE_SLOT_*).
+        Int SPEC_TEXTURE_SLOTS = 23;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
+        /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes
+        /// SPEC_LIGHT_COUNT and SPEC_LIGHT_KINDS, which do not collide with 0).
+        Int SPEC_VOLUME_SHADED = 0;
     }
     "Light kinds (Light.kind.x), and their bits in the LIGHT_KINDS specialization constant." {
         Uint LIGHT_POINT = 0;

@@ -12,6 +12,9 @@ layout(constant_id = SPEC_TEXTURE_COUNT) const uint TEXTURE_COUNT = 1u;
 // False when this pipeline's material has no texture: the sampling code is compiled out
 // (on llvmpipe it cost a third of the forward pass even with every slot empty).
 layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = true;
+// Which slots have a texture, one bit per SLOT_* below (the normal, occlusion and height
+// slots have constants of their own and keep their bits): the code of an empty slot goes.
+layout(constant_id = SPEC_TEXTURE_SLOTS) const uint TEXTURE_SLOTS = 0xffu;
 // Whether the material has a normal texture (Phong shading only), an occlusion texture.
 layout(constant_id = SPEC_NORMAL_MAP) const bool NORMAL_MAP = true;
 layout(constant_id = SPEC_OCCLUSION_MAP) const bool OCCLUSION_MAP = true;
@@ -89,7 +92,7 @@ vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
 #if !HAS_TEXTURES
     return fallback;
 #else
-    if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {
+    if (!TEXTURED || (TEXTURE_SLOTS & (1u << slot)) == 0u || s.index_uv.x == NO_TEXTURE) {
         return fallback;
     }
     vec2 uv = pick(uvs.uv, slot);

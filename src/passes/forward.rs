@@ -308,6 +308,7 @@ fn constants(
         shading: settings.shading,
         texture_count: scene.facts.texture_count,
         textured: f.textured,
+        texture_slots: f.texture_slots | crate::plan::features::TEXTURE_SLOTS_GATED_ELSEWHERE,
         debug: settings.debug,
         ewa: settings.filter == Some(FilterOverride::Ewa),
         // With no shadow map the comparison code is compiled out.

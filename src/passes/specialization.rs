@@ -8,7 +8,7 @@ use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA,
     SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP,
     SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR,
-    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT,
+    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -19,6 +19,8 @@ pub struct ForwardConstants {
     pub texture_count: u32,
     /// The pipeline's materials sample textures.
     pub textured: bool,
+    /// Which slots have textures (plan::features::MaterialFeatures::texture_slots).
+    pub texture_slots: u32,
     pub debug: DebugView,
     /// `--filter ewa`: the EWA filter in the shader instead of the sampler's.
     pub ewa: bool,
@@ -55,11 +57,12 @@ pub struct ForwardConstants {
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 23] {
+    pub fn pairs(&self) -> [(u32, u32); 24] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
             (SPEC_TEXTURED, u32::from(self.textured)),
+            (SPEC_TEXTURE_SLOTS, self.texture_slots),
             (SPEC_DEBUG, self.debug.shader_id()),
             (SPEC_EWA, u32::from(self.ewa)),
             (SPEC_SHADOW_KERNEL, self.shadow_kernel.kernel()),
@@ -157,6 +160,7 @@ mod tests {
             shading: Shading::Gouraud,
             texture_count: 4,
             textured: true,
+            texture_slots: crate::plan::features::TEXTURE_SLOTS_ALL,
             debug: DebugView::None,
             ewa: false,
             shadow_kernel: ShadowFilter::Pcf3,
@@ -181,10 +185,10 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_22_once_each() {
+    fn the_forward_constants_have_ids_0_to_23_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..23).collect::<Vec<_>>());
+        assert_eq!(ids, (0..24).collect::<Vec<_>>());
     }
 
     #[test]

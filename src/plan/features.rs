@@ -125,6 +125,11 @@ pub fn light_kinds(scene: &Scene) -> u32 {
 pub struct MaterialFeatures {
     /// Samples at least one texture.
     pub textured: bool,
+    /// Which of the base colour, metal-rough and emissive slots have a texture
+    /// (TEXTURE_SLOT_* bits; the other slots have constants of their own). The shader's
+    /// TEXTURE_SLOTS: an empty slot's sampling code goes, which matters on llvmpipe, where
+    /// the code of an untaken branch still runs.
+    pub texture_slots: u32,
     /// Has a normal texture and is shaded per pixel (Phong): flat and Gouraud cannot use one.
     pub normal_map: bool,
     /// Has a height map that bumps the normal, and is shaded per pixel (Phong).
@@ -146,6 +151,8 @@ impl MaterialFeatures {
     pub fn names(self) -> Vec<&'static str> {
         [
             (self.textured, "textured"),
+            (self.texture_slots & TEXTURE_SLOT_EMISSIVE != 0, "emissive texture"),
+            (self.texture_slots & TEXTURE_SLOT_METAL_ROUGH != 0, "metal-rough texture"),
             (self.normal_map, "normal map"),
             (self.bump_map, "bump map"),
             (self.displaced, "displaced (tessellated)"),
@@ -160,6 +167,16 @@ impl MaterialFeatures {
     }
 }
 
+/// MaterialFeatures::texture_slots's bits: shaders/include/surface.glsl's SLOT_* numbers.
+pub const TEXTURE_SLOT_BASE: u32 = 1 << 0;
+pub const TEXTURE_SLOT_METAL_ROUGH: u32 = 1 << 1;
+pub const TEXTURE_SLOT_EMISSIVE: u32 = 1 << 3;
+/// Every slot: what --force-all keeps.
+pub const TEXTURE_SLOTS_ALL: u32 = 0xff;
+/// The normal, occlusion and height slots (2, 4, 5), which NORMAL_MAP, OCCLUSION_MAP and
+/// BUMP_MAP/DISPLACED gate: always on in the shader's TEXTURE_SLOTS.
+pub const TEXTURE_SLOTS_GATED_ELSEWHERE: u32 = (1 << 2) | (1 << 4) | (1 << 5);
+
 /// What material `m` of `scene` needs; `--force-all` (settings.derived.force_all) turns every
 /// feature on.
 pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> MaterialFeatures {
@@ -167,6 +184,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     if settings.derived.force_all {
         return MaterialFeatures {
             textured: !scene.textures.is_empty(),
+            texture_slots: TEXTURE_SLOTS_ALL,
             normal_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             bump_map: !scene.textures.is_empty() && settings.shading == Shading::Phong,
             displaced: false,
@@ -200,8 +218,13 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         && settings.shading == Shading::Phong
         && settings.tessellation != Tessellation::Off
         && m.height.as_ref().is_some_and(|h| h.mode != HeightMode::Bump);
+    let slot = |on: bool, bit: u32| if textured && on { bit } else { 0 };
+    let texture_slots = slot(m.base_color_texture.is_some(), TEXTURE_SLOT_BASE)
+        | slot(m.metal_rough.as_ref().is_some_and(|mr| mr.texture.is_some()), TEXTURE_SLOT_METAL_ROUGH)
+        | slot(m.emissive_texture.is_some(), TEXTURE_SLOT_EMISSIVE);
     MaterialFeatures {
         textured,
+        texture_slots,
         normal_map: bent && m.normal_texture.is_some(),
         bump_map: bent && m.height.as_ref().is_some_and(|h| h.bumps()),
         displaced,
@@ -321,7 +344,8 @@ mod tests {
     fn force_all_turns_every_feature_on() {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
-        // Every feature but displacement, which only a displacing material asks for.
-        assert!(variants.iter().all(|v| v.features.names().len() == 7), "{variants:?}");
+        // Every feature but displacement, which only a displacing material asks for, and
+        // every texture slot.
+        assert!(variants.iter().all(|v| v.features.names().len() == 9), "{variants:?}");
     }
 }

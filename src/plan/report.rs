@@ -540,7 +540,7 @@ mod tests {
         let plan = FramePlan::build(&scene, &settings, &crate::plan::DeviceLimits::UNLIMITED).unwrap();
         let text = to_text(&plan, &scene, &settings);
         assert!(text.contains("2. environment: converts the 1024x512 lat-long map"), "{text}");
-        assert!(text.contains("1. skybox:") && text.contains("2. forward:"), "{text}");
+        assert!(text.contains("1. forward:") && text.contains("2. skybox:"), "{text}");
         assert!(text.contains("shadow: skipped, light 0 'sun' has extras.cast_shadows = false"), "{text}");
         assert!(text.contains("environment conversion") && text.contains("skybox (environment cube)"), "{text}");
     }
