@@ -10,16 +10,12 @@
 // everywhere, without working it out per pixel (a quarter of this pass on llvmpipe).
 layout(constant_id = SPEC_MAGNIFIED) const bool MAGNIFIED = false;
 
-layout(location = 0) in vec2 in_ndc;
+layout(location = 0) in vec3 in_ray;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    // A point on the near plane (depth 1, reversed) back in world space; the ray runs from
-    // the eye through it. An orthographic camera looks along one direction everywhere.
-    vec4 near = frame.inv_view_proj * vec4(in_ndc, 1.0, 1.0);
-    vec3 d = frame.eye.w > 0.5 ? near.xyz / near.w - frame.eye.xyz : frame.view_dir.xyz;
     // The level of the pixel's footprint: a wide view of a fine map would alias at level 0.
-    d = normalize(d);
+    vec3 d = normalize(in_ray);
     float lod = MAGNIFIED ? 0.0 : max(env_footprint_lod(d), 0.0);
     out_color = vec4(environment_radiance(d, lod), 1.0);
 }
