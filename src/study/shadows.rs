@@ -1,6 +1,7 @@
 //! `blinn study shadows`: shadow-map resolution x filter on builtin:shadows, against f64
 //! ray-cast visibility for each of its four lights (sun, spot, point lamp, grazing light),
-//! and a few depth biases, to show acne and peter-panning. Errors are pooled over the four
+//! a sweep of the depth bias from none to 8 times the default (acne against peter-panning),
+//! and 16-bit shadow depth against 32. Errors are pooled over the four
 //! lights' shadow-factor views (pixel-weighted); GPU time is that of the shaded frame.
 //!
 //! Two references: the light as a point (what hard shadows and PCF approximate; the
@@ -19,7 +20,7 @@ use crate::reference::shadow_factor::{shadow_factors_of, Emitter, ReferencePixel
 use crate::reference::visibility::TriangleBvh;
 use crate::renderer::Renderer;
 use crate::scene::{builtin, Scene};
-use crate::settings::{DebugView, Settings, ShadowBias, ShadowFilter, TargetFormat};
+use crate::settings::{DebugView, Settings, ShadowBias, ShadowDepth, ShadowFilter, TargetFormat};
 
 pub const RESOLUTIONS: [u32; 4] = [256, 512, 1024, 2048];
 pub const FILTERS: [ShadowFilter; 5] =
@@ -30,6 +31,13 @@ pub const BIASES: [(&str, ShadowBias); 2] = [
     ("bias 0,0,0", ShadowBias { constant: 0.0, slope: 0.0, normal: 0.0 }),
     ("bias 80,30,12", ShadowBias { constant: 80.0, slope: 30.0, normal: 12.0 }),
 ];
+/// The depth-bias sweep: the default bias (constant, slope and normal offset together) times
+/// each factor, hard shadows at 2048: acne at the small end, peter-panning at the large.
+pub const BIAS_SCALES: [f32; 7] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
+/// `--shadow-depth d16` at these resolutions and filters (the default d32's rows are the
+/// resolution x filter grid's).
+pub const DEPTH_ROWS: [(u32, ShadowFilter); 4] =
+    [(512, ShadowFilter::Hard), (512, ShadowFilter::Pcf3), (2048, ShadowFilter::Hard), (2048, ShadowFilter::Pcf3)];
 /// Samples per side of the extended-light reference (64 per pixel).
 pub const AREA_SAMPLES: u32 = 8;
 
@@ -122,6 +130,23 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
         let settings =
             Settings { width, height, shadows: ShadowFilter::Hard, shadow_bias: bias, ..Settings::default() };
         rows.push(row(ctx, &scene, &refs, format!("hard 2048 {name}"), &settings)?);
+    }
+    let default_bias = ShadowBias::default();
+    for scale in BIAS_SCALES {
+        let bias = ShadowBias {
+            constant: default_bias.constant * scale,
+            slope: default_bias.slope * scale,
+            normal: default_bias.normal * scale,
+        };
+        let settings =
+            Settings { width, height, shadows: ShadowFilter::Hard, shadow_bias: bias, ..Settings::default() };
+        rows.push(row(ctx, &scene, &refs, format!("hard 2048 bias x{scale}"), &settings)?);
+    }
+    // Against the rows above of the same resolution and filter, which are d32.
+    for (res, shadows) in DEPTH_ROWS {
+        let settings =
+            Settings { width, height, shadows, shadow_res: res, shadow_depth: ShadowDepth::D16, ..Settings::default() };
+        rows.push(row(ctx, &scene, &refs, format!("{} {res} d16", shadows.name()), &settings)?);
     }
     timing::progress_done();
     let column = |name: &str, unit: &str| Column { name: name.into(), unit: unit.into() };
