@@ -18,7 +18,7 @@ const GARDEN: &str = "assets/env/chinese_garden_1k.hdr";
 
 #[derive(Args)]
 pub struct StudyCommand {
-    /// Which study: filtering (every --filter on builtin:checkerboard and a glTF scene),
+    /// Which study: filtering (every --filter, and bilinear at --spp 4-64, on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
     /// filter, a depth-bias sweep and d16 against d32, on builtin:shadows), environment (cube face size against the
     /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
