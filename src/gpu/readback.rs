@@ -121,15 +121,6 @@ impl Readback {
             vk::Format::R32G32B32A32_SFLOAT => {
                 bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
             }
-            // An 8-bit sRGB colour target: RGB decoded to linear, alpha as stored.
-            vk::Format::R8G8B8A8_SRGB => bytes
-                .chunks_exact(4)
-                .flat_map(|c| {
-                    let [r, g, b] =
-                        [c[0], c[1], c[2]].map(|v| crate::scene::environment::srgb_to_linear(f32::from(v) / 255.0));
-                    [r, g, b, f32::from(c[3]) / 255.0]
-                })
-                .collect(),
             // One channel: grey, opaque.
             vk::Format::R8_UNORM => bytes.iter().flat_map(|&b| grey(f32::from(b) / 255.0)).collect(),
             vk::Format::R32_SFLOAT => {
@@ -151,6 +142,11 @@ impl Readback {
             }
             other => return Err(Error::Unsupported(format!("depth readback of {other:?}"))),
         })
+    }
+
+    /// The format read back.
+    pub fn format(&self) -> vk::Format {
+        self.format
     }
 
     /// The texels as stored, for 8-bit formats (sRGB-encoded for an sRGB image).

@@ -53,7 +53,7 @@ pub struct GpuScene {
     pub uploaded_bytes: u64,
     /// What every position on the GPU is relative to (render_origin).
     pub origin: DVec3,
-    /// The forward pass's clear colour (Scene::background, else forward::CLEAR_COLOR).
+    /// The forward pass's clear colour (Scene::background, else scene::DEFAULT_BACKGROUND).
     pub clear_colour: [f32; 4],
     /// The baked solid volumes' sampler (trilinear within level 0, clamped to the box).
     pub solid_sampler: Option<crate::gpu::sampler::Sampler>,
@@ -211,7 +211,7 @@ impl GpuScene {
             },
             uploaded_bytes,
             origin,
-            clear_colour: scene.background.map_or(crate::passes::forward::CLEAR_COLOR, |b| b.extend(0.0).to_array()),
+            clear_colour: scene.background.map_or(crate::scene::DEFAULT_BACKGROUND, |b| b.extend(0.0).to_array()),
         })
     }
 }

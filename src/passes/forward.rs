@@ -29,9 +29,8 @@ pub enum ForwardRole {
     /// `--ao ssao`'s pre-pass: depth and geometric normals of the opaque draws.
     AoPrepass,
 }
-/// The default background, linear (a scene's own is Scene::background); alpha 0 marks
-/// pixels no geometry covered.
-pub const CLEAR_COLOR: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
+/// The default background (scene::DEFAULT_BACKGROUND; a scene's own is Scene::background).
+pub const CLEAR_COLOR: [f32; 4] = crate::scene::DEFAULT_BACKGROUND;
 
 pub struct ForwardPass {
     role: ForwardRole,

@@ -227,7 +227,17 @@ impl Renderer {
         };
         let (width, height) = self.readback.size();
         let start = Instant::now();
-        let rgba = self.readback.rgba_f32()?;
+        let rgba = if self.readback.format() == vk::Format::R8G8B8A8_SRGB {
+            // An 8-bit sRGB target (--hdr-format srgb8): RGB decoded to linear, alpha as stored.
+            let decode = |v: u8| crate::scene::environment::srgb_to_linear(f32::from(v) / 255.0);
+            let bytes = self.readback.rgba8()?;
+            bytes
+                .chunks_exact(4)
+                .flat_map(|c| [decode(c[0]), decode(c[1]), decode(c[2]), f32::from(c[3]) / 255.0])
+                .collect()
+        } else {
+            self.readback.rgba_f32()?
+        };
         let host_readback_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }

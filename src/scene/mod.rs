@@ -153,6 +153,10 @@ pub struct MeshInstance {
     pub transform: Mat4,
 }
 
+/// The background of a scene that sets none, linear RGBA; alpha 0 marks pixels no geometry
+/// covered.
+pub const DEFAULT_BACKGROUND: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
+
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
     pub name: String,
@@ -166,7 +170,7 @@ pub struct Scene {
     /// Ia, the ambient light.
     pub ambient: Vec3,
     /// The clear colour where no geometry or sky covers a pixel, linear RGB
-    /// (`scenes[i].extras.blinn.background`); None: passes::forward::CLEAR_COLOR.
+    /// (`scenes[i].extras.blinn.background`); None: DEFAULT_BACKGROUND.
     pub background: Option<Vec3>,
     pub images: Vec<ImageData>,
     pub textures: Vec<Texture>,
