@@ -237,7 +237,10 @@ fn pass_images(
             _ if image.aspect().contains(vk::ImageAspectFlags::DEPTH) => {
                 out.push(writer.depth("depth", image.name(), &readback.depth_f32()?, size, &format)?);
             }
-            _ => out.push(writer.colour(&slug(image.name()), image.name(), &readback.rgba_f32()?, size, &format)?),
+            _ => {
+                let rgba = crate::renderer::frames::linear_rgba(&readback)?;
+                out.push(writer.colour(&slug(image.name()), image.name(), &rgba, size, &format)?)
+            }
         }
     }
     Ok(out)

@@ -242,3 +242,17 @@ impl Renderer {
         Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }
 }
+
+/// A colour readback as linear RGBA f32: an 8-bit sRGB target (--hdr-format srgb8) has its
+/// RGB decoded (the gpu layer reads formats, not colour spaces), alpha as stored.
+pub fn linear_rgba(readback: &crate::gpu::readback::Readback) -> Result<Vec<f32>> {
+    if readback.format() != vk::Format::R8G8B8A8_SRGB {
+        return readback.rgba_f32();
+    }
+    let decode = |v: u8| crate::scene::environment::srgb_to_linear(f32::from(v) / 255.0);
+    let bytes = readback.rgba8()?;
+    Ok(bytes
+        .chunks_exact(4)
+        .flat_map(|c| [decode(c[0]), decode(c[1]), decode(c[2]), f32::from(c[3]) / 255.0])
+        .collect())
+}
