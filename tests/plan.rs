@@ -228,7 +228,11 @@ fn blinn_plan_prints_the_plan_that_runs() {
         args.extend_from_slice(flags);
         let builtin_name = format!("builtin:{name}");
         args.insert(1, &builtin_name);
-        let settings = settings_of(flags);
+        // The CLI's plan is a PNG render's: the 8-bit target where nothing HDR follows.
+        let mut settings = settings_of(flags);
+        if !flags.contains(&"--hdr-format") && settings.eight_bit_suffices(&scene) {
+            settings.target_format = blinn::settings::TargetFormat::Srgb8;
+        }
         let limits = blinn::renderer::device_limits(&ctx);
         assert_ne!(limits, DeviceLimits::UNLIMITED);
         let (plan, recorded) = {
