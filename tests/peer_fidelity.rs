@@ -67,39 +67,46 @@ fn wgpu_clear() -> [u8; 3] {
     [0.1f32, 0.2, 0.3].map(linear_to_srgb8)
 }
 
+/// The replica of `example` against wgpu's frame: masks from the pixels that differ from
+/// `background` by more than `tolerance` codes must agree on 99%, and the mean FLIP must stay
+/// under `flip_bound`.
+fn assert_matches_peer(
+    example: &str,
+    replica: &[u8],
+    background: &dyn Fn(usize) -> [u8; 3],
+    tolerance: u8,
+    flip_bound: f64,
+) {
+    let peer = peer_frame(example);
+    let (agree, _, _, flip) =
+        compare(example, &peer, replica, &mask(&peer, background, tolerance), &mask(replica, background, tolerance));
+    assert!(agree >= 0.99, "{example}: masks agree on {agree}");
+    assert!(flip < flip_bound, "{example}: mean FLIP {flip}");
+}
+
 #[test]
 fn the_shadow_replica_is_wgpus_shadow_example() {
     let scene = blinn::scene::builtin::load("wgpu-shadow").unwrap();
-    let (peer, replica) = (peer_frame("shadow"), render_srgb8(&scene));
     let clear = wgpu_clear();
-    let (agree, _, _, flip) =
-        compare("shadow", &peer, &replica, &mask(&peer, &|_| clear, 2), &mask(&replica, &|_| clear, 2));
     // Measured: 99.984% and 0.0268 (shadow edges: blinn's bias and 2x2 filter against wgpu's).
-    assert!(agree >= 0.99, "masks agree on {agree}");
-    assert!(flip < 0.04, "mean FLIP {flip}");
+    assert_matches_peer("shadow", &render_srgb8(&scene), &|_| clear, 2, 0.04);
 }
 
 #[test]
 fn the_skybox_replica_is_wgpus_skybox_example() {
     let scene = blinn::scene::builtin::load("wgpu-skybox").unwrap();
-    let (peer, replica) = (peer_frame("skybox"), render_srgb8(&scene));
     // The sky is the cube seen along each pixel's ray: the replica without its model. A
     // pixel is the model's where the frame differs from that sky.
     let sky = render_srgb8(&Scene { instances: Vec::new(), ..scene.clone() });
     let sky_at = |i: usize| [sky[3 * i], sky[3 * i + 1], sky[3 * i + 2]];
-    let (agree, _, _, flip) = compare("skybox", &peer, &replica, &mask(&peer, &sky_at, 6), &mask(&replica, &sky_at, 6));
-    assert!(agree >= 0.99, "masks agree on {agree}");
-    assert!(flip < 0.05, "mean FLIP {flip}");
+    // Measured: 99.973% (coverage 4.98% both) and 0.0146.
+    assert_matches_peer("skybox", &render_srgb8(&scene), &sky_at, 6, 0.025);
 }
 
 #[test]
 fn the_mipmap_replica_is_wgpus_mipmap_example() {
     let scene = blinn::scene::builtin::load("wgpu-mipmap").unwrap();
-    let (peer, replica) = (peer_frame("mipmap"), render_srgb8(&scene));
     let clear = wgpu_clear();
-    let (agree, _, _, flip) =
-        compare("mipmap", &peer, &replica, &mask(&peer, &|_| clear, 2), &mask(&replica, &|_| clear, 2));
     // Measured: 100.000% (coverage 70.63% both) and 0.0077.
-    assert!(agree >= 0.99, "masks agree on {agree}");
-    assert!(flip < 0.015, "mean FLIP {flip}");
+    assert_matches_peer("mipmap", &render_srgb8(&scene), &|_| clear, 2, 0.015);
 }
