@@ -6,6 +6,7 @@
 //! against the sizes `blinn plan` gives the same resources.
 
 use crate::error::Result;
+use crate::gpu::pipeline_cache::CacheStatus;
 use crate::gpu::Context;
 use crate::plan::FramePlan;
 use crate::renderer::{FrameTiming, Renderer, SetupTimings};
@@ -13,6 +14,34 @@ use crate::scene::Scene;
 use crate::settings::Settings;
 use serde_json::{json, Value};
 use std::time::Instant;
+
+/// When the process started and how long making the Vulkan instance and device took: what
+/// the caller measured before the renderer existed.
+#[derive(Clone, Copy, Debug)]
+pub struct ProcessClock {
+    pub started: Instant,
+    pub instance_device_ms: f64,
+}
+
+/// Where a one-frame process's time goes before its first picture is on the host, in ms: the
+/// steps of `blinn render`, encoding aside.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Startup {
+    /// Making the Vulkan instance and device (and loading the pipeline cache).
+    pub instance_device_ms: f64,
+    /// Making the renderer: uploads, pipelines, once-passes (SetupTimings splits it).
+    pub renderer_ms: f64,
+    /// "hit" (pipelines came from a cache file), "miss" (none, or an unusable one) or "off".
+    pub pipeline_cache: &'static str,
+    /// The first frame's record, submit and wait, its readback copy included.
+    pub first_frame_ms: f64,
+    /// The first frame's passes on the GPU (timestamps; includes the shadow maps' first draw).
+    pub first_frame_gpu_ms: f64,
+    /// The readback: the GPU copy into a host buffer and its conversion to f32 pixels.
+    pub readback_ms: f64,
+    /// From the process's start (main) to the first frame's pixels on the host.
+    pub process_ms: f64,
+}
 
 #[derive(Clone, Copy, Debug)]
 pub struct BenchOptions {
@@ -64,6 +93,7 @@ pub struct BenchReport {
     pub height: u32,
     pub frames: u32,
     pub first_frame_ms: f64,
+    pub startup: Startup,
     pub setup: SetupTimings,
     pub passes: Vec<(String, Spread)>,
     pub frame_gpu: Option<Spread>,
@@ -118,12 +148,27 @@ pub fn run(
     scene: &Scene,
     settings: &Settings,
     options: BenchOptions,
+    clock: ProcessClock,
     progress: &mut dyn FnMut(u32),
 ) -> Result<BenchReport> {
+    let ms = |since: Instant| since.elapsed().as_secs_f64() * 1e3;
     let start = Instant::now();
     let mut renderer = Renderer::new(ctx, scene, settings)?;
-    renderer.timed_frame()?;
-    let first_frame_ms = start.elapsed().as_secs_f64() * 1e3;
+    let renderer_ms = ms(start);
+    // The first frame as `blinn render` draws it: with its readback.
+    let frame_start = Instant::now();
+    let first = renderer.render()?;
+    let first_frame_ms = ms(start);
+    let startup = Startup {
+        instance_device_ms: clock.instance_device_ms,
+        renderer_ms,
+        pipeline_cache: cache_outcome(ctx.pipeline_cache_status()),
+        first_frame_ms: ms(frame_start) - first.host_readback_ms,
+        first_frame_gpu_ms: first.pass_gpu_ms.iter().map(|(_, ms)| ms).sum(),
+        readback_ms: first.readback_gpu_ms.unwrap_or(0.0) + first.host_readback_ms,
+        process_ms: ms(clock.started),
+    };
+    drop(first);
     for _ in 0..options.warmup {
         if options.redraw_shadows {
             renderer.invalidate_shadows();
@@ -168,6 +213,7 @@ pub fn run(
         height: settings.height,
         frames: options.frames,
         first_frame_ms,
+        startup,
         setup: renderer.setup.clone(),
         passes,
         frame_gpu: Spread::of(&frame_gpu),
@@ -187,6 +233,15 @@ impl BenchReport {
             "height": self.height,
             "frames": self.frames,
             "first_frame_ms": self.first_frame_ms,
+            "startup": {
+                "instance_device_ms": self.startup.instance_device_ms,
+                "renderer_ms": self.startup.renderer_ms,
+                "pipeline_cache": self.startup.pipeline_cache,
+                "first_frame_ms": self.startup.first_frame_ms,
+                "first_frame_gpu_ms": self.startup.first_frame_gpu_ms,
+                "readback_ms": self.startup.readback_ms,
+                "process_ms": self.startup.process_ms,
+            },
             "setup": {
                 "upload_ms": self.setup.upload_ms,
                 "pipelines_ms": self.setup.pipelines_ms,
@@ -205,6 +260,17 @@ impl BenchReport {
     pub fn to_text(&self) -> String {
         let mut out =
             format!("{} at {}x{} on {}: {} frames\n", self.scene, self.width, self.height, self.device, self.frames);
+        let st = &self.startup;
+        out.push_str(&format!(
+            "  start-up: {:.1} ms to the first picture on the host: instance+device {:.1}, renderer {:.1} (pipeline cache {}), first frame {:.1} (gpu {:.1}), readback {:.1}\n",
+            st.process_ms,
+            st.instance_device_ms,
+            st.renderer_ms,
+            st.pipeline_cache,
+            st.first_frame_ms,
+            st.first_frame_gpu_ms,
+            st.readback_ms
+        ));
         out.push_str(&format!("  first frame (renderer made, pipelines, first draw): {:.1} ms\n", self.first_frame_ms));
         out.push_str(&format!(
             "  setup: upload {:.1} ms{}, pipelines {:.1} ms{}\n",
@@ -235,6 +301,17 @@ impl BenchReport {
             ));
         }
         out
+    }
+}
+
+/// The pipeline cache's part in start-up: "hit" when pipelines were made with a loaded cache
+/// file (on lavapipe the file is only a header, and a hit saves nothing), "miss" without a
+/// usable one, "off" when disabled.
+fn cache_outcome(status: &CacheStatus) -> &'static str {
+    match status {
+        CacheStatus::Loaded { .. } => "hit",
+        CacheStatus::Missing | CacheStatus::Rejected(_) => "miss",
+        CacheStatus::Disabled => "off",
     }
 }
 

@@ -163,7 +163,9 @@ pub fn table(ctx: &Context, sweep: Sweep, options: BenchOptions, progress: &mut 
     let mut rows = Vec::new();
     for (x, scene, settings) in points {
         progress(&format!("{} = {x}: {}", sweep.name(), scene.name));
-        let report = run(ctx, &scene, &settings, options, &mut |_| {})?;
+        // A sweep reports frame times only; its start-up split is not read.
+        let clock = super::bench::ProcessClock { started: std::time::Instant::now(), instance_device_ms: 0.0 };
+        let report = run(ctx, &scene, &settings, options, clock, &mut |_| {})?;
         let gpu = report.frame_gpu.map_or(f64::NAN, |s| s.median);
         let draws = scene.instances.len() as f64;
         rows.push(Row {

@@ -7,6 +7,7 @@ use cli::Command;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    cli::mark_start();
     let result = match cli::parse() {
         Command::Render(cmd) => cli::render::run(*cmd),
         Command::Capture(cmd) => cli::capture::run(*cmd),

@@ -37,6 +37,16 @@ fn the_report_has_every_number_and_they_agree() {
         report["first_frame_ms"].as_f64().unwrap() > median(&report["wall_ms"]),
         "the first frame makes the pipelines"
     );
+    // Start-up: the steps to the first picture on the host fit inside the process's time,
+    // and the first frame's GPU time inside its wall time.
+    let st = &report["startup"];
+    let part = |key: &str| st[key].as_f64().unwrap_or_else(|| panic!("startup.{key} missing in {st}"));
+    let steps = ["instance_device_ms", "renderer_ms", "first_frame_ms", "readback_ms"];
+    assert!(steps.iter().all(|k| part(k) >= 0.0), "{st}");
+    assert!(steps.iter().map(|k| part(k)).sum::<f64>() <= part("process_ms"), "{st}");
+    assert!(part("first_frame_gpu_ms") <= part("first_frame_ms") * 1.01, "{st}");
+    assert!(part("renderer_ms") + part("first_frame_ms") <= report["first_frame_ms"].as_f64().unwrap() + 0.01, "{st}");
+    assert!(["hit", "miss", "off"].contains(&st["pipeline_cache"].as_str().unwrap()), "{st}");
     let memory = report["memory"].as_array().unwrap();
     let shadow = memory.iter().find(|m| m["category"] == "shadow maps").unwrap();
     // Two 256x256 D32 tiles in a 2x1 atlas: what the plan says, and at least that allocated.

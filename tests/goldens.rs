@@ -5,6 +5,10 @@
 //! threshold catches a real change: the Gouraud golden differs from the Phong one only in
 //! the highlights and scores 0.0065, twice the threshold; flat scores 0.022.
 //!
+//! The goldens test shading, so the shadow maps are pinned at --shadow-res (`--point-faces
+//! full`): at this small size coverage sizing would give the point lights' faces 256 texels,
+//! whose shadow edges tests/shadows.rs measures against f64 ray casting instead.
+//!
 //! Goldens are regenerated only on purpose, by `scripts/update-goldens` (which sets
 //! BLINN_UPDATE_GOLDENS=1), and reviewed by eye before they are committed.
 
@@ -12,7 +16,7 @@ mod common;
 
 use blinn::output::{encode, OutputFormat};
 use blinn::scene::builtin;
-use blinn::settings::{Settings, Shading, Tonemap};
+use blinn::settings::{PointFaces, Settings, Shading, Tonemap};
 use std::path::PathBuf;
 
 const WIDTH: u32 = 320;
@@ -26,7 +30,8 @@ fn golden_path(shading: Shading) -> PathBuf {
 /// builtin:default as the PNG `blinn render` would write, decoded to RGB8.
 fn render_rgb8(shading: Shading) -> Vec<u8> {
     let scene = builtin::load("default").unwrap();
-    let settings = Settings { width: WIDTH, height: HEIGHT, shading, ..Settings::default() };
+    let settings =
+        Settings { width: WIDTH, height: HEIGHT, shading, point_faces: PointFaces::Full, ..Settings::default() };
     let frame = common::render(&scene, &settings);
     let png = encode(&frame.rgba, WIDTH, HEIGHT, OutputFormat::Png, 0.0, Tonemap::None).unwrap();
     image::load_from_memory(&png).unwrap().into_rgb8().into_raw()

@@ -1,6 +1,9 @@
 //! Shadow maps against the f64 reference: `--debug shadow-factor` of builtin:shadows for each
 //! casting light, compared pixel by pixel with ray-cast visibility (reference::shadow_factor)
 //! by the shadow study's metrics. Bounds are stated per light, with the measured values.
+//! The renders are small (192x108), where --point-faces coverage would give point lights
+//! its 256-texel floor; the tests of bias and filters pin every map at --shadow-res
+//! (`--point-faces full`, FULL below), and coverage sizing has its own test at a larger size.
 
 mod common;
 
@@ -9,12 +12,14 @@ use blinn::plan::{FramePlan, PassKind};
 use blinn::reference::shadow_factor::{shadow_factors_of, Emitter};
 use blinn::reference::visibility::TriangleBvh;
 use blinn::scene::{builtin, Camera, Light, LightKind, LightShadow, Mesh, MeshInstance, Scene};
-use blinn::settings::{DebugView, Settings, ShadowDepth, ShadowFilter, TargetFormat};
+use blinn::settings::{DebugView, PointFaces, Settings, ShadowDepth, ShadowFilter, TargetFormat};
 use blinn::study::shadow_metrics::{compare, ShadowErrors};
 use glam::{Mat4, Vec3};
 
 const W: u32 = 192;
 const H: u32 = 108;
+/// Point lights' faces at --shadow-res, as the bounds below were measured.
+const FULL: PointFaces = PointFaces::Full;
 
 fn errors(light: usize, shadows: ShadowFilter) -> ShadowErrors {
     errors_of(&builtin::shadows_scene(), light, shadows).0
@@ -29,7 +34,12 @@ fn errors_of(scene: &Scene, light: usize, shadows: ShadowFilter) -> (ShadowError
 
 /// As errors_of, against the reference for `emitter`.
 fn errors_against(scene: &Scene, light: usize, shadows: ShadowFilter, emitter: Emitter) -> (ShadowErrors, usize) {
-    errors_with(scene, light, Settings { shadows, width: W, height: H, ..Settings::default() }, emitter)
+    errors_with(
+        scene,
+        light,
+        Settings { shadows, width: W, height: H, point_faces: FULL, ..Settings::default() },
+        emitter,
+    )
 }
 
 /// As errors_against, with the other settings (view and light aside) from `base`.
@@ -135,6 +145,7 @@ fn d16_shadow_maps_match_ray_cast_visibility() {
         height: H,
         shadows: ShadowFilter::Hard,
         shadow_depth: ShadowDepth::D16,
+        point_faces: FULL,
         ..Settings::default()
     };
     for light in [0, 1, 2] {
@@ -352,7 +363,8 @@ fn default_bias_holds_on_the_default_scene_and_the_lamp_sample() {
     // The lamp fills little of its default view: four times the pixels.
     for (scene, (w, h)) in [(builtin::default_scene(), (W, H)), (lamp, (4 * W, 4 * H))] {
         for light in 0..scene.lights.len() {
-            let settings = Settings { width: w, height: h, shadows: ShadowFilter::Hard, ..Settings::default() };
+            let settings =
+                Settings { width: w, height: h, shadows: ShadowFilter::Hard, point_faces: FULL, ..Settings::default() };
             let (e, _) = errors_with(&scene, light, settings, Emitter::Point);
             let (wrong, acne) = if scene.name.starts_with("builtin") { (0.005, 0.005) } else { (0.12, 0.10) };
             assert!(e.pixels > 1000, "{} light {light}: {e:?}", scene.name);
@@ -394,5 +406,29 @@ fn shadows_far_from_the_origin_hold_the_same_bounds() {
             assert!(e.misclassified < bound, "at {d:e}, light {light}: {e:?}");
             assert!(e.acne < 0.005, "at {d:e}, light {light}: acne {e:?}");
         }
+    }
+}
+
+/// `--point-faces coverage` (the default) on builtin:default at 640x360: its two point
+/// lights' faces are sized by what they cover on screen (1.41-2.83 texels per pixel, at
+/// least 256), and their hard shadows stay within twice the error of faces at --shadow-res
+/// 2048 plus 0.3% of the pixels (measured: misclassified 0.33% and 0.66% against 0.23% and
+/// 0.33%; acne 0.25% and 0.24% against 0.18% and 0.14%), from an atlas of a quarter the
+/// texels or fewer (measured: 5.7 times fewer).
+#[test]
+fn coverage_sized_point_faces_stay_close_to_full_ones() {
+    let scene = builtin::default_scene();
+    let base = Settings { width: 640, height: 360, shadows: ShadowFilter::Hard, ..Settings::default() };
+    let limits = blinn::plan::DeviceLimits::UNLIMITED;
+    let texels = |s: &Settings| FramePlan::build(&scene, s, &limits).unwrap().shadow_atlas.used_texels();
+    let full = Settings { point_faces: FULL, ..base.clone() };
+    assert!(texels(&base) * 4 <= texels(&full), "{} against {}", texels(&base), texels(&full));
+    for light in [0, 1] {
+        let (sized, _) = errors_with(&scene, light, base.clone(), Emitter::Point);
+        let (fixed, _) = errors_with(&scene, light, full.clone(), Emitter::Point);
+        println!("light {light}: coverage {sized:?}, full {fixed:?}");
+        assert!(sized.pixels > 50_000, "light {light}: {sized:?}");
+        assert!(sized.misclassified < 2.0 * fixed.misclassified + 0.003, "light {light}: {sized:?} against {fixed:?}");
+        assert!(sized.acne < 2.0 * fixed.acne + 0.003, "light {light}: {sized:?} against {fixed:?}");
     }
 }

@@ -13,12 +13,13 @@ struct Light {
     vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;  // rgb: I; w: 1 without 1/r^2 falloff
     vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual); 0, 1 without a cone
-    uvec4 kind;     // x: LIGHT_*; y: first shadow-atlas tile or NO_SHADOW_MAP; z: 1 perspective shadow view; w: atlas tiles per row
+    uvec4 kind;     // x: LIGHT_*; y: the light's shadow map or NO_SHADOW_MAP; z: 1 perspective shadow view; w: unused
     mat4 shadow_view_proj; // world position to shadow-map clip space (src/shadow/views.rs)
     vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views);
                     // y: near plane (perspective) or depth span (orthographic); z: PCSS light
                     // size (radius, or tan of the half-angle for directional); w: normal offset in texels
-    ivec4 tile;     // xy: the first atlas tile's origin in texels; z: a tile's side in texels
+    ivec4 tile;     // xy: the atlas tile's origin in texels; z: its side in texels
+    uvec4 point_faces[2]; // a point light's cube faces 0-3, 4-5: origin x | y << 14 | log2(side) << 28
 };
 
 // Which light kinds the scene has, one bit each (LIGHT_*_BIT): a specialization constant

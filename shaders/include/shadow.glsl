@@ -74,17 +74,23 @@ struct Tile {
     int size;
 };
 
-// Lights with one tile read where it is; only a point light's faces need the division
-// (on llvmpipe, vector integer division is a scalar one per lane: this took 7% off
-// builtin:wgpu-shadow's forward pass).
+// A point light's faces each have their own tile (src/shadow/atlas.rs, sized by
+// src/shadow/coverage.rs), packed as origin x | y << 14 | log2(side) << 28; the selects
+// stand for an index, which llvmpipe's LLVM 15 has crashed on (see cube_coords).
 Tile light_tile(Light light, uint face) {
-    int size = light.tile.z;
     if (!is_point(light)) {
-        return Tile(light.tile.xy, size);
+        return Tile(light.tile.xy, light.tile.z);
     }
-    int columns = int(max(light.kind.w, 1u));
-    int t = int(light.kind.y + face);
-    return Tile(ivec2(t % columns, t / columns) * size, size);
+    uvec4 a = light.point_faces[0];
+    uvec2 b = light.point_faces[1].xy;
+    uint p = face < 4u ? (face < 2u ? (face == 0u ? a.x : a.y) : (face == 2u ? a.z : a.w)) : (face == 4u ? b.x : b.y);
+    return Tile(ivec2(p & 0x3FFFu, (p >> 14) & 0x3FFFu), 1 << (p >> 28));
+}
+
+// One texel's world size at distance 1 from a perspective light (or its size for an
+// orthographic view) in `tile`: a point light's faces span 90 degrees each at their own side.
+float texel_unit(Light light, Tile tile) {
+    return is_point(light) ? 2.0 / float(tile.size) : light.shadow.x;
 }
 
 // The depth a tile stores at a texel; texels past its edge clamp to it.
@@ -123,7 +129,7 @@ float pcss_radius(Light light, Tile tile, vec2 x, float depth, float z) {
     bool persp = perspective_shadow(light);
     // One texel's world size at the receiver; the search assumes the nearest blockers halfway
     // to a perspective light (nearer ones are found if within reach).
-    float texel_at_z = light.shadow.x * (persp ? z : 1.0);
+    float texel_at_z = texel_unit(light, tile) * (persp ? z : 1.0);
     float reach = persp ? light.shadow.z / texel_at_z : z * light.shadow.z / texel_at_z;
     float search = clamp(reach, 1.0, PCSS_MAX_TEXELS);
     float blockers = 0.0;
@@ -195,7 +201,8 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     uint face;
     vec4 c0 = shadow_clip(light, p, face);
     vec3 from_light = p - light.position.xyz;
-    float texel = light.shadow.x * (perspective_shadow(light) ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
+    float unit = texel_unit(light, light_tile(light, face));
+    float texel = unit * (perspective_shadow(light) ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
     // The normal offset: light.shadow.w texels toward the side the light is on.
     Tile tile;
     vec2 x;

@@ -23,7 +23,7 @@ pub mod manifest;
 use crate::error::{Error, Result};
 use crate::gpu::readback::Readback;
 use crate::gpu::{Context, Image};
-use crate::gpu_scene::shadow_maps::compose_view;
+use crate::gpu_scene::shadow_maps::{compose_view, light_tiles};
 use crate::plan::{MipTarget, PassKind, PlannedPass};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
@@ -227,7 +227,7 @@ fn pass_images(
                 let Some(shadow_map) = shadows.maps.get(map) else { continue };
                 let depth = readback.depth_f32()?;
                 let (grey, w, h) = compose_view(shadows, shadow_map, &depth);
-                let raw = tiles_of(shadows, shadow_map, &depth);
+                let (raw, _, _) = light_tiles(shadows, shadow_map, &depth);
                 let mut file =
                     writer.colour("shadow-map", "shadow map (this light's tiles)", &grey, (w, h), &format)?;
                 file.role = "shadow map";
@@ -244,30 +244,6 @@ fn pass_images(
         }
     }
     Ok(out)
-}
-
-/// A light's tiles of the atlas laid out as compose_view does (three across), raw depths.
-fn tiles_of(
-    shadows: &crate::gpu_scene::shadow_maps::ShadowMaps,
-    map: &crate::gpu_scene::shadow_maps::ShadowMap,
-    depth: &[f32],
-) -> Vec<f32> {
-    let tile = shadows.tile as usize;
-    let atlas_width = (shadows.tile * shadows.columns) as usize;
-    let faces = map.views.len();
-    let (across, down) = (faces.min(3), faces.div_ceil(3));
-    let width = across * tile;
-    let mut out = vec![0.0; width * down * tile];
-    for face in 0..faces {
-        let o = shadows.tile_origin(map.first_tile + face as u32);
-        let (fx, fy) = ((face % 3) * tile, (face / 3) * tile);
-        for y in 0..tile {
-            let src = (o.y as usize + y) * atlas_width + o.x as usize;
-            let dst = (fy + y) * width + fx;
-            out[dst..dst + tile].copy_from_slice(&depth[src..src + tile]);
-        }
-    }
-    out
 }
 
 /// The first `levels` levels (all: None) of the environment's cube, six faces and a cross each.

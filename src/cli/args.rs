@@ -5,7 +5,7 @@ use blinn::gpu::ContextOptions;
 use blinn::named::{self, Named};
 use blinn::scene::normals::NormalWeighting;
 use blinn::settings::{
-    AoMode, AoResolution, BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, NoiseAa, Shading,
+    AoMode, AoResolution, BumpOverride, DebugView, EnvMap, FilterOverride, MipGeneration, NoiseAa, PointFaces, Shading,
     ShadowDepth, ShadowFilter, Tessellation, Transcode,
 };
 use blinn::settings::{TargetFormat, Tonemap};
@@ -114,9 +114,15 @@ pub struct RenderArgs {
     #[arg(long, value_name = "MODE", default_value_t = ShadowFilter::Pcf3)]
     #[arg(value_parser = enum_parser::<ShadowFilter>())]
     pub shadows: ShadowFilter,
-    /// Shadow map width and height in texels (a point light's six cube faces each get this).
+    /// Shadow map width and height in texels (a point light's cube faces at most this: see
+    /// --point-faces).
     #[arg(long, value_name = "N", default_value_t = 2048)]
     pub shadow_res: u32,
+    /// A point light's six shadow-map faces: coverage (each sized by what it covers on screen,
+    /// at least 1.41 texels per pixel, 256 to --shadow-res) or full (every face --shadow-res).
+    /// The viewer always uses full: its camera moves.
+    #[arg(long, value_name = "SIZING", value_parser = enum_parser::<PointFaces>(), default_value_t = PointFaces::Coverage)]
+    pub point_faces: PointFaces,
     /// Shadow map depth format: d32 (D32_SFLOAT) or d16 (D16_UNORM).
     #[arg(long, value_name = "FORMAT", value_parser = enum_parser::<ShadowDepth>(), default_value_t = ShadowDepth::D32)]
     pub shadow_depth: ShadowDepth,

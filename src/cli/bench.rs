@@ -48,13 +48,18 @@ pub fn run(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
     }
     // Timed as the frame of a PNG render would be.
     let Prepared { scene, settings, .. } = prepare(&args, true)?.choose_eight_bit(&args);
+    let device_start = std::time::Instant::now();
     let ctx = Context::new(&args.device.context_options())?;
+    let clock = blinn::bench::ProcessClock {
+        started: super::started(),
+        instance_device_ms: device_start.elapsed().as_secs_f64() * 1e3,
+    };
     let mut progress = |done: u32| {
         if done % 25 == 0 || done == frames {
             eprintln!("bench: {done}/{frames} frames");
         }
     };
-    let report = blinn::bench::run(&ctx, &scene, &settings, options, &mut progress)?;
+    let report = blinn::bench::run(&ctx, &scene, &settings, options, clock, &mut progress)?;
     if json {
         say!("{}", serde_json::to_string_pretty(&report.to_json())?);
     } else {

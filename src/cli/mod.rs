@@ -26,6 +26,21 @@ use blinn::gpu::renderdoc::{self, RenderDoc};
 use blinn::gpu::Context;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
+use std::sync::OnceLock;
+use std::time::Instant;
+
+/// When main began: what `blinn bench` counts a process's start-up from.
+static STARTED: OnceLock<Instant> = OnceLock::new();
+
+/// Notes the process's start; main calls it first.
+pub fn mark_start() {
+    STARTED.get_or_init(Instant::now);
+}
+
+/// When the process started (main), or now if nothing marked it.
+pub fn started() -> Instant {
+    *STARTED.get_or_init(Instant::now)
+}
 
 #[derive(Parser)]
 #[command(

@@ -118,6 +118,7 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         spp: args.spp,
         shadows: args.shadows,
         shadow_res: args.shadow_res,
+        point_faces: args.point_faces,
         shadow_depth: args.shadow_depth,
         shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
         env_map: args.env_map,

@@ -22,17 +22,20 @@ pub struct GpuLight {
     pub direction: [f32; 4],
     pub radiance: [f32; 4],
     pub spot: [f32; 4],
-    /// x: LIGHT_*; y: first shadow-atlas tile or NO_SHADOW_MAP; z: 1 for a perspective shadow
-    /// view; w: the atlas's tiles per row.
+    /// x: LIGHT_*; y: the light's shadow map (index among the frame's) or NO_SHADOW_MAP; z: 1
+    /// for a perspective shadow view; w: unused.
     pub kind: [u32; 4],
     /// World position to shadow-map clip space (see shadow::views).
     pub shadow_view_proj: [[f32; 4]; 4],
     /// x: the size of one shadow texel in world units, at distance 1 for perspective views;
     /// y: LightView::depth_scale; z: ShadowMap::light_size; w: normal offset in texels.
     pub shadow: [f32; 4],
-    /// xy: where the first tile starts in the atlas, in texels; z: a tile's side in texels.
-    /// Worked out here so that the shader does no integer division for lights with one tile.
+    /// xy: where the light's first tile starts in the atlas, in texels; z: a tile's side in
+    /// texels. A point light's faces follow three to a row (shadow::atlas::MapPlace).
     pub tile: [i32; 4],
+    /// A point light's six cube-face tiles: origin x | y << 14 | log2(side) << 28 (the atlas
+    /// is at most shadow::atlas::MAX_ATLAS_SIDE a side; point faces are powers of two).
+    pub point_faces: [u32; 8],
 }
 
 #[repr(C)]
@@ -127,7 +130,8 @@ pub struct PushConstants {
 }
 
 const _: () = {
-    assert!(size_of::<GpuLight>() == 176);
+    assert!(size_of::<GpuLight>() == 208);
+    assert!(offset_of!(GpuLight, point_faces) == 176);
     assert!(offset_of!(GpuLight, shadow_view_proj) == 80);
     assert!(size_of::<GpuBlinnPhong>() == 48);
     assert!(size_of::<GpuTextureSlot>() == 48);
@@ -163,6 +167,7 @@ impl GpuLight {
             shadow_view_proj: [[0.0; 4]; 4],
             shadow: [0.0; 4],
             tile: [0; 4],
+            point_faces: [0; 8],
         };
         let range = light.range.filter(|r| *r > 0.0).unwrap_or(0.0);
         match light.kind {
@@ -190,22 +195,22 @@ impl GpuLight {
 }
 
 impl GpuLight {
-    /// Gives the light its shadow map, in an atlas `columns` tiles wide. A point light's six
-    /// faces are found in the shader from the direction (shadow.glsl); the matrix is that of
-    /// its first view.
-    pub fn set_shadow(
-        &mut self,
-        map: &crate::gpu_scene::shadow_maps::ShadowMap,
-        columns: u32,
-        tile_size: u32,
-        normal_offset: f32,
-    ) {
+    /// Gives the light its shadow map, map `index` of the frame. A point light's six faces
+    /// are found in the shader from the direction (shadow.glsl); the matrix is that of its
+    /// first view.
+    pub fn set_shadow(&mut self, map: &crate::gpu_scene::shadow_maps::ShadowMap, index: u32, normal_offset: f32) {
         let view = &map.views[0];
-        self.kind[1] = map.first_tile;
-        self.kind[3] = columns;
-        let columns = columns.max(1);
-        let origin = [map.first_tile % columns, map.first_tile / columns].map(|t| (t * tile_size) as i32);
-        self.tile = [origin[0], origin[1], tile_size as i32, 0];
+        self.kind[1] = index;
+        self.kind[3] = 0;
+        let first = map.place.tiles[0];
+        self.tile = [first.origin[0] as i32, first.origin[1] as i32, first.side as i32, 0];
+        let mut faces = [0u32; 8];
+        if map.place.tiles.len() == 6 {
+            for (packed, t) in faces.iter_mut().zip(&map.place.tiles) {
+                *packed = t.origin[0] | (t.origin[1] << 14) | (t.side.ilog2() << 28);
+            }
+        }
+        self.point_faces = faces;
         self.kind[2] = u32::from(view.perspective);
         self.shadow_view_proj = view.view_proj.to_cols_array_2d();
         self.shadow = [view.texel, view.depth_scale, map.light_size, normal_offset];

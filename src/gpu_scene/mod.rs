@@ -123,8 +123,8 @@ impl GpuScene {
         }
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(l, origin)).collect();
         let shadows = params.shadows;
-        for map in &shadows.maps {
-            lights[map.light].set_shadow(map, shadows.columns, shadows.tile, params.shadow_normal_offset);
+        for (index, map) in shadows.maps.iter().enumerate() {
+            lights[map.light].set_shadow(map, index as u32, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
         check_light_capacity(lights.len(), ctx.info().max_uniform_buffer_range)?;
@@ -354,8 +354,8 @@ mod tests {
 
     #[test]
     fn more_lights_than_a_uniform_buffer_holds_is_an_error_naming_both_numbers() {
-        assert!(check_light_capacity(372, 65536).is_ok());
-        let message = check_light_capacity(373, 65536).unwrap_err().to_string();
-        assert!(message.contains("373 lights") && message.contains("at most 372"), "{message}");
+        assert!(check_light_capacity(315, 65536).is_ok());
+        let message = check_light_capacity(316, 65536).unwrap_err().to_string();
+        assert!(message.contains("316 lights") && message.contains("at most 315"), "{message}");
     }
 }

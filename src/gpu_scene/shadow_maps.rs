@@ -1,6 +1,7 @@
-//! The frame's shadow maps: one 2D depth image (the atlas) tiled into square maps of
-//! --shadow-res texels, a tile per directional or spot light of the plan and six per point
-//! light (its cube faces, in Vulkan's face order), with each light's views. One image for
+//! The frame's shadow maps: one 2D depth image (the atlas) holding a square tile per
+//! directional or spot light of the plan and six per point light (its cube faces, in Vulkan's
+//! face order, each sized by shadow::coverage), where the plan's layout puts them
+//! (shadow::atlas), with each light's views. One image for
 //! every light keeps the shadows to one descriptor of the per-stage sampler budget that
 //! textures need, and a tile index, unlike an index into an array of descriptors, may differ
 //! between neighbouring pixels (along a cube's seams).
@@ -23,6 +24,7 @@ use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::scene::{Camera, LightKind, Scene};
 use crate::settings::{Settings, ShadowDepth};
 use crate::shadow::atlas;
+pub use crate::shadow::views::scene_bounds;
 use crate::shadow::views::{self, Bounds, CameraFrustum, LightView};
 use ash::vk;
 use glam::DVec3;
@@ -40,13 +42,13 @@ pub fn depth_format(depth: ShadowDepth) -> vk::Format {
     }
 }
 
-/// One light's shadow map: its tiles `first_tile..first_tile + views.len()`.
+/// One light's shadow map: `views.len()` tiles of the atlas, where `place` says.
 pub struct ShadowMap {
     pub light: usize,
+    pub place: atlas::MapPlace,
     /// One view, or a point light's six cube faces, for positions relative to the render
     /// origin (gpu_scene::render_origin).
     pub views: Vec<LightView>,
-    pub first_tile: u32,
     /// PCSS's light size: the tangent of the angular radius for a directional light, the
     /// radius in world units for the others.
     pub light_size: f32,
@@ -54,10 +56,8 @@ pub struct ShadowMap {
 
 pub struct ShadowMaps {
     pub maps: Vec<ShadowMap>,
-    /// Tiles per row of the atlas; tile t starts at texel (t % columns, t / columns) * tile.
-    pub columns: u32,
-    /// A tile's side in texels (--shadow-res).
-    pub tile: u32,
+    /// The atlas's width in texels (0 without one).
+    pub width: u32,
     sampler: Option<Sampler>,
 }
 
@@ -71,7 +71,6 @@ impl ShadowMaps {
         plan: &FramePlan,
     ) -> Result<(ShadowMaps, Option<Image>)> {
         let bounds = scene_bounds(scene);
-        let res = settings.shadow_res;
         let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         // A camera that will move gets the whole-scene fit, which holds from anywhere.
         let frustum = if settings.derived.free_camera {
@@ -81,10 +80,11 @@ impl ShadowMaps {
         };
         // The GPU sees positions relative to the render origin.
         let origin = super::render_origin(&camera);
+        let layout = &plan.shadow_atlas;
         let mut maps = Vec::new();
-        let mut tiles = 0;
-        for light in plan.shadow_lights() {
-            let l = &scene.lights[light];
+        for place in &layout.maps {
+            let l = &scene.lights[place.light];
+            let res = place.largest_side();
             let views = match l.kind {
                 LightKind::Directional { direction } => vec![match &frustum {
                     Some(f) => views::directional_for(direction.as_dvec3(), f, &bounds, res),
@@ -93,18 +93,16 @@ impl ShadowMaps {
                 LightKind::Spot { position, direction, outer_cone, .. } => {
                     vec![views::spot(position.as_dvec3(), direction.as_dvec3(), f64::from(outer_cone), &bounds, res)]
                 }
-                LightKind::Point { position } => views::point(position.as_dvec3(), &bounds, res).to_vec(),
+                LightKind::Point { position } => (place.tiles.iter().enumerate())
+                    .map(|(face, tile)| views::point(position.as_dvec3(), &bounds, tile.side)[face])
+                    .collect(),
             };
             let light_size = light_size_param(&l.kind, l.shadow.size.map(f64::from), &bounds) as f32;
             let views: Vec<LightView> = views.iter().map(|v| v.relative_to(origin)).collect();
-            let count = views.len() as u32;
-            maps.push(ShadowMap { light, first_tile: tiles, light_size, views });
-            tiles += count;
+            maps.push(ShadowMap { light: place.light, place: place.clone(), light_size, views });
         }
-        let (columns, rows) = atlas::grid(tiles);
-        let tile = res;
         if maps.is_empty() {
-            return Ok((ShadowMaps { maps, columns, tile, sampler: None }, None));
+            return Ok((ShadowMaps { maps, width: 0, sampler: None }, None));
         }
         let format = depth_format(settings.shadow_depth);
         // SAFETY: plain query on the context's physical device.
@@ -118,8 +116,8 @@ impl ShadowMaps {
             &ImageDesc {
                 name: "shadow atlas",
                 format,
-                width: tile * columns,
-                height: tile * rows,
+                width: layout.width,
+                height: layout.height,
                 usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
                     | vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_SRC,
@@ -137,7 +135,7 @@ impl ShadowMaps {
             max_anisotropy: 1,
         };
         let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow atlas sampler", &nearest)?;
-        Ok((ShadowMaps { maps, columns, tile, sampler: Some(sampler) }, Some(atlas)))
+        Ok((ShadowMaps { maps, width: layout.width, sampler: Some(sampler) }, Some(atlas)))
     }
 
     /// The shadow-atlas binding, when there is an atlas.
@@ -145,43 +143,52 @@ impl ShadowMaps {
         Some((atlas?.view(), self.sampler.as_ref()?.raw))
     }
 
-    /// Where tile `t` starts in the atlas, in texels.
-    pub fn tile_origin(&self, t: u32) -> vk::Offset2D {
-        vk::Offset2D { x: ((t % self.columns) * self.tile) as i32, y: ((t / self.columns) * self.tile) as i32 }
+    /// The texels of `map`'s face `face`, in the atlas.
+    pub fn face_rect(map: &ShadowMap, face: u32) -> vk::Rect2D {
+        let tile = map.place.tiles[face as usize];
+        vk::Rect2D {
+            offset: vk::Offset2D { x: tile.origin[0] as i32, y: tile.origin[1] as i32 },
+            extent: vk::Extent2D { width: tile.side, height: tile.side },
+        }
     }
 }
 
 /// The debug view of one light's map from the atlas's depths (row-major, atlas width): its
-/// tiles side by side, three to a row, as grey RGBA (nearer brighter, from 0.1 at the
+/// tiles as light_tiles lays them out, as grey RGBA (nearer brighter, from 0.1 at the
 /// farthest covered texel to 1 at the nearest; 0 where nothing was drawn).
 pub fn compose_view(shadows: &ShadowMaps, map: &ShadowMap, depth: &[f32]) -> (Vec<f32>, u32, u32) {
-    let tile = shadows.tile as usize;
-    let atlas_width = (shadows.tile * shadows.columns) as usize;
-    let faces = map.views.len();
-    let (across, down) = (faces.min(3), faces.div_ceil(3));
-    let (width, height) = (across * tile, down * tile);
-    let texel = |face: usize, x: usize, y: usize| {
-        let o = shadows.tile_origin(map.first_tile + face as u32);
-        depth[(o.y as usize + y) * atlas_width + o.x as usize + x]
-    };
-    let covered = (0..faces).flat_map(|f| (0..tile * tile).map(move |i| (f, i % tile, i / tile)));
-    let (lo, hi) = covered
-        .map(|(f, x, y)| texel(f, x, y))
-        .filter(|d| *d > 0.0)
-        .fold((f32::MAX, 0.0f32), |(lo, hi), d| (lo.min(d), hi.max(d)));
-    let mut rgba = vec![0.0; width * height * 4];
-    for face in 0..faces {
-        let (fx, fy) = ((face % 3) * tile, (face / 3) * tile);
-        for y in 0..tile {
-            for x in 0..tile {
-                let d = texel(face, x, y);
-                let v = if d > 0.0 { 0.1 + 0.9 * (d - lo) / (hi - lo).max(f32::MIN_POSITIVE) } else { 0.0 };
-                let i = ((fy + y) * width + fx + x) * 4;
-                rgba[i..i + 4].copy_from_slice(&[v, v, v, 1.0]);
-            }
+    let (depths, width, height) = light_tiles(shadows, map, depth);
+    let (lo, hi) =
+        depths.iter().copied().filter(|d| *d > 0.0).fold((f32::MAX, 0.0f32), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let rgba = depths
+        .iter()
+        .flat_map(|&d| {
+            let v = if d > 0.0 { 0.1 + 0.9 * (d - lo) / (hi - lo).max(f32::MIN_POSITIVE) } else { 0.0 };
+            [v, v, v, 1.0]
+        })
+        .collect();
+    (rgba, width, height)
+}
+
+/// One light's tiles from the atlas's depths (row-major, atlas width), three to a row in
+/// cells of the largest tile's side (a smaller face in its cell's top-left corner, 0 around
+/// it), raw depths, with their width and height.
+pub fn light_tiles(shadows: &ShadowMaps, map: &ShadowMap, depth: &[f32]) -> (Vec<f32>, u32, u32) {
+    let atlas_width = shadows.width as usize;
+    let cell = map.place.largest_side() as usize;
+    let faces = map.place.tiles.len();
+    let (width, height) = (cell * faces.min(3), cell * faces.div_ceil(3));
+    let mut out = vec![0.0; width * height];
+    for (face, tile) in map.place.tiles.iter().enumerate() {
+        let (side, [x0, y0]) = (tile.side as usize, tile.origin.map(|v| v as usize));
+        let (cx, cy) = ((face % 3) * cell, (face / 3) * cell);
+        for y in 0..side {
+            let src = (y0 + y) * atlas_width + x0;
+            let dst = (cy + y) * width + cx;
+            out[dst..dst + side].copy_from_slice(&depth[src..src + side]);
         }
     }
-    (rgba, width as u32, height as u32)
+    (out, width as u32, height as u32)
 }
 
 /// PCSS's light-size parameter (see ShadowMap::light_size) from `extras.light_size`: for a
@@ -209,12 +216,4 @@ pub fn camera_frustum(camera: &Camera, aspect: f64) -> Option<CameraFrustum> {
         near: f64::from(camera.znear),
         far: camera.zfar.map(f64::from),
     })
-}
-
-/// The scene's world-space bounds in f64; a scene without geometry gets a unit box.
-pub fn scene_bounds(scene: &Scene) -> Bounds {
-    match scene.bounds() {
-        Some((lo, hi)) => Bounds { min: lo.as_dvec3(), max: hi.as_dvec3() },
-        None => Bounds { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) },
-    }
 }

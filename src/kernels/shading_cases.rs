@@ -22,7 +22,7 @@ pub struct ShadingCase {
     pub material: GpuBlinnPhong,
 }
 
-const _: () = assert!(size_of::<ShadingCase>() == 272);
+const _: () = assert!(size_of::<ShadingCase>() == 304);
 
 impl ShadingCase {
     pub fn new(position: Vec3, normal: Vec3, eye: Vec3, light: &Light, material: &Material) -> ShadingCase {

@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
-use crate::gpu_scene::shadow_maps::depth_format;
+use crate::gpu_scene::shadow_maps::{depth_format, ShadowMaps};
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::report::{SHADOW_DISPLACED_PIPELINE, SHADOW_PIPELINE};
 use crate::plan::{FramePlan, PassKind};
@@ -149,7 +149,7 @@ impl Pass for ShadowPass {
         // A shadow pass exists only for a map of the atlas.
         let Some(atlas) = &frame.images.shadow_atlas else { return };
         for (face, view) in map.views.iter().enumerate() {
-            self.record_tile(ctx, cmd, frame, atlas, map.first_tile + face as u32, view);
+            self.record_tile(ctx, cmd, frame, atlas, ShadowMaps::face_rect(map, face as u32), view);
         }
     }
 }
@@ -162,20 +162,17 @@ impl ShadowPass {
         cmd: vk::CommandBuffer,
         frame: &FrameResources,
         atlas: &crate::gpu::Image,
-        tile: u32,
+        area: vk::Rect2D,
         view: &LightView,
     ) {
         let device = ctx.device();
-        let shadows = frame.shadows;
-        let extent = vk::Extent2D { width: shadows.tile, height: shadows.tile };
-        let origin = shadows.tile_origin(tile);
+        let (origin, extent) = (area.offset, area.extent);
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(atlas.view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-        let area = vk::Rect2D { offset: origin, extent };
         let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).depth_attachment(&depth);
         let viewport = vk::Viewport { x: origin.x as f32, y: origin.y as f32, ..whole_viewport(extent) };
         let scene = frame.scene;

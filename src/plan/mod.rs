@@ -174,6 +174,8 @@ pub struct FramePlan {
     pub warnings: Vec<String>,
     /// Per light: the instances its shadow pass draws (None without a shadow pass).
     casting: Vec<Option<Vec<bool>>>,
+    /// Where each shadow pass's map lies in the shadow atlas, in map order (empty without).
+    pub shadow_atlas: crate::shadow::atlas::Layout,
     /// `--solid baked N`: the materials whose solid textures are baked, in volume order, and N.
     pub baked: Vec<usize>,
     pub bake_size: u32,
@@ -188,6 +190,9 @@ impl FramePlan {
         let mut warnings: Vec<String> =
             shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped).into_iter().collect();
         warnings.extend(tessellation_warning.clone());
+        let caster_lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
+        let shadow_atlas =
+            shadows::atlas_layout(scene, settings, &caster_lights, limits.max_image_dimension_2d).unwrap_or_default();
         let mip_needs = minification::mip_needs(scene, settings);
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         let variants = features::forward_variants(scene, settings);
@@ -199,7 +204,8 @@ impl FramePlan {
         let shadow_candidates: Vec<PlannedPass> = casters
             .iter()
             .enumerate()
-            .map(|(map, (light, casting))| shadows::shadow_pass(scene, settings, map, *light, casting, &displaced))
+            .zip(&shadow_atlas.maps)
+            .map(|((map, (_, casting)), place)| shadows::shadow_pass(scene, settings, map, place, casting, &displaced))
             .collect();
         let mut once_candidates = once_candidates(scene, settings, &mip_needs);
         // Baked solid textures: the materials whose pipelines show one.
@@ -278,6 +284,11 @@ impl FramePlan {
         check_sampler_budget(scene, &bindings, limits)?;
         skipped.extend(effects_left_out(scene, settings, &bindings, &mip_needs, shadow_lights.is_empty()));
         skipped.sort_by_key(|s| effect_rank(s.effect));
+        let mut shadow_atlas = shadow_atlas;
+        shadow_atlas.maps.retain(|m| shadow_lights.contains(&m.light));
+        if shadow_atlas.maps.is_empty() {
+            shadow_atlas = Default::default();
+        }
         let mut casting = vec![None; scene.lights.len()];
         for (light, instances) in casters.into_iter().filter(|(l, _)| shadow_lights.contains(l)) {
             casting[light] = Some(instances);
@@ -295,6 +306,7 @@ impl FramePlan {
             skybox_magnified: skybox_magnified(scene, settings, &bindings),
             warnings,
             casting,
+            shadow_atlas,
             baked,
             bake_size,
             ao: ao_plan,

@@ -15,7 +15,6 @@ use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::environment::Environment;
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
-use crate::shadow::atlas;
 use serde_json::{json, Value};
 
 /// The shadow pass's pipelines: every caster's depth, and the tessellated one of displaced
@@ -169,7 +168,7 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
 
 pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<PlannedResource> {
     let mut out = target_resources(plan, settings);
-    out.extend(shadow_atlas(plan, scene, settings));
+    out.extend(shadow_atlas(plan, settings));
     if let Some(env) = &scene.environment {
         out.extend(environment_images(plan, env, settings));
     }
@@ -277,9 +276,9 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
 }
 
 /// One atlas holds every shadow-casting light's tiles; none when no light casts.
-fn shadow_atlas(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Option<PlannedResource> {
-    let lights = plan.shadow_lights();
-    let tiles: u32 = lights.iter().map(|&l| atlas::tiles_for(&scene.lights[l].kind)).sum();
+fn shadow_atlas(plan: &FramePlan, settings: &Settings) -> Option<PlannedResource> {
+    let layout = &plan.shadow_atlas;
+    let tiles: usize = layout.maps.iter().map(|m| m.tiles.len()).sum();
     if tiles == 0 {
         return None;
     }
@@ -287,8 +286,7 @@ fn shadow_atlas(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Option<
         crate::settings::ShadowDepth::D32 => ("D32", 4),
         crate::settings::ShadowDepth::D16 => ("D16", 2),
     };
-    let (columns, rows) = atlas::grid(tiles);
-    let (aw, ah) = (u64::from(columns * settings.shadow_res), u64::from(rows * settings.shadow_res));
+    let (aw, ah) = (u64::from(layout.width), u64::from(layout.height));
     Some(PlannedResource {
         name: format!("shadow atlas ({tiles} tile{})", if tiles == 1 { "" } else { "s" }),
         kind: "image",
@@ -525,10 +523,16 @@ mod tests {
             .unwrap()
             .iter()
             .all(|r| !r["name"].as_str().unwrap().contains("environment")));
-        // Nine 2048x2048 tiles (three lights, the lamp's six faces) in a 3x3 atlas.
+        // Nine tiles: three lights of 2048x2048 and the lamp's six faces, sized by what they
+        // cover on screen, in an atlas no larger than the nine tiles' 3x3 grid of 2048^2.
         let atlas = v["resources"].as_array().unwrap().iter().find(|r| r["name"] == "shadow atlas (9 tiles)").unwrap();
-        assert_eq!(atlas["extent"], "6144x6144");
-        assert_eq!(atlas["bytes"], 6144u64 * 6144 * 4);
+        let layout = &plan.shadow_atlas;
+        let lamp: Vec<u32> =
+            layout.maps.iter().find(|m| m.tiles.len() == 6).unwrap().tiles.iter().map(|t| t.side).collect();
+        assert!(lamp.iter().all(|&s| (64..=2048).contains(&s)) && lamp.iter().any(|&s| s < 2048), "{lamp:?}");
+        assert_eq!(atlas["extent"], format!("{}x{}", layout.width, layout.height));
+        assert_eq!(atlas["bytes"], u64::from(layout.width) * u64::from(layout.height) * 4);
+        assert!(atlas["bytes"].as_u64().unwrap() < 6144u64 * 6144 * 4, "{atlas}");
     }
 
     /// builtin:mirror: the environment runs once, the skybox every frame, and no shadow pass

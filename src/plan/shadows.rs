@@ -5,7 +5,9 @@
 use super::resources::{Access, Resource, Use};
 use super::{DeviceLimits, PassKind, PlannedPass, SkippedEffect};
 use crate::scene::{AlphaMode, LightKind, Scene};
-use crate::settings::{Settings, ShadowFilter};
+use crate::settings::{PointFaces, Settings, ShadowFilter};
+use crate::shadow::atlas::{self, Layout};
+use crate::shadow::coverage;
 
 /// The lights that get a shadow map, in map order, each with the instances its pass draws
 /// (shadow::casters), and the effects left out with why.
@@ -45,7 +47,7 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bo
     (casters, skipped)
 }
 
-/// Keeps the casters whose tiles fit in the device's largest image (the first lights win);
+/// Keeps the casters whose maps fit in the device's largest image (the first lights win);
 /// the others go to `skipped`, and a warning says how many.
 pub fn within_limits(
     scene: &Scene,
@@ -54,22 +56,60 @@ pub fn within_limits(
     casters: &mut Vec<(usize, Vec<bool>)>,
     skipped: &mut Vec<SkippedEffect>,
 ) -> Option<String> {
-    let max_tiles = crate::shadow::atlas::max_tiles(settings.shadow_res, limits.max_image_dimension_2d);
     let lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
-    let fitting = crate::shadow::atlas::maps_within_tiles(scene, &lights, max_tiles);
+    let max = limits.max_image_dimension_2d;
+    let fitting = (0..=lights.len()).rev().find(|&n| atlas_layout(scene, settings, &lights[..n], max).is_some())?;
     if lights.len() <= fitting {
         return None;
     }
     let why = format!(
-        "the shadow maps would need more than the {max_tiles} tiles of {r}x{r} that fit in this device's largest image ({d}x{d}); lower --shadow-res",
-        r = settings.shadow_res,
-        d = limits.max_image_dimension_2d
+        "their shadow maps (up to {r}x{r} a tile) would not fit in this device's largest image ({max}x{max}); lower --shadow-res",
+        r = settings.shadow_res
     );
     for &light in &lights[fitting..] {
         skipped.push(SkippedEffect { effect: "shadow", reason: format!("light {light}: {why}") });
     }
     casters.truncate(fitting);
     Some(format!("{} light(s) cast no shadow: {why}", lights.len() - fitting))
+}
+
+/// The shadow atlas of `lights` (in map order), or None when it would not fit in an image of
+/// side `max_dimension`.
+pub fn atlas_layout(scene: &Scene, settings: &Settings, lights: &[usize], max_dimension: u32) -> Option<Layout> {
+    let screen = coverage_screen(scene, settings);
+    let bounds = crate::shadow::views::scene_bounds(scene);
+    let maps: Vec<(usize, Vec<u32>)> = lights
+        .iter()
+        .map(|&light| {
+            let kind = &scene.lights[light].kind;
+            let sides = match (kind, &screen) {
+                (LightKind::Point { position }, Some(screen)) => {
+                    coverage::point_face_sides(position.as_dvec3(), &bounds, screen, settings.shadow_res).to_vec()
+                }
+                // Point faces are powers of two (shadow.glsl unpacks their sides as such).
+                (LightKind::Point { .. }, None) => vec![1 << settings.shadow_res.max(1).ilog2(); 6],
+                _ => vec![settings.shadow_res],
+            };
+            (light, sides)
+        })
+        .collect();
+    atlas::pack(&maps, max_dimension)
+}
+
+/// The camera point lights' faces are sized for; None for --point-faces full and when the
+/// camera will move (the viewer, --force-all), where every face gets --shadow-res (or the power
+/// of two below it).
+fn coverage_screen(scene: &Scene, settings: &Settings) -> Option<coverage::Screen> {
+    if settings.point_faces == PointFaces::Full || settings.derived.free_camera || settings.derived.force_all {
+        return None;
+    }
+    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+    let aspect = settings.width as f32 / settings.height as f32;
+    Some(coverage::Screen {
+        view_proj: crate::projection::view_projection(&camera, aspect).as_dmat4(),
+        width: settings.width,
+        height: settings.height,
+    })
 }
 
 /// The shadow pass of map `map`, for `light`. The first map clears the atlas; the others keep
@@ -80,10 +120,11 @@ pub fn shadow_pass(
     scene: &Scene,
     settings: &Settings,
     map: usize,
-    light: usize,
+    place: &atlas::MapPlace,
     casting: &[bool],
     displaced: &[&str],
 ) -> PlannedPass {
+    let light = place.light;
     let mut uses = vec![
         Use::new(Resource::SceneBuffers, Access::BufferRead),
         Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: map > 0 }),
@@ -100,17 +141,28 @@ pub fn shadow_pass(
     PlannedPass {
         kind: PassKind::Shadow { light, map },
         reason: format!(
-            "light {light} '{}' casts shadows ({}): {} of {r}x{r} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}{tessellates}",
+            "light {light} '{}' casts shadows ({}): {} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}{tessellates}",
             scene.lights[light].name,
             kind_name(&scene.lights[light].kind),
-            if matches!(scene.lights[light].kind, LightKind::Point { .. }) { "six cube-face tiles" } else { "one tile" },
+            tile_sizes(place),
             settings.shadow_depth.name().to_uppercase(),
             settings.shadows.name(),
             left_out_casters(casting),
-            r = settings.shadow_res
         ),
         uses,
         side_effect: false,
+    }
+}
+
+/// "one tile of 2048x2048", or a point light's faces: "six cube-face tiles of 1024, 64, 64,
+/// 1024, 64, 512 texels a side (sized by their coverage of the screen)".
+pub fn tile_sizes(place: &atlas::MapPlace) -> String {
+    match place.tiles.as_slice() {
+        [one] => format!("one tile of {s}x{s}", s = one.side),
+        tiles => {
+            let sides: Vec<String> = tiles.iter().map(|t| t.side.to_string()).collect();
+            format!("six cube-face tiles of {} texels a side", sides.join(", "))
+        }
     }
 }
 

@@ -295,6 +295,51 @@ impl FromStr for ShadowDepth {
     }
 }
 
+/// `--point-faces`: how large a point light's six shadow-map faces are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PointFaces {
+    /// Each face sized by what it covers on screen, up to --shadow-res (shadow::coverage).
+    #[default]
+    Coverage,
+    /// Every face --shadow-res (the power of two at or below it).
+    Full,
+}
+
+impl PointFaces {
+    pub fn parse(s: &str) -> Result<PointFaces> {
+        match s {
+            "coverage" => Ok(PointFaces::Coverage),
+            "full" => Ok(PointFaces::Full),
+            _ => Err(Error::Usage(format!("--point-faces must be coverage or full, got '{s}'"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PointFaces::Coverage => "coverage",
+            PointFaces::Full => "full",
+        }
+    }
+}
+
+impl Named for PointFaces {
+    const ALL: &'static [PointFaces] = &[PointFaces::Coverage, PointFaces::Full];
+}
+
+impl fmt::Display for PointFaces {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for PointFaces {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<PointFaces> {
+        PointFaces::parse(s)
+    }
+}
+
 /// `--shadow-bias CONSTANT,SLOPE,NORMAL`: how far shadow casters and receivers are pushed
 /// apart. Constant and slope are vkCmdSetDepthBias factors (units of the depth format's
 /// resolution, and of the depth slope), applied away from the light; normal is the normal
@@ -859,8 +904,9 @@ pub struct Settings {
     pub noise_aa: NoiseAa,
     pub solid: SolidMode,
     pub shadows: ShadowFilter,
-    /// Width and height of every shadow map, in texels.
+    /// Width and height of every shadow map, in texels; point lights' faces at most this.
     pub shadow_res: u32,
+    pub point_faces: PointFaces,
     pub shadow_depth: ShadowDepth,
     pub shadow_bias: ShadowBias,
     pub env_map: EnvMap,
@@ -914,6 +960,7 @@ impl Default for Settings {
             solid: SolidMode::Computed,
             shadows: ShadowFilter::Pcf3,
             shadow_res: 2048,
+            point_faces: PointFaces::Coverage,
             shadow_depth: ShadowDepth::D32,
             shadow_bias: ShadowBias::default(),
             env_map: EnvMap::Cube,

@@ -17,6 +17,14 @@
 
 use glam::{DMat4, DVec3, DVec4, Mat4};
 
+/// The scene's world-space bounds in f64; a scene without geometry gets a unit box.
+pub fn scene_bounds(scene: &crate::scene::Scene) -> Bounds {
+    match scene.bounds() {
+        Some((lo, hi)) => Bounds { min: lo.as_dvec3(), max: hi.as_dvec3() },
+        None => Bounds { min: DVec3::splat(-1.0), max: DVec3::splat(1.0) },
+    }
+}
+
 /// One view of a light: world position to shadow-map clip space.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightView {
