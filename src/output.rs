@@ -108,12 +108,17 @@ pub fn encode_png_rgba8(rgba8: &[u8], width: u32, height: u32) -> Result<Vec<u8>
     encode_png_rgb8(rgba8.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect(), width, height)
 }
 
+/// RGB8 as a PNG with fast compression: at 1024x768 the default level took 30-50 ms of a
+/// one-frame render on the CI machine, the fast one a fraction of that, for a larger file.
 fn encode_png_rgb8(rgb: Vec<u8>, width: u32, height: u32) -> Result<Vec<u8>> {
-    let image = image::RgbImage::from_raw(width, height, rgb)
-        .ok_or_else(|| Error::Unsupported("frame size does not match its pixels".into()))?;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder as _;
+    if rgb.len() as u64 != u64::from(width) * u64::from(height) * 3 {
+        return Err(Error::Unsupported("frame size does not match its pixels".into()));
+    }
     let mut bytes = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(&rgb, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::Unsupported(format!("encoding the image failed: {e}")))?;
     Ok(bytes)
 }

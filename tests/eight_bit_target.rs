@@ -50,3 +50,42 @@ fn what_needs_hdr_keeps_a_float_target() {
     assert!(plan(&["--tonemap", "aces"]).contains("RGBA16F"));
     assert!(plan(&["--hdr-format", "rgba32f"]).contains("RGBA32F"));
 }
+
+/// An 8-bit frame keeps the target's bytes, and they are its pixels: encoding the decoded
+/// frame gives them back exactly. `blinn render` writes a PNG from those bytes, and that PNG
+/// matches one written from an RGBA16F target to one code.
+#[test]
+fn a_png_is_written_from_the_targets_own_bytes() {
+    let scene = blinn::scene::builtin::load("wgpu-mipmap").unwrap();
+    let settings = Settings { width: 96, height: 72, target_format: TargetFormat::Srgb8, ..Settings::default() };
+    let frame = common::render(&scene, &settings);
+    let bytes = frame.srgb8.as_ref().expect("an 8-bit frame keeps its bytes");
+    let encoded: Vec<u8> = frame.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]].map(linear_to_srgb8)).collect();
+    let rgb: Vec<u8> = bytes.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    assert_eq!(rgb, encoded);
+    let half = Settings { target_format: TargetFormat::Rgba16F, ..settings };
+    assert!(common::render(&scene, &half).srgb8.is_none(), "a float target has no bytes to keep");
+
+    let dir = common::scratch_dir("eight-bit-png");
+    let write = |name: &str, format: &str| {
+        let path = dir.join(name);
+        let p = path.to_str().unwrap();
+        let run = common::blinn(&[
+            "render",
+            "builtin:wgpu-mipmap",
+            "--width",
+            "96",
+            "--height",
+            "72",
+            "--hdr-format",
+            format,
+            "-o",
+            p,
+        ]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        image::open(&path).unwrap().into_rgb8().into_raw()
+    };
+    let (direct, float) = (write("srgb8.png", "srgb8"), write("rgba16f.png", "rgba16f"));
+    assert_eq!(direct, rgb, "the PNG holds the target's bytes");
+    assert!(direct.iter().zip(&float).all(|(a, b)| a.abs_diff(*b) <= 1));
+}

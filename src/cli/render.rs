@@ -9,7 +9,7 @@ use blinn::gpu::Context;
 use blinn::output::{self, OutputFormat};
 use blinn::renderer::Renderer;
 use blinn::scene::builtin;
-use blinn::settings::DebugView;
+use blinn::settings::{DebugView, Tonemap};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,15 +39,27 @@ pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
     let total = Instant::now();
     let format = OutputFormat::from_path(&out_path)?;
     output::destination_folder(&out_path)?;
-    let prepared = prepare(&args, true)?;
+    // The scene is read and built on a second thread while this one makes the Vulkan device:
+    // neither needs the other, and on two cores a one-frame render starts sooner. A bad scene
+    // is reported before a missing device.
+    let ((prepared, prepare_ms), (ctx, device_ms)) = std::thread::scope(|s| {
+        let scene = s.spawn(|| {
+            let start = Instant::now();
+            (prepare(&args, true), timings::ms(start))
+        });
+        let start = Instant::now();
+        let ctx = Context::new(&args.device.context_options());
+        let device_ms = timings::ms(start);
+        (scene.join().expect("the scene thread panicked"), (ctx, device_ms))
+    });
+    let prepared = prepared?;
+    let ctx = ctx?;
     let prepared = if format == OutputFormat::Png { prepared.choose_eight_bit(&args) } else { prepared };
     let Prepared { scene_name, scene, settings, load_timings } = prepared;
-
-    let start = Instant::now();
-    let ctx = Context::new(&args.device.context_options())?;
-    let device_ms = timings::ms(start);
     let rd = renderdoc_if(renderdoc)?;
+    let start = Instant::now();
     let mut renderer = Renderer::new(&ctx, &scene, &settings)?;
+    let renderer_ms = timings::ms(start);
     for warning in renderer.warnings() {
         eprintln!("blinn: warning: {scene_name}: {warning}");
     }
@@ -67,7 +79,17 @@ pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
     if settings.debug == DebugView::Env {
         (frame.rgba, frame.width, frame.height) = renderer.environment_cross()?;
     }
-    let bytes = output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?;
+    // An 8-bit sRGB frame with nothing to change in it is written from its own bytes.
+    let as_rendered = settings.debug != DebugView::ShadowMap
+        && settings.debug != DebugView::Env
+        && settings.exposure == 0.0
+        && settings.tonemap == Tonemap::None;
+    let bytes = match &frame.srgb8 {
+        Some(srgb8) if format == OutputFormat::Png && as_rendered => {
+            output::encode_png_rgba8(srgb8, frame.width, frame.height)?
+        }
+        _ => output::encode(&frame.rgba, frame.width, frame.height, format, settings.exposure, settings.tonemap)?,
+    };
     output::write_atomically(&out_path, &bytes).with_context(|| "writing the image")?;
     let encode_ms = timings::ms(start);
 
@@ -81,8 +103,15 @@ pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
         ctx.info().name
     );
     if args.timings {
-        let measured =
-            RenderTimings { load: load_timings, device_ms, frame_ms, encode_ms, total_ms: timings::ms(total) };
+        let measured = RenderTimings {
+            load: load_timings,
+            prepare_ms,
+            device_ms,
+            renderer_ms,
+            frame_ms,
+            encode_ms,
+            total_ms: timings::ms(total),
+        };
         timings::print(&ctx, &renderer, &frame, format, &measured);
     }
     Ok(validation_verdict(ctx, renderer))

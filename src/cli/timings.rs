@@ -11,7 +11,12 @@ use std::time::Instant;
 pub struct RenderTimings {
     /// Loading a glTF file (none for a built-in scene).
     pub load: Option<LoadTimings>,
+    /// Reading the arguments and building the scene (the load above included), while the
+    /// device is made on the other thread.
+    pub prepare_ms: f64,
     pub device_ms: f64,
+    /// Making the renderer: the uploads, pipelines and environment below, and the rest.
+    pub renderer_ms: f64,
     /// Rendering the frame, readback included.
     pub frame_ms: f64,
     pub encode_ms: f64,
@@ -31,6 +36,7 @@ pub fn print(ctx: &Context, renderer: &Renderer, frame: &Frame, format: OutputFo
         row("load: geometry", load.geometry_ms, "(accessors, normals, tangents)".into());
         row("load: decode images", load.decode_ms, String::new());
     }
+    row("scene (args, build)", t.prepare_ms, "(alongside the device setup)".into());
     row("device setup", t.device_ms, String::new());
     let setup = &renderer.setup;
     row("scene upload", setup.upload_ms, format!("{:.1} MiB", mib(setup.upload_bytes)));
@@ -48,6 +54,8 @@ pub fn print(ctx: &Context, renderer: &Renderer, frame: &Frame, format: OutputFo
         row("environment", ms, gpu);
     }
     row("pipeline creation", setup.pipelines_ms, cache_note(ctx.pipeline_cache_status()));
+    let listed = setup.upload_ms + setup.pipelines_ms + setup.environment_ms.unwrap_or(0.0);
+    row("renderer: the rest", t.renderer_ms - listed, "(images, descriptors, once-passes)".into());
     for (pass, gpu) in &frame.pass_gpu_ms {
         row(&format!("gpu: {pass} pass"), *gpu, "(timestamps)".into());
     }

@@ -16,6 +16,8 @@ pub struct Frame {
     pub width: u32,
     pub height: u32,
     pub rgba: Vec<f32>,
+    /// The target's own bytes when it is 8-bit sRGB RGBA (`rgba` is them decoded).
+    pub srgb8: Option<Vec<u8>>,
     /// GPU time per pass from timestamps, in milliseconds (empty if the device has none).
     pub pass_gpu_ms: Vec<(String, f64)>,
     /// GPU time of the copy from the colour target into the host-visible buffer.
@@ -78,6 +80,8 @@ impl Renderer {
         let n = offsets.len() as f32;
         let mut frame = sum.expect("at least one sample");
         frame.rgba = accumulated.into_iter().map(|v| v / n).collect();
+        // The mean is in f32; no one sample's bytes stand for it.
+        frame.srgb8 = None;
         Ok(frame)
     }
 
@@ -227,19 +231,16 @@ impl Renderer {
         };
         let (width, height) = self.readback.size();
         let start = Instant::now();
-        let rgba = if self.readback.format() == vk::Format::R8G8B8A8_SRGB {
-            // An 8-bit sRGB target (--hdr-format srgb8): RGB decoded to linear, alpha as stored.
-            let decode = |v: u8| crate::scene::environment::srgb_to_linear(f32::from(v) / 255.0);
+        // An 8-bit sRGB target (--hdr-format srgb8) keeps its bytes too: a PNG is written
+        // from them as they are.
+        let (rgba, srgb8) = if self.readback.format() == vk::Format::R8G8B8A8_SRGB {
             let bytes = self.readback.rgba8()?;
-            bytes
-                .chunks_exact(4)
-                .flat_map(|c| [decode(c[0]), decode(c[1]), decode(c[2]), f32::from(c[3]) / 255.0])
-                .collect()
+            (decode_srgb8(&bytes), Some(bytes))
         } else {
-            self.readback.rgba_f32()?
+            (self.readback.rgba_f32()?, None)
         };
         let host_readback_ms = start.elapsed().as_secs_f64() * 1e3;
-        Ok(Frame { width, height, rgba, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
+        Ok(Frame { width, height, rgba, srgb8, pass_gpu_ms, readback_gpu_ms, host_readback_ms, recorded })
     }
 }
 
@@ -249,10 +250,14 @@ pub fn linear_rgba(readback: &crate::gpu::readback::Readback) -> Result<Vec<f32>
     if readback.format() != vk::Format::R8G8B8A8_SRGB {
         return readback.rgba_f32();
     }
-    let decode = |v: u8| crate::scene::environment::srgb_to_linear(f32::from(v) / 255.0);
-    let bytes = readback.rgba8()?;
-    Ok(bytes
+    Ok(decode_srgb8(&readback.rgba8()?))
+}
+
+/// 8-bit sRGB RGBA as linear f32: RGB through the table of decoded codes, alpha as stored.
+pub fn decode_srgb8(bytes: &[u8]) -> Vec<f32> {
+    let table = crate::scene::environment::srgb8_to_linear();
+    bytes
         .chunks_exact(4)
-        .flat_map(|c| [decode(c[0]), decode(c[1]), decode(c[2]), f32::from(c[3]) / 255.0])
-        .collect())
+        .flat_map(|c| [table[c[0] as usize], table[c[1] as usize], table[c[2] as usize], f32::from(c[3]) / 255.0])
+        .collect()
 }

@@ -189,6 +189,13 @@ fn read_linear(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>)> {
     Ok((w, h, texels))
 }
 
+/// The linear value of each 8-bit sRGB code: a table, since a power per channel is most of
+/// decoding an 8-bit image (35 ms of a 1024x768 frame's readback on the CI machine).
+pub fn srgb8_to_linear() -> &'static [f32; 256] {
+    static TABLE: std::sync::OnceLock<[f32; 256]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|code| srgb_to_linear(code as f32 / 255.0)))
+}
+
 /// The sRGB transfer function's inverse, for a code in [0, 1].
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {

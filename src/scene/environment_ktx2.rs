@@ -4,7 +4,7 @@
 //! an 8-bit environment has no HDR range), uncompressed. Its levels below the base are
 //! kept in `Environment::own_mips` and uploaded as they are; no chain is built for it.
 
-use super::environment::{sanitise, srgb_to_linear, Environment, Repairs};
+use super::environment::{sanitise, srgb8_to_linear, Environment, Repairs};
 use super::gltf::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::error::{Error, Result};
 use half::f16;
@@ -50,10 +50,11 @@ fn texel_kind(format: Option<Format>) -> std::result::Result<Texels, String> {
 
 /// Linear RGB of every RGBA texel: little-endian halves or floats, or 8-bit codes.
 fn rgb_texels(data: &[u8], kind: Texels) -> Vec<[f32; 3]> {
+    let srgb = srgb8_to_linear();
     let channel = |c: &[u8]| match kind {
         Texels::Half => f16::from_le_bytes([c[0], c[1]]).to_f32(),
         Texels::Float => f32::from_le_bytes([c[0], c[1], c[2], c[3]]),
-        Texels::Srgb8 => srgb_to_linear(f32::from(c[0]) / 255.0),
+        Texels::Srgb8 => srgb[c[0] as usize],
         Texels::Unorm8 => f32::from(c[0]) / 255.0,
     };
     let step = kind.bytes() / 4;
