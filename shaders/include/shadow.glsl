@@ -197,12 +197,20 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
     float side = dot(n, to_light) >= 0.0 ? 1.0 : -1.0;
     // A texel's world size: constant for an orthographic view. For a perspective one it grows
     // with the distance along the view's axis (clip w), and off the axis by 1 / cos^2 of the
-    // angle to it (nearly 3 at a cube face's corner): |r|^2 / w with r from the light.
-    uint face;
-    vec4 c0 = shadow_clip(light, p, face);
+    // angle to it (nearly 3 at a cube face's corner): |r|^2 / w with r from the light. The
+    // axis distance is the spot's direction or a cube face's major axis, found without the
+    // light-space position (on llvmpipe that projection cost 10-20 ms a light at 1280x720).
     vec3 from_light = p - light.position.xyz;
-    float unit = texel_unit(light, light_tile(light, face));
-    float texel = unit * (perspective_shadow(light) ? dot(from_light, from_light) / max(c0.w, 1e-30) : 1.0);
+    float unit = light.shadow.x;
+    float axis_distance = 1.0;
+    if (is_point(light)) {
+        unit = texel_unit(light, light_tile(light, cube_face(from_light)));
+        vec3 a = abs(from_light);
+        axis_distance = max(a.x, max(a.y, a.z));
+    } else if (perspective_shadow(light)) {
+        axis_distance = dot(from_light, light.direction.xyz);
+    }
+    float texel = unit * (perspective_shadow(light) ? dot(from_light, from_light) / max(axis_distance, 1e-30) : 1.0);
     // The normal offset: light.shadow.w texels toward the side the light is on.
     Tile tile;
     vec2 x;
