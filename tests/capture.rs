@@ -82,7 +82,12 @@ fn the_manifest_agrees_with_the_plan_and_every_image_it_names_decodes() {
         assert!(forward["statistics"]["fragment_invocations"].as_u64().unwrap() > 0);
         let barriers: Vec<&str> =
             forward["barriers"].as_array().unwrap().iter().map(|b| b["image"].as_str().unwrap()).collect();
-        assert!(barriers.contains(&"depth"), "{scene}: the depth buffer's transition is listed: {barriers:?}");
+        // A depth buffer's transition is listed where the plan gives the forward pass one
+        // (not for the checkerboard's one flat quad).
+        let plan_forward = plan["passes"].as_array().unwrap().iter().find(|p| p["kind"] == "forward").unwrap();
+        let writes_depth = plan_forward["outputs"].as_array().unwrap().iter().any(|o| o == "depth");
+        assert_eq!(writes_depth, !scene.contains("checkerboard"), "{scene}: {plan_forward}");
+        assert_eq!(barriers.contains(&"depth"), writes_depth, "{scene}: depth transitions: {barriers:?}");
         assert!(manifest["allocations"]["total_bytes"].as_u64().unwrap() > 0);
     }
     // The details that tell the scenes apart: the mirror's cube has every level as six

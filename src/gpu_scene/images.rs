@@ -6,7 +6,8 @@ use crate::plan::resources::Resource;
 
 pub struct FrameImages {
     pub colour: Image,
-    pub depth: Image,
+    /// None where nothing needs depth (plan::features::forward_needs_depth).
+    pub depth: Option<Image>,
     pub shadow_atlas: Option<Image>,
     pub env_cube: Option<Image>,
     pub env_lat_long: Option<Image>,
@@ -25,12 +26,17 @@ pub struct FrameImages {
 }
 
 impl FrameImages {
+    /// The depth buffer, which the plan makes for every pass that uses one.
+    pub fn depth(&self) -> &Image {
+        self.depth.as_ref().expect("the plan makes a depth buffer for every pass that uses one")
+    }
+
     /// The images of `resource`: none for the scene buffers, or for a resource the plan does
     /// not use.
     pub fn of(&self, resource: Resource) -> &[Image] {
         match resource {
             Resource::HdrColour => std::slice::from_ref(&self.colour),
-            Resource::Depth => std::slice::from_ref(&self.depth),
+            Resource::Depth => self.depth.as_slice(),
             Resource::ShadowAtlas => self.shadow_atlas.as_slice(),
             Resource::EnvLatLong => self.env_lat_long.as_slice(),
             Resource::EnvCube => self.env_cube.as_slice(),

@@ -45,6 +45,8 @@ pub struct ForwardPass {
     over_skybox: bool,
     /// The scene's background, linear RGB, alpha 0.
     clear_colour: [f32; 4],
+    /// A depth buffer is attached (plan::features::forward_needs_depth; always in the pre-pass).
+    depth: bool,
 }
 
 impl ForwardPass {
@@ -59,6 +61,7 @@ impl ForwardPass {
     ) -> Result<ForwardPass> {
         let bindings = &plan.bindings;
         let prepass = role == ForwardRole::AoPrepass;
+        let depth = prepass || bindings.forward_depth;
         let (shading, debug) = (settings.shading, settings.debug);
         let layout = PipelineLayout::new(
             ctx,
@@ -110,10 +113,10 @@ impl ForwardPass {
                     specialization: &specialization,
                     layout: &layout,
                     color_format: Some(color_format),
-                    depth_format: DEPTH_FORMAT,
+                    depth_format: if depth { DEPTH_FORMAT } else { vk::Format::UNDEFINED },
                     depth_bias: None,
                     // Reverse-Z: nearer is larger.
-                    depth_compare: vk::CompareOp::GREATER,
+                    depth_compare: if depth { vk::CompareOp::GREATER } else { vk::CompareOp::ALWAYS },
                     blend: variant.blend && !prepass,
                     depth_write: true,
                 },
@@ -131,6 +134,7 @@ impl ForwardPass {
             material_pipeline,
             over_skybox: bindings.skybox_env != EnvRead::None && !bindings.sky_after_geometry,
             clear_colour: scene.clear_colour,
+            depth,
         })
     }
 
@@ -255,18 +259,19 @@ impl Pass for ForwardPass {
             .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
         // Kept: the AO reads the pre-pass's, the volume pass forward's, and captures both.
         let depth_store = vk::AttachmentStoreOp::STORE;
-        let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(frame.images.depth.view())
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(depth_store)
-            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let depth = frame.images.depth.as_ref().filter(|_| self.depth).map(|depth| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(depth.view())
+                .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(depth_store)
+                .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } })
+        });
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let rendering = vk::RenderingInfo::default()
-            .render_area(area)
-            .layer_count(1)
-            .color_attachments(&color)
-            .depth_attachment(&depth);
+        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
+        if let Some(depth) = &depth {
+            rendering = rendering.depth_attachment(depth);
+        }
         let viewport = whole_viewport(extent);
         let scene = frame.scene;
         // SAFETY: the executor put both attachments in the layouts used here; every bound

@@ -93,7 +93,7 @@ impl Pass for SkyboxPass {
             .load_op(if self.after_geometry { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE })
             .store_op(vk::AttachmentStoreOp::STORE)];
         let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(frame.images.depth.view())
+            .image_view(frame.images.depth().view())
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::LOAD)
             // Later passes (the volume pass) read it.

@@ -63,7 +63,7 @@ impl SsaoPass {
             images: vec![(image.view(), sampler.raw)],
             storage: false,
         };
-        let mut image_bindings = vec![sampled(BINDING_AO_DEPTH, &images.depth), sampled(BINDING_AO_NORMALS, normals)];
+        let mut image_bindings = vec![sampled(BINDING_AO_DEPTH, images.depth()), sampled(BINDING_AO_NORMALS, normals)];
         image_bindings.extend(input.map(|i| sampled(BINDING_AO_INPUT, i)));
         image_bindings.push(SampledImagesBinding {
             binding: BINDING_AO_OUTPUT,

@@ -250,7 +250,7 @@ impl Pass for VolumePass {
         let access = |image: &'a Image, usage| ImageAccess { image, usage, levels: 0..1, discard: false };
         let grids = frame.images.volume_occupancy.iter().map(|g| access(g, ImageUse::SampledByCompute));
         let targets = [
-            access(&frame.images.depth, ImageUse::SampledByCompute),
+            access(frame.images.depth(), ImageUse::SampledByCompute),
             access(&frame.images.colour, ImageUse::StorageCompute),
         ];
         Some(targets.into_iter().chain(grids).collect())

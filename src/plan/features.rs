@@ -61,6 +61,24 @@ pub struct SceneBindings {
     pub solid_volumes: u32,
     /// The blurred SSAO image (BINDING_SSAO): the plan has the SSAO passes.
     pub ssao: bool,
+    /// The forward pass has a depth buffer (forward_needs_depth).
+    pub forward_depth: bool,
+}
+
+/// Whether the forward pass needs a depth buffer. Not when the scene is one flat instance
+/// (a plane cannot hide part of itself from any view) and no other pass reads or tests
+/// depth: no SSAO, no volume, no sky drawn after the geometry, no tessellation, and not
+/// --force-all. wgpu's mipmap example, one textured quad, has none either.
+pub fn forward_needs_depth(scene: &Scene, settings: &Settings, bindings: &SceneBindings, tessellated: bool) -> bool {
+    let sky_tests_depth = bindings.skybox_env != EnvRead::None && bindings.sky_after_geometry;
+    if settings.derived.force_all || bindings.ssao || sky_tests_depth || tessellated || !scene.volumes.is_empty() {
+        return true;
+    }
+    match scene.instances.len() {
+        0 => false,
+        1 => !crate::shadow::casters::is_flat(scene, 0),
+        _ => true,
+    }
 }
 
 impl SceneBindings {
@@ -102,6 +120,8 @@ impl SceneBindings {
             env_lat_long_image: env_lat_long_bound || (env_cube && lat_long_source),
             solid_volumes: 0,
             ssao: false,
+            // Decided once the other passes are known (forward_needs_depth).
+            forward_depth: true,
         }
     }
 }

@@ -247,6 +247,7 @@ impl FramePlan {
                 None
             }
         };
+        bindings.forward_depth = features::forward_needs_depth(scene, settings, &bindings, tessellated);
         frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         if scene.environment.is_some() && bindings.sky_after_geometry {
             frame_candidates.push(skybox_pass(settings, &bindings));
@@ -491,7 +492,9 @@ fn forward_pass(
     }
     let over_skybox = bindings.skybox_env != EnvRead::None && !bindings.sky_after_geometry;
     uses.push(Use::new(Resource::HdrColour, Access::ColourTarget { keep: over_skybox }));
-    uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
+    if bindings.forward_depth {
+        uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
+    }
     PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }
 }
 

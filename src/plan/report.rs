@@ -11,6 +11,7 @@
 //! casters has no shadow atlas, one without an environment no cube map (plan::features).
 
 use crate::plan::features::EnvRead;
+use crate::plan::resources::Resource;
 use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
 use crate::scene::environment::Environment;
 use crate::scene::Scene;
@@ -243,7 +244,15 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
         colour_users.push("skybox");
     }
     colour_users.extend(["forward", "readback"]);
-    vec![
+    let depth = PlannedResource {
+        name: "depth".into(),
+        kind: "image",
+        extent: format!("{w}x{h}"),
+        format: "D32",
+        bytes: w * h * 4,
+        used_by: if plan.ao.is_some() { vec!["ao pre-pass", "ssao", "ssao blur", "forward"] } else { vec!["forward"] },
+    };
+    let mut out = vec![
         PlannedResource {
             name: "hdr colour".into(),
             kind: "image",
@@ -253,18 +262,6 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
             used_by: colour_users,
         },
         PlannedResource {
-            name: "depth".into(),
-            kind: "image",
-            extent: format!("{w}x{h}"),
-            format: "D32",
-            bytes: w * h * 4,
-            used_by: if plan.ao.is_some() {
-                vec!["ao pre-pass", "ssao", "ssao blur", "forward"]
-            } else {
-                vec!["forward"]
-            },
-        },
-        PlannedResource {
             name: "readback".into(),
             kind: "buffer",
             extent: format!("{w}x{h}"),
@@ -272,7 +269,12 @@ fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResourc
             bytes: w * h * colour_bpp,
             used_by: vec!["readback"],
         },
-    ]
+    ];
+    // A flat scene's forward pass has none (plan::features::forward_needs_depth).
+    if plan.uses(Resource::Depth) {
+        out.insert(1, depth);
+    }
+    out
 }
 
 /// One atlas holds every shadow-casting light's tiles; none when no light casts.

@@ -198,3 +198,40 @@ fn the_occlusion_map_is_sampled_only_under_ambient_light() {
     assert!(!occlusion(&scene, &Settings::default()));
     assert!(occlusion(&scene, &Settings { ambient: Some(glam::Vec3::ONE), ..Settings::default() }));
 }
+
+/// One flat instance needs no depth buffer (a plane cannot hide part of itself): the mipmap
+/// quad and the checkerboard have none, nor does a scene without meshes; a second instance,
+/// a non-flat mesh, SSAO or --force-all bring it back.
+#[test]
+fn only_scenes_that_can_hide_something_get_a_depth_buffer() {
+    let has_depth = |scene: &Scene, settings: &Settings| {
+        let plan = plan(scene, settings);
+        let forward = plan.passes.iter().find(|p| p.kind == PassKind::Forward).unwrap();
+        let writes_depth = forward.uses.iter().any(|u| u.resource == Resource::Depth);
+        assert_eq!(writes_depth, plan.bindings.forward_depth);
+        assert_eq!(writes_depth, plan.uses(Resource::Depth));
+        writes_depth
+    };
+    let defaults = Settings::default();
+    for name in ["wgpu-mipmap", "checkerboard"] {
+        assert!(!has_depth(&builtin::load(name).unwrap(), &defaults), "builtin:{name}");
+    }
+    assert!(!has_depth(&Scene::default(), &defaults));
+    let quad = builtin::load("checkerboard").unwrap();
+    let forced =
+        Settings { derived: crate::settings::Derived { force_all: true, ..Default::default() }, ..Default::default() };
+    assert!(has_depth(&quad, &forced));
+    // SSAO reads the depth, and a sky drawn after the geometry tests it.
+    let bindings = plan(&quad, &defaults).bindings;
+    let ssao = crate::plan::features::SceneBindings { ssao: true, ..bindings };
+    assert!(crate::plan::features::forward_needs_depth(&quad, &defaults, &ssao, false));
+    assert!(crate::plan::features::forward_needs_depth(&quad, &defaults, &bindings, true), "tessellated");
+    let mut two = quad.clone();
+    let mut second = two.instances[0].clone();
+    second.transform = glam::Mat4::from_translation(glam::Vec3::Z) * second.transform;
+    two.instances.push(second);
+    assert!(has_depth(&two, &defaults), "two quads can hide each other");
+    for name in ["default", "wgpu-shadow", "wgpu-skybox", "sphere"] {
+        assert!(has_depth(&builtin::load(name).unwrap(), &defaults), "builtin:{name}");
+    }
+}

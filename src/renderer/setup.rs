@@ -102,11 +102,12 @@ pub fn device_limits(ctx: &Context) -> DeviceLimits {
 /// The HDR target and the depth buffer.
 /// `sampled_depth`: a compute pass reads the depth buffer (SSAO, the volume pass);
 /// `storage_colour`: the volume pass composites into the colour target.
+/// `depth`: whether any pass uses a depth buffer.
 fn targets(
     ctx: &Context,
     settings: &Settings,
-    (sampled_depth, storage_colour): (bool, bool),
-) -> Result<(Image, Image)> {
+    (depth, sampled_depth, storage_colour): (bool, bool, bool),
+) -> Result<(Image, Option<Image>)> {
     let target = |name: &str, format, usage| {
         Image::new(
             ctx,
@@ -129,11 +130,8 @@ fn targets(
     )?;
     // Captures read the depth back.
     let sampled = if sampled_depth { vk::ImageUsageFlags::SAMPLED } else { vk::ImageUsageFlags::empty() };
-    let depth = target(
-        "depth",
-        DEPTH_FORMAT,
-        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC | sampled,
-    )?;
+    let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC | sampled;
+    let depth = if depth { Some(target("depth", DEPTH_FORMAT, usage)?) } else { None };
     Ok((colour, depth))
 }
 
@@ -192,7 +190,7 @@ fn schedule(
                 (volumes, &images.volumes, &images.volume_occupancy),
                 &settings.volume,
                 (scene, plan.light_kinds),
-                (&images.colour, &images.depth),
+                (&images.colour, images.depth()),
             )?),
             PassKind::Ssao | PassKind::SsaoBlur => {
                 let ao = plan.ao.as_ref().expect("the plan has SSAO passes only with an AO plan");
@@ -203,7 +201,7 @@ fn schedule(
                 (plan.bindings.skybox_env, plan.skybox_magnified),
                 scene,
                 images.colour.format(),
-                plan.bindings.sky_after_geometry.then(|| images.depth.format()),
+                plan.bindings.sky_after_geometry.then(|| images.depth().format()),
             )?),
             PassKind::Shadow { light, map } => {
                 let pipeline = match &shadow_pipeline {
@@ -244,7 +242,11 @@ impl Renderer {
         let mut textures =
             TextureSet::upload(ctx, scene, &plan.texture_mips(), settings.filter, settings.mips, settings.transcode)?;
         let volumes = plan.has(PassKind::Volume);
-        let (colour, depth) = targets(ctx, settings, (plan.ao.is_some() || volumes, volumes))?;
+        let (colour, depth) = targets(
+            ctx,
+            settings,
+            (plan.uses(crate::plan::resources::Resource::Depth), plan.ao.is_some() || volumes, volumes),
+        )?;
         let volume_images = if volumes {
             scene
                 .volumes

@@ -93,6 +93,12 @@ pub fn casting_instances(scene: &Scene, light: usize) -> Vec<bool> {
         .collect()
 }
 
+/// Whether instance `i` of `scene` is flat: every vertex on one plane, and not displaced.
+pub fn is_flat(scene: &Scene, i: usize) -> bool {
+    let inst = &scene.instances[i];
+    shape(&scene.meshes[inst.mesh], inst.transform, f64::from(scene.displacement_reach(inst))).plane.is_some()
+}
+
 /// Whether a flat instance on `plane` can shadow nothing: the light strictly on one side,
 /// and `others` (the rest of the scene's bounds) on that side or on the plane.
 fn shadows_nothing(plane: Plane, light: &LightKind, others: Bounds, scene_size: f64) -> bool {
