@@ -28,7 +28,10 @@ pub struct StudyCommand {
     /// off and clamp against a 256-sample truth), ao (off, baked maps at 4-256 rays and SSAO
     /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), volume
     /// (step x opacity correction x skipping x sampling, and lit, on builtin:volume against the f64
-    /// march at 1/16 voxel, in a square of the smaller side), or all.
+    /// march at 1/16 voxel, in a square of the smaller side), normals (--normals plain, area
+    /// and angle on spheres, against the analytic normal and f64 shading), hdr-format (the
+    /// colour target's precision against f64 shading), mips (--mips blit and cpu against the
+    /// f64 box-filtered chain), or all.
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -61,6 +64,9 @@ enum StudyKind {
     Noise,
     Ao,
     Volume,
+    Normals,
+    HdrFormat,
+    Mips,
     All,
 }
 
@@ -81,9 +87,11 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     let ctx = Context::new(&args.device.context_options())?;
     let machine = study::machine_description(ctx.info());
     let mut written = Vec::new();
+    let started = std::time::Instant::now();
     let mut write = |stem: &str, table: &Table, plot: &PlotSpec| -> anyhow::Result<()> {
         say!("{}", report::to_markdown(table, &machine));
         written.extend(report::write_all(&args.output, stem, table, plot, &machine)?);
+        study::timing::step(&format!("study {stem} done after {:.0} s", started.elapsed().as_secs_f64()));
         Ok(())
     };
     if let Some(gltf_scene) = gltf_scene {
@@ -116,6 +124,15 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     if args.which.includes(StudyKind::Volume) {
         // A square frame: the volume's box is.
         write("volume", &study::volume::study(&ctx, width.min(height))?, &study::volume::plot())?;
+    }
+    if args.which.includes(StudyKind::Normals) {
+        write("normals", &study::normals::study(&ctx, width, height)?, &study::normals::plot())?;
+    }
+    if args.which.includes(StudyKind::HdrFormat) {
+        write("hdr-format", &study::hdr_format::study(&ctx, width, height)?, &study::hdr_format::plot())?;
+    }
+    if args.which.includes(StudyKind::Mips) {
+        write("mips", &study::mips::study(&ctx)?, &study::mips::plot())?;
     }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;

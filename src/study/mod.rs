@@ -6,8 +6,11 @@
 pub mod ao;
 pub mod environment;
 pub mod filtering;
+pub mod hdr_format;
 pub mod metrics;
+pub mod mips;
 pub mod noise;
+pub mod normals;
 pub mod report;
 pub mod savings;
 pub mod shading;

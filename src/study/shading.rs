@@ -19,8 +19,9 @@ use glam::DVec3;
 pub const TESSELLATIONS: [(u32, u32); 6] = [(8, 4), (16, 8), (32, 16), (64, 32), (128, 64), (256, 128)];
 
 /// builtin:sphere's light and material on the analytic unit sphere, as an f64 image with the
-/// renderer's clear colour where the pixel centre's ray misses.
-fn reference_image(width: u32, height: u32) -> Vec<f32> {
+/// renderer's clear colour where the pixel centre's ray misses. The normals and hdr-format
+/// studies use it too.
+pub fn reference_image(width: u32, height: u32) -> Vec<f32> {
     let scene = builtin::sphere_scene();
     let camera = scene.camera.expect("builtin:sphere has a camera");
     let material = RefMaterial::from(&scene.materials[0]);
