@@ -31,7 +31,8 @@ pub struct StudyCommand {
     /// march at 1/16 voxel, in a square of the smaller side), normals (--normals plain, area
     /// and angle on spheres, against the analytic normal and f64 shading), hdr-format (the
     /// colour target's precision against f64 shading), mips (--mips blit and cpu against the
-    /// f64 box-filtered chain), or all.
+    /// f64 box-filtered chain), or all (every study, and pareto.svg/.png: every study's error
+    /// against time in one picture).
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -87,11 +88,14 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     let ctx = Context::new(&args.device.context_options())?;
     let machine = study::machine_description(ctx.info());
     let mut written = Vec::new();
+    // Every study's table, for the Pareto picture of `all`.
+    let mut tables: Vec<(String, Table, PlotSpec)> = Vec::new();
     let started = std::time::Instant::now();
     let mut write = |stem: &str, table: &Table, plot: &PlotSpec| -> anyhow::Result<()> {
         say!("{}", report::to_markdown(table, &machine));
         written.extend(report::write_all(&args.output, stem, table, plot, &machine)?);
         study::timing::step(&format!("study {stem} done after {:.0} s", started.elapsed().as_secs_f64()));
+        tables.push((stem.to_string(), table.clone(), plot.clone()));
         Ok(())
     };
     if let Some(gltf_scene) = gltf_scene {
@@ -141,6 +145,15 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
         let path = args.output.join("surface-side-by-side.png");
         blinn::output::write_atomically(&path, &png)?;
         written.push(path);
+    }
+    if args.which == StudyKind::All {
+        // Savings has no error to plot: it compares two frame times.
+        let points: Vec<_> = tables
+            .iter()
+            .filter(|(stem, _, _)| stem != "savings")
+            .map(|(stem, table, plot)| study::pareto::StudyPoints { name: stem, table, plot })
+            .collect();
+        written.extend(study::pareto::write(&args.output, &points)?);
     }
     for path in &written {
         say!("wrote {}", path.display());

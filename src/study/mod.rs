@@ -11,6 +11,7 @@ pub mod metrics;
 pub mod mips;
 pub mod noise;
 pub mod normals;
+pub mod pareto;
 pub mod report;
 pub mod savings;
 pub mod shading;

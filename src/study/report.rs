@@ -262,12 +262,12 @@ pub fn plot_png(table: &Table, plot: &PlotSpec) -> Result<Vec<u8>> {
     Ok(png)
 }
 
-fn plot_error(e: impl std::fmt::Display) -> Error {
+pub(super) fn plot_error(e: impl std::fmt::Display) -> Error {
     Error::Unsupported(format!("drawing the plot failed: {e}"))
 }
 
 /// Registers the embedded font as plotters' `sans-serif` family, once per process.
-fn register_font() -> Result<()> {
+pub(super) fn register_font() -> Result<()> {
     static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
     if ok {
@@ -308,13 +308,13 @@ fn label_shifts(fractions: &[(f64, f64)]) -> Vec<i32> {
 const PLOT_LIMIT: f64 = 1e300;
 
 /// Whether `v` can be placed on a linear or log axis.
-fn plottable(v: f64, log: bool) -> bool {
+pub(super) fn plottable(v: f64, log: bool) -> bool {
     v.is_finite() && v.abs() <= PLOT_LIMIT && (!log || v >= 1.0 / PLOT_LIMIT)
 }
 
 /// The axis range that shows `values` (all `plottable`) with a margin: linear, or in decades
 /// for a log axis. Degenerate sets (none, or all equal) get a range around them.
-fn axis_range(values: &[f64], log: bool) -> (f64, f64) {
+pub(super) fn axis_range(values: &[f64], log: bool) -> (f64, f64) {
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if values.is_empty() {
@@ -341,7 +341,7 @@ fn axis_range(values: &[f64], log: bool) -> (f64, f64) {
 /// ten, or all nine per decade for a short range, or every k-th power of ten for a long one,
 /// so there are about 3 to 10; for a range too short for any of those, four evenly spaced (in
 /// log terms) values.
-fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+pub(super) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     const MAX_TICKS: usize = 10;
     let ticks = |mantissas: &[f64], decade_step: i32| -> Vec<f64> {
         let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
@@ -375,7 +375,7 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// An axis tick label: three significant digits without trailing zeros (`0.08`, `1.5e6`).
-fn tick_label(v: f64) -> String {
+pub(super) fn tick_label(v: f64) -> String {
     let text = format_number(v);
     let (mantissa, exponent) = match text.split_once('e') {
         Some((m, e)) => (m.to_string(), format!("e{e}")),
