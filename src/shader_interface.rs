@@ -131,6 +131,11 @@ constants! {
         /// forward.frag: which of the base colour, metal-rough and emissive slots have a
         /// texture (one bit per surface.glsl SLOT_*; plan::features::TEXTURE_SLOT_*).
         Int SPEC_TEXTURE_SLOTS = 23;
+        /// forward.frag with `--shadows pcss`: the blocker search's and the filter's grid sides,
+        /// and the widest reach of either, in texels (settings::PcssConstants).
+        Int SPEC_PCSS_SEARCH_GRID = 24;
+        Int SPEC_PCSS_FILTER_GRID = 25;
+        Int SPEC_PCSS_MAX_TEXELS = 26;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
         /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes

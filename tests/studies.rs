@@ -92,3 +92,33 @@ fn blit_and_cpu_chains_match_the_box_filter_at_powers_of_two() {
         }
     }
 }
+
+/// PCSS's constants one at a time: every row exists with finite errors, and more samples in
+/// either step do not take it further from the area light (pooled MAE against the 8x8-ray
+/// truth; tolerance 2% of the fewer-sample row's, for the sampling pattern's luck). Measured
+/// at 160x90: printed.
+#[test]
+fn more_pcss_samples_are_no_further_from_the_area_light() {
+    let ctx = common::validated_context();
+    let table = blinn::study::shadows::pcss_study(&ctx, 160, 90).expect("the PCSS rows");
+    common::assert_validation_clean(ctx);
+    println!("{}", blinn::study::report::to_markdown(&table, "test"));
+    assert_eq!(table.rows.len(), 1 + blinn::study::shadows::PCSS_SWEEP.len());
+    assert_times(&table, "GPU time");
+    for row in &table.rows {
+        for column in ["MAE vs area light", "penumbra MAE vs area light", "misclassified"] {
+            let v = value(&table, &row.label, column);
+            assert!(v.is_finite() && v >= 0.0, "{}: {column} {v}", row.label);
+        }
+    }
+    let mae = |label: &str| value(&table, label, "MAE vs area light");
+    for (fewer, more) in [
+        ("pcss 2048 search 4", "pcss 2048"),
+        ("pcss 2048", "pcss 2048 search 12"),
+        ("pcss 2048 filter 3", "pcss 2048"),
+        ("pcss 2048", "pcss 2048 filter 8"),
+    ] {
+        let (a, b) = (mae(fewer), mae(more));
+        assert!(b <= a * 1.02, "{more} ({b}) is further from the area light than {fewer} ({a})");
+    }
+}

@@ -22,10 +22,13 @@ layout(set = SET_SCENE, binding = BINDING_SHADOW_ATLAS) uniform sampler2D shadow
 #endif
 
 // PCSS: the widest blocker search and penumbra, in texels (what bounds its cost), and the
-// samples of each, a square grid.
-const float PCSS_MAX_TEXELS = 24.0;
-const int PCSS_GRID = 5;
-const int PCSS_SEARCH_GRID = 8;
+// samples of each, a square grid (settings::PcssConstants; defaults 24, 5 and 8). The reach
+// is a whole number of texels because a float conversion cannot be a specialization
+// constant's own operation in a shader module; the macro converts where it is used.
+layout(constant_id = SPEC_PCSS_MAX_TEXELS) const int PCSS_MAX_TEXELS_WHOLE = 24;
+layout(constant_id = SPEC_PCSS_FILTER_GRID) const int PCSS_GRID = 5;
+layout(constant_id = SPEC_PCSS_SEARCH_GRID) const int PCSS_SEARCH_GRID = 8;
+#define PCSS_MAX_TEXELS float(PCSS_MAX_TEXELS_WHOLE)
 
 // Where direction r lands on Vulkan's cube-map face `face` (+X, -X, +Y, -Y, +Z, -Z): its
 // coordinates sc and tc and its major axis ma, as src/shadow/views.rs's CUBE_FACES. (A

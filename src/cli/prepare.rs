@@ -120,6 +120,8 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         shadow_res: args.shadow_res,
         shadow_depth: args.shadow_depth,
         shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
+        // No flag: only the shadow study changes them.
+        pcss: blinn::settings::PcssConstants::default(),
         env_map: args.env_map,
         env_res: args.env_res,
         debug_light: args.light,

@@ -20,7 +20,7 @@ const GARDEN: &str = "assets/env/chinese_garden_1k.hdr";
 pub struct StudyCommand {
     /// Which study: filtering (every --filter, and bilinear at --spp 4-64, on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
-    /// filter, a depth-bias sweep and d16 against d32, on builtin:shadows), environment (cube face size against the
+    /// filter, a depth-bias sweep, d16 against d32 and PCSS's grids and reach, on builtin:shadows), environment (cube face size against the
     /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
     /// scene's frame time with its own plan and with --force-all), surface (bump, normal map
     /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced

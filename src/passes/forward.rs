@@ -335,6 +335,7 @@ fn constants(
             AO_SOURCE_OFF
         },
         ao_prepass: false,
+        pcss: settings.pcss,
     }
 }
 

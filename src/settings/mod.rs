@@ -833,6 +833,26 @@ impl FromStr for FilterOverride {
     }
 }
 
+/// The constants of `--shadows pcss` (shaders/include/shadow.glsl): the square grids of the
+/// blocker search and of the filter, and the widest either reaches, in texels, which bounds
+/// the cost. No flag sets them; `blinn study shadows` sweeps them around the defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PcssConstants {
+    pub search_grid: u32,
+    pub filter_grid: u32,
+    pub max_texels: u32,
+}
+
+impl Default for PcssConstants {
+    fn default() -> Self {
+        PcssConstants { search_grid: 8, filter_grid: 5, max_texels: 24 }
+    }
+}
+
+/// The grids' side lengths PcssConstants may have: at least 2 (the samples span the kernel
+/// from edge to edge), at most 16 (256 lookups a step).
+pub const PCSS_GRID_RANGE: (u32, u32) = (2, 16);
+
 #[derive(Clone, Debug)]
 pub struct Settings {
     pub width: u32,
@@ -863,6 +883,8 @@ pub struct Settings {
     pub shadow_res: u32,
     pub shadow_depth: ShadowDepth,
     pub shadow_bias: ShadowBias,
+    /// PCSS's sample grids and reach (no flag: `blinn study shadows` sweeps them).
+    pub pcss: PcssConstants,
     pub env_map: EnvMap,
     /// `--env-res`: the cube map's face size; `None` for the source's (width / 4).
     pub env_res: Option<u32>,
@@ -916,6 +938,7 @@ impl Default for Settings {
             shadow_res: 2048,
             shadow_depth: ShadowDepth::D32,
             shadow_bias: ShadowBias::default(),
+            pcss: PcssConstants::default(),
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,
@@ -954,6 +977,13 @@ impl Settings {
         let (lo, hi) = SHADOW_RES_RANGE;
         if !(lo..=hi).contains(&self.shadow_res) {
             return Err(Error::Usage(format!("--shadow-res must be between {lo} and {hi}, got {}", self.shadow_res)));
+        }
+        let (lo, hi) = PCSS_GRID_RANGE;
+        let p = self.pcss;
+        if !(lo..=hi).contains(&p.search_grid) || !(lo..=hi).contains(&p.filter_grid) || p.max_texels == 0 {
+            return Err(Error::Usage(format!(
+                "PCSS grids must be {lo} to {hi} samples a side, and its reach positive: {p:?}"
+            )));
         }
         if !self.exposure.is_finite() {
             return Err(Error::Usage("--exposure must be a finite number".into()));

@@ -1,7 +1,8 @@
 //! `blinn study shadows`: shadow-map resolution x filter on builtin:shadows, against f64
 //! ray-cast visibility for each of its four lights (sun, spot, point lamp, grazing light),
 //! a sweep of the depth bias from none to 8 times the default (acne against peter-panning),
-//! and 16-bit shadow depth against 32. Errors are pooled over the four
+//! 16-bit shadow depth against 32, and PCSS's constants (its blocker-search and filter grids
+//! and its reach) one at a time around their defaults. Errors are pooled over the four
 //! lights' shadow-factor views (pixel-weighted); GPU time is that of the shaded frame.
 //!
 //! Two references: the light as a point (what hard shadows and PCF approximate; the
@@ -20,7 +21,7 @@ use crate::reference::shadow_factor::{shadow_factors_of, Emitter, ReferencePixel
 use crate::reference::visibility::TriangleBvh;
 use crate::renderer::Renderer;
 use crate::scene::{builtin, Scene};
-use crate::settings::{DebugView, Settings, ShadowBias, ShadowDepth, ShadowFilter, TargetFormat};
+use crate::settings::{DebugView, PcssConstants, Settings, ShadowBias, ShadowDepth, ShadowFilter, TargetFormat};
 
 pub const RESOLUTIONS: [u32; 4] = [256, 512, 1024, 2048];
 pub const FILTERS: [ShadowFilter; 5] =
@@ -38,6 +39,17 @@ pub const BIAS_SCALES: [f32; 7] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// resolution x filter grid's).
 pub const DEPTH_ROWS: [(u32, ShadowFilter); 4] =
     [(512, ShadowFilter::Hard), (512, ShadowFilter::Pcf3), (2048, ShadowFilter::Hard), (2048, ShadowFilter::Pcf3)];
+/// PCSS at 2048 texels with one constant changed from its default (search grid 8, filter
+/// grid 5, reach 24 texels; the "pcss 2048" row of the grid): fewer and more samples of each
+/// step, and half and twice the reach.
+pub const PCSS_SWEEP: [(&str, PcssConstants); 6] = [
+    ("search 4", PcssConstants { search_grid: 4, filter_grid: 5, max_texels: 24 }),
+    ("search 12", PcssConstants { search_grid: 12, filter_grid: 5, max_texels: 24 }),
+    ("filter 3", PcssConstants { search_grid: 8, filter_grid: 3, max_texels: 24 }),
+    ("filter 8", PcssConstants { search_grid: 8, filter_grid: 8, max_texels: 24 }),
+    ("reach 12", PcssConstants { search_grid: 8, filter_grid: 5, max_texels: 12 }),
+    ("reach 48", PcssConstants { search_grid: 8, filter_grid: 5, max_texels: 48 }),
+];
 /// Samples per side of the extended-light reference (64 per pixel).
 pub const AREA_SAMPLES: u32 = 8;
 
@@ -148,9 +160,35 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
             Settings { width, height, shadows, shadow_res: res, shadow_depth: ShadowDepth::D16, ..Settings::default() };
         rows.push(row(ctx, &scene, &refs, format!("{} {res} d16", shadows.name()), &settings)?);
     }
+    rows.extend(pcss_rows(ctx, &scene, &refs, width, height)?);
     timing::progress_done();
+    Ok(table(width, height, rows))
+}
+
+fn pcss_rows(ctx: &Context, scene: &Scene, refs: &References, width: u32, height: u32) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    for (name, pcss) in PCSS_SWEEP {
+        let settings = Settings { width, height, shadows: ShadowFilter::Pcss, pcss, ..Settings::default() };
+        rows.push(row(ctx, scene, refs, format!("pcss 2048 {name}"), &settings)?);
+    }
+    Ok(rows)
+}
+
+/// The PCSS rows alone, after the default's ("pcss 2048"): what tests/studies.rs checks
+/// without running the whole study.
+pub fn pcss_study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
+    let scene = builtin::shadows_scene();
+    let refs = references(&scene, width, height)?;
+    let settings = Settings { width, height, shadows: ShadowFilter::Pcss, ..Settings::default() };
+    let mut rows = vec![row(ctx, &scene, &refs, "pcss 2048".into(), &settings)?];
+    rows.extend(pcss_rows(ctx, &scene, &refs, width, height)?);
+    timing::progress_done();
+    Ok(table(width, height, rows))
+}
+
+fn table(width: u32, height: u32, rows: Vec<Row>) -> Table {
     let column = |name: &str, unit: &str| Column { name: name.into(), unit: unit.into() };
-    Ok(Table {
+    Table {
         title: format!(
             "Shadow maps on builtin:shadows at {width}x{height}: resolution x filter, against f64 ray-cast visibility (4 lights pooled)"
         ),
@@ -166,7 +204,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
             column("peter-panning", "%"),
         ],
         rows,
-    })
+    }
 }
 
 pub fn plot() -> PlotSpec {
