@@ -136,6 +136,10 @@ constants! {
         Int SPEC_PCSS_SEARCH_GRID = 24;
         Int SPEC_PCSS_FILTER_GRID = 25;
         Int SPEC_PCSS_MAX_TEXELS = 26;
+        /// forward.frag with reflections: the rule that picks the environment's level
+        /// (BLUR_*), and levels added to it (settings::ReflectionBlur).
+        Int SPEC_REFLECTION_BLUR = 27;
+        Int SPEC_REFLECTION_BIAS = 28;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
         /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes
@@ -166,6 +170,12 @@ constants! {
         Uint EWA_WRAP_REPEAT = 0;
         Uint EWA_WRAP_MIRRORED_REPEAT = 1;
         Uint EWA_WRAP_CLAMP_TO_EDGE = 2;
+    }
+    "The REFLECTION_BLUR specialization constant: how a reflection picks its level." {
+        Uint BLUR_LOBE_AND_FOOTPRINT = 0;
+        Uint BLUR_LOBE = 1;
+        Uint BLUR_FOOTPRINT = 2;
+        Uint BLUR_SHARP = 3;
     }
     "The AO_SOURCE specialization constant: what scales the ambient term (--ao)." {
         Uint AO_SOURCE_OFF = 0;

@@ -122,3 +122,34 @@ fn more_pcss_samples_are_no_further_from_the_area_light() {
         assert!(b <= a * 1.02, "{more} ({b}) is further from the area light than {fewer} ({a})");
     }
 }
+
+/// Every reflection-blur rule is a row with finite errors on each sphere, and on the rough
+/// sphere (p = 12, a lobe about 33 degrees wide) the rules that follow the lobe are far
+/// closer to the f64 lobe average than those that ignore it: measured 0.0104 against 0.0307
+/// (sharp) and 0.0234 (footprint) at 160x90; the bound is 0.6 times theirs.
+#[test]
+fn the_lobe_rule_beats_ignoring_the_lobe_on_a_rough_sphere() {
+    let ctx = common::validated_context();
+    let table = blinn::study::reflection::study(&ctx, 128, 72).expect("the reflection study");
+    common::assert_validation_clean(ctx);
+    println!("{}", blinn::study::report::to_markdown(&table, "test"));
+    assert_eq!(table.rows.len(), blinn::study::reflection::configurations().len());
+    assert_times(&table, "GPU time");
+    for row in &table.rows {
+        for column in ["mirror error", "glossy error", "rough error", "mean error"] {
+            let v = value(&table, &row.label, column);
+            assert!(v.is_finite() && v > 0.0, "{}: {column} {v}", row.label);
+        }
+    }
+    let rough = |label: &str| value(&table, label, "rough error");
+    for lobe in ["lobe and footprint", "lobe"] {
+        for blind in ["sharp", "footprint"] {
+            assert!(
+                rough(lobe) < 0.6 * rough(blind),
+                "rough sphere: {lobe} {} against {blind} {}",
+                rough(lobe),
+                rough(blind)
+            );
+        }
+    }
+}

@@ -8,6 +8,10 @@ layout(constant_id = SPEC_SHADING) const uint SHADING = SHADING_PHONG;
 layout(constant_id = SPEC_DEBUG) const uint DEBUG = DEBUG_NONE;
 // Whether this pipeline's material reflects the environment (which ENV_SOURCE reads).
 layout(constant_id = SPEC_REFLECTS) const bool REFLECTS = false;
+// How environment_reflection picks its level (BLUR_*), and levels added to it: the renderer
+// always uses the default; `blinn study reflection` prices the others.
+layout(constant_id = SPEC_REFLECTION_BLUR) const uint REFLECTION_BLUR = BLUR_LOBE_AND_FOOTPRINT;
+layout(constant_id = SPEC_REFLECTION_BIAS) const int REFLECTION_BIAS = 0;
 const bool REFLECTION = ENV_SOURCE != ENV_NONE && REFLECTS;
 // The geometry is displaced by tessellation (a material with HeightMode displacement or both).
 layout(constant_id = SPEC_DISPLACED) const bool DISPLACED = false;
@@ -139,7 +143,12 @@ vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
         return vec3(0.0);
     }
     float p = max(s.coefficients.ks_shininess.w, 1e-6);
-    float lod = max(log2(4.0 * env_face_size() / (ENV_PI * sqrt(p))), footprint);
+    float lobe = log2(4.0 * env_face_size() / (ENV_PI * sqrt(p)));
+    float lod = REFLECTION_BLUR == BLUR_LOBE_AND_FOOTPRINT ? max(lobe, footprint)
+              : REFLECTION_BLUR == BLUR_LOBE ? lobe
+              : REFLECTION_BLUR == BLUR_FOOTPRINT ? footprint
+              : 0.0;
+    lod += float(REFLECTION_BIAS);
     return reflectivity * environment_radiance(r, clamp(lod, 0.0, env_levels() - 1.0));
 }
 

@@ -120,8 +120,9 @@ fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings
         shadow_res: args.shadow_res,
         shadow_depth: args.shadow_depth,
         shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
-        // No flag: only the shadow study changes them.
+        // No flag: only the shadow and reflection studies change them.
         pcss: blinn::settings::PcssConstants::default(),
+        reflection_blur: blinn::settings::ReflectionBlur::default(),
         env_map: args.env_map,
         env_res: args.env_res,
         debug_light: args.light,

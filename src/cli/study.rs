@@ -31,8 +31,9 @@ pub struct StudyCommand {
     /// march at 1/16 voxel, in a square of the smaller side), normals (--normals plain, area
     /// and angle on spheres, against the analytic normal and f64 shading), hdr-format (the
     /// colour target's precision against f64 shading), mips (--mips blit and cpu against the
-    /// f64 box-filtered chain), or all (every study, and pareto.svg/.png: every study's error
-    /// against time in one picture).
+    /// f64 box-filtered chain), reflection (the reflection-blur rule against alternatives on
+    /// builtin:mirror's spheres, against the f64 lobe average), or all (every study, and
+    /// pareto.svg/.png: every study's error against time in one picture).
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -68,6 +69,7 @@ enum StudyKind {
     Normals,
     HdrFormat,
     Mips,
+    Reflection,
     All,
 }
 
@@ -137,6 +139,9 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     }
     if args.which.includes(StudyKind::Mips) {
         write("mips", &study::mips::study(&ctx)?, &study::mips::plot())?;
+    }
+    if args.which.includes(StudyKind::Reflection) {
+        write("reflection", &study::reflection::study(&ctx, width, height)?, &study::reflection::plot())?;
     }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;

@@ -336,6 +336,7 @@ fn constants(
         },
         ao_prepass: false,
         pcss: settings.pcss,
+        reflection_blur: settings.reflection_blur,
     }
 }
 

@@ -3,13 +3,13 @@
 //! `layout(constant_id = SPEC_*)`), so that no list of values has to follow the ids' order.
 
 use crate::gpu::pipeline::Specialization;
-use crate::settings::{DebugView, PcssConstants, Settings, Shading, ShadowFilter, Tessellation};
+use crate::settings::{DebugView, PcssConstants, ReflectionBlur, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA,
     SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP,
-    SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS, SPEC_PCSS_SEARCH_GRID, SPEC_REFLECTS, SPEC_SHADING,
-    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL,
-    SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS,
+    SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS, SPEC_PCSS_SEARCH_GRID, SPEC_REFLECTION_BIAS, SPEC_REFLECTION_BLUR,
+    SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR,
+    SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -56,11 +56,12 @@ pub struct ForwardConstants {
     pub ao_prepass: bool,
     /// `--shadows pcss`'s grids and reach.
     pub pcss: PcssConstants,
+    pub reflection_blur: ReflectionBlur,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 27] {
+    pub fn pairs(&self) -> [(u32, u32); 29] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -89,6 +90,9 @@ impl ForwardConstants {
             (SPEC_PCSS_SEARCH_GRID, self.pcss.search_grid),
             (SPEC_PCSS_FILTER_GRID, self.pcss.filter_grid),
             (SPEC_PCSS_MAX_TEXELS, self.pcss.max_texels),
+            (SPEC_REFLECTION_BLUR, self.reflection_blur.rule.shader_id()),
+            // The shader's `const int` reads the same 32 bits.
+            (SPEC_REFLECTION_BIAS, self.reflection_blur.bias as u32),
         ]
     }
 
@@ -188,14 +192,15 @@ mod tests {
             ao_source: crate::shader_interface::AO_SOURCE_MAP,
             ao_prepass: false,
             pcss: PcssConstants::default(),
+            reflection_blur: ReflectionBlur::default(),
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_26_once_each() {
+    fn the_forward_constants_have_ids_0_to_28_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..27).collect::<Vec<_>>());
+        assert_eq!(ids, (0..29).collect::<Vec<_>>());
     }
 
     #[test]

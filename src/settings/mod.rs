@@ -1,6 +1,8 @@
 //! Render settings: what the user asked for on the command line, independent of Vulkan.
 
+pub mod study_knobs;
 pub mod volume;
+pub use study_knobs::{BlurRule, PcssConstants, ReflectionBlur, PCSS_GRID_RANGE};
 pub use volume::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 
 use crate::error::{Error, Result};
@@ -833,26 +835,6 @@ impl FromStr for FilterOverride {
     }
 }
 
-/// The constants of `--shadows pcss` (shaders/include/shadow.glsl): the square grids of the
-/// blocker search and of the filter, and the widest either reaches, in texels, which bounds
-/// the cost. No flag sets them; `blinn study shadows` sweeps them around the defaults.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PcssConstants {
-    pub search_grid: u32,
-    pub filter_grid: u32,
-    pub max_texels: u32,
-}
-
-impl Default for PcssConstants {
-    fn default() -> Self {
-        PcssConstants { search_grid: 8, filter_grid: 5, max_texels: 24 }
-    }
-}
-
-/// The grids' side lengths PcssConstants may have: at least 2 (the samples span the kernel
-/// from edge to edge), at most 16 (256 lookups a step).
-pub const PCSS_GRID_RANGE: (u32, u32) = (2, 16);
-
 #[derive(Clone, Debug)]
 pub struct Settings {
     pub width: u32,
@@ -885,6 +867,8 @@ pub struct Settings {
     pub shadow_bias: ShadowBias,
     /// PCSS's sample grids and reach (no flag: `blinn study shadows` sweeps them).
     pub pcss: PcssConstants,
+    /// How reflections pick their environment level (no flag: `blinn study reflection`).
+    pub reflection_blur: ReflectionBlur,
     pub env_map: EnvMap,
     /// `--env-res`: the cube map's face size; `None` for the source's (width / 4).
     pub env_res: Option<u32>,
@@ -939,6 +923,7 @@ impl Default for Settings {
             shadow_depth: ShadowDepth::D32,
             shadow_bias: ShadowBias::default(),
             pcss: PcssConstants::default(),
+            reflection_blur: ReflectionBlur::default(),
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,

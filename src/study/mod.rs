@@ -12,6 +12,7 @@ pub mod mips;
 pub mod noise;
 pub mod normals;
 pub mod pareto;
+pub mod reflection;
 pub mod report;
 pub mod savings;
 pub mod shading;
