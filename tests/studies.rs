@@ -23,7 +23,7 @@ fn assert_times(table: &Table, column: &str) {
 
 /// rgba32f holds the frame to 24 bits, rgba16f to 11 and srgb8 to 8 (clipped at 1), so their
 /// distance from the rgba32f frame rises in that order; so does, here, their distance from
-/// the f64 truth, as the sphere's 1024x512 mesh leaves little else (measured at 96x54:
+/// the f64 truth, as the 512x256 sphere leaves little else (measured at 96x54:
 /// printed).
 #[test]
 fn wider_colour_targets_are_closer_to_the_truth() {

@@ -1,11 +1,13 @@
 //! `blinn study hdr-format`: the colour target's precision (`--hdr-format rgba32f|rgba16f|
-//! srgb8`) on builtin:sphere (1024x512 segments, so that tessellation adds almost nothing to
-//! the error), against the shading study's f64 Blinn-Phong image of the exact sphere and
+//! srgb8`) on builtin:sphere's light and material (a 512x256 sphere, so that tessellation
+//! adds less than rgba16f's rounding to the error: RMSE 1.4e-5 against 9.7e-5), against the shading study's f64 Blinn-Phong image of the exact sphere and
 //! against the rgba32f frame. The three targets hold the same shading rounded to 24, 11 and 8
 //! bits (the last in sRGB steps and clipped at 1, where the highlight exceeds it), so the
 //! error against rgba32f can only rise from rgba32f to rgba16f to srgb8.
 //!
-//! Time: the frame's GPU time; the target's bytes per pixel are 16, 8 and 4.
+//! Time: the frame's GPU time; the target's bytes per pixel are 16, 8 and 4. The light casts
+//! no shadow here: a convex sphere cannot shadow its lit side, and the point light's six
+//! shadow passes would double the frame's time for nothing.
 
 use super::report::{Column, PlotSpec, Row, Table};
 use super::{metrics, shading, timing};
@@ -13,7 +15,12 @@ use crate::error::Result;
 use crate::gpu::Context;
 use crate::renderer::Renderer;
 use crate::scene::builtin;
+use crate::scene::shapes::uv_sphere;
 use crate::settings::{Settings, TargetFormat};
+
+/// The sphere's segments around (and half as many rings): fine enough that tessellation
+/// leaves an error below rgba16f's rounding, a quarter of builtin:sphere's triangles.
+pub const SEGMENTS: u32 = 512;
 
 /// The formats, widest first: the first is what the others are compared with.
 pub const FORMATS: [TargetFormat; 3] = [TargetFormat::Rgba32F, TargetFormat::Rgba16F, TargetFormat::Srgb8];
@@ -28,7 +35,9 @@ fn max_abs(test: &[f32], reference: &[f32]) -> f64 {
 
 pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
     let truth = shading::reference_image(width, height);
-    let scene = builtin::sphere_scene();
+    let mut scene = builtin::sphere_scene();
+    scene.lights.iter_mut().for_each(|l| l.shadow.cast = false);
+    scene.meshes[0] = uv_sphere("sphere", SEGMENTS, SEGMENTS / 2);
     let mut frames = Vec::new();
     for format in FORMATS {
         let settings = Settings { width, height, target_format: format, ..Settings::default() };
