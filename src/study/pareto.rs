@@ -69,8 +69,9 @@ pub fn normalised(study: &StudyPoints) -> Vec<ParetoPoint> {
         .collect()
 }
 
-/// Distinct colours (matplotlib's tab10 and two more), one per study, in order.
-const PALETTE: [RGBColor; 12] = [
+/// Distinct colours (matplotlib's tab10 and six more), one per study, in order: `all` has 14
+/// studies with an error, and a colour used twice would merge two studies' points.
+const PALETTE: [RGBColor; 16] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -83,6 +84,10 @@ const PALETTE: [RGBColor; 12] = [
     RGBColor(23, 190, 207),
     RGBColor(0, 0, 128),
     RGBColor(128, 128, 0),
+    RGBColor(0, 128, 128),
+    RGBColor(128, 0, 64),
+    RGBColor(255, 200, 0),
+    RGBColor(100, 100, 255),
 ];
 
 pub const WIDTH: u32 = 1280;
