@@ -20,7 +20,7 @@ const GARDEN: &str = "assets/env/chinese_garden_1k.hdr";
 pub struct StudyCommand {
     /// Which study: filtering (every --filter, and bilinear at --spp 4-64, on builtin:checkerboard and a glTF scene),
     /// shading (flat/Gouraud/Phong against tessellation), shadows (shadow-map resolution x
-    /// filter, a depth-bias sweep and d16 against d32, on builtin:shadows), environment (cube face size against the
+    /// filter, a depth-bias sweep, d16 against d32 and PCSS's grids and reach, on builtin:shadows), environment (cube face size against the
     /// lat-long map, on builtin:mirror's sky and the --env map), savings (every built-in
     /// scene's frame time with its own plan and with --force-all), surface (bump, normal map
     /// and displacement at tessellation levels 1-64 and auto, against the f64 displaced
@@ -28,7 +28,12 @@ pub struct StudyCommand {
     /// off and clamp against a 256-sample truth), ao (off, baked maps at 4-256 rays and SSAO
     /// rays x radius x resolution on builtin:ao against the f64 AO of every pixel), volume
     /// (step x opacity correction x skipping x sampling, and lit, on builtin:volume against the f64
-    /// march at 1/16 voxel, in a square of the smaller side), or all.
+    /// march at 1/16 voxel, in a square of the smaller side), normals (--normals plain, area
+    /// and angle on spheres, against the analytic normal and f64 shading), hdr-format (the
+    /// colour target's precision against f64 shading), mips (--mips blit and cpu against the
+    /// f64 box-filtered chain), reflection (the reflection-blur rule against alternatives on
+    /// builtin:mirror's spheres, against the f64 lobe average), or all (every study, and
+    /// pareto.svg/.png: every study's error against time in one picture).
     #[arg(value_enum)]
     which: StudyKind,
     /// Folder for the tables and plots (created if missing).
@@ -61,6 +66,10 @@ enum StudyKind {
     Noise,
     Ao,
     Volume,
+    Normals,
+    HdrFormat,
+    Mips,
+    Reflection,
     All,
 }
 
@@ -81,9 +90,14 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     let ctx = Context::new(&args.device.context_options())?;
     let machine = study::machine_description(ctx.info());
     let mut written = Vec::new();
+    // Every study's table, for the Pareto picture of `all`.
+    let mut tables: Vec<(String, Table, PlotSpec)> = Vec::new();
+    let started = std::time::Instant::now();
     let mut write = |stem: &str, table: &Table, plot: &PlotSpec| -> anyhow::Result<()> {
         say!("{}", report::to_markdown(table, &machine));
         written.extend(report::write_all(&args.output, stem, table, plot, &machine)?);
+        study::timing::step(&format!("study {stem} done after {:.0} s", started.elapsed().as_secs_f64()));
+        tables.push((stem.to_string(), table.clone(), plot.clone()));
         Ok(())
     };
     if let Some(gltf_scene) = gltf_scene {
@@ -117,6 +131,18 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
         // A square frame: the volume's box is.
         write("volume", &study::volume::study(&ctx, width.min(height))?, &study::volume::plot())?;
     }
+    if args.which.includes(StudyKind::Normals) {
+        write("normals", &study::normals::study(&ctx, width, height)?, &study::normals::plot())?;
+    }
+    if args.which.includes(StudyKind::HdrFormat) {
+        write("hdr-format", &study::hdr_format::study(&ctx, width, height)?, &study::hdr_format::plot())?;
+    }
+    if args.which.includes(StudyKind::Mips) {
+        write("mips", &study::mips::study(&ctx)?, &study::mips::plot())?;
+    }
+    if args.which.includes(StudyKind::Reflection) {
+        write("reflection", &study::reflection::study(&ctx, width, height)?, &study::reflection::plot())?;
+    }
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;
         let (rgba, w, h) = study::surface::side_by_side(&ctx, width, height)?;
@@ -124,6 +150,15 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
         let path = args.output.join("surface-side-by-side.png");
         blinn::output::write_atomically(&path, &png)?;
         written.push(path);
+    }
+    if args.which == StudyKind::All {
+        // Savings has no error to plot: it compares two frame times.
+        let points: Vec<_> = tables
+            .iter()
+            .filter(|(stem, _, _)| stem != "savings")
+            .map(|(stem, table, plot)| study::pareto::StudyPoints { name: stem, table, plot })
+            .collect();
+        written.extend(study::pareto::write(&args.output, &points)?);
     }
     for path in &written {
         say!("wrote {}", path.display());

@@ -340,6 +340,8 @@ fn constants(
             AO_SOURCE_OFF
         },
         ao_prepass: false,
+        pcss: settings.pcss,
+        reflection_blur: settings.reflection_blur,
     }
 }
 

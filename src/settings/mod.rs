@@ -1,6 +1,8 @@
 //! Render settings: what the user asked for on the command line, independent of Vulkan.
 
+pub mod study_knobs;
 pub mod volume;
+pub use study_knobs::{BlurRule, PcssConstants, ReflectionBlur, PCSS_GRID_RANGE};
 pub use volume::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 
 use crate::error::{Error, Result};
@@ -909,6 +911,10 @@ pub struct Settings {
     pub point_faces: PointFaces,
     pub shadow_depth: ShadowDepth,
     pub shadow_bias: ShadowBias,
+    /// PCSS's sample grids and reach (no flag: `blinn study shadows` sweeps them).
+    pub pcss: PcssConstants,
+    /// How reflections pick their environment level (no flag: `blinn study reflection`).
+    pub reflection_blur: ReflectionBlur,
     pub env_map: EnvMap,
     /// `--env-res`: the cube map's face size; `None` for the source's (width / 4).
     pub env_res: Option<u32>,
@@ -963,6 +969,8 @@ impl Default for Settings {
             point_faces: PointFaces::Coverage,
             shadow_depth: ShadowDepth::D32,
             shadow_bias: ShadowBias::default(),
+            pcss: PcssConstants::default(),
+            reflection_blur: ReflectionBlur::default(),
             env_map: EnvMap::Cube,
             env_res: None,
             debug_light: None,
@@ -1001,6 +1009,13 @@ impl Settings {
         let (lo, hi) = SHADOW_RES_RANGE;
         if !(lo..=hi).contains(&self.shadow_res) {
             return Err(Error::Usage(format!("--shadow-res must be between {lo} and {hi}, got {}", self.shadow_res)));
+        }
+        let (lo, hi) = PCSS_GRID_RANGE;
+        let p = self.pcss;
+        if !(lo..=hi).contains(&p.search_grid) || !(lo..=hi).contains(&p.filter_grid) || p.max_texels == 0 {
+            return Err(Error::Usage(format!(
+                "PCSS grids must be {lo} to {hi} samples a side, and its reach positive: {p:?}"
+            )));
         }
         if !self.exposure.is_finite() {
             return Err(Error::Usage("--exposure must be a finite number".into()));
