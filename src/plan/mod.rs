@@ -187,12 +187,9 @@ impl FramePlan {
     pub fn build(scene: &Scene, settings: &Settings, limits: &DeviceLimits) -> Result<FramePlan> {
         let (settings, tessellation_warning) = &features::tessellation_within_limits(scene, settings, limits);
         let (mut casters, mut skipped) = shadows::shadow_casters(scene, settings);
-        let mut warnings: Vec<String> =
-            shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped).into_iter().collect();
+        let (shadow_atlas, limit_warning) = shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped);
+        let mut warnings: Vec<String> = limit_warning.into_iter().collect();
         warnings.extend(tessellation_warning.clone());
-        let caster_lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
-        let shadow_atlas =
-            shadows::atlas_layout(scene, settings, &caster_lights, limits.max_image_dimension_2d).unwrap_or_default();
         let mip_needs = minification::mip_needs(scene, settings);
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         let variants = features::forward_variants(scene, settings);

@@ -48,19 +48,23 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bo
 }
 
 /// Keeps the casters whose maps fit in the device's largest image (the first lights win);
-/// the others go to `skipped`, and a warning says how many.
+/// the others go to `skipped`. Returns the atlas of those that fit and, when some did not, a
+/// warning saying how many.
 pub fn within_limits(
     scene: &Scene,
     settings: &Settings,
     limits: &DeviceLimits,
     casters: &mut Vec<(usize, Vec<bool>)>,
     skipped: &mut Vec<SkippedEffect>,
-) -> Option<String> {
+) -> (Layout, Option<String>) {
     let lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
     let max = limits.max_image_dimension_2d;
-    let fitting = (0..=lights.len()).rev().find(|&n| atlas_layout(scene, settings, &lights[..n], max).is_some())?;
+    // Each light's sides are worked out once; only the packing is tried per prefix.
+    let maps = map_sides(scene, settings, &lights);
+    let (fitting, layout) =
+        (0..=maps.len()).rev().find_map(|n| atlas::pack(&maps[..n], max).map(|layout| (n, layout))).unwrap_or_default();
     if lights.len() <= fitting {
-        return None;
+        return (layout, None);
     }
     let why = format!(
         "their shadow maps (up to {r}x{r} a tile) would not fit in this device's largest image ({max}x{max}); lower --shadow-res",
@@ -70,15 +74,15 @@ pub fn within_limits(
         skipped.push(SkippedEffect { effect: "shadow", reason: format!("light {light}: {why}") });
     }
     casters.truncate(fitting);
-    Some(format!("{} light(s) cast no shadow: {why}", lights.len() - fitting))
+    (layout, Some(format!("{} light(s) cast no shadow: {why}", lights.len() - fitting)))
 }
 
-/// The shadow atlas of `lights` (in map order), or None when it would not fit in an image of
-/// side `max_dimension`.
-pub fn atlas_layout(scene: &Scene, settings: &Settings, lights: &[usize], max_dimension: u32) -> Option<Layout> {
+/// Each of `lights` (in map order) with its tiles' sides: a point light's six faces sized by
+/// their coverage of the screen (or all at --shadow-res), one tile of --shadow-res otherwise.
+fn map_sides(scene: &Scene, settings: &Settings, lights: &[usize]) -> Vec<(usize, Vec<u32>)> {
     let screen = coverage_screen(scene, settings);
     let bounds = crate::shadow::views::scene_bounds(scene);
-    let maps: Vec<(usize, Vec<u32>)> = lights
+    lights
         .iter()
         .map(|&light| {
             let kind = &scene.lights[light].kind;
@@ -92,8 +96,7 @@ pub fn atlas_layout(scene: &Scene, settings: &Settings, lights: &[usize], max_di
             };
             (light, sides)
         })
-        .collect();
-    atlas::pack(&maps, max_dimension)
+        .collect()
 }
 
 /// The camera point lights' faces are sized for; None for --point-faces full and when the

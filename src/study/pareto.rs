@@ -10,7 +10,7 @@
 //! frame's GPU time in most, a pass's or a chain's build in some (see docs/studies.md).
 
 use super::report::{axis_range, log_ticks, plot_error, plottable, register_font, tick_label, PlotSpec, Table};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::write_atomically;
 use plotters::coord::combinators::{BindKeyPoints, IntoLogRange};
 use plotters::coord::Shift;
@@ -111,11 +111,7 @@ pub fn write(dir: &Path, studies: &[StudyPoints]) -> Result<Vec<PathBuf>> {
         draw(&root, &points)?;
         root.present().map_err(plot_error)?;
     }
-    let mut png = Vec::new();
-    image::RgbImage::from_raw(WIDTH, HEIGHT, rgb)
-        .ok_or_else(|| Error::Unsupported("plot buffer does not match its size".into()))?
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| Error::Unsupported(format!("encoding the plot failed: {e}")))?;
+    let png = super::report::rgb_png(WIDTH, HEIGHT, rgb)?;
     let mut csv = String::from("study,label,time (ms),error,relative error,front\n");
     for (study, pts) in &points {
         for p in pts {

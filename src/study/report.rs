@@ -254,8 +254,13 @@ pub fn plot_png(table: &Table, plot: &PlotSpec) -> Result<Vec<u8>> {
         draw_plot(&root, table, plot)?;
         root.present().map_err(plot_error)?;
     }
+    rgb_png(PLOT_WIDTH, PLOT_HEIGHT, rgb)
+}
+
+/// A drawn plot's RGB8 pixels as a PNG.
+pub(super) fn rgb_png(width: u32, height: u32, rgb: Vec<u8>) -> Result<Vec<u8>> {
     let mut png = Vec::new();
-    image::RgbImage::from_raw(PLOT_WIDTH, PLOT_HEIGHT, rgb)
+    image::RgbImage::from_raw(width, height, rgb)
         .ok_or_else(|| Error::Unsupported("plot buffer does not match its size".into()))?
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| Error::Unsupported(format!("encoding the plot failed: {e}")))?;
