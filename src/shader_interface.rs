@@ -140,6 +140,10 @@ constants! {
         /// (BLUR_*), and levels added to it (settings::ReflectionBlur).
         Int SPEC_REFLECTION_BLUR = 27;
         Int SPEC_REFLECTION_BIAS = 28;
+        /// The forward shaders: how many of the LIGHT_COUNT lights are points and how many
+        /// directional lights, in the buffer's first slots in that order (spots follow).
+        Int SPEC_POINT_LIGHTS = 29;
+        Int SPEC_DIRECTIONAL_LIGHTS = 30;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
         /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes

@@ -13,7 +13,7 @@ struct Light {
     vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;  // rgb: I; w: 1 without 1/r^2 falloff
     vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual); 0, 1 without a cone
-    uvec4 kind;     // x: LIGHT_*; y: the light's shadow map or NO_SHADOW_MAP; z: 1 perspective shadow view; w: unused
+    uvec4 kind;     // x: LIGHT_*; y: the light's shadow map or NO_SHADOW_MAP; z: 1 perspective shadow view (the shaders go by x); w: unused
     mat4 shadow_view_proj; // world position to shadow-map clip space (src/shadow/views.rs)
     vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views);
                     // y: near plane (perspective) or depth span (orthographic); z: PCSS light
@@ -34,8 +34,9 @@ bool is_directional(Light l) {
 }
 bool is_point(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_POINT_BIT) != 0u && l.kind.x == LIGHT_POINT; }
 bool is_spot(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_SPOT_BIT) != 0u && l.kind.x == LIGHT_SPOT; }
-// A perspective shadow view (point and spot lights); only directional lights have others.
-bool perspective_shadow(Light l) { return (LIGHT_KINDS_PRESENT & LIGHT_DIRECTIONAL_BIT) == 0u || l.kind.z == 1u; }
+// A perspective shadow view: point and spot lights have one, directional lights an
+// orthographic one (src/shadow/views.rs).
+bool perspective_shadow(Light l) { return !is_directional(l); }
 
 // Blinn-Phong coefficients; ks_shininess.w is the exponent p.
 struct BlinnPhong {

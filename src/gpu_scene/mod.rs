@@ -8,6 +8,7 @@ pub mod draws;
 pub mod environment;
 pub mod images;
 pub mod layout;
+pub mod lights;
 pub mod shadow_maps;
 pub mod texture_set;
 pub mod textures;
@@ -72,6 +73,11 @@ pub struct SceneFacts {
     pub material_count: usize,
     /// How many lights the scene has (the shaders' LIGHT_COUNT).
     pub light_count: u32,
+    /// How many of them are point and directional lights, which fill the light buffer's
+    /// first slots in that order (lights::LightSlots; the shaders' POINT_LIGHTS and
+    /// DIRECTIONAL_LIGHTS).
+    pub point_lights: u32,
+    pub directional_lights: u32,
 }
 
 /// Mesh and material names, by scene index, for captures.
@@ -127,6 +133,8 @@ impl GpuScene {
             lights[map.light].set_shadow(map, index as u32, params.shadow_normal_offset);
         }
         let light_count = lights.len() as u32;
+        let slots = lights::LightSlots::of(&lights);
+        let mut lights = slots.arrange(&lights);
         check_light_capacity(lights.len(), ctx.info().max_uniform_buffer_range)?;
         // Buffers cannot be empty: pad with one unused element.
         pad_one(&mut vertices);
@@ -134,7 +142,7 @@ impl GpuScene {
         pad_one(&mut draw_constants);
         pad_one(&mut materials);
         pad_one(&mut lights);
-        let frame_constants = frame_constants(params, light_count, origin);
+        let frame_constants = frame_constants(params, light_count, slots.slot_of(params.debug_light as usize) as u32, origin);
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let index_usage = storage | vk::BufferUsageFlags::INDEX_BUFFER;
@@ -204,6 +212,8 @@ impl GpuScene {
                 anisotropic: params.textures.anisotropic,
                 material_count: scene.materials.len(),
                 light_count,
+                point_lights: slots.point,
+                directional_lights: slots.directional,
             },
             names: SceneNames {
                 meshes: scene.meshes.iter().map(|m| m.name.clone()).collect(),
@@ -234,7 +244,7 @@ fn relative_camera(camera: &Camera, origin: DVec3) -> Camera {
 }
 
 /// The frame constants for the upload's camera, without jitter, relative to `origin`.
-fn frame_constants(params: &UploadParams, light_count: u32, origin: DVec3) -> GpuFrame {
+fn frame_constants(params: &UploadParams, light_count: u32, debug_slot: u32, origin: DVec3) -> GpuFrame {
     let camera = &relative_camera(params.camera, origin);
     let forward = (camera.target - camera.eye).normalize_or_zero();
     let view_proj = view_projection(camera, params.aspect);
@@ -244,7 +254,7 @@ fn frame_constants(params: &UploadParams, light_count: u32, origin: DVec3) -> Gp
         eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
         ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
         // z, w: the target's height and width in pixels, for auto tessellation's edge lengths.
-        counts: [light_count, params.debug_light, params.viewport.1, params.viewport.0],
+        counts: [light_count, debug_slot, params.viewport.1, params.viewport.0],
         view_dir: [forward.x, forward.y, forward.z, 0.0],
         noise_permutation: crate::scene::noise_table::packed_words(),
     }

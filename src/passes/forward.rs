@@ -324,6 +324,8 @@ fn constants(
         light_kinds: plan.light_kinds,
         specular: f.specular,
         light_count: scene.facts.light_count,
+        point_lights: scene.facts.point_lights,
+        directional_lights: scene.facts.directional_lights,
         anisotropic: scene.facts.anisotropic,
         tess_level: tessellation.level,
         tess_edge_px: tessellation.edge_px,

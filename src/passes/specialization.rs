@@ -6,7 +6,7 @@ use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, PcssConstants, ReflectionBlur, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DISPLACED, SPEC_EWA,
-    SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP,
+    SPEC_DIRECTIONAL_LIGHTS, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_POINT_LIGHTS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP,
     SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS, SPEC_PCSS_SEARCH_GRID, SPEC_REFLECTION_BIAS, SPEC_REFLECTION_BLUR,
     SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR,
     SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS,
@@ -36,6 +36,10 @@ pub struct ForwardConstants {
     pub light_kinds: u32,
     pub specular: bool,
     pub light_count: u32,
+    /// The point and directional lights among them, in the light buffer's first slots
+    /// (gpu_scene::lights::LightSlots).
+    pub point_lights: u32,
+    pub directional_lights: u32,
     /// Some texture of the scene filters anisotropically.
     pub anisotropic: bool,
     /// Tessellation of displaced materials: every edge's level (0: auto), auto's target edge
@@ -61,7 +65,7 @@ pub struct ForwardConstants {
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 29] {
+    pub fn pairs(&self) -> [(u32, u32); 31] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -76,6 +80,8 @@ impl ForwardConstants {
             (SPEC_LIGHT_KINDS, self.light_kinds),
             (SPEC_SPECULAR, u32::from(self.specular)),
             (SPEC_LIGHT_COUNT, self.light_count),
+            (SPEC_POINT_LIGHTS, self.point_lights),
+            (SPEC_DIRECTIONAL_LIGHTS, self.directional_lights),
             (SPEC_ANISOTROPIC, u32::from(self.anisotropic)),
             (SPEC_BUMP_MAP, u32::from(self.bump_map)),
             (SPEC_TESS_LEVEL, self.tess_level),
@@ -181,6 +187,8 @@ mod tests {
             light_kinds: LIGHT_POINT_BIT,
             specular: true,
             light_count: 2,
+            point_lights: 2,
+            directional_lights: 0,
             anisotropic: false,
             tess_level: 0,
             tess_edge_px: 8,
@@ -197,10 +205,10 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_28_once_each() {
+    fn the_forward_constants_have_ids_0_to_30_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..29).collect::<Vec<_>>());
+        assert_eq!(ids, (0..31).collect::<Vec<_>>());
     }
 
     #[test]
@@ -212,6 +220,7 @@ mod tests {
         assert_eq!(value(SPEC_SHADOW_KERNEL), Some(SHADOW_PCF3));
         assert_eq!(value(SPEC_LIGHT_KINDS), Some(LIGHT_POINT_BIT));
         assert_eq!(value(SPEC_LIGHT_COUNT), Some(2));
+        assert_eq!((value(SPEC_POINT_LIGHTS), value(SPEC_DIRECTIONAL_LIGHTS)), (Some(2), Some(0)));
         assert_eq!((value(SPEC_NORMAL_MAP), value(SPEC_OCCLUSION_MAP)), (Some(1), Some(0)));
         assert_eq!(SkyboxConstants { magnified: true }.pairs(), [(SPEC_MAGNIFIED, 1)]);
     }
