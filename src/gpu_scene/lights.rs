@@ -23,7 +23,7 @@ impl LightSlots {
         // Stable: lights of one kind keep the scene's order.
         order.sort_by_key(|&i| lights[i].kind[0]);
         let count = |kind: u32| lights.iter().filter(|l| l.kind[0] == kind).count() as u32;
-        debug_assert!(LIGHT_POINT < LIGHT_DIRECTIONAL && LIGHT_DIRECTIONAL < LIGHT_SPOT);
+        const { assert!(LIGHT_POINT < LIGHT_DIRECTIONAL && LIGHT_DIRECTIONAL < LIGHT_SPOT) };
         LightSlots { order, point: count(LIGHT_POINT), directional: count(LIGHT_DIRECTIONAL) }
     }
 
