@@ -248,6 +248,7 @@ impl BenchReport {
                 "environment_ms": self.setup.environment_ms,
                 "environment_gpu_ms": self.setup.environment_gpu_ms,
                 "textures_gpu_ms": self.setup.textures_gpu_ms,
+                "mips_cpu_ms": self.setup.mips_cpu_ms,
             },
             "passes": self.passes.iter().map(|(n, s)| json!({"name": n, "gpu_ms": s.json()})).collect::<Vec<_>>(),
             "frame_gpu_ms": self.frame_gpu.map(Spread::json),
@@ -273,9 +274,10 @@ impl BenchReport {
         ));
         out.push_str(&format!("  first frame (renderer made, pipelines, first draw): {:.1} ms\n", self.first_frame_ms));
         out.push_str(&format!(
-            "  setup: upload {:.1} ms{}, pipelines {:.1} ms{}\n",
+            "  setup: upload {:.1} ms{}{}, pipelines {:.1} ms{}\n",
             self.setup.upload_ms,
             self.setup.textures_gpu_ms.map_or(String::new(), |g| format!(" (textures and mip blits: {g:.2} ms GPU)")),
+            self.setup.mips_cpu_ms.map_or(String::new(), |c| format!(" (mip chains on the CPU: {c:.2} ms)")),
             self.setup.pipelines_ms,
             self.setup.environment_ms.map_or(String::new(), |e| format!(", environment {e:.1} ms"))
         ));

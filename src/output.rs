@@ -34,39 +34,7 @@ pub fn tonemap(c: f32, op: Tonemap) -> f32 {
     }
 }
 
-pub use crate::scene::texture::linear_to_srgb8;
-
-/// linear_to_srgb8 without a powf per channel: the smallest linear value of each code,
-/// found by bisection on linear_to_srgb8 itself, so the two agree exactly (it is monotonic).
-/// With it, encoding and writing builtin:default's 1280x720 PNG went from 46 to 24 ms
-/// (`blinn render --timings`, "encode+write png", three runs each, llvmpipe machine).
-struct SrgbThresholds([f32; 256]);
-
-impl SrgbThresholds {
-    fn new() -> SrgbThresholds {
-        let mut t = [0.0f32; 256];
-        for (code, slot) in t.iter_mut().enumerate().skip(1) {
-            let (mut lo, mut hi) = (0.0f32, 1.0f32);
-            // lo maps below `code`, hi to it or above; 40 halvings reach adjacent floats.
-            for _ in 0..40 {
-                let mid = 0.5 * (lo + hi);
-                if usize::from(linear_to_srgb8(mid)) >= code {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            *slot = hi;
-        }
-        SrgbThresholds(t)
-    }
-
-    fn encode(&self, x: f32) -> u8 {
-        let x = x.clamp(0.0, 1.0);
-        // The number of codes whose threshold is at or below x, less the code 0.
-        (self.0.partition_point(|&t| t <= x) - 1) as u8
-    }
-}
+pub use crate::scene::texture::{linear_to_srgb8, SrgbThresholds};
 
 /// Encodes the frame to bytes in memory (PNG or EXR).
 pub fn encode(
@@ -172,23 +140,6 @@ pub fn cube_cross(faces: &[f32], n: usize) -> (Vec<f32>, u32, u32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The table agrees with the formula everywhere: at every threshold, just below it, and
-    /// on a fine sweep.
-    #[test]
-    fn the_threshold_table_is_the_transfer_function() {
-        let table = SrgbThresholds::new();
-        for code in 1..256usize {
-            let t = table.0[code];
-            assert_eq!(table.encode(t), linear_to_srgb8(t));
-            let below = f32::from_bits(t.to_bits() - 1);
-            assert_eq!(table.encode(below), linear_to_srgb8(below), "just below code {code}");
-        }
-        for i in 0..=100_000 {
-            let x = i as f32 / 100_000.0 * 1.1 - 0.05;
-            assert_eq!(table.encode(x), linear_to_srgb8(x), "{x}");
-        }
-    }
 
     #[test]
     fn srgb_endpoints_and_midpoint() {

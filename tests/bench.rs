@@ -80,3 +80,17 @@ fn a_sweep_writes_its_table_and_plot() {
         assert!(dir.join(format!("bench-draws.{ext}")).is_file(), "{ext}");
     }
 }
+
+#[test]
+fn the_setup_says_where_the_mip_chain_was_built_and_what_it_took() {
+    let setup =
+        |mips: &str| bench(&["builtin:wgpu-mipmap", "--frames", "1", "--warmup", "0", "--mips", mips])["setup"].clone();
+    let cpu = setup("cpu");
+    let filter = cpu["mips_cpu_ms"].as_f64().expect("--mips cpu times its box filter");
+    // The CPU chain is built inside the scene's upload, whose wall time holds it.
+    assert!(filter > 0.0 && filter <= cpu["upload_ms"].as_f64().unwrap(), "{cpu}");
+    assert!(cpu["textures_gpu_ms"].as_f64().is_some(), "the levels' copies are timed: {cpu}");
+    let blit = setup("blit");
+    assert!(blit["mips_cpu_ms"].is_null(), "blits build no chain on the CPU: {blit}");
+    assert!(blit["textures_gpu_ms"].as_f64().is_some(), "the upload and the blits are timed: {blit}");
+}

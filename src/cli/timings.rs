@@ -49,6 +49,9 @@ pub fn print(ctx: &Context, renderer: &Renderer, frame: &Frame, format: OutputFo
             with_mips as f64 / base as f64
         );
     }
+    if let Some(ms) = setup.mips_cpu_ms {
+        row("  of which mips on CPU", ms, "(box filter, inside the upload)".into());
+    }
     if let Some(ms) = setup.environment_ms {
         let gpu = setup.environment_gpu_ms.map_or(String::new(), |g| format!("(gpu {g:.2} ms, once)"));
         row("environment", ms, gpu);
@@ -63,7 +66,7 @@ pub fn print(ctx: &Context, renderer: &Renderer, frame: &Frame, format: OutputFo
         row("gpu: readback copy", gpu, "(timestamps)".into());
     }
     row("frame submit+wait", t.frame_ms - frame.host_readback_ms, "(record, submit, wait for the GPU)".into());
-    row("readback to host", frame.host_readback_ms, "(mapped buffer to f32 pixels)".into());
+    row("readback to host", frame.host_readback_ms, "(mapped buffer to host memory, f32 where decoded)".into());
     let extension = if format == OutputFormat::Png { "png" } else { "exr" };
     row(&format!("encode+write {extension}"), t.encode_ms, String::new());
     row("total", t.total_ms, String::new());

@@ -142,7 +142,8 @@ impl GpuScene {
         pad_one(&mut draw_constants);
         pad_one(&mut materials);
         pad_one(&mut lights);
-        let frame_constants = frame_constants(params, light_count, slots.slot_of(params.debug_light as usize) as u32, origin);
+        let frame_constants =
+            frame_constants(params, light_count, slots.slot_of(params.debug_light as usize) as u32, origin);
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let index_usage = storage | vk::BufferUsageFlags::INDEX_BUFFER;

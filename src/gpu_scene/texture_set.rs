@@ -29,6 +29,8 @@ pub struct TextureSet {
     pub warnings: Vec<String>,
     /// GPU time of the uploads' copies.
     pub gpu_ms: Option<f64>,
+    /// Wall time of the mip chains built on the CPU (None where none was).
+    pub mips_cpu_ms: Option<f64>,
 }
 
 impl TextureSet {
@@ -101,6 +103,7 @@ impl TextureSet {
             bytes,
             warnings,
             gpu_ms: uploaded.gpu_ms,
+            mips_cpu_ms: uploaded.mips_cpu_ms,
         })
     }
 

@@ -44,11 +44,13 @@ enum MipSource {
 }
 
 /// The uploaded images, which of them a mip pass still has to build the chain of by blits,
-/// and the GPU time of the copies.
+/// the GPU time of the copies, and the wall time of the chains built on the CPU (None where
+/// none was).
 pub struct UploadedTextures {
     pub images: Vec<Image>,
     pub blit_chain: Vec<bool>,
     pub gpu_ms: Option<f64>,
+    pub mips_cpu_ms: Option<f64>,
 }
 
 /// What one image becomes on the GPU: its format, its levels, and the bytes to copy.
@@ -60,6 +62,8 @@ struct Prepared {
     mip_levels: u32,
     copied_levels: u32,
     bytes: Vec<u8>,
+    /// Wall time of the CPU mip chain (MipSource::Cpu only).
+    mips_cpu_ms: Option<f64>,
 }
 
 /// Uploads every texture in one submission: level 0, or every level where the chain is
@@ -104,7 +108,9 @@ pub fn upload_textures(
         .collect();
     let gpu_ms = upload_levels(ctx, "texture upload", &level_uploads)?;
     let blit_chain = prepared.iter().map(|p| p.source == MipSource::Blit).collect();
-    Ok(UploadedTextures { images, blit_chain, gpu_ms })
+    let cpu_chains: Vec<f64> = prepared.iter().filter_map(|p| p.mips_cpu_ms).collect();
+    let mips_cpu_ms = (!cpu_chains.is_empty()).then(|| cpu_chains.iter().sum());
+    Ok(UploadedTextures { images, blit_chain, gpu_ms, mips_cpu_ms })
 }
 
 fn prepare(ctx: &Context, up: &TextureUpload, generation: MipGeneration, transcode: Transcode) -> Result<Prepared> {
@@ -142,15 +148,36 @@ fn prepare(ctx: &Context, up: &TextureUpload, generation: MipGeneration, transco
     if let (true, Some(basis)) = (use_bc7, &data.basis) {
         let levels = crate::scene::basis::transcode_bc7(basis).map_err(|e| Error::bad_input(&data.name, e))?;
         let bytes = levels.into_iter().take(copied_levels as usize).flatten().collect();
-        return Ok(Prepared { format: bc7, blocks: TexelBlocks::of(bc7), source, mip_levels, copied_levels, bytes });
+        return Ok(Prepared {
+            format: bc7,
+            blocks: TexelBlocks::of(bc7),
+            source,
+            mip_levels,
+            copied_levels,
+            bytes,
+            mips_cpu_ms: None,
+        });
     }
     let mut bytes = data.rgba8.clone();
+    let mut mips_cpu_ms = None;
     match source {
-        MipSource::Cpu => mips::generate(data, up.srgb).iter().for_each(|l| bytes.extend_from_slice(&l.rgba8)),
+        MipSource::Cpu => {
+            let start = std::time::Instant::now();
+            mips::generate(data, up.srgb).iter().for_each(|l| bytes.extend_from_slice(&l.rgba8));
+            mips_cpu_ms = Some(start.elapsed().as_secs_f64() * 1e3);
+        }
         MipSource::Own => data.own_mips.iter().for_each(|l| bytes.extend_from_slice(&l.rgba8)),
         MipSource::None | MipSource::Blit => {}
     }
-    Ok(Prepared { format: rgba8, blocks: TexelBlocks::of(rgba8), source, mip_levels, copied_levels, bytes })
+    Ok(Prepared {
+        format: rgba8,
+        blocks: TexelBlocks::of(rgba8),
+        source,
+        mip_levels,
+        copied_levels,
+        bytes,
+        mips_cpu_ms,
+    })
 }
 
 fn bc7_format(srgb: bool) -> vk::Format {

@@ -15,6 +15,8 @@ use std::time::Instant;
 pub struct Frame {
     pub width: u32,
     pub height: u32,
+    /// Empty where the renderer keeps an 8-bit target's bytes alone
+    /// (Renderer::bytes_only_frames) until Frame::decode.
     pub rgba: Vec<f32>,
     /// The target's own bytes when it is 8-bit sRGB RGBA (`rgba` is them decoded).
     pub srgb8: Option<Vec<u8>>,
@@ -22,10 +24,20 @@ pub struct Frame {
     pub pass_gpu_ms: Vec<(String, f64)>,
     /// GPU time of the copy from the colour target into the host-visible buffer.
     pub readback_gpu_ms: Option<f64>,
-    /// CPU time to convert the mapped buffer into `rgba`.
+    /// CPU time to copy the mapped buffer into `srgb8` or `rgba` (decoding it to `rgba`
+    /// unless the renderer keeps bytes alone).
     pub host_readback_ms: f64,
     /// The passes actually recorded, in order.
     pub recorded: Vec<PassKind>,
+}
+
+impl Frame {
+    /// Fills `rgba` from the 8-bit bytes where the renderer left it empty.
+    pub fn decode(&mut self) {
+        if let (true, Some(bytes)) = (self.rgba.is_empty(), &self.srgb8) {
+            self.rgba = decode_srgb8(bytes);
+        }
+    }
 }
 
 /// What `Renderer::timed_frame` measured.
@@ -55,7 +67,8 @@ impl Renderer {
         let mut accumulated = vec![0.0f32; (width * height * 4) as usize];
         for &[dx, dy] in &offsets {
             self.scene.set_jitter(dx, dy, width, height)?;
-            let frame = self.render_once()?;
+            let mut frame = self.render_once()?;
+            frame.decode();
             for (a, v) in accumulated.iter_mut().zip(&frame.rgba) {
                 *a += v;
             }
@@ -90,6 +103,14 @@ impl Renderer {
     /// caster has changed. Until then, frames after the first reuse them.
     pub fn invalidate_shadows(&mut self) {
         self.shadows_current = false;
+    }
+
+    /// Frames of an 8-bit sRGB target keep their bytes alone, without the linear f32 copy,
+    /// until Frame::decode: for a PNG written as rendered. At 1024x768 the decode took 8-14
+    /// ms of a one-frame render, most of it the first touch of its 12 MiB
+    /// (`blinn render --timings`, "readback to host").
+    pub fn bytes_only_frames(&mut self, bytes_only: bool) {
+        self.decode_srgb8 = !bytes_only;
     }
 
     fn render_once(&mut self) -> Result<Frame> {
@@ -235,7 +256,7 @@ impl Renderer {
         // from them as they are.
         let (rgba, srgb8) = if self.readback.format() == vk::Format::R8G8B8A8_SRGB {
             let bytes = self.readback.rgba8()?;
-            (decode_srgb8(&bytes), Some(bytes))
+            (if self.decode_srgb8 { decode_srgb8(&bytes) } else { Vec::new() }, Some(bytes))
         } else {
             (self.readback.rgba_f32()?, None)
         };
@@ -260,4 +281,31 @@ pub fn decode_srgb8(bytes: &[u8]) -> Vec<f32> {
         .chunks_exact(4)
         .flat_map(|c| [table[c[0] as usize], table[c[1] as usize], table[c[2] as usize], f32::from(c[3]) / 255.0])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bytes_only_frame_decodes_to_what_a_decoded_one_holds() {
+        let bytes = vec![0u8, 128, 255, 64, 10, 20, 30, 255];
+        let mut frame = Frame {
+            width: 2,
+            height: 1,
+            rgba: Vec::new(),
+            srgb8: Some(bytes.clone()),
+            pass_gpu_ms: Vec::new(),
+            readback_gpu_ms: None,
+            host_readback_ms: 0.0,
+            recorded: Vec::new(),
+        };
+        frame.decode();
+        assert_eq!(frame.rgba, decode_srgb8(&bytes));
+        assert_eq!(frame.rgba.len(), 8);
+        // A frame that has its f32 pixels keeps them.
+        frame.rgba[0] = 0.25;
+        frame.decode();
+        assert_eq!(frame.rgba[0], 0.25);
+    }
 }

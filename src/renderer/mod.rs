@@ -42,6 +42,9 @@ pub struct Renderer {
     /// Made for the first logged frame (captures).
     statistics: Option<PipelineStatistics>,
     spp: u32,
+    /// Whether a frame of an 8-bit sRGB target is decoded to linear f32 as it is read back
+    /// (Renderer::bytes_only_frames).
+    decode_srgb8: bool,
     warnings: Vec<String>,
     pub setup: SetupTimings,
 }

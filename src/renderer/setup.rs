@@ -39,6 +39,9 @@ pub struct SetupTimings {
     pub environment_gpu_ms: Option<f64>,
     /// GPU time of the texture uploads and their mip blits (timestamps).
     pub textures_gpu_ms: Option<f64>,
+    /// Wall time of the textures' mip chains built on the CPU (`--mips cpu`, and the
+    /// default on a CPU device), inside the upload's time.
+    pub mips_cpu_ms: Option<f64>,
     /// GPU time of each once-pass (timestamps).
     pub once_gpu_ms: Vec<(String, f64)>,
 }
@@ -51,7 +54,7 @@ impl SetupTimings {
         upload: (f64, u64, f64),
         environment_ms: f64,
         once_gpu_ms: &[(String, f64)],
-        texture_upload_gpu_ms: Option<f64>,
+        (texture_upload_gpu_ms, mips_cpu_ms): (Option<f64>, Option<f64>),
     ) -> SetupTimings {
         let gpu = |keep: fn(PassKind) -> bool| -> Option<f64> {
             let times: Vec<f64> =
@@ -77,6 +80,7 @@ impl SetupTimings {
                 (None, None) => None,
                 (a, b) => Some(a.unwrap_or(0.0) + b.unwrap_or(0.0)),
             },
+            mips_cpu_ms,
             once_gpu_ms: once_gpu_ms.to_vec(),
         }
     }
@@ -332,7 +336,7 @@ impl Renderer {
             (upload_ms, gpu_scene.uploaded_bytes, pipelines_ms),
             environment_upload_ms + once_ms,
             &once_gpu_ms,
-            textures.gpu_ms,
+            (textures.gpu_ms, textures.mips_cpu_ms),
         );
         let readback = Readback::new(ctx, &images.colour)?;
         // One span per pass, and one for the readback copy.
@@ -352,6 +356,7 @@ impl Renderer {
             timestamps,
             statistics: None,
             spp: settings.spp,
+            decode_srgb8: true,
             warnings,
             setup,
         })
