@@ -6,7 +6,6 @@
 //   2 phong:   position and normal interpolated, lit per pixel in forward.frag.
 // Flat and Gouraud compute the light sums here (for both faces of double-sided materials);
 // the fragment shader multiplies them by the textured kd and ks.
-#define LIGHT_LOOP_PER_KIND 0
 #include "scene.glsl"
 
 layout(constant_id = SPEC_SHADING) const uint SHADING = SHADING_PHONG;

@@ -14,18 +14,20 @@ layout(constant_id = SPEC_SPECULAR) const bool SPECULAR = true;
 layout(constant_id = SPEC_LIGHT_COUNT) const uint LIGHT_COUNT = 0u;
 const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot be empty
 // The buffer holds the lights by kind, points first, then directional lights, then spots
-// (src/gpu_scene/lights.rs), and these say how many of the first two there are. Each kind
-// gets a loop of its own in which the kind is a constant, so a light runs only its own
-// kind's code: llvmpipe runs a branch's code even where no pixel takes it, and in a scene of
-// mixed kinds every light paid for every kind's shadow lookup.
+// (src/gpu_scene/lights.rs), and these say how many of the first two there are. With
+// LIGHT_LOOP_PER_KIND each kind gets a loop of its own in which the kind is a constant, so a
+// light runs only its own kind's code: llvmpipe runs a branch's code even where no pixel
+// takes it, and in a scene of mixed kinds every light paid for every kind's shadow lookup.
 layout(constant_id = SPEC_POINT_LIGHTS) const uint POINT_LIGHTS = 0u;
 layout(constant_id = SPEC_DIRECTIONAL_LIGHTS) const uint DIRECTIONAL_LIGHTS = 0u;
-// Each kind's loop is a copy of the lighting and shadow code that the compiler must inline
-// and fold: forward.vert, whose light sums only flat and Gouraud shading use (four calls),
-// keeps one loop: with three there, creating builtin:default's forward pipeline took 170-190
-// ms on lavapipe instead of 90.
+// Each loop is a copy of the lighting and shadow code that the driver inlines and folds
+// before it knows a loop is empty, even behind a constant test: on lavapipe three copies
+// made a forward pipeline 25 ms slower to create where the scene has one kind, and four
+// calls of three in forward.vert (flat and Gouraud) 100 ms. So only forward.frag's variant
+// for scenes of mixed kinds has them (passes::variants, LIGHT_LOOP_PER_KIND=1); one kind
+// alone needs none, as LIGHT_KINDS already drops the others' code.
 #ifndef LIGHT_LOOP_PER_KIND
-#define LIGHT_LOOP_PER_KIND 1
+#define LIGHT_LOOP_PER_KIND 0
 #endif
 #define LIGHT_KINDS_PRESENT LIGHT_KINDS
 
@@ -68,24 +70,29 @@ struct LightSums {
     vec3 specular;
 };
 
-// n lights the point; n_shadow (the surface's own normal) offsets its shadow lookups.
-// `kind` (LIGHT_*): the kind of every light in slots [first, end); written over the loaded
+// Adds one light's terms to `sums`. n lights the point; n_shadow (the surface's own normal)
+// offsets its shadow lookups.
+void add_light(inout LightSums sums, Light light, vec3 p, vec3 v, vec3 n, vec3 n_shadow, float shininess) {
+    vec3 l;
+    vec3 irradiance;
+    light_incidence(light, p, l, irradiance);
+    if (any(greaterThan(irradiance, vec3(0.0)))) {
+        irradiance *= shadow_factor(light, p, n_shadow);
+    }
+    vec2 f = light_factors(n, v, l, shininess);
+    sums.diffuse += irradiance * f.x;
+    // Unused when the material has no specular term, so its computation goes too.
+    sums.specular += SPECULAR ? irradiance * f.y : vec3(0.0);
+}
+
+// The lights in slots [first, end), all of kind `kind` (LIGHT_*): written over the loaded
 // one, a constant there drops the other kinds' code.
-void add_lights(inout LightSums sums, uint first, uint end, uint kind, vec3 p, vec3 v, vec3 n, vec3 n_shadow,
-                float shininess) {
+void add_lights_of_kind(inout LightSums sums, uint first, uint end, uint kind, vec3 p, vec3 v, vec3 n,
+                        vec3 n_shadow, float shininess) {
     for (uint i = first; i < end; ++i) {
         Light light = lights[i];
         light.kind.x = kind;
-        vec3 l;
-        vec3 irradiance;
-        light_incidence(light, p, l, irradiance);
-        if (any(greaterThan(irradiance, vec3(0.0)))) {
-            irradiance *= shadow_factor(light, p, n_shadow);
-        }
-        vec2 f = light_factors(n, v, l, shininess);
-        sums.diffuse += irradiance * f.x;
-        // Unused when the material has no specular term, so its computation goes too.
-        sums.specular += SPECULAR ? irradiance * f.y : vec3(0.0);
+        add_light(sums, light, p, v, n, n_shadow, shininess);
     }
 }
 
@@ -94,12 +101,15 @@ LightSums light_sums_offset(vec3 p, vec3 n, vec3 n_shadow, float shininess) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0));
 #if LIGHT_LOOP_PER_KIND
     const uint directional_end = POINT_LIGHTS + DIRECTIONAL_LIGHTS;
-    add_lights(sums, 0u, POINT_LIGHTS, LIGHT_POINT, p, v, n, n_shadow, shininess);
-    add_lights(sums, POINT_LIGHTS, directional_end, LIGHT_DIRECTIONAL, p, v, n, n_shadow, shininess);
-    add_lights(sums, directional_end, LIGHT_COUNT, LIGHT_SPOT, p, v, n, n_shadow, shininess);
+    add_lights_of_kind(sums, 0u, POINT_LIGHTS, LIGHT_POINT, p, v, n, n_shadow, shininess);
+    add_lights_of_kind(sums, POINT_LIGHTS, directional_end, LIGHT_DIRECTIONAL, p, v, n, n_shadow, shininess);
+    add_lights_of_kind(sums, directional_end, LIGHT_COUNT, LIGHT_SPOT, p, v, n, n_shadow, shininess);
 #else
+    // One loop over a constant count, which the compiler can unroll into loads at constant
+    // offsets. (Written as add_lights_of_kind(i, i + 1, ...) per light, the loop stayed
+    // rolled and builtin:wgpu-shadow's forward pass took 2.8 times as long.)
     for (uint i = 0u; i < LIGHT_COUNT; ++i) {
-        add_lights(sums, i, i + 1u, lights[i].kind.x, p, v, n, n_shadow, shininess);
+        add_light(sums, lights[i], p, v, n, n_shadow, shininess);
     }
 #endif
     return sums;

@@ -163,7 +163,9 @@ fn prepare(ctx: &Context, up: &TextureUpload, generation: MipGeneration, transco
     match source {
         MipSource::Cpu => {
             let start = std::time::Instant::now();
-            mips::generate(data, up.srgb).iter().for_each(|l| bytes.extend_from_slice(&l.rgba8));
+            let levels = mips::generate(data, up.srgb);
+            bytes.reserve_exact(levels.iter().map(|l| l.rgba8.len()).sum());
+            levels.iter().for_each(|l| bytes.extend_from_slice(&l.rgba8));
             mips_cpu_ms = Some(start.elapsed().as_secs_f64() * 1e3);
         }
         MipSource::Own => data.own_mips.iter().for_each(|l| bytes.extend_from_slice(&l.rgba8)),

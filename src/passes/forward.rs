@@ -79,6 +79,7 @@ impl ForwardPass {
             env: if prepass { EnvRead::None } else { bindings.forward_env },
             solid_volumes: bindings.solid_volumes > 0 && !prepass,
             ssao: bindings.ssao && !prepass,
+            per_kind_loops: scene.facts.mixed_light_kinds(),
         };
         let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.

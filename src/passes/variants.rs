@@ -57,6 +57,9 @@ pub struct ForwardFragVariant {
     pub solid_volumes: bool,
     /// The blurred SSAO image (HAS_SSAO).
     pub ssao: bool,
+    /// One light loop per kind (LIGHT_LOOP_PER_KIND): for scenes whose lights are of more
+    /// than one kind (SceneFacts::mixed_light_kinds).
+    pub per_kind_loops: bool,
 }
 
 impl VariantKey for ForwardFragVariant {
@@ -69,6 +72,7 @@ impl VariantKey for ForwardFragVariant {
             ("ENV_SOURCE", self.env as u32),
             ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
             ("HAS_SSAO", u32::from(self.ssao)),
+            ("LIGHT_LOOP_PER_KIND", u32::from(self.per_kind_loops)),
         ]
     }
 
@@ -79,7 +83,16 @@ impl VariantKey for ForwardFragVariant {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
                     for solid_volumes in [false, true] {
                         for ssao in [false, true] {
-                            all.push(ForwardFragVariant { shadow_atlas, textures, env, solid_volumes, ssao });
+                            for per_kind_loops in [false, true] {
+                                all.push(ForwardFragVariant {
+                                    shadow_atlas,
+                                    textures,
+                                    env,
+                                    solid_volumes,
+                                    ssao,
+                                    per_kind_loops,
+                                });
+                            }
                         }
                     }
                 }
