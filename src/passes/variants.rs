@@ -199,7 +199,7 @@ mod tests {
 
     #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(48);
+        keys_and_variants_match::<ForwardFragVariant>(96);
     }
 
     #[test]
