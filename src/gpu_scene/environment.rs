@@ -39,8 +39,18 @@ pub struct EnvironmentMaps {
     pub present: bool,
 }
 
-fn to_half(texels: impl Iterator<Item = [f32; 3]>) -> Vec<f16> {
-    texels.flat_map(|[r, g, b]| [f16::from_f32(r), f16::from_f32(g), f16::from_f32(b), f16::ONE]).collect()
+/// RGB texels, slice after slice, as RGBA16F with alpha 1, into a vector sized once. (As a
+/// flat_map over chained, flattened levels, whose size is not known ahead, converting the
+/// skybox replica's 6x256x256 cube with its chain took about 16 ms, a tenth of its one-frame
+/// render: `perf record blinn render builtin:wgpu-skybox`.)
+fn to_half<'a>(slices: impl Iterator<Item = &'a [[f32; 3]]> + Clone) -> Vec<f16> {
+    let mut out = Vec::with_capacity(slices.clone().map(<[_]>::len).sum::<usize>() * 4);
+    for slice in slices {
+        for &[r, g, b] in slice {
+            out.extend_from_slice(&[f16::from_f32(r), f16::from_f32(g), f16::from_f32(b), f16::ONE]);
+        }
+    }
+    out
 }
 
 fn linear_sampler(ctx: &Context, name: &str, wrap_s: Wrap) -> Result<Sampler> {
@@ -91,7 +101,7 @@ impl EnvironmentMaps {
             let name = format!("environment cube '{}'", env.name);
             images.cube = Some(match &env.source {
                 EnvSource::Faces { faces, .. } => {
-                    let levels = faces.iter().flatten().chain(env.own_mips.iter().flatten()).copied();
+                    let levels = faces.iter().chain(&env.own_mips).map(Vec::as_slice);
                     half_float_image(ctx, &name, (n, n), true, Some(&to_half(levels)), env.own_levels())?
                 }
                 EnvSource::LatLong { .. } => half_float_image(ctx, &name, (n, n), true, None, 1)?,
@@ -122,16 +132,20 @@ fn lat_long_image(ctx: &Context, env: &Environment) -> Result<Image> {
     match &env.source {
         EnvSource::LatLong { texels, .. } => {
             let name = format!("environment lat-long '{}'", env.name);
-            let levels = texels.iter().chain(env.own_mips.iter().flatten()).copied();
+            let levels = std::iter::once(texels.as_slice()).chain(env.own_mips.iter().map(Vec::as_slice));
             half_float_image(ctx, &name, (w, h), false, Some(&to_half(levels)), env.own_levels())
         }
         EnvSource::Faces { .. } => {
-            let texels = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| {
-                let d = lat_long_direction((f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h));
-                radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
-            });
+            let texels: Vec<[f32; 3]> = (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .map(|(x, y)| {
+                    let d =
+                        lat_long_direction((f64::from(x) + 0.5) / f64::from(w), (f64::from(y) + 0.5) / f64::from(h));
+                    radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
+                })
+                .collect();
             let name = format!("environment lat-long '{}' (from its faces)", env.name);
-            half_float_image(ctx, &name, (w, h), false, Some(&to_half(texels)), 1)
+            half_float_image(ctx, &name, (w, h), false, Some(&to_half(std::iter::once(texels.as_slice()))), 1)
         }
     }
 }
