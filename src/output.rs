@@ -48,7 +48,7 @@ pub fn encode(
     let scale = exposure.exp2();
     match format {
         OutputFormat::Png => {
-            let srgb = SrgbThresholds::new();
+            let srgb = SrgbThresholds::shared();
             let rgb: Vec<u8> =
                 rgba.chunks_exact(4).flat_map(|p| [0, 1, 2].map(|k| srgb.encode(tonemap(p[k] * scale, op)))).collect();
             encode_png_rgb8(rgb, width, height)

@@ -13,7 +13,7 @@ struct Light {
     vec4 direction; // xyz: directional: unit direction toward the light; spot: unit direction it shines
     vec4 radiance;  // rgb: I; w: 1 without 1/r^2 falloff
     vec4 spot;      // x, y: cone scale and offset, t = cos_angle * x + y (KHR_lights_punctual); 0, 1 without a cone
-    uvec4 kind;     // x: LIGHT_*; y: the light's shadow map or NO_SHADOW_MAP; z: 1 perspective shadow view (the shaders go by x); w: unused
+    uvec4 kind;     // x: LIGHT_*; y: the light's shadow map or NO_SHADOW_MAP; z, w: unused (a view is perspective unless the light is directional)
     mat4 shadow_view_proj; // world position to shadow-map clip space (src/shadow/views.rs)
     vec4 shadow;    // x: one shadow texel in world units (at distance 1 for perspective views);
                     // y: near plane (perspective) or depth span (orthographic); z: PCSS light

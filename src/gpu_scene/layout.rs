@@ -22,8 +22,8 @@ pub struct GpuLight {
     pub direction: [f32; 4],
     pub radiance: [f32; 4],
     pub spot: [f32; 4],
-    /// x: LIGHT_*; y: the light's shadow map (index among the frame's) or NO_SHADOW_MAP; z: 1
-    /// for a perspective shadow view; w: unused.
+    /// x: LIGHT_*; y: the light's shadow map (index among the frame's) or NO_SHADOW_MAP; z, w:
+    /// unused (a shadow view is perspective unless the light is directional).
     pub kind: [u32; 4],
     /// World position to shadow-map clip space (see shadow::views).
     pub shadow_view_proj: [[f32; 4]; 4],
@@ -211,7 +211,6 @@ impl GpuLight {
             }
         }
         self.point_faces = faces;
-        self.kind[2] = u32::from(view.perspective);
         self.shadow_view_proj = view.view_proj.to_cols_array_2d();
         self.shadow = [view.texel, view.depth_scale, map.light_size, normal_offset];
     }

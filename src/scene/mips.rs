@@ -23,7 +23,7 @@ pub fn generate(image: &ImageData, srgb: bool) -> Vec<MipLevel> {
     let linear =
         |p: &[u8; 4]| [decode[p[0] as usize], decode[p[1] as usize], decode[p[2] as usize], f32::from(p[3]) / 255.0];
     let base: &[[u8; 4]] = bytemuck::cast_slice(&image.rgba8);
-    let table = SrgbThresholds::new();
+    let table = SrgbThresholds::shared();
     let mut out = Vec::new();
     let (mut w, mut h) = (image.width, image.height);
     let mut level: Vec<[f32; 4]> = Vec::new();
@@ -39,23 +39,18 @@ pub fn generate(image: &ImageData, srgb: bool) -> Vec<MipLevel> {
             box_filter_weighted(&base.iter().map(linear).collect::<Vec<_>>(), (w, h), (nw, nh))
         };
         (w, h) = (nw, nh);
-        let rgba8 = level.iter().flat_map(|p| encode(p, srgb, &table)).collect();
+        let rgba8 = level.iter().flat_map(|p| encode(p, srgb, table)).collect();
         out.push(MipLevel { width: w, height: h, rgba8 });
     }
     out
 }
 
 fn decode_table(srgb: bool) -> [f32; 256] {
-    std::array::from_fn(|i| {
-        let c = i as f32 / 255.0;
-        if !srgb {
-            c
-        } else if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    })
+    if srgb {
+        *super::environment::srgb8_to_linear()
+    } else {
+        std::array::from_fn(|i| i as f32 / 255.0)
+    }
 }
 
 fn encode(p: &[f32; 4], srgb: bool, table: &SrgbThresholds) -> [u8; 4] {

@@ -132,7 +132,13 @@ pub struct SrgbThresholds {
 const SRGB_BUCKETS: usize = 4096;
 
 impl SrgbThresholds {
-    pub fn new() -> SrgbThresholds {
+    /// The table, built once per process (about 0.3 ms) and shared.
+    pub fn shared() -> &'static SrgbThresholds {
+        static TABLE: std::sync::OnceLock<SrgbThresholds> = std::sync::OnceLock::new();
+        TABLE.get_or_init(SrgbThresholds::new)
+    }
+
+    fn new() -> SrgbThresholds {
         // thresholds[256] = +inf: nothing reaches a code past 255.
         let mut thresholds = [f32::INFINITY; 257];
         thresholds[0] = 0.0;
@@ -171,12 +177,6 @@ impl SrgbThresholds {
         } else {
             code + u8::from(x >= self.thresholds[usize::from(code) + 1])
         }
-    }
-}
-
-impl Default for SrgbThresholds {
-    fn default() -> Self {
-        Self::new()
     }
 }
 
