@@ -221,6 +221,13 @@ constants! {
         Int ENV_CUBE = 1;
         Int ENV_LAT_LONG = 2;
     }
+    "HAS_TEXTURES, forward.frag's texture array and how it is filtered: a variant macro, compared in #if." {
+        Int TEXTURES_NONE = 0;
+        /// Through the samplers only.
+        Int TEXTURES_SAMPLED = 1;
+        /// With the shader's EWA filter compiled in too (`--filter ewa`).
+        Int TEXTURES_EWA = 2;
+    }
 }
 
 #[cfg(test)]

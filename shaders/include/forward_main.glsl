@@ -87,7 +87,7 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n, vec3 pos_dx, vec3 pos_dy) {
     // Mip level D = log2 of the footprint in texels of the base-colour texture (the notes'
     // L from the screen-space derivatives); grey where there is no texture.
     TextureSlot s = m.base_color_tex;
-#if !HAS_TEXTURES
+#if HAS_TEXTURES == TEXTURES_NONE
     return vec3(0.5);
 #else
     if (!TEXTURED || s.index_uv.x == NO_TEXTURE) {

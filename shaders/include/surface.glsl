@@ -20,7 +20,8 @@ layout(constant_id = SPEC_NORMAL_MAP) const bool NORMAL_MAP = true;
 layout(constant_id = SPEC_OCCLUSION_MAP) const bool OCCLUSION_MAP = true;
 // Whether the material has a height map that bumps the shading normal (Phong shading only).
 layout(constant_id = SPEC_BUMP_MAP) const bool BUMP_MAP = true;
-// --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler.
+// --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler
+// (its code is in the TEXTURES_EWA variants alone, see HAS_TEXTURES below).
 layout(constant_id = SPEC_EWA) const bool EWA = false;
 // Whether some texture of the scene filters anisotropically. Then every slot samples with
 // explicit gradients, each clamped to one whole texture per pixel (clamp_footprint says
@@ -28,12 +29,16 @@ layout(constant_id = SPEC_EWA) const bool EWA = false;
 // unclamped; a footprint over one texture picks the last level either way. On llvmpipe that
 // is a third faster than textureGrad: the level is chosen once per quad.
 layout(constant_id = SPEC_ANISOTROPIC) const bool ANISOTROPIC = true;
-// HAS_TEXTURES (a variant macro, see build.rs): 1 when the scene's descriptor set has the
-// texture array, that is when the scene has textures.
+// HAS_TEXTURES (a variant macro, see build.rs): TEXTURES_NONE unless the scene's descriptor
+// set has the texture array, that is unless the scene has textures; TEXTURES_EWA where
+// `--filter ewa` asks for the EWA filter. Only that variant has its code: inlined into every
+// slot's sampling, it doubled the SPIR-V, and lavapipe inlines and optimises all of it before
+// the EWA constant folds it away (builtin:wgpu-mipmap's pipeline took 56-83 ms to create with
+// it, 27 ms without; `blinn render builtin:wgpu-mipmap --timings`).
 #ifndef HAS_TEXTURES
-#define HAS_TEXTURES 0
+#define HAS_TEXTURES TEXTURES_NONE
 #endif
-#if HAS_TEXTURES
+#if HAS_TEXTURES != TEXTURES_NONE
 layout(set = SET_SCENE, binding = BINDING_TEXTURES) uniform sampler2D textures[TEXTURE_COUNT];
 #endif
 
@@ -89,7 +94,7 @@ vec2 clamp_footprint(vec2 g) {
 
 vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     // The index comes from the draw's material, so it is dynamically uniform.
-#if !HAS_TEXTURES
+#if HAS_TEXTURES == TEXTURES_NONE
     return fallback;
 #else
     if (!TEXTURED || (TEXTURE_SLOTS & (1u << slot)) == 0u || s.index_uv.x == NO_TEXTURE) {
@@ -98,9 +103,11 @@ vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     vec2 uv = pick(uvs.uv, slot);
     vec2 gx = clamp_footprint(pick(uvs.ddx, slot));
     vec2 gy = clamp_footprint(pick(uvs.ddy, slot));
+#if HAS_TEXTURES == TEXTURES_EWA
     if (EWA) {
         return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
     }
+#endif
     if (!ANISOTROPIC) {
         return texture(textures[s.index_uv.x], uv);
     }
@@ -132,7 +139,7 @@ struct Surface {
 // level and does not alias; magnified, it is one texel of level 0. m.height.z selects the
 // central difference (h(u + 1) - h(u - 1)) / 2.
 vec2 height_slope(Material m, Uvs uvs) {
-#if !HAS_TEXTURES
+#if HAS_TEXTURES == TEXTURES_NONE
     return vec2(0.0);
 #else
     TextureSlot s = m.height_tex;

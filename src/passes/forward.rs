@@ -3,7 +3,7 @@
 //! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
 use super::specialization::{ForwardConstants, TessellationConstants};
-use super::variants::{ForwardFragVariant, ForwardVertVariant, VariantKey};
+use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
@@ -75,7 +75,7 @@ impl ForwardPass {
         let vertex = ShaderModule::new(ctx, "forward.vert", vertex_variant.spirv())?;
         let fragment_variant = ForwardFragVariant {
             shadow_atlas: bindings.shadow_atlas && !prepass,
-            textures: bindings.textures,
+            textures: TextureVariant::of(bindings.textures, settings.filter == Some(FilterOverride::Ewa)),
             env: if prepass { EnvRead::None } else { bindings.forward_env },
             solid_volumes: bindings.solid_volumes > 0 && !prepass,
             ssao: bindings.ssao && !prepass,

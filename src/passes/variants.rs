@@ -5,6 +5,7 @@
 //! that no key reaches.
 
 use crate::plan::features::EnvRead;
+use crate::shader_interface::{TEXTURES_EWA, TEXTURES_NONE, TEXTURES_SAMPLED};
 use crate::shaders::{self, Variants};
 
 /// The key of one shader's variants.
@@ -47,12 +48,40 @@ impl VariantKey for ForwardVertVariant {
     }
 }
 
+/// forward.frag's texture array (HAS_TEXTURES): none, sampled through its samplers, or with
+/// the shader's EWA filter compiled in too.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextureVariant {
+    None,
+    Sampled,
+    Ewa,
+}
+
+impl TextureVariant {
+    /// `textures`: the scene's set has the texture array; `ewa`: `--filter ewa`.
+    pub fn of(textures: bool, ewa: bool) -> TextureVariant {
+        match (textures, ewa) {
+            (false, _) => TextureVariant::None,
+            (true, false) => TextureVariant::Sampled,
+            (true, true) => TextureVariant::Ewa,
+        }
+    }
+
+    fn macro_value(self) -> u32 {
+        match self {
+            TextureVariant::None => TEXTURES_NONE,
+            TextureVariant::Sampled => TEXTURES_SAMPLED,
+            TextureVariant::Ewa => TEXTURES_EWA,
+        }
+    }
+}
+
 /// forward.frag: which optional bindings the scene's set has (HAS_SHADOW_ATLAS,
 /// HAS_TEXTURES, HAS_SOLID_VOLUMES), and where it reads the environment (ENV_SOURCE).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ForwardFragVariant {
     pub shadow_atlas: bool,
-    pub textures: bool,
+    pub textures: TextureVariant,
     pub env: EnvRead,
     pub solid_volumes: bool,
     /// The blurred SSAO image (HAS_SSAO).
@@ -68,7 +97,7 @@ impl VariantKey for ForwardFragVariant {
     fn macros(self) -> Vec<(&'static str, u32)> {
         vec![
             ("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas)),
-            ("HAS_TEXTURES", u32::from(self.textures)),
+            ("HAS_TEXTURES", self.textures.macro_value()),
             ("ENV_SOURCE", self.env as u32),
             ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
             ("HAS_SSAO", u32::from(self.ssao)),
@@ -79,7 +108,7 @@ impl VariantKey for ForwardFragVariant {
     fn all() -> Vec<Self> {
         let mut all = Vec::new();
         for shadow_atlas in [false, true] {
-            for textures in [false, true] {
+            for textures in [TextureVariant::None, TextureVariant::Sampled, TextureVariant::Ewa] {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
                     for solid_volumes in [false, true] {
                         for ssao in [false, true] {
@@ -199,7 +228,7 @@ mod tests {
 
     #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(96);
+        keys_and_variants_match::<ForwardFragVariant>(144);
     }
 
     #[test]
