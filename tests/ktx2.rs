@@ -409,6 +409,65 @@ fn ktx2_environments_bring_their_own_levels() {
     common::assert_validation_clean(ctx);
 }
 
+/// An 8-bit sRGB KTX2 cube (the wgpu skybox's own) is sampled as stored: the GPU cube is
+/// R8G8B8A8_SRGB with the file's levels and codes (alpha made opaque), the plan lists it at
+/// its 4 bytes a texel, and the mirror scene under it renders to within one code of the
+/// same texels as RGBA16F, the format every other environment has.
+#[test]
+fn an_eight_bit_ktx2_cube_is_sampled_as_stored() {
+    use blinn::scene::environment::EnvSource;
+    let dir = common::scratch_dir("ktx2-env-rgba8");
+    let ctx = common::validated_context();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers/wgpu/skybox/rgba8.ktx2");
+    let (env, _) = blinn::scene::environment::load(&file).unwrap();
+    let codes = env.rgba8.clone().expect("an 8-bit cube keeps its codes");
+    assert!(codes.srgb);
+    let EnvSource::Faces { size, faces } = &env.source else { panic!("the file is a cube") };
+    let size = *size;
+    let levels: Vec<Vec<[f32; 3]>> = std::iter::once(faces.concat()).chain(env.own_mips.iter().cloned()).collect();
+    assert!(levels.len() > 3, "the file carries its own chain");
+
+    let mut scene = blinn::scene::builtin::load("mirror").unwrap();
+    scene.environment = Some(env);
+    let settings = Settings { width: 64, height: 36, ..Settings::default() };
+    let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+    let planned = blinn::plan::report::resources(&plan, &scene, &settings);
+    let cube = planned.iter().find(|r| r.name == "environment cube").expect("the plan lists the cube");
+    assert_eq!(cube.format, "RGBA8 sRGB");
+    let renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
+    let image = renderer.environment_images().0.expect("the plan uses the cube");
+    assert_eq!(image.format(), ash::vk::Format::R8G8B8A8_SRGB);
+    assert_eq!(image.mip_levels() as usize, levels.len());
+    // Level 2 as read back is the file's own level 2, byte for byte.
+    let level_bytes = |l: usize| 6 * ((size >> l).max(1) as usize).pow(2) * 4;
+    let offset: usize = (0..2).map(level_bytes).sum();
+    let read = blinn::gpu::readback::Readback::read_level_now(&ctx, image, 2).unwrap().rgba8().unwrap();
+    assert!(read == codes.bytes[offset..offset + level_bytes(2)], "level 2 differs from the file's codes");
+    drop(renderer);
+
+    let as_half = dir.join("as-half.ktx2");
+    std::fs::write(&as_half, float_file(&levels, (size, size), 6, true)).unwrap();
+    let render = |env: &Path, png: &Path| {
+        let (env, png) = (env.to_str().unwrap(), png.to_str().unwrap());
+        let args = ["render", "builtin:mirror", "--env", env, "-o", png, "--width", "240", "--height", "135"];
+        let run = common::blinn(&args);
+        assert!(run.status.success(), "{env}: {}", String::from_utf8_lossy(&run.stderr));
+    };
+    let (a, b) = (dir.join("rgba8.png"), dir.join("half.png"));
+    render(&file, &a);
+    render(&as_half, &b);
+    let codes = |png: &Path| image::open(png).unwrap().into_rgb8().into_raw();
+    let (eight, half) = (codes(&a), codes(&b));
+    let worst = eight.iter().zip(&half).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+    let off = eight.iter().zip(&half).filter(|(x, y)| x != y).count();
+    println!("{off} of {} codes differ, by at most {worst}", eight.len());
+    // The half floats round the decoded codes once, and the sampler decodes them itself:
+    // the frames' codes may differ by that rounding, not more. (A mean FLIP would not say
+    // it: near the mirror's sharp reflections one code weighs 0.01.)
+    assert!(worst <= 1, "codes differ by {worst}");
+    common::assert_validation_clean(ctx);
+}
+
 /// KTX2 environments blinn cannot read are refused with exit 2 and what is wrong.
 #[test]
 fn unreadable_ktx2_environments_are_refused() {

@@ -255,7 +255,8 @@ fn cube_images(renderer: &Renderer, writer: &ImageWriter, levels: Option<u32>) -
         for level in 0..levels.unwrap_or(cube.mip_levels()).min(cube.mip_levels()) {
             let readback = Readback::read_level_now(ctx, cube, level)?;
             let (n, _) = readback.size();
-            let faces = readback.rgba_f32()?;
+            // An 8-bit KTX2 cube is stored as its sRGB codes.
+            let faces = crate::renderer::frames::linear_rgba(&readback)?;
             let format = format_name(cube.format());
             let per_face = (n * n * 4) as usize;
             for (face, name) in FACE_NAMES.iter().enumerate() {

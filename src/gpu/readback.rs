@@ -121,6 +121,9 @@ impl Readback {
             vk::Format::R32G32B32A32_SFLOAT => {
                 bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()
             }
+            // An 8-bit linear environment cube's own codes. (sRGB codes are decoded above the
+            // gpu layer, which has no sRGB table: renderer::linear_rgba.)
+            vk::Format::R8G8B8A8_UNORM => bytes.iter().map(|&b| f32::from(b) / 255.0).collect(),
             // One channel: grey, opaque.
             vk::Format::R8_UNORM => bytes.iter().flat_map(|&b| grey(f32::from(b) / 255.0)).collect(),
             vk::Format::R32_SFLOAT => {

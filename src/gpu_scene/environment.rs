@@ -1,6 +1,7 @@
-//! The scene's environment on the GPU: a cube map with its full mip chain (RGBA16F), built
-//! once when the renderer is made, and a lat-long map (with mips): the source itself, or
-//! one resampled from six faces. `--env-map spherical` and textured scenes read it.
+//! The scene's environment on the GPU: a cube map with its full mip chain (RGBA16F, or the
+//! file's own R8G8B8A8 codes for an 8-bit KTX2 cube), built once when the renderer is made,
+//! and a lat-long map (with mips): the source itself, or one resampled from six faces.
+//! `--env-map spherical` and textured scenes read it.
 //!
 //! The environment pass (passes::environment) converts a lat-long source into the cube's
 //! level 0 on the GPU; six face images are uploaded into the cube as they are; the mip
@@ -12,7 +13,7 @@ use crate::gpu::image::Image;
 use crate::gpu::sampler::Sampler;
 use crate::gpu::Context;
 use crate::gpu_scene::images::FrameImages;
-use crate::gpu_scene::textures::half_float_image;
+use crate::gpu_scene::textures::{half_float_image, rgba_image};
 use crate::plan::environment::{cube_size, lat_long_size};
 use crate::plan::resources::Resource;
 use crate::plan::FramePlan;
@@ -23,6 +24,7 @@ use crate::scene::Scene;
 use crate::settings::Settings;
 use ash::vk;
 use half::f16;
+use half::slice::HalfFloatSliceExt;
 
 /// The environment's images, made where the plan uses them; the renderer keeps them in its
 /// FrameImages.
@@ -39,16 +41,21 @@ pub struct EnvironmentMaps {
     pub present: bool,
 }
 
-/// RGB texels, slice after slice, as RGBA16F with alpha 1, into a vector sized once. (As a
-/// flat_map over chained, flattened levels, whose size is not known ahead, converting the
-/// skybox replica's 6x256x256 cube with its chain took about 16 ms, a tenth of its one-frame
-/// render: `perf record blinn render builtin:wgpu-skybox`.)
+/// RGB texels, slice after slice, as RGBA16F with alpha 1, into a vector sized once and
+/// converted a chunk at a time by `half`'s slice conversion, which uses the CPU's F16C
+/// instructions where it has them. (Texel by texel, through `f16::from_f32`, converting the
+/// skybox replica's 6x256x256 cube with its chain took 6 ms of its 130 ms one-frame render;
+/// as a flat_map over chained, flattened levels, whose size is not known ahead, 16 ms.)
 fn to_half<'a>(slices: impl Iterator<Item = &'a [[f32; 3]]> + Clone) -> Vec<f16> {
-    let mut out = Vec::with_capacity(slices.clone().map(<[_]>::len).sum::<usize>() * 4);
-    for slice in slices {
-        for &[r, g, b] in slice {
-            out.extend_from_slice(&[f16::from_f32(r), f16::from_f32(g), f16::from_f32(b), f16::ONE]);
-        }
+    const CHUNK: usize = 1024;
+    let mut out = vec![f16::ZERO; slices.clone().map(<[_]>::len).sum::<usize>() * 4];
+    let mut rgba = Vec::with_capacity(CHUNK * 4);
+    let mut at = 0;
+    for texels in slices.flat_map(|slice| slice.chunks(CHUNK)) {
+        rgba.clear();
+        rgba.extend(texels.iter().flat_map(|&[r, g, b]| [r, g, b, 1.0]));
+        out[at..at + rgba.len()].convert_from_f32_slice(&rgba);
+        at += rgba.len();
     }
     out
 }
@@ -100,10 +107,16 @@ impl EnvironmentMaps {
             let n = cube_size(env, settings);
             let name = format!("environment cube '{}'", env.name);
             images.cube = Some(match &env.source {
-                EnvSource::Faces { faces, .. } => {
-                    let levels = faces.iter().chain(&env.own_mips).map(Vec::as_slice);
-                    half_float_image(ctx, &name, (n, n), true, Some(&to_half(levels)), env.own_levels())?
-                }
+                EnvSource::Faces { faces, .. } => match &env.rgba8 {
+                    Some(codes) => {
+                        let format = if codes.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+                        rgba_image(ctx, &name, ((n, n), true), format, Some(&codes.bytes), env.own_levels())?
+                    }
+                    None => {
+                        let levels = faces.iter().chain(&env.own_mips).map(Vec::as_slice);
+                        half_float_image(ctx, &name, (n, n), true, Some(&to_half(levels)), env.own_levels())?
+                    }
+                },
                 EnvSource::LatLong { .. } => half_float_image(ctx, &name, (n, n), true, None, 1)?,
             });
         }

@@ -237,21 +237,37 @@ pub fn half_float_image(
     texels: Option<&[half::f16]>,
     levels: u32,
 ) -> Result<Image> {
+    // Vulkan reads texels in the host's byte order, which is the slice's own.
+    let bytes = texels.map(bytemuck::cast_slice::<half::f16, u8>);
+    rgba_image(ctx, name, (side, cube), vk::Format::R16G16B16A16_SFLOAT, bytes, levels)
+}
+
+/// half_float_image's image in `format`, a four-channel format of one texel per block
+/// (RGBA16F, or R8G8B8A8 for an environment's own 8-bit codes), its levels' bytes uploaded.
+pub fn rgba_image(
+    ctx: &Context,
+    name: &str,
+    (side, cube): ((u32, u32), bool),
+    format: vk::Format,
+    bytes: Option<&[u8]>,
+    levels: u32,
+) -> Result<Image> {
     let (w, h) = side;
     let layers: usize = if cube { 6 } else { 1 };
-    let level_texels = |l: u32| ((w >> l).max(1) as usize) * ((h >> l).max(1) as usize) * 4 * layers;
-    let want: usize = (0..levels).map(level_texels).sum();
-    if texels.is_some_and(|t| t.len() != want) || w == 0 || h == 0 || levels == 0 || levels > mip_count(w, h) {
+    let blocks = TexelBlocks::of(format);
+    let level_bytes = |l: u32| ((w >> l).max(1) as usize) * ((h >> l).max(1) as usize) * blocks.bytes as usize * layers;
+    let want: usize = (0..levels).map(level_bytes).sum();
+    if bytes.is_some_and(|b| b.len() != want) || w == 0 || h == 0 || levels == 0 || levels > mip_count(w, h) {
         return Err(Error::Unsupported(format!(
             "{name}: {w}x{h}x{layers} in {levels} level(s) does not match its texels"
         )));
     }
-    let storage = if texels.is_none() { vk::ImageUsageFlags::STORAGE } else { vk::ImageUsageFlags::empty() };
+    let storage = if bytes.is_none() { vk::ImageUsageFlags::STORAGE } else { vk::ImageUsageFlags::empty() };
     let image = Image::new(
         ctx,
         &ImageDesc {
             name,
-            format: vk::Format::R16G16B16A16_SFLOAT,
+            format,
             width: w,
             height: h,
             usage: vk::ImageUsageFlags::SAMPLED
@@ -262,9 +278,8 @@ pub fn half_float_image(
             shape: if cube { ImageShape::Cube } else { ImageShape::Flat },
         },
     )?;
-    if let Some(texels) = texels {
-        let bytes: Vec<u8> = texels.iter().flat_map(|t| t.to_le_bytes()).collect();
-        let upload = LevelsUpload { image: &image, levels, bytes: &bytes, blocks: TexelBlocks::RGBA16F };
+    if let Some(bytes) = bytes {
+        let upload = LevelsUpload { image: &image, levels, bytes, blocks };
         upload_levels(ctx, &format!("{name} upload"), &[upload])?;
     }
     Ok(image)

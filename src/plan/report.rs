@@ -13,7 +13,7 @@
 use crate::plan::features::EnvRead;
 use crate::plan::resources::Resource;
 use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
-use crate::scene::environment::Environment;
+use crate::scene::environment::{EnvSource, Environment};
 use crate::scene::Scene;
 use crate::settings::{Settings, TargetFormat};
 use serde_json::{json, Value};
@@ -316,12 +316,17 @@ fn environment_images(plan: &FramePlan, env: &Environment, settings: &Settings) 
     };
     let mut out = Vec::new();
     if bindings.env_cube {
+        // An 8-bit KTX2 cube is sampled as stored (gpu_scene::environment).
+        let (format, texel_bytes) = match (&env.source, &env.rgba8) {
+            (EnvSource::Faces { .. }, Some(codes)) => (if codes.srgb { "RGBA8 sRGB" } else { "RGBA8" }, 4),
+            _ => ("RGBA16F", 8),
+        };
         out.push(PlannedResource {
             name: "environment cube".into(),
             kind: "image",
             extent: format!("6x{n}x{n} with mips"),
-            format: "RGBA16F",
-            bytes: mip_bytes(6 * n * n * 8),
+            format,
+            bytes: mip_bytes(6 * n * n * texel_bytes),
             used_by: readers(EnvRead::Cube),
         });
     }

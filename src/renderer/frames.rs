@@ -265,8 +265,9 @@ impl Renderer {
     }
 }
 
-/// A colour readback as linear RGBA f32: an 8-bit sRGB target (--hdr-format srgb8) has its
-/// RGB decoded (the gpu layer reads formats, not colour spaces), alpha as stored.
+/// A colour readback as linear RGBA f32: an 8-bit sRGB image (--hdr-format srgb8, an 8-bit
+/// KTX2 environment cube) has its RGB decoded (the gpu layer reads formats, not colour
+/// spaces), alpha as stored.
 pub fn linear_rgba(readback: &crate::gpu::readback::Readback) -> Result<Vec<f32>> {
     if readback.format() != vk::Format::R8G8B8A8_SRGB {
         return readback.rgba_f32();

@@ -93,7 +93,7 @@ impl Renderer {
                 "--debug env shows the cube map, and --env-map spherical makes none: drop --env-map spherical".into(),
             ));
         };
-        let faces = Readback::read_now(&self.ctx, cube)?.rgba_f32()?;
+        let faces = frames::linear_rgba(&Readback::read_now(&self.ctx, cube)?)?;
         Ok(crate::output::cube_cross(&faces, cube.extent().width as usize))
     }
 

@@ -29,6 +29,23 @@ pub struct Environment {
     /// source is (one lat-long image, or six faces one after the other), used as they are.
     /// Empty where blinn builds the chain.
     pub own_mips: Vec<Vec<[f32; 3]>>,
+    /// The file's own 8-bit texels, where a cube's file stores them so (an 8-bit KTX2): the
+    /// GPU samples these as they are, and the f32 texels above, decoded from them, serve the
+    /// CPU side.
+    pub rgba8: Option<Rgba8Levels>,
+}
+
+/// Every level of an 8-bit environment as stored, RGBA with alpha 255, level after level
+/// and face after face within each. Uploaded as R8G8B8A8 (SRGB or UNORM), it takes half the
+/// bytes of the RGBA16F it would become, and no conversion: for builtin:wgpu-skybox that was
+/// 10-15 ms of its 130-150 ms one-frame render (`blinn render builtin:wgpu-skybox
+/// --timings`, "renderer: the rest"), most of it the first touch of the 4 MiB of halves,
+/// their staging buffer and the image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rgba8Levels {
+    /// The codes are sRGB (R8G8B8A8_SRGB); else linear (R8G8B8A8_UNORM).
+    pub srgb: bool,
+    pub bytes: Vec<u8>,
 }
 
 /// How many texels loading had to repair.
@@ -98,6 +115,7 @@ impl Environment {
                 name: name.into(),
                 source: EnvSource::LatLong { width, height, texels },
                 own_mips: Vec::new(),
+                rgba8: None,
             },
             repairs,
         ))
@@ -113,7 +131,8 @@ impl Environment {
         for f in &mut faces {
             sanitise(f, &mut repairs);
         }
-        Ok((Environment { name: name.into(), source: EnvSource::Faces { size, faces }, own_mips: Vec::new() }, repairs))
+        let source = EnvSource::Faces { size, faces };
+        Ok((Environment { name: name.into(), source, own_mips: Vec::new(), rgba8: None }, repairs))
     }
 
     /// How many mip levels the file carries, the base included.

@@ -2,9 +2,10 @@
 //! `ktx2` crate. A cube (six faces, Vulkan's order) or a 2:1 lat-long image, in
 //! R16G16B16A16_SFLOAT, R32G32B32A32_SFLOAT, or R8G8B8A8 SRGB or UNORM (decoded to linear;
 //! an 8-bit environment has no HDR range), uncompressed. Its levels below the base are
-//! kept in `Environment::own_mips` and uploaded as they are; no chain is built for it.
+//! kept in `Environment::own_mips` and uploaded as they are; no chain is built for it. An
+//! 8-bit cube also keeps its codes (`Environment::rgba8`), which the GPU samples as stored.
 
-use super::environment::{sanitise, srgb8_to_linear, Environment, Repairs};
+use super::environment::{sanitise, srgb8_to_linear, Environment, Repairs, Rgba8Levels};
 use super::gltf::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::error::{Error, Result};
 use half::f16;
@@ -88,6 +89,9 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<(Environment, Repairs)> {
         return Err(bad(format!("claims {} mip levels; a {w}x{h} image has at most {full_chain}", header.level_count)));
     }
     let mut levels = Vec::new();
+    // An 8-bit cube keeps its codes for the GPU (Rgba8Levels), alpha made opaque.
+    let eight_bit = matches!(kind, Texels::Srgb8 | Texels::Unorm8) && faces == 6;
+    let mut rgba8 = Vec::new();
     for (l, level) in reader.levels().enumerate() {
         let (lw, lh) = ((w >> l).max(1) as usize, (h >> l).max(1) as usize);
         let want = lw * lh * faces as usize * bytes_per_texel;
@@ -98,6 +102,9 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<(Environment, Repairs)> {
             )));
         }
         levels.push(rgb_texels(level.data, kind));
+        if eight_bit {
+            rgba8.extend(level.data.chunks_exact(4).flat_map(|t| [t[0], t[1], t[2], 255]));
+        }
     }
     let name = path.display().to_string();
     let mut own_mips = levels.split_off(1);
@@ -115,5 +122,6 @@ pub fn load(path: &Path, bytes: &[u8]) -> Result<(Environment, Repairs)> {
         sanitise(level, &mut repairs);
     }
     env.own_mips = own_mips;
+    env.rgba8 = eight_bit.then(|| Rgba8Levels { srgb: kind == Texels::Srgb8, bytes: rgba8 });
     Ok((env, repairs))
 }
