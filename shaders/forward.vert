@@ -1,5 +1,5 @@
 #version 460
-// variants: HAS_SHADOW_ATLAS=0,1
+// variants: HAS_SHADOW_ATLAS=0,1 LIGHT_LOOPS=LIGHT_LOOPS_NONE,LIGHT_LOOPS_ONE
 // Forward pass vertex shader. SHADING selects the shading frequency of the lecture notes:
 //   0 flat:    one face normal per triangle, lit once at the face centre (non-indexed draw);
 //   1 gouraud: lit per vertex, the light sums interpolated;

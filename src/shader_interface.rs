@@ -221,6 +221,14 @@ constants! {
         Int ENV_CUBE = 1;
         Int ENV_LAT_LONG = 2;
     }
+    "LIGHT_LOOPS, forward.frag's light loops: a variant macro, compared in #if." {
+        /// No light: the ambient term alone, and none of the lighting code.
+        Int LIGHT_LOOPS_NONE = 0;
+        /// One loop over every light, of one kind.
+        Int LIGHT_LOOPS_ONE = 1;
+        /// A loop per kind, each with its kind a constant, for lights of mixed kinds.
+        Int LIGHT_LOOPS_PER_KIND = 2;
+    }
     "HAS_TEXTURES, forward.frag's texture array and how it is filtered: a variant macro, compared in #if." {
         Int TEXTURES_NONE = 0;
         /// Through the samplers only.

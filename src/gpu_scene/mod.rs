@@ -82,7 +82,7 @@ pub struct SceneFacts {
 
 impl SceneFacts {
     /// Whether the lights are of more than one kind: then the forward shader loops over each
-    /// kind on its own (scene.glsl's LIGHT_LOOP_PER_KIND).
+    /// kind on its own (scene.glsl's LIGHT_LOOPS_PER_KIND).
     pub fn mixed_light_kinds(&self) -> bool {
         let spots = self.light_count - self.point_lights - self.directional_lights;
         [self.point_lights, self.directional_lights, spots].iter().filter(|&&n| n > 0).count() > 1

@@ -3,7 +3,7 @@
 //! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
 use super::specialization::{ForwardConstants, TessellationConstants};
-use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
+use super::variants::{ForwardFragVariant, ForwardVertVariant, LightLoops, TextureVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
@@ -71,7 +71,8 @@ impl ForwardPass {
         )?;
         // The pre-pass declares only the bindings it reads: the textures (a displaced
         // material's height map), not the shadow atlas, the environment or the AO it feeds.
-        let vertex_variant = ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass };
+        let vertex_variant =
+            ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass, lights: scene.facts.light_count > 0 };
         let vertex = ShaderModule::new(ctx, "forward.vert", vertex_variant.spirv())?;
         let fragment_variant = ForwardFragVariant {
             shadow_atlas: bindings.shadow_atlas && !prepass,
@@ -79,7 +80,7 @@ impl ForwardPass {
             env: if prepass { EnvRead::None } else { bindings.forward_env },
             solid_volumes: bindings.solid_volumes > 0 && !prepass,
             ssao: bindings.ssao && !prepass,
-            per_kind_loops: scene.facts.mixed_light_kinds(),
+            light_loops: LightLoops::of(&scene.facts),
         };
         let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.

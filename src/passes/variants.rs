@@ -4,8 +4,11 @@
 //! variant and every compiled variant a key: the lookup cannot miss, and nothing is compiled
 //! that no key reaches.
 
+use crate::gpu_scene::SceneFacts;
 use crate::plan::features::EnvRead;
-use crate::shader_interface::{TEXTURES_EWA, TEXTURES_NONE, TEXTURES_SAMPLED};
+use crate::shader_interface::{
+    LIGHT_LOOPS_NONE, LIGHT_LOOPS_ONE, LIGHT_LOOPS_PER_KIND, TEXTURES_EWA, TEXTURES_NONE, TEXTURES_SAMPLED,
+};
 use crate::shaders::{self, Variants};
 
 /// The key of one shader's variants.
@@ -30,21 +33,31 @@ pub trait VariantKey: Copy + Sized {
     }
 }
 
-/// forward.vert: whether the scene's set has the shadow atlas (HAS_SHADOW_ATLAS).
+/// forward.vert: whether the scene's set has the shadow atlas (HAS_SHADOW_ATLAS), and
+/// whether the scene has lights (LIGHT_LOOPS: none, or the one loop of flat and Gouraud
+/// shading, never one per kind).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ForwardVertVariant {
     pub shadow_atlas: bool,
+    pub lights: bool,
 }
 
 impl VariantKey for ForwardVertVariant {
     const TABLE: Variants = shaders::FORWARD_VERT;
 
     fn macros(self) -> Vec<(&'static str, u32)> {
-        vec![("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas))]
+        let loops = if self.lights { LIGHT_LOOPS_ONE } else { LIGHT_LOOPS_NONE };
+        vec![("HAS_SHADOW_ATLAS", u32::from(self.shadow_atlas)), ("LIGHT_LOOPS", loops)]
     }
 
     fn all() -> Vec<Self> {
-        [false, true].map(|shadow_atlas| ForwardVertVariant { shadow_atlas }).to_vec()
+        let mut all = Vec::new();
+        for shadow_atlas in [false, true] {
+            for lights in [false, true] {
+                all.push(ForwardVertVariant { shadow_atlas, lights });
+            }
+        }
+        all
     }
 }
 
@@ -76,6 +89,36 @@ impl TextureVariant {
     }
 }
 
+/// forward.frag's light loops (LIGHT_LOOPS): none without lights, one over every light of
+/// one kind, or one per kind where the lights are of more than one
+/// (SceneFacts::mixed_light_kinds).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightLoops {
+    None,
+    One,
+    PerKind,
+}
+
+impl LightLoops {
+    pub fn of(facts: &SceneFacts) -> LightLoops {
+        if facts.light_count == 0 {
+            LightLoops::None
+        } else if facts.mixed_light_kinds() {
+            LightLoops::PerKind
+        } else {
+            LightLoops::One
+        }
+    }
+
+    fn macro_value(self) -> u32 {
+        match self {
+            LightLoops::None => LIGHT_LOOPS_NONE,
+            LightLoops::One => LIGHT_LOOPS_ONE,
+            LightLoops::PerKind => LIGHT_LOOPS_PER_KIND,
+        }
+    }
+}
+
 /// forward.frag: which optional bindings the scene's set has (HAS_SHADOW_ATLAS,
 /// HAS_TEXTURES, HAS_SOLID_VOLUMES), and where it reads the environment (ENV_SOURCE).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,9 +129,8 @@ pub struct ForwardFragVariant {
     pub solid_volumes: bool,
     /// The blurred SSAO image (HAS_SSAO).
     pub ssao: bool,
-    /// One light loop per kind (LIGHT_LOOP_PER_KIND): for scenes whose lights are of more
-    /// than one kind (SceneFacts::mixed_light_kinds).
-    pub per_kind_loops: bool,
+    /// The light loops (LIGHT_LOOPS).
+    pub light_loops: LightLoops,
 }
 
 impl VariantKey for ForwardFragVariant {
@@ -101,7 +143,7 @@ impl VariantKey for ForwardFragVariant {
             ("ENV_SOURCE", self.env as u32),
             ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
             ("HAS_SSAO", u32::from(self.ssao)),
-            ("LIGHT_LOOP_PER_KIND", u32::from(self.per_kind_loops)),
+            ("LIGHT_LOOPS", self.light_loops.macro_value()),
         ]
     }
 
@@ -112,14 +154,14 @@ impl VariantKey for ForwardFragVariant {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
                     for solid_volumes in [false, true] {
                         for ssao in [false, true] {
-                            for per_kind_loops in [false, true] {
+                            for light_loops in [LightLoops::None, LightLoops::One, LightLoops::PerKind] {
                                 all.push(ForwardFragVariant {
                                     shadow_atlas,
                                     textures,
                                     env,
                                     solid_volumes,
                                     ssao,
-                                    per_kind_loops,
+                                    light_loops,
                                 });
                             }
                         }
@@ -223,12 +265,28 @@ mod tests {
 
     #[test]
     fn every_forward_vertex_key_has_its_variant() {
-        keys_and_variants_match::<ForwardVertVariant>(2);
+        keys_and_variants_match::<ForwardVertVariant>(4);
+    }
+
+    #[test]
+    fn a_scene_without_lights_gets_no_light_loop() {
+        let facts = |light_count, point_lights, directional_lights| SceneFacts {
+            texture_count: 1,
+            anisotropic: false,
+            material_count: 1,
+            light_count,
+            point_lights,
+            directional_lights,
+        };
+        assert_eq!(LightLoops::of(&facts(0, 0, 0)), LightLoops::None);
+        assert_eq!(LightLoops::of(&facts(2, 2, 0)), LightLoops::One, "points alone");
+        assert_eq!(LightLoops::of(&facts(1, 0, 0)), LightLoops::One, "a spot");
+        assert_eq!(LightLoops::of(&facts(3, 2, 1)), LightLoops::PerKind, "builtin:default's kinds");
     }
 
     #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(144);
+        keys_and_variants_match::<ForwardFragVariant>(216);
     }
 
     #[test]
