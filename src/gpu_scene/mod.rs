@@ -87,6 +87,20 @@ impl SceneFacts {
         let spots = self.light_count - self.point_lights - self.directional_lights;
         [self.point_lights, self.directional_lights, spots].iter().filter(|&&n| n > 0).count() > 1
     }
+
+    /// The facts of a scene of one material, no texture and these lights (the spots are the
+    /// rest), for unit tests.
+    #[cfg(test)]
+    pub fn of_lights(light_count: u32, point_lights: u32, directional_lights: u32) -> SceneFacts {
+        SceneFacts {
+            texture_count: 1,
+            anisotropic: false,
+            material_count: 1,
+            light_count,
+            point_lights,
+            directional_lights,
+        }
+    }
 }
 
 /// Mesh and material names, by scene index, for captures.
@@ -364,14 +378,7 @@ mod tests {
 
     #[test]
     fn only_lights_of_two_kinds_or_more_are_mixed() {
-        let facts = |light_count, point_lights, directional_lights| SceneFacts {
-            texture_count: 1,
-            anisotropic: false,
-            material_count: 1,
-            light_count,
-            point_lights,
-            directional_lights,
-        };
+        let facts = SceneFacts::of_lights;
         assert!(!facts(0, 0, 0).mixed_light_kinds());
         assert!(!facts(2, 2, 0).mixed_light_kinds(), "points alone");
         assert!(!facts(3, 0, 0).mixed_light_kinds(), "spots alone");

@@ -270,14 +270,7 @@ mod tests {
 
     #[test]
     fn a_scene_without_lights_gets_no_light_loop() {
-        let facts = |light_count, point_lights, directional_lights| SceneFacts {
-            texture_count: 1,
-            anisotropic: false,
-            material_count: 1,
-            light_count,
-            point_lights,
-            directional_lights,
-        };
+        let facts = SceneFacts::of_lights;
         assert_eq!(LightLoops::of(&facts(0, 0, 0)), LightLoops::None);
         assert_eq!(LightLoops::of(&facts(2, 2, 0)), LightLoops::One, "points alone");
         assert_eq!(LightLoops::of(&facts(1, 0, 0)), LightLoops::One, "a spot");
