@@ -78,9 +78,9 @@ pub fn encode_png_rgba8(rgba8: &[u8], width: u32, height: u32) -> Result<Vec<u8>
 
 /// RGB8 as a PNG with fast compression: at 1024x768 the default level took 30-50 ms of a
 /// one-frame render on the CI machine, the fast one a fraction of that, for a larger file.
-/// Every row is filtered with Paeth, which the adaptive choice nearly always picked
-/// anyway: builtin:wgpu-skybox's frame took 7.9 ms to convert and encode with the adaptive
-/// filter and 6.2 ms with Paeth, for the same size within 0.01% (597 KB), and
+/// Every row is filtered with Paeth rather than the adaptive choice among all five filters:
+/// builtin:wgpu-skybox's frame took 7.9 ms to convert and encode with the adaptive choice
+/// and 6.2 ms with Paeth, for the same size within 0.01% (597 KB), and
 /// builtin:default's 3.1 and 2.6 ms for 223 and 228 KB (a standalone loop over the two
 /// frames, four runs each, on the CI machine).
 fn encode_png_rgb8(rgb: Vec<u8>, width: u32, height: u32) -> Result<Vec<u8>> {

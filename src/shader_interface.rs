@@ -101,49 +101,48 @@ constants! {
         Int SPEC_TEXTURE_COUNT = 1;
         Int SPEC_TEXTURED = 2;
         Int SPEC_DEBUG = 3;
-        Int SPEC_EWA = 4;
-        Int SPEC_SHADOW_KERNEL = 5;
-        Int SPEC_REFLECTS = 6;
-        Int SPEC_NORMAL_MAP = 7;
-        Int SPEC_OCCLUSION_MAP = 8;
-        Int SPEC_LIGHT_KINDS = 9;
-        Int SPEC_SPECULAR = 10;
-        Int SPEC_LIGHT_COUNT = 11;
-        Int SPEC_ANISOTROPIC = 12;
-        Int SPEC_BUMP_MAP = 13;
+        Int SPEC_SHADOW_KERNEL = 4;
+        Int SPEC_REFLECTS = 5;
+        Int SPEC_NORMAL_MAP = 6;
+        Int SPEC_OCCLUSION_MAP = 7;
+        Int SPEC_LIGHT_KINDS = 8;
+        Int SPEC_SPECULAR = 9;
+        Int SPEC_LIGHT_COUNT = 10;
+        Int SPEC_ANISOTROPIC = 11;
+        Int SPEC_BUMP_MAP = 12;
         /// forward.tesc: the level (0 for auto), auto's edge in pixels, the device's maximum.
-        Int SPEC_TESS_LEVEL = 14;
-        Int SPEC_TESS_EDGE_PX = 15;
-        Int SPEC_TESS_MAX = 16;
+        Int SPEC_TESS_LEVEL = 13;
+        Int SPEC_TESS_EDGE_PX = 14;
+        Int SPEC_TESS_MAX = 15;
         /// forward.frag: the geometry is displaced by tessellation; with a bump map on top,
         /// shadow lookups offset along the generated triangles' own normal.
-        Int SPEC_DISPLACED = 17;
+        Int SPEC_DISPLACED = 16;
         /// forward.frag: the material has a solid texture (SOLID), and its octaves fade at
         /// the pixel footprint (`--noise-aa clamp`, NOISE_AA).
-        Int SPEC_SOLID = 18;
-        Int SPEC_NOISE_AA = 19;
+        Int SPEC_SOLID = 17;
+        Int SPEC_NOISE_AA = 18;
         /// forward.frag with HAS_SOLID_VOLUMES: the baked volumes' array size.
-        Int SPEC_SOLID_VOLUME_COUNT = 20;
+        Int SPEC_SOLID_VOLUME_COUNT = 19;
         /// forward.frag: where the ambient term's occlusion comes from (AO_SOURCE_*), and
         /// whether this pipeline is the SSAO pre-pass's (it writes the geometric normal).
-        Int SPEC_AO_SOURCE = 21;
-        Int SPEC_AO_PREPASS = 22;
+        Int SPEC_AO_SOURCE = 20;
+        Int SPEC_AO_PREPASS = 21;
         /// forward.frag: which of the base colour, metal-rough and emissive slots have a
         /// texture (one bit per surface.glsl SLOT_*; plan::features::TEXTURE_SLOT_*).
-        Int SPEC_TEXTURE_SLOTS = 23;
+        Int SPEC_TEXTURE_SLOTS = 22;
         /// forward.frag with `--shadows pcss`: the blocker search's and the filter's grid sides,
         /// and the widest reach of either, in texels (settings::PcssConstants).
-        Int SPEC_PCSS_SEARCH_GRID = 24;
-        Int SPEC_PCSS_FILTER_GRID = 25;
-        Int SPEC_PCSS_MAX_TEXELS = 26;
+        Int SPEC_PCSS_SEARCH_GRID = 23;
+        Int SPEC_PCSS_FILTER_GRID = 24;
+        Int SPEC_PCSS_MAX_TEXELS = 25;
         /// forward.frag with reflections: the rule that picks the environment's level
         /// (BLUR_*), and levels added to it (settings::ReflectionBlur).
-        Int SPEC_REFLECTION_BLUR = 27;
-        Int SPEC_REFLECTION_BIAS = 28;
+        Int SPEC_REFLECTION_BLUR = 26;
+        Int SPEC_REFLECTION_BIAS = 27;
         /// The forward shaders: how many of the LIGHT_COUNT lights are points and how many
         /// directional lights, in the buffer's first slots in that order (spots follow).
-        Int SPEC_POINT_LIGHTS = 29;
-        Int SPEC_DIRECTIONAL_LIGHTS = 30;
+        Int SPEC_POINT_LIGHTS = 28;
+        Int SPEC_DIRECTIONAL_LIGHTS = 29;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
         /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes

@@ -20,9 +20,6 @@ layout(constant_id = SPEC_NORMAL_MAP) const bool NORMAL_MAP = true;
 layout(constant_id = SPEC_OCCLUSION_MAP) const bool OCCLUSION_MAP = true;
 // Whether the material has a height map that bumps the shading normal (Phong shading only).
 layout(constant_id = SPEC_BUMP_MAP) const bool BUMP_MAP = true;
-// --filter ewa: Heckbert's elliptical weighted average in the shader instead of the sampler
-// (its code is in the TEXTURES_EWA variants alone, see HAS_TEXTURES below).
-layout(constant_id = SPEC_EWA) const bool EWA = false;
 // Whether some texture of the scene filters anisotropically. Then every slot samples with
 // explicit gradients, each clamped to one whole texture per pixel (clamp_footprint says
 // why). Otherwise texture() takes the quad's own derivatives, which are the same gradients
@@ -31,10 +28,11 @@ layout(constant_id = SPEC_EWA) const bool EWA = false;
 layout(constant_id = SPEC_ANISOTROPIC) const bool ANISOTROPIC = true;
 // HAS_TEXTURES (a variant macro, see build.rs): TEXTURES_NONE unless the scene's descriptor
 // set has the texture array, that is unless the scene has textures; TEXTURES_EWA where
-// `--filter ewa` asks for the EWA filter. Only that variant has its code: inlined into every
-// slot's sampling, it doubled the SPIR-V, and lavapipe inlines and optimises all of it before
-// the EWA constant folds it away (builtin:wgpu-mipmap's pipeline took 56-83 ms to create with
-// it, 27 ms without; `blinn render builtin:wgpu-mipmap --timings`).
+// `--filter ewa` asks for Heckbert's elliptical weighted average in the shader instead of the
+// sampler. Only that variant has its code: inlined into every slot's sampling, it doubled the
+// SPIR-V, and lavapipe inlined and optimised all of it before a constant that turned it off
+// folded it away (builtin:wgpu-mipmap's pipeline took 56-83 ms to create with it, 27 ms
+// without; `blinn render builtin:wgpu-mipmap --timings`).
 #ifndef HAS_TEXTURES
 #define HAS_TEXTURES TEXTURES_NONE
 #endif
@@ -104,14 +102,13 @@ vec4 sample_slot(TextureSlot s, uint slot, Uvs uvs, vec4 fallback) {
     vec2 gx = clamp_footprint(pick(uvs.ddx, slot));
     vec2 gy = clamp_footprint(pick(uvs.ddy, slot));
 #if HAS_TEXTURES == TEXTURES_EWA
-    if (EWA) {
-        return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
-    }
-#endif
+    return ewa_sample(textures[s.index_uv.x], uv, gx, gy, s.index_uv.zw);
+#else
     if (!ANISOTROPIC) {
         return texture(textures[s.index_uv.x], uv);
     }
     return textureGrad(textures[s.index_uv.x], uv, gx, gy);
+#endif
 #endif
 }
 

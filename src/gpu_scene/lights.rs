@@ -1,8 +1,9 @@
 //! The order of the lights in the uniform buffer: by kind, points first, then directional
 //! lights, then spots (LIGHT_* codes ascending), each kind in the scene's order. In a scene of
 //! mixed kinds the forward fragment shader loops over each kind's slots separately with the
-//! kind as a constant (scene.glsl's add_lights_of_kind), so that on llvmpipe, which runs the code of branches no pixel takes, a light
-//! runs only its own kind's lighting and shadow lookup.
+//! kind as a constant (scene.glsl's add_lights_of_kind), so that on llvmpipe, which runs the
+//! code of branches no pixel takes, a light runs only its own kind's lighting and shadow
+//! lookup.
 
 use super::layout::GpuLight;
 use crate::shader_interface::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};

@@ -316,7 +316,6 @@ fn constants(
         textured: f.textured,
         texture_slots: f.texture_slots | crate::plan::features::TEXTURE_SLOTS_GATED_ELSEWHERE,
         debug: settings.debug,
-        ewa: settings.filter == Some(FilterOverride::Ewa),
         // With no shadow map the comparison code is compiled out.
         shadow_kernel: if plan.bindings.shadow_atlas { settings.shadows } else { ShadowFilter::Off },
         reflects: f.reflects,

@@ -6,7 +6,7 @@ use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, PcssConstants, ReflectionBlur, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DIRECTIONAL_LIGHTS,
-    SPEC_DISPLACED, SPEC_EWA, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP,
+    SPEC_DISPLACED, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP,
     SPEC_OCCLUSION_MAP, SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS, SPEC_PCSS_SEARCH_GRID, SPEC_POINT_LIGHTS,
     SPEC_REFLECTION_BIAS, SPEC_REFLECTION_BLUR, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID,
     SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED,
@@ -24,8 +24,6 @@ pub struct ForwardConstants {
     /// Which slots have textures (plan::features::MaterialFeatures::texture_slots).
     pub texture_slots: u32,
     pub debug: DebugView,
-    /// `--filter ewa`: the EWA filter in the shader instead of the sampler's.
-    pub ewa: bool,
     /// ShadowFilter::Off when the frame has no shadow map: the comparison code goes.
     pub shadow_kernel: ShadowFilter,
     pub reflects: bool,
@@ -66,14 +64,13 @@ pub struct ForwardConstants {
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 31] {
+    pub fn pairs(&self) -> [(u32, u32); 30] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
             (SPEC_TEXTURED, u32::from(self.textured)),
             (SPEC_TEXTURE_SLOTS, self.texture_slots),
             (SPEC_DEBUG, self.debug.shader_id()),
-            (SPEC_EWA, u32::from(self.ewa)),
             (SPEC_SHADOW_KERNEL, self.shadow_kernel.kernel()),
             (SPEC_REFLECTS, u32::from(self.reflects)),
             (SPEC_NORMAL_MAP, u32::from(self.normal_map)),
@@ -179,7 +176,6 @@ mod tests {
             textured: true,
             texture_slots: crate::plan::features::TEXTURE_SLOTS_ALL,
             debug: DebugView::None,
-            ewa: false,
             shadow_kernel: ShadowFilter::Pcf3,
             reflects: false,
             normal_map: true,
@@ -206,10 +202,10 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_30_once_each() {
+    fn the_forward_constants_have_ids_0_to_29_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..31).collect::<Vec<_>>());
+        assert_eq!(ids, (0..30).collect::<Vec<_>>());
     }
 
     #[test]
