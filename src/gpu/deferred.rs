@@ -13,7 +13,6 @@ pub enum Retired {
     PipelineLayout(vk::PipelineLayout),
     DescriptorSetLayout(vk::DescriptorSetLayout),
     DescriptorPool(vk::DescriptorPool),
-    ShaderModule(vk::ShaderModule),
     QueryPool(vk::QueryPool),
     Sampler(vk::Sampler),
 }
@@ -64,7 +63,6 @@ fn destroy(object: Retired, device: &ash::Device, allocator: &mut Allocator) {
             Retired::PipelineLayout(l) => device.destroy_pipeline_layout(l, None),
             Retired::DescriptorSetLayout(l) => device.destroy_descriptor_set_layout(l, None),
             Retired::DescriptorPool(p) => device.destroy_descriptor_pool(p, None),
-            Retired::ShaderModule(m) => device.destroy_shader_module(m, None),
             Retired::QueryPool(q) => device.destroy_query_pool(q, None),
             Retired::Sampler(x) => device.destroy_sampler(x, None),
         }

@@ -19,6 +19,8 @@ pub mod readback;
 pub mod renderdoc;
 pub mod sampler;
 pub mod shader;
+pub mod specialize;
+pub mod spirv;
 pub mod upload;
 pub mod validation;
 

@@ -72,6 +72,12 @@ impl Specialization {
         Specialization { entries, data: bytemuck::cast_slice(&values).to_vec() }
     }
 
+    /// (constant id, value) for every constant, in the order given.
+    pub fn pairs(&self) -> Vec<(u32, u32)> {
+        let values = self.data.chunks_exact(4).map(|b| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]));
+        self.entries.iter().map(|e| e.constant_id).zip(values).collect()
+    }
+
     fn info(&self) -> vk::SpecializationInfo<'_> {
         vk::SpecializationInfo::default().map_entries(&self.entries).data(&self.data)
     }
@@ -101,34 +107,28 @@ pub struct GraphicsDesc<'a> {
 impl Pipeline {
     pub fn graphics(ctx: &Context, desc: &GraphicsDesc) -> Result<Pipeline> {
         let spec = desc.specialization.info();
-        let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(desc.vertex.raw)
-            .name(c"main")
-            .specialization_info(&spec)];
+        let values = desc.specialization.pairs();
+        let mut modules = vec![(vk::ShaderStageFlags::VERTEX, desc.vertex.for_pipeline(ctx, &values)?)];
         if let Some(fragment) = desc.fragment {
-            stages.push(
-                vk::PipelineShaderStageCreateInfo::default()
-                    .stage(vk::ShaderStageFlags::FRAGMENT)
-                    .module(fragment.raw)
-                    .name(c"main")
-                    .specialization_info(&spec),
-            );
+            modules.push((vk::ShaderStageFlags::FRAGMENT, fragment.for_pipeline(ctx, &values)?));
         }
         if let Some((control, evaluation)) = desc.tessellation {
-            for (stage, module) in [
-                (vk::ShaderStageFlags::TESSELLATION_CONTROL, control),
-                (vk::ShaderStageFlags::TESSELLATION_EVALUATION, evaluation),
-            ] {
-                stages.push(
-                    vk::PipelineShaderStageCreateInfo::default()
-                        .stage(stage)
-                        .module(module.raw)
-                        .name(c"main")
-                        .specialization_info(&spec),
-                );
-            }
+            modules.push((vk::ShaderStageFlags::TESSELLATION_CONTROL, control.for_pipeline(ctx, &values)?));
+            modules.push((vk::ShaderStageFlags::TESSELLATION_EVALUATION, evaluation.for_pipeline(ctx, &values)?));
         }
+        // The constants are frozen into the modules; the specialization info still goes with
+        // them for any that could not be (a 64-bit one), and an entry for an id a module no
+        // longer has is ignored (Vulkan 1.3, VkSpecializationInfo).
+        let stages: Vec<_> = modules
+            .iter()
+            .map(|(stage, module)| {
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(*stage)
+                    .module(module.raw)
+                    .name(c"main")
+                    .specialization_info(&spec)
+            })
+            .collect();
         // Vertices are pulled from storage buffers in the shader: no vertex input state.
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
         let topology = if desc.tessellation.is_some() {
@@ -209,6 +209,7 @@ impl Pipeline {
         specialization: &Specialization,
     ) -> Result<Pipeline> {
         let spec = specialization.info();
+        let module = module.for_pipeline(ctx, &specialization.pairs())?;
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module.raw)

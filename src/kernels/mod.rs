@@ -23,7 +23,7 @@ const WORKGROUP: u32 = 64;
 /// the host; returns when the GPU is done.
 fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, push: [u32; 4]) -> Result<()> {
     let layout = PipelineLayout::new(ctx, &format!("{name} layout"), &[set.layout], 16)?;
-    let module = ShaderModule::new(ctx, name, spirv)?;
+    let module = ShaderModule::new(name, spirv)?;
     let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
     ctx.submit_and_wait(name, |cmd| {
         let device = ctx.device();

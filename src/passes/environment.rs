@@ -57,7 +57,7 @@ impl EnvironmentPass {
             ],
         )?;
         let layout = PipelineLayout::new(ctx, "environment conversion layout", &[set.layout], 16)?;
-        let module = ShaderModule::new(ctx, "env_convert.comp", shaders::ENV_CONVERT_COMP)?;
+        let module = ShaderModule::new("env_convert.comp", shaders::ENV_CONVERT_COMP)?;
         let pipeline = Pipeline::compute(ctx, "environment conversion", &module, &layout, &Specialization::none())?;
         Ok(EnvironmentPass { _level0: level0, set, layout, pipeline, size, lod })
     }

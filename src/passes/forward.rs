@@ -73,7 +73,7 @@ impl ForwardPass {
         // material's height map), not the shadow atlas, the environment or the AO it feeds.
         let vertex_variant =
             ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass, lights: scene.facts.light_count > 0 };
-        let vertex = ShaderModule::new(ctx, "forward.vert", vertex_variant.spirv())?;
+        let vertex = ShaderModule::new("forward.vert", vertex_variant.spirv())?;
         let fragment_variant = ForwardFragVariant {
             shadow_atlas: bindings.shadow_atlas && !prepass,
             textures: TextureVariant::of(bindings.textures, settings.filter == Some(FilterOverride::Ewa)),
@@ -82,12 +82,12 @@ impl ForwardPass {
             ssao: bindings.ssao && !prepass,
             light_loops: LightLoops::of(&scene.facts),
         };
-        let fragment = ShaderModule::new(ctx, "forward.frag", fragment_variant.spirv())?;
+        let fragment = ShaderModule::new("forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.
         let tessellation = if plan.variants.iter().any(|v| v.features.displaced) {
             Some((
-                ShaderModule::new(ctx, "forward.tesc", crate::shaders::FORWARD_TESC)?,
-                ShaderModule::new(ctx, "forward.tese", crate::shaders::FORWARD_TESE)?,
+                ShaderModule::new("forward.tesc", crate::shaders::FORWARD_TESC)?,
+                ShaderModule::new("forward.tese", crate::shaders::FORWARD_TESE)?,
             ))
         } else {
             None

@@ -74,14 +74,14 @@ impl ShadowPipeline {
             depth_write: true,
             depth_bias: Some((-bias.constant, -bias.slope)),
         };
-        let vertex = ShaderModule::new(ctx, "shadow.vert", shaders::SHADOW_VERT)?;
+        let vertex = ShaderModule::new("shadow.vert", shaders::SHADOW_VERT)?;
         let no_constants = Specialization::none();
         let pipeline = Pipeline::graphics(ctx, &desc(SHADOW_PIPELINE, &vertex, None, &no_constants))?;
         let displaced_materials = plan.displaced_materials(scene.facts.material_count);
         let displaced = if displaced_materials.contains(&true) {
-            let vertex = ShaderModule::new(ctx, "shadow_displaced.vert", shaders::SHADOW_DISPLACED_VERT)?;
-            let control = ShaderModule::new(ctx, "forward.tesc", shaders::FORWARD_TESC)?;
-            let evaluation = ShaderModule::new(ctx, "shadow.tese", shaders::SHADOW_TESE)?;
+            let vertex = ShaderModule::new("shadow_displaced.vert", shaders::SHADOW_DISPLACED_VERT)?;
+            let control = ShaderModule::new("forward.tesc", shaders::FORWARD_TESC)?;
+            let evaluation = ShaderModule::new("shadow.tese", shaders::SHADOW_TESE)?;
             let tessellation =
                 TessellationConstants::of(settings, scene.facts.texture_count, ctx.info().max_tessellation_level);
             let specialization = tessellation.specialization();

@@ -39,8 +39,8 @@ impl SkyboxPass {
     ) -> Result<SkyboxPass> {
         let env = SkyboxEnv::of(source).ok_or_else(|| Error::Unsupported("the skybox needs an environment".into()))?;
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
-        let vertex = ShaderModule::new(ctx, "skybox.vert", shaders::SKYBOX_VERT)?;
-        let fragment = ShaderModule::new(ctx, "skybox.frag", SkyboxFragVariant { env }.spirv())?;
+        let vertex = ShaderModule::new("skybox.vert", shaders::SKYBOX_VERT)?;
+        let fragment = ShaderModule::new("skybox.frag", SkyboxFragVariant { env }.spirv())?;
         let specialization = SkyboxConstants { magnified }.specialization();
         let pipeline = Pipeline::graphics(
             ctx,

@@ -127,7 +127,7 @@ impl SolidBakePass {
         };
         // Every job's set has the same bindings, so one pipeline layout serves them all.
         let layout = PipelineLayout::new(ctx, "solid bake layout", &[first.set.layout], 0)?;
-        let module = ShaderModule::new(ctx, "solid_bake.comp", shaders::SOLID_BAKE_COMP)?;
+        let module = ShaderModule::new("solid_bake.comp", shaders::SOLID_BAKE_COMP)?;
         let pipeline = Pipeline::compute(ctx, "solid bake", &module, &layout, &Specialization::none())?;
         Ok(SolidBakePass { jobs, layout, pipeline })
     }

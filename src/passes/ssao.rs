@@ -84,7 +84,7 @@ impl SsaoPass {
             &image_bindings,
         )?;
         let layout = PipelineLayout::new(ctx, &format!("{name} layout"), &[set.layout], 16)?;
-        let module = ShaderModule::new(ctx, &format!("{name}.comp"), spirv)?;
+        let module = ShaderModule::new(&format!("{name}.comp"), spirv)?;
         let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
         let push = [plan.radius.to_bits(), plan.samples, 0x5eed, 0];
         Ok(SsaoPass { kind, _sampler: sampler, set, layout, pipeline, push, extent: output.extent() })

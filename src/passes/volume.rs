@@ -210,7 +210,7 @@ impl VolumePass {
         };
         let layout = PipelineLayout::new(ctx, "volume layout", &[first.set.layout], 0)?;
         let variant = VolumeCompVariant { rgba32f: colour.format() == vk::Format::R32G32B32A32_SFLOAT };
-        let module = ShaderModule::new(ctx, "volume.comp", variant.spirv())?;
+        let module = ShaderModule::new("volume.comp", variant.spirv())?;
         // The lightings the volumes use, each with the light array's size and loop bound, as
         // in the forward shaders.
         let mut pipelines = [None, None];

@@ -101,7 +101,7 @@ impl VolumeOccupancyPass {
             return Err(Error::Unsupported("the occupancy pass needs a volume".into()));
         };
         let layout = PipelineLayout::new(ctx, "volume occupancy layout", &[first.set.layout], 0)?;
-        let module = ShaderModule::new(ctx, "volume_occupancy.comp", shaders::VOLUME_OCCUPANCY_COMP)?;
+        let module = ShaderModule::new("volume_occupancy.comp", shaders::VOLUME_OCCUPANCY_COMP)?;
         let pipeline = Pipeline::compute(ctx, "volume occupancy", &module, &layout, &Specialization::none())?;
         Ok(VolumeOccupancyPass { jobs, _sampler: sampler, layout, pipeline })
     }
