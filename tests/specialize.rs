@@ -146,12 +146,12 @@ fn spec_ids(words: &[u32]) -> Vec<(u32, bool)> {
     const TYPE_ARRAY: u16 = 28;
     let module = Module::parse(words).expect("an embedded module parses");
     let lengths: Vec<u32> =
-        module.instructions.iter().filter(|i| i.opcode == TYPE_ARRAY).map(|i| i.operand(2)).collect();
+        module.instructions.iter().filter(|i| i.opcode == TYPE_ARRAY).map(|&i| module.operand(i, 2)).collect();
     module
         .instructions
         .iter()
-        .filter(|i| i.opcode == op::DECORATE && i.operand(1) == DECORATION_SPEC_ID)
-        .map(|i| (i.operand(2), lengths.contains(&i.operand(0))))
+        .filter(|&&i| i.opcode == op::DECORATE && module.operand(i, 1) == DECORATION_SPEC_ID)
+        .map(|&i| (module.operand(i, 2), lengths.contains(&module.operand(i, 0))))
         .collect()
 }
 

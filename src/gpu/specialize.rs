@@ -26,12 +26,16 @@
 //! that creates a pipeline does so under the validation layer, which validates the module.
 
 use super::spirv::{op, Instruction, Module, DECORATION_SPEC_ID};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// The module of `words` with the constants `values` ((constant id, 32-bit value)) frozen
-/// and the branches they decide removed; None where the words are not a module.
+/// and the branches they decide removed; None where the words are not a module (or claim
+/// more ids than a shader of blinn's could have).
 pub fn specialize(words: &[u32], values: &[(u32, u32)]) -> Option<Vec<u32>> {
     let mut module = Module::parse(words)?;
+    if module.bound() > MAX_BOUND {
+        return None;
+    }
     let constants = freeze(&mut module, &values.iter().copied().collect());
     if !has_capability(&module, CAPABILITY_INT64) && prune_functions(&mut module, &constants) {
         drop_debug_of_removed_ids(&mut module);
@@ -39,95 +43,119 @@ pub fn specialize(words: &[u32], values: &[(u32, u32)]) -> Option<Vec<u32>> {
     Some(module.words())
 }
 
+/// Ids index tables here; blinn's largest shader has about 30,000.
+const MAX_BOUND: u32 = 1 << 22;
 const OP_CAPABILITY: u16 = 17;
 const CAPABILITY_INT64: u32 = 11;
 
 fn has_capability(module: &Module, capability: u32) -> bool {
-    module.instructions.iter().any(|i| i.opcode == OP_CAPABILITY && i.operand(0) == capability)
+    module.instructions.iter().any(|&i| i.opcode == OP_CAPABILITY && module.operand(i, 0) == capability)
 }
 
-/// The values of the constants the module defines at global scope, after freezing.
-#[derive(Default)]
+/// What is known of each id, in tables indexed by id.
 struct Constants {
-    bools: HashMap<u32, bool>,
+    bools: Vec<Option<bool>>,
     /// 32-bit integers, as their bits.
-    ints: HashMap<u32, u32>,
+    ints: Vec<Option<u32>>,
+}
+
+impl Constants {
+    fn bool(&self, id: u32) -> Option<bool> {
+        self.bools.get(id as usize).copied().flatten()
+    }
+
+    fn int(&self, id: u32) -> Option<u32> {
+        self.ints.get(id as usize).copied().flatten()
+    }
 }
 
 /// Step 1: spec constants become constants; folded spec-constant operations too.
 fn freeze(module: &mut Module, given: &HashMap<u32, u32>) -> Constants {
-    let mut spec_ids = HashMap::new();
-    let (mut bool_types, mut int32_types, mut float32_types) = (HashSet::new(), HashSet::new(), HashSet::new());
-    for i in &module.instructions {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Kind {
+        Other,
+        Bool,
+        Int32,
+        Float32,
+    }
+    let bound = module.bound() as usize;
+    let mut kinds = vec![Kind::Other; bound];
+    let mut spec_ids: Vec<Option<u32>> = vec![None; bound];
+    for &i in &module.instructions {
+        let (a, b) = (module.operand(i, 0) as usize, module.operand(i, 1));
         match i.opcode {
-            op::DECORATE if i.operand(1) == DECORATION_SPEC_ID => {
-                spec_ids.insert(i.operand(0), i.operand(2));
-            }
-            op::TYPE_BOOL => {
-                bool_types.insert(i.operand(0));
-            }
-            op::TYPE_INT if i.operand(1) == 32 => {
-                int32_types.insert(i.operand(0));
-            }
-            op::TYPE_FLOAT if i.operand(1) == 32 => {
-                float32_types.insert(i.operand(0));
-            }
+            op::DECORATE if b == DECORATION_SPEC_ID && a < bound => spec_ids[a] = Some(module.operand(i, 2)),
+            op::TYPE_BOOL if a < bound => kinds[a] = Kind::Bool,
+            op::TYPE_INT if b == 32 && a < bound => kinds[a] = Kind::Int32,
+            op::TYPE_FLOAT if b == 32 && a < bound => kinds[a] = Kind::Float32,
             _ => {}
         }
     }
-    let value_of = |id: u32| spec_ids.get(&id).and_then(|spec| given.get(spec)).copied();
-    let mut constants = Constants::default();
-    let mut frozen = HashSet::new();
-    for i in &mut module.instructions {
-        let (ty, id) = (i.operand(0), i.operand(1));
-        match i.opcode {
+    let kind = |ty: u32| kinds.get(ty as usize).copied().unwrap_or(Kind::Other);
+    let value_of = |id: u32| spec_ids.get(id as usize).copied().flatten().and_then(|spec| given.get(&spec)).copied();
+    let mut constants = Constants { bools: vec![None; bound], ints: vec![None; bound] };
+    let mut frozen = vec![false; bound];
+    for k in 0..module.instructions.len() {
+        let i = module.instructions[k];
+        let (ty, id) = (module.operand(i, 0), module.operand(i, 1));
+        if id as usize >= bound {
+            continue;
+        }
+        let rewritten = match i.opcode {
             op::CONSTANT_TRUE | op::CONSTANT_FALSE => {
-                constants.bools.insert(id, i.opcode == op::CONSTANT_TRUE);
+                constants.bools[id as usize] = Some(i.opcode == op::CONSTANT_TRUE);
+                None
             }
-            op::CONSTANT if int32_types.contains(&ty) => {
-                constants.ints.insert(id, i.operand(2));
+            op::CONSTANT if kind(ty) == Kind::Int32 => {
+                constants.ints[id as usize] = Some(module.operand(i, 2));
+                None
             }
             op::SPEC_CONSTANT_TRUE | op::SPEC_CONSTANT_FALSE => {
                 let value = value_of(id).map_or(i.opcode == op::SPEC_CONSTANT_TRUE, |v| v != 0);
-                *i = bool_constant(ty, id, value);
-                constants.bools.insert(id, value);
-                frozen.insert(id);
+                frozen[id as usize] = true;
+                Some(Value::Bool(value))
             }
-            op::SPEC_CONSTANT
-                if i.operands.len() == 3 && (int32_types.contains(&ty) || float32_types.contains(&ty)) =>
-            {
-                let value = value_of(id).unwrap_or(i.operand(2));
-                *i = Instruction::new(op::CONSTANT, vec![ty, id, value]);
-                if int32_types.contains(&ty) {
-                    constants.ints.insert(id, value);
+            op::SPEC_CONSTANT if module.operands(i).len() == 3 && matches!(kind(ty), Kind::Int32 | Kind::Float32) => {
+                frozen[id as usize] = true;
+                let value = value_of(id).unwrap_or(module.operand(i, 2));
+                if kind(ty) == Kind::Float32 {
+                    module.instructions[k] = module.make(op::CONSTANT, &[ty, id, value]);
+                    None
+                } else {
+                    Some(Value::Int(value))
                 }
-                frozen.insert(id);
             }
             op::SPEC_CONSTANT_OP => {
-                let folded = fold(i.operand(2), &i.operands[3.min(i.operands.len())..], &constants);
-                match folded {
-                    Some(Value::Bool(b)) if bool_types.contains(&ty) => {
-                        *i = bool_constant(ty, id, b);
-                        constants.bools.insert(id, b);
-                    }
-                    Some(Value::Int(n)) if int32_types.contains(&ty) => {
-                        *i = Instruction::new(op::CONSTANT, vec![ty, id, n]);
-                        constants.ints.insert(id, n);
-                    }
-                    _ => {}
+                match fold(module.operand(i, 2), &module.operands(i)[3.min(module.operands(i).len())..], &constants) {
+                    Some(Value::Bool(b)) if kind(ty) == Kind::Bool => Some(Value::Bool(b)),
+                    Some(Value::Int(n)) if kind(ty) == Kind::Int32 => Some(Value::Int(n)),
+                    _ => None,
                 }
             }
-            _ => {}
+            _ => None,
+        };
+        match rewritten {
+            Some(Value::Bool(b)) => {
+                let opcode = if b { op::CONSTANT_TRUE } else { op::CONSTANT_FALSE };
+                module.instructions[k] = module.make(opcode, &[ty, id]);
+                constants.bools[id as usize] = Some(b);
+            }
+            Some(Value::Int(n)) => {
+                module.instructions[k] = module.make(op::CONSTANT, &[ty, id, n]);
+                constants.ints[id as usize] = Some(n);
+            }
+            None => {}
         }
     }
-    module.instructions.retain(|i| {
-        !(i.opcode == op::DECORATE && i.operand(1) == DECORATION_SPEC_ID && frozen.contains(&i.operand(0)))
-    });
+    let is_frozen_spec_id = |m: &Module, i: Instruction| {
+        i.opcode == op::DECORATE
+            && m.operand(i, 1) == DECORATION_SPEC_ID
+            && frozen.get(m.operand(i, 0) as usize).copied().unwrap_or(false)
+    };
+    let kept: Vec<Instruction> =
+        module.instructions.iter().copied().filter(|&i| !is_frozen_spec_id(module, i)).collect();
+    module.instructions = kept;
     constants
-}
-
-fn bool_constant(ty: u32, id: u32, value: bool) -> Instruction {
-    Instruction::new(if value { op::CONSTANT_TRUE } else { op::CONSTANT_FALSE }, vec![ty, id])
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -140,8 +168,8 @@ enum Value {
 /// and the operation is one of the scalar ones below; None otherwise (and for a division by
 /// zero, which SPIR-V leaves undefined).
 fn fold(opcode: u32, operands: &[u32], constants: &Constants) -> Option<Value> {
-    let b = |k: usize| operands.get(k).and_then(|id| constants.bools.get(id)).copied();
-    let n = |k: usize| operands.get(k).and_then(|id| constants.ints.get(id)).copied();
+    let b = |k: usize| operands.get(k).and_then(|&id| constants.bool(id));
+    let n = |k: usize| operands.get(k).and_then(|&id| constants.int(id));
     let s = |k: usize| n(k).map(|v| v as i32);
     let int = |v: u32| Some(Value::Int(v));
     let boolean = |v: bool| Some(Value::Bool(v));
@@ -192,63 +220,51 @@ fn fold(opcode: u32, operands: &[u32], constants: &Constants) -> Option<Value> {
     }
 }
 
-/// One block: its instructions, OpLabel first and the terminator last.
+/// One block: the range of its instructions in the function, OpLabel first and the
+/// terminator last, and its label.
+#[derive(Clone)]
 struct Block {
-    instructions: Vec<Instruction>,
+    label: u32,
+    first: usize,
+    end: usize,
 }
 
-impl Block {
-    fn label(&self) -> u32 {
-        self.instructions[0].operand(0)
-    }
-
-    fn terminator(&self) -> &Instruction {
-        self.instructions.last().expect("a block has a label and a terminator")
-    }
-
-    /// The OpSelectionMerge or OpLoopMerge before the terminator, if any.
-    fn merge(&self) -> Option<&Instruction> {
-        let n = self.instructions.len();
-        (n >= 3)
-            .then(|| &self.instructions[n - 2])
-            .filter(|i| i.opcode == op::SELECTION_MERGE || i.opcode == op::LOOP_MERGE)
-    }
-
-    /// The blocks the terminator can branch to (a 32-bit OpSwitch's literals are one word).
-    fn successors(&self) -> Vec<u32> {
-        let t = self.terminator();
-        match t.opcode {
-            op::BRANCH => vec![t.operand(0)],
-            op::BRANCH_CONDITIONAL => vec![t.operand(1), t.operand(2)],
-            op::SWITCH => std::iter::once(t.operand(1)).chain(t.operands.iter().skip(3).step_by(2).copied()).collect(),
-            _ => Vec::new(),
-        }
+/// The blocks the terminator `t` can branch to (a 32-bit OpSwitch's literals are one word).
+fn successors(module: &Module, t: Instruction) -> Vec<u32> {
+    let o = module.operands(t);
+    match t.opcode {
+        op::BRANCH => o[..1.min(o.len())].to_vec(),
+        op::BRANCH_CONDITIONAL if o.len() >= 3 => vec![o[1], o[2]],
+        op::SWITCH if o.len() >= 2 => std::iter::once(o[1]).chain(o.iter().skip(3).step_by(2).copied()).collect(),
+        _ => Vec::new(),
     }
 }
 
-/// Steps 2 and 3 for every function; whether any block went.
+/// Steps 2 and 3 for every function; whether any changed.
 fn prune_functions(module: &mut Module, constants: &Constants) -> bool {
+    let instructions = std::mem::take(&mut module.instructions);
+    let mut out = Vec::with_capacity(instructions.len());
     let mut changed = false;
-    let mut out = Vec::with_capacity(module.instructions.len());
-    let mut body: Option<Vec<Instruction>> = None;
-    for i in std::mem::take(&mut module.instructions) {
-        match (i.opcode, body.as_mut()) {
-            (op::FUNCTION, None) => body = Some(vec![i]),
-            (op::FUNCTION_END, Some(_)) => {
-                let mut function = body.take().expect("inside a function");
-                function.push(i);
-                if let Some(pruned) = prune_function(&function, constants) {
-                    function = pruned;
-                    changed = true;
-                }
-                out.extend(function);
-            }
-            (_, Some(function)) => function.push(i),
-            (_, None) => out.push(i),
+    let mut at = 0;
+    while at < instructions.len() {
+        if instructions[at].opcode != op::FUNCTION {
+            out.push(instructions[at]);
+            at += 1;
+            continue;
         }
-    }
-    if let Some(unfinished) = body {
-        out.extend(unfinished);
+        let Some(length) = instructions[at..].iter().position(|i| i.opcode == op::FUNCTION_END) else {
+            out.extend_from_slice(&instructions[at..]);
+            break;
+        };
+        let function = &instructions[at..=at + length];
+        match prune_function(module, function, constants) {
+            Some(pruned) => {
+                out.extend(pruned);
+                changed = true;
+            }
+            None => out.extend_from_slice(function),
+        }
+        at += length + 1;
     }
     module.instructions = out;
     changed
@@ -256,135 +272,174 @@ fn prune_functions(module: &mut Module, constants: &Constants) -> bool {
 
 /// The function (OpFunction to OpFunctionEnd) with its decided branches taken out, or None
 /// where nothing changed or it holds a case this does not handle.
-fn prune_function(function: &[Instruction], constants: &Constants) -> Option<Vec<Instruction>> {
-    let first_label = function.iter().position(|i| i.opcode == op::LABEL)?;
-    let (head, rest) = function.split_at(first_label);
-    let (end, rest) = rest.split_last()?;
+fn prune_function(module: &mut Module, function: &[Instruction], constants: &Constants) -> Option<Vec<Instruction>> {
     let mut blocks: Vec<Block> = Vec::new();
-    for i in rest {
+    for (k, i) in function.iter().enumerate() {
         if i.opcode == op::LABEL {
-            blocks.push(Block { instructions: Vec::new() });
-        }
-        blocks.last_mut()?.instructions.push(i.clone());
-    }
-    let mut predecessors: HashMap<u32, Vec<u32>> = HashMap::new();
-    for b in &blocks {
-        for s in b.successors() {
-            predecessors.entry(s).or_default().push(b.label());
+            if let Some(last) = blocks.last_mut() {
+                last.end = k;
+            }
+            blocks.push(Block { label: module.operand(*i, 0), first: k, end: function.len() - 1 });
         }
     }
-    let mut decided = false;
-    for b in &mut blocks {
-        decided |= decide_branch(b, constants, &predecessors);
-    }
-    if !decided {
+    if blocks.is_empty() || blocks.iter().any(|b| b.end - b.first < 2 || b.label >= module.bound()) {
         return None;
     }
-    let successors: HashMap<u32, Vec<u32>> = blocks.iter().map(|b| (b.label(), b.successors())).collect();
-    let mut reachable = HashSet::from([blocks[0].label()]);
-    let mut stack = vec![blocks[0].label()];
-    while let Some(label) = stack.pop() {
-        for &s in successors.get(&label).map(Vec::as_slice).unwrap_or(&[]) {
-            if reachable.insert(s) {
-                stack.push(s);
+    let mut body: Vec<Instruction> = function.to_vec();
+    let bound = module.bound() as usize;
+    // The first predecessor of each label, and whether it has others.
+    let mut predecessors: Vec<(u32, bool)> = vec![(0, false); bound];
+    for b in &blocks {
+        for s in successors(module, body[b.end - 1]) {
+            let entry = predecessors.get_mut(s as usize)?;
+            match *entry {
+                (0, _) => *entry = (b.label, false),
+                (first, _) if first != b.label => entry.1 = true,
+                _ => {}
+            }
+        }
+    }
+    // Whether each instruction of the body is a merge instruction that goes.
+    let mut merge_removed = vec![false; body.len()];
+    for b in &blocks {
+        if let Some(drop_merge) = decide_branch(module, &mut body, b, constants, &predecessors) {
+            merge_removed[b.end - 2] = drop_merge;
+        }
+    }
+    if body.as_slice() == function {
+        return None;
+    }
+    let mut block_of = vec![usize::MAX; bound];
+    for (n, b) in blocks.iter().enumerate() {
+        block_of[b.label as usize] = n;
+    }
+    let block_successors: Vec<Vec<u32>> = blocks.iter().map(|b| successors(module, body[b.end - 1])).collect();
+    let mut reachable = vec![false; blocks.len()];
+    reachable[0] = true;
+    let mut stack = vec![0usize];
+    while let Some(n) = stack.pop() {
+        for &s in &block_successors[n] {
+            let target = *block_of.get(s as usize)?;
+            if target == usize::MAX {
+                return None;
+            }
+            if !reachable[target] {
+                reachable[target] = true;
+                stack.push(target);
             }
         }
     }
     // Merge blocks that reachable headers name stay, as OpUnreachable; a continue target
     // that became unreachable would need its back edge rebuilt: not handled.
-    let mut kept_as_unreachable = HashSet::new();
-    for b in blocks.iter().filter(|b| reachable.contains(&b.label())) {
-        match b.merge() {
-            Some(m) if m.opcode == op::LOOP_MERGE => {
-                if !reachable.contains(&m.operand(1)) {
+    let mut kept_as_unreachable = vec![false; blocks.len()];
+    for b in blocks.iter().enumerate().filter(|(n, _)| reachable[*n]).map(|(_, b)| b) {
+        let merge = body[b.end - 2];
+        let named = match merge.opcode {
+            op::SELECTION_MERGE if !merge_removed[b.end - 2] => [module.operand(merge, 0), 0],
+            op::LOOP_MERGE => [module.operand(merge, 0), module.operand(merge, 1)],
+            _ => continue,
+        };
+        for (role, &label) in named.iter().enumerate().filter(|(_, &l)| l != 0) {
+            let target = *block_of.get(label as usize)?;
+            if target == usize::MAX {
+                return None;
+            }
+            if !reachable[target] {
+                if role == 1 {
                     return None;
                 }
-                kept_as_unreachable.insert(m.operand(0));
+                kept_as_unreachable[target] = true;
             }
-            Some(m) => {
-                kept_as_unreachable.insert(m.operand(0));
-            }
-            None => {}
         }
     }
-    kept_as_unreachable.retain(|label| !reachable.contains(label));
-    let mut out: Vec<Instruction> = head.to_vec();
-    for b in blocks {
-        let label = b.label();
-        if reachable.contains(&label) {
-            out.extend(b.instructions.into_iter().map(|i| {
-                if i.opcode != op::PHI {
-                    return i;
+    let from_live_edge = |parent: u32, label: u32| {
+        let n = block_of.get(parent as usize).copied().unwrap_or(usize::MAX);
+        n != usize::MAX && reachable[n] && block_successors[n].contains(&label)
+    };
+    let mut out: Vec<Instruction> = body[..blocks[0].first].to_vec();
+    for (n, b) in blocks.iter().enumerate() {
+        if reachable[n] {
+            for (k, &i) in body.iter().enumerate().take(b.end).skip(b.first) {
+                if merge_removed[k] {
+                    continue;
                 }
-                let from_live_edge = |parent: u32| {
-                    reachable.contains(&parent) && successors.get(&parent).is_some_and(|s| s.contains(&label))
-                };
-                let mut operands = i.operands[..2].to_vec();
-                for pair in i.operands[2..].chunks_exact(2) {
-                    if from_live_edge(pair[1]) {
-                        operands.extend_from_slice(pair);
+                if i.opcode != op::PHI {
+                    out.push(i);
+                    continue;
+                }
+                let operands = module.operands(i);
+                let mut kept = operands[..2.min(operands.len())].to_vec();
+                for pair in operands.get(2..).unwrap_or(&[]).chunks_exact(2) {
+                    if from_live_edge(pair[1], b.label) {
+                        kept.extend_from_slice(pair);
                     }
                 }
-                Instruction::new(op::PHI, operands)
-            }));
-        } else if kept_as_unreachable.contains(&label) {
-            out.push(b.instructions[0].clone());
-            out.push(Instruction::new(op::UNREACHABLE, Vec::new()));
+                out.push(module.make(op::PHI, &kept));
+            }
+        } else if kept_as_unreachable[n] {
+            out.push(body[b.first]);
+            out.push(module.make(op::UNREACHABLE, &[]));
         }
     }
-    out.push(end.clone());
+    out.push(*body.last()?);
     Some(out)
 }
 
-/// Step 2 for one block; whether its terminator changed.
-fn decide_branch(block: &mut Block, constants: &Constants, predecessors: &HashMap<u32, Vec<u32>>) -> bool {
-    let merge = block.merge().cloned();
-    if merge.as_ref().is_some_and(|m| m.opcode == op::LOOP_MERGE) {
-        return false;
-    }
-    let merge_label = merge.map(|m| m.operand(0));
-    let label = block.label();
-    let t = block.terminator().clone();
-    let replacement: Option<(Instruction, bool)> = match t.opcode {
-        op::BRANCH_CONDITIONAL => {
-            let Some(&value) = constants.bools.get(&t.operand(0)) else { return false };
-            let (taken, dead) = if value { (t.operand(1), t.operand(2)) } else { (t.operand(2), t.operand(1)) };
+/// Step 2 for one block: its terminator rewritten in `body` where its condition is known.
+/// None where nothing changed; else whether its merge instruction (just before) goes.
+fn decide_branch(
+    module: &mut Module,
+    body: &mut [Instruction],
+    block: &Block,
+    constants: &Constants,
+    predecessors: &[(u32, bool)],
+) -> Option<bool> {
+    let t = body[block.end - 1];
+    let merge = body[block.end - 2];
+    let merge_label = match merge.opcode {
+        op::LOOP_MERGE => return None,
+        op::SELECTION_MERGE => Some(module.operand(merge, 0)),
+        _ => None,
+    };
+    let o = module.operands(t).to_vec();
+    let (terminator, drop_merge) = match t.opcode {
+        op::BRANCH_CONDITIONAL if o.len() >= 3 => {
+            let value = constants.bool(o[0])?;
+            let (taken, dead) = if value { (o[1], o[2]) } else { (o[2], o[1]) };
+            if taken == dead {
+                return None;
+            }
             // Without its other way the selection is no construct: the taken way becomes an
             // unconditional branch inside the enclosing one. A selection's own blocks leave it
             // only through its merge, so nothing else named the merge as this header's.
-            (taken != dead).then(|| (Instruction::new(op::BRANCH, vec![taken]), merge_label.is_some()))
+            (module.make(op::BRANCH, &[taken]), merge_label.is_some())
         }
         op::SWITCH => {
-            let (Some(m), Some(&value)) = (merge_label, constants.ints.get(&t.operand(0))) else { return false };
-            if t.operands.len() < 2 || t.operands.len() % 2 != 0 {
-                return false;
+            let m = merge_label?;
+            let value = constants.int(*o.first()?)?;
+            if o.len() < 4 || o.len() % 2 != 0 {
+                return None;
             }
-            let default = t.operand(1);
-            let cases: Vec<(u32, u32)> = t.operands[2..].chunks_exact(2).map(|c| (c[0], c[1])).collect();
+            let default = o[1];
+            let cases: Vec<(u32, u32)> = o[2..].chunks_exact(2).map(|c| (c[0], c[1])).collect();
             let taken = cases.iter().find(|(literal, _)| *literal == value).map_or(default, |&(_, target)| target);
             // One default, the taken target: no edge that was not there before (the merge's
             // OpPhi would need a pair for it). A case reached from anywhere but this switch
             // (a fall-through) must stay a case, so such a switch stays as it is.
-            let dropped = std::iter::once(default).chain(cases.iter().map(|&(_, target)| target));
-            let reached_elsewhere =
-                |target: u32| predecessors.get(&target).is_some_and(|p| p.iter().any(|&b| b != label));
-            if cases.is_empty() || dropped.filter(|&d| d != taken && d != m).any(reached_elsewhere) {
-                return false;
+            let reached_elsewhere = |target: u32| {
+                let (first, others) = predecessors.get(target as usize).copied().unwrap_or((0, true));
+                others || first != block.label
+            };
+            let mut dropped = std::iter::once(default).chain(cases.iter().map(|&(_, target)| target));
+            if dropped.any(|d| d != taken && d != m && reached_elsewhere(d)) {
+                return None;
             }
-            Some((Instruction::new(op::SWITCH, vec![t.operand(0), taken]), false))
+            (module.make(op::SWITCH, &[o[0], taken]), false)
         }
-        _ => None,
+        _ => return None,
     };
-    let Some((terminator, drop_merge)) = replacement else { return false };
-    if terminator == t {
-        return false;
-    }
-    let n = block.instructions.len();
-    block.instructions[n - 1] = terminator;
-    if drop_merge {
-        block.instructions.remove(n - 2);
-    }
-    true
+    body[block.end - 1] = terminator;
+    Some(drop_merge)
 }
 
 /// Names and decorations whose target no remaining instruction defines.
@@ -394,11 +449,17 @@ fn drop_debug_of_removed_ids(module: &mut Module) {
     // Every id in the first two operands of the other instructions: each result id is among
     // them (after a result type or without one), so nothing still defined loses its name or
     // decoration; a removed id appears in none of them, since nothing that remains uses it.
-    let mentioned: HashSet<u32> = module
-        .instructions
-        .iter()
-        .filter(|i| !TARGETING.contains(&i.opcode))
-        .flat_map(|i| i.operands.iter().take(2).copied())
-        .collect();
-    module.instructions.retain(|i| !TARGETING.contains(&i.opcode) || mentioned.contains(&i.operand(0)));
+    let mut mentioned = vec![false; module.bound() as usize];
+    for &i in module.instructions.iter().filter(|i| !TARGETING.contains(&i.opcode)) {
+        for &id in module.operands(i).iter().take(2) {
+            if let Some(m) = mentioned.get_mut(id as usize) {
+                *m = true;
+            }
+        }
+    }
+    let keep = |m: &Module, i: Instruction| {
+        !TARGETING.contains(&i.opcode) || mentioned.get(m.operand(i, 0) as usize).copied().unwrap_or(true)
+    };
+    let kept: Vec<Instruction> = module.instructions.iter().copied().filter(|&i| keep(module, i)).collect();
+    module.instructions = kept;
 }

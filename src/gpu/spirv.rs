@@ -38,28 +38,23 @@ pub mod op {
 /// The SpecId decoration.
 pub const DECORATION_SPEC_ID: u32 = 1;
 
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// One instruction: its opcode and where its operands (every word after the first) lie in
+/// the module's storage. A handle, cheap to copy: rewriting an instruction stores the new
+/// operands and replaces the handle, so no instruction owns an allocation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Instruction {
     pub opcode: u16,
-    /// The operands: every word after the first.
-    pub operands: Vec<u32>,
+    start: u32,
+    count: u32,
 }
 
-impl Instruction {
-    pub fn new(opcode: u16, operands: Vec<u32>) -> Instruction {
-        Instruction { opcode, operands }
-    }
-
-    /// Operand `i`, or 0 where the instruction is shorter (0 is never a valid id).
-    pub fn operand(&self, i: usize) -> u32 {
-        self.operands.get(i).copied().unwrap_or(0)
-    }
-}
-
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct Module {
     pub header: [u32; 5],
+    /// The instructions in order.
     pub instructions: Vec<Instruction>,
+    /// Operand words: the parsed module's, then those of instructions made since.
+    storage: Vec<u32>,
 }
 
 impl Module {
@@ -70,24 +65,47 @@ impl Module {
         if header[0] != MAGIC {
             return None;
         }
-        let mut instructions = Vec::new();
+        let mut instructions = Vec::with_capacity(words.len() / 4);
         let mut at = 5;
         while at < words.len() {
             let count = (words[at] >> 16) as usize;
             if count == 0 || at + count > words.len() {
                 return None;
             }
-            instructions.push(Instruction::new((words[at] & 0xffff) as u16, words[at + 1..at + count].to_vec()));
+            let opcode = (words[at] & 0xffff) as u16;
+            instructions.push(Instruction { opcode, start: at as u32 + 1, count: count as u32 - 1 });
             at += count;
         }
-        Some(Module { header, instructions })
+        Some(Module { header, instructions, storage: words.to_vec() })
+    }
+
+    /// The ids the header says the module's ids are below.
+    pub fn bound(&self) -> u32 {
+        self.header[3]
+    }
+
+    pub fn operands(&self, i: Instruction) -> &[u32] {
+        &self.storage[i.start as usize..(i.start + i.count) as usize]
+    }
+
+    /// Operand `k`, or 0 where the instruction is shorter (0 is never a valid id).
+    pub fn operand(&self, i: Instruction, k: usize) -> u32 {
+        self.operands(i).get(k).copied().unwrap_or(0)
+    }
+
+    /// A new instruction, not yet placed in `instructions`.
+    pub fn make(&mut self, opcode: u16, operands: &[u32]) -> Instruction {
+        let start = self.storage.len() as u32;
+        self.storage.extend_from_slice(operands);
+        Instruction { opcode, start, count: operands.len() as u32 }
     }
 
     pub fn words(&self) -> Vec<u32> {
-        let mut words = self.header.to_vec();
-        for i in &self.instructions {
-            words.push(((i.operands.len() as u32 + 1) << 16) | u32::from(i.opcode));
-            words.extend_from_slice(&i.operands);
+        let mut words = Vec::with_capacity(5 + self.instructions.iter().map(|i| i.count as usize + 1).sum::<usize>());
+        words.extend_from_slice(&self.header);
+        for &i in &self.instructions {
+            words.push(((i.count + 1) << 16) | u32::from(i.opcode));
+            words.extend_from_slice(self.operands(i));
         }
         words
     }
@@ -100,10 +118,16 @@ mod tests {
     #[test]
     fn parsing_and_writing_give_the_same_words() {
         let words = [MAGIC, 0x0001_0500, 0, 10, 0, (2 << 16) | 17, 1, (3 << 16) | 14, 0, 1];
-        let module = Module::parse(&words).unwrap();
+        let mut module = Module::parse(&words).unwrap();
         assert_eq!(module.instructions.len(), 2);
-        assert_eq!(module.instructions[1], Instruction::new(14, vec![0, 1]));
+        let second = module.instructions[1];
+        assert_eq!((second.opcode, module.operands(second)), (14, &[0, 1][..]));
         assert_eq!(module.words(), words);
+        // A replaced instruction is written with its new operands and length.
+        module.instructions[0] = module.make(17, &[2, 3]);
+        let mut expected = words.to_vec();
+        expected.splice(5..7, [(3 << 16) | 17, 2, 3]);
+        assert_eq!(module.words(), expected);
     }
 
     #[test]
