@@ -134,6 +134,71 @@ fn a_decided_branch_loses_its_other_way_and_the_phi_its_pair() {
     assert_eq!(text.lines().filter(|l| l.contains("OpStore")).count(), 2, "{text}");
 }
 
+/// A loop with a constant condition in its header, a selection and a conditional break on
+/// the negated constant. The header's branch stays as it is; with the flag false the
+/// continue target becomes unreachable, which the rewrite does not handle: the function
+/// stays as compiled.
+const LOOP: &str = r#"
+               OpCapability Shader
+               OpMemoryModel Logical GLSL450
+               OpEntryPoint GLCompute %main "main" %out
+               OpExecutionMode %main LocalSize 1 1 1
+               OpDecorate %flag SpecId 3
+       %void = OpTypeVoid
+         %fn = OpTypeFunction %void
+       %bool = OpTypeBool
+       %uint = OpTypeInt 32 0
+        %ptr = OpTypePointer Private %uint
+        %out = OpVariable %ptr Private
+     %u_zero = OpConstant %uint 0
+        %u_1 = OpConstant %uint 1
+      %u_111 = OpConstant %uint 111
+       %flag = OpSpecConstantTrue %bool
+   %not_flag = OpSpecConstantOp %bool LogicalNot %flag
+       %main = OpFunction %void None %fn
+      %entry = OpLabel
+               OpBranch %header
+     %header = OpLabel
+          %i = OpPhi %uint %u_zero %entry %next %continue
+               OpLoopMerge %exit %continue None
+               OpBranchConditional %flag %body %exit
+       %body = OpLabel
+               OpSelectionMerge %after None
+               OpBranchConditional %not_flag %skip %after
+       %skip = OpLabel
+               OpStore %out %u_111
+               OpBranch %after
+      %after = OpLabel
+               OpBranchConditional %not_flag %exit %continue
+   %continue = OpLabel
+       %next = OpIAdd %uint %i %u_1
+               OpBranch %header
+       %exit = OpLabel
+               OpReturn
+               OpFunctionEnd
+"#;
+
+#[test]
+fn loop_headers_stay_and_an_unreachable_continue_target_leaves_the_function_as_it_was() {
+    let dir = common::scratch_dir("specialize-loop");
+    let module = assemble(LOOP, &dir);
+    assert_eq!(validator_complaint(&module, &dir, "original"), None);
+
+    let flag_true = specialize(&module, &[(3, 1)]).unwrap();
+    assert_eq!(validator_complaint(&flag_true, &dir, "flag-true"), None);
+    let text = disassemble(&flag_true, &dir);
+    assert!(text.contains("OpLoopMerge"), "the loop stays:\n{text}");
+    assert!(!text.contains("OpStore"), "the store behind the false `if` went:\n{text}");
+    assert_eq!(text.matches("OpBranchConditional").count(), 1, "only the header's stays:\n{text}");
+
+    let flag_false = specialize(&module, &[(3, 0)]).unwrap();
+    assert_eq!(validator_complaint(&flag_false, &dir, "flag-false"), None);
+    let text = disassemble(&flag_false, &dir);
+    assert!(!text.contains("SpecId"), "the constant is frozen all the same:\n{text}");
+    assert!(text.contains("OpStore") && text.contains("OpIAdd"), "the function as compiled:\n{text}");
+    assert_eq!(text.matches("OpBranchConditional").count(), 3, "{text}");
+}
+
 #[test]
 fn words_that_are_no_module_are_refused() {
     assert_eq!(specialize(&[1, 2, 3], &[]), None);

@@ -463,3 +463,48 @@ fn drop_debug_of_removed_ids(module: &mut Module) {
     let kept: Vec<Instruction> = module.instructions.iter().copied().filter(|&i| keep(module, i)).collect();
     module.instructions = kept;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Constants: ids 1 and 2 are false and true, 3.. hold 0, 7, -3 (as bits) and 32.
+    fn constants() -> Constants {
+        let mut c = Constants { bools: vec![None; 8], ints: vec![None; 8] };
+        c.bools[1] = Some(false);
+        c.bools[2] = Some(true);
+        for (id, v) in [(3, 0), (4, 7), (5, (-3i32) as u32), (6, 32)] {
+            c.ints[id] = Some(v);
+        }
+        c
+    }
+
+    #[test]
+    fn folding_follows_spirv_on_known_operands() {
+        let c = constants();
+        // IAdd, SDiv of -3 by 7, UDiv, ShiftLeftLogical by 7
+        assert_eq!(fold(128, &[4, 5], &c), Some(Value::Int(4)));
+        assert_eq!(fold(135, &[5, 4], &c), Some(Value::Int(0)));
+        assert_eq!(fold(134, &[5, 4], &c), Some(Value::Int(((-3i32) as u32) / 7)));
+        assert_eq!(fold(196, &[4, 4], &c), Some(Value::Int(7 << 7)));
+        // SLessThan and ULessThan differ on -3 < 7.
+        assert_eq!(fold(177, &[5, 4], &c), Some(Value::Bool(true)));
+        assert_eq!(fold(176, &[5, 4], &c), Some(Value::Bool(false)));
+        // LogicalNot, LogicalAnd, Select of integers and of booleans
+        assert_eq!(fold(168, &[1], &c), Some(Value::Bool(true)));
+        assert_eq!(fold(167, &[1, 2], &c), Some(Value::Bool(false)));
+        assert_eq!(fold(169, &[2, 4, 3], &c), Some(Value::Int(7)));
+        assert_eq!(fold(169, &[1, 2, 1], &c), Some(Value::Bool(false)));
+    }
+
+    #[test]
+    fn undefined_or_unknown_operations_are_not_folded() {
+        let c = constants();
+        assert_eq!(fold(134, &[4, 3], &c), None, "division by zero");
+        assert_eq!(fold(137, &[4, 3], &c), None, "remainder by zero");
+        assert_eq!(fold(196, &[4, 6], &c), None, "a shift by 32");
+        assert_eq!(fold(128, &[4, 7], &c), None, "an operand that is not a known constant");
+        assert_eq!(fold(128, &[4], &c), None, "an operand missing");
+        assert_eq!(fold(129, &[4, 4], &c), None, "FAdd is not folded");
+    }
+}
