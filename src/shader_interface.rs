@@ -220,12 +220,12 @@ constants! {
         Int ENV_CUBE = 1;
         Int ENV_LAT_LONG = 2;
     }
-    "LIGHT_LOOPS, forward.frag's light loops: a variant macro, compared in #if." {
+    "LIGHT_LOOPS, the light loops of scene.glsl: forward.vert's variant macro and forward.frag's define, compared in #if." {
         /// No light: the ambient term alone, and none of the lighting code.
         Int LIGHT_LOOPS_NONE = 0;
-        /// One loop over every light, of one kind.
+        /// One loop over every light.
         Int LIGHT_LOOPS_ONE = 1;
-        /// A loop per kind, each with its kind a constant, for lights of mixed kinds.
+        /// A loop per kind, each with its kind a constant and behind a test of its count.
         Int LIGHT_LOOPS_PER_KIND = 2;
     }
     "HAS_TEXTURES, forward.frag's texture array and how it is filtered: a variant macro, compared in #if." {

@@ -15,20 +15,21 @@ layout(constant_id = SPEC_LIGHT_COUNT) const uint LIGHT_COUNT = 0u;
 const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot be empty
 // The buffer holds the lights by kind, points first, then directional lights, then spots
 // (src/gpu_scene/lights.rs), and these say how many of the first two there are. With
-// LIGHT_LOOPS_PER_KIND each kind gets a loop of its own in which the kind is a constant, so a
-// light runs only its own kind's code: llvmpipe runs a branch's code even where no pixel
-// takes it, and in a scene of mixed kinds every light paid for every kind's shadow lookup.
+// LIGHT_LOOPS_PER_KIND (forward.frag) each kind gets a loop of its own in which the kind is a
+// constant, so a light runs only its own kind's code: llvmpipe runs a branch's code even
+// where no pixel takes it, and in a scene of mixed kinds every light paid for every kind's
+// shadow lookup.
 layout(constant_id = SPEC_POINT_LIGHTS) const uint POINT_LIGHTS = 0u;
 layout(constant_id = SPEC_DIRECTIONAL_LIGHTS) const uint DIRECTIONAL_LIGHTS = 0u;
-// Each loop is a copy of the lighting and shadow code that the driver inlines and folds
-// before it knows a loop is empty, even behind a constant test: on lavapipe three copies
-// made a forward pipeline 25 ms slower to create where the scene has one kind, and four
-// calls of three in forward.vert (flat and Gouraud) 100 ms. So only forward.frag's variant
-// for scenes of mixed kinds has them (passes::variants, LIGHT_LOOPS=LIGHT_LOOPS_PER_KIND);
-// one kind alone needs none, as LIGHT_KINDS already drops the others' code. For the same
-// reason a scene without lights gets variants without any loop (LIGHT_LOOPS_NONE, in
-// forward.vert too): builtin:wgpu-mipmap's pipeline took 23-36 ms to create with the
-// empty loops, 18-19 without. Every other shader that includes this file has the one loop.
+// Each loop is a copy of the lighting and shadow code that the driver inlines and optimises
+// before it folds a loop's count, so each stands behind a test of its count, which
+// gpu::specialize decides before the driver sees the shader: a scene of one kind keeps one
+// loop and a scene without lights none. (Without the tests, the empty loops made
+// builtin:wgpu-mipmap's pipeline 23-36 ms to create against 18-19, and three loops made a
+// scene of one kind's 25 ms slower.) forward.vert, whose flat and Gouraud code calls the sum
+// four times, has the one loop over every light (LIGHT_LOOPS_ONE) or, in its variant for
+// scenes without lights, none (LIGHT_LOOPS_NONE). Every other shader that includes this file
+// has the one loop.
 #ifndef LIGHT_LOOPS
 #define LIGHT_LOOPS LIGHT_LOOPS_ONE
 #endif
@@ -104,9 +105,15 @@ LightSums light_sums_offset(vec3 p, vec3 n, vec3 n_shadow, float shininess) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0));
 #if LIGHT_LOOPS == LIGHT_LOOPS_PER_KIND
     const uint directional_end = POINT_LIGHTS + DIRECTIONAL_LIGHTS;
-    add_lights_of_kind(sums, 0u, POINT_LIGHTS, LIGHT_POINT, p, v, n, n_shadow, shininess);
-    add_lights_of_kind(sums, POINT_LIGHTS, directional_end, LIGHT_DIRECTIONAL, p, v, n, n_shadow, shininess);
-    add_lights_of_kind(sums, directional_end, LIGHT_COUNT, LIGHT_SPOT, p, v, n, n_shadow, shininess);
+    if (POINT_LIGHTS > 0u) {
+        add_lights_of_kind(sums, 0u, POINT_LIGHTS, LIGHT_POINT, p, v, n, n_shadow, shininess);
+    }
+    if (DIRECTIONAL_LIGHTS > 0u) {
+        add_lights_of_kind(sums, POINT_LIGHTS, directional_end, LIGHT_DIRECTIONAL, p, v, n, n_shadow, shininess);
+    }
+    if (LIGHT_COUNT > directional_end) {
+        add_lights_of_kind(sums, directional_end, LIGHT_COUNT, LIGHT_SPOT, p, v, n, n_shadow, shininess);
+    }
 #elif LIGHT_LOOPS == LIGHT_LOOPS_ONE
     // One loop over a constant count, which the compiler can unroll into loads at constant
     // offsets. (Written as add_lights_of_kind(i, i + 1, ...) per light, the loop stayed

@@ -80,29 +80,6 @@ pub struct SceneFacts {
     pub directional_lights: u32,
 }
 
-impl SceneFacts {
-    /// Whether the lights are of more than one kind: then the forward shader loops over each
-    /// kind on its own (scene.glsl's LIGHT_LOOPS_PER_KIND).
-    pub fn mixed_light_kinds(&self) -> bool {
-        let spots = self.light_count - self.point_lights - self.directional_lights;
-        [self.point_lights, self.directional_lights, spots].iter().filter(|&&n| n > 0).count() > 1
-    }
-
-    /// The facts of a scene of one material, no texture and these lights (the spots are the
-    /// rest), for unit tests.
-    #[cfg(test)]
-    pub fn of_lights(light_count: u32, point_lights: u32, directional_lights: u32) -> SceneFacts {
-        SceneFacts {
-            texture_count: 1,
-            anisotropic: false,
-            material_count: 1,
-            light_count,
-            point_lights,
-            directional_lights,
-        }
-    }
-}
-
 /// Mesh and material names, by scene index, for captures.
 #[derive(Clone, Debug, Default)]
 pub struct SceneNames {
@@ -375,17 +352,6 @@ fn pad_one<T: bytemuck::Zeroable>(v: &mut Vec<T>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn only_lights_of_two_kinds_or_more_are_mixed() {
-        let facts = SceneFacts::of_lights;
-        assert!(!facts(0, 0, 0).mixed_light_kinds());
-        assert!(!facts(2, 2, 0).mixed_light_kinds(), "points alone");
-        assert!(!facts(3, 0, 0).mixed_light_kinds(), "spots alone");
-        assert!(!facts(1, 0, 1).mixed_light_kinds(), "one directional light");
-        assert!(facts(3, 2, 1).mixed_light_kinds(), "builtin:default's two points and a directional light");
-        assert!(facts(2, 1, 0).mixed_light_kinds(), "a point and a spot");
-    }
 
     #[test]
     fn materials_start_at_their_slot_and_the_padding_is_zero() {

@@ -3,7 +3,7 @@
 //! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
 use super::specialization::{ForwardConstants, TessellationConstants};
-use super::variants::{ForwardFragVariant, ForwardVertVariant, LightLoops, TextureVariant, VariantKey};
+use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
 use super::{whole_viewport, DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
@@ -80,7 +80,6 @@ impl ForwardPass {
             env: if prepass { EnvRead::None } else { bindings.forward_env },
             solid_volumes: bindings.solid_volumes > 0 && !prepass,
             ssao: bindings.ssao && !prepass,
-            light_loops: LightLoops::of(&scene.facts),
         };
         let fragment = ShaderModule::new("forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.

@@ -4,11 +4,8 @@
 //! variant and every compiled variant a key: the lookup cannot miss, and nothing is compiled
 //! that no key reaches.
 
-use crate::gpu_scene::SceneFacts;
 use crate::plan::features::EnvRead;
-use crate::shader_interface::{
-    LIGHT_LOOPS_NONE, LIGHT_LOOPS_ONE, LIGHT_LOOPS_PER_KIND, TEXTURES_EWA, TEXTURES_NONE, TEXTURES_SAMPLED,
-};
+use crate::shader_interface::{LIGHT_LOOPS_NONE, LIGHT_LOOPS_ONE, TEXTURES_EWA, TEXTURES_NONE, TEXTURES_SAMPLED};
 use crate::shaders::{self, Variants};
 
 /// The key of one shader's variants.
@@ -89,36 +86,6 @@ impl TextureVariant {
     }
 }
 
-/// forward.frag's light loops (LIGHT_LOOPS): none without lights, one over every light of
-/// one kind, or one per kind where the lights are of more than one
-/// (SceneFacts::mixed_light_kinds).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightLoops {
-    None,
-    One,
-    PerKind,
-}
-
-impl LightLoops {
-    pub fn of(facts: &SceneFacts) -> LightLoops {
-        if facts.light_count == 0 {
-            LightLoops::None
-        } else if facts.mixed_light_kinds() {
-            LightLoops::PerKind
-        } else {
-            LightLoops::One
-        }
-    }
-
-    fn macro_value(self) -> u32 {
-        match self {
-            LightLoops::None => LIGHT_LOOPS_NONE,
-            LightLoops::One => LIGHT_LOOPS_ONE,
-            LightLoops::PerKind => LIGHT_LOOPS_PER_KIND,
-        }
-    }
-}
-
 /// forward.frag: which optional bindings the scene's set has (HAS_SHADOW_ATLAS,
 /// HAS_TEXTURES, HAS_SOLID_VOLUMES), and where it reads the environment (ENV_SOURCE).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -129,8 +96,6 @@ pub struct ForwardFragVariant {
     pub solid_volumes: bool,
     /// The blurred SSAO image (HAS_SSAO).
     pub ssao: bool,
-    /// The light loops (LIGHT_LOOPS).
-    pub light_loops: LightLoops,
 }
 
 impl VariantKey for ForwardFragVariant {
@@ -143,7 +108,6 @@ impl VariantKey for ForwardFragVariant {
             ("ENV_SOURCE", self.env as u32),
             ("HAS_SOLID_VOLUMES", u32::from(self.solid_volumes)),
             ("HAS_SSAO", u32::from(self.ssao)),
-            ("LIGHT_LOOPS", self.light_loops.macro_value()),
         ]
     }
 
@@ -154,16 +118,7 @@ impl VariantKey for ForwardFragVariant {
                 for env in [EnvRead::None, EnvRead::Cube, EnvRead::LatLong] {
                     for solid_volumes in [false, true] {
                         for ssao in [false, true] {
-                            for light_loops in [LightLoops::None, LightLoops::One, LightLoops::PerKind] {
-                                all.push(ForwardFragVariant {
-                                    shadow_atlas,
-                                    textures,
-                                    env,
-                                    solid_volumes,
-                                    ssao,
-                                    light_loops,
-                                });
-                            }
+                            all.push(ForwardFragVariant { shadow_atlas, textures, env, solid_volumes, ssao });
                         }
                     }
                 }
@@ -269,17 +224,8 @@ mod tests {
     }
 
     #[test]
-    fn a_scene_without_lights_gets_no_light_loop() {
-        let facts = SceneFacts::of_lights;
-        assert_eq!(LightLoops::of(&facts(0, 0, 0)), LightLoops::None);
-        assert_eq!(LightLoops::of(&facts(2, 2, 0)), LightLoops::One, "points alone");
-        assert_eq!(LightLoops::of(&facts(1, 0, 0)), LightLoops::One, "a spot");
-        assert_eq!(LightLoops::of(&facts(3, 2, 1)), LightLoops::PerKind, "builtin:default's kinds");
-    }
-
-    #[test]
     fn every_forward_fragment_key_has_its_variant() {
-        keys_and_variants_match::<ForwardFragVariant>(216);
+        keys_and_variants_match::<ForwardFragVariant>(72);
     }
 
     #[test]
