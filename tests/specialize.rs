@@ -49,17 +49,15 @@ fn disassemble(words: &[u32], dir: &Path) -> String {
     String::from_utf8_lossy(&run.stdout).into_owned()
 }
 
-/// A compute shader with an `if` on a boolean constant, whose merge block has an OpPhi, and a
-/// switch on an integer one. Each way writes a marker constant (111, 222; 7, 8, 9).
-const BRANCHES: &str = r#"
+/// The start of both hand-written modules: a compute shader that writes a private variable,
+/// `%out`, with the types and the constants 0 and 111 both use.
+const HEADER: &str = r#"
                OpCapability Shader
                OpMemoryModel Logical GLSL450
                OpEntryPoint GLCompute %main "main" %out
                OpExecutionMode %main LocalSize 1 1 1
-               OpName %then "then"
-               OpName %sum "sum"
-               OpDecorate %flag SpecId 3
-               OpDecorate %mode SpecId 4
+"#;
+const TYPES: &str = r#"
        %void = OpTypeVoid
          %fn = OpTypeFunction %void
        %bool = OpTypeBool
@@ -68,6 +66,23 @@ const BRANCHES: &str = r#"
         %out = OpVariable %ptr Private
      %u_zero = OpConstant %uint 0
       %u_111 = OpConstant %uint 111
+"#;
+
+/// A module from its (names, decorations) and the rest: constants, then the function.
+fn module_text((annotations, rest): (&str, &str)) -> String {
+    format!("{HEADER}{annotations}{TYPES}{rest}")
+}
+
+/// A compute shader with an `if` on a boolean constant, whose merge block has an OpPhi, and a
+/// switch on an integer one. Each way writes a marker constant (111, 222; 7, 8, 9).
+const BRANCHES: (&str, &str) = (
+    r#"
+               OpName %then "then"
+               OpName %sum "sum"
+               OpDecorate %flag SpecId 3
+               OpDecorate %mode SpecId 4
+"#,
+    r#"
       %u_222 = OpConstant %uint 222
         %u_7 = OpConstant %uint 7
         %u_8 = OpConstant %uint 8
@@ -102,12 +117,13 @@ const BRANCHES: &str = r#"
        %done = OpLabel
                OpReturn
                OpFunctionEnd
-"#;
+"#,
+);
 
 #[test]
 fn a_decided_branch_loses_its_other_way_and_the_phi_its_pair() {
     let dir = common::scratch_dir("specialize-branches");
-    let module = assemble(BRANCHES, &dir);
+    let module = assemble(&module_text(BRANCHES), &dir);
     assert_eq!(validator_complaint(&module, &dir, "original"), None);
     // flag = true: `not_flag` is false, so the `else` way (222) is taken; mode = 2.
     let out = specialize(&module, &[(3, 1), (4, 2)]).expect("a module");
@@ -138,21 +154,12 @@ fn a_decided_branch_loses_its_other_way_and_the_phi_its_pair() {
 /// the negated constant. The header's branch stays as it is; with the flag false the
 /// continue target becomes unreachable, which the rewrite does not handle: the function
 /// stays as compiled.
-const LOOP: &str = r#"
-               OpCapability Shader
-               OpMemoryModel Logical GLSL450
-               OpEntryPoint GLCompute %main "main" %out
-               OpExecutionMode %main LocalSize 1 1 1
+const LOOP: (&str, &str) = (
+    r#"
                OpDecorate %flag SpecId 3
-       %void = OpTypeVoid
-         %fn = OpTypeFunction %void
-       %bool = OpTypeBool
-       %uint = OpTypeInt 32 0
-        %ptr = OpTypePointer Private %uint
-        %out = OpVariable %ptr Private
-     %u_zero = OpConstant %uint 0
+"#,
+    r#"
         %u_1 = OpConstant %uint 1
-      %u_111 = OpConstant %uint 111
        %flag = OpSpecConstantTrue %bool
    %not_flag = OpSpecConstantOp %bool LogicalNot %flag
        %main = OpFunction %void None %fn
@@ -176,12 +183,13 @@ const LOOP: &str = r#"
        %exit = OpLabel
                OpReturn
                OpFunctionEnd
-"#;
+"#,
+);
 
 #[test]
 fn loop_headers_stay_and_an_unreachable_continue_target_leaves_the_function_as_it_was() {
     let dir = common::scratch_dir("specialize-loop");
-    let module = assemble(LOOP, &dir);
+    let module = assemble(&module_text(LOOP), &dir);
     assert_eq!(validator_complaint(&module, &dir, "original"), None);
 
     let flag_true = specialize(&module, &[(3, 1)]).unwrap();
