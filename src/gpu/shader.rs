@@ -8,7 +8,7 @@ use crate::error::{Error, Result, VkContext};
 use ash::vk;
 
 pub struct ShaderModule {
-    pub name: String,
+    name: String,
     words: Vec<u32>,
 }
 

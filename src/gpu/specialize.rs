@@ -222,7 +222,6 @@ fn fold(opcode: u32, operands: &[u32], constants: &Constants) -> Option<Value> {
 
 /// One block: the range of its instructions in the function, OpLabel first and the
 /// terminator last, and its label.
-#[derive(Clone)]
 struct Block {
     label: u32,
     first: usize,
@@ -273,18 +272,7 @@ fn prune_functions(module: &mut Module, constants: &Constants) -> bool {
 /// The function (OpFunction to OpFunctionEnd) with its decided branches taken out, or None
 /// where nothing changed or it holds a case this does not handle.
 fn prune_function(module: &mut Module, function: &[Instruction], constants: &Constants) -> Option<Vec<Instruction>> {
-    let mut blocks: Vec<Block> = Vec::new();
-    for (k, i) in function.iter().enumerate() {
-        if i.opcode == op::LABEL {
-            if let Some(last) = blocks.last_mut() {
-                last.end = k;
-            }
-            blocks.push(Block { label: module.operand(*i, 0), first: k, end: function.len() - 1 });
-        }
-    }
-    if blocks.is_empty() || blocks.iter().any(|b| b.end - b.first < 2 || b.label >= module.bound()) {
-        return None;
-    }
+    let blocks = blocks_of(module, function)?;
     let mut body: Vec<Instruction> = function.to_vec();
     let bound = module.bound() as usize;
     // The first predecessor of each label, and whether it has others.
@@ -314,21 +302,7 @@ fn prune_function(module: &mut Module, function: &[Instruction], constants: &Con
         block_of[b.label as usize] = n;
     }
     let block_successors: Vec<Vec<u32>> = blocks.iter().map(|b| successors(module, body[b.end - 1])).collect();
-    let mut reachable = vec![false; blocks.len()];
-    reachable[0] = true;
-    let mut stack = vec![0usize];
-    while let Some(n) = stack.pop() {
-        for &s in &block_successors[n] {
-            let target = *block_of.get(s as usize)?;
-            if target == usize::MAX {
-                return None;
-            }
-            if !reachable[target] {
-                reachable[target] = true;
-                stack.push(target);
-            }
-        }
-    }
+    let reachable = reachable_from_entry(&block_of, &block_successors)?;
     // Merge blocks that reachable headers name stay, as OpUnreachable; a continue target
     // that became unreachable would need its back edge rebuilt: not handled.
     let mut kept_as_unreachable = vec![false; blocks.len()];
@@ -383,6 +357,40 @@ fn prune_function(module: &mut Module, function: &[Instruction], constants: &Con
     }
     out.push(*body.last()?);
     Some(out)
+}
+
+/// The function's blocks; None where one is shorter than a label and a terminator, or its
+/// label is out of the module's bound.
+fn blocks_of(module: &Module, function: &[Instruction]) -> Option<Vec<Block>> {
+    let mut blocks: Vec<Block> = Vec::new();
+    for (k, i) in function.iter().enumerate() {
+        if i.opcode == op::LABEL {
+            if let Some(last) = blocks.last_mut() {
+                last.end = k;
+            }
+            blocks.push(Block { label: module.operand(*i, 0), first: k, end: function.len() - 1 });
+        }
+    }
+    let malformed = blocks.is_empty() || blocks.iter().any(|b| b.end - b.first < 2 || b.label >= module.bound());
+    (!malformed).then_some(blocks)
+}
+
+/// Which blocks the entry block (the first) reaches; None where a branch names a label that
+/// is no block of the function.
+fn reachable_from_entry(block_of: &[usize], block_successors: &[Vec<u32>]) -> Option<Vec<bool>> {
+    let mut reachable = vec![false; block_successors.len()];
+    reachable[0] = true;
+    let mut stack = vec![0usize];
+    while let Some(n) = stack.pop() {
+        for &s in &block_successors[n] {
+            let target = *block_of.get(s as usize).filter(|&&t| t != usize::MAX)?;
+            if !reachable[target] {
+                reachable[target] = true;
+                stack.push(target);
+            }
+        }
+    }
+    Some(reachable)
 }
 
 /// Step 2 for one block: its terminator rewritten in `body` where its condition is known.
