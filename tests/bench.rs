@@ -49,8 +49,10 @@ fn the_report_has_every_number_and_they_agree() {
     assert!(["hit", "miss", "off"].contains(&st["pipeline_cache"].as_str().unwrap()), "{st}");
     let memory = report["memory"].as_array().unwrap();
     let shadow = memory.iter().find(|m| m["category"] == "shadow maps").unwrap();
-    // Two 256x256 D32 tiles in a 2x1 atlas: what the plan says, and at least that allocated.
-    assert_eq!(shadow["planned"], 2 * 256 * 256 * 4);
+    // Two 256x256 D32 tiles in a 2x1 atlas, each with its guard ring: what the plan says, and
+    // at least that allocated.
+    let drawn = 256 + 2 * blinn::shadow::atlas::GUARD;
+    assert_eq!(shadow["planned"], 2 * drawn * drawn * 4);
     assert!(shadow["allocated"].as_u64().unwrap() >= shadow["planned"].as_u64().unwrap());
 
     // Without --redraw-shadows the maps are reused: only the forward pass is timed.

@@ -1,7 +1,7 @@
 // Shadow maps in the lighting: the fraction of a light that reaches a point, from depth
 // comparisons in the light's tiles of the shadow atlas (rendered by shadow.vert, matrices
 // from src/shadow/views.rs; src/gpu_scene/shadow_maps.rs says why an atlas read with
-// texelFetch rather than a comparison sampler). Depth is reversed as in the main pass: a
+// texelFetch and gathers rather than a comparison sampler). Depth is reversed as in the main pass: a
 // stored texel holds the nearest caster (the largest depth), and a point is lit when it is
 // at least as near.
 #ifndef BLINN_SHADOW_GLSL
@@ -96,29 +96,72 @@ float texel_unit(Light light, Tile tile) {
     return is_point(light) ? 2.0 / float(tile.size) : light.shadow.x;
 }
 
-// The depth a tile stores at a texel; texels past its edge clamp to it.
+// The depth a tile stores at a texel; texels past its edge clamp to it (the PCSS blocker
+// search, which reaches further than the guard ring).
 float stored_depth(Tile tile, ivec2 texel) {
     return texelFetch(shadow_atlas, tile.origin + clamp(texel, ivec2(0), ivec2(tile.size - 1)), 0).r;
 }
 
-// 1 when a point of depth `depth` is lit by the texel's caster, 0 when shadowed.
+// The texels the shadow pass draws past each tile's edge (src/shadow/atlas.rs's GUARD): what
+// the kernels below may read there without a clamp.
+#define SHADOW_GUARD 2
+
+// 1 when a point of depth `depth` is lit by the texel's caster, 0 when shadowed; the texel
+// lies within SHADOW_GUARD of the tile.
 float lit_at(Tile tile, ivec2 texel, float depth) {
-    return depth >= stored_depth(tile, texel) ? 1.0 : 0.0;
+    return depth >= texelFetch(shadow_atlas, tile.origin + texel, 0).r ? 1.0 : 0.0;
+}
+
+// The comparisons of the 2x2 texels from `first` (within SHADOW_GUARD of the tile), read with
+// one gather: x (first.x, first.y + 1), y (+1, +1), z (+1, first.y), w (first). The gather's
+// coordinates are the corner the four share.
+vec4 lit_quad(Tile tile, ivec2 first, float depth) {
+    vec2 corner = vec2(tile.origin + first + 1) / vec2(textureSize(shadow_atlas, 0));
+    return step(textureGather(shadow_atlas, corner, 0), vec4(depth));
 }
 
 // The four comparisons around x (in texels, centres at i + 0.5), bilinearly weighted.
 float lit_bilinear(Tile tile, vec2 x, float depth) {
     vec2 s = x - 0.5;
-    ivec2 i = ivec2(floor(s));
     vec2 f = s - floor(s);
-    float top = mix(lit_at(tile, i, depth), lit_at(tile, i + ivec2(1, 0), depth), f.x);
-    float bottom = mix(lit_at(tile, i + ivec2(0, 1), depth), lit_at(tile, i + ivec2(1, 1), depth), f.x);
-    return mix(top, bottom, f.y);
+    vec4 lit = lit_quad(tile, ivec2(floor(s)), depth);
+    return mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
+}
+
+// PCF: the mean of the (2r + 1)^2 comparisons around texel `centre`, read 2x2 at a time by
+// gather. The last gather of a row (and of a column) reaches one texel past the kernel,
+// whose comparisons it leaves out. A gather costs llvmpipe about what one texel fetch does,
+// so PCF 3x3 reads four instead of nine (docs/performance.md, "Shadow lookups by gather").
+float lit_box(Tile tile, ivec2 centre, float depth, int r) {
+    float lit = 0.0;
+    for (int j = 0; j <= 2 * r; j += 2) {
+        for (int i = 0; i <= 2 * r; i += 2) {
+            vec4 quad = lit_quad(tile, centre - r + ivec2(i, j), depth);
+            float column = i < 2 * r ? 1.0 : 0.0;
+            float row = j < 2 * r ? 1.0 : 0.0;
+            lit += quad.w + column * quad.z + row * (quad.x + column * quad.y);
+        }
+    }
+    return lit / float((2 * r + 1) * (2 * r + 1));
 }
 
 // The distance from the light (perspective views: along the view's axis) of depth d.
 float light_distance(Light light, float d) {
     return perspective_shadow(light) ? light.shadow.y / max(d, 1e-30) : (1.0 - d) * light.shadow.y;
+}
+
+// The filter `kernel` (SHADOW_HARD, SHADOW_BILINEAR or a PCF kernel's width) at x, in texels
+// of the tile, for a receiver at `depth`. x reaches the tile's far edge where the point is on
+// it (ndc 1): the texel there is the last.
+float lit_filtered(Tile tile, vec2 x, float depth, uint kernel) {
+    if (kernel == SHADOW_BILINEAR) {
+        return lit_bilinear(tile, x, depth);
+    }
+    ivec2 centre = min(ivec2(floor(x)), ivec2(tile.size - 1));
+    if (kernel == SHADOW_HARD) {
+        return lit_at(tile, centre, depth);
+    }
+    return lit_box(tile, centre, depth, int(kernel / 2u));
 }
 
 // Percentage-closer soft shadows, step 1: the penumbra's radius in texels for a point at
@@ -161,7 +204,9 @@ float pcss_filter(Tile tile, vec2 x, float depth, float radius) {
     for (int j = 0; j < PCSS_GRID; ++j) {
         for (int i = 0; i < PCSS_GRID; ++i) {
             vec2 o = (vec2(i, j) / float(PCSS_GRID - 1) * 2.0 - 1.0) * radius;
-            lit += lit_bilinear(tile, x + o, depth);
+            // Held to the tile's outer texel centres: past them the edge texel counts, as
+            // a clamped lookup gives (the kernel reaches further than the guard ring).
+            lit += lit_bilinear(tile, clamp(x + o, vec2(0.5), vec2(float(tile.size) - 0.5)), depth);
         }
     }
     return lit / float(PCSS_GRID * PCSS_GRID);
@@ -236,19 +281,7 @@ float shadow_factor(Light light, vec3 p, vec3 n) {
         }
         return pcss_filter(tile, x, depth, radius);
     }
-    if (SHADOW_KERNEL == SHADOW_BILINEAR) {
-        return lit_bilinear(tile, x, depth);
-    }
-    // Hard: the nearest texel's comparison. PCF: the mean of N x N comparisons around it.
-    ivec2 centre = ivec2(floor(x));
-    int r = int(SHADOW_KERNEL / 2u);
-    float lit = 0.0;
-    for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
-            lit += lit_at(tile, centre + ivec2(dx, dy), depth);
-        }
-    }
-    return lit / float(SHADOW_KERNEL * SHADOW_KERNEL);
+    return lit_filtered(tile, x, depth, SHADOW_KERNEL);
 #endif
 }
 

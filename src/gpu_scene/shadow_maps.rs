@@ -9,8 +9,8 @@
 //! Why not a layered image with a comparison sampler: on lavapipe (Mesa 22.3.6, LLVM 15) a
 //! textured forward shader then crashed LLVM when the draw's shader variant was compiled
 //! (a SIGSEGV in EarlyCSE), even with the shadow code reduced to a constant; a plain 2D
-//! image read with texelFetch, as every texture is, does not. The shader compares depths
-//! itself (shadow.glsl).
+//! image read with texelFetch and textureGather does not. The shader compares depths itself
+//! (shadow.glsl).
 //!
 //! A frame whose plan has no shadow pass gets no atlas: its descriptor set has no binding
 //! for one, and its shaders are the variants that declare none (plan::features).
@@ -27,7 +27,7 @@ use crate::shadow::atlas;
 pub use crate::shadow::views::scene_bounds;
 use crate::shadow::views::{self, Bounds, CameraFrustum, LightView};
 use ash::vk;
-use glam::DVec3;
+use glam::{DVec3, Mat4};
 
 /// A directional light's angular diameter, in degrees, when its `extras.light_size` is
 /// unset: about twice the sun's (0.53 degrees), so PCSS's penumbrae are visible.
@@ -125,7 +125,9 @@ impl ShadowMaps {
                 shape: ImageShape::Flat,
             },
         )?;
-        // The shader reads texels with texelFetch: the sampler only has to exist.
+        // The shader reads texels with texelFetch and textureGather, which ignores the
+        // filter; clamping keeps a gather's texels past the atlas's edge (ones the kernels
+        // leave out) inside the image.
         let nearest = SamplerDesc {
             wrap_s: Wrap::ClampToEdge,
             wrap_t: Wrap::ClampToEdge,
@@ -143,13 +145,16 @@ impl ShadowMaps {
         Some((atlas?.view(), self.sampler.as_ref()?.raw))
     }
 
-    /// The texels of `map`'s face `face`, in the atlas.
-    pub fn face_rect(map: &ShadowMap, face: u32) -> vk::Rect2D {
+    /// What the shadow pass draws for `map`'s face `face`: the texels of its tile and guard
+    /// ring in the atlas, and the face's view widened to cover them (Tile::drawing_view).
+    pub fn face_drawing(map: &ShadowMap, face: u32) -> (vk::Rect2D, Mat4) {
         let tile = map.place.tiles[face as usize];
-        vk::Rect2D {
-            offset: vk::Offset2D { x: tile.origin[0] as i32, y: tile.origin[1] as i32 },
-            extent: vk::Extent2D { width: tile.side, height: tile.side },
-        }
+        let ([x, y], drawn) = tile.drawn();
+        let rect = vk::Rect2D {
+            offset: vk::Offset2D { x: x as i32, y: y as i32 },
+            extent: vk::Extent2D { width: drawn, height: drawn },
+        };
+        (rect, tile.drawing_view(map.views[face as usize].view_proj))
     }
 }
 

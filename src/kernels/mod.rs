@@ -4,6 +4,7 @@
 pub mod ewa;
 pub mod noise_cases;
 pub mod shading_cases;
+pub mod shadow_cases;
 pub mod volume_cases;
 
 use crate::error::Result;

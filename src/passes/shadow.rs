@@ -21,9 +21,9 @@ use crate::plan::{FramePlan, PassKind};
 use crate::settings::Settings;
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use crate::shaders;
-use crate::shadow::views::LightView;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
+use glam::Mat4;
 use std::rc::Rc;
 
 #[repr(C)]
@@ -148,14 +148,16 @@ impl Pass for ShadowPass {
         let map = &frame.shadows.maps[self.map];
         // A shadow pass exists only for a map of the atlas.
         let Some(atlas) = &frame.images.shadow_atlas else { return };
-        for (face, view) in map.views.iter().enumerate() {
-            self.record_tile(ctx, cmd, frame, atlas, ShadowMaps::face_rect(map, face as u32), view);
+        for face in 0..map.views.len() as u32 {
+            let (area, view_proj) = ShadowMaps::face_drawing(map, face);
+            self.record_tile(ctx, cmd, frame, atlas, area, &view_proj);
         }
     }
 }
 
 impl ShadowPass {
-    /// Renders one tile: the render area is the tile, so the clear touches only it.
+    /// Renders one tile and its guard ring: the render area is what it draws, so the clear
+    /// touches only that.
     fn record_tile(
         &self,
         ctx: &Context,
@@ -163,7 +165,7 @@ impl ShadowPass {
         frame: &FrameResources,
         atlas: &crate::gpu::Image,
         area: vk::Rect2D,
-        view: &LightView,
+        view_proj: &Mat4,
     ) {
         let device = ctx.device();
         let (origin, extent) = (area.offset, area.extent);
@@ -213,11 +215,8 @@ impl ShadowPass {
                     );
                     bound_material = Some(range.material);
                 }
-                let push = ShadowPush {
-                    view_proj: view.view_proj.to_cols_array_2d(),
-                    draw_index: range.draw_index,
-                    pad: [0; 3],
-                };
+                let push =
+                    ShadowPush { view_proj: view_proj.to_cols_array_2d(), draw_index: range.draw_index, pad: [0; 3] };
                 device.cmd_push_constants(
                     cmd,
                     layout,

@@ -531,7 +531,7 @@ mod tests {
             .iter()
             .all(|r| !r["name"].as_str().unwrap().contains("environment")));
         // Nine tiles: three lights of 2048x2048 and the lamp's six faces, sized by what they
-        // cover on screen, in an atlas no larger than the nine tiles' 3x3 grid of 2048^2.
+        // cover on screen, in an atlas no larger than the nine tiles' 3x3 grid of 2048^2 (with guard rings).
         let atlas = v["resources"].as_array().unwrap().iter().find(|r| r["name"] == "shadow atlas (9 tiles)").unwrap();
         let layout = &plan.shadow_atlas;
         let lamp: Vec<u32> =
@@ -539,7 +539,8 @@ mod tests {
         assert!(lamp.iter().all(|&s| (64..=2048).contains(&s)) && lamp.iter().any(|&s| s < 2048), "{lamp:?}");
         assert_eq!(atlas["extent"], format!("{}x{}", layout.width, layout.height));
         assert_eq!(atlas["bytes"], u64::from(layout.width) * u64::from(layout.height) * 4);
-        assert!(atlas["bytes"].as_u64().unwrap() < 6144u64 * 6144 * 4, "{atlas}");
+        let grid = 3 * u64::from(2048 + 2 * crate::shadow::atlas::GUARD);
+        assert!(atlas["bytes"].as_u64().unwrap() < grid * grid * 4, "{atlas}");
     }
 
     /// builtin:mirror: the environment runs once, the skybox every frame, and no shadow pass

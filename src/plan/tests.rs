@@ -59,14 +59,15 @@ fn shadow_maps_beyond_the_largest_image_are_dropped_with_a_reason() {
     let scene = builtin::shadows_scene();
     let settings = Settings::default();
     assert_eq!(plan(&scene, &settings).shadow_lights(), [0, 1, 2, 3]);
-    // Room for one tile: the sun's map alone.
-    let one = DeviceLimits { max_image_dimension_2d: settings.shadow_res, ..DeviceLimits::UNLIMITED };
+    // Room for one tile and its guard ring: the sun's map alone.
+    let drawn = settings.shadow_res + 2 * crate::shadow::atlas::GUARD;
+    let one = DeviceLimits { max_image_dimension_2d: drawn, ..DeviceLimits::UNLIMITED };
     let limited = FramePlan::build(&scene, &settings, &one).unwrap();
     assert_eq!(limited.shadow_lights(), [0]);
     assert!(limited.warnings[0].starts_with("3 light(s) cast no shadow"), "{:?}", limited.warnings);
     assert_eq!(limited.skipped.iter().filter(|s| s.reason.contains("lower --shadow-res")).count(), 3);
     // No room at all: no shadow pass, and the forward pass reads no atlas.
-    let none = DeviceLimits { max_image_dimension_2d: settings.shadow_res - 1, ..DeviceLimits::UNLIMITED };
+    let none = DeviceLimits { max_image_dimension_2d: drawn - 1, ..DeviceLimits::UNLIMITED };
     let nothing = FramePlan::build(&scene, &settings, &none).unwrap();
     assert_eq!(nothing.passes.len(), 1);
     assert!(!nothing.passes[0].uses_resource(Resource::ShadowAtlas));

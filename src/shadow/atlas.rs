@@ -4,17 +4,44 @@
 //! is as large as the maps in use and no larger: its allocation, first touch and clears cost
 //! only what the scene needs. Pure arithmetic, shared by the frame plan (which reports the
 //! atlas) and the renderer (which makes it).
+//!
+//! Each tile has a ring of GUARD texels around it that its shadow pass draws too, with the
+//! tile's view widened to cover it: a filter reaching up to GUARD texels past the tile's
+//! edge reads the depths that lie there instead of clamping to the edge, so shadow.glsl's
+//! kernels read 2x2 texels at a time by gather with no per-texel clamps.
 
 use crate::scene::LightKind;
+use glam::{Mat4, Vec3};
 
 /// The largest atlas side: shadow.glsl unpacks a point light's face origins from 14 bits.
 pub const MAX_ATLAS_SIDE: u32 = 1 << 14;
 
-/// One square tile: where it starts in the atlas and its side, in texels.
+/// The texels drawn around each tile: the reach of the widest kernel past its centre texel
+/// (PCF 5x5), which shadow.glsl's SHADOW_GUARD repeats.
+pub const GUARD: u32 = 2;
+
+/// One square tile: where it starts in the atlas and its side, in texels, without its guard
+/// ring.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Tile {
     pub origin: [u32; 2],
     pub side: u32,
+}
+
+impl Tile {
+    /// The texels its shadow pass clears and draws: the tile and its guard ring, as origin
+    /// and side.
+    pub fn drawn(&self) -> ([u32; 2], u32) {
+        (self.origin.map(|v| v - GUARD), self.side + 2 * GUARD)
+    }
+
+    /// `view_proj`, whose clip x and y span the tile, widened to span the drawn square: the
+    /// tile's own texels see what they would under `view_proj` (the view the lookups use),
+    /// the guard ring what lies just past them.
+    pub fn drawing_view(&self, view_proj: Mat4) -> Mat4 {
+        let widen = self.side as f32 / self.drawn().1 as f32;
+        Mat4::from_scale(Vec3::new(widen, widen, 1.0)) * view_proj
+    }
 }
 
 /// One light's tiles: one, or a point light's six cube faces in Vulkan's order (+X, -X, +Y,
@@ -41,9 +68,9 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// The texels the tiles cover (what the shadow passes clear and draw).
+    /// The texels the shadow passes clear and draw: the tiles and their guard rings.
     pub fn used_texels(&self) -> u64 {
-        self.maps.iter().flat_map(|m| &m.tiles).map(|t| u64::from(t.side) * u64::from(t.side)).sum()
+        self.maps.iter().flat_map(|m| &m.tiles).map(|t| u64::from(t.drawn().1).pow(2)).sum()
     }
 }
 
@@ -62,10 +89,11 @@ pub fn tiles_for(kind: &LightKind) -> u32 {
 /// order) the one giving the smallest image wins.
 pub fn pack(maps: &[(usize, Vec<u32>)], max_dimension: u32) -> Option<Layout> {
     let max_dimension = max_dimension.min(MAX_ATLAS_SIDE);
+    // What is packed is each tile with its guard ring.
     let sides: Vec<(usize, usize, u32)> = maps
         .iter()
         .enumerate()
-        .flat_map(|(m, (_, sides))| sides.iter().enumerate().map(move |(t, &side)| (m, t, side)))
+        .flat_map(|(m, (_, sides))| sides.iter().enumerate().map(move |(t, &side)| (m, t, side + 2 * GUARD)))
         .collect();
     let mut order: Vec<usize> = (0..sides.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(sides[i].2));
@@ -85,8 +113,8 @@ pub fn pack(maps: &[(usize, Vec<u32>)], max_dimension: u32) -> Option<Layout> {
         .min_by_key(|(w, h, _)| (w * h, *w.max(h)))?;
     let mut placed: Vec<MapPlace> =
         maps.iter().map(|(light, sides)| MapPlace { light: *light, tiles: Vec::with_capacity(sides.len()) }).collect();
-    for (&(m, _, side), origin) in sides.iter().zip(origins) {
-        placed[m].tiles.push(Tile { origin, side });
+    for (&(m, _, drawn), origin) in sides.iter().zip(origins) {
+        placed[m].tiles.push(Tile { origin: origin.map(|v| v + GUARD), side: drawn - 2 * GUARD });
     }
     Some(Layout { width: width as u32, height: height as u32, maps: placed })
 }
@@ -115,9 +143,10 @@ fn rows(sides: &[(usize, usize, u32)], order: &[usize], width: u32) -> (u64, u64
 mod tests {
     use super::*;
 
+    /// Whether the drawn squares (tile and guard ring) of a and b share a texel.
     fn overlaps(a: &Tile, b: &Tile) -> bool {
-        let ([ax, ay], [bx, by]) = (a.origin, b.origin);
-        ax < bx + b.side && bx < ax + a.side && ay < by + b.side && by < ay + a.side
+        let (([ax, ay], a_side), ([bx, by], b_side)) = (a.drawn(), b.drawn());
+        ax < bx + b_side && bx < ax + a_side && ay < by + b_side && by < ay + a_side
     }
 
     #[test]
@@ -135,7 +164,9 @@ mod tests {
             assert_eq!(given, maps);
             let tiles: Vec<&Tile> = layout.maps.iter().flat_map(|m| &m.tiles).collect();
             for (i, a) in tiles.iter().enumerate() {
-                assert!(a.origin[0] + a.side <= layout.width && a.origin[1] + a.side <= layout.height, "{layout:?}");
+                let ([x, y], side) = a.drawn();
+                assert!(x + side <= layout.width && y + side <= layout.height, "{layout:?}");
+                assert!(a.origin.iter().all(|&v| v >= GUARD), "{layout:?}");
                 assert!(tiles[i + 1..].iter().all(|b| !overlaps(a, b)), "{layout:?}");
             }
             let area = u64::from(layout.width) * u64::from(layout.height);
@@ -144,14 +175,42 @@ mod tests {
     }
 
     #[test]
+    fn the_drawing_view_keeps_the_tile_s_texels_where_the_view_puts_them() {
+        let tile = Tile { origin: [100, 40], side: 256 };
+        let ([x0, y0], drawn) = tile.drawn();
+        let eye = Vec3::new(1.0, 2.0, 3.0);
+        let view = Mat4::perspective_infinite_reverse_rh(1.3, 1.0, 0.1) * Mat4::look_at_rh(eye, Vec3::ZERO, Vec3::Y);
+        let widened = tile.drawing_view(view);
+        // Window coordinates in the atlas, and depth, of p under a view spanning the square.
+        let window = |m: Mat4, p: Vec3, origin: [u32; 2], side: u32| {
+            let c = m * p.extend(1.0);
+            let ndc = c.truncate() / c.w;
+            let at = |v: f32, o: u32| (v * 0.5 + 0.5) * side as f32 + o as f32;
+            Vec3::new(at(ndc.x, origin[0]), at(ndc.y, origin[1]), ndc.z)
+        };
+        for p in [Vec3::ZERO, Vec3::new(0.5, -0.3, 0.2), Vec3::new(-1.0, 0.7, -0.4), Vec3::new(2.0, 1.0, 0.5)] {
+            let (seen, drawn_at) = (window(view, p, tile.origin, tile.side), window(widened, p, [x0, y0], drawn));
+            assert!((seen - drawn_at).abs().max_element() < 1e-3, "{p}: {seen} against {drawn_at}");
+        }
+        // The ring: the view's clip edge (ndc 1) lands GUARD texels inside the drawn square's.
+        let edge = widened * view.inverse() * glam::Vec4::new(1.0, 1.0, 0.5, 1.0);
+        let ndc = edge.x / edge.w;
+        assert!(((ndc * 0.5 + 0.5) * drawn as f32 - (drawn - GUARD) as f32).abs() < 1e-3, "{ndc}");
+    }
+
+    #[test]
     fn what_does_not_fit_the_device_is_refused() {
-        assert!(pack(&[(0, vec![8192; 6])], 16384).is_none());
-        assert!(pack(&[(0, vec![8192; 4])], 16384).is_some());
-        assert!(pack(&[(0, vec![8192; 5])], 16384).is_none());
-        assert!(pack(&[(0, vec![8192; 4])], 32768).is_some(), "the atlas stays within 2^14 texels a side");
-        assert!(pack(&[(0, vec![8192; 5])], 32768).is_none(), "the atlas stays within 2^14 texels a side");
+        // Four tiles of 8188 and their guard rings fill 16384 x 16384 exactly.
+        let most = 8192 - 2 * GUARD;
+        assert!(pack(&[(0, vec![most; 6])], 16384).is_none());
+        assert!(pack(&[(0, vec![most; 4])], 16384).is_some());
+        assert!(pack(&[(0, vec![most + 1; 4])], 16384).is_none(), "the guard rings count");
+        assert!(pack(&[(0, vec![most; 5])], 16384).is_none());
+        assert!(pack(&[(0, vec![most; 4])], 32768).is_some(), "the atlas stays within 2^14 texels a side");
+        assert!(pack(&[(0, vec![most; 5])], 32768).is_none(), "the atlas stays within 2^14 texels a side");
         assert_eq!(pack(&[], 16384).unwrap().width, 0);
         let one = pack(&[(0, vec![2048])], 16384).unwrap();
-        assert_eq!((one.width, one.height), (2048, 2048));
+        assert_eq!((one.width, one.height), (2048 + 2 * GUARD, 2048 + 2 * GUARD));
+        assert_eq!(one.maps[0].tiles[0], Tile { origin: [GUARD, GUARD], side: 2048 });
     }
 }
