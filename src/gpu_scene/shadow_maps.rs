@@ -61,6 +61,18 @@ pub struct ShadowMaps {
     sampler: Option<Sampler>,
 }
 
+/// How the atlas is sampled. The shader reads texels with texelFetch and textureGather,
+/// which ignores the filter; clamping keeps a gather's texels past the atlas's edge (ones the
+/// kernels leave out) inside the image.
+pub const ATLAS_SAMPLER: SamplerDesc = SamplerDesc {
+    wrap_s: Wrap::ClampToEdge,
+    wrap_t: Wrap::ClampToEdge,
+    mag: Filter::Nearest,
+    min: Filter::Nearest,
+    mipmap: None,
+    max_anisotropy: 1,
+};
+
 impl ShadowMaps {
     /// The maps of the plan's shadow lights and the atlas that holds their tiles (None when
     /// the plan has no shadow pass); the renderer keeps the atlas in its FrameImages.
@@ -125,18 +137,7 @@ impl ShadowMaps {
                 shape: ImageShape::Flat,
             },
         )?;
-        // The shader reads texels with texelFetch and textureGather, which ignores the
-        // filter; clamping keeps a gather's texels past the atlas's edge (ones the kernels
-        // leave out) inside the image.
-        let nearest = SamplerDesc {
-            wrap_s: Wrap::ClampToEdge,
-            wrap_t: Wrap::ClampToEdge,
-            mag: Filter::Nearest,
-            min: Filter::Nearest,
-            mipmap: None,
-            max_anisotropy: 1,
-        };
-        let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow atlas sampler", &nearest)?;
+        let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow atlas sampler", &ATLAS_SAMPLER)?;
         Ok((ShadowMaps { maps, width: layout.width, sampler: Some(sampler) }, Some(atlas)))
     }
 

@@ -5,8 +5,9 @@
 use crate::error::Result;
 use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
 use crate::gpu::{Buffer, Context, ImageUse};
+use crate::gpu_scene::shadow_maps::ATLAS_SAMPLER;
 use crate::gpu_scene::textures::{upload_textures, TextureUpload};
-use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
+use crate::scene::texture::ImageData;
 use crate::settings::{MipGeneration, Transcode};
 use crate::shader_interface::BINDING_SHADOW_ATLAS;
 use crate::shaders;
@@ -42,20 +43,7 @@ pub fn evaluate(
     let textures = upload_textures(ctx, &[upload], MipGeneration::Blit, Transcode::Rgba8)?;
     let texture = &textures.images[0];
     crate::gpu::blit::build_chain_now(ctx, texture, false, ImageUse::SampledByCompute)?;
-    // As the renderer's atlas sampler: a gather ignores the filter, and clamping keeps texels
-    // past the image's edge inside it.
-    let sampler = crate::gpu_scene::conv::sampler(
-        ctx,
-        "shadow cases sampler",
-        &SamplerDesc {
-            wrap_s: Wrap::ClampToEdge,
-            wrap_t: Wrap::ClampToEdge,
-            mag: Filter::Nearest,
-            min: Filter::Nearest,
-            mipmap: None,
-            max_anisotropy: 1,
-        },
-    )?;
+    let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow cases sampler", &ATLAS_SAMPLER)?;
     let input = Buffer::upload(ctx, "shadow cases", bytemuck::cast_slice(cases), vk::BufferUsageFlags::STORAGE_BUFFER)?;
     let output = Buffer::new(
         ctx,
