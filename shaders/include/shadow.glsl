@@ -1,9 +1,11 @@
 // Shadow maps in the lighting: the fraction of a light that reaches a point, from depth
 // comparisons in the light's tiles of the shadow atlas (rendered by shadow.vert, matrices
 // from src/shadow/views.rs; src/gpu_scene/shadow_maps.rs says why an atlas read with
-// texelFetch and gathers rather than a comparison sampler). Depth is reversed as in the main pass: a
-// stored texel holds the nearest caster (the largest depth), and a point is lit when it is
-// at least as near.
+// texelFetch and gathers rather than a comparison sampler). Depth is reversed as in the main
+// pass: a stored texel holds the nearest caster (the largest depth), and a point is lit when
+// it is at least as near. Each tile has a guard ring of 2 texels (src/shadow/atlas.rs's
+// GUARD) that holds the depths past its edge, so the filters below read up to 2 texels past
+// it without a clamp (tests/shadow_filters.rs fails if one reads further).
 #ifndef BLINN_SHADOW_GLSL
 #define BLINN_SHADOW_GLSL
 
@@ -102,17 +104,13 @@ float stored_depth(Tile tile, ivec2 texel) {
     return texelFetch(shadow_atlas, tile.origin + clamp(texel, ivec2(0), ivec2(tile.size - 1)), 0).r;
 }
 
-// The texels the shadow pass draws past each tile's edge (src/shadow/atlas.rs's GUARD): what
-// the kernels below may read there without a clamp.
-#define SHADOW_GUARD 2
-
 // 1 when a point of depth `depth` is lit by the texel's caster, 0 when shadowed; the texel
-// lies within SHADOW_GUARD of the tile.
+// lies within the tile's guard ring.
 float lit_at(Tile tile, ivec2 texel, float depth) {
     return depth >= texelFetch(shadow_atlas, tile.origin + texel, 0).r ? 1.0 : 0.0;
 }
 
-// The comparisons of the 2x2 texels from `first` (within SHADOW_GUARD of the tile), read with
+// The comparisons of the 2x2 texels from `first` (within the tile's guard ring), read with
 // one gather: x (first.x, first.y + 1), y (+1, +1), z (+1, first.y), w (first). The gather's
 // coordinates are the corner the four share.
 vec4 lit_quad(Tile tile, ivec2 first, float depth) {

@@ -17,7 +17,8 @@ use glam::{Mat4, Vec3};
 pub const MAX_ATLAS_SIDE: u32 = 1 << 14;
 
 /// The texels drawn around each tile: the reach of the widest kernel past its centre texel
-/// (PCF 5x5), which shadow.glsl's SHADOW_GUARD repeats.
+/// (PCF 5x5), which shadow.glsl's filters rely on (tests/shadow_filters.rs checks that they
+/// read no further).
 pub const GUARD: u32 = 2;
 
 /// One square tile: where it starts in the atlas and its side, in texels, without its guard
