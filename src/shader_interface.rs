@@ -143,6 +143,15 @@ constants! {
         /// directional lights, in the buffer's first slots in that order (spots follow).
         Int SPEC_POINT_LIGHTS = 28;
         Int SPEC_DIRECTIONAL_LIGHTS = 29;
+        /// The forward shaders: the material models of the pipeline's materials (MODELS_*
+        /// bits), whether one of them is alpha-tested, and whether the scene's meshes carry
+        /// vertex colours and per-vertex AO. What a pipeline's materials and meshes lack
+        /// compiles out: on llvmpipe a branch that no pixel takes still runs, and an input
+        /// the shader reads is interpolated for every pixel.
+        Int SPEC_MATERIAL_MODELS = 30;
+        Int SPEC_ALPHA_TEST = 31;
+        Int SPEC_VERTEX_COLORS = 32;
+        Int SPEC_VERTEX_AO = 33;
         /// skybox.frag, a pipeline of its own.
         Int SPEC_MAGNIFIED = 0;
         /// volume.comp, a pipeline of its own: whether its samples are lit (it also takes
@@ -165,6 +174,9 @@ constants! {
         Uint NO_TEXTURE = u32::MAX;
         Uint MODEL_EXPLICIT = 0;
         Uint MODEL_METAL_ROUGH = 1;
+        /// The models' bits in the MATERIAL_MODELS specialization constant.
+        Uint MODEL_EXPLICIT_BIT = 1 << MODEL_EXPLICIT;
+        Uint MODEL_METAL_ROUGH_BIT = 1 << MODEL_METAL_ROUGH;
         Uint ALPHA_OPAQUE = 0;
         Uint ALPHA_MASK = 1;
         Uint ALPHA_BLEND = 2;

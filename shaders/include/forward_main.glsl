@@ -18,6 +18,12 @@ layout(constant_id = SPEC_DISPLACED) const bool DISPLACED = false;
 // What scales the ambient term (--ao), and whether this is the SSAO pre-pass's pipeline.
 layout(constant_id = SPEC_AO_SOURCE) const uint AO_SOURCE = AO_SOURCE_MAP;
 layout(constant_id = SPEC_AO_PREPASS) const bool AO_PREPASS = false;
+// Whether the pipeline's materials are alpha-tested (without, the discard goes), and whether
+// some mesh of the scene has vertex colours or per-vertex AO: without, those inputs are 1 at
+// every vertex (gpu_scene::draws), and the shader does not read them.
+layout(constant_id = SPEC_ALPHA_TEST) const bool ALPHA_TEST = true;
+layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = true;
+layout(constant_id = SPEC_VERTEX_AO) const bool VERTEX_AO = true;
 #if HAS_SSAO
 layout(set = SET_SCENE, binding = BINDING_SSAO) uniform sampler2D ssao_image;
 #endif
@@ -106,7 +112,7 @@ vec3 debug_colour(Material m, Uvs uvs, vec3 n, vec3 pos_dx, vec3 pos_dy) {
 // half-resolution AO image is upsampled bilinearly).
 float ambient_occlusion(Surface s) {
     if (AO_SOURCE == AO_SOURCE_MAP) {
-        return s.occlusion * in_vertex_ao;
+        return VERTEX_AO ? s.occlusion * in_vertex_ao : s.occlusion;
     }
 #if HAS_SSAO
     if (AO_SOURCE == AO_SOURCE_SSAO) {
@@ -138,7 +144,7 @@ vec4 prepass_normal(vec3 pos_dx, vec3 pos_dy) {
 vec3 environment_reflection(Material m, Surface s, vec3 n, float footprint) {
     vec3 r = reflect(-view_vector(in_world_pos), n);
     vec3 reflectivity = m.reflectivity.w > 0.5 ? m.reflectivity.rgb
-                      : (m.flags.x == MODEL_METAL_ROUGH ? s.coefficients.ks_shininess.rgb : vec3(0.0));
+                      : (is_metal_rough(m) ? s.coefficients.ks_shininess.rgb : vec3(0.0));
     if (!any(greaterThan(reflectivity, vec3(0.0)))) {
         return vec3(0.0);
     }
@@ -190,12 +196,12 @@ void main() {
     float env_footprint = REFLECTION
         ? env_footprint_lod(reflect(-view_vector(in_world_pos), safe_normalize(in_normal)))
         : 0.0;
-    Surface s = evaluate_surface(m, uvs, in_color);
+    Surface s = evaluate_surface(m, uvs, VERTEX_COLORS ? in_color : vec4(1.0));
     if (SOLID && m.solid_info.x != 0u) {
         vec4 solid = solid_value(m, in_object_pos, object_footprint * abs(m.solid_noise.x));
         apply_solid(m, solid, mat3(draws[push.draw_index].normal_matrix), s);
     }
-    if (m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
+    if (ALPHA_TEST && m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;
     }
     if (AO_PREPASS) {

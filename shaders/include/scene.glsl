@@ -21,6 +21,12 @@ const uint LIGHT_SLOTS = LIGHT_COUNT > 0u ? LIGHT_COUNT : 1u; // an array cannot
 // shadow lookup.
 layout(constant_id = SPEC_POINT_LIGHTS) const uint POINT_LIGHTS = 0u;
 layout(constant_id = SPEC_DIRECTIONAL_LIGHTS) const uint DIRECTIONAL_LIGHTS = 0u;
+// The material models of this pipeline's materials (MODEL_*_BIT; plan::features). Where
+// they all use one, the model is a constant and the other's code goes; every shader that
+// does not set it keeps both and reads Material.flags.x.
+layout(constant_id = SPEC_MATERIAL_MODELS) const uint MATERIAL_MODELS = MODEL_EXPLICIT_BIT | MODEL_METAL_ROUGH_BIT;
+const bool ONLY_METAL_ROUGH = MATERIAL_MODELS == MODEL_METAL_ROUGH_BIT;
+const bool ONLY_EXPLICIT = MATERIAL_MODELS == MODEL_EXPLICIT_BIT;
 // Each loop is a copy of the lighting and shadow code that the driver inlines and optimises
 // before it folds a loop's count, so each stands behind a test of its count, which
 // gpu::specialize decides before the driver sees the shader: a scene of one kind keeps one
@@ -134,6 +140,12 @@ vec3 combine(BlinnPhong c, LightSums s, float occlusion) {
     return c.ka.rgb * frame.ambient.rgb * occlusion + c.kd.rgb * s.diffuse + c.ks_shininess.rgb * s.specular;
 }
 
+// Whether m is shaded by the metallic-roughness rule: a constant where the pipeline's
+// materials all use one model (MATERIAL_MODELS).
+bool is_metal_rough(Material m) {
+    return ONLY_METAL_ROUGH || (!ONLY_EXPLICIT && m.flags.x == MODEL_METAL_ROUGH);
+}
+
 // The metallic-roughness to Blinn-Phong rule of src/scene/material.rs.
 const float MAX_SHININESS = 8192.0;
 BlinnPhong from_metal_rough(vec3 base, float metallic, float roughness) {
@@ -148,7 +160,7 @@ BlinnPhong from_metal_rough(vec3 base, float metallic, float roughness) {
 // The material's coefficients from its factors alone (no texture): what flat and Gouraud
 // shading use for the exponent p, which they need before any texture is sampled.
 BlinnPhong factor_coefficients(Material m) {
-    if (m.flags.x == MODEL_METAL_ROUGH) {
+    if (is_metal_rough(m)) {
         return from_metal_rough(m.base_color.rgb, m.params.x, m.params.y);
     }
     return m.coefficients;

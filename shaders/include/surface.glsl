@@ -206,7 +206,7 @@ vec3 apply_bump(vec3 n, vec4 t, vec2 slope, vec2 lengths) {
 Surface evaluate_surface(Material m, Uvs uvs, vec4 vertex_color) {
     Surface s;
     vec4 base_tex = sample_slot(m.base_color_tex, SLOT_BASE_COLOR, uvs, vec4(1.0)) * vertex_color;
-    if (m.flags.x == MODEL_METAL_ROUGH) {
+    if (is_metal_rough(m)) {
         vec4 mr = sample_slot(m.metal_rough_tex, SLOT_METAL_ROUGH, uvs, vec4(1.0));
         s.coefficients = from_metal_rough(m.base_color.rgb * base_tex.rgb, m.params.x * mr.b, m.params.y * mr.g);
     } else {

@@ -78,6 +78,10 @@ pub struct SceneFacts {
     /// DIRECTIONAL_LIGHTS).
     pub point_lights: u32,
     pub directional_lights: u32,
+    /// Whether some mesh has vertex colours, per-vertex AO (draws::vertex_streams): the
+    /// forward shader reads them only then.
+    pub vertex_colors: bool,
+    pub vertex_ao: bool,
 }
 
 /// Mesh and material names, by scene index, for captures.
@@ -120,6 +124,7 @@ impl GpuScene {
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
         let origin = render_origin(params.camera);
         let draws::Geometry { mut vertices, mut indices, meshes } = draws::geometry(scene);
+        let streams = draws::vertex_streams(scene);
         let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera, origin);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
@@ -215,6 +220,8 @@ impl GpuScene {
                 light_count,
                 point_lights: slots.point,
                 directional_lights: slots.directional,
+                vertex_colors: streams.colors,
+                vertex_ao: streams.ao,
             },
             names: SceneNames {
                 meshes: scene.meshes.iter().map(|m| m.name.clone()).collect(),

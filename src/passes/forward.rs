@@ -344,6 +344,10 @@ fn constants(
         ao_prepass: false,
         pcss: settings.pcss,
         reflection_blur: settings.reflection_blur,
+        material_models: f.models,
+        alpha_test: f.alpha_test,
+        vertex_colors: scene.facts.vertex_colors,
+        vertex_ao: scene.facts.vertex_ao,
     }
 }
 

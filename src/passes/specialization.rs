@@ -5,12 +5,12 @@
 use crate::gpu::pipeline::Specialization;
 use crate::settings::{DebugView, PcssConstants, ReflectionBlur, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
-    SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG, SPEC_DIRECTIONAL_LIGHTS,
-    SPEC_DISPLACED, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_NOISE_AA, SPEC_NORMAL_MAP,
-    SPEC_OCCLUSION_MAP, SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS, SPEC_PCSS_SEARCH_GRID, SPEC_POINT_LIGHTS,
-    SPEC_REFLECTION_BIAS, SPEC_REFLECTION_BLUR, SPEC_REFLECTS, SPEC_SHADING, SPEC_SHADOW_KERNEL, SPEC_SOLID,
-    SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL, SPEC_TESS_MAX, SPEC_TEXTURED,
-    SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS,
+    SPEC_ALPHA_TEST, SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG,
+    SPEC_DIRECTIONAL_LIGHTS, SPEC_DISPLACED, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_MAGNIFIED, SPEC_MATERIAL_MODELS,
+    SPEC_NOISE_AA, SPEC_NORMAL_MAP, SPEC_OCCLUSION_MAP, SPEC_PCSS_FILTER_GRID, SPEC_PCSS_MAX_TEXELS,
+    SPEC_PCSS_SEARCH_GRID, SPEC_POINT_LIGHTS, SPEC_REFLECTION_BIAS, SPEC_REFLECTION_BLUR, SPEC_REFLECTS, SPEC_SHADING,
+    SPEC_SHADOW_KERNEL, SPEC_SOLID, SPEC_SOLID_VOLUME_COUNT, SPEC_SPECULAR, SPEC_TESS_EDGE_PX, SPEC_TESS_LEVEL,
+    SPEC_TESS_MAX, SPEC_TEXTURED, SPEC_TEXTURE_COUNT, SPEC_TEXTURE_SLOTS, SPEC_VERTEX_AO, SPEC_VERTEX_COLORS,
 };
 
 /// The constants of forward.vert and forward.frag (one set for both stages).
@@ -60,11 +60,18 @@ pub struct ForwardConstants {
     /// `--shadows pcss`'s grids and reach.
     pub pcss: PcssConstants,
     pub reflection_blur: ReflectionBlur,
+    /// The pipeline's material models (MODEL_*_BIT) and whether they are alpha-tested
+    /// (plan::features::MaterialFeatures).
+    pub material_models: u32,
+    pub alpha_test: bool,
+    /// Some mesh of the scene has vertex colours, per-vertex AO (gpu_scene::SceneFacts).
+    pub vertex_colors: bool,
+    pub vertex_ao: bool,
 }
 
 impl ForwardConstants {
     /// (constant id, value) for every constant.
-    pub fn pairs(&self) -> [(u32, u32); 30] {
+    pub fn pairs(&self) -> [(u32, u32); 34] {
         [
             (SPEC_SHADING, self.shading.shader_id()),
             (SPEC_TEXTURE_COUNT, self.texture_count),
@@ -97,6 +104,10 @@ impl ForwardConstants {
             (SPEC_REFLECTION_BLUR, self.reflection_blur.rule.shader_id()),
             // The shader's `const int` reads the same 32 bits.
             (SPEC_REFLECTION_BIAS, self.reflection_blur.bias as u32),
+            (SPEC_MATERIAL_MODELS, self.material_models),
+            (SPEC_ALPHA_TEST, u32::from(self.alpha_test)),
+            (SPEC_VERTEX_COLORS, u32::from(self.vertex_colors)),
+            (SPEC_VERTEX_AO, u32::from(self.vertex_ao)),
         ]
     }
 
@@ -167,7 +178,7 @@ impl SkyboxConstants {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shader_interface::{LIGHT_POINT_BIT, SHADING_GOURAUD, SHADOW_PCF3};
+    use crate::shader_interface::{LIGHT_POINT_BIT, MODEL_METAL_ROUGH_BIT, SHADING_GOURAUD, SHADOW_PCF3};
 
     fn forward() -> ForwardConstants {
         ForwardConstants {
@@ -198,14 +209,18 @@ mod tests {
             ao_prepass: false,
             pcss: PcssConstants::default(),
             reflection_blur: ReflectionBlur::default(),
+            material_models: MODEL_METAL_ROUGH_BIT,
+            alpha_test: true,
+            vertex_colors: false,
+            vertex_ao: true,
         }
     }
 
     #[test]
-    fn the_forward_constants_have_ids_0_to_29_once_each() {
+    fn the_forward_constants_have_ids_0_to_33_once_each() {
         let mut ids: Vec<u32> = forward().pairs().iter().map(|&(id, _)| id).collect();
         ids.sort_unstable();
-        assert_eq!(ids, (0..30).collect::<Vec<_>>());
+        assert_eq!(ids, (0..34).collect::<Vec<_>>());
     }
 
     #[test]
@@ -219,6 +234,8 @@ mod tests {
         assert_eq!(value(SPEC_LIGHT_COUNT), Some(2));
         assert_eq!((value(SPEC_POINT_LIGHTS), value(SPEC_DIRECTIONAL_LIGHTS)), (Some(2), Some(0)));
         assert_eq!((value(SPEC_NORMAL_MAP), value(SPEC_OCCLUSION_MAP)), (Some(1), Some(0)));
+        assert_eq!((value(SPEC_MATERIAL_MODELS), value(SPEC_ALPHA_TEST)), (Some(MODEL_METAL_ROUGH_BIT), Some(1)));
+        assert_eq!((value(SPEC_VERTEX_COLORS), value(SPEC_VERTEX_AO)), (Some(0), Some(1)));
         assert_eq!(SkyboxConstants { magnified: true }.pairs(), [(SPEC_MAGNIFIED, 1)]);
     }
 }

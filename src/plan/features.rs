@@ -14,7 +14,7 @@ use crate::scene::environment::EnvSource;
 use crate::scene::material::HeightMode;
 use crate::scene::{AlphaMode, Material, Scene};
 use crate::settings::{DebugView, EnvMap, Settings, Shading, Tessellation};
-use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE};
+use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE, MODEL_EXPLICIT_BIT, MODEL_METAL_ROUGH_BIT};
 
 /// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl);
 /// `as u32` gives its value.
@@ -164,6 +164,11 @@ pub struct MaterialFeatures {
     pub reflects: bool,
     /// Has a specular term (ks > 0, or metallic-roughness, whose ks is never 0).
     pub specular: bool,
+    /// The material model: MODEL_EXPLICIT_BIT or MODEL_METAL_ROUGH_BIT (both with
+    /// --force-all, which then reads the model from the material).
+    pub models: u32,
+    /// Alpha-tested (glTF alphaMode MASK): the shader keeps its discard.
+    pub alpha_test: bool,
 }
 
 impl MaterialFeatures {
@@ -180,6 +185,8 @@ impl MaterialFeatures {
             (self.occlusion_map, "occlusion map"),
             (self.reflects, "reflection"),
             (self.specular, "specular"),
+            (self.models & MODEL_METAL_ROUGH_BIT != 0, "metal-rough"),
+            (self.alpha_test, "alpha-tested"),
         ]
         .into_iter()
         .filter_map(|(on, name)| on.then_some(name))
@@ -212,6 +219,8 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
             occlusion_map: !scene.textures.is_empty(),
             reflects: has_env,
             specular: true,
+            models: MODEL_EXPLICIT_BIT | MODEL_METAL_ROUGH_BIT,
+            alpha_test: true,
         };
     }
     let textured = !scene.textures.is_empty()
@@ -254,6 +263,8 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         occlusion_map: lit && ambient_light && maps && textured && m.occlusion_texture.is_some(),
         reflects: lit && has_env && reflective,
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
+        models: if m.metal_rough.is_some() { MODEL_METAL_ROUGH_BIT } else { MODEL_EXPLICIT_BIT },
+        alpha_test: matches!(m.alpha_mode, AlphaMode::Mask { .. }),
     }
 }
 
@@ -364,8 +375,31 @@ mod tests {
     fn force_all_turns_every_feature_on() {
         let (scene, settings) = super::super::force_all(&builtin::sphere_scene(), &Settings::default());
         let variants = forward_variants(&scene, &settings);
-        // Every feature but displacement, which only a displacing material asks for, and
-        // every texture slot.
-        assert!(variants.iter().all(|v| v.features.names().len() == 9), "{variants:?}");
+        // Every feature but displacement, which only a displacing material asks for, every
+        // texture slot, both material models and the alpha test.
+        assert!(variants.iter().all(|v| v.features.names().len() == 11), "{variants:?}");
+        assert!(variants.iter().all(|v| v.features.models == MODEL_EXPLICIT_BIT | MODEL_METAL_ROUGH_BIT));
+    }
+
+    #[test]
+    fn the_model_and_the_alpha_test_are_the_materials_own() {
+        let mut scene = builtin::default_scene();
+        let settings = Settings::default();
+        // Blinn-Phong materials, none alpha-tested: one pipeline without either's code.
+        let variants = forward_variants(&scene, &settings);
+        assert_eq!(
+            (variants.len(), variants[0].features.models, variants[0].features.alpha_test),
+            (1, MODEL_EXPLICIT_BIT, false)
+        );
+        // One material made metallic-roughness and another alpha-tested: each gets its own.
+        scene.materials[0].metal_rough =
+            Some(crate::scene::material::MetalRough { metallic: 0.0, roughness: 0.5, texture: None });
+        scene.materials[1].alpha_mode = AlphaMode::Mask { cutoff: 0.5 };
+        let variants = forward_variants(&scene, &settings);
+        let of = |m: usize| variants[variant_of(&variants, m).unwrap()].features;
+        assert_eq!((of(0).models, of(0).alpha_test), (MODEL_METAL_ROUGH_BIT, false));
+        assert_eq!((of(1).models, of(1).alpha_test), (MODEL_EXPLICIT_BIT, true));
+        assert_eq!((of(2).models, of(2).alpha_test), (MODEL_EXPLICIT_BIT, false));
+        assert!(of(0).names().contains(&"metal-rough") && of(1).names().contains(&"alpha-tested"));
     }
 }
