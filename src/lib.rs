@@ -8,7 +8,6 @@ pub mod capture;
 pub mod error;
 pub mod gpu;
 pub mod gpu_scene;
-pub mod kernels;
 pub mod named;
 pub mod output;
 pub mod passes;

@@ -34,7 +34,7 @@ pub fn tonemap(c: f32, op: Tonemap) -> f32 {
     }
 }
 
-pub use crate::scene::texture::{linear_to_srgb8, SrgbThresholds};
+pub use crate::scene::srgb::{linear_to_srgb8, SrgbThresholds};
 
 /// Encodes the frame to bytes in memory (PNG or EXR).
 pub fn encode(

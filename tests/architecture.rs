@@ -29,7 +29,6 @@ const LAYERS: &[(&str, &[&str])] = &[
         &["error", "scene", "projection", "shadow", "gpu", "reference", "settings", "plan", "shader_interface"],
     ),
     ("passes", &["error", "scene", "shadow", "shaders", "gpu", "settings", "plan", "gpu_scene", "shader_interface"]),
-    ("kernels", &["error", "scene", "shaders", "gpu", "settings", "gpu_scene", "passes", "shader_interface"]),
     (
         "renderer",
         &["error", "scene", "projection", "shadow", "gpu", "settings", "output", "plan", "gpu_scene", "passes"],
@@ -49,7 +48,6 @@ const LAYERS: &[(&str, &[&str])] = &[
             "plan",
             "gpu_scene",
             "passes",
-            "kernels",
             "renderer",
         ],
     ),
@@ -225,4 +223,219 @@ fn the_architecture_page_draws_the_same_table() {
     let table: Vec<&String> =
         rows.iter().filter(|r| want.iter().any(|w| w.split(" | ").next() == r.split(" | ").next())).collect();
     assert_eq!(table, want.iter().collect::<Vec<_>>(), "the layer table in docs/architecture.md differs from LAYERS");
+}
+
+/// The module path of a file of src/: `scene/gltf/source.rs` is scene::gltf::source, and
+/// `scene/gltf/mod.rs` scene::gltf.
+fn module_path(relative: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = relative.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+    if let Some(last) = parts.pop() {
+        let stem = last.strip_suffix(".rs").unwrap_or(&last).to_string();
+        if stem != "mod" {
+            parts.push(stem);
+        }
+    }
+    parts
+}
+
+/// The text without `//` comments and without its unit tests (a trailing `#[cfg(test)]`
+/// module may use what it likes).
+fn code_of(text: &str) -> String {
+    let code = without_comments(text);
+    match code.find("#[cfg(test)]\nmod tests") {
+        Some(at) => code[..at].to_string(),
+        None => code,
+    }
+}
+
+/// Every path named in `code` that starts with `crate::`, `super::`, `self::` or a child of
+/// `module`, made absolute (`children`: the names of `module`'s own submodules). Groups
+/// (`use super::{a, b::c}`) give one path each.
+fn paths_in(code: &str, module: &[String], children: &[String]) -> Vec<Vec<String>> {
+    let mut found = Vec::new();
+    let bytes = code.as_bytes();
+    let mut at = 0;
+    while at < code.len() {
+        let starts_word = at == 0
+            || !(bytes[at - 1].is_ascii_alphanumeric()
+                || bytes[at - 1] == b'_'
+                || bytes[at - 1] == b':'
+                || bytes[at - 1] == b'$');
+        let rest = &code[at..];
+        let head = identifier(rest);
+        if !starts_word || head.is_empty() {
+            at += rest.chars().next().map_or(1, char::len_utf8);
+            continue;
+        }
+        let base: Option<Vec<String>> = match head.as_str() {
+            "crate" => Some(Vec::new()),
+            "super" => Some(module[..module.len().saturating_sub(1)].to_vec()),
+            "self" => Some(module.to_vec()),
+            child if children.iter().any(|c| c == child) => Some(module.to_vec()),
+            _ => None,
+        };
+        let after = &rest[head.len()..];
+        match base {
+            Some(mut base) if after.starts_with("::") => {
+                if !matches!(head.as_str(), "crate" | "super" | "self") {
+                    base.push(head.clone());
+                }
+                found.extend(expand(base, &after[2..]));
+            }
+            _ => {}
+        }
+        at += head.len();
+    }
+    found
+}
+
+/// The paths `base::` + `tail` names: `a::b::C`, or each member of a `{...}` group.
+fn expand(base: Vec<String>, tail: &str) -> Vec<Vec<String>> {
+    let mut path = base;
+    let mut rest = tail;
+    loop {
+        if let Some(group) = rest.strip_prefix('{') {
+            let mut out = Vec::new();
+            let mut depth = 0;
+            let mut start = 0;
+            for (i, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => {
+                        out.extend(expand(path.clone(), group[start..i].trim()));
+                        return out;
+                    }
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => {
+                        out.extend(expand(path.clone(), group[start..i].trim()));
+                        start = i + 1;
+                    }
+                    _ => {}
+                }
+            }
+            return out;
+        }
+        let name = identifier(rest.trim_start());
+        if name.is_empty() || name == "self" {
+            return vec![path];
+        }
+        path.push(name.clone());
+        rest = &rest.trim_start()[name.len()..];
+        match rest.strip_prefix("::") {
+            Some(more) => rest = more,
+            None => return vec![path],
+        }
+    }
+}
+
+/// Per file of `module` (by module path), the other files of `module` its code refers to: a
+/// path resolves to the longest prefix of it that is a file, so `crate::scene::Scene` is
+/// scene/mod.rs and `crate::scene::texture::ImageData` scene/texture.rs.
+fn file_graph(
+    files: &[(PathBuf, String)],
+    module: &str,
+) -> std::collections::BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let nodes: Vec<(Vec<String>, &String)> = files
+        .iter()
+        .map(|(path, text)| (module_path(path), text))
+        .filter(|(m, _)| m.first().is_some_and(|first| first == module))
+        .collect();
+    let is_node = |p: &[String]| nodes.iter().any(|(m, _)| m == p);
+    let mut graph = std::collections::BTreeMap::new();
+    for (path, text) in &nodes {
+        let children: Vec<String> = nodes
+            .iter()
+            .filter(|(m, _)| m.len() == path.len() + 1 && m.starts_with(path))
+            .map(|(m, _)| m[path.len()].clone())
+            .collect();
+        let mut uses = BTreeSet::new();
+        for named in paths_in(&code_of(text), path, &children) {
+            if named.first().map(String::as_str) != Some(module) {
+                continue;
+            }
+            if let Some(end) = (1..=named.len()).rev().find(|&n| is_node(&named[..n])) {
+                if named[..end] != path[..] {
+                    uses.insert(named[..end].to_vec());
+                }
+            }
+        }
+        graph.insert(path.clone(), uses);
+    }
+    graph
+}
+
+/// A circle of the graph, as the files around it, or None.
+fn a_circle(graph: &std::collections::BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<String>> {
+    fn visit(
+        node: &Vec<String>,
+        graph: &std::collections::BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        stack: &mut Vec<Vec<String>>,
+        done: &mut BTreeSet<Vec<String>>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = stack.iter().position(|n| n == node) {
+            return Some(stack[at..].iter().chain([node]).map(|n| n.join("::")).collect());
+        }
+        if done.contains(node) {
+            return None;
+        }
+        stack.push(node.clone());
+        for next in graph.get(node).into_iter().flatten() {
+            if let Some(circle) = visit(next, graph, stack, done) {
+                return Some(circle);
+            }
+        }
+        stack.pop();
+        done.insert(node.clone());
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph.keys().find_map(|node| visit(node, graph, &mut Vec::new(), &mut done))
+}
+
+/// The modules whose mod.rs and a file of theirs still use each other (the file the parent's
+/// types, the parent the file's functions). The test fails when one of them loses its
+/// circle, so that the list only shrinks.
+const CIRCLES_LEFT: &[&str] = &["plan", "gpu_scene", "renderer", "capture"];
+
+/// Inside a module too the files form layers: no file reaches itself through the files it
+/// uses. (A circle means neither side can be read, tested or moved without the other.)
+#[test]
+fn no_module_has_a_circle_of_files_inside_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    source_files(&root, &root, &mut files);
+    let mut circles = Vec::new();
+    for (module, _) in LAYERS {
+        match (a_circle(&file_graph(&files, module)), CIRCLES_LEFT.contains(module)) {
+            (Some(circle), false) => circles.push(format!("{module}: {}", circle.join(" -> "))),
+            (None, true) => circles.push(format!("{module} has no circle left: take it off CIRCLES_LEFT")),
+            _ => {}
+        }
+    }
+    assert!(circles.is_empty(), "circles of files:\n{}", circles.join("\n"));
+}
+
+#[test]
+fn the_file_graph_follows_every_form_of_path_and_finds_a_circle() {
+    let file = |path: &str, text: &str| (PathBuf::from(path), text.to_string());
+    let files = vec![
+        file("gpu/mod.rs", "pub mod a;\npub mod b;\npub mod c;\npub use a::A;\npub struct Root;"),
+        file("gpu/a.rs", "use super::{b::B, c};\nfn f() { let _ = crate::gpu::Root; }"),
+        file(
+            "gpu/b.rs",
+            "// use super::a;\nuse crate::error::Result;\n#[cfg(test)]\nmod tests { use super::super::a; }",
+        ),
+        file("gpu/c.rs", "fn g() -> crate::gpu::b::B { todo!() }"),
+    ];
+    let graph = file_graph(&files, "gpu");
+    let names = |n: &str| -> Vec<String> {
+        graph[&n.split("::").map(str::to_string).collect::<Vec<_>>()].iter().map(|p| p.join("::")).collect()
+    };
+    assert_eq!(names("gpu"), ["gpu::a"]);
+    assert_eq!(names("gpu::a"), ["gpu", "gpu::b", "gpu::c"]);
+    assert_eq!(names("gpu::b"), Vec::<String>::new(), "comments, other modules and tests are not uses");
+    assert_eq!(names("gpu::c"), ["gpu::b"]);
+    assert_eq!(a_circle(&graph), Some(vec!["gpu".into(), "gpu::a".into(), "gpu".into()]));
+    let acyclic = vec![file("gpu/a.rs", "use super::b::B;"), file("gpu/b.rs", "")];
+    assert_eq!(a_circle(&file_graph(&acyclic, "gpu")), None);
 }

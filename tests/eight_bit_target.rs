@@ -4,7 +4,7 @@
 
 mod common;
 
-use blinn::scene::texture::linear_to_srgb8;
+use blinn::scene::srgb::linear_to_srgb8;
 use blinn::settings::{Settings, TargetFormat};
 
 fn png_codes(scene: &blinn::scene::Scene, target_format: TargetFormat) -> Vec<u8> {

@@ -11,6 +11,7 @@ use blinn::plan::{FramePlan, PassKind};
 use blinn::reference::environment::{pixel_average, radiance};
 use blinn::reference::raycast::intersect_sphere;
 use blinn::scene::environment::{self, Environment};
+use blinn::scene::environment_files;
 use blinn::scene::{builtin, Camera, Scene};
 use blinn::settings::{EnvMap, Settings, TargetFormat};
 use glam::{DVec3, Vec3};
@@ -116,7 +117,7 @@ fn a_perfect_mirror_reflects_the_source() {
 /// with two faces swapped it is over 5%.
 #[test]
 fn six_faces_are_used_in_vulkan_s_order() {
-    let (env, warning) = environment::load(std::path::Path::new("assets/cubemaps/Yokohama3")).unwrap();
+    let (env, warning) = environment_files::load(std::path::Path::new("assets/cubemaps/Yokohama3")).unwrap();
     assert!(warning.is_none());
     let scene = Scene { name: "Yokohama3".into(), environment: Some(env), ..Scene::default() };
     for (name, camera) in views() {
@@ -371,7 +372,7 @@ fn textured_scenes_reflect_the_environment() {
     use blinn::scene::gltf::{load, LoadOptions};
     let path = std::path::Path::new("assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf");
     let helmet = load(path, &LoadOptions::default()).unwrap().scene;
-    let (garden, _) = environment::load(std::path::Path::new("assets/env/chinese_garden_1k.hdr")).unwrap();
+    let (garden, _) = environment_files::load(std::path::Path::new("assets/env/chinese_garden_1k.hdr")).unwrap();
     let s = Settings { width: 96, height: 96, target_format: TargetFormat::Rgba32F, ..Settings::default() };
     let without = common::render(&helmet, &s);
     let mut lit = helmet.clone();

@@ -14,11 +14,12 @@
 //!   bound there is one step per blit between level 0 and the coarsest level used.
 
 mod common;
+mod kernels;
 
-use blinn::kernels::ewa::{evaluate, evaluate_detailed, stored_levels, EwaCase, EwaResult};
 use blinn::reference::ewa::{self as reference, ewa_detailed, EwaSample, Level, Pyramid, MAX_EWA_TAPS};
 use blinn::scene::texture::{ImageData, Wrap};
 use glam::{DVec4, Vec2, Vec4};
+use kernels::ewa::{evaluate, evaluate_detailed, stored_levels, EwaCase, EwaResult};
 use std::f32::consts::PI;
 
 /// Largest |GPU - reference| per channel accepted when both filter the same stored levels.

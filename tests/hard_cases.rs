@@ -3,11 +3,12 @@
 //! with the f64 reference. None of them may produce NaN or Inf.
 
 mod common;
+mod kernels;
 
-use blinn::kernels::shading_cases::{evaluate, ShadingCase};
 use blinn::reference::blinn_phong::{incidence, light_term, safe_normalize, RefLight, RefMaterial, R2_MIN};
 use blinn::scene::{Light, LightKind, LightShadow, Material};
 use glam::{DVec3, Vec3};
+use kernels::shading_cases::{evaluate, ShadingCase};
 
 fn material(shininess: f32) -> Material {
     Material::blinn_phong("test", Vec3::splat(0.1), Vec3::new(0.6, 0.5, 0.4), Vec3::new(0.3, 0.3, 0.35), shininess)

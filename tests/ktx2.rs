@@ -327,7 +327,7 @@ fn environment_sources() -> [EnvTexels; 2] {
     use blinn::scene::environment::EnvSource;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     [root.join("env/chinese_garden_1k.hdr"), root.join("cubemaps/Yokohama3")].map(|path| {
-        let (env, _) = blinn::scene::environment::load(&path).unwrap();
+        let (env, _) = blinn::scene::environment_files::load(&path).unwrap();
         match env.source {
             EnvSource::LatLong { width, height, texels } => EnvTexels { path, texels, side: (width, height), faces: 1 },
             EnvSource::Faces { size, faces } => {
@@ -353,7 +353,7 @@ fn ktx2_environments_bring_their_own_levels() {
             levels.iter().enumerate().map(|(l, v)| v.iter().map(|t| t.map(|c| c * (1 + l) as f32)).collect()).collect();
         let marked_file = dir.join(if cube { "marked-cube.ktx2" } else { "marked-lat-long.ktx2" });
         std::fs::write(&marked_file, float_file(&marked, side, faces, cube)).unwrap();
-        let (env, _) = blinn::scene::environment::load(&marked_file).unwrap();
+        let (env, _) = blinn::scene::environment_files::load(&marked_file).unwrap();
         assert_eq!(env.own_levels() as usize, levels.len(), "{}", source.display());
         let mut scene = blinn::scene::builtin::load("mirror").unwrap();
         scene.environment = Some(env);
@@ -419,7 +419,7 @@ fn an_eight_bit_ktx2_cube_is_sampled_as_stored() {
     let dir = common::scratch_dir("ktx2-env-rgba8");
     let ctx = common::validated_context();
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers/wgpu/skybox/rgba8.ktx2");
-    let (env, _) = blinn::scene::environment::load(&file).unwrap();
+    let (env, _) = blinn::scene::environment_files::load(&file).unwrap();
     let codes = env.rgba8.clone().expect("an 8-bit cube keeps its codes");
     assert!(codes.srgb);
     let EnvSource::Faces { size, faces } = &env.source else { panic!("the file is a cube") };
@@ -526,7 +526,7 @@ fn damaged_ktx2_files_are_errors_not_panics() {
             let result = std::panic::catch_unwind(|| {
                 if f == 2 {
                     std::fs::write(&path, &bytes).unwrap();
-                    blinn::scene::environment::load(&path).map(|_| ()).map_err(|e| e.to_string())
+                    blinn::scene::environment_files::load(&path).map(|_| ()).map_err(|e| e.to_string())
                 } else {
                     blinn::scene::gltf::decode_image("t", &bytes).map(|_| ())
                 }

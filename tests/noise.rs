@@ -4,10 +4,11 @@
 //! non-finite input.
 
 mod common;
+mod kernels;
 
-use blinn::kernels::noise_cases::{evaluate, NoiseCase};
 use blinn::reference::noise::{noise, noise_and_gradient};
 use glam::{DVec3, Vec3, Vec4};
+use kernels::noise_cases::{evaluate, NoiseCase};
 
 /// Float32 bounds for the value and the gradient (whose entries reach about 3), measured below
 /// (the test prints the worst errors: 8.3e-7 and 2.9e-6 near the origin on llvmpipe) with

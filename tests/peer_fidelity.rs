@@ -6,7 +6,7 @@
 
 mod common;
 
-use blinn::scene::texture::linear_to_srgb8;
+use blinn::scene::srgb::linear_to_srgb8;
 use blinn::scene::Scene;
 use blinn::settings::{Settings, ShadowFilter};
 use std::path::PathBuf;

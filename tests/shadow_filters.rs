@@ -4,11 +4,12 @@
 //! guard ring (shadow::atlas::GUARD), included. On lavapipe with validation on.
 
 mod common;
+mod kernels;
 
-use blinn::kernels::shadow_cases::{evaluate, ShadowCase};
 use blinn::scene::texture::ImageData;
 use blinn::shader_interface::{SHADOW_BILINEAR, SHADOW_HARD, SHADOW_PCF3, SHADOW_PCF5};
 use blinn::shadow::atlas::GUARD;
+use kernels::shadow_cases::{evaluate, ShadowCase};
 
 /// The tile's side, in texels.
 const SIDE: i64 = 12;

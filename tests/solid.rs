@@ -5,6 +5,7 @@
 //! code only for solid materials, and the hard cases stay finite.
 
 mod common;
+mod kernels;
 
 use blinn::plan::{DeviceLimits, FramePlan};
 use blinn::reference::blinn_phong::{shade, RefLight, RefMaterial};
@@ -240,8 +241,8 @@ fn hard_cases_stay_finite() {
 #[test]
 fn baking_stores_the_f64_pattern_at_every_texel_centre() {
     use blinn::gpu::sampler::{Sampler, SamplerInfo};
-    use blinn::kernels::volume_cases::{read, VolumeRead};
     use blinn::passes::solid_bake::bake_now;
+    use kernels::volume_cases::{read, VolumeRead};
     let ctx = common::validated_context();
     let nearest = SamplerInfo {
         mag: ash::vk::Filter::NEAREST,

@@ -5,17 +5,18 @@
 //! volume works.
 
 mod common;
+mod kernels;
 
 use ash::vk;
 use blinn::gpu::sampler::{Sampler, SamplerInfo};
 use blinn::gpu::upload::{upload_slices, TexelBlocks};
 use blinn::gpu::{Context, ImageUse};
 use blinn::gpu_scene::volumes::{upload_volume, vk_format, VolumeMips};
-use blinn::kernels::volume_cases::{read, VolumeRead};
 use blinn::scene::volume::{VolumeData, VolumeFormat};
 use blinn::settings::MipGeneration;
 use glam::{Vec3, Vec4};
 use half::f16;
+use kernels::volume_cases::{read, VolumeRead};
 
 fn sampler(ctx: &Context, filter: vk::Filter, address_w: vk::SamplerAddressMode) -> Sampler {
     let info = SamplerInfo {

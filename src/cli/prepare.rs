@@ -94,7 +94,7 @@ fn apply_env_arg(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Option<S
             Ok(None)
         }
         Some(file) => {
-            let (env, warning) = blinn::scene::environment::load(Path::new(file))?;
+            let (env, warning) = blinn::scene::environment_files::load(Path::new(file))?;
             scene.environment = Some(env);
             Ok(warning)
         }

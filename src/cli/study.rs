@@ -179,7 +179,7 @@ fn load_env(path: &Path) -> blinn::Result<(String, Environment)> {
     if !path.exists() {
         return Err(blinn::Error::bad_input(path, "no such file (give another with --env)"));
     }
-    let (env, _) = blinn::scene::environment::load(path)?;
+    let (env, _) = blinn::scene::environment_files::load(path)?;
     let name = if path == Path::new(GARDEN) {
         "garden".to_string()
     } else {

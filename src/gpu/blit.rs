@@ -2,9 +2,10 @@
 //! from the one above. passes::mips records them inside a frame, one step per level;
 //! build_chain_now runs a whole chain in a submission of its own.
 
-use super::barriers::{BarrierBatch, ImageUse};
+use super::barriers::BarrierBatch;
 use super::context::Context;
 use super::image::Image;
+use super::image_use::ImageUse;
 use crate::error::Result;
 use ash::vk;
 

@@ -2,9 +2,9 @@
 //! allocation. The image remembers its last declared use, per mip level, so that barriers can
 //! be derived (see barriers.rs).
 
-use super::barriers::ImageUse;
 use super::context::Context;
 use super::deferred::Retired;
+use super::image_use::ImageUse;
 use crate::error::{Result, VkContext};
 use ash::vk;
 use gpu_allocator::vulkan::Allocation;

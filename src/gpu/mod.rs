@@ -10,6 +10,7 @@ pub mod deferred;
 pub mod descriptors;
 pub mod device_select;
 pub mod image;
+pub mod image_use;
 pub mod instance;
 pub mod labels;
 pub mod pipeline;
@@ -24,8 +25,9 @@ pub mod spirv;
 pub mod upload;
 pub mod validation;
 
-pub use barriers::{BarrierBatch, ImageUse};
+pub use barriers::BarrierBatch;
 pub use buffer::Buffer;
 pub use context::{Context, ContextOptions, DeviceInfo};
 pub use image::{Image, ImageDesc, ImageShape};
+pub use image_use::ImageUse;
 pub use validation::ValidationCounts;

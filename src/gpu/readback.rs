@@ -1,10 +1,11 @@
 //! Reading an image back to the CPU: a colour target as linear RGBA f32, a depth image as
 //! f32 depths, a texture's level as its RGBA8 bytes, a volume's level slice after slice.
 
-use super::barriers::{BarrierBatch, ImageUse};
+use super::barriers::BarrierBatch;
 use super::buffer::Buffer;
 use super::context::Context;
 use super::image::Image;
+use super::image_use::ImageUse;
 use crate::error::{Error, Result};
 use ash::vk;
 use gpu_allocator::MemoryLocation;

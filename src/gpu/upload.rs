@@ -3,10 +3,11 @@
 //! slices. The images are left as copy destinations (their tracked use); whoever reads them
 //! next declares its use and gets the barrier.
 
-use super::barriers::{BarrierBatch, ImageUse};
+use super::barriers::BarrierBatch;
 use super::buffer::Buffer;
 use super::context::Context;
 use super::image::Image;
+use super::image_use::ImageUse;
 use super::queries::Timestamps;
 use crate::error::{Error, Result};
 use ash::vk;

@@ -277,7 +277,7 @@ pub fn linear_rgba(readback: &crate::gpu::readback::Readback) -> Result<Vec<f32>
 
 /// 8-bit sRGB RGBA as linear f32: RGB through the table of decoded codes, alpha as stored.
 pub fn decode_srgb8(bytes: &[u8]) -> Vec<f32> {
-    let table = crate::scene::environment::srgb8_to_linear();
+    let table = crate::scene::srgb::srgb8_to_linear();
     bytes
         .chunks_exact(4)
         .flat_map(|c| [table[c[0] as usize], table[c[1] as usize], table[c[2] as usize], f32::from(c[3]) / 255.0])

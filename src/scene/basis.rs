@@ -6,9 +6,7 @@
 //! RGBA8 upload) reads; the file's bytes stay in the image so that the upload can transcode
 //! them to BC7 instead where the device samples it (gpu_scene::textures). No Vulkan here.
 
-use super::gltf::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
-use super::mips::MipLevel;
-use super::texture::ImageData;
+use super::texture::{ImageData, MipLevel, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use basisu::{DecodeFlags, SourceFormat, TargetFormat, Transcoder};
 use std::cell::Cell;
 use std::panic::AssertUnwindSafe;

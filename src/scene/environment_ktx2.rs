@@ -5,8 +5,9 @@
 //! kept in `Environment::own_mips` and uploaded as they are; no chain is built for it. An
 //! 8-bit cube also keeps its codes (`Environment::rgba8`), which the GPU samples as stored.
 
-use super::environment::{sanitise, srgb8_to_linear, Environment, Repairs, Rgba8Levels};
-use super::gltf::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
+use super::environment::{sanitise, Environment, Repairs, Rgba8Levels};
+use super::srgb::srgb8_to_linear;
+use super::texture::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::error::{Error, Result};
 use half::f16;
 use ktx2::{Format, Reader};

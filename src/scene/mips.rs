@@ -7,15 +7,8 @@
 //! partly covered texels by the fraction covered, so every source texel contributes
 //! exactly its area and the level's mean equals the image's mean.
 
-use super::texture::{ImageData, SrgbThresholds};
-
-/// One level: its size and RGBA8 pixels, row-major from the top-left.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MipLevel {
-    pub width: u32,
-    pub height: u32,
-    pub rgba8: Vec<u8>,
-}
+use super::srgb::SrgbThresholds;
+use super::texture::{ImageData, MipLevel};
 
 /// Every level after the base, down to 1x1. The base image itself is not repeated.
 pub fn generate(image: &ImageData, srgb: bool) -> Vec<MipLevel> {
@@ -47,7 +40,7 @@ pub fn generate(image: &ImageData, srgb: bool) -> Vec<MipLevel> {
 
 fn decode_table(srgb: bool) -> [f32; 256] {
     if srgb {
-        *super::environment::srgb8_to_linear()
+        *super::srgb::srgb8_to_linear()
     } else {
         std::array::from_fn(|i| i as f32 / 255.0)
     }

@@ -7,8 +7,9 @@
 
 use super::swapchain::Swapchain;
 use crate::error::{Result, VkContext};
-use crate::gpu::barriers::{BarrierBatch, ExternalUse, ImageUse};
+use crate::gpu::barriers::{BarrierBatch, ExternalUse};
 use crate::gpu::queries::Timestamps;
+use crate::gpu::ImageUse;
 use crate::gpu::{Buffer, Context};
 use crate::renderer::Renderer;
 use ash::vk;

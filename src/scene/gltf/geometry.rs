@@ -3,6 +3,7 @@
 //! generated where the file has none.
 
 use super::accessor::{read_floats, read_indices, Floats};
+use super::element::ElementError;
 use crate::scene::normals::{vertex_normals_weighted, NormalWeighting};
 use crate::scene::tangents::generate_tangents;
 use crate::scene::Mesh;
@@ -24,8 +25,6 @@ pub struct Primitive {
     pub mesh: Mesh,
     pub material: Option<usize>,
 }
-
-type ElementError = (String, String);
 
 /// Where one primitive's attributes come from: its buffers, whether the file declares
 /// KHR_mesh_quantization, and its path for error messages.

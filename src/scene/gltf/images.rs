@@ -3,15 +3,10 @@
 //! on a terminal when there is enough to wait for.
 
 use super::source::image_bytes;
-use crate::scene::texture::ImageData;
+use crate::scene::texture::{ImageData, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use std::io::{Cursor, IsTerminal, Write};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// The largest image side blinn decodes.
-pub const MAX_IMAGE_SIDE: u32 = 16384;
-/// And the most pixels (256 MiB of RGBA8).
-pub const MAX_IMAGE_PIXELS: u64 = 1 << 26;
 
 /// Decodes one image to RGBA8 (a KTX2 with the levels it carries); errors describe what is
 /// wrong with it.

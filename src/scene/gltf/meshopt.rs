@@ -4,7 +4,7 @@
 //! of its own. Every count, stride and range is checked first, so a broken file is an error
 //! naming the view, never a panic; the decoder itself is safe on untrusted input.
 
-use super::ElementError;
+use super::element::ElementError;
 use serde_json::Value;
 
 pub const EXTENSION: &str = "EXT_meshopt_compression";

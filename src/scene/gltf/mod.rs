@@ -3,6 +3,7 @@
 //! where it is broken.
 
 mod accessor;
+mod element;
 mod geometry;
 mod images;
 mod materials;
@@ -12,11 +13,12 @@ pub mod packed;
 mod source;
 mod volumes;
 
-pub use images::{decode as decode_image, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
+pub use images::decode as decode_image;
 
 use crate::error::{Error, Result};
 use crate::scene::normals::NormalWeighting;
 use crate::scene::{InstanceSource, Light, LightKind, LightShadow, Material, MeshInstance, Scene, Texture};
+use element::ElementError;
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -43,9 +45,6 @@ pub struct Loaded {
     pub warnings: Vec<String>,
     pub timings: LoadTimings,
 }
-
-/// A broken element of the file and why: (element, reason).
-type ElementError = (String, String);
 
 /// Ambient light Ia when the file sets none (`scenes[i].extras.blinn.ambient`).
 pub const DEFAULT_AMBIENT: Vec3 = Vec3::splat(0.1);
@@ -98,7 +97,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
         volumes::volumes_of(gltf_scene.as_ref(), &base)?.map_err(|e| bad_input(path, &scene_element, &e))?;
     if let Some(relative) = environment_of(gltf_scene.as_ref()).map_err(|e| bad_input(path, &scene_element, &e))? {
         let file = path.parent().unwrap_or(Path::new(".")).join(&relative);
-        let (env, warning) = crate::scene::environment::load(&file)?;
+        let (env, warning) = crate::scene::environment_files::load(&file)?;
         warnings.extend(warning);
         scene.environment = Some(env);
     }

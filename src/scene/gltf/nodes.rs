@@ -1,6 +1,7 @@
 //! The node hierarchy: world transforms (TRS or matrix), mesh instances, cameras and
 //! KHR_lights_punctual lights, with cycles refused instead of followed forever.
 
+use super::element::ElementError;
 use crate::scene::{Attenuation, Camera, Light, LightKind, LightShadow};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -17,8 +18,6 @@ pub struct Flattened {
     pub cameras: Vec<Camera>,
     pub lights: Vec<Light>,
 }
-
-type ElementError = (String, String);
 
 const MAX_VISITS: usize = 4_000_000;
 

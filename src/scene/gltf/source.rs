@@ -1,13 +1,11 @@
 //! Reading a .gltf or .glb file: the JSON document, the buffers it names (GLB binary chunk,
 //! data: URIs, files next to it) and the encoded bytes of its images.
 
+use super::element::ElementError;
 use std::path::Path;
 
 /// Files bigger than this are refused before they are read.
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
-
-/// An error with the element it concerns, e.g. ("buffers[1]", "cannot read 'a.bin': ...").
-pub type ElementError = (String, String);
 
 fn read_file(path: &Path) -> Result<Vec<u8>, String> {
     use std::io::Read;

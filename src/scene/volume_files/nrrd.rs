@@ -5,7 +5,7 @@
 //! directions`, `space origin`, `data file`. `#` lines are comments; `key:=value` lines are
 //! key/value pairs, ignored.
 
-use super::{decode, gunzip, read, voxel_count, Endian, VolumeFile, VoxelType};
+use super::voxels::{decode, gunzip, read, voxel_count, Endian, VolumeFile, VoxelType};
 use crate::error::{Error, Result};
 use glam::{DMat3, DVec3};
 use std::path::Path;

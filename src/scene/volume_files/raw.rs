@@ -4,7 +4,7 @@
 //! spacing defaults to 1 and endian to little; `origin` ([x, y, z]) and `direction` (nine
 //! numbers, the i, j and k axes one after the other) are optional.
 
-use super::{decode, numbers, read, Endian, VolumeFile, VoxelType};
+use super::voxels::{decode, numbers, read, Endian, VolumeFile, VoxelType};
 use crate::error::{Error, Result};
 use glam::{DMat3, DVec3};
 use serde_json::Value;

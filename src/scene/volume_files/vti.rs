@@ -5,7 +5,7 @@
 //! Int16Array, Float32Array), `ref.basepath` and `ref.id` (the file `basepath/id`, or
 //! `basepath/id.gz` gzip'd), `ref.encode` (LittleEndian or BigEndian) and `size`.
 
-use super::{decode, gunzip, numbers, read, voxel_count, Endian, VolumeFile, VoxelType};
+use super::voxels::{decode, gunzip, numbers, read, voxel_count, Endian, VolumeFile, VoxelType};
 use crate::error::{Error, Result};
 use glam::{DMat3, DVec3};
 use serde_json::Value;

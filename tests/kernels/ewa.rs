@@ -2,17 +2,17 @@
 //! `--filter ewa`), one lookup per case, against one texture uploaded with its full mip chain
 //! exactly as the renderer uploads textures (linear UNORM, levels by GPU blits).
 
-use crate::error::{Error, Result};
-use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
-use crate::gpu::image::mip_count;
-use crate::gpu::{Buffer, Context};
-use crate::gpu_scene::layout::wrap_code;
-use crate::gpu_scene::textures::{upload_textures, TextureUpload};
-use crate::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
-use crate::settings::MipGeneration;
-use crate::shader_interface::BINDING_CASES_TEXTURE;
-use crate::shaders;
 use ash::vk;
+use blinn::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
+use blinn::gpu::image::mip_count;
+use blinn::gpu::{Buffer, Context};
+use blinn::gpu_scene::layout::wrap_code;
+use blinn::gpu_scene::textures::{upload_textures, TextureUpload};
+use blinn::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
+use blinn::settings::MipGeneration;
+use blinn::shader_interface::BINDING_CASES_TEXTURE;
+use blinn::shaders;
+use blinn::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec4};
 use gpu_allocator::MemoryLocation;
@@ -117,10 +117,10 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         ctx,
         &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
         MipGeneration::Blit,
-        crate::settings::Transcode::Rgba8,
+        blinn::settings::Transcode::Rgba8,
     )?;
     let texture = &textures.images[0];
-    crate::gpu::blit::build_chain_now(ctx, texture, textures.blit_chain[0], crate::gpu::ImageUse::SampledByCompute)?;
+    blinn::gpu::blit::build_chain_now(ctx, texture, textures.blit_chain[0], blinn::gpu::ImageUse::SampledByCompute)?;
     if texture.mip_levels() != mip_count(image.width, image.height) {
         return Err(Error::Unsupported(format!(
             "the EWA kernel needs a full mip chain; {} has {} of {} levels (no linear blits for RGBA8?)",
@@ -130,7 +130,7 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
         )));
     }
     // The kernel reads texels with texelFetch; the sampler's filter and wrap are unused.
-    let sampler = crate::gpu_scene::conv::sampler(
+    let sampler = blinn::gpu_scene::conv::sampler(
         ctx,
         "ewa cases sampler",
         &SamplerDesc {

@@ -1,13 +1,13 @@
 //! Runs shaders/shading_cases.comp: the Blinn-Phong code of the forward pass, one light term
 //! per case, on inputs chosen by the caller (hard cases included).
 
-use crate::error::Result;
-use crate::gpu::descriptors::DescriptorSet;
-use crate::gpu::{Buffer, Context};
-use crate::gpu_scene::layout::{GpuBlinnPhong, GpuLight};
-use crate::scene::{Light, Material};
-use crate::shaders;
 use ash::vk;
+use blinn::gpu::descriptors::DescriptorSet;
+use blinn::gpu::{Buffer, Context};
+use blinn::gpu_scene::layout::{GpuBlinnPhong, GpuLight};
+use blinn::scene::{Light, Material};
+use blinn::shaders;
+use blinn::Result;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;

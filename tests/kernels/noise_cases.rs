@@ -2,12 +2,12 @@
 //! gradient at points chosen by the caller, through the float path or with the cell split off
 //! in integers.
 
-use crate::error::Result;
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
-use crate::gpu::{Buffer, Context};
-use crate::shader_interface::BINDING_CASES_TABLE;
-use crate::shaders;
 use ash::vk;
+use blinn::gpu::descriptors::{BufferBinding, DescriptorSet};
+use blinn::gpu::{Buffer, Context};
+use blinn::shader_interface::BINDING_CASES_TABLE;
+use blinn::shaders;
+use blinn::Result;
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Vec3, Vec4};
 use gpu_allocator::MemoryLocation;
@@ -64,7 +64,7 @@ pub fn evaluate(ctx: &Context, cases: &[NoiseCase]) -> Result<Vec<Vec4>> {
         vk::BufferUsageFlags::STORAGE_BUFFER,
         MemoryLocation::GpuToCpu,
     )?;
-    let words = crate::scene::noise_table::packed_words();
+    let words = blinn::scene::noise_table::packed_words();
     let table =
         Buffer::upload(ctx, "noise permutation", bytemuck::cast_slice(&words), vk::BufferUsageFlags::UNIFORM_BUFFER)?;
     let [cases_binding, results_binding] = super::case_bindings(&input, &output);

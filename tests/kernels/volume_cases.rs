@@ -2,13 +2,13 @@
 //! coordinates and levels, or read texel by texel, for tests of the volume path (upload,
 //! mips, address modes).
 
-use crate::error::Result;
-use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
-use crate::gpu::sampler::Sampler;
-use crate::gpu::{Buffer, Context, Image};
-use crate::shader_interface::BINDING_CASES_TEXTURE;
-use crate::shaders;
 use ash::vk;
+use blinn::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
+use blinn::gpu::sampler::Sampler;
+use blinn::gpu::{Buffer, Context, Image};
+use blinn::shader_interface::BINDING_CASES_TEXTURE;
+use blinn::shaders;
+use blinn::Result;
 use glam::{Vec3, Vec4};
 use gpu_allocator::MemoryLocation;
 

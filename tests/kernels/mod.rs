@@ -1,5 +1,8 @@
-//! Small compute kernels that run the renderer's shader code on explicit inputs, for tests and
-//! studies that need the GPU's exact answer for a given case.
+//! Small compute kernels that run the renderer's shader code on explicit inputs, for the tests
+//! that need the GPU's exact answer for a given case. They live with the tests, not in the
+//! library: nothing the program ships calls them. Their shaders are compiled by build.rs
+//! with the others (`blinn::shaders`), since they include the renderer's GLSL.
+#![allow(dead_code)] // each test binary uses one or two of the kernels
 
 pub mod ewa;
 pub mod noise_cases;
@@ -7,14 +10,14 @@ pub mod shading_cases;
 pub mod shadow_cases;
 pub mod volume_cases;
 
-use crate::error::Result;
-use crate::gpu::descriptors::{BufferBinding, DescriptorSet};
-use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
-use crate::gpu::shader::ShaderModule;
-use crate::gpu::Buffer;
-use crate::gpu::Context;
-use crate::shader_interface::{BINDING_CASES, BINDING_RESULTS, SET_COMPUTE};
 use ash::vk;
+use blinn::gpu::descriptors::{BufferBinding, DescriptorSet};
+use blinn::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use blinn::gpu::shader::ShaderModule;
+use blinn::gpu::Buffer;
+use blinn::gpu::Context;
+use blinn::shader_interface::{BINDING_CASES, BINDING_RESULTS, SET_COMPUTE};
+use blinn::Result;
 
 /// Workgroup size of every case kernel (`local_size_x` in their shaders).
 const WORKGROUP: u32 = 64;
@@ -28,7 +31,7 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
     let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
     ctx.submit_and_wait(name, |cmd| {
         let device = ctx.device();
-        let mut to_host = crate::gpu::BarrierBatch::default();
+        let mut to_host = blinn::gpu::BarrierBatch::default();
         to_host.compute_to_host();
         // SAFETY: every object is alive until the submission completes (it is waited on).
         unsafe {

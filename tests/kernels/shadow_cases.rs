@@ -2,16 +2,16 @@
 //! bilinear and PCF, the last two read by gather), one lookup per case, against one tile of a
 //! texture of depths the caller chooses, its guard ring included.
 
-use crate::error::Result;
-use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
-use crate::gpu::{Buffer, Context, ImageUse};
-use crate::gpu_scene::shadow_maps::ATLAS_SAMPLER;
-use crate::gpu_scene::textures::{upload_textures, TextureUpload};
-use crate::scene::texture::ImageData;
-use crate::settings::{MipGeneration, Transcode};
-use crate::shader_interface::BINDING_SHADOW_ATLAS;
-use crate::shaders;
 use ash::vk;
+use blinn::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
+use blinn::gpu::{Buffer, Context, ImageUse};
+use blinn::gpu_scene::shadow_maps::ATLAS_SAMPLER;
+use blinn::gpu_scene::textures::{upload_textures, TextureUpload};
+use blinn::scene::texture::ImageData;
+use blinn::settings::{MipGeneration, Transcode};
+use blinn::shader_interface::BINDING_SHADOW_ATLAS;
+use blinn::shaders;
+use blinn::Result;
 use bytemuck::{Pod, Zeroable};
 use gpu_allocator::MemoryLocation;
 
@@ -42,8 +42,8 @@ pub fn evaluate(
         TextureUpload { name: format!("shadow cases: {}", depths.name), data: depths, srgb: false, mipmapped: false };
     let textures = upload_textures(ctx, &[upload], MipGeneration::Blit, Transcode::Rgba8)?;
     let texture = &textures.images[0];
-    crate::gpu::blit::build_chain_now(ctx, texture, false, ImageUse::SampledByCompute)?;
-    let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow cases sampler", &ATLAS_SAMPLER)?;
+    blinn::gpu::blit::build_chain_now(ctx, texture, false, ImageUse::SampledByCompute)?;
+    let sampler = blinn::gpu_scene::conv::sampler(ctx, "shadow cases sampler", &ATLAS_SAMPLER)?;
     let input = Buffer::upload(ctx, "shadow cases", bytemuck::cast_slice(cases), vk::BufferUsageFlags::STORAGE_BUFFER)?;
     let output = Buffer::new(
         ctx,
