@@ -22,14 +22,14 @@ TESS_VARYINGS(in, in_, [])
 TESS_VARYINGS(out, out_, )
 #include "displace.glsl"
 // forward.frag's Gouraud and flat inputs: zero, as Phong shading leaves them.
-layout(location = 5) out vec3 out_diffuse_front;
-layout(location = 6) out vec3 out_specular_front;
-layout(location = 7) out vec3 out_diffuse_back;
-layout(location = 8) out vec3 out_specular_back;
-layout(location = 9) flat out vec3 out_flat_diffuse_front;
-layout(location = 10) flat out vec3 out_flat_specular_front;
-layout(location = 11) flat out vec3 out_flat_diffuse_back;
-layout(location = 12) flat out vec3 out_flat_specular_back;
+layout(location = VARYING_DIFFUSE_FRONT) out vec3 out_diffuse_front;
+layout(location = VARYING_SPECULAR_FRONT) out vec3 out_specular_front;
+layout(location = VARYING_DIFFUSE_BACK) out vec3 out_diffuse_back;
+layout(location = VARYING_SPECULAR_BACK) out vec3 out_specular_back;
+layout(location = VARYING_FLAT_DIFFUSE_FRONT) flat out vec3 out_flat_diffuse_front;
+layout(location = VARYING_FLAT_SPECULAR_FRONT) flat out vec3 out_flat_specular_front;
+layout(location = VARYING_FLAT_DIFFUSE_BACK) flat out vec3 out_flat_diffuse_back;
+layout(location = VARYING_FLAT_SPECULAR_BACK) flat out vec3 out_flat_specular_back;
 
 void main() {
     Material m = material;

@@ -14,26 +14,26 @@ layout(constant_id = SPEC_DEBUG) const uint DEBUG = DEBUG_NONE;
 // False when no material of the scene has a texture (as in surface.glsl): no slot UVs.
 layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = true;
 
-layout(location = 0) out vec3 out_world_pos;
-layout(location = 1) out vec3 out_normal;
-layout(location = 2) out vec4 out_tangent;
-layout(location = 3) out vec4 out_uv;
-layout(location = 4) out vec4 out_color;
-layout(location = 5) out vec3 out_diffuse_front;
-layout(location = 6) out vec3 out_specular_front;
-layout(location = 7) out vec3 out_diffuse_back;
-layout(location = 8) out vec3 out_specular_back;
-layout(location = 9) flat out vec3 out_flat_diffuse_front;
-layout(location = 10) flat out vec3 out_flat_specular_front;
-layout(location = 11) flat out vec3 out_flat_diffuse_back;
-layout(location = 12) flat out vec3 out_flat_specular_back;
-layout(location = 13) out vec3 out_barycentric;
+layout(location = VARYING_WORLD_POS) out vec3 out_world_pos;
+layout(location = VARYING_NORMAL) out vec3 out_normal;
+layout(location = VARYING_TANGENT) out vec4 out_tangent;
+layout(location = VARYING_UV) out vec4 out_uv;
+layout(location = VARYING_COLOR) out vec4 out_color;
+layout(location = VARYING_DIFFUSE_FRONT) out vec3 out_diffuse_front;
+layout(location = VARYING_SPECULAR_FRONT) out vec3 out_specular_front;
+layout(location = VARYING_DIFFUSE_BACK) out vec3 out_diffuse_back;
+layout(location = VARYING_SPECULAR_BACK) out vec3 out_specular_back;
+layout(location = VARYING_FLAT_DIFFUSE_FRONT) flat out vec3 out_flat_diffuse_front;
+layout(location = VARYING_FLAT_SPECULAR_FRONT) flat out vec3 out_flat_specular_front;
+layout(location = VARYING_FLAT_DIFFUSE_BACK) flat out vec3 out_flat_diffuse_back;
+layout(location = VARYING_FLAT_SPECULAR_BACK) flat out vec3 out_flat_specular_back;
+layout(location = VARYING_BARYCENTRIC) out vec3 out_barycentric;
 // Each texture slot's UV, transformed here (see surface.glsl): base colour and
 // metallic-roughness, normal and emissive, occlusion.
-layout(location = 14) out vec4 out_slot_uv[3];
+layout(location = VARYING_SLOT_UV) out vec4 out_slot_uv[3];
 // The vertex in the object's own coordinates, where solid textures are evaluated.
-layout(location = 17) out vec3 out_object_pos;
-layout(location = 18) out float out_vertex_ao;
+layout(location = VARYING_OBJECT_POS) out vec3 out_object_pos;
+layout(location = VARYING_VERTEX_AO) out float out_vertex_ao;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;

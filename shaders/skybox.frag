@@ -10,8 +10,8 @@
 // everywhere, without working it out per pixel (a quarter of this pass on llvmpipe).
 layout(constant_id = SPEC_MAGNIFIED) const bool MAGNIFIED = false;
 
-layout(location = 0) in vec3 in_ray;
-layout(location = 0) out vec4 out_color;
+layout(location = VARYING_SKY_RAY) in vec3 in_ray;
+layout(location = OUTPUT_COLOR) out vec4 out_color;
 
 void main() {
     // The level of the pixel's footprint: a wide view of a fine map would alias at level 0.

@@ -5,7 +5,7 @@
 // and a division per pixel fewer, as wgpu's skybox example does it).
 #include "scene.glsl"
 
-layout(location = 0) out vec3 out_ray;
+layout(location = VARYING_SKY_RAY) out vec3 out_ray;
 
 void main() {
     vec2 p = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2)) * 2.0 - 1.0;

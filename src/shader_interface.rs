@@ -158,6 +158,30 @@ constants! {
         /// SPEC_LIGHT_COUNT and SPEC_LIGHT_KINDS, which do not collide with 0).
         Int SPEC_VOLUME_SHADED = 0;
     }
+    "Varying locations: what forward.vert, forward.tesc/.tese and forward_main.glsl pass each other (tess_io.glsl lists the tessellated ones), the skybox's ray, and every fragment shader's colour output." {
+        Int VARYING_WORLD_POS = 0;
+        Int VARYING_NORMAL = 1;
+        Int VARYING_TANGENT = 2;
+        Int VARYING_UV = 3;
+        Int VARYING_COLOR = 4;
+        /// Gouraud shading's light sums, front and back faces.
+        Int VARYING_DIFFUSE_FRONT = 5;
+        Int VARYING_SPECULAR_FRONT = 6;
+        Int VARYING_DIFFUSE_BACK = 7;
+        Int VARYING_SPECULAR_BACK = 8;
+        /// Flat shading's, not interpolated.
+        Int VARYING_FLAT_DIFFUSE_FRONT = 9;
+        Int VARYING_FLAT_SPECULAR_FRONT = 10;
+        Int VARYING_FLAT_DIFFUSE_BACK = 11;
+        Int VARYING_FLAT_SPECULAR_BACK = 12;
+        Int VARYING_BARYCENTRIC = 13;
+        /// The texture slots' transformed UVs: an array of three vec4, locations 14 to 16.
+        Int VARYING_SLOT_UV = 14;
+        Int VARYING_OBJECT_POS = 17;
+        Int VARYING_VERTEX_AO = 18;
+        Int VARYING_SKY_RAY = 0;
+        Int OUTPUT_COLOR = 0;
+    }
     "Light kinds (Light.kind.x), and their bits in the LIGHT_KINDS specialization constant." {
         Uint LIGHT_POINT = 0;
         Uint LIGHT_DIRECTIONAL = 1;
@@ -254,11 +278,11 @@ mod tests {
     use super::*;
     use std::path::Path;
 
-    /// Every `constant_id = 3`, `binding = 0` or `set = 0` in `text`: a layout number
-    /// written as a literal rather than by its name from interface.glsl.
+    /// Every `constant_id = 3`, `binding = 0`, `set = 0` or `location = 0` in `text`: a layout
+    /// number written as a literal rather than by its name from interface.glsl.
     fn literal_layout_numbers(text: &str) -> Vec<String> {
         let mut found = Vec::new();
-        for key in ["constant_id", "binding", "set"] {
+        for key in ["constant_id", "binding", "set", "location"] {
             let mut rest = text;
             while let Some(at) = rest.find(key) {
                 // `offset` is not `set`.
@@ -286,7 +310,7 @@ mod tests {
     }
 
     #[test]
-    fn no_shader_writes_a_set_binding_or_constant_id_as_a_number() {
+    fn no_shader_writes_a_set_binding_constant_id_or_location_as_a_number() {
         let mut files = Vec::new();
         shader_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders"), &mut files);
         assert!(files.len() > 10, "found only {} files under shaders/", files.len());
@@ -300,10 +324,12 @@ mod tests {
 
     #[test]
     fn the_checker_finds_literal_layout_numbers_and_nothing_else() {
-        let text = "layout(set = 0, binding=1) uniform A a;\nlayout(constant_id =  12) const uint X = 2u;";
-        assert_eq!(literal_layout_numbers(text), ["constant_id = 12", "binding = 1", "set = 0"]);
+        let text = "layout(set = 0, binding=1) uniform A a;\nlayout(constant_id =  12) const uint X = 2u;\n\
+                    layout(location = 3) out vec4 uv;";
+        assert_eq!(literal_layout_numbers(text), ["constant_id = 12", "binding = 1", "set = 0", "location = 3"]);
         let named = "layout(set = SET_SCENE, binding = BINDING_FRAME) uniform A a;\n\
-                     layout(constant_id = SPEC_SHADING) const uint SHADING = 2u;\nint offset = 4; int subset=1;";
+                     layout(constant_id = SPEC_SHADING) const uint SHADING = 2u;\nint offset = 4; int subset=1;\n\
+                     layout(location = VARYING_UV) out vec4 uv; int allocation = 2;";
         assert_eq!(literal_layout_numbers(named), Vec::<String>::new());
     }
 

@@ -28,26 +28,26 @@ layout(constant_id = SPEC_VERTEX_AO) const bool VERTEX_AO = true;
 layout(set = SET_SCENE, binding = BINDING_SSAO) uniform sampler2D ssao_image;
 #endif
 
-layout(location = 0) in vec3 in_world_pos;
-layout(location = 1) in vec3 in_normal;
-layout(location = 2) in vec4 in_tangent;
-layout(location = 3) in vec4 in_uv;
-layout(location = 4) in vec4 in_color;
-layout(location = 5) in vec3 in_diffuse_front;
-layout(location = 6) in vec3 in_specular_front;
-layout(location = 7) in vec3 in_diffuse_back;
-layout(location = 8) in vec3 in_specular_back;
-layout(location = 9) flat in vec3 in_flat_diffuse_front;
-layout(location = 10) flat in vec3 in_flat_specular_front;
-layout(location = 11) flat in vec3 in_flat_diffuse_back;
-layout(location = 12) flat in vec3 in_flat_specular_back;
-layout(location = 13) in vec3 in_barycentric;
-layout(location = 14) in vec4 in_slot_uv[3];
-layout(location = 17) in vec3 in_object_pos;
+layout(location = VARYING_WORLD_POS) in vec3 in_world_pos;
+layout(location = VARYING_NORMAL) in vec3 in_normal;
+layout(location = VARYING_TANGENT) in vec4 in_tangent;
+layout(location = VARYING_UV) in vec4 in_uv;
+layout(location = VARYING_COLOR) in vec4 in_color;
+layout(location = VARYING_DIFFUSE_FRONT) in vec3 in_diffuse_front;
+layout(location = VARYING_SPECULAR_FRONT) in vec3 in_specular_front;
+layout(location = VARYING_DIFFUSE_BACK) in vec3 in_diffuse_back;
+layout(location = VARYING_SPECULAR_BACK) in vec3 in_specular_back;
+layout(location = VARYING_FLAT_DIFFUSE_FRONT) flat in vec3 in_flat_diffuse_front;
+layout(location = VARYING_FLAT_SPECULAR_FRONT) flat in vec3 in_flat_specular_front;
+layout(location = VARYING_FLAT_DIFFUSE_BACK) flat in vec3 in_flat_diffuse_back;
+layout(location = VARYING_FLAT_SPECULAR_BACK) flat in vec3 in_flat_specular_back;
+layout(location = VARYING_BARYCENTRIC) in vec3 in_barycentric;
+layout(location = VARYING_SLOT_UV) in vec4 in_slot_uv[3];
+layout(location = VARYING_OBJECT_POS) in vec3 in_object_pos;
 // Baked per-vertex ambient occlusion (the mesh's _AO attribute; 1 where it has none).
-layout(location = 18) in float in_vertex_ao;
+layout(location = VARYING_VERTEX_AO) in float in_vertex_ao;
 
-layout(location = 0) out vec4 out_color;
+layout(location = OUTPUT_COLOR) out vec4 out_color;
 
 // A continuous ramp for the mip level D: blue at 0 through cyan, green, yellow to red at 8.
 vec3 level_colour(float d) {

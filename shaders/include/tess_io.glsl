@@ -5,14 +5,14 @@
 #define BLINN_TESS_IO_GLSL
 
 #define TESS_VARYINGS(DIR, PREFIX, ARRAY)                       \
-    layout(location = 0) DIR vec3 PREFIX##world_pos ARRAY;      \
-    layout(location = 1) DIR vec3 PREFIX##normal ARRAY;         \
-    layout(location = 2) DIR vec4 PREFIX##tangent ARRAY;        \
-    layout(location = 3) DIR vec4 PREFIX##uv ARRAY;             \
-    layout(location = 4) DIR vec4 PREFIX##color ARRAY;          \
-    layout(location = 13) DIR vec3 PREFIX##barycentric ARRAY;   \
-    layout(location = 14) DIR vec4 PREFIX##slot_uv ARRAY[3];    \
-    layout(location = 17) DIR vec3 PREFIX##object_pos ARRAY;     \
-    layout(location = 18) DIR float PREFIX##vertex_ao ARRAY;
+    layout(location = VARYING_WORLD_POS) DIR vec3 PREFIX##world_pos ARRAY;      \
+    layout(location = VARYING_NORMAL) DIR vec3 PREFIX##normal ARRAY;         \
+    layout(location = VARYING_TANGENT) DIR vec4 PREFIX##tangent ARRAY;        \
+    layout(location = VARYING_UV) DIR vec4 PREFIX##uv ARRAY;             \
+    layout(location = VARYING_COLOR) DIR vec4 PREFIX##color ARRAY;          \
+    layout(location = VARYING_BARYCENTRIC) DIR vec3 PREFIX##barycentric ARRAY;   \
+    layout(location = VARYING_SLOT_UV) DIR vec4 PREFIX##slot_uv ARRAY[3];    \
+    layout(location = VARYING_OBJECT_POS) DIR vec3 PREFIX##object_pos ARRAY;     \
+    layout(location = VARYING_VERTEX_AO) DIR float PREFIX##vertex_ao ARRAY;
 
 #endif

@@ -17,6 +17,7 @@ pub mod pipeline;
 pub mod pipeline_cache;
 pub mod queries;
 pub mod readback;
+pub mod recording;
 pub mod renderdoc;
 pub mod sampler;
 pub mod shader;

@@ -38,6 +38,8 @@ pub struct Pipeline {
     ctx: Context,
     pub raw: vk::Pipeline,
     pub name: String,
+    /// Graphics or compute: where it is bound.
+    pub bind_point: vk::PipelineBindPoint,
 }
 
 impl Drop for Pipeline {
@@ -198,7 +200,7 @@ impl Pipeline {
             .map_err(|(_, e)| e)
             .vk("vkCreateGraphicsPipelines")?[0];
         ctx.set_name(raw, desc.name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, name: desc.name.to_string() })
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: desc.name.to_string(), bind_point: vk::PipelineBindPoint::GRAPHICS })
     }
 
     pub fn compute(
@@ -221,7 +223,7 @@ impl Pipeline {
             .map_err(|(_, e)| e)
             .vk("vkCreateComputePipelines")?[0];
         ctx.set_name(raw, name);
-        Ok(Pipeline { ctx: ctx.clone(), raw, name: name.to_string() })
+        Ok(Pipeline { ctx: ctx.clone(), raw, name: name.to_string(), bind_point: vk::PipelineBindPoint::COMPUTE })
     }
 }
 

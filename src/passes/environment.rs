@@ -7,6 +7,7 @@ use crate::error::Result;
 use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::LevelView;
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::Recorder;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::environment::EnvironmentMaps;
@@ -68,29 +69,10 @@ impl Pass for EnvironmentPass {
         PassKind::Environment
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, _frame: &FrameResources) {
-        let device = ctx.device();
+    fn record(&self, _step: u32, rec: &Recorder, _frame: &FrameResources) {
+        // The lat-long map is sampled, the cube's level 0 written in GENERAL.
         let push = [self.size, self.lod.to_bits(), 0, 0];
-        // SAFETY: the executor put the lat-long map in SHADER_READ_ONLY_OPTIMAL and the cube's
-        // level 0 in GENERAL; every object outlives the submission, which is waited on.
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout.raw,
-                SET_COMPUTE,
-                &[self.set.set],
-                &[],
-            );
-            device.cmd_push_constants(
-                cmd,
-                self.layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(&push),
-            );
-            device.cmd_dispatch(cmd, self.size.div_ceil(8), self.size.div_ceil(8), 6);
-        }
+        let groups = [self.size.div_ceil(8), self.size.div_ceil(8), 6];
+        rec.compute((&self.pipeline, &self.layout), (SET_COMPUTE, &self.set, &[]), bytemuck::cast_slice(&push), groups);
     }
 }

@@ -4,9 +4,10 @@
 
 use super::specialization::{ForwardConstants, TessellationConstants};
 use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
-use super::{whole_viewport, DrawRecord, FrameResources, Pass};
+use super::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
+use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::layout::PushConstants;
@@ -141,15 +142,7 @@ impl ForwardPass {
 
     /// One draw: its pipeline and material bound where they change, its cull mode and front
     /// face, its push constants.
-    fn record_draw(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        scene: &GpuScene,
-        range: &DrawRange,
-        bound: &mut Bound,
-    ) {
-        let device = ctx.device();
+    fn record_draw(&self, rec: &Recorder, scene: &GpuScene, range: &DrawRange, bound: &mut Bound) {
         let Some(pipeline) = self.material_pipeline.get(range.material).and_then(|&p| self.pipelines.get(p)) else {
             return;
         };
@@ -168,39 +161,22 @@ impl ForwardPass {
             base_vertex: range.base_vertex,
             pad: 0,
         };
-        // SAFETY: called inside the pass's rendering, with the scene's set bound; every bound
-        // object outlives the submission.
-        unsafe {
-            if bound.pipeline != Some(pipeline.raw) {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                bound.pipeline = Some(pipeline.raw);
-            }
-            if bound.material != Some(range.material) {
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.layout.raw,
-                    SET_MATERIAL,
-                    &[scene.material_set.set],
-                    &[scene.material_offset(range.material)],
-                );
-                bound.material = Some(range.material);
-            }
-            ctx.cmds().set_cull_mode(cmd, cull);
-            ctx.cmds().set_front_face(cmd, front);
-            device.cmd_push_constants(
-                cmd,
-                self.layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::bytes_of(&push),
-            );
-            if self.pulls_triangles {
-                // The vertex shader fetches whole triangles itself: a non-indexed draw.
-                device.cmd_draw(cmd, range.index_count, 1, 0, 0);
-            } else {
-                device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
-            }
+        if bound.pipeline != Some(pipeline.raw) {
+            rec.bind_pipeline(pipeline);
+            bound.pipeline = Some(pipeline.raw);
+        }
+        if bound.material != Some(range.material) {
+            let offset = [scene.material_offset(range.material)];
+            rec.bind_set(vk::PipelineBindPoint::GRAPHICS, &self.layout, SET_MATERIAL, &scene.material_set, &offset);
+            bound.material = Some(range.material);
+        }
+        rec.set_faces(cull, front);
+        rec.push(&self.layout, bytemuck::bytes_of(&push));
+        if self.pulls_triangles {
+            // The vertex shader fetches whole triangles itself: a non-indexed draw.
+            rec.draw(range.index_count);
+        } else {
+            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex);
         }
     }
 
@@ -238,65 +214,38 @@ impl Pass for ForwardPass {
             .collect()
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
-        let device = ctx.device();
+    fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
         let prepass = self.role == ForwardRole::AoPrepass;
         let colour = match &frame.images.ao_normals {
             Some(normals) if prepass => normals,
             _ => &frame.images.colour,
         };
-        let extent = colour.extent();
         // The pre-pass clears to alpha 0: no geometry there.
-        let clear = if prepass { [0.0; 4] } else { self.clear_colour };
-        let color = [vk::RenderingAttachmentInfo::default()
-            .image_view(colour.view())
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(if self.over_skybox && !prepass {
-                vk::AttachmentLoadOp::LOAD
-            } else {
-                vk::AttachmentLoadOp::CLEAR
-            })
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })];
-        // Kept: the AO reads the pre-pass's, the volume pass forward's, and captures both.
-        let depth_store = vk::AttachmentStoreOp::STORE;
-        let depth = frame.images.depth.as_ref().filter(|_| self.depth).map(|depth| {
-            vk::RenderingAttachmentInfo::default()
-                .image_view(depth.view())
-                .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(depth_store)
-                .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } })
-        });
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
-        if let Some(depth) = &depth {
-            rendering = rendering.depth_attachment(depth);
-        }
-        let viewport = whole_viewport(extent);
+        let load = match (prepass, self.over_skybox) {
+            (true, _) => Load::Clear([0.0; 4]),
+            (false, true) => Load::Keep,
+            (false, false) => Load::Clear(self.clear_colour),
+        };
+        // Cleared to 0, the far plane of reverse-Z; kept: the AO reads the pre-pass's, the
+        // volume pass forward's, and captures both.
+        let depth = frame.images.depth.as_ref().filter(|_| self.depth);
+        let depth = depth.map(|image| Attachment { image, load: Load::Clear([0.0; 4]) });
+        rec.begin_rendering(recording::whole(colour), Some(Attachment { image: colour, load }), depth);
         let scene = frame.scene;
-        // SAFETY: the executor put both attachments in the layouts used here; every bound
-        // object outlives the submission, which the renderer waits for.
-        unsafe {
-            ctx.cmds().begin_rendering(cmd, &rendering);
-            device.cmd_set_viewport(cmd, 0, &[viewport]);
-            device.cmd_set_scissor(cmd, 0, &[area]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw,
-                SET_SCENE,
-                &[scene.descriptors.set],
-                &[frame.frame_offset],
-            );
-            device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
-            // The ranges come opaque first, then blended back to front (see GpuScene).
-            let mut bound = Bound::default();
-            for range in &scene.ranges {
-                self.record_draw(ctx, cmd, scene, range, &mut bound);
-            }
-            ctx.cmds().end_rendering(cmd);
+        rec.bind_set(
+            vk::PipelineBindPoint::GRAPHICS,
+            &self.layout,
+            SET_SCENE,
+            &scene.descriptors,
+            &[frame.frame_offset],
+        );
+        rec.bind_index_buffer(&scene.indices);
+        // The ranges come opaque first, then blended back to front (see GpuScene).
+        let mut bound = Bound::default();
+        for range in &scene.ranges {
+            self.record_draw(rec, scene, range, &mut bound);
         }
+        rec.end_rendering();
     }
 }
 

@@ -6,9 +6,9 @@
 
 use super::{FrameResources, ImageAccess, Pass};
 use crate::gpu::blit::blit_level;
-use crate::gpu::{Context, Image, ImageUse};
+use crate::gpu::recording::Recorder;
+use crate::gpu::{Image, ImageUse};
 use crate::plan::{MipTarget, PassKind};
-use ash::vk;
 
 pub struct MipsPass {
     target: MipTarget,
@@ -51,9 +51,9 @@ impl Pass for MipsPass {
         Some(uses)
     }
 
-    fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+    fn record(&self, step: u32, rec: &Recorder, frame: &FrameResources) {
         for image in self.images(frame).into_iter().filter(|i| i.mip_levels() > step + 1) {
-            blit_level(ctx, cmd, image, step + 1);
+            blit_level(rec.context(), rec.command_buffer(), image, step + 1);
         }
     }
 }

@@ -14,13 +14,13 @@ pub mod variants;
 pub mod volume;
 pub mod volume_occupancy;
 
-use crate::gpu::{Context, Image, ImageUse};
+use crate::gpu::recording::Recorder;
+use crate::gpu::{Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::GpuScene;
 use crate::plan::PassKind;
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
-use ash::vk;
 
 // A pipeline layout numbers its sets in the order it lists them, and every graphics layout
 // here lists the scene's set first and the material's second: the numbers the shaders use.
@@ -60,7 +60,7 @@ pub trait Pass {
         None
     }
 
-    fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources);
+    fn record(&self, step: u32, rec: &Recorder, frame: &FrameResources);
 
     /// The draws `record` records, for captures.
     fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
@@ -84,16 +84,4 @@ pub struct DrawRecord {
     pub count: u32,
     pub instances: u32,
     pub indexed: bool,
-}
-
-/// The viewport covering a whole attachment, depth 0 to 1.
-pub fn whole_viewport(extent: vk::Extent2D) -> vk::Viewport {
-    vk::Viewport {
-        x: 0.0,
-        y: 0.0,
-        width: extent.width as f32,
-        height: extent.height as f32,
-        min_depth: 0.0,
-        max_depth: 1.0,
-    }
 }

@@ -9,11 +9,12 @@
 //! pass has its own tiles and matrices.
 
 use super::specialization::TessellationConstants;
-use super::{whole_viewport, DrawRecord, FrameResources, Pass};
+use super::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::{Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::Context;
+use crate::gpu::{Context, Image};
 use crate::gpu_scene::shadow_maps::{depth_format, ShadowMaps};
 use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::report::{SHADOW_DISPLACED_PIPELINE, SHADOW_PIPELINE};
@@ -144,89 +145,46 @@ impl Pass for ShadowPass {
         (0..tiles).flat_map(|_| per_tile.iter().cloned()).collect()
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
+    fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
         let map = &frame.shadows.maps[self.map];
         // A shadow pass exists only for a map of the atlas.
         let Some(atlas) = &frame.images.shadow_atlas else { return };
         for face in 0..map.views.len() as u32 {
             let (area, view_proj) = ShadowMaps::face_drawing(map, face);
-            self.record_tile(ctx, cmd, frame, atlas, area, &view_proj);
+            self.record_tile(rec, frame, atlas, area, &view_proj);
         }
     }
 }
 
 impl ShadowPass {
     /// Renders one tile and its guard ring: the render area is what it draws, so the clear
-    /// touches only that.
-    fn record_tile(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        frame: &FrameResources,
-        atlas: &crate::gpu::Image,
-        area: vk::Rect2D,
-        view_proj: &Mat4,
-    ) {
-        let device = ctx.device();
-        let (origin, extent) = (area.offset, area.extent);
-        let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(atlas.view())
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
-        let rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).depth_attachment(&depth);
-        let viewport = vk::Viewport { x: origin.x as f32, y: origin.y as f32, ..whole_viewport(extent) };
+    /// (to 0, reverse-Z's far plane) touches only that.
+    fn record_tile(&self, rec: &Recorder, frame: &FrameResources, atlas: &Image, area: vk::Rect2D, view_proj: &Mat4) {
         let scene = frame.scene;
-        let layout = self.pipeline.layout.raw;
-        // SAFETY: the executor put the atlas in DEPTH_ATTACHMENT_OPTIMAL; every bound object
-        // outlives the submission, which the renderer waits for.
-        unsafe {
-            ctx.cmds().begin_rendering(cmd, &rendering);
-            device.cmd_set_viewport(cmd, 0, &[viewport]);
-            device.cmd_set_scissor(cmd, 0, &[area]);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                layout,
-                SET_SCENE,
-                &[scene.descriptors.set],
-                &[frame.frame_offset],
-            );
-            device.cmd_bind_index_buffer(cmd, scene.indices.raw(), 0, vk::IndexType::UINT32);
-            ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
-            ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
-            let (mut bound_pipeline, mut bound_material) = (None, None);
-            for range in self.drawn(scene) {
-                let pipeline = self.pipeline.for_material(range.material);
-                if bound_pipeline != Some(pipeline.raw) {
-                    device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                    bound_pipeline = Some(pipeline.raw);
-                }
-                // Only the tessellated pipeline reads the material (its height map and scale).
-                if self.pipeline.displaced.is_some() && bound_material != Some(range.material) {
-                    device.cmd_bind_descriptor_sets(
-                        cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        layout,
-                        SET_MATERIAL,
-                        &[scene.material_set.set],
-                        &[scene.material_offset(range.material)],
-                    );
-                    bound_material = Some(range.material);
-                }
-                let push =
-                    ShadowPush { view_proj: view_proj.to_cols_array_2d(), draw_index: range.draw_index, pad: [0; 3] };
-                device.cmd_push_constants(
-                    cmd,
-                    layout,
-                    vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
-                device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.base_vertex, 0);
+        let layout = &self.pipeline.layout;
+        let graphics = vk::PipelineBindPoint::GRAPHICS;
+        rec.begin_rendering(area, None, Some(Attachment { image: atlas, load: Load::Clear([0.0; 4]) }));
+        rec.bind_set(graphics, layout, SET_SCENE, &scene.descriptors, &[frame.frame_offset]);
+        rec.bind_index_buffer(&scene.indices);
+        rec.set_faces(vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
+        let (mut bound_pipeline, mut bound_material) = (None, None);
+        for range in self.drawn(scene) {
+            let pipeline = self.pipeline.for_material(range.material);
+            if bound_pipeline != Some(pipeline.raw) {
+                rec.bind_pipeline(pipeline);
+                bound_pipeline = Some(pipeline.raw);
             }
-            ctx.cmds().end_rendering(cmd);
+            // Only the tessellated pipeline reads the material (its height map and scale).
+            if self.pipeline.displaced.is_some() && bound_material != Some(range.material) {
+                let offset = [scene.material_offset(range.material)];
+                rec.bind_set(graphics, layout, SET_MATERIAL, &scene.material_set, &offset);
+                bound_material = Some(range.material);
+            }
+            let push =
+                ShadowPush { view_proj: view_proj.to_cols_array_2d(), draw_index: range.draw_index, pad: [0; 3] };
+            rec.push(layout, bytemuck::bytes_of(&push));
+            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex);
         }
+        rec.end_rendering();
     }
 }

@@ -7,9 +7,10 @@
 
 use super::specialization::SkyboxConstants;
 use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
-use super::{whole_viewport, DrawRecord, FrameResources, Pass};
+use super::{DrawRecord, FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
+use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::GpuScene;
@@ -81,47 +82,19 @@ impl Pass for SkyboxPass {
         }]
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
-        let device = ctx.device();
+    fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
         let colour = &frame.images.colour;
-        let extent = colour.extent();
-        let color = [vk::RenderingAttachmentInfo::default()
-            .image_view(colour.view())
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            // First, the triangle covers every pixel: nothing to clear or keep. After the
-            // geometry, it fills in around it.
-            .load_op(if self.after_geometry { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::DONT_CARE })
-            .store_op(vk::AttachmentStoreOp::STORE)];
-        let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(frame.images.depth().view())
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            // Later passes (the volume pass) read it.
-            .store_op(vk::AttachmentStoreOp::STORE);
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let mut rendering = vk::RenderingInfo::default().render_area(area).layer_count(1).color_attachments(&color);
-        if self.after_geometry {
-            rendering = rendering.depth_attachment(&depth);
-        }
-        // SAFETY: the executor put the target in COLOR_ATTACHMENT_OPTIMAL; every bound
-        // object outlives the submission, which the renderer waits for.
-        unsafe {
-            ctx.cmds().begin_rendering(cmd, &rendering);
-            device.cmd_set_viewport(cmd, 0, &[whole_viewport(extent)]);
-            device.cmd_set_scissor(cmd, 0, &[area]);
-            ctx.cmds().set_cull_mode(cmd, vk::CullModeFlags::NONE);
-            ctx.cmds().set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw,
-                SET_SCENE,
-                &[frame.scene.descriptors.set],
-                &[frame.frame_offset],
-            );
-            device.cmd_draw(cmd, 3, 1, 0, 0);
-            ctx.cmds().end_rendering(cmd);
-        }
+        // First, the triangle covers every pixel: nothing to clear or keep. After the
+        // geometry, it fills in around it, tested against the depth that later passes (the
+        // volume pass) read too.
+        let load = if self.after_geometry { Load::Keep } else { Load::DontCare };
+        let depth = self.after_geometry.then(|| Attachment { image: frame.images.depth(), load: Load::Keep });
+        rec.begin_rendering(recording::whole(colour), Some(Attachment { image: colour, load }), depth);
+        rec.set_faces(vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
+        rec.bind_pipeline(&self.pipeline);
+        let scene_set = &frame.scene.descriptors;
+        rec.bind_set(vk::PipelineBindPoint::GRAPHICS, &self.layout, SET_SCENE, scene_set, &[frame.frame_offset]);
+        rec.draw(3);
+        rec.end_rendering();
     }
 }

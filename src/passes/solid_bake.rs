@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::{Image, ImageDesc, ImageShape};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::Recorder;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Buffer, Context, ImageUse};
 use crate::gpu_scene::layout::GpuMaterial;
@@ -132,24 +133,11 @@ impl SolidBakePass {
         Ok(SolidBakePass { jobs, layout, pipeline })
     }
 
-    fn record_jobs(&self, ctx: &Context, cmd: vk::CommandBuffer) {
-        let device = ctx.device();
-        // SAFETY: every object outlives the submission, which is waited on; the volumes are in
-        // GENERAL for storage writes (the executor's barrier, or bake_now's).
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-            for job in &self.jobs {
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.layout.raw,
-                    SET_COMPUTE,
-                    &[job.set.set],
-                    &[],
-                );
-                let groups = job.n.div_ceil(4);
-                device.cmd_dispatch(cmd, groups, groups, groups);
-            }
+    fn record_jobs(&self, rec: &Recorder) {
+        // The volumes are written in GENERAL (the executor's barrier, or bake_now's).
+        for job in &self.jobs {
+            let groups = job.n.div_ceil(4);
+            rec.compute((&self.pipeline, &self.layout), (SET_COMPUTE, &job.set, &[]), &[], [groups; 3]);
         }
     }
 }
@@ -159,8 +147,8 @@ impl Pass for SolidBakePass {
         PassKind::SolidBake
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, _frame: &FrameResources) {
-        self.record_jobs(ctx, cmd);
+    fn record(&self, _step: u32, rec: &Recorder, _frame: &FrameResources) {
+        self.record_jobs(rec);
     }
 }
 
@@ -183,7 +171,9 @@ pub fn bake_now(
         let mut batch = BarrierBatch::default();
         batch.use_image(&image, ImageUse::StorageCompute, true);
         batch.record(ctx, cmd);
-        pass.record_jobs(ctx, cmd);
+        // SAFETY: `cmd` is recording, and the pass and the image outlive the submission,
+        // which is waited on.
+        pass.record_jobs(&unsafe { Recorder::new(ctx, cmd) });
         let mut batch = BarrierBatch::default();
         batch.use_image(&image, then, false);
         batch.record(ctx, cmd);

@@ -7,6 +7,7 @@ use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::Recorder;
 use crate::gpu::sampler::{Sampler, SamplerInfo};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
@@ -96,29 +97,10 @@ impl Pass for SsaoPass {
         self.kind
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
-        let device = ctx.device();
-        // SAFETY: the executor put the depth, the normals and the input in
-        // SHADER_READ_ONLY_OPTIMAL and the output in GENERAL; every object outlives the
-        // submission, which is waited on.
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout.raw,
-                SET_COMPUTE,
-                &[self.set.set],
-                &[frame.frame_offset],
-            );
-            device.cmd_push_constants(
-                cmd,
-                self.layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(&self.push),
-            );
-            device.cmd_dispatch(cmd, self.extent.width.div_ceil(8), self.extent.height.div_ceil(8), 1);
-        }
+    fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
+        // The depth, the normals and the input are sampled, the output written in GENERAL.
+        let groups = [self.extent.width.div_ceil(8), self.extent.height.div_ceil(8), 1];
+        let set = (SET_COMPUTE, &self.set, &[frame.frame_offset][..]);
+        rec.compute((&self.pipeline, &self.layout), set, bytemuck::cast_slice(&self.push), groups);
     }
 }

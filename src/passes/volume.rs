@@ -11,6 +11,7 @@ use super::{FrameResources, ImageAccess, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::Recorder;
 use crate::gpu::sampler::{Sampler, SamplerInfo};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Buffer, Context, Image, ImageUse};
@@ -256,24 +257,11 @@ impl Pass for VolumePass {
         Some(targets.into_iter().chain(grids).collect())
     }
 
-    fn record(&self, step: u32, ctx: &Context, cmd: vk::CommandBuffer, frame: &FrameResources) {
-        let device = ctx.device();
+    fn record(&self, step: u32, rec: &Recorder, frame: &FrameResources) {
         let Some(job) = self.jobs.get(step as usize) else { return };
         let Some(pipeline) = &self.pipelines[job.pipeline] else { return };
-        // SAFETY: the executor put the depth in SHADER_READ_ONLY_OPTIMAL and the colour
-        // target in GENERAL; the volumes stay sampled from their upload on; every object
-        // outlives the submission, which is waited on.
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout.raw,
-                SET_COMPUTE,
-                &[job.set.set],
-                &[frame.frame_offset],
-            );
-            device.cmd_dispatch(cmd, self.extent.width.div_ceil(8), self.extent.height.div_ceil(8), 1);
-        }
+        // The depth and the volume are sampled, the colour target composited in GENERAL.
+        let groups = [self.extent.width.div_ceil(8), self.extent.height.div_ceil(8), 1];
+        rec.compute((pipeline, &self.layout), (SET_COMPUTE, &job.set, &[frame.frame_offset]), &[], groups);
     }
 }

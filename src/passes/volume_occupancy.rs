@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::{ImageDesc, ImageShape};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use crate::gpu::recording::Recorder;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Buffer, Context, Image};
 use crate::gpu_scene::GpuScene;
@@ -112,24 +113,11 @@ impl Pass for VolumeOccupancyPass {
         PassKind::VolumeOccupancy
     }
 
-    fn record(&self, _step: u32, ctx: &Context, cmd: vk::CommandBuffer, _frame: &FrameResources) {
-        let device = ctx.device();
-        // SAFETY: the volumes are sampled from their upload on and the grids in GENERAL (the
-        // executor's barrier); every object outlives the submission, which is waited on.
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-            for job in &self.jobs {
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.layout.raw,
-                    SET_COMPUTE,
-                    &[job.set.set],
-                    &[],
-                );
-                let [x, y, z] = job.blocks.map(|b| b.div_ceil(4));
-                device.cmd_dispatch(cmd, x, y, z);
-            }
+    fn record(&self, _step: u32, rec: &Recorder, _frame: &FrameResources) {
+        // The volumes are sampled from their upload on, the grids written in GENERAL.
+        for job in &self.jobs {
+            let groups = job.blocks.map(|b| b.div_ceil(4));
+            rec.compute((&self.pipeline, &self.layout), (SET_COMPUTE, &job.set, &[]), &[], groups);
         }
     }
 }

@@ -6,6 +6,7 @@
 use crate::gpu::barriers::TransitionRecord;
 use crate::gpu::queries::{PassStatistics, PipelineStatistics, Timestamps};
 use crate::gpu::readback::Readback;
+use crate::gpu::recording::Recorder;
 use crate::gpu::{labels, BarrierBatch, Context, ImageUse};
 use crate::passes::{DrawRecord, FrameResources, Pass};
 use crate::plan::resources::Access;
@@ -88,7 +89,8 @@ fn declare_step<'a>(batch: &mut BarrierBatch<'a>, s: &Scheduled, step: u32, fram
 
 /// Records one pass: per step its barriers, then its commands; all in one label, span and
 /// statistics query. Returns the transitions recorded.
-fn record_pass(ctx: &Context, cmd: vk::CommandBuffer, s: &Scheduled, frame: &FrameResources, rec: &mut Recording) {
+fn record_pass(recorder: &Recorder, s: &Scheduled, frame: &FrameResources, rec: &mut Recording) {
+    let (ctx, cmd) = (recorder.context(), recorder.command_buffer());
     let label = s.planned.kind.label();
     labels::begin(ctx, cmd, &label);
     let span = rec.timestamps.as_deref_mut().and_then(|ts| ts.begin(cmd, &label));
@@ -104,7 +106,7 @@ fn record_pass(ctx: &Context, cmd: vk::CommandBuffer, s: &Scheduled, frame: &Fra
         if step == 0 && s.pass.takes_statistics() {
             query = rec.statistics.as_deref_mut().and_then(|stats| stats.begin(cmd));
         }
-        s.pass.record(step, ctx, cmd, frame);
+        s.pass.record(step, recorder, frame);
     }
     if let (Some(stats), Some(query)) = (rec.statistics.as_deref_mut(), query) {
         stats.end(cmd, query);
@@ -143,12 +145,16 @@ pub fn record_frame(
     }
     let frame_span =
         options.frame_span.and_then(|name| rec.timestamps.as_deref_mut().and_then(|ts| ts.begin(cmd, name)));
+    // SAFETY: the caller's `cmd` is recording; the renderer keeps every pass's objects and
+    // the frame's resources alive until the submission is done (it waits for it, and the
+    // viewer's frames in flight retire nothing before their fence).
+    let recorder = unsafe { Recorder::new(ctx, cmd) };
     let mut recorded = Vec::new();
     for s in passes {
         if options.skip_shadows && matches!(s.planned.kind, PassKind::Shadow { .. }) {
             continue;
         }
-        record_pass(ctx, cmd, s, frame, rec);
+        record_pass(&recorder, s, frame, rec);
         recorded.push(s.planned.kind);
     }
     if let (Some(ts), Some(span)) = (rec.timestamps.as_deref_mut(), frame_span) {

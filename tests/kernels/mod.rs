@@ -13,6 +13,7 @@ pub mod volume_cases;
 use ash::vk;
 use blinn::gpu::descriptors::{BufferBinding, DescriptorSet};
 use blinn::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
+use blinn::gpu::recording::Recorder;
 use blinn::gpu::shader::ShaderModule;
 use blinn::gpu::Buffer;
 use blinn::gpu::Context;
@@ -30,29 +31,13 @@ fn dispatch_cases(ctx: &Context, name: &str, spirv: &[u8], set: &DescriptorSet, 
     let module = ShaderModule::new(name, spirv)?;
     let pipeline = Pipeline::compute(ctx, name, &module, &layout, &Specialization::none())?;
     ctx.submit_and_wait(name, |cmd| {
-        let device = ctx.device();
         let mut to_host = blinn::gpu::BarrierBatch::default();
         to_host.compute_to_host();
-        // SAFETY: every object is alive until the submission completes (it is waited on).
-        unsafe {
-            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
-            device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                layout.raw,
-                SET_COMPUTE,
-                &[set.set],
-                &[],
-            );
-            device.cmd_push_constants(
-                cmd,
-                layout.raw,
-                vk::ShaderStageFlags::ALL_GRAPHICS | vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::cast_slice(&push),
-            );
-            device.cmd_dispatch(cmd, push[0].div_ceil(WORKGROUP), 1, 1);
-        }
+        // SAFETY: `cmd` is recording, and every object is alive until the submission
+        // completes (it is waited on).
+        let rec = unsafe { Recorder::new(ctx, cmd) };
+        let groups = [push[0].div_ceil(WORKGROUP), 1, 1];
+        rec.compute((&pipeline, &layout), (SET_COMPUTE, set, &[]), bytemuck::cast_slice(&push), groups);
         to_host.record(ctx, cmd);
         Ok(())
     })
