@@ -11,61 +11,21 @@
 //!   time per draw is the quantity to watch.
 
 use crate::bench::{run, BenchOptions};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::gpu::Context;
-use crate::named::Named;
 use crate::scene::shapes::{ground_plane, unit_cube, uv_sphere};
 use crate::scene::{builtin, Camera, Light, LightKind, LightShadow, Material, MeshInstance, Scene};
 use crate::settings::{Settings, ShadowFilter};
 use crate::study::report::{Column, PlotSpec, Row, Table};
 use glam::{Mat4, Vec3};
-use std::fmt;
-use std::str::FromStr;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Sweep {
-    Pixels,
-    Triangles,
-    Lights,
-    Draws,
-}
-
-impl Sweep {
-    pub fn parse(s: &str) -> Result<Sweep> {
-        match s {
-            "pixels" => Ok(Sweep::Pixels),
-            "triangles" => Ok(Sweep::Triangles),
-            "lights" => Ok(Sweep::Lights),
-            "draws" => Ok(Sweep::Draws),
-            other => Err(Error::Usage(format!("--sweep {other}: expected pixels, triangles, lights or draws"))),
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Sweep::Pixels => "pixels",
-            Sweep::Triangles => "triangles",
-            Sweep::Lights => "lights",
-            Sweep::Draws => "draws",
-        }
-    }
-}
-
-impl Named for Sweep {
-    const ALL: &'static [Sweep] = &[Sweep::Pixels, Sweep::Triangles, Sweep::Lights, Sweep::Draws];
-}
-
-impl fmt::Display for Sweep {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Sweep {
-    type Err = Error;
-
-    fn from_str(s: &str) -> Result<Sweep> {
-        Sweep::parse(s)
+crate::choice! {
+    /// `--sweep`: the quantity a sweep grows.
+    pub enum Sweep for "--sweep", default Pixels {
+        Pixels = "pixels",
+        Triangles = "triangles",
+        Lights = "lights",
+        Draws = "draws",
     }
 }
 
@@ -212,6 +172,6 @@ mod tests {
         assert!((3_600_000..4_400_000).contains(&t), "{t} triangles");
         assert_eq!(lights_scene(64).lights.len(), 64);
         assert_eq!(draws_scene(10_000).instances.len(), 10_000);
-        assert!(Sweep::parse("colours").is_err());
+        assert!("colours".parse::<Sweep>().is_err());
     }
 }

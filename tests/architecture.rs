@@ -12,16 +12,16 @@ use std::path::{Path, PathBuf};
 /// (module, the modules it may use). Lowest layer first.
 const LAYERS: &[(&str, &[&str])] = &[
     ("error", &[]),
-    ("named", &[]),
+    ("flags", &["error"]),
     ("shader_interface", &[]),
-    ("scene", &["error", "named"]),
+    ("scene", &["error", "flags"]),
     ("projection", &["scene"]),
     ("shadow", &["scene"]),
     ("shaders", &[]),
     ("gpu", &["error"]),
     ("reference", &["error", "scene", "shadow"]),
     ("bake", &["error", "scene", "reference"]),
-    ("settings", &["error", "named", "scene", "shader_interface"]),
+    ("settings", &["error", "flags", "scene", "shader_interface"]),
     ("output", &["error", "scene", "settings"]),
     ("plan", &["error", "scene", "projection", "shadow", "shader_interface", "settings"]),
     (
@@ -51,9 +51,12 @@ const LAYERS: &[(&str, &[&str])] = &[
             "renderer",
         ],
     ),
-    ("bench", &["error", "named", "scene", "gpu", "settings", "output", "plan", "renderer", "study"]),
-    ("viewer", &["error", "named", "scene", "gpu", "settings", "output", "plan", "renderer", "capture"]),
+    ("bench", &["error", "flags", "scene", "gpu", "settings", "output", "plan", "renderer", "study"]),
+    ("viewer", &["error", "flags", "scene", "gpu", "settings", "output", "plan", "renderer", "capture"]),
 ];
+
+/// The crate's exported macros, with the module that defines each.
+const MACROS: &[(&str, &str)] = &[("choice", "flags"), ("words_flag", "flags")];
 
 /// The top-level module a file of src/ belongs to: `src/gpu/image.rs` and `src/gpu.rs` are
 /// `gpu`; `bench_sweep.rs` is part of `bench`. None for the crate roots and the binary
@@ -88,7 +91,14 @@ fn crate_paths(text: &str) -> BTreeSet<String> {
         if let Some(group) = rest.strip_prefix('{') {
             found.extend(group_heads(group));
         } else {
-            found.insert(identifier(rest));
+            let name = identifier(rest);
+            // `crate::choice!` is a macro at the crate's root: a use of the module that
+            // exports it.
+            let is_macro = rest[name.len()..].starts_with('!');
+            found.insert(match MACROS.iter().find(|(m, _)| is_macro && *m == name) {
+                Some((_, module)) => module.to_string(),
+                None => name,
+            });
         }
     }
     found.retain(|m| !m.is_empty() && m != "self");

@@ -348,7 +348,7 @@ fn builtin_bumps_bumps_its_left_pair_and_bump_off_removes_it() {
     let (w, h) = (160u32, 90u32);
     let render = |bump: BumpOverride| {
         let mut scene = blinn::scene::builtin::load("bumps").unwrap();
-        bump.apply(&mut scene.materials);
+        blinn::plan::features::apply_bump(bump, &mut scene.materials);
         let settings = Settings { width: w, height: h, ..Settings::default() };
         let plan = blinn::plan::FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
         let bumped = plan.variants.iter().any(|v| v.features.bump_map);

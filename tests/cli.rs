@@ -227,10 +227,10 @@ fn a_closed_stdout_is_not_a_panic() {
 /// other name is a usage error (exit code 2) that lists them all.
 #[test]
 fn library_enums_parse_the_names_they_print() {
-    use blinn::named::Named;
+    use blinn::flags::Named;
     use std::str::FromStr;
     fn check<T: Named + FromStr<Err = blinn::Error> + std::fmt::Debug>() {
-        let names = blinn::named::names::<T>();
+        let names = blinn::flags::names::<T>();
         for (value, name) in T::ALL.iter().zip(&names) {
             assert_eq!(name.parse::<T>().unwrap(), *value, "{name}");
             assert_eq!(names.iter().filter(|n| *n == name).count(), 1, "{name} is not unique");
@@ -257,7 +257,7 @@ fn library_enums_parse_the_names_they_print() {
     assert_eq!(blinn::settings::TargetFormat::Rgba16F.to_string(), "rgba16f");
     assert_eq!(blinn::settings::DebugView::ShadowFactor.to_string(), "shadow-factor");
     assert_eq!(blinn::settings::DebugView::MipLevel.to_string(), "mip-level");
-    assert_eq!(blinn::settings::FilterOverride::Anisotropic(8).to_string(), "aniso8");
+    assert_eq!(blinn::settings::FilterOverride::Aniso8.to_string(), "aniso8");
 }
 
 #[test]
@@ -301,7 +301,8 @@ fn help_lists_possible_values_defaults_docs_and_examples() {
     };
     let render = help(&["render", "--help"]);
     for needle in [
-        "[default: srgb8 where the frame ends as 8-bit sRGB",
+        "auto is srgb8 where the frame ends as 8-bit sRGB",
+        "[default: auto]",
         "[default: pcf3]",
         "[default: phong]",
         "possible values: none, mip-level, uv, normals, normals-geometric, barycentric, shadow-factor, shadow-map, env",

@@ -7,6 +7,15 @@ mod common;
 use blinn::scene::srgb::linear_to_srgb8;
 use blinn::settings::{Settings, TargetFormat};
 
+/// Whether the plan of a frame that ends as 8-bit sRGB (a PNG) takes the 8-bit target under
+/// `--hdr-format auto`.
+fn plans_eight_bits(scene: &blinn::scene::Scene, settings: &Settings) -> bool {
+    let mut settings = settings.clone();
+    settings.derived.eight_bit_output = true;
+    let plan = blinn::plan::FramePlan::build(scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+    plan.colour == TargetFormat::Srgb8
+}
+
 fn png_codes(scene: &blinn::scene::Scene, target_format: TargetFormat) -> Vec<u8> {
     let settings = Settings { width: 320, height: 180, target_format, ..Settings::default() };
     let frame = common::render(scene, &settings);
@@ -17,7 +26,7 @@ fn png_codes(scene: &blinn::scene::Scene, target_format: TargetFormat) -> Vec<u8
 fn the_srgb8_target_gives_the_rgba16f_targets_png_to_one_code() {
     for name in ["default", "wgpu-skybox", "wgpu-mipmap", "shadows"] {
         let scene = blinn::scene::builtin::load(name).unwrap();
-        assert!(Settings::default().eight_bit_suffices(&scene), "{name}");
+        assert!(plans_eight_bits(&scene, &Settings::default()), "{name}");
         let (eight, half) = (png_codes(&scene, TargetFormat::Srgb8), png_codes(&scene, TargetFormat::Rgba16F));
         let worst = eight.iter().zip(&half).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
         let off = eight.iter().zip(&half).filter(|(a, b)| a != b).count();
@@ -30,15 +39,19 @@ fn the_srgb8_target_gives_the_rgba16f_targets_png_to_one_code() {
 #[test]
 fn what_needs_hdr_keeps_a_float_target() {
     let volume = blinn::scene::builtin::load("volume").unwrap();
-    assert!(!Settings::default().eight_bit_suffices(&volume));
+    assert!(!plans_eight_bits(&volume, &Settings::default()));
+    // An EXR (a frame that does not end as 8 bits) keeps RGBA16F.
     let scene = blinn::scene::builtin::load("default").unwrap();
+    let plan =
+        blinn::plan::FramePlan::build(&scene, &Settings::default(), &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
+    assert_eq!(plan.colour, TargetFormat::Rgba16F);
     for settings in [
         Settings { exposure: 1.0, ..Settings::default() },
         Settings { tonemap: blinn::settings::Tonemap::Aces, ..Settings::default() },
         Settings { spp: 4, ..Settings::default() },
         Settings { debug: blinn::settings::DebugView::Uv, ..Settings::default() },
     ] {
-        assert!(!settings.eight_bit_suffices(&scene), "{settings:?}");
+        assert!(!plans_eight_bits(&scene, &settings), "{settings:?}");
     }
     // The CLI's plan of a PNG render says which target it takes.
     let plan = |extra: &[&str]| {

@@ -48,7 +48,7 @@ fn on_the_checkerboard_nearest_is_worst_and_aniso16_and_ewa_beat_trilinear() {
         ("nearest", FilterOverride::Nearest),
         ("bilinear", FilterOverride::Bilinear),
         ("trilinear", FilterOverride::Trilinear),
-        ("aniso16", FilterOverride::Anisotropic(16)),
+        ("aniso16", FilterOverride::Aniso16),
         ("ewa", FilterOverride::Ewa),
     ];
     let errors: Vec<(&str, f64)> =
@@ -104,7 +104,7 @@ const ALL_FILTERS: [FilterOverride; 5] = [
     FilterOverride::Nearest,
     FilterOverride::Bilinear,
     FilterOverride::Trilinear,
-    FilterOverride::Anisotropic(16),
+    FilterOverride::Aniso16,
     FilterOverride::Ewa,
 ];
 

@@ -229,10 +229,7 @@ fn blinn_plan_prints_the_plan_that_runs() {
         let builtin_name = format!("builtin:{name}");
         args.insert(1, &builtin_name);
         // The CLI's plan is a PNG render's: the 8-bit target where nothing HDR follows.
-        let mut settings = settings_of(flags);
-        if !flags.contains(&"--hdr-format") && settings.eight_bit_suffices(&scene) {
-            settings.target_format = blinn::settings::TargetFormat::Srgb8;
-        }
+        let settings = settings_of(flags);
         let limits = blinn::renderer::device_limits(&ctx);
         assert_ne!(limits, DeviceLimits::UNLIMITED);
         let (plan, recorded) = {
@@ -250,17 +247,10 @@ fn blinn_plan_prints_the_plan_that_runs() {
     common::assert_validation_clean(ctx);
 }
 
-/// The settings the CLI makes from `flags` (with --width 64 --height 36).
+/// The settings the CLI makes from `flags` (with --width 64 --height 36), for a PNG render.
 fn settings_of(flags: &[&str]) -> Settings {
-    use blinn::settings::{EnvMap, Shading};
-    let mut settings = Settings { width: 64, height: 36, ..Settings::default() };
-    for pair in flags.chunks(2) {
-        match pair {
-            ["--debug", "uv"] => settings.debug = DebugView::Uv,
-            ["--env-map", "spherical"] => settings.env_map = EnvMap::Spherical,
-            ["--shading", "gouraud"] => settings.shading = Shading::Gouraud,
-            other => panic!("settings_of does not know {other:?}"),
-        }
-    }
+    let mut settings = blinn::flags::parse::<Settings>(flags).unwrap();
+    (settings.width, settings.height) = (64, 36);
+    settings.derived.eight_bit_output = true;
     settings
 }

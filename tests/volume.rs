@@ -115,7 +115,7 @@ fn gpu_bucky(compositing: blinn::settings::VolumeCompositing, size: u32) -> Vec<
         volume: VolumeSettings {
             step: VolumeStep::World(0.01),
             max_steps: 500,
-            correction: None,
+            correction: false,
             compositing,
             ..VolumeSettings::default()
         },
@@ -644,18 +644,13 @@ fn shaded_samples_match_the_f64_march_under_point_spot_and_directional_lights() 
     }
     // The lighting is there to be got wrong: unlit, the same render is far from the lit truth.
     let scene = bucky_at(DVec3::ZERO, R32F);
-    let unlit = VolumeSettings { shading: Some(false), ..VolumeSettings::default() };
     let (lit_mean, _) = against_f64(&scene, VolumeSettings::default(), 32);
     let gpu_unlit = {
         use blinn::settings::{Settings, TargetFormat};
-        let settings = Settings {
-            width: 32,
-            height: 32,
-            target_format: TargetFormat::Rgba32F,
-            volume: unlit,
-            ..Settings::default()
-        };
-        common::render(&scene, &settings).rgba
+        let mut unlit = scene.clone();
+        unlit.volumes[0].look.shading = None;
+        let settings = Settings { width: 32, height: 32, target_format: TargetFormat::Rgba32F, ..Settings::default() };
+        common::render(&unlit, &settings).rgba
     };
     let gpu_lit = {
         use blinn::settings::{Settings, TargetFormat};
@@ -680,13 +675,11 @@ fn the_volume_pass_exists_only_with_a_volume_and_a_capture_shows_its_slices() {
         "{}",
         pass.reason
     );
-    // Unlit by default; --volume-shading on says so, with the lights.
+    // Unlit by default; a lit look (what --volume-shading on makes) says so, with the lights.
     assert!(!pass.reason.contains("lit"), "{}", pass.reason);
-    let shaded = Settings {
-        volume: blinn::settings::VolumeSettings { shading: Some(true), ..Default::default() },
-        ..Settings::default()
-    };
-    let plan = FramePlan::build(&with, &shaded, &DeviceLimits::UNLIMITED).unwrap();
+    let mut shaded = with.clone();
+    shaded.volumes[0].look.shading = Some(Default::default());
+    let plan = FramePlan::build(&shaded, &Settings::default(), &DeviceLimits::UNLIMITED).unwrap();
     let pass = plan.passes.iter().find(|p| p.kind == PassKind::Volume).unwrap();
     assert!(
         pass.reason.contains("samples lit (Blinn-Phong") && pass.reason.contains("by 1 light(s)"),
@@ -743,7 +736,11 @@ fn empty_space_skipping_changes_no_pixel() {
                     skipping,
                     compositing,
                     sampling,
-                    transfer_before_interpolation: before,
+                    transfer_order: if before {
+                        blinn::settings::TransferOrder::Before
+                    } else {
+                        blinn::settings::TransferOrder::After
+                    },
                     ..Default::default()
                 };
                 let settings = Settings {

@@ -47,7 +47,7 @@ pub fn run(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
         return run_sweep(sweep, options, &out_dir, &args);
     }
     // Timed as the frame of a PNG render would be.
-    let Prepared { scene, settings, .. } = prepare(&args, true)?.choose_eight_bit(&args);
+    let Prepared { scene, settings, .. } = prepare(&args, true)?.ending_as_8_bit();
     let device_start = std::time::Instant::now();
     let ctx = Context::new(&args.device.context_options())?;
     let clock = blinn::bench::ProcessClock {

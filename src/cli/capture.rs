@@ -28,7 +28,7 @@ pub fn run(cmd: CaptureCommand) -> anyhow::Result<ExitCode> {
     let CaptureCommand { output: dir, force, renderdoc, args } = cmd;
     blinn::capture::check_destination(&dir, force)?;
     // The frame as a PNG render draws it, so the manifest's plan is `blinn plan`'s.
-    let Prepared { scene_name, scene, settings, .. } = prepare(&args, true)?.choose_eight_bit(&args);
+    let Prepared { scene_name, scene, settings, .. } = prepare(&args, true)?.ending_as_8_bit();
     let ctx = Context::new(&args.device.context_options())?;
     let rd = renderdoc_if(renderdoc)?;
     if let Some(rd) = &rd {

@@ -20,7 +20,7 @@ pub struct PlanCommand {
 
 pub fn run(cmd: PlanCommand) -> anyhow::Result<ExitCode> {
     // The plan of a PNG render.
-    let Prepared { scene, settings, .. } = prepare(&cmd.render, true)?.choose_eight_bit(&cmd.render);
+    let Prepared { scene, settings, .. } = prepare(&cmd.render, true)?.ending_as_8_bit();
     let limits = match Context::new(&cmd.render.device.context_options()) {
         Ok(ctx) => blinn::renderer::device_limits(&ctx),
         // A --device that names no device is the user's to fix.

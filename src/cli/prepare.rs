@@ -4,7 +4,7 @@
 use super::args::RenderArgs;
 use blinn::scene::gltf::{self, LoadOptions, LoadTimings};
 use blinn::scene::{builtin, Camera, Scene};
-use blinn::settings::{DebugView, Settings, ShadowBias};
+use blinn::settings::Settings;
 use std::path::Path;
 
 /// A command's scene and settings, with what loading the scene took.
@@ -18,14 +18,11 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// --hdr-format's default for a frame that ends as 8-bit sRGB (a PNG, or a bench
-    /// standing for one): srgb8 where nothing HDR follows the forward pass, so the target
-    /// holds the PNG's codes at half RGBA16F's bytes; "only what the scene calls for"
-    /// applies to precision too. A given --hdr-format stays.
-    pub fn choose_eight_bit(mut self, args: &RenderArgs) -> Prepared {
-        if args.hdr_format.is_none() && self.settings.eight_bit_suffices(&self.scene) {
-            self.settings.target_format = blinn::settings::TargetFormat::Srgb8;
-        }
+    /// For a frame that ends as 8-bit sRGB (a PNG, or a bench standing for one):
+    /// `--hdr-format auto` then lets the plan pick srgb8 where nothing HDR follows the
+    /// forward pass, so the target holds the PNG's codes at half RGBA16F's bytes.
+    pub fn ending_as_8_bit(mut self) -> Prepared {
+        self.settings.derived.eight_bit_output = true;
         self
     }
 }
@@ -50,6 +47,7 @@ pub fn prepare(args: &RenderArgs, force_all: bool) -> anyhow::Result<Prepared> {
         load_scene(&scene_name, args)?
     };
     args.volume.add_to(&mut scene)?;
+    args.volume.override_looks(&mut scene);
     warnings.extend(apply_env_arg(args, &mut scene)?);
     let mut settings = settings_from(args, &mut scene)?;
     if force_all && args.force_all {
@@ -103,51 +101,17 @@ fn apply_env_arg(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Option<S
 
 fn settings_from(args: &RenderArgs, scene: &mut Scene) -> blinn::Result<Settings> {
     select_camera(args, scene)?;
-    args.bump.apply(&mut scene.materials);
+    let mut settings = args.settings.clone();
+    blinn::plan::features::apply_bump(settings.bump, &mut scene.materials);
     // A camera's aspect ratio sets the default width; the render size always sets the aspect.
     let aspect = scene.camera.and_then(|c| c.aspect_ratio).filter(|a| a.is_finite() && *a > 0.0);
-    let height = args.height.unwrap_or(720);
-    let width = args.width.unwrap_or_else(|| match aspect {
-        Some(a) => ((height as f32 * a).round() as u32).clamp(1, blinn::settings::MAX_DIMENSION),
+    settings.height = args.height.unwrap_or(720);
+    settings.width = args.width.unwrap_or_else(|| match aspect {
+        Some(a) => ((settings.height as f32 * a).round() as u32).clamp(1, blinn::settings::MAX_DIMENSION),
         None => 1280,
     });
-    let settings = Settings {
-        width,
-        height,
-        filter: args.filter,
-        spp: args.spp,
-        shadows: args.shadows,
-        shadow_res: args.shadow_res,
-        point_faces: args.point_faces,
-        shadow_depth: args.shadow_depth,
-        shadow_bias: ShadowBias::parse(&args.shadow_bias)?,
-        // No flag: only the shadow and reflection studies change them.
-        pcss: blinn::settings::PcssConstants::default(),
-        reflection_blur: blinn::settings::ReflectionBlur::default(),
-        env_map: args.env_map,
-        env_res: args.env_res,
-        debug_light: args.light,
-        derived: blinn::settings::Derived { free_camera: args.free_camera, ..Default::default() },
-        mips: args.mips,
-        transcode: args.transcode,
-        tessellation: args.tessellation,
-        tess_edge: args.tess_edge,
-        noise_aa: args.noise_aa,
-        ao: args.ao,
-        ao_radius: args.ao_radius,
-        ao_samples: args.ao_samples,
-        ao_resolution: args.ao_resolution,
-        volume: args.volume.settings()?,
-        solid: blinn::settings::SolidMode::parse(&args.solid)?,
-        debug: args.debug.unwrap_or(DebugView::None),
-        shading: args.shading,
-        ambient: args.ambient,
-        exposure: args.exposure,
-        tonemap: args.tonemap,
-        target_format: args.hdr_format.unwrap_or_default(),
-        camera: camera_override(args, scene),
-    };
-    settings.validate()?;
+    settings.camera = camera_override(args, scene);
+    settings.derived.free_camera = args.free_camera;
     Ok(settings)
 }
 

@@ -54,7 +54,7 @@ pub fn run(cmd: RenderCommand) -> anyhow::Result<ExitCode> {
     });
     let prepared = prepared?;
     let ctx = ctx?;
-    let prepared = if format == OutputFormat::Png { prepared.choose_eight_bit(&args) } else { prepared };
+    let prepared = if format == OutputFormat::Png { prepared.ending_as_8_bit() } else { prepared };
     let Prepared { scene_name, scene, settings, load_timings } = prepared;
     let rd = renderdoc_if(renderdoc)?;
     let start = Instant::now();

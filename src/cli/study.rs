@@ -6,7 +6,6 @@ use blinn::gpu::Context;
 use blinn::scene::environment::Environment;
 use blinn::scene::gltf::{self, LoadOptions};
 use blinn::scene::{builtin, Scene};
-use blinn::settings::Settings;
 use blinn::study;
 use blinn::study::report::{self, PlotSpec, Table};
 use clap::{Args, ValueEnum};
@@ -39,9 +38,10 @@ pub struct StudyCommand {
     /// Folder for the tables and plots (created if missing).
     #[arg(short, long, default_value = "study")]
     output: PathBuf,
-    #[arg(long, default_value_t = 320)]
+    /// The studies' image size.
+    #[arg(long, default_value_t = 320, value_parser = blinn::flags::in_range::<1, { blinn::settings::MAX_DIMENSION }>())]
     width: u32,
-    #[arg(long, default_value_t = 180)]
+    #[arg(long, default_value_t = 180, value_parser = blinn::flags::in_range::<1, { blinn::settings::MAX_DIMENSION }>())]
     height: u32,
     /// The glTF scene of the filtering study.
     #[arg(long, default_value = "assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf")]
@@ -80,8 +80,6 @@ impl StudyKind {
 }
 
 pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
-    let settings = Settings { width: args.width, height: args.height, ..Settings::default() };
-    settings.validate()?;
     let (width, height) = (args.width, args.height);
     // Every input is read before the folder is made, so that a bad one creates nothing.
     let gltf_scene = if args.which.includes(StudyKind::Filtering) { Some(load_gltf(&args.gltf)?) } else { None };
@@ -146,7 +144,8 @@ pub fn run(args: StudyCommand) -> anyhow::Result<ExitCode> {
     if args.which.includes(StudyKind::Surface) {
         write("surface", &study::surface::study(&ctx, width, height)?, &study::surface::plot())?;
         let (rgba, w, h) = study::surface::side_by_side(&ctx, width, height)?;
-        let png = blinn::output::encode(&rgba, w, h, blinn::output::OutputFormat::Png, 0.0, settings.tonemap)?;
+        let png =
+            blinn::output::encode(&rgba, w, h, blinn::output::OutputFormat::Png, 0.0, blinn::settings::Tonemap::None)?;
         let path = args.output.join("surface-side-by-side.png");
         blinn::output::write_atomically(&path, &png)?;
         written.push(path);

@@ -83,15 +83,11 @@ impl ShadowMaps {
         plan: &FramePlan,
     ) -> Result<(ShadowMaps, Option<Image>)> {
         let bounds = scene_bounds(scene);
-        let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+        let camera = &plan.view.camera;
         // A camera that will move gets the whole-scene fit, which holds from anywhere.
-        let frustum = if settings.derived.free_camera {
-            None
-        } else {
-            camera_frustum(&camera, settings.width as f64 / settings.height as f64)
-        };
+        let frustum = if settings.derived.free_camera { None } else { camera_frustum(camera, plan.view.aspect_f64()) };
         // The GPU sees positions relative to the render origin.
-        let origin = super::render_origin(&camera);
+        let origin = super::render_origin(camera);
         let layout = &plan.shadow_atlas;
         let mut maps = Vec::new();
         for place in &layout.maps {

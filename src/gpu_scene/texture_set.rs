@@ -68,7 +68,7 @@ impl TextureSet {
         let mut sampler_descs = Vec::new();
         let mut slots = Vec::new();
         for (t, texture) in scene.textures.iter().enumerate() {
-            let desc = filter.map_or(texture.sampler, |f| f.apply(texture.sampler));
+            let desc = crate::plan::textures::sampler_of(filter, texture.sampler);
             let image = *image_keys.entry((texture.image, texture.srgb)).or_insert_with(|| {
                 uploads.push(TextureUpload {
                     name: format!("{} ({})", fitted[texture.image].name, if texture.srgb { "sRGB" } else { "linear" }),

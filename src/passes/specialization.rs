@@ -3,6 +3,7 @@
 //! `layout(constant_id = SPEC_*)`), so that no list of values has to follow the ids' order.
 
 use crate::gpu::pipeline::Specialization;
+use crate::plan::shader_codes;
 use crate::settings::{DebugView, PcssConstants, ReflectionBlur, Settings, Shading, ShadowFilter, Tessellation};
 use crate::shader_interface::{
     SPEC_ALPHA_TEST, SPEC_ANISOTROPIC, SPEC_AO_PREPASS, SPEC_AO_SOURCE, SPEC_BUMP_MAP, SPEC_DEBUG,
@@ -73,12 +74,12 @@ impl ForwardConstants {
     /// (constant id, value) for every constant.
     pub fn pairs(&self) -> [(u32, u32); 34] {
         [
-            (SPEC_SHADING, self.shading.shader_id()),
+            (SPEC_SHADING, shader_codes::shading(self.shading)),
             (SPEC_TEXTURE_COUNT, self.texture_count),
             (SPEC_TEXTURED, u32::from(self.textured)),
             (SPEC_TEXTURE_SLOTS, self.texture_slots),
-            (SPEC_DEBUG, self.debug.shader_id()),
-            (SPEC_SHADOW_KERNEL, self.shadow_kernel.kernel()),
+            (SPEC_DEBUG, shader_codes::debug_view(self.debug)),
+            (SPEC_SHADOW_KERNEL, shader_codes::shadow_kernel(self.shadow_kernel)),
             (SPEC_REFLECTS, u32::from(self.reflects)),
             (SPEC_NORMAL_MAP, u32::from(self.normal_map)),
             (SPEC_OCCLUSION_MAP, u32::from(self.occlusion_map)),
@@ -101,7 +102,7 @@ impl ForwardConstants {
             (SPEC_PCSS_SEARCH_GRID, self.pcss.search_grid),
             (SPEC_PCSS_FILTER_GRID, self.pcss.filter_grid),
             (SPEC_PCSS_MAX_TEXELS, self.pcss.max_texels),
-            (SPEC_REFLECTION_BLUR, self.reflection_blur.rule.shader_id()),
+            (SPEC_REFLECTION_BLUR, shader_codes::blur_rule(self.reflection_blur.rule)),
             // The shader's `const int` reads the same 32 bits.
             (SPEC_REFLECTION_BIAS, self.reflection_blur.bias as u32),
             (SPEC_MATERIAL_MODELS, self.material_models),

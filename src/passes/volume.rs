@@ -18,7 +18,7 @@ use crate::gpu::{Buffer, Context, Image, ImageUse};
 use crate::gpu_scene::GpuScene;
 use crate::plan::PassKind;
 use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
-use crate::settings::{VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
+use crate::settings::{TransferOrder, VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 use crate::shader_interface::{
     BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_LIGHTS, BINDING_VOLUME_OCCUPANCY,
     BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET, SET_COMPUTE, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_VOLUME_SHADED,
@@ -56,7 +56,7 @@ pub fn world_step(volume: &SceneVolume, step: VolumeStep) -> f64 {
 }
 
 fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Result<VolumeParams> {
-    let look = settings.look_of(&volume.look);
+    let look = &volume.look;
     if look.transfer.len() > MAX_TRANSFER_POINTS {
         return Err(Error::Unsupported(format!(
             "volume {}: {} transfer points, more than {MAX_TRANSFER_POINTS}",
@@ -79,14 +79,14 @@ fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Res
         march: [
             step as f32,
             settings.cutoff,
-            settings.correction.map_or(0.0, |r| world_step(volume, r) as f32),
+            settings.correction_step().map_or(0.0, |r| world_step(volume, r) as f32),
             if settings.jitter { 1.0 } else { 0.0 },
         ],
         counts: [
             settings.max_steps,
             look.transfer.len() as u32,
             u32::from(settings.compositing == VolumeCompositing::BackToFront),
-            u32::from(settings.transfer_before_interpolation),
+            u32::from(settings.transfer_order == TransferOrder::Before),
         ],
         transfer_x,
         transfer_rgba,
@@ -203,7 +203,7 @@ impl VolumePass {
                     },
                 ],
             )?;
-            let lit = settings.look_of(&volume.look).shading.is_some();
+            let lit = volume.look.shading.is_some();
             jobs.push(Job { _params: uniform, set, pipeline: usize::from(lit) });
         }
         let Some(first) = jobs.first() else {

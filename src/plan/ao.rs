@@ -8,7 +8,7 @@
 //! and a normal target; the AO is ray-marched against them and blurred, and the forward pass
 //! samples the blurred AO at its pixel.
 
-use super::features::SceneBindings;
+use super::features::{self, SceneBindings};
 use super::resources::{Access, Resource, Use};
 use super::{PassKind, PlannedPass, SkippedEffect};
 use crate::scene::Scene;
@@ -51,7 +51,7 @@ pub fn ssao(
     if settings.ambient.unwrap_or(scene.ambient).max_element() <= 0.0 {
         return Err(skip("the scene has no ambient light for AO to scale (--ambient R,G,B adds some)".into()));
     }
-    if !settings.debug.shows_lighting() {
+    if !features::shows_lighting(settings.debug) {
         return Err(skip(format!("--debug {} shows no lighting", settings.debug.name())));
     }
     if scene.instances.is_empty() {

@@ -13,7 +13,7 @@
 use crate::scene::environment::EnvSource;
 use crate::scene::material::HeightMode;
 use crate::scene::{AlphaMode, Material, Scene};
-use crate::settings::{DebugView, EnvMap, Settings, Shading, Tessellation};
+use crate::settings::{BumpOverride, DebugView, EnvMap, Settings, Shading, Tessellation};
 use crate::shader_interface::{ENV_CUBE, ENV_LAT_LONG, ENV_NONE, MODEL_EXPLICIT_BIT, MODEL_METAL_ROUGH_BIT};
 
 /// Where a shader reads the environment (ENV_SOURCE in shaders/include/env_lookup.glsl);
@@ -234,7 +234,7 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
     let reflective = m.metal_rough.is_some() || m.reflectivity.is_some_and(|r| r.max_element() > 0.0);
     // The debug views without lighting colour pixels from the vertex data and the base
     // texture's size alone.
-    let lit = settings.debug.shows_lighting();
+    let lit = shows_lighting(settings.debug);
     // Occlusion scales only the ambient term: without ambient light it changes nothing.
     let ambient_light = settings.ambient.unwrap_or(scene.ambient).max_element() > 0.0;
     let maps = settings.ao == crate::settings::AoMode::Map;
@@ -265,6 +265,38 @@ pub fn material_features(m: &Material, scene: &Scene, settings: &Settings) -> Ma
         specular: lit && (m.metal_rough.is_some() || m.ks.max_element() > 0.0),
         models: if m.metal_rough.is_some() { MODEL_METAL_ROUGH_BIT } else { MODEL_EXPLICIT_BIT },
         alpha_test: matches!(m.alpha_mode, AlphaMode::Mask { .. }),
+    }
+}
+
+/// Whether the picture `view` shows still shows lighting: the mip-level, UV, normal,
+/// barycentric and noise views colour each pixel from one quantity, so nothing reads the
+/// shadow maps or the environment's reflection (the plan culls them).
+pub fn shows_lighting(view: DebugView) -> bool {
+    !matches!(
+        view,
+        DebugView::MipLevel
+            | DebugView::Uv
+            | DebugView::Normals
+            | DebugView::NormalsGeometric
+            | DebugView::Barycentric
+            | DebugView::Noise
+    )
+}
+
+/// `--bump` applied to the scene's materials, before planning and upload: `off` drops height
+/// maps that only bump and turns "both" into "displacement"; forward and central set every
+/// height map's difference.
+pub fn apply_bump(bump: BumpOverride, materials: &mut [Material]) {
+    use crate::scene::material::HeightDifference;
+    for m in materials.iter_mut() {
+        let Some(height) = m.height.as_mut() else { continue };
+        match (bump, height.mode) {
+            (BumpOverride::Material, _) | (BumpOverride::Off, HeightMode::Displacement) => {}
+            (BumpOverride::Off, HeightMode::Bump) => m.height = None,
+            (BumpOverride::Off, HeightMode::Both) => height.mode = HeightMode::Displacement,
+            (BumpOverride::Forward, _) => height.difference = HeightDifference::Forward,
+            (BumpOverride::Central, _) => height.difference = HeightDifference::Central,
+        }
     }
 }
 

@@ -66,12 +66,12 @@ fn slots(m: &Material) -> impl Iterator<Item = &TextureRef> {
 }
 
 /// The mip need of every texture of the scene, in order.
-pub fn mip_needs(scene: &Scene, settings: &Settings) -> Vec<MipNeed> {
+pub fn mip_needs(scene: &Scene, settings: &Settings, view: &super::view::FrameView) -> Vec<MipNeed> {
     let mut needs: Vec<MipNeed> = scene
         .textures
         .iter()
         .map(|t| {
-            let sampler = settings.filter.map_or(t.sampler, |f| f.apply(t.sampler));
+            let sampler = super::textures::sampler_of(settings.filter, t.sampler);
             let image = &scene.images[t.image];
             if sampler.mipmap.is_none() {
                 MipNeed::SamplerWithoutMips
@@ -88,16 +88,14 @@ pub fn mip_needs(scene: &Scene, settings: &Settings) -> Vec<MipNeed> {
     if !needs.iter().any(open) {
         return needs;
     }
-    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
-    let aspect = settings.width as f32 / settings.height.max(1) as f32;
-    let view_proj = view_projection(&camera, aspect).as_dmat4();
+    let view_proj = view_projection(&view.camera, view.aspect).as_dmat4();
     if !view_proj.is_finite() {
         for n in needs.iter_mut().filter(|n| open(n)) {
             *n = MipNeed::Minified;
         }
         return needs;
     }
-    let screen = DVec2::new(f64::from(settings.width), f64::from(settings.height));
+    let screen = DVec2::new(f64::from(view.width), f64::from(view.height));
     for instance in &scene.instances {
         let material = &scene.materials[instance.material];
         let refs: Vec<&TextureRef> = slots(material).filter(|r| needs.get(r.texture).is_some_and(open)).collect();
@@ -282,7 +280,8 @@ mod tests {
             camera: Some(Camera::look_at(Vec3::new(0.0, 3.0, 0.01), Vec3::ZERO, 45.0, 0.1)),
             ..Scene::default()
         };
-        let needs = |s: &Scene, t| mip_needs(s, &settings(t))[0];
+        let needs =
+            |s: &Scene, t| mip_needs(s, &settings(t), &super::super::view::resolve(s, &settings(t)).unwrap())[0];
         assert!(matches!(needs(&bumped, Tessellation::Auto), MipNeed::Magnified(_)));
         let mut displaced = bumped.clone();
         displaced.materials[0].height.as_mut().unwrap().mode = HeightMode::Displacement;

@@ -11,11 +11,15 @@ pub mod minification;
 pub mod reachability;
 pub mod report;
 pub mod resources;
+pub mod shader_codes;
 pub mod shadows;
+pub mod textures;
+pub mod view;
+pub mod volume;
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
-use crate::settings::{DebugView, Settings, ShadowFilter};
+use crate::settings::{DebugView, Settings, ShadowFilter, TargetFormat, Tonemap};
 use features::{EnvRead, ForwardVariant, SceneBindings};
 use minification::MipNeed;
 use resources::{Access, Resource, Use};
@@ -181,16 +185,23 @@ pub struct FramePlan {
     pub bake_size: u32,
     /// `--ao ssao` where it runs: its radius, rays and resolution.
     pub ao: Option<ao::AoPlan>,
+    /// The colour target's format (`--hdr-format`, with auto decided: colour_format).
+    pub colour: TargetFormat,
+    /// The camera, the size and the aspect ratio of the frame.
+    pub view: view::FrameView,
 }
 
 impl FramePlan {
     pub fn build(scene: &Scene, settings: &Settings, limits: &DeviceLimits) -> Result<FramePlan> {
+        let view = view::resolve(scene, settings)?;
+        shadows::check_pcss(settings)?;
         let (settings, tessellation_warning) = &features::tessellation_within_limits(scene, settings, limits);
         let (mut casters, mut skipped) = shadows::shadow_casters(scene, settings);
-        let (shadow_atlas, limit_warning) = shadows::within_limits(scene, settings, limits, &mut casters, &mut skipped);
+        let (shadow_atlas, limit_warning) =
+            shadows::within_limits(scene, (settings, &view), limits, &mut casters, &mut skipped);
         let mut warnings: Vec<String> = limit_warning.into_iter().collect();
         warnings.extend(tessellation_warning.clone());
-        let mip_needs = minification::mip_needs(scene, settings);
+        let mip_needs = minification::mip_needs(scene, settings, &view);
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         let variants = features::forward_variants(scene, settings);
         let displaced: Vec<&str> = variants
@@ -249,7 +260,7 @@ impl FramePlan {
         if scene.environment.is_some() && bindings.sky_after_geometry {
             frame_candidates.push(skybox_pass(settings, &bindings));
         }
-        match volume_pass(scene, settings) {
+        match volume::volume_pass(scene, settings) {
             Some(Ok(pass)) => {
                 if settings.volume.skipping {
                     once_candidates.push(PlannedPass {
@@ -301,13 +312,15 @@ impl FramePlan {
             mip_needs,
             light_kinds: features::light_kinds(scene),
             debug_light: settings.debug_light.or_else(|| shadow_lights.first().copied()).unwrap_or(0),
-            skybox_magnified: skybox_magnified(scene, settings, &bindings),
+            skybox_magnified: skybox_magnified(scene, settings, &view, &bindings),
             warnings,
             casting,
             shadow_atlas,
             baked,
             bake_size,
             ao: ao_plan,
+            colour: colour_format(scene, settings),
+            view,
         })
     }
 
@@ -469,7 +482,7 @@ fn forward_pass(
         )
     };
     let mut uses = vec![Use::new(Resource::SceneBuffers, Access::BufferRead)];
-    if shadow_maps && settings.debug.shows_lighting() {
+    if shadow_maps && features::shows_lighting(settings.debug) {
         uses.push(Use::new(Resource::ShadowAtlas, Access::SampledGraphics));
     }
     if bindings.textures {
@@ -495,62 +508,21 @@ fn forward_pass(
     PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }
 }
 
-/// The volume pass, after the forward pass, or why a scene's volumes are not drawn; None
-/// for a scene without volumes (nothing to say).
-fn volume_pass(scene: &Scene, settings: &Settings) -> Option<std::result::Result<PlannedPass, SkippedEffect>> {
-    if scene.volumes.is_empty() {
-        return None;
+/// `--hdr-format`, with auto decided: 8-bit sRGB where the frame ends as 8-bit sRGB (a PNG,
+/// not an EXR) and loses nothing for it (no tone mapping or exposure to apply to HDR values
+/// afterwards, one sample per pixel, as more are averaged in linear float, no volume, which
+/// composites into a float storage image, no debug view), else RGBA16F.
+fn colour_format(scene: &Scene, settings: &Settings) -> TargetFormat {
+    let eight_bit_suffices = settings.tonemap == Tonemap::None
+        && settings.exposure == 0.0
+        && settings.spp == 1
+        && settings.debug == DebugView::None
+        && scene.volumes.is_empty();
+    match settings.target_format {
+        TargetFormat::Auto if settings.derived.eight_bit_output && eight_bit_suffices => TargetFormat::Srgb8,
+        TargetFormat::Auto => TargetFormat::Rgba16F,
+        chosen => chosen,
     }
-    if !settings.debug.shows_lighting() {
-        let reason = format!("--debug {} shows no volumes", settings.debug.name());
-        return Some(Err(SkippedEffect { effect: "volume rendering", reason }));
-    }
-    let names: Vec<String> = scene
-        .volumes
-        .iter()
-        .map(|v| format!("{} ({}x{}x{})", v.name, v.data.width, v.data.height, v.data.depth))
-        .collect();
-    let v = &settings.volume;
-    let lit = scene.volumes.iter().filter(|volume| v.look_of(&volume.look).shading.is_some()).count();
-    let lighting = match (lit, scene.lights.len()) {
-        (0, _) => String::new(),
-        (_, lights) => format!(
-            ", {} lit (Blinn-Phong, the value's gradient as the normal) by {lights} light(s) and the ambient, unshadowed",
-            if lit == scene.volumes.len() { "samples".to_string() } else { format!("{lit} volume(s)' samples") }
-        ),
-    };
-    Some(Ok(PlannedPass {
-        kind: PassKind::Volume,
-        reason: format!(
-            "ray-marches {} after the opaque geometry, stopping at its depth: {}, {}, step {}, at most {} steps{}{}{lighting}",
-            names.join(", "),
-            match v.compositing {
-                crate::settings::VolumeCompositing::FrontToBack => format!("front to back to alpha {}", v.cutoff),
-                crate::settings::VolumeCompositing::BackToFront => "back to front".into(),
-            },
-            match v.sampling {
-                crate::settings::VolumeSampling::Trilinear => "trilinear",
-                crate::settings::VolumeSampling::Nearest => "nearest",
-            },
-            match v.step {
-                crate::settings::VolumeStep::Voxels(n) => format!("{n} voxel(s)"),
-                crate::settings::VolumeStep::World(w) => format!("{w} world units"),
-            },
-            v.max_steps,
-            if v.correction.is_some() { ", opacity corrected" } else { "" },
-            if v.skipping { ", skipping empty blocks" } else { "" },
-        ),
-        uses: vec![
-            Use::new(Resource::SceneBuffers, Access::BufferRead),
-            Use::new(Resource::Depth, Access::SampledCompute),
-            Use::new(Resource::Volumes, Access::SampledCompute),
-            Use::new(Resource::HdrColour, Access::StorageReadWrite),
-        ]
-        .into_iter()
-        .chain(v.skipping.then(|| Use::new(Resource::VolumeOccupancy, Access::SampledCompute)))
-        .collect(),
-        side_effect: false,
-    }))
 }
 
 /// The final image, and what a debug view reads back besides it.
@@ -618,7 +590,7 @@ fn effects_left_out(
     match &scene.environment {
         Some(_) if bindings.forward_env == EnvRead::None => skipped.push(SkippedEffect {
             effect: "reflection",
-            reason: if settings.debug.shows_lighting() {
+            reason: if features::shows_lighting(settings.debug) {
                 "no material reflects (extras.blinn_phong.reflectivity, or a metallic-roughness material, would)".into()
             } else {
                 format!("--debug {} shows no lighting", settings.debug.name())
@@ -644,11 +616,10 @@ fn effect_rank(effect: &str) -> u32 {
     }
 }
 
-fn skybox_magnified(scene: &Scene, settings: &Settings, bindings: &SceneBindings) -> bool {
+fn skybox_magnified(scene: &Scene, settings: &Settings, view: &view::FrameView, bindings: &SceneBindings) -> bool {
     let Some(env) = &scene.environment else { return false };
-    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
     environment::face_size(env, settings, bindings.skybox_env)
-        .is_some_and(|n| minification::skybox_magnified(&camera, settings.height, f64::from(n)))
+        .is_some_and(|n| minification::skybox_magnified(&view.camera, view.height, f64::from(n)))
 }
 
 /// `--force-all`: the scene and settings as if the scene called for every effect, to measure

@@ -116,11 +116,10 @@ pub fn pipelines(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
                 specialization: vec![("block", "8^3 voxels".into())],
             }),
             PassKind::Volume => {
-                let lit =
-                    |v: &crate::scene::volume_look::SceneVolume| settings.volume.look_of(&v.look).shading.is_some();
+                let lit = |v: &crate::scene::volume_look::SceneVolume| v.look.shading.is_some();
                 for shaded in [false, true] {
                     if scene.volumes.iter().any(|v| lit(v) == shaded) {
-                        let mut specialization = vec![("target", settings.target_format.to_string())];
+                        let mut specialization = vec![("target", plan.colour.to_string())];
                         if shaded {
                             specialization.push(("lights", scene.lights.len().to_string()));
                         }
@@ -234,8 +233,8 @@ pub fn resources(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<Pl
 /// The frame's colour and depth targets, and the buffer the colour is read back into.
 fn target_resources(plan: &FramePlan, settings: &Settings) -> Vec<PlannedResource> {
     let (w, h) = (u64::from(settings.width), u64::from(settings.height));
-    let (colour_format, colour_bpp) = match settings.target_format {
-        TargetFormat::Rgba16F => ("RGBA16F", 8),
+    let (colour_format, colour_bpp) = match plan.colour {
+        TargetFormat::Rgba16F | TargetFormat::Auto => ("RGBA16F", 8),
         TargetFormat::Rgba32F => ("RGBA32F", 16),
         TargetFormat::Srgb8 => ("RGBA8 sRGB", 4),
     };

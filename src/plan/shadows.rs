@@ -3,9 +3,11 @@
 //! left to reachability (a debug view without lighting reads none).
 
 use super::resources::{Access, Resource, Use};
+use super::view::FrameView;
 use super::{DeviceLimits, PassKind, PlannedPass, SkippedEffect};
+use crate::error::{Error, Result};
 use crate::scene::{AlphaMode, LightKind, Scene};
-use crate::settings::{PointFaces, Settings, ShadowFilter};
+use crate::settings::{PointFaces, Settings, ShadowFilter, PCSS_GRID_RANGE};
 use crate::shadow::atlas::{self, Layout};
 use crate::shadow::coverage;
 
@@ -47,12 +49,24 @@ pub fn shadow_casters(scene: &Scene, settings: &Settings) -> (Vec<(usize, Vec<bo
     (casters, skipped)
 }
 
+/// `--shadows pcss`'s constants (which no flag sets: the studies do) are usable.
+pub fn check_pcss(settings: &Settings) -> Result<()> {
+    let (lo, hi) = PCSS_GRID_RANGE;
+    let p = settings.pcss;
+    if !(lo..=hi).contains(&p.search_grid) || !(lo..=hi).contains(&p.filter_grid) || p.max_texels == 0 {
+        return Err(Error::Usage(format!(
+            "PCSS grids must be {lo} to {hi} samples a side, and its reach positive: {p:?}"
+        )));
+    }
+    Ok(())
+}
+
 /// Keeps the casters whose maps fit in the device's largest image (the first lights win);
 /// the others go to `skipped`. Returns the atlas of those that fit and, when some did not, a
 /// warning saying how many.
 pub fn within_limits(
     scene: &Scene,
-    settings: &Settings,
+    (settings, view): (&Settings, &FrameView),
     limits: &DeviceLimits,
     casters: &mut Vec<(usize, Vec<bool>)>,
     skipped: &mut Vec<SkippedEffect>,
@@ -60,7 +74,7 @@ pub fn within_limits(
     let lights: Vec<usize> = casters.iter().map(|(l, _)| *l).collect();
     let max = limits.max_image_dimension_2d;
     // Each light's sides are worked out once; only the packing is tried per prefix.
-    let maps = map_sides(scene, settings, &lights);
+    let maps = map_sides(scene, (settings, view), &lights);
     let (fitting, layout) =
         (0..=maps.len()).rev().find_map(|n| atlas::pack(&maps[..n], max).map(|layout| (n, layout))).unwrap_or_default();
     if lights.len() <= fitting {
@@ -79,8 +93,8 @@ pub fn within_limits(
 
 /// Each of `lights` (in map order) with its tiles' sides: a point light's six faces sized by
 /// their coverage of the screen (or all at --shadow-res), one tile of --shadow-res otherwise.
-fn map_sides(scene: &Scene, settings: &Settings, lights: &[usize]) -> Vec<(usize, Vec<u32>)> {
-    let screen = coverage_screen(scene, settings);
+fn map_sides(scene: &Scene, (settings, view): (&Settings, &FrameView), lights: &[usize]) -> Vec<(usize, Vec<u32>)> {
+    let screen = coverage_screen(settings, view);
     let bounds = crate::shadow::views::scene_bounds(scene);
     lights
         .iter()
@@ -102,16 +116,14 @@ fn map_sides(scene: &Scene, settings: &Settings, lights: &[usize]) -> Vec<(usize
 /// The camera point lights' faces are sized for; None for --point-faces full and when the
 /// camera will move (the viewer, --force-all), where every face gets --shadow-res (or the power
 /// of two below it).
-fn coverage_screen(scene: &Scene, settings: &Settings) -> Option<coverage::Screen> {
+fn coverage_screen(settings: &Settings, view: &FrameView) -> Option<coverage::Screen> {
     if settings.point_faces == PointFaces::Full || settings.derived.free_camera || settings.derived.force_all {
         return None;
     }
-    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
-    let aspect = settings.width as f32 / settings.height as f32;
     Some(coverage::Screen {
-        view_proj: crate::projection::view_projection(&camera, aspect).as_dmat4(),
-        width: settings.width,
-        height: settings.height,
+        view_proj: crate::projection::view_projection(&view.camera, view.aspect).as_dmat4(),
+        width: view.width,
+        height: view.height,
     })
 }
 

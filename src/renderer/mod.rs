@@ -121,8 +121,7 @@ impl Renderer {
     /// Moves the camera, for frames that use frame-constant slot `slot` (which no frame in
     /// flight may be reading).
     pub fn set_camera(&mut self, slot: u32, camera: &crate::scene::Camera) -> Result<()> {
-        let extent = self.images.colour.extent();
-        self.scene.set_camera(slot, camera, extent.width as f32 / extent.height.max(1) as f32)
+        self.scene.set_camera(slot, camera, self.plan.view.aspect)
     }
 
     /// The context the renderer draws with.

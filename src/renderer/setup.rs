@@ -88,7 +88,7 @@ impl SetupTimings {
 
 pub fn color_format(format: TargetFormat) -> vk::Format {
     match format {
-        TargetFormat::Rgba16F => vk::Format::R16G16B16A16_SFLOAT,
+        TargetFormat::Rgba16F | TargetFormat::Auto => vk::Format::R16G16B16A16_SFLOAT,
         TargetFormat::Rgba32F => vk::Format::R32G32B32A32_SFLOAT,
         TargetFormat::Srgb8 => vk::Format::R8G8B8A8_SRGB,
     }
@@ -109,7 +109,7 @@ pub fn device_limits(ctx: &Context) -> DeviceLimits {
 /// `depth`: whether any pass uses a depth buffer.
 fn targets(
     ctx: &Context,
-    settings: &Settings,
+    (settings, plan): (&Settings, &FramePlan),
     (depth, sampled_depth, storage_colour): (bool, bool, bool),
 ) -> Result<(Image, Option<Image>)> {
     let target = |name: &str, format, usage| {
@@ -129,7 +129,7 @@ fn targets(
     let storage = if storage_colour { vk::ImageUsageFlags::STORAGE } else { vk::ImageUsageFlags::empty() };
     let colour = target(
         "hdr colour",
-        color_format(settings.target_format),
+        color_format(plan.colour),
         vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC | storage,
     )?;
     // Captures read the depth back.
@@ -230,7 +230,6 @@ fn schedule(
 
 impl Renderer {
     pub fn new(ctx: &Context, scene: &Scene, settings: &Settings) -> Result<Renderer> {
-        settings.validate()?;
         if let Some(light) = settings.debug_light.filter(|&l| l >= scene.lights.len()) {
             return Err(crate::Error::Usage(format!(
                 "--light {light}: the scene has {} light(s), numbered from 0",
@@ -248,7 +247,7 @@ impl Renderer {
         let volumes = plan.has(PassKind::Volume);
         let (colour, depth) = targets(
             ctx,
-            settings,
+            (settings, &plan),
             (plan.uses(crate::plan::resources::Resource::Depth), plan.ao.is_some() || volumes, volumes),
         )?;
         let volume_images = if volumes {
@@ -306,11 +305,10 @@ impl Renderer {
             .collect();
         let bake_jobs: Vec<(&crate::scene::Material, (glam::Vec3, glam::Vec3))> =
             bake_boxes.iter().map(|&(m, corner, size)| (&scene.materials[m], (corner, size))).collect();
-        let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
         let params = UploadParams {
-            camera: &camera,
+            camera: &plan.view.camera,
             ambient: settings.ambient.unwrap_or(scene.ambient),
-            aspect: settings.width as f32 / settings.height as f32,
+            aspect: plan.view.aspect,
             shadows: &shadows,
             environment: &environment,
             textures: &textures,

@@ -6,53 +6,19 @@
 //! finite f32 range (subnormals up to 3.4e38) give the same directions as unit-sized ones: an f32
 //! cross product would overflow above about 1e19 and underflow below about 1e-19.
 
-use crate::error::Error;
-use crate::named::{self, Named};
 use glam::{DVec3, Vec3};
-use std::fmt;
-use std::str::FromStr;
 
-/// How the faces around a vertex are weighted when their normals are summed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum NormalWeighting {
-    /// Every face counts once: the normalised sum of the unit face normals, as in the notes.
-    Plain,
-    /// Each face is weighted by its area: the sum of the unnormalised cross products
-    /// (b - a) x (c - a), whose length is twice the area.
-    Area,
-    /// Each face is weighted by its interior angle at the vertex. The result does not depend on
-    /// how a surface is split into triangles, which makes it the usual default.
-    #[default]
-    Angle,
-}
-
-impl NormalWeighting {
-    pub const ALL: [NormalWeighting; 3] = [NormalWeighting::Plain, NormalWeighting::Area, NormalWeighting::Angle];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            NormalWeighting::Plain => "plain",
-            NormalWeighting::Area => "area",
-            NormalWeighting::Angle => "angle",
-        }
-    }
-}
-
-impl Named for NormalWeighting {
-    const ALL: &'static [NormalWeighting] = &NormalWeighting::ALL;
-}
-
-impl fmt::Display for NormalWeighting {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for NormalWeighting {
-    type Err = Error;
-
-    fn from_str(s: &str) -> Result<NormalWeighting, Error> {
-        named::find(s).ok_or_else(|| Error::Usage(named::unknown::<NormalWeighting>("--normals", s)))
+crate::choice! {
+    /// `--normals`: how the faces around a vertex are weighted when their normals are summed.
+    pub enum NormalWeighting for "--normals", default Angle {
+        /// Every face counts once: the normalised sum of the unit face normals, as in the notes.
+        Plain = "plain",
+        /// Each face is weighted by its area: the sum of the unnormalised cross products
+        /// (b - a) x (c - a), whose length is twice the area.
+        Area = "area",
+        /// Each face is weighted by its interior angle at the vertex. The result does not
+        /// depend on how a surface is split into triangles, which makes it the usual default.
+        Angle = "angle",
     }
 }
 

@@ -5,6 +5,7 @@
 
 use super::volume::VolumeData;
 use glam::{DMat4, Vec4};
+use std::path::Path;
 
 /// The most points a transfer function may have (the volume shader's array).
 pub const MAX_TRANSFER_POINTS: usize = 16;
@@ -84,4 +85,30 @@ pub struct SceneVolume {
     /// The unit cube of texture coordinates to the world (voxel i's centre at (i + 0.5) / n).
     pub box_matrix: DMat4,
     pub look: VolumeLook,
+}
+
+/// A transfer function file: [[x, r, g, b, a], ...], x increasing.
+pub fn read_transfer(path: &Path) -> crate::error::Result<Vec<(f32, Vec4)>> {
+    let bad = |reason: String| crate::error::Error::bad_input(path, reason);
+    let text = std::fs::read(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
+    let json: serde_json::Value = serde_json::from_slice(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
+    let list = json.as_array().ok_or_else(|| bad("must be a list of [x, r, g, b, a] points".into()))?;
+    if list.is_empty() || list.len() > MAX_TRANSFER_POINTS {
+        return Err(bad(format!("has {} points; 1 to {MAX_TRANSFER_POINTS} are allowed", list.len())));
+    }
+    let mut points = Vec::new();
+    for (i, p) in list.iter().enumerate() {
+        let v: Option<Vec<f32>> = p
+            .as_array()
+            .filter(|a| a.len() == 5)
+            .and_then(|a| a.iter().map(|x| x.as_f64().map(|x| x as f32)).collect());
+        let v = v
+            .filter(|v| v.iter().all(|x| x.is_finite()))
+            .ok_or_else(|| bad(format!("point {i}: {p} is not [x, r, g, b, a]")))?;
+        if points.last().is_some_and(|(x, _): &(f32, Vec4)| v[0] < *x) {
+            return Err(bad(format!("point {i}: x = {} comes before the point above it", v[0])));
+        }
+        points.push((v[0], Vec4::new(v[1], v[2], v[3], v[4])));
+    }
+    Ok(points)
 }

@@ -18,10 +18,10 @@ pub const FILTERS: [(&str, FilterOverride); 8] = [
     ("nearest", FilterOverride::Nearest),
     ("bilinear", FilterOverride::Bilinear),
     ("trilinear", FilterOverride::Trilinear),
-    ("aniso2", FilterOverride::Anisotropic(2)),
-    ("aniso4", FilterOverride::Anisotropic(4)),
-    ("aniso8", FilterOverride::Anisotropic(8)),
-    ("aniso16", FilterOverride::Anisotropic(16)),
+    ("aniso2", FilterOverride::Aniso2),
+    ("aniso4", FilterOverride::Aniso4),
+    ("aniso8", FilterOverride::Aniso8),
+    ("aniso16", FilterOverride::Aniso16),
     ("ewa", FilterOverride::Ewa),
 ];
 

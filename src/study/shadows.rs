@@ -143,7 +143,7 @@ pub fn study(ctx: &Context, width: u32, height: u32) -> Result<Table> {
             Settings { width, height, shadows: ShadowFilter::Hard, shadow_bias: bias, ..Settings::default() };
         rows.push(row(ctx, &scene, &refs, format!("hard 2048 {name}"), &settings)?);
     }
-    let default_bias = ShadowBias::default();
+    let default_bias = Settings::default().shadow_bias;
     for scale in BIAS_SCALES {
         let bias = ShadowBias {
             constant: default_bias.constant * scale,

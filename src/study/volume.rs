@@ -26,7 +26,7 @@ pub const TRUTH_STEP: f32 = 1.0 / 16.0;
 /// The f64 march the volume pass does for `volume` of `scene` under `settings`, lit (where
 /// the look says so) by the scene's lights and ambient.
 pub fn march_for(scene: &Scene, volume: &SceneVolume, settings: &VolumeSettings) -> March {
-    let look = settings.look_of(&volume.look);
+    let look = &volume.look;
     let shading = look.shading.map(|s| Shading {
         specular: f64::from(s.specular),
         shininess: f64::from(s.shininess),
@@ -50,7 +50,7 @@ pub fn march_for(scene: &Scene, volume: &SceneVolume, settings: &VolumeSettings)
             VolumeSampling::Nearest => Sampling::Nearest,
         },
         cutoff: f64::from(settings.cutoff),
-        correction: settings.correction.map(|r| world_step(volume, r)),
+        correction: settings.correction_step().map(|r| world_step(volume, r)),
         shading,
     }
 }
@@ -105,16 +105,21 @@ fn configs() -> Vec<Config> {
 pub fn study(ctx: &Context, size: u32) -> Result<Table> {
     let scene = crate::scene::builtin::load("volume")?;
     let under = crate::passes::forward::CLEAR_COLOR;
-    let truth_settings = |shaded: bool| VolumeSettings {
-        step: VolumeStep::Voxels(TRUTH_STEP),
-        max_steps: 1 << 20,
-        shading: Some(shaded),
-        ..VolumeSettings::default()
+    let truth_settings =
+        VolumeSettings { step: VolumeStep::Voxels(TRUTH_STEP), max_steps: 1 << 20, ..VolumeSettings::default() };
+    // builtin:volume is unlit; the lit configuration lights its samples, as
+    // `--volume-shading on` does.
+    let lit_scene = {
+        let mut lit = scene.clone();
+        for volume in &mut lit.volumes {
+            volume.look.shading = Some(Default::default());
+        }
+        lit
     };
     timing::step(&format!("truth: the f64 march at 1/16 voxel, {size}x{size}"));
-    let truth = truth_image(&scene, &truth_settings(false), size, under);
+    let truth = truth_image(&scene, &truth_settings, size, under);
     timing::step(&format!("truth: the f64 march at 1/16 voxel, lit, {size}x{size}"));
-    let lit_truth = truth_image(&scene, &truth_settings(true), size, under);
+    let lit_truth = truth_image(&lit_scene, &truth_settings, size, under);
     let mut rows = Vec::new();
     for config in configs() {
         for step in STEPS {
@@ -122,9 +127,8 @@ pub fn study(ctx: &Context, size: u32) -> Result<Table> {
             let volume = VolumeSettings {
                 step: VolumeStep::Voxels(step),
                 sampling,
-                correction: corrected.then_some(VolumeStep::Voxels(1.0)),
+                correction: corrected,
                 skipping,
-                shading: Some(shaded),
                 ..VolumeSettings::default()
             };
             let settings = Settings {
@@ -142,7 +146,7 @@ pub fn study(ctx: &Context, size: u32) -> Result<Table> {
                 if skipping { "on" } else { "off" },
                 if shaded { ", shaded" } else { "" }
             );
-            let mut renderer = Renderer::new(ctx, &scene, &settings)?;
+            let mut renderer = Renderer::new(ctx, if shaded { &lit_scene } else { &scene }, &settings)?;
             let times = timing::median_pass_ms(&mut renderer, &label, &["", "volume"])?;
             let frame = renderer.render()?;
             let rgb = opaque(&frame.rgba);

@@ -89,7 +89,7 @@ pub fn apply(action: Action, settings: &mut Settings, environment_on: &mut bool)
                 Some(FilterOverride::Nearest),
                 Some(FilterOverride::Bilinear),
                 Some(FilterOverride::Trilinear),
-                Some(FilterOverride::Anisotropic(16)),
+                Some(FilterOverride::Aniso16),
                 Some(FilterOverride::Ewa),
             ];
             settings.filter = next(&cycle, settings.filter);
@@ -131,7 +131,7 @@ pub fn modes(settings: &Settings, environment_on: bool) -> String {
     format!(
         "{}, filter {}, shadows {}, env {}, debug {}{}",
         settings.shading.name(),
-        settings.filter.map_or("file's".to_string(), |f| f.name()),
+        settings.filter.map_or("file's", |f| f.name()),
         settings.shadows.name(),
         if environment_on { "on" } else { "off" },
         settings.debug.name(),

@@ -80,7 +80,7 @@ pub fn run(
     settings: Settings,
     options: ViewOptions,
 ) -> Result<ViewSummary> {
-    let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
+    let camera = crate::plan::view::resolve(&scene, &settings)?.camera;
     let mut app = App {
         ctx: ctx.clone(),
         environment: scene.environment.clone(),

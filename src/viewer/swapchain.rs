@@ -4,57 +4,25 @@
 
 use crate::error::{Error, Result, VkContext};
 use crate::gpu::Context;
-use crate::named::Named;
 use ash::{khr, vk};
-use std::fmt;
-use std::str::FromStr;
 
-/// `--present-mode`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PresentMode {
-    Fifo,
-    Mailbox,
-    Immediate,
+crate::choice! {
+    /// `--present-mode`: how frames reach the screen.
+    pub enum PresentMode for "--present-mode", default Fifo {
+        /// Vsync.
+        Fifo = "fifo",
+        Mailbox = "mailbox",
+        Immediate = "immediate",
+    }
 }
 
 impl PresentMode {
-    pub fn parse(s: &str) -> Result<PresentMode> {
-        match s {
-            "fifo" => Ok(PresentMode::Fifo),
-            "mailbox" => Ok(PresentMode::Mailbox),
-            "immediate" => Ok(PresentMode::Immediate),
-            other => Err(Error::Usage(format!("--present-mode {other}: expected fifo, mailbox or immediate"))),
-        }
-    }
-
     fn vk(self) -> vk::PresentModeKHR {
         match self {
             PresentMode::Fifo => vk::PresentModeKHR::FIFO,
             PresentMode::Mailbox => vk::PresentModeKHR::MAILBOX,
             PresentMode::Immediate => vk::PresentModeKHR::IMMEDIATE,
         }
-    }
-}
-
-impl Named for PresentMode {
-    const ALL: &'static [PresentMode] = &[PresentMode::Fifo, PresentMode::Mailbox, PresentMode::Immediate];
-}
-
-impl fmt::Display for PresentMode {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            PresentMode::Fifo => "fifo",
-            PresentMode::Mailbox => "mailbox",
-            PresentMode::Immediate => "immediate",
-        })
-    }
-}
-
-impl FromStr for PresentMode {
-    type Err = Error;
-
-    fn from_str(s: &str) -> Result<PresentMode> {
-        PresentMode::parse(s)
     }
 }
 
