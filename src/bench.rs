@@ -120,9 +120,9 @@ fn category(name: &str) -> &'static str {
 
 const CATEGORIES: [&str; 5] = ["targets", "shadow maps", "environment", "textures", "scene buffers"];
 
-fn memory(ctx: &Context, plan: &FramePlan, scene: &Scene, settings: &Settings) -> Vec<MemoryCategory> {
+fn memory(ctx: &Context, plan: &FramePlan, scene: &Scene) -> Vec<MemoryCategory> {
     let report = ctx.memory_report();
-    let planned = crate::plan::report::resources(plan, scene, settings);
+    let planned = crate::plan::report::resources(plan, scene);
     CATEGORIES
         .iter()
         .map(|&name| MemoryCategory {
@@ -219,7 +219,7 @@ pub fn run(
         frame_gpu: Spread::of(&frame_gpu),
         record: Spread::of(&record).unwrap_or(empty),
         wall: Spread::of(&wall).unwrap_or(empty),
-        memory: memory(ctx, &plan, scene, settings),
+        memory: memory(ctx, &plan, scene),
     })
 }
 

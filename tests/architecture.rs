@@ -24,11 +24,8 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("settings", &["error", "flags", "scene", "shader_interface"]),
     ("output", &["error", "scene", "settings"]),
     ("plan", &["error", "scene", "projection", "shadow", "shader_interface", "settings"]),
-    (
-        "gpu_scene",
-        &["error", "scene", "projection", "shadow", "gpu", "reference", "settings", "plan", "shader_interface"],
-    ),
-    ("passes", &["error", "scene", "shadow", "shaders", "gpu", "settings", "plan", "gpu_scene", "shader_interface"]),
+    ("gpu_scene", &["error", "scene", "projection", "shadow", "gpu", "reference", "plan", "shader_interface"]),
+    ("passes", &["error", "scene", "shadow", "shaders", "gpu", "plan", "gpu_scene", "shader_interface"]),
     (
         "renderer",
         &["error", "scene", "projection", "shadow", "gpu", "settings", "output", "plan", "gpu_scene", "passes"],

@@ -164,7 +164,7 @@ fn tessellation_is_planned_only_where_a_material_displaces() {
     let shadow_pipelines = |scene: &Scene, tessellation: Tessellation| {
         let settings = Settings { tessellation, ..Settings::default() };
         let p = FramePlan::build(scene, &settings, &all).unwrap();
-        let names: Vec<String> = blinn::plan::report::pipelines(&p, scene, &settings)
+        let names: Vec<String> = blinn::plan::report::pipelines(&p)
             .into_iter()
             .filter(|pipeline| pipeline.pass == "shadow")
             .map(|pipeline| pipeline.name)

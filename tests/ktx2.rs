@@ -431,7 +431,7 @@ fn an_eight_bit_ktx2_cube_is_sampled_as_stored() {
     scene.environment = Some(env);
     let settings = Settings { width: 64, height: 36, ..Settings::default() };
     let plan = FramePlan::build(&scene, &settings, &blinn::plan::DeviceLimits::UNLIMITED).unwrap();
-    let planned = blinn::plan::report::resources(&plan, &scene, &settings);
+    let planned = blinn::plan::report::resources(&plan, &scene);
     let cube = planned.iter().find(|r| r.name == "environment cube").expect("the plan lists the cube");
     assert_eq!(cube.format, "RGBA8 sRGB");
     let renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();

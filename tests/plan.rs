@@ -254,3 +254,74 @@ fn settings_of(flags: &[&str]) -> Settings {
     settings.derived.eight_bit_output = true;
     settings
 }
+
+/// What one image is: name, format, size, slices or layers, levels and usage.
+type ImageFacts = (String, ash::vk::Format, (u32, u32, u32, u32), u32, ash::vk::ImageUsageFlags);
+
+/// The renderer makes its images from the plan's table and from nothing else: every image it
+/// holds is an image of a resource of the plan, made as the plan describes it (name, format,
+/// size, layers, levels, usage), and every image the plan describes exists; `blinn plan`
+/// lists the same table.
+#[test]
+fn the_renderer_makes_exactly_the_images_the_plan_describes() {
+    use blinn::gpu_scene::conv;
+    use blinn::plan::resources::Shape;
+    let ctx = common::validated_context();
+    let cases: [(&str, &[&str]); 10] = [
+        ("default", &[]),
+        ("shadows", &["--shadows", "pcss"]),
+        ("mirror", &[]),
+        ("mirror", &["--env-map", "spherical"]),
+        ("checkerboard", &["--filter", "trilinear", "--mips", "blit"]),
+        ("marble", &["--solid", "baked", "8"]),
+        ("volume", &[]),
+        ("ao", &["--ao", "ssao", "--ao-resolution", "half"]),
+        ("wgpu-skybox", &[]),
+        ("default", &["--debug", "uv"]),
+    ];
+    for (name, flags) in cases {
+        let scene = builtin::load(name).unwrap();
+        let mut settings = blinn::flags::parse::<Settings>(flags).unwrap();
+        (settings.width, settings.height) = (64, 36);
+        let renderer = blinn::renderer::Renderer::new(&ctx, &scene, &settings).unwrap();
+        let plan = renderer.plan();
+        let mut made: Vec<(String, Vec<ImageFacts>)> = renderer
+            .frame_images()
+            .iter()
+            .filter(|(_, images)| !images.is_empty())
+            .map(|(r, images)| {
+                let facts = images.iter().map(|i| {
+                    let size = (i.extent().width, i.extent().height, i.depth(), i.layers());
+                    (i.name().to_string(), i.format(), size, i.mip_levels(), i.usage())
+                });
+                (r.name().to_string(), facts.collect())
+            })
+            .collect();
+        let mut planned: Vec<(String, Vec<ImageFacts>)> = plan
+            .images
+            .iter()
+            .filter(|(_, specs)| !specs.is_empty())
+            .map(|(r, specs)| {
+                let facts = specs.iter().map(|s| {
+                    let depth = if let Shape::Volume { depth } = s.shape { depth } else { 1 };
+                    let format = conv::format(s.format);
+                    (s.name.clone(), format, (s.width, s.height, depth, s.layers()), s.levels, conv::usage(s.usage))
+                });
+                (r.name().to_string(), facts.collect())
+            })
+            .collect();
+        made.sort();
+        planned.sort();
+        assert_eq!(made, planned, "builtin:{name} {flags:?}");
+        assert!(made.iter().any(|(r, _)| r == "hdr colour"), "builtin:{name}: the colour target");
+        // Every image is read back by captures; uploaded ones are written from the host.
+        for (_, images) in &made {
+            assert!(images.iter().all(|i| i.4.contains(ash::vk::ImageUsageFlags::TRANSFER_SRC)), "{images:?}");
+        }
+        let listed = blinn::plan::report::resources(plan, &scene);
+        for (resource, _) in &planned {
+            assert!(listed.iter().any(|r| r.name.starts_with(resource.as_str())), "{resource}: {listed:?}");
+        }
+    }
+    common::assert_validation_clean(ctx);
+}

@@ -420,7 +420,7 @@ fn coverage_sized_point_faces_stay_close_to_full_ones() {
     let scene = builtin::default_scene();
     let base = Settings { width: 640, height: 360, shadows: ShadowFilter::Hard, ..Settings::default() };
     let limits = blinn::plan::DeviceLimits::UNLIMITED;
-    let texels = |s: &Settings| FramePlan::build(&scene, s, &limits).unwrap().shadow_atlas.used_texels();
+    let texels = |s: &Settings| FramePlan::build(&scene, s, &limits).unwrap().shadow.atlas.used_texels();
     let full = Settings { point_faces: FULL, ..base.clone() };
     assert!(texels(&base) * 4 <= texels(&full), "{} against {}", texels(&base), texels(&full));
     for light in [0, 1] {

@@ -328,13 +328,13 @@ fn baking_is_planned_only_where_a_baked_pattern_shows() {
     };
     let bakes = |p: &FramePlan| p.once.iter().filter(|q| q.kind == PassKind::SolidBake).count();
     let baked = plan(&marble, SolidMode::Baked(32), DebugView::None);
-    assert_eq!((bakes(&baked), baked.baked.len(), baked.bindings.solid_volumes), (1, 3, 3));
+    assert_eq!((bakes(&baked), baked.solid.materials.len(), baked.bindings.solid_volumes), (1, 3, 3));
     let computed = plan(&marble, SolidMode::Computed, DebugView::None);
-    assert_eq!((bakes(&computed), computed.baked.len(), computed.bindings.solid_volumes), (0, 0, 0));
+    assert_eq!((bakes(&computed), computed.solid.materials.len(), computed.bindings.solid_volumes), (0, 0, 0));
     let hidden = plan(&marble, SolidMode::Baked(32), DebugView::Uv);
-    assert_eq!((bakes(&hidden), hidden.baked.len()), (0, 0));
+    assert_eq!((bakes(&hidden), hidden.solid.materials.len()), (0, 0));
     let plain = plan(&blinn::scene::builtin::load("default").unwrap(), SolidMode::Baked(32), DebugView::None);
-    assert_eq!((bakes(&plain), plain.baked.len()), (0, 0));
+    assert_eq!((bakes(&plain), plain.solid.materials.len()), (0, 0));
     assert!(SolidMode::parse(&["baked".into(), "0".into()]).is_err());
     assert!(SolidMode::parse(&["baked".into(), "257".into()]).is_err());
     assert!(SolidMode::parse(&["baked".into()]).is_err());

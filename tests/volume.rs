@@ -688,7 +688,7 @@ fn the_volume_pass_exists_only_with_a_volume_and_a_capture_shows_its_slices() {
     );
     let without = blinn::scene::builtin::load("sphere").unwrap();
     let plan = FramePlan::build(&without, &Settings::default(), &DeviceLimits::UNLIMITED).unwrap();
-    assert!(!plan.has(PassKind::Volume) && !plan.uses(blinn::plan::resources::Resource::Volumes));
+    assert!(!plan.has(PassKind::Volume) && !plan.uses(blinn::plan::resources::Resource::VOLUMES));
     let debug = Settings { debug: blinn::settings::DebugView::Uv, ..Settings::default() };
     let plan = FramePlan::build(&with, &debug, &DeviceLimits::UNLIMITED).unwrap();
     assert!(!plan.has(PassKind::Volume));

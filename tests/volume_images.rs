@@ -13,7 +13,6 @@ use blinn::gpu::upload::{upload_slices, TexelBlocks};
 use blinn::gpu::{Context, ImageUse};
 use blinn::gpu_scene::volumes::{upload_volume, vk_format, VolumeMips};
 use blinn::scene::volume::{VolumeData, VolumeFormat};
-use blinn::settings::MipGeneration;
 use glam::{Vec3, Vec4};
 use half::f16;
 use kernels::volume_cases::{read, VolumeRead};
@@ -64,7 +63,7 @@ fn every_volume_format_uploads_texel_for_texel() {
     let ctx = common::validated_context();
     for format in [VolumeFormat::R8, VolumeFormat::R16F, VolumeFormat::R32F, VolumeFormat::Rgba8] {
         let data = volume(&format!("{} volume", format.name()), (5, 4, 3), format);
-        let up = upload_volume(&ctx, &data, false, MipGeneration::Auto, ImageUse::SampledByCompute).unwrap();
+        let up = upload_volume(&ctx, &data, VolumeMips::None, ImageUse::SampledByCompute).unwrap();
         assert!(up.image.is_volume() && up.image.depth() == 3 && up.image.mip_levels() == 1);
         let texels = fetch_all(&ctx, &up.image, 0);
         for (i, t) in texels.iter().enumerate() {
@@ -89,7 +88,7 @@ fn every_volume_format_uploads_texel_for_texel() {
 fn uploading_slices_replaces_only_those_slices() {
     let ctx = common::validated_context();
     let whole = volume("sliced volume", (4, 3, 5), VolumeFormat::R32F);
-    let up = upload_volume(&ctx, &whole, false, MipGeneration::Auto, ImageUse::SampledByCompute).unwrap();
+    let up = upload_volume(&ctx, &whole, VolumeMips::None, ImageUse::SampledByCompute).unwrap();
     let other = VolumeData::from_fn("other", (4, 3, 5), VolumeFormat::R32F, |x, y, z| [(x + y + z) as f32 + 10.0; 4]);
     let format = vk_format(VolumeFormat::R32F);
     upload_slices(&ctx, &up.image, 1, 2, &other.slice_bytes(1, 2), TexelBlocks::of(format)).unwrap();
@@ -126,7 +125,7 @@ fn make_sampled(ctx: &Context, image: &blinn::gpu::Image) {
 fn the_third_axis_addresses_and_filters() {
     let ctx = common::validated_context();
     let data = volume("addressed volume", (4, 4, 4), VolumeFormat::R32F);
-    let up = upload_volume(&ctx, &data, false, MipGeneration::Auto, ImageUse::SampledByCompute).unwrap();
+    let up = upload_volume(&ctx, &data, VolumeMips::None, ImageUse::SampledByCompute).unwrap();
     let at = |x: u32, y: u32, z: u32| value(x, y, z, 0);
     // Texel (i, j, k)'s centre is at ((i + 0.5) / 4, ...).
     let centre = |i: f32| (i + 0.5) / 4.0;
@@ -167,8 +166,8 @@ fn the_third_axis_addresses_and_filters() {
 fn the_blitted_3d_chain_equals_the_cpu_box_filter() {
     let ctx = common::validated_context();
     let data = volume("mipmapped volume", (8, 4, 4), VolumeFormat::R32F);
-    let blitted = upload_volume(&ctx, &data, true, MipGeneration::Blit, ImageUse::SampledByCompute).unwrap();
-    let cpu = upload_volume(&ctx, &data, true, MipGeneration::Cpu, ImageUse::SampledByCompute).unwrap();
+    let blitted = upload_volume(&ctx, &data, VolumeMips::Blit, ImageUse::SampledByCompute).unwrap();
+    let cpu = upload_volume(&ctx, &data, VolumeMips::Cpu, ImageUse::SampledByCompute).unwrap();
     println!("R32F volume chain: {:?} with --mips blit", blitted.mips);
     assert_eq!(cpu.mips, VolumeMips::Cpu);
     assert_eq!((blitted.image.mip_levels(), cpu.image.mip_levels()), (4, 4));
@@ -188,7 +187,7 @@ fn the_blitted_3d_chain_equals_the_cpu_box_filter() {
 fn a_1x1x1_volume_samples_its_one_value_everywhere() {
     let ctx = common::validated_context();
     let data = VolumeData::from_fn("one texel", (1, 1, 1), VolumeFormat::R16F, |_, _, _| [0.25; 4]);
-    let up = upload_volume(&ctx, &data, true, MipGeneration::Auto, ImageUse::SampledByCompute).unwrap();
+    let up = upload_volume(&ctx, &data, VolumeMips::Blit, ImageUse::SampledByCompute).unwrap();
     assert_eq!(up.image.mip_levels(), 1);
     let linear = sampler(&ctx, vk::Filter::LINEAR, vk::SamplerAddressMode::REPEAT);
     let reads: Vec<VolumeRead> = [Vec3::ZERO, Vec3::splat(0.5), Vec3::new(7.3, -2.0, 0.99)]

@@ -23,8 +23,10 @@ pub mod manifest;
 use crate::error::{Error, Result};
 use crate::gpu::readback::Readback;
 use crate::gpu::{Context, Image};
+use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::{compose_view, light_tiles};
-use crate::plan::{MipTarget, PassKind, PlannedPass};
+use crate::plan::resources::{Access, Resource};
+use crate::plan::{PassKind, PlannedPass};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::settings::Settings;
@@ -149,20 +151,11 @@ fn write_capture(
     )?;
 
     let mut once = Vec::new();
+    let frame_images = renderer.frame_images();
     for (i, planned) in plan.once.iter().enumerate() {
         progress(&format!("once {}/{}: {}", i + 1, plan.once.len(), planned.kind.label()));
         let writer = ImageWriter::new(root, &format!("once/{:02}-{}", i + 1, slug(&planned.kind.label())))?;
-        let images = match planned.kind {
-            PassKind::Environment => cube_images(&renderer, &writer, Some(1))?,
-            PassKind::Mips(MipTarget::EnvCube) => cube_images(&renderer, &writer, None)?,
-            PassKind::Mips(MipTarget::EnvLatLong) => lat_long_images(&renderer, &writer)?,
-            PassKind::Mips(MipTarget::Textures) => mip_chain_images(&renderer, &writer)?,
-            PassKind::SolidBake => volume_images(renderer.context(), renderer.solid_volume_images(), &writer)?,
-            PassKind::VolumeOccupancy => {
-                volume_images(renderer.context(), renderer.volume_occupancy_images(), &writer)?
-            }
-            _ => Vec::new(),
-        };
+        let images = written_images(ctx, planned, frame_images, &writer)?;
         let gpu_ms = renderer.setup.once_gpu_ms.get(i).map(|(_, ms)| *ms);
         once.push(CapturedOnce {
             name: planned.kind.label(),
@@ -181,10 +174,13 @@ fn write_capture(
         let label = pass.kind.label();
         progress(&format!("pass {}/{}: {label}", index + 1, total));
         let writer = ImageWriter::new(root, &format!("passes/{:02}-{}", index + 1, slug(&label)))?;
-        let mut images = pass_images(ctx, pass, frame_resources, &writer)?;
+        let mut images = match pass.kind {
+            PassKind::Shadow { map, .. } => shadow_tiles(ctx, map, frame_resources, &writer)?,
+            _ => written_images(ctx, pass, frame_resources.images, &writer)?,
+        };
         if pass.kind == PassKind::Volume {
             // What the pass marched through, as well as what it drew.
-            images.extend(volume_images(ctx, &frame_resources.images.volumes, &writer)?);
+            images.extend(volume_images(ctx, frame_resources.images.of(Resource::VOLUMES), &writer)?);
         }
         let entry = log.next().ok_or_else(|| Error::Unsupported("the logged frame had fewer passes".into()))?;
         let reason = plan.passes.get(index).map(|p| p.reason.clone()).unwrap_or_default();
@@ -207,108 +203,126 @@ fn format_name(format: vk::Format) -> String {
     format!("{format:?}")
 }
 
-/// A pass's outputs after it ran (the images of the resources it writes): colour targets,
-/// the depth buffer, or for a shadow pass the tiles of its light.
-fn pass_images(
+/// What `pass` wrote, as the plan's uses say, image by image of each resource it writes:
+/// every level it wrote (a mip chain's every level, with its base), cube maps as six faces
+/// and a cross a level, volumes as slices and a strip, depth as depth. Block-compressed
+/// images are left out: the page shows RGBA8 levels, and `--transcode rgba8` captures the
+/// same levels decoded.
+fn written_images(
     ctx: &Context,
     pass: &PlannedPass,
-    frame: &crate::passes::FrameResources,
+    images: &FrameImages,
     writer: &ImageWriter,
 ) -> Result<Vec<ImageFile>> {
     let mut out = Vec::new();
-    let written = pass.uses.iter().filter(|u| u.access.writes()).flat_map(|u| frame.images.of(u.resource));
-    for image in written {
-        let size = (image.extent().width, image.extent().height);
-        let format = format_name(image.format());
-        let readback = Readback::read_now(ctx, image)?;
-        match pass.kind {
-            PassKind::Shadow { map, .. } => {
-                let shadows = frame.shadows;
-                let Some(shadow_map) = shadows.maps.get(map) else { continue };
-                let depth = readback.depth_f32()?;
-                let (grey, w, h) = compose_view(shadows, shadow_map, &depth);
-                let (raw, _, _) = light_tiles(shadows, shadow_map, &depth);
-                let mut file =
-                    writer.colour("shadow-map", "shadow map (this light's tiles)", &grey, (w, h), &format)?;
-                file.role = "shadow map";
-                file.exr = Some(writer.raw_depth_exr("shadow-map", &raw, (w, h))?);
-                out.push(file);
-            }
-            _ if image.aspect().contains(vk::ImageAspectFlags::DEPTH) => {
-                out.push(writer.depth("depth", image.name(), &readback.depth_f32()?, size, &format)?);
-            }
-            _ => {
-                let rgba = crate::renderer::frames::linear_rgba(&readback)?;
-                out.push(writer.colour(&slug(image.name()), image.name(), &rgba, size, &format)?)
-            }
+    for u in pass.uses.iter().filter(|u| u.access.writes()) {
+        let written = images.of(u.resource);
+        for (index, image) in written.iter().enumerate() {
+            let levels = match u.access {
+                // Levels 1.. were made from level 0: all of them, or none for one level.
+                Access::MipBlits if image.mip_levels() == 1 => continue,
+                Access::MipBlits => 0..image.mip_levels(),
+                _ => u.levels.within(image.mip_levels()),
+            };
+            let stem = if written.len() > 1 { format!("{index}-{}", slug(image.name())) } else { slug(image.name()) };
+            out.extend(image_files(ctx, image, levels, &stem, writer)?);
         }
     }
     Ok(out)
 }
 
-/// The first `levels` levels (all: None) of the environment's cube, six faces and a cross each.
-fn cube_images(renderer: &Renderer, writer: &ImageWriter, levels: Option<u32>) -> Result<Vec<ImageFile>> {
-    let ctx = renderer.context();
-    let (cube, _) = renderer.environment_images();
+/// The files of `levels` of one image, by its shape and format.
+fn image_files(
+    ctx: &Context,
+    image: &Image,
+    levels: std::ops::Range<u32>,
+    stem: &str,
+    writer: &ImageWriter,
+) -> Result<Vec<ImageFile>> {
+    if image.is_volume() {
+        return volume_images(ctx, std::slice::from_ref(image), writer);
+    }
+    if matches!(image.format(), vk::Format::BC7_SRGB_BLOCK | vk::Format::BC7_UNORM_BLOCK) {
+        return Ok(Vec::new());
+    }
     let mut out = Vec::new();
-    if let Some(cube) = cube {
-        for level in 0..levels.unwrap_or(cube.mip_levels()).min(cube.mip_levels()) {
-            let readback = Readback::read_level_now(ctx, cube, level)?;
-            let (n, _) = readback.size();
-            // An 8-bit KTX2 cube is stored as its sRGB codes.
-            let faces = crate::renderer::frames::linear_rgba(&readback)?;
-            let format = format_name(cube.format());
-            let per_face = (n * n * 4) as usize;
-            for (face, name) in FACE_NAMES.iter().enumerate() {
-                let texels = &faces[face * per_face..(face + 1) * per_face];
-                let mut file = writer.colour(
-                    &format!("cube-level{level}-{name}"),
-                    &format!("cube level {level} {name}"),
-                    texels,
-                    (n, n),
-                    &format,
-                )?;
-                file.role = "cube face";
-                file.level = Some(level);
-                out.push(file);
-            }
-            let (cross, w, h) = cube_cross(&faces, n as usize);
-            let mut file = writer.colour(
-                &format!("cube-level{level}-cross"),
-                &format!("cube level {level}"),
-                &cross,
-                (w, h),
-                &format,
-            )?;
-            file.role = "cube cross";
-            file.level = Some(level);
-            out.push(file);
+    let chain = image.mip_levels() > 1;
+    let format = format_name(image.format());
+    for level in levels {
+        let readback = Readback::read_level_now(ctx, image, level)?;
+        let (stem, name) = if chain {
+            (format!("{stem}-level{level}"), format!("{} level {level}", image.name()))
+        } else {
+            (stem.to_string(), image.name().to_string())
+        };
+        if image.layers() == 6 {
+            out.extend(cube_files(&readback, (&stem, &name), level, &format, writer)?);
+            continue;
         }
+        let mut file = if image.aspect().contains(vk::ImageAspectFlags::DEPTH) {
+            writer.depth(&stem, &name, &readback.depth_f32()?, readback.size(), &format)?
+        } else if matches!(image.format(), vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB) && chain {
+            // A texture's levels: its own codes.
+            writer.rgba8(&stem, &name, readback.rgba8()?, readback.size(), &format)?
+        } else {
+            writer.colour(&stem, &name, &crate::renderer::frames::linear_rgba(&readback)?, readback.size(), &format)?
+        };
+        if chain {
+            file.level = Some(level);
+        }
+        out.push(file);
     }
     Ok(out)
 }
 
-/// Every level of the environment's lat-long map.
-fn lat_long_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
-    let ctx = renderer.context();
-    let (_, lat_long) = renderer.environment_images();
+/// One level of a cube: its six faces and a cross of them.
+fn cube_files(
+    readback: &Readback,
+    (stem, name): (&str, &str),
+    level: u32,
+    format: &str,
+    writer: &ImageWriter,
+) -> Result<Vec<ImageFile>> {
+    let (n, _) = readback.size();
+    // An 8-bit KTX2 cube is stored as its sRGB codes.
+    let faces = crate::renderer::frames::linear_rgba(readback)?;
+    let per_face = (n * n * 4) as usize;
     let mut out = Vec::new();
-    if let Some(map) = lat_long {
-        for level in 0..map.mip_levels() {
-            let readback = Readback::read_level_now(ctx, map, level)?;
-            let mut file = writer.colour(
-                &format!("lat-long-level{level}"),
-                &format!("lat-long level {level}"),
-                &readback.rgba_f32()?,
-                readback.size(),
-                &format_name(map.format()),
-            )?;
-            file.role = "lat-long";
-            file.level = Some(level);
-            out.push(file);
-        }
+    for (face, face_name) in FACE_NAMES.iter().enumerate() {
+        let texels = &faces[face * per_face..(face + 1) * per_face];
+        let mut file =
+            writer.colour(&format!("{stem}-{face_name}"), &format!("{name} {face_name}"), texels, (n, n), format)?;
+        file.role = "cube face";
+        file.level = Some(level);
+        out.push(file);
     }
+    let (cross, w, h) = cube_cross(&faces, n as usize);
+    let mut file = writer.colour(&format!("{stem}-cross"), name, &cross, (w, h), format)?;
+    file.role = "cube cross";
+    file.level = Some(level);
+    out.push(file);
     Ok(out)
+}
+
+/// A shadow pass's output: its light's tiles of the atlas, as depth and as grey.
+fn shadow_tiles(
+    ctx: &Context,
+    map: usize,
+    frame: &crate::passes::FrameResources,
+    writer: &ImageWriter,
+) -> Result<Vec<ImageFile>> {
+    let (Some(atlas), Some(shadow_map)) = (frame.images.one(Resource::SHADOW_ATLAS), frame.shadows.maps.get(map))
+    else {
+        return Ok(Vec::new());
+    };
+    let depth = Readback::read_now(ctx, atlas)?.depth_f32()?;
+    let (grey, w, h) = compose_view(frame.shadows, shadow_map, &depth);
+    let (raw, _, _) = light_tiles(frame.shadows, shadow_map, &depth);
+    let format = format_name(atlas.format());
+    let mut file = writer.colour("shadow-map", "shadow map (this light's tiles)", &grey, (w, h), &format)?;
+    file.role = "shadow map";
+    file.exr = Some(writer.raw_depth_exr("shadow-map", &raw, (w, h))?);
+    Ok(vec![file])
 }
 
 /// The most slices of a volume a capture writes: evenly spaced, first and last included.
@@ -343,36 +357,6 @@ fn volume_images(ctx: &Context, volumes: &[Image], writer: &ImageWriter) -> Resu
             format!("{} slices {}", volume.name(), picked.iter().map(u32::to_string).collect::<Vec<_>>().join(", "));
         let mut file = writer.volume_slice(&stem, &name, &strip, (w * picked.len() as u32, h), &format)?;
         file.role = "volume strip";
-        out.push(file);
-    }
-    Ok(out)
-}
-
-/// Every level of every texture that has a chain.
-fn mip_chain_images(renderer: &Renderer, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
-    let ctx = renderer.context();
-    let mut out = Vec::new();
-    // Block-compressed textures (BC7 from a KTX2) are left out: the page shows RGBA8 levels,
-    // and `--transcode rgba8` captures the same levels decoded.
-    let rgba8 = |t: &Image| matches!(t.format(), vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB);
-    for (t, texture) in renderer.texture_images().iter().enumerate().filter(|(_, t)| t.mip_levels() > 1 && rgba8(t)) {
-        out.extend(texture_levels(ctx, t, texture, writer)?);
-    }
-    Ok(out)
-}
-
-fn texture_levels(ctx: &Context, index: usize, texture: &Image, writer: &ImageWriter) -> Result<Vec<ImageFile>> {
-    let mut out = Vec::new();
-    for level in 0..texture.mip_levels() {
-        let readback = Readback::read_level_now(ctx, texture, level)?;
-        let mut file = writer.rgba8(
-            &format!("texture{index}-{}-level{level}", slug(texture.name())),
-            &format!("{} level {level}", texture.name()),
-            readback.rgba8()?,
-            readback.size(),
-            &format_name(texture.format()),
-        )?;
-        file.level = Some(level);
         out.push(file);
     }
     Ok(out)

@@ -57,6 +57,7 @@ pub struct Image {
     aspect: vk::ImageAspectFlags,
     mip_levels: u32,
     layers: u32,
+    usage: vk::ImageUsageFlags,
     name: String,
     /// The last declared use of each mip level (every layer of a level shares it).
     last_use: RefCell<Vec<ImageUse>>,
@@ -111,6 +112,7 @@ impl Image {
             aspect,
             mip_levels: desc.mip_levels.max(1),
             layers,
+            usage: desc.usage,
             name: desc.name.to_string(),
             last_use: RefCell::new(vec![ImageUse::Undefined; desc.mip_levels.max(1) as usize]),
         };
@@ -125,6 +127,11 @@ impl Image {
         ctx.set_name(raw, desc.name);
         ctx.set_name(image.view, &format!("{} view", desc.name));
         Ok(image)
+    }
+
+    /// What the image was made for.
+    pub fn usage(&self) -> vk::ImageUsageFlags {
+        self.usage
     }
 
     pub fn raw(&self) -> vk::Image {

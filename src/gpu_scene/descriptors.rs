@@ -8,6 +8,7 @@ use super::UploadParams;
 use crate::error::Result;
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::{Buffer, Context};
+use crate::plan::resources::Resource;
 use crate::shader_interface::{
     BINDING_DRAWS, BINDING_ENV_CUBE, BINDING_ENV_LAT_LONG, BINDING_FRAME, BINDING_INDICES, BINDING_LIGHTS,
     BINDING_MATERIAL, BINDING_SHADOW_ATLAS, BINDING_TEXTURES, BINDING_VERTICES,
@@ -67,7 +68,7 @@ pub fn image_bindings(
         });
     }
     // Gouraud and flat shading light per vertex, shadows included.
-    bindings.extend(optional(BINDING_SHADOW_ATLAS, params.shadows.binding(images.shadow_atlas.as_ref())));
+    bindings.extend(optional(BINDING_SHADOW_ATLAS, params.shadows.binding(images.one(Resource::SHADOW_ATLAS))));
     // The environment: reflections per pixel, the skybox. The cube's binding comes before
     // the texture array's (shader_interface.rs says why).
     let [env_cube, env_lat_long] = params.environment.bindings(images);

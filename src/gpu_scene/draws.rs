@@ -92,21 +92,6 @@ pub fn draws(scene: &Scene, meshes: &[MeshRange], camera: &Camera, origin: DVec3
     (draws, order.into_iter().map(|i| ranges[i]).collect())
 }
 
-/// Which of the optional vertex streams some mesh of the scene has. Where none has one,
-/// mesh_vertices fills it with 1 for every vertex, which the forward shader can then assume.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct VertexStreams {
-    pub colors: bool,
-    pub ao: bool,
-}
-
-pub fn vertex_streams(scene: &Scene) -> VertexStreams {
-    VertexStreams {
-        colors: scene.meshes.iter().any(|m| !m.colors.is_empty()),
-        ao: scene.meshes.iter().any(|m| !m.ao.is_empty()),
-    }
-}
-
 fn mesh_vertices(mesh: &Mesh) -> impl Iterator<Item = GpuVertex> + '_ {
     let at = |v: &Vec<Vec2>, i: usize| v.get(i).copied().unwrap_or(Vec2::ZERO);
     (0..mesh.positions.len()).map(move |i| {
@@ -134,16 +119,6 @@ mod tests {
 
     fn mesh(colors: usize, ao: usize) -> Mesh {
         Mesh { positions: vec![Vec3::ZERO; 3], colors: vec![Vec4::ONE; colors], ao: vec![0.5; ao], ..Mesh::default() }
-    }
-
-    #[test]
-    fn a_stream_is_on_when_some_mesh_has_it() {
-        let mut scene = Scene { meshes: vec![mesh(0, 0), mesh(0, 0)], ..Scene::default() };
-        assert_eq!(vertex_streams(&scene), VertexStreams { colors: false, ao: false });
-        scene.meshes[1] = mesh(3, 0);
-        assert_eq!(vertex_streams(&scene), VertexStreams { colors: true, ao: false });
-        scene.meshes[0] = mesh(0, 3);
-        assert_eq!(vertex_streams(&scene), VertexStreams { colors: true, ao: true });
     }
 
     #[test]

@@ -8,20 +8,19 @@
 //! passes build the chains. Only the images the plan uses are made (`--env-map spherical`
 //! makes no cube); a scene without an environment gets neither, and runs no pass.
 
-use crate::error::{Error, Result};
+use super::conv;
+use crate::error::Result;
 use crate::gpu::image::Image;
 use crate::gpu::sampler::Sampler;
 use crate::gpu::Context;
 use crate::gpu_scene::images::FrameImages;
-use crate::gpu_scene::textures::{half_float_image, rgba_image};
-use crate::plan::environment::{cube_size, lat_long_size};
-use crate::plan::resources::Resource;
+use crate::gpu_scene::textures::upload_into;
+use crate::plan::resources::{ImageSpec, Resource};
 use crate::plan::FramePlan;
 use crate::reference::environment::radiance;
 use crate::scene::environment::{lat_long_direction, EnvSource, Environment};
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::scene::Scene;
-use crate::settings::Settings;
 use ash::vk;
 use half::f16;
 use half::slice::HalfFloatSliceExt;
@@ -73,16 +72,11 @@ fn linear_sampler(ctx: &Context, name: &str, wrap_s: Wrap) -> Result<Sampler> {
 }
 
 impl EnvironmentMaps {
-    /// Makes the images the plan uses (plan::FramePlan::uses) and uploads their level 0:
-    /// six faces into the cube, a lat-long source into the lat-long map, or a lat-long map
-    /// resampled from six faces on the CPU. The cube of a lat-long source is the environment
-    /// pass's to fill; every chain is a mip pass's.
-    pub fn new(
-        ctx: &Context,
-        scene: &Scene,
-        settings: &Settings,
-        plan: &FramePlan,
-    ) -> Result<(EnvironmentMaps, EnvImages)> {
+    /// Makes the images the plan describes (ENV_CUBE and ENV_LAT_LONG, where it has them)
+    /// and uploads their level 0: six faces into the cube, a lat-long source into the
+    /// lat-long map, or a lat-long map resampled from six faces on the CPU. The cube of a
+    /// lat-long source is the environment pass's to fill; every chain is a mip pass's.
+    pub fn new(ctx: &Context, scene: &Scene, plan: &FramePlan) -> Result<(EnvironmentMaps, EnvImages)> {
         let env = scene.environment.as_ref();
         let cube_sampler = linear_sampler(ctx, "environment cube sampler", Wrap::ClampToEdge)?;
         // Longitude wraps around; latitude stops at the poles.
@@ -92,33 +86,24 @@ impl EnvironmentMaps {
         let Some(env) = env else {
             return Ok((maps, images));
         };
-        if let (EnvSource::Faces { size: n, .. }, Some(asked)) = (&env.source, settings.env_res) {
-            if asked != *n {
-                return Err(Error::Usage(format!(
-                    "--env-res {asked}: {} is a set of {n}x{n} faces, which are used at their own size",
-                    env.name
-                )));
-            }
+        if let Some(spec) = plan.images.images(Resource::ENV_LAT_LONG).first() {
+            let image = conv::image(ctx, spec)?;
+            let (levels, texels) = lat_long_texels(env, spec);
+            upload_into(ctx, &image, levels, bytemuck::cast_slice(&texels))?;
+            images.lat_long = Some(image);
         }
-        if plan.uses(Resource::EnvLatLong) {
-            images.lat_long = Some(lat_long_image(ctx, env)?);
-        }
-        if plan.uses(Resource::EnvCube) {
-            let n = cube_size(env, settings);
-            let name = format!("environment cube '{}'", env.name);
-            images.cube = Some(match &env.source {
-                EnvSource::Faces { faces, .. } => match &env.rgba8 {
-                    Some(codes) => {
-                        let format = if codes.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
-                        rgba_image(ctx, &name, ((n, n), true), format, Some(&codes.bytes), env.own_levels())?
-                    }
+        if let Some(spec) = plan.images.images(Resource::ENV_CUBE).first() {
+            let image = conv::image(ctx, spec)?;
+            if let EnvSource::Faces { faces, .. } = &env.source {
+                match &env.rgba8 {
+                    Some(codes) => upload_into(ctx, &image, env.own_levels(), &codes.bytes)?,
                     None => {
                         let levels = faces.iter().chain(&env.own_mips).map(Vec::as_slice);
-                        half_float_image(ctx, &name, (n, n), true, Some(&to_half(levels)), env.own_levels())?
+                        upload_into(ctx, &image, env.own_levels(), bytemuck::cast_slice(&to_half(levels)))?
                     }
-                },
-                EnvSource::LatLong { .. } => half_float_image(ctx, &name, (n, n), true, None, 1)?,
-            });
+                }
+            }
+            images.cube = Some(image);
         }
         Ok((maps, images))
     }
@@ -132,23 +117,23 @@ impl EnvironmentMaps {
     /// images exist.
     pub fn bindings(&self, images: &FrameImages) -> [Option<(vk::ImageView, vk::Sampler)>; 2] {
         [
-            images.env_cube.as_ref().map(|c| (c.view(), self.cube_sampler.raw)),
-            images.env_lat_long.as_ref().map(|l| (l.view(), self.lat_long_sampler.raw)),
+            images.one(Resource::ENV_CUBE).map(|c| (c.view(), self.cube_sampler.raw)),
+            images.one(Resource::ENV_LAT_LONG).map(|l| (l.view(), self.lat_long_sampler.raw)),
         ]
     }
 }
 
-/// The lat-long map with room for its chain, level 0 uploaded: the source, or for six faces
-/// a 4N x 2N map resampled on the CPU (bilinear within each face).
-fn lat_long_image(ctx: &Context, env: &Environment) -> Result<Image> {
-    let (w, h) = lat_long_size(env);
+/// The lat-long map's texels as RGBA16F, its levels as the plan has room for them: the
+/// source's (with the file's own levels), or for six faces a map resampled on the CPU
+/// (bilinear within each face), level 0 only; with how many levels they hold.
+fn lat_long_texels(env: &Environment, spec: &ImageSpec) -> (u32, Vec<f16>) {
     match &env.source {
         EnvSource::LatLong { texels, .. } => {
-            let name = format!("environment lat-long '{}'", env.name);
             let levels = std::iter::once(texels.as_slice()).chain(env.own_mips.iter().map(Vec::as_slice));
-            half_float_image(ctx, &name, (w, h), false, Some(&to_half(levels)), env.own_levels())
+            (env.own_levels(), to_half(levels))
         }
         EnvSource::Faces { .. } => {
+            let (w, h) = (spec.width, spec.height);
             let texels: Vec<[f32; 3]> = (0..h)
                 .flat_map(|y| (0..w).map(move |x| (x, y)))
                 .map(|(x, y)| {
@@ -157,8 +142,7 @@ fn lat_long_image(ctx: &Context, env: &Environment) -> Result<Image> {
                     radiance(env, glam::DVec3::from_array(d)).as_vec3().to_array()
                 })
                 .collect();
-            let name = format!("environment lat-long '{}' (from its faces)", env.name);
-            half_float_image(ctx, &name, (w, h), false, Some(&to_half(std::iter::once(texels.as_slice()))), 1)
+            (1, to_half(std::iter::once(texels.as_slice())))
         }
     }
 }

@@ -17,6 +17,8 @@ pub mod volumes;
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{DescriptorSet, DYNAMIC_SLOTS};
 use crate::gpu::{Buffer, Context};
+use crate::plan::resources::Resource;
+use crate::plan::FramePlan;
 use crate::projection::view_projection;
 use crate::scene::{Camera, Scene};
 use ash::vk;
@@ -46,8 +48,6 @@ pub struct GpuScene {
     pub descriptors: DescriptorSet,
     /// The draws, opaque first, then blended back to front.
     pub ranges: Vec<DrawRange>,
-    /// What the pipelines are specialised on.
-    pub facts: SceneFacts,
     /// Names for captures, by scene index.
     pub names: SceneNames,
     /// Bytes uploaded, for timings.
@@ -60,28 +60,6 @@ pub struct GpuScene {
     pub solid_sampler: Option<crate::gpu::sampler::Sampler>,
     /// The SSAO image's sampler (bilinear, clamped): a half-resolution AO is upsampled.
     pub ao_sampler: Option<crate::gpu::sampler::Sampler>,
-}
-
-/// What the scene's upload tells the pipelines (specialization constants).
-#[derive(Clone, Copy, Debug)]
-pub struct SceneFacts {
-    /// Entries of the shader's texture array (1 when the scene has none, and no array).
-    pub texture_count: u32,
-    /// Whether some texture filters anisotropically (the forward shader's ANISOTROPIC).
-    pub anisotropic: bool,
-    /// How many materials the scene has.
-    pub material_count: usize,
-    /// How many lights the scene has (the shaders' LIGHT_COUNT).
-    pub light_count: u32,
-    /// How many of them are point and directional lights, which fill the light buffer's
-    /// first slots in that order (lights::LightSlots; the shaders' POINT_LIGHTS and
-    /// DIRECTIONAL_LIGHTS).
-    pub point_lights: u32,
-    pub directional_lights: u32,
-    /// Whether some mesh has vertex colours, per-vertex AO (draws::vertex_streams): the
-    /// forward shader reads them only then.
-    pub vertex_colors: bool,
-    pub vertex_ao: bool,
 }
 
 /// Mesh and material names, by scene index, for captures.
@@ -101,20 +79,13 @@ impl SceneNames {
     }
 }
 
-/// What the upload needs beyond the scene.
+/// What the upload needs beyond the scene: the plan (its view, ambient light, shadow bias,
+/// debug light) and the GPU objects made before it.
 pub struct UploadParams<'a> {
-    pub camera: &'a Camera,
-    pub ambient: Vec3,
-    pub aspect: f32,
+    pub plan: &'a FramePlan,
     pub shadows: &'a ShadowMaps,
     pub environment: &'a environment::EnvironmentMaps,
     pub textures: &'a TextureSet,
-    /// --shadow-bias's normal offset, in shadow texels.
-    pub shadow_normal_offset: f32,
-    /// The light `--debug shadow-factor` shows (frame.counts.y).
-    pub debug_light: u32,
-    /// The target's width and height in pixels (frame.counts.w and .z).
-    pub viewport: (u32, u32),
     /// `--solid baked`: per baked volume, its material and object-space box (corner, size).
     pub baked: &'a [(usize, Vec3, Vec3)],
 }
@@ -122,10 +93,10 @@ pub struct UploadParams<'a> {
 impl GpuScene {
     /// Uploads the buffers and binds them, with `images`, in the scene's descriptor set.
     pub fn upload(ctx: &Context, scene: &Scene, params: &UploadParams, images: &FrameImages) -> Result<GpuScene> {
-        let origin = render_origin(params.camera);
+        let camera = &params.plan.view.camera;
+        let origin = render_origin(camera);
         let draws::Geometry { mut vertices, mut indices, meshes } = draws::geometry(scene);
-        let streams = draws::vertex_streams(scene);
-        let (mut draw_constants, ranges) = draws::draws(scene, &meshes, params.camera, origin);
+        let (mut draw_constants, ranges) = draws::draws(scene, &meshes, camera, origin);
         let mut materials: Vec<GpuMaterial> =
             scene.materials.iter().map(|m| GpuMaterial::new(m, &scene.textures)).collect();
         for (volume, &(m, corner, size)) in params.baked.iter().enumerate() {
@@ -135,7 +106,7 @@ impl GpuScene {
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(l, origin)).collect();
         let shadows = params.shadows;
         for (index, map) in shadows.maps.iter().enumerate() {
-            lights[map.light].set_shadow(map, index as u32, params.shadow_normal_offset);
+            lights[map.light].set_shadow(map, index as u32, params.plan.shadow.bias.2);
         }
         let light_count = lights.len() as u32;
         let slots = lights::LightSlots::of(&lights);
@@ -148,7 +119,7 @@ impl GpuScene {
         pad_one(&mut materials);
         pad_one(&mut lights);
         let frame_constants =
-            frame_constants(params, light_count, slots.slot_of(params.debug_light as usize) as u32, origin);
+            frame_constants(params.plan, light_count, slots.slot_of(params.plan.debug_light) as u32, origin);
 
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let index_usage = storage | vk::BufferUsageFlags::INDEX_BUFFER;
@@ -165,20 +136,22 @@ impl GpuScene {
             frame: frame_buffer(ctx, &frame_constants, frame_stride)?,
             frame_stride,
         };
-        let texture_bindings = params.textures.bindings(&images.textures);
+        let texture_bindings = params.textures.bindings(images.of(Resource::TEXTURES));
         let linear = crate::gpu::sampler::SamplerInfo::clamped(vk::Filter::LINEAR);
-        let solid_sampler = if images.solid_volumes.is_empty() {
+        let solid_volumes = images.of(Resource::SOLID_VOLUMES);
+        let solid_sampler = if solid_volumes.is_empty() {
             None
         } else {
             Some(crate::gpu::sampler::Sampler::new(ctx, "baked solid sampler", &linear)?)
         };
         // Bilinear: a half-resolution AO is upsampled.
-        let ao_sampler = match &images.ao {
+        let ao = images.one(Resource::AO);
+        let ao_sampler = match ao {
             None => None,
             Some(_) => Some(crate::gpu::sampler::Sampler::new(ctx, "ssao sampler", &linear)?),
         };
         let mut image_bindings = descriptors::image_bindings(params, images, &texture_bindings);
-        if let (Some(ao), Some(sampler)) = (&images.ao, &ao_sampler) {
+        if let (Some(ao), Some(sampler)) = (ao, &ao_sampler) {
             image_bindings.push(crate::gpu::descriptors::SampledImagesBinding {
                 binding: crate::shader_interface::BINDING_SSAO,
                 stages: vk::ShaderStageFlags::FRAGMENT,
@@ -190,7 +163,7 @@ impl GpuScene {
             image_bindings.push(crate::gpu::descriptors::SampledImagesBinding {
                 binding: crate::shader_interface::BINDING_SOLID_VOLUMES,
                 stages: vk::ShaderStageFlags::FRAGMENT,
-                images: images.solid_volumes.iter().map(|v| (v.view(), sampler.raw)).collect(),
+                images: solid_volumes.iter().map(|v| (v.view(), sampler.raw)).collect(),
                 storage: false,
             });
         }
@@ -213,16 +186,6 @@ impl GpuScene {
             solid_sampler,
             ao_sampler,
             ranges,
-            facts: SceneFacts {
-                texture_count: texture_bindings.len().max(1) as u32,
-                anisotropic: params.textures.anisotropic,
-                material_count: scene.materials.len(),
-                light_count,
-                point_lights: slots.point,
-                directional_lights: slots.directional,
-                vertex_colors: streams.colors,
-                vertex_ao: streams.ao,
-            },
             names: SceneNames {
                 meshes: scene.meshes.iter().map(|m| m.name.clone()).collect(),
                 materials: scene.materials.iter().map(|m| m.name.clone()).collect(),
@@ -251,18 +214,19 @@ fn relative_camera(camera: &Camera, origin: DVec3) -> Camera {
     Camera { eye: relative_to(camera.eye, origin), target: relative_to(camera.target, origin), ..*camera }
 }
 
-/// The frame constants for the upload's camera, without jitter, relative to `origin`.
-fn frame_constants(params: &UploadParams, light_count: u32, debug_slot: u32, origin: DVec3) -> GpuFrame {
-    let camera = &relative_camera(params.camera, origin);
+/// The frame constants for the plan's camera, without jitter, relative to `origin`.
+fn frame_constants(plan: &FramePlan, light_count: u32, debug_slot: u32, origin: DVec3) -> GpuFrame {
+    let camera = &relative_camera(&plan.view.camera, origin);
     let forward = (camera.target - camera.eye).normalize_or_zero();
-    let view_proj = view_projection(camera, params.aspect);
+    let view_proj = view_projection(camera, plan.view.aspect);
+    let ambient = plan.ambient;
     GpuFrame {
         view_proj: view_proj.to_cols_array_2d(),
         inv_view_proj: view_proj.inverse().to_cols_array_2d(),
         eye: [camera.eye.x, camera.eye.y, camera.eye.z, if camera.orthographic.is_some() { 0.0 } else { 1.0 }],
-        ambient: [params.ambient.x, params.ambient.y, params.ambient.z, 0.0],
+        ambient: [ambient.x, ambient.y, ambient.z, 0.0],
         // z, w: the target's height and width in pixels, for auto tessellation's edge lengths.
-        counts: [light_count, debug_slot, params.viewport.1, params.viewport.0],
+        counts: [light_count, debug_slot, plan.view.height, plan.view.width],
         view_dir: [forward.x, forward.y, forward.z, 0.0],
         noise_permutation: crate::scene::noise_table::packed_words(),
     }

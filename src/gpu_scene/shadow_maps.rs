@@ -15,14 +15,15 @@
 //! A frame whose plan has no shadow pass gets no atlas: its descriptor set has no binding
 //! for one, and its shaders are the variants that declare none (plan::features).
 
+use super::conv;
 use crate::error::{Error, Result};
-use crate::gpu::image::{Image, ImageDesc, ImageShape};
+use crate::gpu::image::Image;
 use crate::gpu::sampler::Sampler;
 use crate::gpu::Context;
+use crate::plan::resources::Resource;
 use crate::plan::FramePlan;
 use crate::scene::texture::{Filter, SamplerDesc, Wrap};
 use crate::scene::{Camera, LightKind, Scene};
-use crate::settings::{Settings, ShadowDepth};
 use crate::shadow::atlas;
 pub use crate::shadow::views::scene_bounds;
 use crate::shadow::views::{self, Bounds, CameraFrustum, LightView};
@@ -34,13 +35,6 @@ use glam::{DVec3, Mat4};
 pub const DEFAULT_SUN_DIAMETER_DEG: f64 = 1.0;
 /// A point or spot light's diameter when unset, as a fraction of the scene's diagonal.
 pub const DEFAULT_LIGHT_DIAMETER: f64 = 0.02;
-
-pub fn depth_format(depth: ShadowDepth) -> vk::Format {
-    match depth {
-        ShadowDepth::D32 => vk::Format::D32_SFLOAT,
-        ShadowDepth::D16 => vk::Format::D16_UNORM,
-    }
-}
 
 /// One light's shadow map: `views.len()` tiles of the atlas, where `place` says.
 pub struct ShadowMap {
@@ -76,19 +70,13 @@ pub const ATLAS_SAMPLER: SamplerDesc = SamplerDesc {
 impl ShadowMaps {
     /// The maps of the plan's shadow lights and the atlas that holds their tiles (None when
     /// the plan has no shadow pass); the renderer keeps the atlas in its FrameImages.
-    pub fn new(
-        ctx: &Context,
-        scene: &Scene,
-        settings: &Settings,
-        plan: &FramePlan,
-    ) -> Result<(ShadowMaps, Option<Image>)> {
+    pub fn new(ctx: &Context, scene: &Scene, plan: &FramePlan) -> Result<(ShadowMaps, Option<Image>)> {
         let bounds = scene_bounds(scene);
         let camera = &plan.view.camera;
-        // A camera that will move gets the whole-scene fit, which holds from anywhere.
-        let frustum = if settings.derived.free_camera { None } else { camera_frustum(camera, plan.view.aspect_f64()) };
+        let frustum = if plan.shadow.whole_scene_fit { None } else { camera_frustum(camera, plan.view.aspect_f64()) };
         // The GPU sees positions relative to the render origin.
         let origin = super::render_origin(camera);
-        let layout = &plan.shadow_atlas;
+        let layout = &plan.shadow.atlas;
         let mut maps = Vec::new();
         for place in &layout.maps {
             let l = &scene.lights[place.light];
@@ -109,31 +97,18 @@ impl ShadowMaps {
             let views: Vec<LightView> = views.iter().map(|v| v.relative_to(origin)).collect();
             maps.push(ShadowMap { light: place.light, place: place.clone(), light_size, views });
         }
-        if maps.is_empty() {
-            return Ok((ShadowMaps { maps, width: 0, sampler: None }, None));
-        }
-        let format = depth_format(settings.shadow_depth);
+        let Some(spec) = plan.images.images(Resource::SHADOW_ATLAS).first() else {
+            return Ok((ShadowMaps { maps: Vec::new(), width: 0, sampler: None }, None));
+        };
+        let format = conv::format(spec.format);
         // SAFETY: plain query on the context's physical device.
         let props = unsafe { ctx.instance().get_physical_device_format_properties(ctx.physical_device(), format) };
         let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE | vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT;
         if !props.optimal_tiling_features.contains(needed) {
             return Err(Error::Unsupported(format!("this device cannot render and sample {format:?} shadow maps")));
         }
-        let atlas = Image::new(
-            ctx,
-            &ImageDesc {
-                name: "shadow atlas",
-                format,
-                width: layout.width,
-                height: layout.height,
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
-                mip_levels: 1,
-                shape: ImageShape::Flat,
-            },
-        )?;
-        let sampler = crate::gpu_scene::conv::sampler(ctx, "shadow atlas sampler", &ATLAS_SAMPLER)?;
+        let atlas = conv::image(ctx, spec)?;
+        let sampler = conv::sampler(ctx, "shadow atlas sampler", &ATLAS_SAMPLER)?;
         Ok((ShadowMaps { maps, width: layout.width, sampler: Some(sampler) }, Some(atlas)))
     }
 

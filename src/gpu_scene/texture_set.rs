@@ -1,5 +1,5 @@
-//! The scene's textures on the GPU: one image per (scene image, colour space), downscaled to
-//! the device's limit where needed, one sampler per distinct sampler description, and the
+//! The scene's textures on the GPU, as the plan lays them out (plan::textures): its images,
+//! downscaled where the plan says, one sampler per distinct sampler description, and the
 //! image and sampler of each texture slot.
 
 use super::conv;
@@ -7,26 +7,19 @@ use super::textures::{upload_textures, TextureUpload};
 use crate::error::Result;
 use crate::gpu::sampler::Sampler;
 use crate::gpu::{Context, Image};
+use crate::plan::textures::TexturePlan;
 use crate::scene::texture::ImageData;
 use crate::scene::{SamplerDesc, Scene};
-use crate::settings::{FilterOverride, MipGeneration, Transcode};
 use ash::vk;
-use std::collections::HashMap;
+use std::borrow::Cow;
 
-/// The scene's textures on the GPU: one image per (scene image, colour space), one sampler per
-/// distinct sampler description, and the (view, sampler) pair of each texture slot.
+/// The samplers and slots of the scene's textures (the images go into FrameImages).
 pub struct TextureSet {
-    /// Moved into FrameImages by the renderer.
-    pub images: Vec<Image>,
-    /// Per image: whether the mip pass builds its chain by blits.
-    pub blit_chain: Vec<bool>,
-    /// Whether some sampler filters anisotropically.
-    pub anisotropic: bool,
     pub samplers: Vec<Sampler>,
     /// The (image, sampler) of each texture slot.
     pub slots: Vec<(usize, usize)>,
+    /// Bytes of the base levels uploaded.
     pub bytes: u64,
-    pub warnings: Vec<String>,
     /// GPU time of the uploads' copies.
     pub gpu_ms: Option<f64>,
     /// Wall time of the mip chains built on the CPU (None where none was).
@@ -34,77 +27,40 @@ pub struct TextureSet {
 }
 
 impl TextureSet {
-    /// `texture_mips`: per scene texture, whether it gets a mip chain (plan::minification).
-    pub fn upload(
-        ctx: &Context,
-        scene: &Scene,
-        texture_mips: &[bool],
-        filter: Option<FilterOverride>,
-        mips: MipGeneration,
-        transcode: Transcode,
-    ) -> Result<TextureSet> {
-        let limit = ctx.info().max_image_dimension_2d;
-        let mut warnings = Vec::new();
+    /// Uploads the images of `plan` and makes its samplers; returns the images with the set.
+    pub fn upload(ctx: &Context, scene: &Scene, plan: &TexturePlan) -> Result<(TextureSet, Vec<Image>)> {
         // Images over the device's limit are downscaled once, up front.
-        let fitted: Vec<std::borrow::Cow<ImageData>> = scene
+        let data: Vec<Cow<ImageData>> = plan
             .images
             .iter()
-            .map(|img| {
-                if img.width <= limit && img.height <= limit {
-                    return std::borrow::Cow::Borrowed(img);
+            .map(|t| {
+                let image = &scene.images[t.image];
+                match (t.spec.width, t.spec.height) == (image.width, image.height) {
+                    true => Cow::Borrowed(image),
+                    false => Cow::Owned(downscale_to(image, (t.spec.width, t.spec.height))),
                 }
-                let scaled = downscale_to(img, limit);
-                warnings.push(format!(
-                    "image '{}' is {}x{}, over this device's limit of {limit}: downscaled to {}x{}",
-                    img.name, img.width, img.height, scaled.width, scaled.height
-                ));
-                std::borrow::Cow::Owned(scaled)
             })
             .collect();
-
-        let mut image_keys: HashMap<(usize, bool), usize> = HashMap::new();
-        let mut uploads = Vec::new();
-        let mut sampler_keys: HashMap<SamplerDesc, usize> = HashMap::new();
-        let mut sampler_descs = Vec::new();
-        let mut slots = Vec::new();
-        for (t, texture) in scene.textures.iter().enumerate() {
-            let desc = crate::plan::textures::sampler_of(filter, texture.sampler);
-            let image = *image_keys.entry((texture.image, texture.srgb)).or_insert_with(|| {
-                uploads.push(TextureUpload {
-                    name: format!("{} ({})", fitted[texture.image].name, if texture.srgb { "sRGB" } else { "linear" }),
-                    data: &fitted[texture.image],
-                    srgb: texture.srgb,
-                    mipmapped: false,
-                });
-                uploads.len() - 1
-            });
-            // An image shared by several textures gets a chain if any of them needs one.
-            uploads[image].mipmapped |= texture_mips.get(t).copied().unwrap_or(true);
-            let sampler = *sampler_keys.entry(desc).or_insert_with(|| {
-                sampler_descs.push(desc);
-                sampler_descs.len() - 1
+        let uploads: Vec<TextureUpload> =
+            plan.images.iter().zip(&data).map(|(plan, data)| TextureUpload { plan, data }).collect();
+        let uploaded = upload_textures(ctx, &uploads)?;
+        let mut descs: Vec<SamplerDesc> = Vec::new();
+        let mut slots = Vec::with_capacity(plan.slots.len());
+        for &(image, desc) in &plan.slots {
+            let sampler = descs.iter().position(|d| *d == desc).unwrap_or_else(|| {
+                descs.push(desc);
+                descs.len() - 1
             });
             slots.push((image, sampler));
         }
-        let bytes = uploads.iter().map(|u| u.data.rgba8.len() as u64).sum();
-        let uploaded = upload_textures(ctx, &uploads, mips, transcode)?;
-        let anisotropic = sampler_descs.iter().any(|d| conv::is_anisotropic(ctx, d));
-        let samplers = sampler_descs
+        let samplers = descs
             .iter()
             .enumerate()
             .map(|(i, d)| conv::sampler(ctx, &format!("sampler {i}"), d))
             .collect::<Result<Vec<_>>>()?;
-        Ok(TextureSet {
-            images: uploaded.images,
-            blit_chain: uploaded.blit_chain,
-            anisotropic,
-            samplers,
-            slots,
-            bytes,
-            warnings,
-            gpu_ms: uploaded.gpu_ms,
-            mips_cpu_ms: uploaded.mips_cpu_ms,
-        })
+        let bytes = data.iter().map(|d| d.rgba8.len() as u64).sum();
+        let set = TextureSet { samplers, slots, bytes, gpu_ms: uploaded.gpu_ms, mips_cpu_ms: uploaded.mips_cpu_ms };
+        Ok((set, uploaded.images))
     }
 
     /// The (view, sampler) of each texture slot: the shaders' texture array.
@@ -113,11 +69,8 @@ impl TextureSet {
     }
 }
 
-/// The image scaled so that neither side exceeds `limit`, keeping the aspect ratio.
-fn downscale_to(img: &ImageData, limit: u32) -> ImageData {
-    let scale = f64::from(limit) / f64::from(img.width.max(img.height));
-    let w = ((f64::from(img.width) * scale).floor() as u32).clamp(1, limit);
-    let h = ((f64::from(img.height) * scale).floor() as u32).clamp(1, limit);
+/// The image scaled to `(w, h)`.
+fn downscale_to(img: &ImageData, (w, h): (u32, u32)) -> ImageData {
     let Some(source) = image::RgbaImage::from_raw(img.width, img.height, img.rgba8.clone()) else {
         return img.clone(); // malformed: upload_textures reports it
     };
@@ -130,11 +83,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn images_over_the_device_limit_shrink_to_fit_keeping_their_aspect() {
+    fn a_flat_image_stays_flat_when_downscaled() {
         let img = ImageData::new("wide", 40, 20, vec![200; 40 * 20 * 4]);
-        let small = downscale_to(&img, 16);
-        assert_eq!((small.width, small.height), (16, 8));
-        assert_eq!(small.rgba8.len(), 16 * 8 * 4);
-        assert!(small.rgba8.iter().all(|&v| v == 200), "a flat image stays flat");
+        let small = downscale_to(&img, (16, 8));
+        assert_eq!((small.width, small.height, small.rgba8.len()), (16, 8, 16 * 8 * 4));
+        assert!(small.rgba8.iter().all(|&v| v == 200));
     }
 }

@@ -12,6 +12,7 @@ use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::environment::EnvironmentMaps;
 use crate::gpu_scene::images::FrameImages;
+use crate::plan::resources::Resource;
 use crate::plan::PassKind;
 use crate::shader_interface::{BINDING_CONVERT_CUBE, BINDING_CONVERT_LAT_LONG, SET_COMPUTE};
 use crate::shaders;
@@ -30,7 +31,7 @@ pub struct EnvironmentPass {
 impl EnvironmentPass {
     /// The pass over `images`' lat-long map and cube, which the plan made for it.
     pub fn new(ctx: &Context, maps: &EnvironmentMaps, images: &FrameImages) -> Result<EnvironmentPass> {
-        let (Some(lat_long), Some(cube)) = (&images.env_lat_long, &images.env_cube) else {
+        let (Some(lat_long), Some(cube)) = (images.one(Resource::ENV_LAT_LONG), images.one(Resource::ENV_CUBE)) else {
             return Err(crate::Error::Unsupported("the environment pass needs a lat-long map and a cube".into()));
         };
         let size = cube.extent().width;

@@ -2,25 +2,20 @@
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency. The same
 //! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
-use super::specialization::{ForwardConstants, TessellationConstants};
 use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
 use super::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
 use crate::gpu_scene::layout::PushConstants;
 use crate::gpu_scene::{DrawRange, GpuScene};
-use crate::plan::features::{EnvRead, MaterialFeatures};
+use crate::plan::features::EnvRead;
+use crate::plan::resources::Resource;
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::{AoMode, DebugView, FilterOverride, NoiseAa, Settings, Shading, ShadowFilter};
-use crate::shader_interface::{AO_SOURCE_MAP, AO_SOURCE_OFF, AO_SOURCE_SSAO, SET_MATERIAL, SET_SCENE};
+use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use ash::vk;
-
-pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-/// The SSAO pre-pass's normal target.
-pub const AO_NORMALS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
 /// Which pass a ForwardPass records.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,19 +46,20 @@ pub struct ForwardPass {
 }
 
 impl ForwardPass {
-    /// One pipeline per variant: the shader variant matches the scene's bindings, and each
-    /// variant's constants keep only the code its materials need.
+    /// One pipeline per variant, as the plan decided it (plan::forward::ForwardPlan): the
+    /// shader variant matches the scene's bindings, and each variant's constants keep only
+    /// the code its materials need. `targets` are the colour target's and the depth buffer's
+    /// formats (the pre-pass's normals, for the pre-pass).
     pub fn new(
         ctx: &Context,
-        settings: &Settings,
         plan: &FramePlan,
         scene: &GpuScene,
-        (role, color_format): (ForwardRole, vk::Format),
+        (role, color_format, depth_format): (ForwardRole, vk::Format, vk::Format),
     ) -> Result<ForwardPass> {
         let bindings = &plan.bindings;
+        let forward = &plan.forward;
         let prepass = role == ForwardRole::AoPrepass;
         let depth = prepass || bindings.forward_depth;
-        let (shading, debug) = (settings.shading, settings.debug);
         let layout = PipelineLayout::new(
             ctx,
             "forward layout",
@@ -73,18 +69,18 @@ impl ForwardPass {
         // The pre-pass declares only the bindings it reads: the textures (a displaced
         // material's height map), not the shadow atlas, the environment or the AO it feeds.
         let vertex_variant =
-            ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass, lights: scene.facts.light_count > 0 };
+            ForwardVertVariant { shadow_atlas: bindings.shadow_atlas && !prepass, lights: plan.facts.light_count > 0 };
         let vertex = ShaderModule::new("forward.vert", vertex_variant.spirv())?;
         let fragment_variant = ForwardFragVariant {
             shadow_atlas: bindings.shadow_atlas && !prepass,
-            textures: TextureVariant::of(bindings.textures, settings.filter == Some(FilterOverride::Ewa)),
+            textures: TextureVariant::of(bindings.textures, forward.ewa),
             env: if prepass { EnvRead::None } else { bindings.forward_env },
             solid_volumes: bindings.solid_volumes > 0 && !prepass,
             ssao: bindings.ssao && !prepass,
         };
         let fragment = ShaderModule::new("forward.frag", fragment_variant.spirv())?;
         // The tessellation stages, where the plan has a displaced material.
-        let tessellation = if plan.variants.iter().any(|v| v.features.displaced) {
+        let tessellation = if forward.tessellated {
             Some((
                 ShaderModule::new("forward.tesc", crate::shaders::FORWARD_TESC)?,
                 ShaderModule::new("forward.tese", crate::shaders::FORWARD_TESE)?,
@@ -93,17 +89,15 @@ impl ForwardPass {
             None
         };
         let mut pipelines = Vec::with_capacity(plan.variants.len());
-        let mut material_pipeline = vec![0; scene.facts.material_count];
-        for (index, variant) in plan.variants.iter().enumerate() {
-            let tess_max = ctx.info().max_tessellation_level;
-            let mut constants = constants(settings, plan, scene, variant.features, tess_max);
-            if prepass {
-                constants = prepass_constants(constants);
-            }
-            let specialization = constants.specialization();
+        let mut material_pipeline = vec![0; plan.facts.material_count];
+        for (index, ((variant, name), constants)) in
+            plan.variants.iter().zip(&forward.names).zip(&forward.constants).enumerate()
+        {
+            let constants = if prepass { constants.for_ao_prepass() } else { *constants };
+            let specialization = Specialization::from_pairs(&constants.pairs());
             let name = match role {
-                ForwardRole::Shade => variant.name(shading),
-                ForwardRole::AoPrepass => format!("ao pre-pass: {}", variant.name(shading)),
+                ForwardRole::Shade => name.clone(),
+                ForwardRole::AoPrepass => format!("ao pre-pass: {name}"),
             };
             pipelines.push(Pipeline::graphics(
                 ctx,
@@ -115,7 +109,7 @@ impl ForwardPass {
                     specialization: &specialization,
                     layout: &layout,
                     color_format: Some(color_format),
-                    depth_format: if depth { DEPTH_FORMAT } else { vk::Format::UNDEFINED },
+                    depth_format: if depth { depth_format } else { vk::Format::UNDEFINED },
                     depth_bias: None,
                     // Reverse-Z: nearer is larger.
                     depth_compare: if depth { vk::CompareOp::GREATER } else { vk::CompareOp::ALWAYS },
@@ -127,10 +121,9 @@ impl ForwardPass {
                 material_pipeline[m] = index;
             }
         }
-        let pulls_triangles = shading == Shading::Flat || debug == DebugView::Barycentric;
         Ok(ForwardPass {
             role,
-            pulls_triangles,
+            pulls_triangles: forward.pulls_triangles,
             layout,
             pipelines,
             material_pipeline,
@@ -216,9 +209,9 @@ impl Pass for ForwardPass {
 
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
         let prepass = self.role == ForwardRole::AoPrepass;
-        let colour = match &frame.images.ao_normals {
+        let colour = match frame.images.one(Resource::AO_NORMALS) {
             Some(normals) if prepass => normals,
-            _ => &frame.images.colour,
+            _ => frame.images.colour(),
         };
         // The pre-pass clears to alpha 0: no geometry there.
         let load = match (prepass, self.over_skybox) {
@@ -228,7 +221,7 @@ impl Pass for ForwardPass {
         };
         // Cleared to 0, the far plane of reverse-Z; kept: the AO reads the pre-pass's, the
         // volume pass forward's, and captures both.
-        let depth = frame.images.depth.as_ref().filter(|_| self.depth);
+        let depth = frame.images.one(Resource::DEPTH).filter(|_| self.depth);
         let depth = depth.map(|image| Attachment { image, load: Load::Clear([0.0; 4]) });
         rec.begin_rendering(recording::whole(colour), Some(Attachment { image: colour, load }), depth);
         let scene = frame.scene;
@@ -246,73 +239,6 @@ impl Pass for ForwardPass {
             self.record_draw(rec, scene, range, &mut bound);
         }
         rec.end_rendering();
-    }
-}
-
-/// The forward shaders' specialization constants for one variant.
-fn constants(
-    settings: &Settings,
-    plan: &FramePlan,
-    scene: &GpuScene,
-    f: MaterialFeatures,
-    tess_max: u32,
-) -> ForwardConstants {
-    let tessellation = TessellationConstants::of(settings, scene.facts.texture_count, tess_max);
-    ForwardConstants {
-        shading: settings.shading,
-        texture_count: scene.facts.texture_count,
-        textured: f.textured,
-        texture_slots: f.texture_slots | crate::plan::features::TEXTURE_SLOTS_GATED_ELSEWHERE,
-        debug: settings.debug,
-        // With no shadow map the comparison code is compiled out.
-        shadow_kernel: if plan.bindings.shadow_atlas { settings.shadows } else { ShadowFilter::Off },
-        reflects: f.reflects,
-        normal_map: f.normal_map,
-        bump_map: f.bump_map,
-        occlusion_map: f.occlusion_map,
-        light_kinds: plan.light_kinds,
-        specular: f.specular,
-        light_count: scene.facts.light_count,
-        point_lights: scene.facts.point_lights,
-        directional_lights: scene.facts.directional_lights,
-        anisotropic: scene.facts.anisotropic,
-        tess_level: tessellation.level,
-        tess_edge_px: tessellation.edge_px,
-        tess_max: tessellation.max,
-        displaced: f.displaced,
-        solid: f.solid,
-        noise_aa: settings.noise_aa == NoiseAa::Clamp,
-        solid_volume_count: plan.bindings.solid_volumes,
-        ao_source: if plan.bindings.ssao {
-            AO_SOURCE_SSAO
-        } else if settings.ao == AoMode::Map {
-            AO_SOURCE_MAP
-        } else {
-            AO_SOURCE_OFF
-        },
-        ao_prepass: false,
-        pcss: settings.pcss,
-        reflection_blur: settings.reflection_blur,
-        material_models: f.models,
-        alpha_test: f.alpha_test,
-        vertex_colors: scene.facts.vertex_colors,
-        vertex_ao: scene.facts.vertex_ao,
-    }
-}
-
-/// A forward variant's constants as the pre-pass needs them: no lighting, shadows,
-/// reflection or solid texture (it writes the normal and stops), the geometry as forward
-/// draws it (displacement and its levels kept).
-fn prepass_constants(shade: ForwardConstants) -> ForwardConstants {
-    ForwardConstants {
-        debug: DebugView::None,
-        shadow_kernel: ShadowFilter::Off,
-        reflects: false,
-        solid: false,
-        solid_volume_count: 1,
-        ao_source: AO_SOURCE_OFF,
-        ao_prepass: true,
-        ..shade
     }
 }
 

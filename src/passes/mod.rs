@@ -1,14 +1,15 @@
-//! One file per pass. A pass records its commands; the executor (renderer::record) derives
-//! its barriers from the uses the plan declared for it, and wraps it in a debug label, a
-//! timestamp pair and, in a capture, a pipeline-statistics query.
+//! One file per pass. A pass is made from what the plan decided for it (schedule::build, the
+//! one place that maps a planned pass to its object) and records its commands; the executor
+//! (renderer::record) derives its barriers from the uses the plan declared for it, and wraps
+//! it in a debug label, a timestamp pair and, in a capture, a pipeline-statistics query.
 
 pub mod environment;
 pub mod forward;
 pub mod mips;
+pub mod schedule;
 pub mod shadow;
 pub mod skybox;
 pub mod solid_bake;
-pub mod specialization;
 pub mod ssao;
 pub mod variants;
 pub mod volume;

@@ -8,18 +8,18 @@
 //! so the shadow is cast by the surface that is seen. The pipelines serve every light; each
 //! pass has its own tiles and matrices.
 
-use super::specialization::TessellationConstants;
 use super::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Context, Image};
-use crate::gpu_scene::shadow_maps::{depth_format, ShadowMaps};
+use crate::gpu_scene::conv;
+use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::{DrawRange, GpuScene};
-use crate::plan::report::{SHADOW_DISPLACED_PIPELINE, SHADOW_PIPELINE};
+use crate::plan::resources::Resource;
+use crate::plan::shadows::{SHADOW_DISPLACED_PIPELINE, SHADOW_PIPELINE};
 use crate::plan::{FramePlan, PassKind};
-use crate::settings::Settings;
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 use crate::shaders;
 use ash::vk;
@@ -47,14 +47,15 @@ pub struct ShadowPipeline {
 }
 
 impl ShadowPipeline {
-    pub fn new(ctx: &Context, scene: &GpuScene, settings: &Settings, plan: &FramePlan) -> Result<Rc<ShadowPipeline>> {
+    pub fn new(ctx: &Context, scene: &GpuScene, plan: &FramePlan) -> Result<Rc<ShadowPipeline>> {
         // Depth bias (--shadow-bias), in vkCmdSetDepthBias units: with reversed depth a
         // caster is pushed away from the light by making its stored depth smaller, hence the
         // negated factors. The default constant is a few units of the format's resolution at
         // the caster's depth, the slope about one texel's depth change on surfaces seen at an
         // angle; with the shader's normal offset they keep the built-in scenes free of acne
-        // (README, Shadows).
-        let bias = settings.shadow_bias;
+        // (docs/shadows.md).
+        let shadow = &plan.shadow;
+        let (constant, slope, _) = shadow.bias;
         let layout = PipelineLayout::new(
             ctx,
             "shadow layout",
@@ -69,29 +70,27 @@ impl ShadowPipeline {
             specialization,
             layout: &layout,
             color_format: None,
-            depth_format: depth_format(settings.shadow_depth),
+            depth_format: conv::format(shadow.depth),
             depth_compare: vk::CompareOp::GREATER,
             blend: false,
             depth_write: true,
-            depth_bias: Some((-bias.constant, -bias.slope)),
+            depth_bias: Some((-constant, -slope)),
         };
         let vertex = ShaderModule::new("shadow.vert", shaders::SHADOW_VERT)?;
         let no_constants = Specialization::none();
         let pipeline = Pipeline::graphics(ctx, &desc(SHADOW_PIPELINE, &vertex, None, &no_constants))?;
-        let displaced_materials = plan.displaced_materials(scene.facts.material_count);
-        let displaced = if displaced_materials.contains(&true) {
-            let vertex = ShaderModule::new("shadow_displaced.vert", shaders::SHADOW_DISPLACED_VERT)?;
-            let control = ShaderModule::new("forward.tesc", shaders::FORWARD_TESC)?;
-            let evaluation = ShaderModule::new("shadow.tese", shaders::SHADOW_TESE)?;
-            let tessellation =
-                TessellationConstants::of(settings, scene.facts.texture_count, ctx.info().max_tessellation_level);
-            let specialization = tessellation.specialization();
-            let stages = Some((&control, &evaluation));
-            Some(Pipeline::graphics(ctx, &desc(SHADOW_DISPLACED_PIPELINE, &vertex, stages, &specialization))?)
-        } else {
-            None
+        let displaced = match &shadow.tessellation {
+            Some(tessellation) => {
+                let vertex = ShaderModule::new("shadow_displaced.vert", shaders::SHADOW_DISPLACED_VERT)?;
+                let control = ShaderModule::new("forward.tesc", shaders::FORWARD_TESC)?;
+                let evaluation = ShaderModule::new("shadow.tese", shaders::SHADOW_TESE)?;
+                let specialization = Specialization::from_pairs(&tessellation.pairs());
+                let stages = Some((&control, &evaluation));
+                Some(Pipeline::graphics(ctx, &desc(SHADOW_DISPLACED_PIPELINE, &vertex, stages, &specialization))?)
+            }
+            None => None,
         };
-        Ok(Rc::new(ShadowPipeline { layout, pipeline, displaced, displaced_materials }))
+        Ok(Rc::new(ShadowPipeline { layout, pipeline, displaced, displaced_materials: shadow.displaced.clone() }))
     }
 
     /// The pipeline that draws `material`'s instances.
@@ -148,7 +147,7 @@ impl Pass for ShadowPass {
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
         let map = &frame.shadows.maps[self.map];
         // A shadow pass exists only for a map of the atlas.
-        let Some(atlas) = &frame.images.shadow_atlas else { return };
+        let Some(atlas) = frame.images.one(Resource::SHADOW_ATLAS) else { return };
         for face in 0..map.views.len() as u32 {
             let (area, view_proj) = ShadowMaps::face_drawing(map, face);
             self.record_tile(rec, frame, atlas, area, &view_proj);

@@ -5,11 +5,10 @@
 //! and the forward pass loads it: blended surfaces then blend over the sky without the
 //! forward pass being split in two, at the price of a lookup for every pixel.
 
-use super::specialization::SkyboxConstants;
 use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
 use super::{DrawRecord, FrameResources, Pass};
 use crate::error::{Error, Result};
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout};
+use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
@@ -42,7 +41,7 @@ impl SkyboxPass {
         let layout = PipelineLayout::new(ctx, "skybox layout", &[scene.descriptors.layout], 16)?;
         let vertex = ShaderModule::new("skybox.vert", shaders::SKYBOX_VERT)?;
         let fragment = ShaderModule::new("skybox.frag", SkyboxFragVariant { env }.spirv())?;
-        let specialization = SkyboxConstants { magnified }.specialization();
+        let specialization = Specialization::from_pairs(&crate::plan::constants::skybox_pairs(magnified));
         let pipeline = Pipeline::graphics(
             ctx,
             &GraphicsDesc {
@@ -83,7 +82,7 @@ impl Pass for SkyboxPass {
     }
 
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
-        let colour = &frame.images.colour;
+        let colour = frame.images.colour();
         // First, the triangle covers every pixel: nothing to clear or keep. After the
         // geometry, it fills in around it, tested against the depth that later passes (the
         // volume pass) read too.

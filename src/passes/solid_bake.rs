@@ -6,12 +6,13 @@
 use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
-use crate::gpu::image::{Image, ImageDesc, ImageShape};
+use crate::gpu::image::Image;
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::Recorder;
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{BarrierBatch, Buffer, Context, ImageUse};
 use crate::gpu_scene::layout::GpuMaterial;
+use crate::plan::resources::{Format, ImageSpec, Shape, Usage};
 use crate::plan::PassKind;
 use crate::scene::{Material, Scene};
 use crate::shader_interface::{BINDING_BAKE_PARAMS, BINDING_BAKE_VOLUME, SET_COMPUTE};
@@ -19,9 +20,6 @@ use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
-
-/// The format of a baked volume: t and its three derivatives, half floats.
-pub const BAKED_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -51,22 +49,6 @@ pub fn bake_box(scene: &Scene, m: usize) -> (Vec3, Vec3) {
     let margin = (hi - lo).max_element().max(1e-6) * 1e-3;
     let (lo, hi) = (lo - margin, hi + margin);
     (lo, (hi - lo).max(Vec3::splat(1e-6)))
-}
-
-/// An n^3 volume for a baked solid texture, named after its material.
-pub fn volume_image(ctx: &Context, material: &Material, n: u32) -> Result<Image> {
-    Image::new(
-        ctx,
-        &ImageDesc {
-            name: &format!("{} baked solid ({n}^3)", material.name),
-            format: BAKED_FORMAT,
-            width: n,
-            height: n,
-            usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
-            mip_levels: 1,
-            shape: ImageShape::Volume { depth: n },
-        },
-    )
 }
 
 /// One material's bake: its parameters and the set that binds them with its volume.
@@ -164,7 +146,11 @@ pub fn bake_now(
     if n == 0 {
         return Err(Error::Unsupported(format!("baking material '{}': a size of at least 1", material.name)));
     }
-    let image = volume_image(ctx, material, n)?;
+    // The volume the plan describes for a baked material (plan::solid), read as the frame's is.
+    let usage = Usage::STORAGE | Usage::SAMPLED | Usage::TRANSFER_SRC;
+    let name = format!("{} baked solid ({n}^3)", material.name);
+    let spec = ImageSpec { usage, ..ImageSpec::new(name, Format::Rgba16F, (n, n), Shape::Volume { depth: n }) };
+    let image = crate::gpu_scene::conv::image(ctx, &spec)?;
     let size = (max - min).max(Vec3::splat(1e-30));
     let pass = SolidBakePass::new(ctx, &[(material, (min, size))], std::slice::from_ref(&image))?;
     ctx.submit_and_wait("solid bake", |cmd| {

@@ -14,16 +14,13 @@ use crate::gpu::Context;
 use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::GpuScene;
 use crate::plan::ao::AoPlan;
+use crate::plan::resources::Resource;
 use crate::plan::PassKind;
 use crate::shader_interface::{
     BINDING_AO_DEPTH, BINDING_AO_FRAME, BINDING_AO_INPUT, BINDING_AO_NORMALS, BINDING_AO_OUTPUT, SET_COMPUTE,
 };
 use crate::shaders;
 use ash::vk;
-
-/// The format of the AO images: RGBA16F, a storage and filterable format every Vulkan
-/// device has (the AO is in all three colour channels, so a capture shows it grey).
-pub const AO_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
 pub struct SsaoPass {
     kind: PassKind,
@@ -48,7 +45,10 @@ impl SsaoPass {
         scene: &GpuScene,
         images: &FrameImages,
     ) -> Result<SsaoPass> {
-        let (Some(normals), Some(raw), Some(ao)) = (&images.ao_normals, &images.ao_raw, &images.ao) else {
+        let one = |r| images.one(r);
+        let (Some(normals), Some(raw), Some(ao)) =
+            (one(Resource::AO_NORMALS), one(Resource::AO_RAW), one(Resource::AO))
+        else {
             return Err(Error::Unsupported("the SSAO passes need the plan's AO images".into()));
         };
         let (name, spirv, output, input) = match kind {

@@ -7,18 +7,20 @@
 //! their own rays.
 
 use super::variants::{VariantKey, VolumeCompVariant};
-use super::{FrameResources, ImageAccess, Pass};
+use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::Recorder;
 use crate::gpu::sampler::{Sampler, SamplerInfo};
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::{Buffer, Context, Image, ImageUse};
+use crate::gpu::{Buffer, Context};
+use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::GpuScene;
-use crate::plan::PassKind;
+use crate::plan::resources::Resource;
+use crate::plan::volume::VolumePlan;
+use crate::plan::{FramePlan, PassKind};
 use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
-use crate::settings::{TransferOrder, VolumeCompositing, VolumeSampling, VolumeSettings, VolumeStep};
 use crate::shader_interface::{
     BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_LIGHTS, BINDING_VOLUME_OCCUPANCY,
     BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET, SET_COMPUTE, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_VOLUME_SHADED,
@@ -41,21 +43,8 @@ struct VolumeParams {
     shading: [f32; 4],
 }
 
-/// The march's step in world units: `--volume-step` in world units as it is, in voxels
-/// times the smallest voxel side along the box's axes.
-pub fn world_step(volume: &SceneVolume, step: VolumeStep) -> f64 {
-    match step {
-        VolumeStep::World(s) => f64::from(s),
-        VolumeStep::Voxels(n) => {
-            let m = volume.box_matrix;
-            let dims = [volume.data.width, volume.data.height, volume.data.depth];
-            let voxel = (0..3).map(|k| m.col(k).truncate().length() / f64::from(dims[k])).fold(f64::INFINITY, f64::min);
-            f64::from(n) * voxel
-        }
-    }
-}
-
-fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Result<VolumeParams> {
+/// Volume `index`'s parameters under the plan's march (plan::volume::VolumePlan).
+fn params(volume: &SceneVolume, march: &VolumePlan, index: usize, origin: DVec3) -> Result<VolumeParams> {
     let look = &volume.look;
     if look.transfer.len() > MAX_TRANSFER_POINTS {
         return Err(Error::Unsupported(format!(
@@ -66,7 +55,7 @@ fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Res
     }
     // Camera-relative, as every position on the GPU (GpuScene::origin).
     let world_to_box = (DMat4::from_translation(-origin) * volume.box_matrix).inverse().as_mat4();
-    let step = world_step(volume, settings.step);
+    let (step, correction) = march.steps.get(index).copied().unwrap_or((1.0, None));
     let mut transfer_x = [[0.0f32; 4]; 4];
     let mut transfer_rgba = [[0.0f32; 4]; MAX_TRANSFER_POINTS];
     for (i, (x, rgba)) in look.transfer.iter().enumerate() {
@@ -76,28 +65,28 @@ fn params(volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Res
     Ok(VolumeParams {
         world_to_box: world_to_box.to_cols_array_2d(),
         look: [look.density, look.brightness, look.offset, look.scale],
-        march: [
-            step as f32,
-            settings.cutoff,
-            settings.correction_step().map_or(0.0, |r| world_step(volume, r) as f32),
-            if settings.jitter { 1.0 } else { 0.0 },
-        ],
+        march: [step as f32, march.cutoff, correction.map_or(0.0, |r| r as f32), if march.jitter { 1.0 } else { 0.0 }],
         counts: [
-            settings.max_steps,
+            march.max_steps,
             look.transfer.len() as u32,
-            u32::from(settings.compositing == VolumeCompositing::BackToFront),
-            u32::from(settings.transfer_order == TransferOrder::Before),
+            u32::from(march.back_to_front),
+            u32::from(march.transfer_before),
         ],
         transfer_x,
         transfer_rgba,
-        dims: [volume.data.width, volume.data.height, volume.data.depth, u32::from(settings.skipping)],
+        dims: [volume.data.width, volume.data.height, volume.data.depth, u32::from(march.skipping)],
         shading: look.shading.map_or([0.0; 4], |s| [s.specular, s.shininess, 0.0, 0.0]),
     })
 }
 
-/// `volume`'s parameters as a uniform buffer (the volume and occupancy passes' binding).
-pub fn params_buffer(ctx: &Context, volume: &SceneVolume, settings: &VolumeSettings, origin: DVec3) -> Result<Buffer> {
-    let p = params(volume, settings, origin)?;
+/// Volume `index`'s parameters as a uniform buffer (the volume and occupancy passes' binding).
+pub fn params_buffer(
+    ctx: &Context,
+    volume: &SceneVolume,
+    (march, index): (&VolumePlan, usize),
+    origin: DVec3,
+) -> Result<Buffer> {
+    let p = params(volume, march, index, origin)?;
     Buffer::upload(
         ctx,
         &format!("volume parameters: {}", volume.name),
@@ -132,22 +121,27 @@ pub fn sampler(ctx: &Context, filter: vk::Filter, name: &str) -> Result<Sampler>
 }
 
 impl VolumePass {
-    /// The pass over `volumes` (uploaded as `images`, in the same order), compositing into
-    /// `colour` and reading `depth`; `light_kinds` is plan::features::light_kinds.
+    /// The pass over `volumes` (uploaded as the frame's VOLUMES images, in the same order),
+    /// compositing into the colour target and reading the depth, as the plan marches them.
     pub fn new(
         ctx: &Context,
-        (volumes, images, grids): (&[SceneVolume], &[Image], &[Image]),
-        settings: &VolumeSettings,
-        (scene, light_kinds): (&GpuScene, u32),
-        (colour, depth): (&Image, &Image),
+        volumes: &[SceneVolume],
+        plan: &FramePlan,
+        scene: &GpuScene,
+        frame: &FrameImages,
     ) -> Result<VolumePass> {
+        let Some(march) = &plan.volume else {
+            return Err(Error::Unsupported("the volume pass needs the plan's march".into()));
+        };
+        let (images, grids) = (frame.of(Resource::VOLUMES), frame.of(Resource::VOLUME_OCCUPANCY));
+        let (colour, depth) = (frame.colour(), frame.depth());
         let nearest = sampler(ctx, vk::Filter::NEAREST, "volume nearest")?;
         let linear = sampler(ctx, vk::Filter::LINEAR, "volume trilinear")?;
-        let data_sampler = if settings.sampling == VolumeSampling::Nearest { nearest.raw } else { linear.raw };
+        let data_sampler = if march.nearest { nearest.raw } else { linear.raw };
         let compute = vk::ShaderStageFlags::COMPUTE;
         let mut jobs = Vec::with_capacity(volumes.len());
         for (i, (volume, image)) in volumes.iter().zip(images).enumerate() {
-            let uniform = params_buffer(ctx, volume, settings, scene.origin)?;
+            let uniform = params_buffer(ctx, volume, (march, i), scene.origin)?;
             // Without skipping the shader never reads the grid; the volume stands in for it.
             let grid = grids.get(i).unwrap_or(image);
             let set = DescriptorSet::new(
@@ -203,7 +197,7 @@ impl VolumePass {
                     },
                 ],
             )?;
-            let lit = volume.look.shading.is_some();
+            let lit = march.lit.get(i).copied().unwrap_or(false);
             jobs.push(Job { _params: uniform, set, pipeline: usize::from(lit) });
         }
         let Some(first) = jobs.first() else {
@@ -221,8 +215,8 @@ impl VolumePass {
             }
             let constants = Specialization::from_pairs(&[
                 (SPEC_VOLUME_SHADED, u32::from(lit)),
-                (SPEC_LIGHT_COUNT, scene.facts.light_count),
-                (SPEC_LIGHT_KINDS, light_kinds),
+                (SPEC_LIGHT_COUNT, plan.facts.light_count),
+                (SPEC_LIGHT_KINDS, plan.light_kinds),
             ]);
             let name = if lit { "volume (lit)" } else { "volume" };
             pipelines[usize::from(lit)] = Some(Pipeline::compute(ctx, name, &module, &layout, &constants)?);
@@ -242,19 +236,10 @@ impl Pass for VolumePass {
     }
 
     /// One step per volume: each composites over the one before, so the executor's barrier
-    /// between steps orders their writes.
+    /// between steps (the plan's uses again: the colour target written once more) orders
+    /// their writes.
     fn steps(&self, _frame: &FrameResources) -> u32 {
         self.jobs.len() as u32
-    }
-
-    fn step_uses<'a>(&self, _step: u32, frame: &FrameResources<'a>) -> Option<Vec<ImageAccess<'a>>> {
-        let access = |image: &'a Image, usage| ImageAccess { image, usage, levels: 0..1, discard: false };
-        let grids = frame.images.volume_occupancy.iter().map(|g| access(g, ImageUse::SampledByCompute));
-        let targets = [
-            access(frame.images.depth(), ImageUse::SampledByCompute),
-            access(&frame.images.colour, ImageUse::StorageCompute),
-        ];
-        Some(targets.into_iter().chain(grids).collect())
     }
 
     fn record(&self, step: u32, rec: &Recorder, frame: &FrameResources) {

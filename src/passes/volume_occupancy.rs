@@ -7,43 +7,19 @@ use super::volume::params_buffer;
 use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
-use crate::gpu::image::{ImageDesc, ImageShape};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::Recorder;
 use crate::gpu::shader::ShaderModule;
-use crate::gpu::{Buffer, Context, Image};
+use crate::gpu::{Buffer, Context};
+use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::GpuScene;
-use crate::plan::PassKind;
+use crate::plan::resources::Resource;
+use crate::plan::volume::grid_size;
+use crate::plan::{FramePlan, PassKind};
 use crate::scene::volume_look::SceneVolume;
-use crate::settings::VolumeSettings;
 use crate::shader_interface::{BINDING_VOLUME_DATA, BINDING_VOLUME_OCCUPANCY, BINDING_VOLUME_PARAMS, SET_COMPUTE};
 use crate::shaders;
 use ash::vk;
-
-/// Voxels a block side (shaders/include/volume.glsl's VOLUME_BLOCK).
-pub const BLOCK: u32 = 8;
-
-/// The grid's size in blocks for a volume of `dims` voxels.
-pub fn grid_size(dims: [u32; 3]) -> [u32; 3] {
-    dims.map(|d| d.div_ceil(BLOCK))
-}
-
-/// An empty grid for `volume`, R32F (a storage format every device has).
-pub fn grid_image(ctx: &Context, volume: &SceneVolume) -> Result<Image> {
-    let [w, h, d] = grid_size([volume.data.width, volume.data.height, volume.data.depth]);
-    Image::new(
-        ctx,
-        &ImageDesc {
-            name: &format!("{} occupancy ({w}x{h}x{d} blocks)", volume.name),
-            format: vk::Format::R32_SFLOAT,
-            width: w,
-            height: h,
-            usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
-            mip_levels: 1,
-            shape: ImageShape::Volume { depth: d },
-        },
-    )
-}
 
 struct Job {
     _params: Buffer,
@@ -59,17 +35,24 @@ pub struct VolumeOccupancyPass {
 }
 
 impl VolumeOccupancyPass {
+    /// The grids of `volumes` (the frame's VOLUME_OCCUPANCY images) from their volumes (its
+    /// VOLUMES) under the plan's march.
     pub fn new(
         ctx: &Context,
-        (volumes, images, grids): (&[SceneVolume], &[Image], &[Image]),
-        settings: &VolumeSettings,
+        volumes: &[SceneVolume],
+        plan: &FramePlan,
         scene: &GpuScene,
+        frame: &FrameImages,
     ) -> Result<VolumeOccupancyPass> {
+        let Some(march) = &plan.volume else {
+            return Err(Error::Unsupported("the occupancy pass needs the plan's march".into()));
+        };
+        let (images, grids) = (frame.of(Resource::VOLUMES), frame.of(Resource::VOLUME_OCCUPANCY));
         let sampler = super::volume::sampler(ctx, vk::Filter::NEAREST, "occupancy nearest")?;
         let compute = vk::ShaderStageFlags::COMPUTE;
         let mut jobs = Vec::new();
-        for ((volume, image), grid) in volumes.iter().zip(images).zip(grids) {
-            let params = params_buffer(ctx, volume, settings, scene.origin)?;
+        for (index, ((volume, image), grid)) in volumes.iter().zip(images).zip(grids).enumerate() {
+            let params = params_buffer(ctx, volume, (march, index), scene.origin)?;
             let set = DescriptorSet::new(
                 ctx,
                 &format!("volume occupancy: {}", volume.name),

@@ -9,10 +9,21 @@
 //! samples the blurred AO at its pixel.
 
 use super::features::{self, SceneBindings};
-use super::resources::{Access, Resource, Use};
-use super::{PassKind, PlannedPass, SkippedEffect};
+use super::resources::{Access, Format, ImageSpec, Resource, ResourceTable, Shape, Use};
+use super::view::FrameView;
+use super::{PassKind, PlannedPass, PlannedPipeline, SkippedEffect};
 use crate::scene::Scene;
 use crate::settings::{AoMode, AoResolution, Settings};
+
+impl Resource {
+    /// The pre-pass's geometric normals (RGB, n * 0.5 + 0.5; alpha 0 where nothing was
+    /// drawn).
+    pub const AO_NORMALS: Resource = Resource::named("ao normals");
+    /// The AO as ray-marched, before the blur.
+    pub const AO_RAW: Resource = Resource::named("ao (unblurred)");
+    /// The blurred AO the forward pass samples.
+    pub const AO: Resource = Resource::named("ao");
+}
 
 /// What the SSAO passes are asked to do.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,7 +47,8 @@ pub fn ssao(
     scene: &Scene,
     settings: &Settings,
     bindings: &SceneBindings,
-    tessellated: bool,
+    (tessellated, view): (bool, &FrameView),
+    images: &mut ResourceTable,
 ) -> Result<(AoPlan, Vec<PlannedPass>), SkippedEffect> {
     let skip = |reason: String| SkippedEffect { effect: "screen-space AO", reason };
     match settings.ao {
@@ -65,49 +77,62 @@ pub fn ssao(
         ),
     };
     let plan = AoPlan { radius, samples: settings.ao_samples, resolution: settings.ao_resolution };
-    let mut prepass_uses = vec![Use::new(Resource::SceneBuffers, Access::BufferRead)];
+    let mut prepass_uses = vec![Use::new(Resource::SCENE_BUFFERS, Access::BufferRead)];
     if bindings.textures {
         // Displaced materials read their height map in the evaluation stage.
         let access = if tessellated { Access::SampledTessellation } else { Access::SampledFragment };
-        prepass_uses.push(Use::new(Resource::Textures, access));
+        prepass_uses.push(Use::new(Resource::TEXTURES, access));
     }
-    prepass_uses.push(Use::new(Resource::AoNormals, Access::ColourTarget { keep: false }));
-    prepass_uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
+    prepass_uses.push(Use::new(Resource::AO_NORMALS, Access::ColourTarget { keep: false }));
+    prepass_uses.push(Use::new(Resource::DEPTH, Access::DepthTarget { keep: false }));
+    let frame = (view.width, view.height);
+    let extent = ao_extent(&plan, frame.0, frame.1);
+    let image = |name: &str, size| vec![ImageSpec::new(name, Format::Rgba16F, size, Shape::Flat)];
+    images.declare(Resource::AO_NORMALS, image("ao normals", frame));
+    images.declare(Resource::AO_RAW, image("ao (unblurred)", extent));
+    images.declare(Resource::AO, image("ao", extent));
+    let pipeline = |name: &str, specialization| vec![PlannedPipeline::new(name, specialization)];
     let passes = vec![
-        PlannedPass {
-            kind: PassKind::AoPrepass,
-            reason: "--ao ssao: the opaque geometry's depth and geometric normals, before the forward pass shades \
-                     (forward's own depth comes after the ambient term is needed)"
-                .into(),
-            uses: prepass_uses,
-            side_effect: false,
-        },
-        PlannedPass {
-            kind: PassKind::Ssao,
-            reason: format!(
+        PlannedPass::new(
+            PassKind::AoPrepass,
+            "--ao ssao: the opaque geometry's depth and geometric normals, before the forward pass shades \
+             (forward's own depth comes after the ambient term is needed)",
+            prepass_uses,
+        ),
+        PlannedPass::new(
+            PassKind::Ssao,
+            format!(
                 "{} rays per pixel, ray-marched against the depth within {radius:.4} ({whence}), at {} resolution",
                 plan.samples, plan.resolution
             ),
-            uses: vec![
-                Use::new(Resource::SceneBuffers, Access::BufferRead),
-                Use::new(Resource::Depth, Access::SampledCompute),
-                Use::new(Resource::AoNormals, Access::SampledCompute),
-                Use::new(Resource::AoRaw, Access::StorageWrite),
+            vec![
+                Use::new(Resource::SCENE_BUFFERS, Access::BufferRead),
+                Use::new(Resource::DEPTH, Access::SampledCompute),
+                Use::new(Resource::AO_NORMALS, Access::SampledCompute),
+                Use::new(Resource::AO_RAW, Access::StorageWrite),
             ],
-            side_effect: false,
-        },
-        PlannedPass {
-            kind: PassKind::SsaoBlur,
-            reason: "a 5x5 bilateral blur of the AO, weighted by depth and normal so that edges stay".into(),
-            uses: vec![
-                Use::new(Resource::SceneBuffers, Access::BufferRead),
-                Use::new(Resource::AoRaw, Access::SampledCompute),
-                Use::new(Resource::Depth, Access::SampledCompute),
-                Use::new(Resource::AoNormals, Access::SampledCompute),
-                Use::new(Resource::Ao, Access::StorageWrite),
+        )
+        .pipelines(pipeline(
+            "ssao",
+            vec![
+                ("rays", plan.samples.to_string()),
+                ("radius", format!("{:.4}", plan.radius)),
+                ("resolution", plan.resolution.to_string()),
             ],
-            side_effect: false,
-        },
+        )),
+        PlannedPass::new(
+            PassKind::SsaoBlur,
+            "a 5x5 bilateral blur of the AO, weighted by depth and normal so that edges stay",
+            vec![
+                Use::new(Resource::SCENE_BUFFERS, Access::BufferRead),
+                Use::new(Resource::AO_RAW, Access::SampledCompute),
+                Use::new(Resource::DEPTH, Access::SampledCompute),
+                Use::new(Resource::AO_NORMALS, Access::SampledCompute),
+                Use::new(Resource::AO, Access::StorageWrite),
+            ],
+        )
+        .pipelines(pipeline("ssao blur", vec![("kernel", "5x5, depth and normal weighted".into())])),
     ];
+    let passes = passes.into_iter().map(|p| p.unread("nothing reads the AO")).collect();
     Ok((plan, passes))
 }

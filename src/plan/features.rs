@@ -328,6 +328,25 @@ pub fn tessellation_within_limits(
     (settings, warning)
 }
 
+/// Displacement's tessellation constants, for the forward and the shadow pipelines alike:
+/// the level of `--tessellation N` (already within the device's maximum), auto's target edge,
+/// and the device's largest level.
+pub fn tessellation_constants(
+    settings: &Settings,
+    facts: &SceneFacts,
+    limits: &super::DeviceLimits,
+) -> super::constants::TessellationConstants {
+    super::constants::TessellationConstants {
+        texture_count: facts.texture_count,
+        level: match settings.tessellation {
+            Tessellation::Level(n) => n,
+            Tessellation::Auto | Tessellation::Off => 0,
+        },
+        edge_px: settings.tess_edge.max(1),
+        max: limits.max_tessellation_level.max(1),
+    }
+}
+
 /// One forward pipeline: a set of features, opaque or blended, and the materials drawn with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ForwardVariant {
@@ -365,6 +384,55 @@ pub fn forward_variants(scene: &Scene, settings: &Settings) -> Vec<ForwardVarian
     variants
 }
 
+/// Per scene material (`count` of them): whether its geometry is displaced by tessellation,
+/// in the forward pass and in every shadow pass.
+pub fn displaced_materials(variants: &[ForwardVariant], count: usize) -> Vec<bool> {
+    let mut displaced = vec![false; count];
+    for variant in variants.iter().filter(|v| v.features.displaced) {
+        for &m in &variant.materials {
+            if let Some(d) = displaced.get_mut(m) {
+                *d = true;
+            }
+        }
+    }
+    displaced
+}
+
+/// What the shaders are specialised on that comes from the scene's content.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneFacts {
+    /// Entries of the shaders' texture array (1 when the scene has none, and no array).
+    pub texture_count: u32,
+    /// How many materials the scene has.
+    pub material_count: usize,
+    /// How many lights the scene has (the shaders' LIGHT_COUNT), and how many of them are
+    /// point and directional lights, which fill the light buffer's first slots in that order
+    /// (gpu_scene::lights::LightSlots; the shaders' POINT_LIGHTS and DIRECTIONAL_LIGHTS).
+    pub light_count: u32,
+    pub point_lights: u32,
+    pub directional_lights: u32,
+    /// Whether some mesh has vertex colours, per-vertex AO: the forward shader reads them
+    /// only then.
+    pub vertex_colors: bool,
+    pub vertex_ao: bool,
+}
+
+impl SceneFacts {
+    pub fn of(scene: &Scene) -> SceneFacts {
+        use crate::scene::LightKind;
+        let count = |kind: fn(&LightKind) -> bool| scene.lights.iter().filter(|l| kind(&l.kind)).count() as u32;
+        SceneFacts {
+            texture_count: scene.textures.len().max(1) as u32,
+            material_count: scene.materials.len(),
+            light_count: scene.lights.len() as u32,
+            point_lights: count(|k| matches!(k, LightKind::Point { .. })),
+            directional_lights: count(|k| matches!(k, LightKind::Directional { .. })),
+            vertex_colors: scene.meshes.iter().any(|m| !m.colors.is_empty()),
+            vertex_ao: scene.meshes.iter().any(|m| !m.ao.is_empty()),
+        }
+    }
+}
+
 /// The variant that draws material `m`.
 pub fn variant_of(variants: &[ForwardVariant], m: usize) -> Option<usize> {
     variants.iter().position(|v| v.materials.contains(&m))
@@ -374,6 +442,25 @@ pub fn variant_of(variants: &[ForwardVariant], m: usize) -> Option<usize> {
 mod tests {
     use super::*;
     use crate::scene::builtin;
+
+    #[test]
+    fn a_vertex_stream_is_on_when_some_mesh_has_it() {
+        use crate::scene::Mesh;
+        use glam::{Vec3, Vec4};
+        let mesh = |colors, ao| Mesh {
+            positions: vec![Vec3::ZERO; 3],
+            colors: vec![Vec4::ONE; colors],
+            ao: vec![0.5; ao],
+            ..Mesh::default()
+        };
+        let mut scene = Scene { meshes: vec![mesh(0, 0), mesh(0, 0)], ..Scene::default() };
+        let streams = |s: &Scene| (SceneFacts::of(s).vertex_colors, SceneFacts::of(s).vertex_ao);
+        assert_eq!(streams(&scene), (false, false));
+        scene.meshes[1] = mesh(3, 0);
+        assert_eq!(streams(&scene), (true, false));
+        scene.meshes[0] = mesh(0, 3);
+        assert_eq!(streams(&scene), (true, true));
+    }
 
     #[test]
     fn untextured_scenes_without_environment_need_one_plain_pipeline() {

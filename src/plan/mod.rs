@@ -1,18 +1,26 @@
 //! The frame plan: from a scene, settings and the device's limits to the passes that run,
-//! each with the resources it uses and the reason it runs, and every decision the renderer,
-//! `blinn plan`, the capture and the viewer need, made once here. Passes are culled by
-//! reachability from the frame's outputs. The renderer executes whatever the plan says and
-//! nothing else. No Vulkan in this module.
+//! each with the resources it uses, the reason it runs and the pipelines it builds; the
+//! images of those resources, described; and every decision the passes, `blinn plan`, the
+//! capture and the viewer need, made once here and handed to them as plain values. Passes
+//! are culled by reachability from the frame's outputs. The renderer executes whatever the
+//! plan says and nothing else. No Vulkan in this module.
+//!
+//! Each technique is one file: its rule (whether its passes run, and why), its resources and
+//! their images, and what its passes were decided to do. `FramePlan::build` calls them in
+//! the order the frame runs.
 
 pub mod ao;
+pub mod constants;
 pub mod environment;
 pub mod features;
+pub mod forward;
 pub mod minification;
 pub mod reachability;
 pub mod report;
 pub mod resources;
 pub mod shader_codes;
 pub mod shadows;
+pub mod solid;
 pub mod textures;
 pub mod view;
 pub mod volume;
@@ -20,9 +28,9 @@ pub mod volume;
 use crate::error::{Error, Result};
 use crate::scene::Scene;
 use crate::settings::{DebugView, Settings, ShadowFilter, TargetFormat, Tonemap};
-use features::{EnvRead, ForwardVariant, SceneBindings};
+use features::{EnvRead, ForwardVariant, SceneBindings, SceneFacts};
 use minification::MipNeed;
-use resources::{Access, Resource, Use};
+use resources::{Formats, Resource, ResourceTable, Use};
 
 /// The images whose mip chains a once-pass builds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -35,9 +43,9 @@ pub enum MipTarget {
 impl MipTarget {
     pub fn resource(self) -> Resource {
         match self {
-            MipTarget::Textures => Resource::Textures,
-            MipTarget::EnvLatLong => Resource::EnvLatLong,
-            MipTarget::EnvCube => Resource::EnvCube,
+            MipTarget::Textures => Resource::TEXTURES,
+            MipTarget::EnvLatLong => Resource::ENV_LAT_LONG,
+            MipTarget::EnvCube => Resource::ENV_CUBE,
         }
     }
 }
@@ -99,18 +107,54 @@ impl PassKind {
     }
 }
 
+/// One pipeline a pass builds, with what shapes its code, as `blinn plan` lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedPipeline {
+    pub name: String,
+    pub specialization: Vec<(&'static str, String)>,
+}
+
+impl PlannedPipeline {
+    pub fn new(name: impl Into<String>, specialization: Vec<(&'static str, String)>) -> PlannedPipeline {
+        PlannedPipeline { name: name.into(), specialization }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannedPass {
     pub kind: PassKind,
     pub reason: String,
     /// Every resource the pass reads or writes, and how: the executor derives the barriers
-    /// from these, and reachability culls by them.
+    /// from these, reachability culls by them, and the images' usages are their union.
     pub uses: Vec<Use>,
     /// Runs even when nothing reads what it writes.
     pub side_effect: bool,
+    /// Why the pass is left out when nothing reads what it writes.
+    pub unread: String,
+    /// The pipelines it builds.
+    pub pipelines: Vec<PlannedPipeline>,
 }
 
 impl PlannedPass {
+    pub fn new(kind: PassKind, reason: impl Into<String>, uses: Vec<Use>) -> PlannedPass {
+        PlannedPass {
+            kind,
+            reason: reason.into(),
+            uses,
+            side_effect: false,
+            unread: "nothing reads what it writes".into(),
+            pipelines: Vec::new(),
+        }
+    }
+
+    pub fn unread(self, why: impl Into<String>) -> PlannedPass {
+        PlannedPass { unread: why.into(), ..self }
+    }
+
+    pub fn pipelines(self, pipelines: Vec<PlannedPipeline>) -> PlannedPass {
+        PlannedPass { pipelines, ..self }
+    }
+
     /// The resources read, by name (for `blinn plan` and captures).
     pub fn reads(&self) -> Vec<String> {
         self.uses.iter().filter(|u| u.access.reads()).map(Use::describe).collect()
@@ -132,16 +176,23 @@ pub struct SkippedEffect {
     pub reason: String,
 }
 
-/// The device limits that shape a plan, as plain numbers.
+/// The device limits and capabilities that shape a plan, as plain values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DeviceLimits {
     /// maxPerStageDescriptorSampledImages (and samplers): textures, the shadow atlas and the
     /// environment share it.
     pub sampled_images_per_stage: u32,
-    /// maxImageDimension2D: bounds the shadow atlas's tiles.
+    /// maxImageDimension2D: bounds the shadow atlas's tiles and the textures.
     pub max_image_dimension_2d: u32,
     /// The tessellationShader feature and maxTessellationGenerationLevel (0 without it).
     pub max_tessellation_level: u32,
+    /// The samplerAnisotropy feature and maxSamplerAnisotropy (1 without it).
+    pub max_anisotropy: u32,
+    /// A CPU device (lavapipe): `--mips auto` builds chains on the CPU there.
+    pub cpu_device: bool,
+    /// The formats the device blits with linear filtering, and samples with it.
+    pub linear_blits: Formats,
+    pub sampled_linear: Formats,
 }
 
 impl DeviceLimits {
@@ -150,6 +201,10 @@ impl DeviceLimits {
         sampled_images_per_stage: u32::MAX,
         max_image_dimension_2d: 1 << 20,
         max_tessellation_level: 64,
+        max_anisotropy: 16,
+        cpu_device: false,
+        linear_blits: Formats::ALL,
+        sampled_linear: Formats::ALL,
     };
 }
 
@@ -162,10 +217,34 @@ pub struct FramePlan {
     pub skipped: Vec<SkippedEffect>,
     /// What the frame shows: the final image, and the image a debug view reads back.
     pub outputs: Vec<Resource>,
+    /// Every image the frame has, described: the renderer makes exactly these.
+    pub images: ResourceTable,
+    /// The camera, the size and the aspect ratio of the frame.
+    pub view: view::FrameView,
+    /// The ambient light Ia: `--ambient`, else the scene's.
+    pub ambient: glam::Vec3,
+    /// The colour target's format (`--hdr-format`, with auto decided: colour_format).
+    pub colour: TargetFormat,
     /// The scene descriptor set's optional bindings and the environment images made.
     pub bindings: SceneBindings,
+    /// What the shaders are specialised on that comes from the scene.
+    pub facts: SceneFacts,
     /// The forward pipelines, one per distinct set of material features.
     pub variants: Vec<ForwardVariant>,
+    /// What the forward pass (and the AO pre-pass) build and draw.
+    pub forward: forward::ForwardPlan,
+    /// The shadow maps and what the shadow passes draw them with.
+    pub shadow: shadows::ShadowPlan,
+    /// The textures' images, samplers and chains.
+    pub textures: textures::TexturePlan,
+    /// The environment's image sizes (None without an environment).
+    pub environment: Option<environment::EnvironmentPlan>,
+    /// `--solid baked N`: the materials baked and N.
+    pub solid: solid::SolidPlan,
+    /// `--ao ssao` where it runs: its radius, rays and resolution.
+    pub ao: Option<ao::AoPlan>,
+    /// The volume pass's march, where it runs.
+    pub volume: Option<volume::VolumePlan>,
     /// Per scene texture: whether and why it gets a mip chain.
     pub mip_needs: Vec<MipNeed>,
     /// plan::features::light_kinds of the scene.
@@ -176,77 +255,52 @@ pub struct FramePlan {
     pub skybox_magnified: bool,
     /// Things the user should know (shadow maps dropped by the device's limits).
     pub warnings: Vec<String>,
-    /// Per light: the instances its shadow pass draws (None without a shadow pass).
-    casting: Vec<Option<Vec<bool>>>,
-    /// Where each shadow pass's map lies in the shadow atlas, in map order (empty without).
-    pub shadow_atlas: crate::shadow::atlas::Layout,
-    /// `--solid baked N`: the materials whose solid textures are baked, in volume order, and N.
-    pub baked: Vec<usize>,
-    pub bake_size: u32,
-    /// `--ao ssao` where it runs: its radius, rays and resolution.
-    pub ao: Option<ao::AoPlan>,
-    /// The colour target's format (`--hdr-format`, with auto decided: colour_format).
-    pub colour: TargetFormat,
-    /// The camera, the size and the aspect ratio of the frame.
-    pub view: view::FrameView,
 }
 
 impl FramePlan {
     pub fn build(scene: &Scene, settings: &Settings, limits: &DeviceLimits) -> Result<FramePlan> {
         let view = view::resolve(scene, settings)?;
         shadows::check_pcss(settings)?;
+        if let Some(env) = &scene.environment {
+            environment::check(env, settings)?;
+        }
         let (settings, tessellation_warning) = &features::tessellation_within_limits(scene, settings, limits);
+        let colour = colour_format(scene, settings);
+        let mut images = ResourceTable::default();
+        forward::declare_targets(&view, colour, &mut images);
         let (mut casters, mut skipped) = shadows::shadow_casters(scene, settings);
         let (shadow_atlas, limit_warning) =
             shadows::within_limits(scene, (settings, &view), limits, &mut casters, &mut skipped);
-        let mut warnings: Vec<String> = limit_warning.into_iter().collect();
-        warnings.extend(tessellation_warning.clone());
+        let mut warnings: Vec<String> = limit_warning.into_iter().chain(tessellation_warning.clone()).collect();
         let mip_needs = minification::mip_needs(scene, settings, &view);
+        let textures = textures::plan(scene, settings, &mip_needs, limits)?;
+        warnings.extend(textures.warnings.iter().cloned());
+        images.declare(Resource::TEXTURES, textures.specs());
         let mut bindings = SceneBindings::of(scene, settings, !casters.is_empty());
         let variants = features::forward_variants(scene, settings);
-        let displaced: Vec<&str> = variants
-            .iter()
-            .filter(|v| v.features.displaced)
-            .flat_map(|v| v.materials.iter().map(|&m| scene.materials[m].name.as_str()))
-            .collect();
-        let shadow_candidates: Vec<PlannedPass> = casters
-            .iter()
-            .enumerate()
-            .zip(&shadow_atlas.maps)
-            .map(|((map, (_, casting)), place)| shadows::shadow_pass(scene, settings, map, place, casting, &displaced))
-            .collect();
-        let mut once_candidates = once_candidates(scene, settings, &mip_needs);
-        // Baked solid textures: the materials whose pipelines show one.
-        let (baked, bake_size) = match settings.solid {
-            crate::settings::SolidMode::Baked(n) => {
-                let mut baked: Vec<usize> =
-                    variants.iter().filter(|v| v.features.solid).flat_map(|v| v.materials.iter().copied()).collect();
-                baked.sort_unstable();
-                (baked, n)
-            }
-            crate::settings::SolidMode::Computed => (Vec::new(), 0),
-        };
-        bindings.solid_volumes = baked.len() as u32;
-        if !baked.is_empty() {
-            let names: Vec<&str> = baked.iter().map(|&m| scene.materials[m].name.as_str()).collect();
-            once_candidates.push(PlannedPass {
-                kind: PassKind::SolidBake,
-                reason: format!(
-                    "--solid baked {bake_size}: bakes the solid textures of {} into {bake_size}^3 volumes, once",
-                    names.join(", ")
-                ),
-                uses: vec![Use::levels(Resource::SolidVolumes, Access::StorageWrite, resources::Levels::BASE)],
-                side_effect: false,
-            });
+        let displaced = features::displaced_materials(&variants, scene.materials.len());
+        let tessellated = displaced.contains(&true);
+
+        let mut once = Vec::new();
+        once.extend(textures::mips_pass(scene, settings, &mip_needs));
+        let environment = scene.environment.as_ref().map(|env| environment::plan(env, settings));
+        if let (Some(env), Some(sizes)) = (&scene.environment, &environment) {
+            once.extend(environment::once_passes(env, settings, sizes));
+            environment::declare(env, sizes, &mut images);
         }
-        let mut frame_candidates = shadow_candidates;
+        let solid = solid::plan(settings, &variants);
+        bindings.solid_volumes = solid.materials.len() as u32;
+        once.extend(solid::bake_pass(scene, &solid, &mut images));
+
+        let mut frame: Vec<PlannedPass> =
+            shadows::shadow_passes(scene, settings, (&casters, &shadow_atlas), &displaced);
+        shadows::declare(settings, &shadow_atlas, &mut images);
         if scene.environment.is_some() && !bindings.sky_after_geometry {
-            frame_candidates.push(skybox_pass(settings, &bindings));
+            frame.push(environment::skybox_pass(settings, &bindings));
         }
-        let tessellated = !displaced.is_empty();
-        let ao_plan = match ao::ssao(scene, settings, &bindings, tessellated) {
+        let ao_plan = match ao::ssao(scene, settings, &bindings, (tessellated, &view), &mut images) {
             Ok((plan, passes)) => {
-                frame_candidates.extend(passes);
+                frame.extend(passes);
                 bindings.ssao = true;
                 Some(plan)
             }
@@ -256,32 +310,25 @@ impl FramePlan {
             }
         };
         bindings.forward_depth = features::forward_needs_depth(scene, settings, &bindings, tessellated);
-        frame_candidates.push(forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
+        frame.push(forward::forward_pass(scene, settings, &bindings, !casters.is_empty(), tessellated));
         if scene.environment.is_some() && bindings.sky_after_geometry {
-            frame_candidates.push(skybox_pass(settings, &bindings));
+            frame.push(environment::skybox_pass(settings, &bindings));
         }
-        match volume::volume_pass(scene, settings) {
-            Some(Ok(pass)) => {
-                if settings.volume.skipping {
-                    once_candidates.push(PlannedPass {
-                        kind: PassKind::VolumeOccupancy,
-                        reason: "empty-space skipping: per block of 8^3 voxels (and a one-voxel apron), whether the \
-                                 transfer function shows any of its values; rays step over the empty ones, once"
-                            .into(),
-                        uses: vec![
-                            Use::new(Resource::Volumes, Access::SampledCompute),
-                            Use::new(Resource::VolumeOccupancy, Access::StorageWrite),
-                        ],
-                        side_effect: false,
-                    });
-                }
-                frame_candidates.push(pass)
+        let volume = match volume::plan(scene, settings, colour, &mut images) {
+            Some(Ok((plan, passes))) => {
+                once.extend(passes.occupancy);
+                frame.push(passes.march);
+                Some(plan)
             }
-            Some(Err(why)) => skipped.push(why),
-            None => {}
-        }
+            Some(Err(why)) => {
+                skipped.push(why);
+                None
+            }
+            None => None,
+        };
+
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
-        let (once, passes) = cull(once_candidates, frame_candidates, &outputs, settings, &mut skipped);
+        let (once, passes) = cull(once, frame, &outputs, &mut skipped);
         let shadow_lights: Vec<usize> = passes
             .iter()
             .filter_map(|p| match p.kind {
@@ -293,66 +340,58 @@ impl FramePlan {
         check_sampler_budget(scene, &bindings, limits)?;
         skipped.extend(effects_left_out(scene, settings, &bindings, &mip_needs, shadow_lights.is_empty()));
         skipped.sort_by_key(|s| effect_rank(s.effect));
-        let mut shadow_atlas = shadow_atlas;
-        shadow_atlas.maps.retain(|m| shadow_lights.contains(&m.light));
-        if shadow_atlas.maps.is_empty() {
-            shadow_atlas = Default::default();
+        let facts = SceneFacts::of(scene);
+        let tessellation = features::tessellation_constants(settings, &facts, limits);
+        let shadow =
+            shadows::ShadowPlan::of(settings, (shadow_atlas, casters), &shadow_lights, (&displaced, tessellation));
+        let light_kinds = features::light_kinds(scene);
+        let forward =
+            forward::ForwardPlan::of(settings, (&variants, &bindings, &facts, light_kinds), (&textures, tessellation));
+        let mut passes = passes;
+        for pass in passes.iter_mut().filter(|p| matches!(p.kind, PassKind::Forward | PassKind::AoPrepass)) {
+            pass.pipelines = forward.pipelines(pass.kind, settings, scene, (&variants, &bindings));
         }
-        let mut casting = vec![None; scene.lights.len()];
-        for (light, instances) in casters.into_iter().filter(|(l, _)| shadow_lights.contains(l)) {
-            casting[light] = Some(instances);
-        }
+        let all_uses: Vec<Use> = once.iter().chain(&passes).flat_map(|p| p.uses.iter().copied()).collect();
+        let uses = |r: Resource| outputs.contains(&r) || all_uses.iter().any(|u| u.resource == r);
+        images.finish(uses, &all_uses);
+        let mut textures = textures;
+        textures.take_usages(images.images(Resource::TEXTURES));
         Ok(FramePlan {
             once,
             passes,
             skipped,
             outputs,
+            images,
+            colour,
             bindings,
+            facts,
+            forward,
+            shadow,
+            textures,
+            skybox_magnified: skybox_magnified(scene, settings, &view, &bindings),
+            environment,
+            solid,
             variants,
             mip_needs,
-            light_kinds: features::light_kinds(scene),
+            light_kinds,
             debug_light: settings.debug_light.or_else(|| shadow_lights.first().copied()).unwrap_or(0),
-            skybox_magnified: skybox_magnified(scene, settings, &view, &bindings),
             warnings,
-            casting,
-            shadow_atlas,
-            baked,
-            bake_size,
             ao: ao_plan,
-            colour: colour_format(scene, settings),
+            volume,
             view,
+            ambient: settings.ambient.unwrap_or(scene.ambient),
         })
     }
 
     /// The instances light `light`'s shadow pass draws: all but the flat ones that can shadow
     /// nothing from it (shadow::casters).
     pub fn casting_instances(&self, light: usize) -> &[bool] {
-        self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
-    }
-
-    /// Per scene material (`count` of them): whether its geometry is displaced by
-    /// tessellation, in the forward pass and in every shadow pass.
-    pub fn displaced_materials(&self, count: usize) -> Vec<bool> {
-        let mut displaced = vec![false; count];
-        for variant in self.variants.iter().filter(|v| v.features.displaced) {
-            for &m in &variant.materials {
-                if let Some(d) = displaced.get_mut(m) {
-                    *d = true;
-                }
-            }
-        }
-        displaced
+        self.shadow.casting(light)
     }
 
     /// The light each shadow map belongs to, in map order.
     pub fn shadow_lights(&self) -> Vec<usize> {
-        self.passes
-            .iter()
-            .filter_map(|p| match p.kind {
-                PassKind::Shadow { light, .. } => Some(light),
-                _ => None,
-            })
-            .collect()
+        self.shadow.atlas.maps.iter().map(|m| m.light).collect()
     }
 
     pub fn has(&self, kind: PassKind) -> bool {
@@ -360,14 +399,9 @@ impl FramePlan {
     }
 
     /// Whether some pass of the plan, or an output, uses `resource`: the renderer makes an
-    /// image for exactly these.
+    /// image for exactly these (and `images` describes them).
     pub fn uses(&self, resource: Resource) -> bool {
         self.outputs.contains(&resource) || self.once.iter().chain(&self.passes).any(|p| p.uses_resource(resource))
-    }
-
-    /// Per scene texture: whether it gets a mip chain.
-    pub fn texture_mips(&self) -> Vec<bool> {
-        self.mip_needs.iter().map(|n| n.needs_chain()).collect()
     }
 }
 
@@ -377,7 +411,6 @@ fn cull(
     once: Vec<PlannedPass>,
     frame: Vec<PlannedPass>,
     outputs: &[Resource],
-    settings: &Settings,
     skipped: &mut Vec<SkippedEffect>,
 ) -> (Vec<PlannedPass>, Vec<PlannedPass>) {
     let all: Vec<&PlannedPass> = once.iter().chain(&frame).collect();
@@ -385,127 +418,13 @@ fn cull(
     let once_count = once.len();
     let mut kept = (Vec::new(), Vec::new());
     for (i, (pass, live)) in once.into_iter().chain(frame).zip(live).enumerate() {
-        let is_once = i < once_count;
-        if live {
-            if is_once {
-                kept.0.push(pass)
-            } else {
-                kept.1.push(pass)
-            }
-            continue;
+        match (live, i < once_count) {
+            (true, true) => kept.0.push(pass),
+            (true, false) => kept.1.push(pass),
+            (false, _) => skipped.push(SkippedEffect { effect: pass.kind.name(), reason: pass.unread }),
         }
-        let reason = match pass.kind {
-            PassKind::Shadow { .. } => shadows::unread_reason(settings),
-            PassKind::Mips(MipTarget::Textures) => "nothing samples the textures".into(),
-            PassKind::AoPrepass | PassKind::Ssao | PassKind::SsaoBlur => "nothing reads the AO".into(),
-            PassKind::Volume | PassKind::VolumeOccupancy => "nothing shows the volumes".into(),
-            kind => environment::unread_reason(kind, settings),
-        };
-        skipped.push(SkippedEffect { effect: pass.kind.name(), reason });
     }
     kept
-}
-
-/// The textures' mip chains, then the environment's passes.
-fn once_candidates(scene: &Scene, settings: &Settings, needs: &[MipNeed]) -> Vec<PlannedPass> {
-    let mut once = Vec::new();
-    // A KTX2 brings its own levels: they are uploaded as they are, and nothing builds them.
-    let own_levels = |t: usize| scene.images[scene.textures[t].image].own_levels();
-    let chains = needs.iter().enumerate().filter(|&(t, n)| n.needs_chain() && own_levels(t) == 1).count();
-    if chains > 0 {
-        once.push(PlannedPass {
-            kind: PassKind::Mips(MipTarget::Textures),
-            reason: format!(
-                "builds the mip chains of {chains} of {} texture(s) ({}), once",
-                needs.len(),
-                match settings.mips {
-                    crate::settings::MipGeneration::Blit => "linear blits",
-                    crate::settings::MipGeneration::Auto => "blits on a GPU, a box filter on a CPU device",
-                    crate::settings::MipGeneration::Cpu => "box filter on the CPU",
-                }
-            ),
-            uses: vec![Use::new(Resource::Textures, Access::MipBlits)],
-            side_effect: false,
-        });
-    }
-    if let Some(env) = &scene.environment {
-        once.extend(environment::candidates(env, settings));
-    }
-    once
-}
-
-fn skybox_pass(settings: &Settings, bindings: &SceneBindings) -> PlannedPass {
-    let env = if bindings.skybox_env == EnvRead::Cube { Resource::EnvCube } else { Resource::EnvLatLong };
-    let after = bindings.sky_after_geometry;
-    let mut uses = vec![
-        Use::new(Resource::SceneBuffers, Access::BufferRead),
-        Use::new(env, Access::SampledGraphics),
-        Use::new(Resource::HdrColour, Access::ColourTarget { keep: after }),
-    ];
-    let reason = if after {
-        // Tested against the depth the forward pass left: only the far plane's pixels.
-        uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: true }));
-        format!(
-            "the background is the environment ({} map), drawn after the opaque geometry where the depth is the far \
-             plane's",
-            settings.env_map.name()
-        )
-    } else {
-        format!(
-            "the background is the environment ({} map), drawn first: blended surfaces blend over it",
-            settings.env_map.name()
-        )
-    };
-    PlannedPass { kind: PassKind::Skybox, reason, uses, side_effect: false }
-}
-
-/// The forward pass reads the shadow atlas only where its pixels show lighting (or the
-/// shadow factor), and the environment only where a material reflects.
-/// `tessellated`: some forward pipeline displaces, so the textures are read in the
-/// tessellation-evaluation stage too.
-fn forward_pass(
-    scene: &Scene,
-    settings: &Settings,
-    bindings: &SceneBindings,
-    shadow_maps: bool,
-    tessellated: bool,
-) -> PlannedPass {
-    let reason = if scene.instances.is_empty() {
-        "clears the colour target: the scene has no meshes".to_string()
-    } else {
-        format!(
-            "shades {} mesh instance(s), {} triangles, under {} light(s) with {} shading",
-            scene.instances.len(),
-            scene.triangle_count(),
-            scene.lights.len(),
-            settings.shading.name()
-        )
-    };
-    let mut uses = vec![Use::new(Resource::SceneBuffers, Access::BufferRead)];
-    if shadow_maps && features::shows_lighting(settings.debug) {
-        uses.push(Use::new(Resource::ShadowAtlas, Access::SampledGraphics));
-    }
-    if bindings.textures {
-        let access = if tessellated { Access::SampledTessellation } else { Access::SampledFragment };
-        uses.push(Use::new(Resource::Textures, access));
-    }
-    if bindings.solid_volumes > 0 {
-        uses.push(Use::new(Resource::SolidVolumes, Access::SampledFragment));
-    }
-    if bindings.ssao {
-        uses.push(Use::new(Resource::Ao, Access::SampledFragment));
-    }
-    match bindings.forward_env {
-        EnvRead::Cube => uses.push(Use::new(Resource::EnvCube, Access::SampledGraphics)),
-        EnvRead::LatLong => uses.push(Use::new(Resource::EnvLatLong, Access::SampledGraphics)),
-        EnvRead::None => {}
-    }
-    let over_skybox = bindings.skybox_env != EnvRead::None && !bindings.sky_after_geometry;
-    uses.push(Use::new(Resource::HdrColour, Access::ColourTarget { keep: over_skybox }));
-    if bindings.forward_depth {
-        uses.push(Use::new(Resource::Depth, Access::DepthTarget { keep: false }));
-    }
-    PlannedPass { kind: PassKind::Forward, reason, uses, side_effect: false }
 }
 
 /// `--hdr-format`, with auto decided: 8-bit sRGB where the frame ends as 8-bit sRGB (a PNG,
@@ -527,10 +446,10 @@ fn colour_format(scene: &Scene, settings: &Settings) -> TargetFormat {
 
 /// The final image, and what a debug view reads back besides it.
 fn outputs(settings: &Settings, shadow_maps: bool, env_cube: bool) -> Vec<Resource> {
-    let mut outputs = vec![Resource::HdrColour];
+    let mut outputs = vec![Resource::HDR_COLOUR];
     match settings.debug {
-        DebugView::ShadowMap if shadow_maps => outputs.push(Resource::ShadowAtlas),
-        DebugView::Env if env_cube => outputs.push(Resource::EnvCube),
+        DebugView::ShadowMap if shadow_maps => outputs.push(Resource::SHADOW_ATLAS),
+        DebugView::Env if env_cube => outputs.push(Resource::ENV_CUBE),
         _ => {}
     }
     outputs

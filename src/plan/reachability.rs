@@ -37,66 +37,66 @@ mod tests {
     use crate::plan::PassKind;
 
     fn pass(kind: PassKind, uses: Vec<Use>) -> PlannedPass {
-        PlannedPass { kind, reason: String::new(), uses, side_effect: false }
+        PlannedPass::new(kind, "", uses)
     }
 
     #[test]
     fn passes_nothing_reads_are_culled_and_reads_reach_back() {
         let shadow = pass(
             PassKind::Shadow { light: 0, map: 0 },
-            vec![Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: false })],
+            vec![Use::new(Resource::SHADOW_ATLAS, Access::DepthTarget { keep: false })],
         );
         let forward_lit = pass(
             PassKind::Forward,
             vec![
-                Use::new(Resource::HdrColour, Access::ColourTarget { keep: false }),
-                Use::new(Resource::ShadowAtlas, Access::SampledGraphics),
+                Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: false }),
+                Use::new(Resource::SHADOW_ATLAS, Access::SampledGraphics),
             ],
         );
-        assert_eq!(live(&[&shadow, &forward_lit], &[Resource::HdrColour]), [true, true]);
+        assert_eq!(live(&[&shadow, &forward_lit], &[Resource::HDR_COLOUR]), [true, true]);
         let forward_unlit =
-            pass(PassKind::Forward, vec![Use::new(Resource::HdrColour, Access::ColourTarget { keep: false })]);
-        assert_eq!(live(&[&shadow, &forward_unlit], &[Resource::HdrColour]), [false, true]);
+            pass(PassKind::Forward, vec![Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: false })]);
+        assert_eq!(live(&[&shadow, &forward_unlit], &[Resource::HDR_COLOUR]), [false, true]);
         // A debug view that shows the atlas keeps the shadow pass.
-        assert_eq!(live(&[&shadow, &forward_unlit], &[Resource::HdrColour, Resource::ShadowAtlas]), [true, true]);
+        assert_eq!(live(&[&shadow, &forward_unlit], &[Resource::HDR_COLOUR, Resource::SHADOW_ATLAS]), [true, true]);
     }
 
     #[test]
     fn a_cleared_target_ends_the_need_for_what_was_drawn_before() {
-        let skybox = pass(PassKind::Skybox, vec![Use::new(Resource::HdrColour, Access::ColourTarget { keep: false })]);
-        let over = pass(PassKind::Forward, vec![Use::new(Resource::HdrColour, Access::ColourTarget { keep: true })]);
+        let skybox = pass(PassKind::Skybox, vec![Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: false })]);
+        let over = pass(PassKind::Forward, vec![Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: true })]);
         let clearing =
-            pass(PassKind::Forward, vec![Use::new(Resource::HdrColour, Access::ColourTarget { keep: false })]);
-        assert_eq!(live(&[&skybox, &over], &[Resource::HdrColour]), [true, true]);
-        assert_eq!(live(&[&skybox, &clearing], &[Resource::HdrColour]), [false, true]);
+            pass(PassKind::Forward, vec![Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: false })]);
+        assert_eq!(live(&[&skybox, &over], &[Resource::HDR_COLOUR]), [true, true]);
+        assert_eq!(live(&[&skybox, &clearing], &[Resource::HDR_COLOUR]), [false, true]);
     }
 
     #[test]
     fn a_partial_write_keeps_the_earlier_writers_and_side_effects_always_run() {
         let mips =
-            pass(PassKind::Mips(crate::plan::MipTarget::EnvCube), vec![Use::new(Resource::EnvCube, Access::MipBlits)]);
+            pass(PassKind::Mips(crate::plan::MipTarget::EnvCube), vec![Use::new(Resource::ENV_CUBE, Access::MipBlits)]);
         let convert = pass(
             PassKind::Environment,
             vec![
-                Use::new(Resource::EnvLatLong, Access::SampledCompute),
-                Use::levels(Resource::EnvCube, Access::StorageWrite, Levels::BASE),
+                Use::new(Resource::ENV_LAT_LONG, Access::SampledCompute),
+                Use::levels(Resource::ENV_CUBE, Access::StorageWrite, Levels::BASE),
             ],
         );
         let lat_long_mips = pass(
             PassKind::Mips(crate::plan::MipTarget::EnvLatLong),
-            vec![Use::new(Resource::EnvLatLong, Access::MipBlits)],
+            vec![Use::new(Resource::ENV_LAT_LONG, Access::MipBlits)],
         );
         let sky = pass(
             PassKind::Skybox,
             vec![
-                Use::new(Resource::HdrColour, Access::ColourTarget { keep: false }),
-                Use::new(Resource::EnvCube, Access::SampledGraphics),
+                Use::new(Resource::HDR_COLOUR, Access::ColourTarget { keep: false }),
+                Use::new(Resource::ENV_CUBE, Access::SampledGraphics),
             ],
         );
-        assert_eq!(live(&[&lat_long_mips, &convert, &mips, &sky], &[Resource::HdrColour]), [true, true, true, true]);
+        assert_eq!(live(&[&lat_long_mips, &convert, &mips, &sky], &[Resource::HDR_COLOUR]), [true, true, true, true]);
         let mut marker = pass(PassKind::Forward, vec![]);
-        assert_eq!(live(&[&marker], &[Resource::HdrColour]), [false]);
+        assert_eq!(live(&[&marker], &[Resource::HDR_COLOUR]), [false]);
         marker.side_effect = true;
-        assert_eq!(live(&[&marker], &[Resource::HdrColour]), [true]);
+        assert_eq!(live(&[&marker], &[Resource::HDR_COLOUR]), [true]);
     }
 }

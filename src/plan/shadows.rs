@@ -2,14 +2,20 @@
 //! show a shadow in, within the device's largest image. Whether anything reads the maps is
 //! left to reachability (a debug view without lighting reads none).
 
-use super::resources::{Access, Resource, Use};
+use super::constants::TessellationConstants;
+use super::resources::{Access, Format, ImageSpec, Resource, ResourceTable, Shape, Use};
 use super::view::FrameView;
-use super::{DeviceLimits, PassKind, PlannedPass, SkippedEffect};
+use super::{DeviceLimits, PassKind, PlannedPass, PlannedPipeline, SkippedEffect};
 use crate::error::{Error, Result};
 use crate::scene::{AlphaMode, LightKind, Scene};
-use crate::settings::{PointFaces, Settings, ShadowFilter, PCSS_GRID_RANGE};
+use crate::settings::{PointFaces, Settings, ShadowDepth, ShadowFilter, PCSS_GRID_RANGE};
 use crate::shadow::atlas::{self, Layout};
 use crate::shadow::coverage;
+
+impl Resource {
+    /// Every light's shadow map, as tiles of one depth image.
+    pub const SHADOW_ATLAS: Resource = Resource::named("shadow atlas");
+}
 
 /// The lights that get a shadow map, in map order, each with the instances its pass draws
 /// (shadow::casters), and the effects left out with why.
@@ -127,45 +133,150 @@ fn coverage_screen(settings: &Settings, view: &FrameView) -> Option<coverage::Sc
     })
 }
 
-/// The shadow pass of map `map`, for `light`. The first map clears the atlas; the others keep
-/// the tiles drawn before them.
-/// `displaced`: the materials whose geometry is displaced by tessellation; the pass
-/// tessellates them too, reading their height maps.
-pub fn shadow_pass(
+/// The shadow passes of `casters` (in map order, each with the instances it draws), placed
+/// in `atlas`. The first map clears the atlas; the others keep the tiles drawn before them.
+/// The materials `displaced` says are displaced by tessellation are tessellated here too,
+/// reading their height maps. The first pass lists the pipelines they all share.
+pub fn shadow_passes(
     scene: &Scene,
     settings: &Settings,
-    map: usize,
-    place: &atlas::MapPlace,
-    casting: &[bool],
-    displaced: &[&str],
-) -> PlannedPass {
-    let light = place.light;
-    let mut uses = vec![
-        Use::new(Resource::SceneBuffers, Access::BufferRead),
-        Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: map > 0 }),
-    ];
-    let tessellates = if displaced.is_empty() {
-        String::new()
-    } else {
-        uses.push(Use::new(Resource::Textures, Access::SampledTessellation));
-        format!(
-            "; tessellates {} at the camera's levels, so the displaced surface that is seen is the one that casts",
-            displaced.join(", ")
-        )
-    };
-    PlannedPass {
-        kind: PassKind::Shadow { light, map },
-        reason: format!(
-            "light {light} '{}' casts shadows ({}): {} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}{tessellates}",
-            scene.lights[light].name,
-            kind_name(&scene.lights[light].kind),
-            tile_sizes(place),
-            settings.shadow_depth.name().to_uppercase(),
-            settings.shadows.name(),
-            left_out_casters(casting),
-        ),
-        uses,
-        side_effect: false,
+    (casters, atlas): (&[(usize, Vec<bool>)], &Layout),
+    displaced: &[bool],
+) -> Vec<PlannedPass> {
+    let displaced: Vec<&str> =
+        displaced.iter().enumerate().filter(|(_, &d)| d).map(|(m, _)| scene.materials[m].name.as_str()).collect();
+    casters
+        .iter()
+        .zip(&atlas.maps)
+        .enumerate()
+        .map(|(map, ((_, casting), place))| {
+            let light = place.light;
+            let mut uses = vec![
+                Use::new(Resource::SCENE_BUFFERS, Access::BufferRead),
+                Use::new(Resource::SHADOW_ATLAS, Access::DepthTarget { keep: map > 0 }),
+            ];
+            let tessellates = if displaced.is_empty() {
+                String::new()
+            } else {
+                uses.push(Use::new(Resource::TEXTURES, Access::SampledTessellation));
+                format!(
+                    "; tessellates {} at the camera's levels, so the displaced surface that is seen is the one that casts",
+                    displaced.join(", ")
+                )
+            };
+            let reason = format!(
+                "light {light} '{}' casts shadows ({}): {} {} depth, filtered {}; rendered in the first frame and again only when a light or caster changes{}{tessellates}",
+                scene.lights[light].name,
+                kind_name(&scene.lights[light].kind),
+                tile_sizes(place),
+                settings.shadow_depth.name().to_uppercase(),
+                settings.shadows.name(),
+                left_out_casters(casting),
+            );
+            let pass = PlannedPass::new(PassKind::Shadow { light, map }, reason, uses).unread(unread_reason(settings));
+            if map == 0 {
+                pass.pipelines(pipelines(settings, &displaced))
+            } else {
+                pass
+            }
+        })
+        .collect()
+}
+
+/// The shadow passes' pipelines: every caster's depth, and the tessellated one of displaced
+/// materials (passes::shadow builds them under these names).
+fn pipelines(settings: &Settings, displaced: &[&str]) -> Vec<PlannedPipeline> {
+    let depth = ("depth", settings.shadow_depth.name().to_uppercase());
+    let b = settings.shadow_bias;
+    let bias = ("bias", format!("{},{},{}", b.constant, b.slope, b.normal));
+    let mut out = vec![PlannedPipeline::new(SHADOW_PIPELINE, vec![depth.clone(), bias.clone()])];
+    if !displaced.is_empty() {
+        out.push(PlannedPipeline::new(
+            SHADOW_DISPLACED_PIPELINE,
+            vec![
+                depth,
+                bias,
+                ("tessellation", format!("{} at the camera's levels", settings.tessellation)),
+                ("why", "these materials displace their geometry, and the displaced surface casts".into()),
+                ("materials", displaced.join(", ")),
+            ],
+        ));
+    }
+    out
+}
+
+/// The shadow pass's pipelines' names.
+pub const SHADOW_PIPELINE: &str = "shadow depth";
+pub const SHADOW_DISPLACED_PIPELINE: &str = "shadow depth [displaced (tessellated)]";
+
+/// What the shadow passes were decided to draw, and with what.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShadowPlan {
+    /// Where each shadow pass's map lies in the atlas, in map order (empty without).
+    pub atlas: Layout,
+    /// Per light: the instances its shadow pass draws (None without a shadow pass).
+    casting: Vec<Option<Vec<bool>>>,
+    pub depth: Format,
+    /// vkCmdSetDepthBias's constant and slope factors, and the normal offset in texels.
+    pub bias: (f32, f32, f32),
+    /// A camera that will move: directional maps fit the whole scene, which holds from
+    /// anywhere, rather than the view.
+    pub whole_scene_fit: bool,
+    /// Per material: displaced by tessellation, and drawn by the tessellated pipeline with
+    /// these constants.
+    pub displaced: Vec<bool>,
+    pub tessellation: Option<TessellationConstants>,
+}
+
+impl ShadowPlan {
+    /// The plan of the shadow passes that survived culling (`lights`, in map order).
+    pub fn of(
+        settings: &Settings,
+        (atlas, casters): (Layout, Vec<(usize, Vec<bool>)>),
+        lights: &[usize],
+        (displaced, tessellation): (&[bool], TessellationConstants),
+    ) -> ShadowPlan {
+        let mut atlas = atlas;
+        atlas.maps.retain(|m| lights.contains(&m.light));
+        if atlas.maps.is_empty() {
+            atlas = Layout::default();
+        }
+        let mut casting = vec![None; casters.iter().map(|(l, _)| l + 1).max().unwrap_or(0)];
+        for (light, instances) in casters.into_iter().filter(|(l, _)| lights.contains(l)) {
+            casting[light] = Some(instances);
+        }
+        let b = settings.shadow_bias;
+        ShadowPlan {
+            atlas,
+            casting,
+            depth: depth_format(settings),
+            bias: (b.constant, b.slope, b.normal),
+            whole_scene_fit: settings.derived.free_camera,
+            displaced: displaced.to_vec(),
+            tessellation: displaced.contains(&true).then_some(tessellation),
+        }
+    }
+
+    /// The instances light `light`'s shadow pass draws: all but the flat ones that can shadow
+    /// nothing from it (shadow::casters).
+    pub fn casting(&self, light: usize) -> &[bool] {
+        self.casting.get(light).and_then(|c| c.as_deref()).unwrap_or(&[])
+    }
+}
+
+fn depth_format(settings: &Settings) -> Format {
+    match settings.shadow_depth {
+        ShadowDepth::D32 => Format::D32,
+        ShadowDepth::D16 => Format::D16,
+    }
+}
+
+/// The atlas: one depth image holding every map's tiles (none without a map).
+pub fn declare(settings: &Settings, atlas: &Layout, images: &mut ResourceTable) {
+    let tiles: usize = atlas.maps.iter().map(|m| m.tiles.len()).sum();
+    if tiles > 0 {
+        let spec = ImageSpec::new("shadow atlas", depth_format(settings), (atlas.width, atlas.height), Shape::Flat);
+        images.declare(Resource::SHADOW_ATLAS, vec![spec]);
     }
 }
 

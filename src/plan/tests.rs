@@ -1,4 +1,5 @@
 use super::*;
+use crate::plan::resources::Access;
 use crate::scene::builtin;
 use crate::settings::EnvMap;
 
@@ -20,8 +21,8 @@ fn default_scene_plans_a_shadow_pass_for_each_light_then_forward() {
     assert!(plan.passes[0].reason.contains("six cube-face tiles"), "{}", plan.passes[0].reason);
     assert!(plan.passes[3].reason.contains("phong"), "{}", plan.passes[3].reason);
     // The first map clears the atlas, the others keep what is there.
-    assert_eq!(plan.passes[0].uses[1], Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: false }));
-    assert_eq!(plan.passes[1].uses[1], Use::new(Resource::ShadowAtlas, Access::DepthTarget { keep: true }));
+    assert_eq!(plan.passes[0].uses[1], Use::new(Resource::SHADOW_ATLAS, Access::DepthTarget { keep: false }));
+    assert_eq!(plan.passes[1].uses[1], Use::new(Resource::SHADOW_ATLAS, Access::DepthTarget { keep: true }));
     assert!(plan.passes[3].reads().contains(&"shadow atlas".to_string()));
     // Left out: screen-space AO (not asked for) and the environment, which the scene has
     // none of.
@@ -29,7 +30,7 @@ fn default_scene_plans_a_shadow_pass_for_each_light_then_forward() {
     assert_eq!(skipped, ["screen-space AO", "environment"], "{:?}", plan.skipped);
     assert!(plan.once.is_empty());
     assert_eq!(plan.shadow_lights(), [0, 1, 2]);
-    assert!(plan.bindings.shadow_atlas && !plan.uses(Resource::EnvCube));
+    assert!(plan.bindings.shadow_atlas && !plan.uses(Resource::ENV_CUBE));
 }
 
 #[test]
@@ -70,7 +71,7 @@ fn shadow_maps_beyond_the_largest_image_are_dropped_with_a_reason() {
     let none = DeviceLimits { max_image_dimension_2d: drawn - 1, ..DeviceLimits::UNLIMITED };
     let nothing = FramePlan::build(&scene, &settings, &none).unwrap();
     assert_eq!(nothing.passes.len(), 1);
-    assert!(!nothing.passes[0].uses_resource(Resource::ShadowAtlas));
+    assert!(!nothing.passes[0].uses_resource(Resource::SHADOW_ATLAS));
     assert!(!nothing.bindings.shadow_atlas);
 }
 
@@ -155,9 +156,9 @@ fn the_environment_passes_run_only_for_images_something_reads() {
         for (name, _) in builtin::BUILTINS {
             let scene = builtin::load(name).unwrap();
             let p = plan(&scene, &settings);
-            assert_eq!(p.uses(Resource::EnvCube), p.bindings.env_cube, "{name}");
-            assert_eq!(p.uses(Resource::EnvLatLong), p.bindings.env_lat_long_image, "{name}");
-            assert_eq!(p.uses(Resource::ShadowAtlas), p.bindings.shadow_atlas, "{name}");
+            assert_eq!(p.uses(Resource::ENV_CUBE), p.bindings.env_cube, "{name}");
+            assert_eq!(p.uses(Resource::ENV_LAT_LONG), p.bindings.env_lat_long_image, "{name}");
+            assert_eq!(p.uses(Resource::SHADOW_ATLAS), p.bindings.shadow_atlas, "{name}");
         }
     }
 }
@@ -208,9 +209,9 @@ fn only_scenes_that_can_hide_something_get_a_depth_buffer() {
     let has_depth = |scene: &Scene, settings: &Settings| {
         let plan = plan(scene, settings);
         let forward = plan.passes.iter().find(|p| p.kind == PassKind::Forward).unwrap();
-        let writes_depth = forward.uses.iter().any(|u| u.resource == Resource::Depth);
+        let writes_depth = forward.uses.iter().any(|u| u.resource == Resource::DEPTH);
         assert_eq!(writes_depth, plan.bindings.forward_depth);
-        assert_eq!(writes_depth, plan.uses(Resource::Depth));
+        assert_eq!(writes_depth, plan.uses(Resource::DEPTH));
         writes_depth
     };
     let defaults = Settings::default();

@@ -17,11 +17,12 @@ use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::{self, ShadowMaps};
 use crate::gpu_scene::texture_set::TextureSet;
 use crate::gpu_scene::GpuScene;
+use crate::plan::resources::Resource;
 use crate::plan::FramePlan;
 pub use frames::{Frame, FrameTiming};
 pub use record::PassLog;
 use record::Scheduled;
-pub use setup::{color_format, device_limits, SetupTimings};
+pub use setup::{device_limits, SetupTimings};
 
 pub struct Renderer {
     ctx: Context,
@@ -73,7 +74,7 @@ impl Renderer {
                 None => "--debug shadow-map: no light casts a shadow map in this scene".into(),
             }));
         };
-        let Some(atlas) = &self.images.shadow_atlas else {
+        let Some(atlas) = self.images.one(Resource::SHADOW_ATLAS) else {
             return Err(crate::Error::Usage("--debug shadow-map: no light casts a shadow map in this scene".into()));
         };
         let depth = Readback::read_now(&self.ctx, atlas)?.depth_f32()?;
@@ -88,7 +89,7 @@ impl Renderer {
                 "--debug env: the scene has no environment (add one with --env FILE)".into(),
             ));
         }
-        let Some(cube) = &self.images.env_cube else {
+        let Some(cube) = self.images.one(Resource::ENV_CUBE) else {
             return Err(crate::Error::Usage(
                 "--debug env shows the cube map, and --env-map spherical makes none: drop --env-map spherical".into(),
             ));
@@ -99,12 +100,12 @@ impl Renderer {
 
     /// Each uploaded texture image's name and mip level count (1: no chain was built).
     pub fn texture_levels(&self) -> Vec<(String, u32)> {
-        self.images.textures.iter().map(|t| (t.name().to_string(), t.mip_levels())).collect()
+        self.images.of(Resource::TEXTURES).iter().map(|t| (t.name().to_string(), t.mip_levels())).collect()
     }
 
     /// Textures' device memory with mips, and without (base levels only).
     pub fn texture_memory(&self) -> (u64, u64) {
-        let textures = &self.images.textures;
+        let textures = self.images.of(Resource::TEXTURES);
         let with_mips = textures.iter().map(|t| t.memory_size()).sum();
         let base = textures
             .iter()
@@ -115,7 +116,7 @@ impl Renderer {
 
     /// The HDR target the passes draw into.
     pub fn color_image(&self) -> &Image {
-        &self.images.colour
+        self.images.colour()
     }
 
     /// Moves the camera, for frames that use frame-constant slot `slot` (which no frame in
@@ -131,22 +132,27 @@ impl Renderer {
 
     /// The environment's cube map and lat-long map, where they exist.
     pub fn environment_images(&self) -> (Option<&Image>, Option<&Image>) {
-        (self.images.env_cube.as_ref(), self.images.env_lat_long.as_ref())
+        (self.images.one(Resource::ENV_CUBE), self.images.one(Resource::ENV_LAT_LONG))
     }
 
     /// The baked solid textures' volumes (`--solid baked N`), in FramePlan::baked's order.
     pub fn solid_volume_images(&self) -> &[Image] {
-        &self.images.solid_volumes
+        self.images.of(Resource::SOLID_VOLUMES)
     }
 
     /// Empty-space skipping's grids, one per volume (none without skipping).
     pub fn volume_occupancy_images(&self) -> &[Image] {
-        &self.images.volume_occupancy
+        self.images.of(Resource::VOLUME_OCCUPANCY)
     }
 
     /// The uploaded texture images (one per scene image and colour space).
     pub fn texture_images(&self) -> &[Image] {
-        &self.images.textures
+        self.images.of(Resource::TEXTURES)
+    }
+
+    /// The frame's images, one entry per resource of the plan's table.
+    pub fn frame_images(&self) -> &FrameImages {
+        &self.images
     }
 
     /// The shadow maps of the frame (light, tiles) and their atlas.

@@ -163,7 +163,7 @@ pub fn record_frame(
     if let Some(readback) = options.readback {
         labels::begin(ctx, cmd, READBACK_SPAN);
         let span = rec.timestamps.as_deref_mut().and_then(|ts| ts.begin(cmd, READBACK_SPAN));
-        readback.record(ctx, cmd, &frame.images.colour);
+        readback.record(ctx, cmd, frame.images.colour());
         if let (Some(ts), Some(span)) = (rec.timestamps.as_deref_mut(), span) {
             ts.end(cmd, span);
         }

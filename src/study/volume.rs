@@ -10,7 +10,7 @@ use super::report::{Column, PlotSpec, Row, Table};
 use super::{metrics, timing};
 use crate::error::Result;
 use crate::gpu::Context;
-use crate::passes::volume::world_step;
+use crate::plan::volume::world_step;
 use crate::reference::blinn_phong::RefLight;
 use crate::reference::raycast::pixel_ray;
 use crate::reference::volume::{march, Compositing, March, Sampling, Shading, Transfer};

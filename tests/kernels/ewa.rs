@@ -8,8 +8,9 @@ use blinn::gpu::image::mip_count;
 use blinn::gpu::{Buffer, Context};
 use blinn::gpu_scene::layout::wrap_code;
 use blinn::gpu_scene::textures::{upload_textures, TextureUpload};
+use blinn::plan::textures::{image_plan, MipSource};
 use blinn::scene::texture::{Filter, ImageData, SamplerDesc, Wrap};
-use blinn::settings::MipGeneration;
+use blinn::settings::{MipGeneration, Settings, Transcode};
 use blinn::shader_interface::BINDING_CASES_TEXTURE;
 use blinn::shaders;
 use blinn::{Error, Result};
@@ -113,14 +114,12 @@ fn run(ctx: &Context, image: &ImageData, cases: &[EwaCase], mode: Mode) -> Resul
     if cases.is_empty() {
         return Ok(Vec::new());
     }
-    let textures = upload_textures(
-        ctx,
-        &[TextureUpload { name: format!("ewa cases: {}", image.name), data: image, srgb: false, mipmapped: true }],
-        MipGeneration::Blit,
-        blinn::settings::Transcode::Rgba8,
-    )?;
+    let settings = Settings { mips: MipGeneration::Blit, transcode: Transcode::Rgba8, ..Settings::default() };
+    let plan = image_plan(image, false, true, &settings, &blinn::renderer::device_limits(ctx))?;
+    let textures = upload_textures(ctx, &[TextureUpload { plan: &plan, data: image }])?;
     let texture = &textures.images[0];
-    blinn::gpu::blit::build_chain_now(ctx, texture, textures.blit_chain[0], blinn::gpu::ImageUse::SampledByCompute)?;
+    let blitted = plan.mips == MipSource::Blit;
+    blinn::gpu::blit::build_chain_now(ctx, texture, blitted, blinn::gpu::ImageUse::SampledByCompute)?;
     if texture.mip_levels() != mip_count(image.width, image.height) {
         return Err(Error::Unsupported(format!(
             "the EWA kernel needs a full mip chain; {} has {} of {} levels (no linear blits for RGBA8?)",

@@ -7,8 +7,9 @@ use blinn::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
 use blinn::gpu::{Buffer, Context, ImageUse};
 use blinn::gpu_scene::shadow_maps::ATLAS_SAMPLER;
 use blinn::gpu_scene::textures::{upload_textures, TextureUpload};
+use blinn::plan::textures::image_plan;
 use blinn::scene::texture::ImageData;
-use blinn::settings::{MipGeneration, Transcode};
+use blinn::settings::{MipGeneration, Settings, Transcode};
 use blinn::shader_interface::BINDING_SHADOW_ATLAS;
 use blinn::shaders;
 use blinn::Result;
@@ -38,9 +39,9 @@ pub fn evaluate(
     if cases.is_empty() {
         return Ok(Vec::new());
     }
-    let upload =
-        TextureUpload { name: format!("shadow cases: {}", depths.name), data: depths, srgb: false, mipmapped: false };
-    let textures = upload_textures(ctx, &[upload], MipGeneration::Blit, Transcode::Rgba8)?;
+    let settings = Settings { mips: MipGeneration::Blit, transcode: Transcode::Rgba8, ..Settings::default() };
+    let plan = image_plan(depths, false, false, &settings, &blinn::renderer::device_limits(ctx))?;
+    let textures = upload_textures(ctx, &[TextureUpload { plan: &plan, data: depths }])?;
     let texture = &textures.images[0];
     blinn::gpu::blit::build_chain_now(ctx, texture, false, ImageUse::SampledByCompute)?;
     let sampler = blinn::gpu_scene::conv::sampler(ctx, "shadow cases sampler", &ATLAS_SAMPLER)?;

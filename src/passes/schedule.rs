@@ -1,0 +1,84 @@
+//! The one place that maps a planned pass to the object that records it: each kind's pass
+//! made from what the plan decided for it.
+
+use super::{environment, forward, mips, shadow, skybox, solid_bake, ssao, volume, volume_occupancy, Pass};
+use crate::error::Result;
+use crate::gpu::{Context, Image};
+use crate::gpu_scene::environment::EnvironmentMaps;
+use crate::gpu_scene::images::FrameImages;
+use crate::gpu_scene::GpuScene;
+use crate::plan::resources::Resource;
+use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
+use crate::scene::volume_look::SceneVolume;
+use crate::scene::Material;
+use std::rc::Rc;
+
+/// What passes are made from: the plan, the GPU copy of the scene, the frame's images, the
+/// environment's samplers, and the scene's volumes and baked materials (each baked
+/// material with its object-space box, corner and size).
+pub struct PassInputs<'a> {
+    pub ctx: &'a Context,
+    pub plan: &'a FramePlan,
+    pub scene: &'a GpuScene,
+    pub images: &'a FrameImages,
+    pub environment: &'a EnvironmentMaps,
+    pub volumes: &'a [SceneVolume],
+    pub baked: &'a [(&'a Material, (glam::Vec3, glam::Vec3))],
+}
+
+/// Makes what records each of `planned`, pipelines built; the shadow passes share theirs.
+pub fn build(planned: &[PlannedPass], inputs: &PassInputs) -> Result<Vec<Box<dyn Pass>>> {
+    let PassInputs { ctx, plan, scene, images, .. } = *inputs;
+    let mut shadow_pipeline: Option<Rc<shadow::ShadowPipeline>> = None;
+    let mut out: Vec<Box<dyn Pass>> = Vec::with_capacity(planned.len());
+    for p in planned {
+        let format = |r: Resource| images.one(r).map_or(ash::vk::Format::UNDEFINED, Image::format);
+        let targets = |colour| (colour, format(Resource::DEPTH));
+        out.push(match p.kind {
+            PassKind::Forward => {
+                let (colour, depth) = targets(format(Resource::HDR_COLOUR));
+                Box::new(forward::ForwardPass::new(ctx, plan, scene, (forward::ForwardRole::Shade, colour, depth))?)
+            }
+            PassKind::AoPrepass => {
+                let (normals, depth) = targets(format(Resource::AO_NORMALS));
+                Box::new(forward::ForwardPass::new(
+                    ctx,
+                    plan,
+                    scene,
+                    (forward::ForwardRole::AoPrepass, normals, depth),
+                )?)
+            }
+            PassKind::VolumeOccupancy => {
+                Box::new(volume_occupancy::VolumeOccupancyPass::new(ctx, inputs.volumes, plan, scene, images)?)
+            }
+            PassKind::Volume => Box::new(volume::VolumePass::new(ctx, inputs.volumes, plan, scene, images)?),
+            PassKind::Ssao | PassKind::SsaoBlur => {
+                let ao = plan.ao.as_ref().ok_or_else(|| crate::Error::Unsupported("SSAO without its plan".into()))?;
+                Box::new(ssao::SsaoPass::new(ctx, p.kind, ao, scene, images)?)
+            }
+            PassKind::Skybox => Box::new(skybox::SkyboxPass::new(
+                ctx,
+                (plan.bindings.skybox_env, plan.skybox_magnified),
+                scene,
+                format(Resource::HDR_COLOUR),
+                plan.bindings.sky_after_geometry.then(|| format(Resource::DEPTH)),
+            )?),
+            PassKind::Shadow { light, map } => {
+                let pipeline = match &shadow_pipeline {
+                    Some(p) => Rc::clone(p),
+                    None => shadow_pipeline.insert(shadow::ShadowPipeline::new(ctx, scene, plan)?).clone(),
+                };
+                Box::new(shadow::ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
+            }
+            PassKind::Environment => Box::new(environment::EnvironmentPass::new(ctx, inputs.environment, images)?),
+            PassKind::SolidBake => {
+                Box::new(solid_bake::SolidBakePass::new(ctx, inputs.baked, images.of(Resource::SOLID_VOLUMES))?)
+            }
+            PassKind::Mips(target) => {
+                let blitted = if target == MipTarget::Textures { plan.textures.blitted() } else { Vec::new() };
+                Box::new(mips::MipsPass::new(target, blitted))
+            }
+        });
+    }
+    Ok(out)
+}
