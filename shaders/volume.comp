@@ -36,9 +36,9 @@ layout(set = SET_COMPUTE, binding = BINDING_VOLUME_DATA) uniform sampler3D volum
 // voxels and a one-voxel apron), 0 where every sample would be transparent.
 layout(set = SET_COMPUTE, binding = BINDING_VOLUME_OCCUPANCY) uniform sampler3D occupancy;
 #if TARGET_RGBA32F
-layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba32f) uniform image2D target;
+layout(set = SET_COMPUTE, binding = BINDING_COMPUTE_TARGET, rgba32f) uniform image2D target;
 #else
-layout(set = SET_COMPUTE, binding = BINDING_VOLUME_TARGET, rgba16f) uniform image2D target;
+layout(set = SET_COMPUTE, binding = BINDING_COMPUTE_TARGET, rgba16f) uniform image2D target;
 #endif
 
 // The transfer function's RGBA at texture coordinate t, and the sample's opacity.

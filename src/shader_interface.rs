@@ -84,13 +84,14 @@ constants! {
         Int BINDING_AO_NORMALS = 2;
         Int BINDING_AO_INPUT = 3;
         Int BINDING_AO_OUTPUT = 4;
-        /// volume.comp: the frame constants, its parameters, the depth buffer, the volume,
-        /// the HDR target it composites into.
+        /// Any compute set that writes the frame's colour target: it, as a storage image.
+        Int BINDING_COMPUTE_TARGET = 4;
+        /// volume.comp: the frame constants, its parameters, the depth buffer, the volume
+        /// (and the colour target it composites into, BINDING_COMPUTE_TARGET).
         Int BINDING_VOLUME_FRAME = 0;
         Int BINDING_VOLUME_PARAMS = 1;
         Int BINDING_VOLUME_DEPTH = 2;
         Int BINDING_VOLUME_DATA = 3;
-        Int BINDING_VOLUME_TARGET = 4;
         /// volume.comp reads, volume_occupancy.comp writes: empty-space skipping's grid.
         Int BINDING_VOLUME_OCCUPANCY = 5;
         /// volume.comp: the scene's lights, for shaded samples.

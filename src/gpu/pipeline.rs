@@ -85,6 +85,17 @@ impl Specialization {
     }
 }
 
+/// How a graphics pipeline's fragments combine with its colour target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Blend {
+    /// They replace it.
+    Off,
+    /// Alpha blending over it (transparent surfaces).
+    Alpha,
+    /// Added to it, colour and alpha (counting fragments).
+    Add,
+}
+
 pub struct GraphicsDesc<'a> {
     pub name: &'a str,
     pub vertex: &'a ShaderModule,
@@ -100,8 +111,8 @@ pub struct GraphicsDesc<'a> {
     /// Constant and slope-scaled depth bias (vkCmdSetDepthBias units), or none.
     pub depth_bias: Option<(f32, f32)>,
     pub depth_compare: vk::CompareOp,
-    /// Alpha blending over the target, without depth writes (for transparent surfaces).
-    pub blend: bool,
+    /// How fragments combine with the target; blending ones write no depth.
+    pub blend: Blend,
     /// Depth writes (where there is a depth attachment and no blending); false tests only.
     pub depth_write: bool,
 }
@@ -152,19 +163,25 @@ impl Pipeline {
             vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
         let depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(true)
-            .depth_write_enable(desc.depth_write && !desc.blend)
+            .depth_write_enable(desc.depth_write && desc.blend == Blend::Off)
             .depth_compare_op(desc.depth_compare);
         let mut attachment =
             vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
-        if desc.blend {
+        let factors = match desc.blend {
+            Blend::Off => None,
             // Colour: src * a + dst * (1 - a); coverage: a + dst_a * (1 - a).
+            Blend::Alpha => Some((vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA)),
+            // Colour and alpha: src + dst.
+            Blend::Add => Some((vk::BlendFactor::ONE, vk::BlendFactor::ONE)),
+        };
+        if let Some((src_colour, dst)) = factors {
             attachment = attachment
                 .blend_enable(true)
-                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .src_color_blend_factor(src_colour)
+                .dst_color_blend_factor(dst)
                 .color_blend_op(vk::BlendOp::ADD)
                 .src_alpha_blend_factor(vk::BlendFactor::ONE)
-                .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .dst_alpha_blend_factor(dst)
                 .alpha_blend_op(vk::BlendOp::ADD);
         }
         let attachments: Vec<_> = desc.color_format.map(|_| attachment).into_iter().collect();

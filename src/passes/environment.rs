@@ -2,7 +2,7 @@
 //! over the six faces (shaders/env_convert.comp). Runs once; the mip pass then builds the
 //! cube's chain.
 
-use super::{FrameResources, Pass};
+use super::pass::{FrameResources, Pass};
 use crate::error::Result;
 use crate::gpu::descriptors::{DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::LevelView;

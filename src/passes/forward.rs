@@ -2,10 +2,10 @@
 //! culling, one draw per mesh instance, Blinn-Phong at the chosen shading frequency. The same
 //! draws, with pipelines specialised to write geometric normals, are `--ao ssao`'s pre-pass.
 
+use super::pass::{DrawRecord, FrameResources, Pass};
 use super::variants::{ForwardFragVariant, ForwardVertVariant, TextureVariant, VariantKey};
-use super::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::pipeline::{Blend, GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
@@ -113,7 +113,7 @@ impl ForwardPass {
                     depth_bias: None,
                     // Reverse-Z: nearer is larger.
                     depth_compare: if depth { vk::CompareOp::GREATER } else { vk::CompareOp::ALWAYS },
-                    blend: variant.blend && !prepass,
+                    blend: if variant.blend && !prepass { Blend::Alpha } else { Blend::Off },
                     depth_write: true,
                 },
             )?);

@@ -4,7 +4,7 @@
 //! writes and the blit that reads it. Runs once: for the textures whose chains are built on
 //! the GPU, the environment's cube and its lat-long map.
 
-use super::{FrameResources, ImageAccess, Pass};
+use super::pass::{FrameResources, ImageAccess, Pass};
 use crate::gpu::blit::blit_level;
 use crate::gpu::recording::Recorder;
 use crate::gpu::{Image, ImageUse};

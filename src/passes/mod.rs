@@ -1,12 +1,13 @@
-//! One file per pass. A pass is made from what the plan decided for it (schedule::build, the
-//! one place that maps a planned pass to its object) and records its commands; the executor
+//! One file per pass. A pass is made from what the plan decided for it (`build`, the one
+//! place that maps a planned pass to its object) and records its commands (pass.rs says
+//! what the executor asks of it); the executor
 //! (renderer::record) derives its barriers from the uses the plan declared for it, and wraps
 //! it in a debug label, a timestamp pair and, in a capture, a pipeline-statistics query.
 
 pub mod environment;
 pub mod forward;
 pub mod mips;
-pub mod schedule;
+pub mod pass;
 pub mod shadow;
 pub mod skybox;
 pub mod solid_bake;
@@ -15,74 +16,85 @@ pub mod variants;
 pub mod volume;
 pub mod volume_occupancy;
 
-use crate::gpu::recording::Recorder;
-use crate::gpu::{Image, ImageUse};
+pub use pass::{DrawRecord, FrameResources, ImageAccess, Pass};
+
+use crate::error::Result;
+use crate::gpu::{Context, Image};
+use crate::gpu_scene::environment::EnvironmentMaps;
 use crate::gpu_scene::images::FrameImages;
-use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::GpuScene;
-use crate::plan::PassKind;
-use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
+use crate::plan::resources::Resource;
+use crate::plan::{FramePlan, MipTarget, PassKind, PlannedPass};
+use crate::scene::volume_look::SceneVolume;
+use crate::scene::Material;
+use std::rc::Rc;
 
-// A pipeline layout numbers its sets in the order it lists them, and every graphics layout
-// here lists the scene's set first and the material's second: the numbers the shaders use.
-const _: () = assert!(SET_SCENE == 0 && SET_MATERIAL == 1);
-
-/// What a pass may read or write during a frame.
-pub struct FrameResources<'a> {
+/// What passes are made from: the plan, the GPU copy of the scene, the frame's images, the
+/// environment's samplers, and the scene's volumes and baked materials (each baked
+/// material with its object-space box, corner and size).
+pub struct PassInputs<'a> {
+    pub ctx: &'a Context,
+    pub plan: &'a FramePlan,
     pub scene: &'a GpuScene,
-    /// The dynamic offset of this frame's constants (GpuScene::frame_offset).
-    pub frame_offset: u32,
-    /// The images, one entry per plan resource.
     pub images: &'a FrameImages,
-    pub shadows: &'a ShadowMaps,
+    pub environment: &'a EnvironmentMaps,
+    pub volumes: &'a [SceneVolume],
+    pub baked: &'a [(&'a Material, (glam::Vec3, glam::Vec3))],
 }
 
-/// One image use of one step of a pass, in the executor's terms.
-pub struct ImageAccess<'a> {
-    pub image: &'a Image,
-    pub usage: ImageUse,
-    pub levels: std::ops::Range<u32>,
-    /// The old contents of these levels are not needed.
-    pub discard: bool,
-}
-
-pub trait Pass {
-    fn kind(&self) -> PassKind;
-
-    /// How many steps the pass records, each after barriers of its own: one, or one per
-    /// level of a mip chain.
-    fn steps(&self, _frame: &FrameResources) -> u32 {
-        1
+/// Makes what records each of `planned`, pipelines built; the shadow passes share theirs.
+pub fn build(planned: &[PlannedPass], inputs: &PassInputs) -> Result<Vec<Box<dyn Pass>>> {
+    let PassInputs { ctx, plan, scene, images, .. } = *inputs;
+    let mut shadow_pipeline: Option<Rc<shadow::ShadowPipeline>> = None;
+    let mut out: Vec<Box<dyn Pass>> = Vec::with_capacity(planned.len());
+    for p in planned {
+        let format = |r: Resource| images.one(r).map_or(ash::vk::Format::UNDEFINED, Image::format);
+        let targets = |colour| (colour, format(Resource::DEPTH));
+        out.push(match p.kind {
+            PassKind::Forward => {
+                let (colour, depth) = targets(format(Resource::HDR_COLOUR));
+                Box::new(forward::ForwardPass::new(ctx, plan, scene, (forward::ForwardRole::Shade, colour, depth))?)
+            }
+            PassKind::AoPrepass => {
+                let (normals, depth) = targets(format(Resource::AO_NORMALS));
+                Box::new(forward::ForwardPass::new(
+                    ctx,
+                    plan,
+                    scene,
+                    (forward::ForwardRole::AoPrepass, normals, depth),
+                )?)
+            }
+            PassKind::VolumeOccupancy => {
+                Box::new(volume_occupancy::VolumeOccupancyPass::new(ctx, inputs.volumes, plan, scene, images)?)
+            }
+            PassKind::Volume => Box::new(volume::VolumePass::new(ctx, inputs.volumes, plan, scene, images)?),
+            PassKind::Ssao | PassKind::SsaoBlur => {
+                let ao = plan.ao.as_ref().ok_or_else(|| crate::Error::Unsupported("SSAO without its plan".into()))?;
+                Box::new(ssao::SsaoPass::new(ctx, p.kind, ao, scene, images)?)
+            }
+            PassKind::Skybox => Box::new(skybox::SkyboxPass::new(
+                ctx,
+                (plan.bindings.skybox_env, plan.skybox_magnified),
+                scene,
+                format(Resource::HDR_COLOUR),
+                plan.bindings.sky_after_geometry.then(|| format(Resource::DEPTH)),
+            )?),
+            PassKind::Shadow { light, map } => {
+                let pipeline = match &shadow_pipeline {
+                    Some(p) => Rc::clone(p),
+                    None => shadow_pipeline.insert(shadow::ShadowPipeline::new(ctx, scene, plan)?).clone(),
+                };
+                Box::new(shadow::ShadowPass::new(pipeline, light, map, plan.casting_instances(light).to_vec()))
+            }
+            PassKind::Environment => Box::new(environment::EnvironmentPass::new(ctx, inputs.environment, images)?),
+            PassKind::SolidBake => {
+                Box::new(solid_bake::SolidBakePass::new(ctx, inputs.baked, images.of(Resource::SOLID_VOLUMES))?)
+            }
+            PassKind::Mips(target) => {
+                let blitted = if target == MipTarget::Textures { plan.textures.blitted() } else { Vec::new() };
+                Box::new(mips::MipsPass::new(target, blitted))
+            }
+        });
     }
-
-    /// The image uses of step `step` where they are finer than the plan's (a mip chain's,
-    /// level by level); None: the plan's uses, which the executor maps to images.
-    fn step_uses<'a>(&self, _step: u32, _frame: &FrameResources<'a>) -> Option<Vec<ImageAccess<'a>>> {
-        None
-    }
-
-    fn record(&self, step: u32, rec: &Recorder, frame: &FrameResources);
-
-    /// The draws `record` records, for captures.
-    fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
-        Vec::new()
-    }
-
-    /// Whether a capture may wrap the pass in a pipeline-statistics query (see VolumePass
-    /// for the one that may not).
-    fn takes_statistics(&self) -> bool {
-        true
-    }
-}
-
-/// One draw call as a capture lists it.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct DrawRecord {
-    pub mesh: String,
-    pub material: String,
-    pub pipeline: String,
-    /// Indices (indexed draws) or vertices drawn.
-    pub count: u32,
-    pub instances: u32,
-    pub indexed: bool,
+    Ok(out)
 }

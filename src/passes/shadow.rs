@@ -8,9 +8,9 @@
 //! so the shadow is cast by the surface that is seen. The pipelines serve every light; each
 //! pass has its own tiles and matrices.
 
-use super::{DrawRecord, FrameResources, Pass};
+use super::pass::{DrawRecord, FrameResources, Pass};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::pipeline::{Blend, GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::{Context, Image};
@@ -72,7 +72,7 @@ impl ShadowPipeline {
             color_format: None,
             depth_format: conv::format(shadow.depth),
             depth_compare: vk::CompareOp::GREATER,
-            blend: false,
+            blend: Blend::Off,
             depth_write: true,
             depth_bias: Some((-constant, -slope)),
         };

@@ -5,10 +5,10 @@
 //! and the forward pass loads it: blended surfaces then blend over the sky without the
 //! forward pass being split in two, at the price of a lookup for every pixel.
 
+use super::pass::{DrawRecord, FrameResources, Pass};
 use super::variants::{SkyboxEnv, SkyboxFragVariant, VariantKey};
-use super::{DrawRecord, FrameResources, Pass};
 use crate::error::{Error, Result};
-use crate::gpu::pipeline::{GraphicsDesc, Pipeline, PipelineLayout, Specialization};
+use crate::gpu::pipeline::{Blend, GraphicsDesc, Pipeline, PipelineLayout, Specialization};
 use crate::gpu::recording::{self, Attachment, Load, Recorder};
 use crate::gpu::shader::ShaderModule;
 use crate::gpu::Context;
@@ -56,7 +56,7 @@ impl SkyboxPass {
                 depth_bias: None,
                 // The triangle lies at depth 0, the far plane, where the clear left it.
                 depth_compare: if depth_format.is_some() { vk::CompareOp::EQUAL } else { vk::CompareOp::ALWAYS },
-                blend: false,
+                blend: Blend::Off,
                 depth_write: false,
             },
         )?;

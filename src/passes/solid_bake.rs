@@ -3,7 +3,7 @@
 //! one compute dispatch. The solid bake pass runs once (`--solid baked N`); `bake_now` bakes
 //! one material in a submission of its own.
 
-use super::{FrameResources, Pass};
+use super::pass::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::image::Image;

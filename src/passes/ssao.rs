@@ -3,7 +3,7 @@
 //! frame constants through the scene's frame buffer at the frame's dynamic offset, so a moving
 //! camera (the viewer) and jittered sub-frames (--spp) see their own matrices.
 
-use super::{FrameResources, Pass};
+use super::pass::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};

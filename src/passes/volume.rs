@@ -6,8 +6,8 @@
 //! constants at the frame's dynamic offset, so a moving camera and jittered sub-frames see
 //! their own rays.
 
+use super::pass::{FrameResources, Pass};
 use super::variants::{VariantKey, VolumeCompVariant};
-use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};
@@ -22,8 +22,9 @@ use crate::plan::volume::VolumePlan;
 use crate::plan::{FramePlan, PassKind};
 use crate::scene::volume_look::{SceneVolume, MAX_TRANSFER_POINTS};
 use crate::shader_interface::{
-    BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_LIGHTS, BINDING_VOLUME_OCCUPANCY,
-    BINDING_VOLUME_PARAMS, BINDING_VOLUME_TARGET, SET_COMPUTE, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS, SPEC_VOLUME_SHADED,
+    BINDING_COMPUTE_TARGET, BINDING_VOLUME_DATA, BINDING_VOLUME_DEPTH, BINDING_VOLUME_FRAME, BINDING_VOLUME_LIGHTS,
+    BINDING_VOLUME_OCCUPANCY, BINDING_VOLUME_PARAMS, SET_COMPUTE, SPEC_LIGHT_COUNT, SPEC_LIGHT_KINDS,
+    SPEC_VOLUME_SHADED,
 };
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -184,7 +185,7 @@ impl VolumePass {
                         storage: false,
                     },
                     SampledImagesBinding {
-                        binding: BINDING_VOLUME_TARGET,
+                        binding: BINDING_COMPUTE_TARGET,
                         stages: compute,
                         images: vec![(colour.view(), vk::Sampler::null())],
                         storage: true,

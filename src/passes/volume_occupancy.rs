@@ -3,8 +3,8 @@
 //! value of the block (and its one-voxel apron), 0 where every sample there is transparent.
 //! The volume pass steps over the 0 blocks.
 
+use super::pass::{FrameResources, Pass};
 use super::volume::params_buffer;
-use super::{FrameResources, Pass};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{BufferBinding, DescriptorSet, SampledImagesBinding};
 use crate::gpu::pipeline::{Pipeline, PipelineLayout, Specialization};

@@ -26,11 +26,11 @@ pub fn shadow_kernel(filter: ShadowFilter) -> u32 {
     }
 }
 
-/// DEBUG: the views the forward shaders draw; the shadow-map and environment views are read
-/// back after an ordinary frame.
+/// DEBUG: the views the forward shaders draw. Every other view leaves them shading as usual:
+/// the shadow-map and environment views are read back after an ordinary frame, and a view
+/// drawn by passes of its own has its plan rule and shaders instead.
 pub fn debug_view(view: DebugView) -> u32 {
     match view {
-        DebugView::None | DebugView::ShadowMap | DebugView::Env => gl::DEBUG_NONE,
         DebugView::MipLevel => gl::DEBUG_MIP_LEVEL,
         DebugView::Uv => gl::DEBUG_UV,
         DebugView::Normals => gl::DEBUG_NORMALS,
@@ -38,6 +38,7 @@ pub fn debug_view(view: DebugView) -> u32 {
         DebugView::Barycentric => gl::DEBUG_BARYCENTRIC,
         DebugView::ShadowFactor => gl::DEBUG_SHADOW_FACTOR,
         DebugView::Noise => gl::DEBUG_NOISE,
+        _ => gl::DEBUG_NONE,
     }
 }
 

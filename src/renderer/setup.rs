@@ -13,8 +13,7 @@ use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
 use crate::gpu_scene::texture_set::TextureSet;
 use crate::gpu_scene::{conv, textures, GpuScene, UploadParams};
-use crate::passes::schedule::PassInputs;
-use crate::passes::FrameResources;
+use crate::passes::{FrameResources, PassInputs};
 use crate::plan::resources::{Format, Formats, Resource};
 use crate::plan::{DeviceLimits, FramePlan, MipTarget, PassKind};
 use crate::scene::Scene;
@@ -168,7 +167,7 @@ impl Renderer {
             baked: &bake_jobs,
         };
         let schedule = |planned: &[crate::plan::PlannedPass]| -> Result<Vec<Scheduled>> {
-            let passes = crate::passes::schedule::build(planned, &inputs)?;
+            let passes = crate::passes::build(planned, &inputs)?;
             Ok(planned.iter().cloned().zip(passes).map(|(planned, pass)| Scheduled { planned, pass }).collect())
         };
         let once = schedule(&plan.once)?;
