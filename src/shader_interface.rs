@@ -92,6 +92,9 @@ constants! {
         Int BINDING_VOLUME_PARAMS = 1;
         Int BINDING_VOLUME_DEPTH = 2;
         Int BINDING_VOLUME_DATA = 3;
+        /// overdraw_heat.frag's own set: the fragment counts it colours.
+        Int SET_OVERDRAW = 0;
+        Int BINDING_OVERDRAW_COUNTS = 0;
         /// volume.comp reads, volume_occupancy.comp writes: empty-space skipping's grid.
         Int BINDING_VOLUME_OCCUPANCY = 5;
         /// volume.comp: the scene's lights, for shaded samples.

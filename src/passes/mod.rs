@@ -7,6 +7,7 @@
 pub mod environment;
 pub mod forward;
 pub mod mips;
+pub mod overdraw;
 pub mod pass;
 pub mod shadow;
 pub mod skybox;
@@ -90,6 +91,8 @@ pub fn build(planned: &[PlannedPass], inputs: &PassInputs) -> Result<Vec<Box<dyn
             PassKind::SolidBake => {
                 Box::new(solid_bake::SolidBakePass::new(ctx, inputs.baked, images.of(Resource::SOLID_VOLUMES))?)
             }
+            PassKind::Overdraw => Box::new(overdraw::OverdrawPass::new(ctx, scene, images)?),
+            PassKind::OverdrawHeat => Box::new(overdraw::OverdrawHeatPass::new(ctx, images)?),
             PassKind::Mips(target) => {
                 let blitted = if target == MipTarget::Textures { plan.textures.blitted() } else { Vec::new() };
                 Box::new(mips::MipsPass::new(target, blitted))

@@ -15,6 +15,7 @@ pub mod environment;
 pub mod features;
 pub mod forward;
 pub mod minification;
+pub mod overdraw;
 pub mod reachability;
 pub mod report;
 pub mod resources;
@@ -77,6 +78,10 @@ pub enum PassKind {
     /// Clears depth (and the HDR target unless a skybox filled it), draws every mesh
     /// instance with Blinn-Phong.
     Forward,
+    /// `--debug overdraw`: every mesh instance adds 1 per fragment to the count image.
+    Overdraw,
+    /// `--debug overdraw`: the colour target filled with each pixel's count as a colour.
+    OverdrawHeat,
 }
 
 impl PassKind {
@@ -93,6 +98,8 @@ impl PassKind {
             PassKind::Volume => "volume",
             PassKind::VolumeOccupancy => "volume occupancy",
             PassKind::Forward => "forward",
+            PassKind::Overdraw => "overdraw",
+            PassKind::OverdrawHeat => "overdraw heat map",
         }
     }
 
@@ -326,6 +333,7 @@ impl FramePlan {
             }
             None => None,
         };
+        frame.extend(overdraw::passes(scene, settings, &view, &mut images));
 
         let outputs = outputs(settings, !casters.is_empty(), bindings.env_cube);
         let (once, passes) = cull(once, frame, &outputs, &mut skipped);
@@ -354,7 +362,8 @@ impl FramePlan {
         let all_uses: Vec<Use> = once.iter().chain(&passes).flat_map(|p| p.uses.iter().copied()).collect();
         let uses = |r: Resource| outputs.contains(&r) || all_uses.iter().any(|u| u.resource == r);
         images.finish(uses, &all_uses);
-        let mut textures = textures;
+        // No pass samples the textures (a debug view that draws the frame itself): none are made.
+        let mut textures = if images.images(Resource::TEXTURES).is_empty() { Default::default() } else { textures };
         textures.take_usages(images.images(Resource::TEXTURES));
         Ok(FramePlan {
             once,

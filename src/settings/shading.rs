@@ -38,5 +38,9 @@ crate::choice! {
         /// One octave of raw improved noise n(p) at p = the object-space point times the solid
         /// material's scale, unscaled (-1..1), in all three channels (0 without a solid texture).
         Noise = "noise",
+        /// How many fragments the scene's draws rasterize in each pixel, depth test off, as a
+        /// heat map (0 black, 1 blue, 2 cyan, 4 green, 8 yellow, 16 red, 32 and more white);
+        /// an EXR keeps the count in alpha.
+        Overdraw = "overdraw",
     }
 }
