@@ -446,3 +446,21 @@ fn the_file_graph_follows_every_form_of_path_and_finds_a_circle() {
     let acyclic = vec![file("gpu/a.rs", "use super::b::B;"), file("gpu/b.rs", "")];
     assert_eq!(a_circle(&file_graph(&acyclic, "gpu")), None);
 }
+
+/// What counts as settings code: lines of src/settings/ that are not blank and not only a
+/// comment, before any unit-test module. Options are fields with their `#[arg]` and enums
+/// declared by `choice!`; past this size, decisions are creeping back in that belong to the
+/// plan.
+const SETTINGS_CODE_LINES: usize = 400;
+
+#[test]
+fn settings_stay_declarations_under_their_line_budget() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    source_files(&root.join("settings"), &root, &mut files);
+    let lines: usize =
+        files.iter().map(|(_, text)| code_of(text).lines().filter(|line| !line.trim().is_empty()).count()).sum();
+    println!("src/settings/: {lines} lines of code in {} files", files.len());
+    assert!(files.len() >= 2, "found {} files under src/settings/", files.len());
+    assert!(lines < SETTINGS_CODE_LINES, "src/settings/ has {lines} lines of code, the budget {SETTINGS_CODE_LINES}");
+}
