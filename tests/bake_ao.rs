@@ -89,19 +89,6 @@ fn distance_zero_sees_nothing_and_the_seed_alone_decides_the_numbers() {
     assert_ne!(one.instances[0].ao, other_seed.instances[0].ao);
 }
 
-/// Runs the Khronos glTF-Validator on `file`: (errors, warnings, the report).
-fn validate(file: &Path) -> (u64, u64, String) {
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/gltf-validate");
-    let out = std::process::Command::new(script)
-        .arg(file)
-        .output()
-        .unwrap_or_else(|e| panic!("running {script} (node, installed by `scripts/install-deps test`): {e}"));
-    let report = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(out.status.success(), "{script} failed: {}{report}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_str(&report).expect("the validator's report is JSON");
-    (json["numErrors"].as_u64().unwrap(), json["numWarnings"].as_u64().unwrap(), report)
-}
-
 fn bake_cli(input: &Path, output: &Path, extra: &[&str]) -> String {
     let mut args = vec!["bake-ao", input.to_str().unwrap(), "-o", output.to_str().unwrap()];
     args.extend(extra);
@@ -124,7 +111,7 @@ fn the_copy_validates_and_holds_a_texture_or_vertex_ao_as_the_uvs_allow() {
         let output = dir.join(format!("{model}-ao.glb"));
         let report = bake_cli(&sample(model), &output, &["--rays", "8", "--size", "64"]);
         assert!(report.contains(expect), "{model}: {report}");
-        let (errors, warnings, issues) = validate(&output);
+        let (errors, warnings, issues) = common::gltf_validate(&output);
         assert_eq!((errors, warnings), (0, 0), "{model}: {issues}");
     }
 }

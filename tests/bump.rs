@@ -400,3 +400,114 @@ fn both_keeps_the_detail_finer_than_the_tessellation() {
     assert!(both < 0.6, "both: mean {both} deg");
     assert!(displaced > 5.0 * 0.6, "displacement alone at level 1 should miss the detail: {displaced} deg");
 }
+
+/// `plane_scene`'s plane and height map as a .glb: POSITION, NORMAL and TEXCOORD_0 but no
+/// TANGENT, the map a PNG in the binary chunk, the height in `extras.blinn_phong.height`
+/// with `mode`; valid by the Khronos glTF-Validator.
+fn plane_glb_without_tangents(image: &ImageData, c: f32, mode: &str) -> Vec<u8> {
+    let plane = shapes::ground_plane("plane", 2.0, 1);
+    let floats = |v: &[f32]| v.iter().flat_map(|f| f.to_le_bytes()).collect::<Vec<u8>>();
+    let mut png = Vec::new();
+    let rgba = image::RgbaImage::from_raw(image.width, image.height, image.rgba8.clone()).unwrap();
+    rgba.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+    let parts: Vec<Vec<u8>> = vec![
+        floats(&plane.positions.iter().flat_map(|p| p.to_array()).collect::<Vec<_>>()),
+        floats(&plane.normals.iter().flat_map(|n| n.to_array()).collect::<Vec<_>>()),
+        floats(&plane.uv0.iter().flat_map(|t| t.to_array()).collect::<Vec<_>>()),
+        plane.indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
+        png,
+    ];
+    let mut bin = Vec::new();
+    let mut views = Vec::new();
+    for part in &parts {
+        views.push(serde_json::json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": part.len() }));
+        bin.extend(part);
+        while bin.len() % 4 != 0 {
+            bin.push(0);
+        }
+    }
+    let n = plane.positions.len();
+    let (lo, hi) = plane.positions.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let doc = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "buffers": [{ "byteLength": bin.len() }],
+        "bufferViews": views,
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3", "min": lo.to_array(), "max": hi.to_array() },
+            { "bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5126, "count": n, "type": "VEC2" },
+            { "bufferView": 3, "componentType": 5125, "count": plane.indices.len(), "type": "SCALAR" }
+        ],
+        "images": [{ "bufferView": 4, "mimeType": "image/png" }],
+        "textures": [{ "source": 0 }],
+        "materials": [{ "name": "bumped", "extras": { "blinn_phong": {
+            "height": { "texture": { "index": 0 }, "scale": c, "mode": mode, "difference": "central" }
+        } } }],
+        "meshes": [{ "primitives": [{
+            "attributes": { "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2 }, "indices": 3, "material": 0
+        }] }],
+        "nodes": [{ "mesh": 0 }],
+        "scenes": [{ "nodes": [0] }],
+        "scene": 0
+    });
+    let mut json = serde_json::to_vec(&doc).unwrap();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let mut out = b"glTF".to_vec();
+    out.extend(2u32.to_le_bytes());
+    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(bin);
+    out
+}
+
+/// A glTF mesh without TANGENT still bumps: the importer generates the tangent frame for a
+/// height map in every mode, not only for a normal map. Bump and "both" (at level 1, where
+/// the bump carries the detail) against the f64 bump normal with the bounds above; the
+/// displaced plane's normals equal those of the same plane built with its tangents.
+#[test]
+fn a_gltf_mesh_without_tangents_bumps_in_every_mode() {
+    use blinn::scene::gltf::{load, LoadOptions};
+    use blinn::settings::Tessellation;
+    let c = 0.05;
+    let image = height_image(256, |u, v| field(u, v).0);
+    let dir = common::scratch_dir("bump-gltf");
+    let reference = plane_scene(image.clone(), c as f32, HeightDifference::Central);
+    for (mode, height_mode) in
+        [("bump", HeightMode::Bump), ("both", HeightMode::Both), ("displacement", HeightMode::Displacement)]
+    {
+        let path = dir.join(format!("plane-{mode}.glb"));
+        std::fs::write(&path, plane_glb_without_tangents(&image, c as f32, mode)).unwrap();
+        let (errors, warnings, report) = common::gltf_validate(&path);
+        assert_eq!((errors, warnings), (0, 0), "{mode}: {report}");
+        let loaded = load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        let mut scene = loaded.scene;
+        assert!(!scene.meshes[0].tangents.is_empty(), "{mode}: the importer generated no tangents");
+        scene.camera = reference.camera;
+        let settings = Settings { tessellation: Tessellation::Level(1), ..settings(DebugView::Normals) };
+        let shown = |scene: &Scene| -> Vec<DVec3> {
+            let frame = common::render(scene, &settings);
+            frame.rgba.chunks_exact(4).map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into()) * 2.0 - 1.0).collect()
+        };
+        let from_file = shown(&scene);
+        if height_mode == HeightMode::Displacement {
+            let mut built = reference.clone();
+            built.materials[0].height.as_mut().unwrap().mode = height_mode;
+            let from_code = shown(&built);
+            let worst = from_file.iter().zip(&from_code).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+            assert!(worst < 1e-2, "{mode}: the file's normals differ from the built plane's by {worst}");
+            continue;
+        }
+        let y0 = if height_mode == HeightMode::Both { c * 0.5 } else { 0.0 };
+        let errors = angle_errors_at(&scene, &from_file, c, y0);
+        let tilt = mean(&angle_errors_at(&scene, &vec![DVec3::Y; from_file.len()], c, y0));
+        println!("{mode}: mean {:.3} deg over {} pixels (flat: {tilt:.2})", mean(&errors), errors.len());
+        assert!(errors.len() > 5000, "{mode}: {} pixels on the plane", errors.len());
+        assert!(mean(&errors) < 0.6, "{mode}: mean {} deg against the f64 bump normal", mean(&errors));
+    }
+}

@@ -175,3 +175,16 @@ pub fn compare_sphere(
     errors.sort_by(f64::total_cmp);
     SphereComparison { pixels: errors.len(), max_relative, median_relative: errors[errors.len() / 2], worst }
 }
+
+/// Runs the Khronos glTF-Validator on `file`: (errors, warnings, the report).
+pub fn gltf_validate(file: &std::path::Path) -> (u64, u64, String) {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/gltf-validate");
+    let out = std::process::Command::new(script)
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| panic!("running {script} (node, installed by `scripts/install-deps test`): {e}"));
+    let report = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{script} failed: {}{report}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&report).expect("the validator's report is JSON");
+    (json["numErrors"].as_u64().unwrap(), json["numWarnings"].as_u64().unwrap(), report)
+}

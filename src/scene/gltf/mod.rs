@@ -238,8 +238,12 @@ impl MeshTable<'_> {
         }
         let mut parts = Vec::new();
         for prim in mesh.primitives() {
-            let needs_tangents =
-                prim.material().index().and_then(|i| self.materials.get(i)).is_some_and(|m| m.normal_texture.is_some());
+            // A normal map and a height map in any mode bend the normal in tangent space.
+            let needs_tangents = prim
+                .material()
+                .index()
+                .and_then(|i| self.materials.get(i))
+                .is_some_and(|m| m.normal_texture.is_some() || m.height.is_some());
             let source = geometry::Source { buffers: self.buffers, quantized: self.quantized };
             let converted =
                 geometry::convert_primitive(mesh, &prim, source, self.weighting, needs_tangents, &mut self.notes)?;
