@@ -442,8 +442,24 @@ fn cases() -> Vec<Case> {
                     j["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
                 })
             },
-            element: "extensionsRequired[0] = \"KHR_draco_mesh_compression\"",
-            reason: "the file requires this extension and blinn does not support it",
+            element: "extensionsRequired",
+            reason: "the file requires this extension, and blinn does not read it: KHR_draco_mesh_compression",
+        },
+        Case {
+            // As gltf-transform draco writes it: the accessors have no bufferView, the
+            // extension holds the data. The extension is the problem, and is said first.
+            name: "required extension whose accessors have no data without it",
+            build: |dir| {
+                with_json(dir, |j| {
+                    j["extensionsUsed"] = json!(["KHR_draco_mesh_compression", "EXT_texture_webp"]);
+                    j["extensionsRequired"] = json!(["KHR_draco_mesh_compression", "EXT_texture_webp"]);
+                    for accessor in j["accessors"].as_array_mut().unwrap() {
+                        accessor.as_object_mut().unwrap().remove("bufferView");
+                    }
+                })
+            },
+            element: "extensionsRequired",
+            reason: "the file requires these extensions, and blinn does not read them: KHR_draco_mesh_compression, EXT_texture_webp",
         },
         Case {
             name: "node hierarchy with a cycle below the scene's root",
@@ -574,6 +590,9 @@ fn broken_files_exit_2_and_name_the_file_the_element_and_the_reason() {
             if !err.contains(needle) {
                 wrong.push(format!("stderr does not name {what} ('{needle}')"));
             }
+        }
+        if case.element == "extensionsRequired" && err.contains("accessors") {
+            wrong.push("the missing extension must be the whole message, before any accessor's".into());
         }
         if err.contains("panicked") {
             wrong.push("it panicked".into());

@@ -504,3 +504,73 @@ fn a_scene_background_is_the_clear_colour() {
     let message = load(&path, &LoadOptions::default()).err().expect("a bad background loads").to_string();
     assert!(message.contains("scenes[0]") && message.contains("extras.blinn.background must be"), "{message}");
 }
+
+/// Nothing is dropped in silence: an extension the file uses and blinn does not read, an
+/// animation, a skin and a morph target each get one warning naming it (a material
+/// extension: "rendered without it"); the file still renders (the warnings reach stderr).
+/// The file is valid by the Khronos glTF-Validator.
+#[test]
+fn unread_extensions_animations_skins_and_morph_targets_are_named_once_each() {
+    let dir = common::scratch_dir("gltf-unread");
+    // Buffer 1: the animation's times (0, 1), its translations, and a morph target's zero
+    // displacements of the quad's 4 vertices.
+    let mut extra = floats(&[0.0, 1.0]);
+    extra.extend(floats(&[0.0, 0.0, 0.0, 0.0, 0.1, 0.0]));
+    extra.extend(floats(&[0.0; 12]));
+    let mut doc =
+        quad_document(Some(format!("data:application/octet-stream;base64,{}", base64(&quad_buffer()))), perspective());
+    doc["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_clearcoat", "VENDOR_made_up"]);
+    doc["materials"][0]["extensions"] = json!({ "KHR_materials_clearcoat": { "clearcoatFactor": 1.0 } });
+    doc["buffers"].as_array_mut().unwrap().push(json!({
+        "byteLength": extra.len(),
+        "uri": format!("data:application/octet-stream;base64,{}", base64(&extra))
+    }));
+    let views = doc["bufferViews"].as_array_mut().unwrap();
+    views.push(json!({ "buffer": 1, "byteOffset": 0, "byteLength": 8 }));
+    views.push(json!({ "buffer": 1, "byteOffset": 8, "byteLength": 24 }));
+    views.push(json!({ "buffer": 1, "byteOffset": 32, "byteLength": 48 }));
+    let accessors = doc["accessors"].as_array_mut().unwrap();
+    accessors.push(
+        json!({ "bufferView": 3, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0.0], "max": [1.0] }),
+    );
+    accessors.push(json!({ "bufferView": 4, "componentType": 5126, "count": 2, "type": "VEC3" }));
+    accessors.push(json!({ "bufferView": 5, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0] }));
+    doc["meshes"][0]["primitives"][0]["targets"] = json!([{ "POSITION": 5 }]);
+    doc["meshes"][0]["weights"] = json!([0.0]);
+    doc["animations"] = json!([{
+        "samplers": [{ "input": 3, "output": 4 }],
+        "channels": [{ "sampler": 0, "target": { "node": 1, "path": "translation" } }]
+    }]);
+    doc["skins"] = json!([{ "joints": [1] }]);
+    let path = write(&dir, "unread.gltf", &serde_json::to_vec(&doc).unwrap());
+    let (errors, warnings, report) = common::gltf_validate(&path);
+    assert_eq!((errors, warnings), (0, 0), "{report}");
+
+    let loaded = load(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    for (needle, says) in [
+        ("KHR_materials_clearcoat", "rendered without it"),
+        ("VENDOR_made_up", "not rendered"),
+        ("animations: 1 animation(s)", "not played"),
+        ("skins: 1 skin(s)", "bind pose"),
+        ("morph targets: 1 mesh(es)", "base shape"),
+    ] {
+        let matching: Vec<&String> = loaded.warnings.iter().filter(|w| w.contains(needle)).collect();
+        assert_eq!(matching.len(), 1, "{needle}: {:?}", loaded.warnings);
+        assert!(matching[0].contains(says), "{needle}: {}", matching[0]);
+    }
+    assert!(!loaded.warnings.iter().any(|w| w.contains("KHR_lights_punctual")), "{:?}", loaded.warnings);
+    let out = dir.join("unread.png");
+    let run = common::blinn(&[
+        "render",
+        path.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success() && out.exists(), "{stderr}");
+    assert!(stderr.contains("KHR_materials_clearcoat") && stderr.contains("animations"), "{stderr}");
+}

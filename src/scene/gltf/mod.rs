@@ -4,6 +4,7 @@
 
 mod accessor;
 mod element;
+pub mod extensions;
 mod geometry;
 mod images;
 mod materials;
@@ -88,7 +89,8 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
     scene.cameras = flat.cameras;
     scene.camera = scene.cameras.first().copied();
     scene.lights = flat.lights;
-    let mut warnings = notes_to_warnings(&notes);
+    let mut warnings = extensions::warnings(&document);
+    warnings.extend(notes_to_warnings(&notes));
     if scene.lights.is_empty() {
         scene.lights.push(default_light(&scene));
         warnings.push("the scene has no lights: added a default directional light from above the camera's left".into());

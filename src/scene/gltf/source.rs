@@ -32,10 +32,6 @@ fn read_file(path: &Path) -> Result<Vec<u8>, String> {
 pub const MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
 pub const TEXTURE_BASISU: &str = "KHR_texture_basisu";
 
-/// Texture extensions that gltf's `allow_empty_texture` feature lets through unread (it is
-/// on for KHR_texture_basisu) and blinn does not read either: refused when required.
-const UNREAD_TEXTURE_EXTENSIONS: &[&str] = &["EXT_texture_webp", "MSFT_texture_dds"];
-
 /// The image a texture samples: its KHR_texture_basisu source (a KTX2) where it has one,
 /// which blinn prefers, else its plain `source` (usually the PNG or JPEG fallback).
 /// `extensions`: the texture's extension objects gltf does not read itself.
@@ -66,6 +62,11 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
     // refuses those first, then the document is validated as `from_slice` would.
     let gltf = gltf::Gltf::from_slice_without_validation(&bytes).map_err(describe_gltf_error)?;
     let mut root = gltf.document.into_json();
+    // First: without a required extension the rest of the file may not make sense (Draco's
+    // accessors have no bufferView), and that is what the user needs to hear.
+    if let Some(refusal) = super::extensions::refusal(&root.extensions_required) {
+        return Err(refusal);
+    }
     check_what_gltf_assumes(&root)?;
     // gltf 1.4 does not know these; blinn reads them itself, so gltf's check that it
     // supports every required extension must not see them.
@@ -83,12 +84,6 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
 ///   that one of `perspective` and `orthographic` is there).
 fn check_what_gltf_assumes(root: &gltf::json::Root) -> Result<(), String> {
     use gltf::json::validation::Checked;
-    if let Some(e) = root.extensions_required.iter().find(|e| UNREAD_TEXTURE_EXTENSIONS.contains(&e.as_str())) {
-        return Err(format!(
-            "extensionsRequired: the file requires {e} and blinn does not support it (it reads PNG, JPEG and, \
-             through {TEXTURE_BASISU}, KTX2 images)"
-        ));
-    }
     for (i, texture) in root.textures.iter().enumerate() {
         let source = (texture.source.value() != u32::MAX as usize).then(|| texture.source.value());
         match texture_image(texture.extensions.as_ref().map(|e| &e.others), source) {
@@ -199,7 +194,7 @@ fn describe_gltf_error(e: gltf::Error) -> String {
                         format!(
                             "{path}: the file requires this extension and blinn does not support it \
                              (supported: {})",
-                            supported_extensions().join(", ")
+                            super::extensions::READ.join(", ")
                         )
                     }
                     _ => format!("{path}: {err}"),
@@ -210,13 +205,6 @@ fn describe_gltf_error(e: gltf::Error) -> String {
         }
         other => other.to_string(),
     }
-}
-
-/// The extensions blinn reads, for messages: gltf's, less those it only lets through.
-fn supported_extensions() -> Vec<&'static str> {
-    let gltf_reads =
-        gltf::json::extensions::ENABLED_EXTENSIONS.iter().filter(|e| !UNREAD_TEXTURE_EXTENSIONS.contains(e));
-    gltf_reads.copied().chain(HANDLED_BY_BLINN.iter().copied()).collect()
 }
 
 /// Loads every buffer and checks that each has at least its declared byteLength.
