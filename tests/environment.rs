@@ -371,7 +371,9 @@ fn a_gltf_scene_brings_its_own_environment() {
 fn textured_scenes_reflect_the_environment() {
     use blinn::scene::gltf::{load, LoadOptions};
     let path = std::path::Path::new("assets/gltf-samples/DamagedHelmet/glTF/DamagedHelmet.gltf");
-    let helmet = load(path, &LoadOptions::default()).unwrap().scene;
+    let mut helmet = load(path, &LoadOptions::default()).unwrap().scene;
+    // Without any environment: the import gives this metal the neutral studio.
+    assert!(helmet.environment.take().is_some_and(|e| e.added_because.is_some()));
     let (garden, _) = environment_files::load(std::path::Path::new("assets/env/chinese_garden_1k.hdr")).unwrap();
     let s = Settings { width: 96, height: 96, target_format: TargetFormat::Rgba32F, ..Settings::default() };
     let without = common::render(&helmet, &s);

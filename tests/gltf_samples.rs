@@ -26,23 +26,37 @@ const fn model(name: &'static str, eye_direction: Option<Vec3>, layout_check: bo
     Model { name, eye_direction, layout_check }
 }
 
+/// The test boards' screenshots are taken face-on, from +Z; the default view is from above
+/// (Scene::camera_or_default).
+const FACE_ON: Option<Vec3> = Some(Vec3::Z);
+
 const MODELS: &[Model] = &[
     model("Box", None, false),
     model("BoxTextured", None, false),
     model("BoxTexturedNonPowerOfTwo", None, false),
     model("Duck", None, false),
     model("OrientationTest", Some(Vec3::new(1.0, 0.8, 1.0)), false),
-    model("TextureCoordinateTest", None, true),
-    model("NegativeScaleTest", None, true),
+    model("TextureCoordinateTest", FACE_ON, true),
+    model("NegativeScaleTest", FACE_ON, true),
     model("NormalTangentTest", None, false),
     model("NormalTangentMirrorTest", None, false),
-    model("VertexColorTest", None, true),
-    model("TextureSettingsTest", None, true),
+    model("VertexColorTest", FACE_ON, true),
+    model("TextureSettingsTest", FACE_ON, true),
     model("MultiUVTest", None, false),
     model("AlphaBlendModeTest", None, false),
-    model("TextureTransformTest", None, true),
+    model("TextureTransformTest", FACE_ON, true),
     model("LightsPunctualLamp", None, false),
     model("DamagedHelmet", None, false),
+    model("Avocado", None, false),
+    model("BoxVertexColors", None, false),
+    model("Cube", None, false),
+    model("MetalRoughSpheresNoTextures", None, false),
+    model("SimpleMeshes", None, false),
+    model("Suzanne", None, false),
+    model("TextureEncodingTest", None, false),
+    model("TextureLinearInterpolationTest", None, false),
+    model("TwoSidedPlane", None, false),
+    model("WaterBottle", None, false),
 ];
 
 fn gltf_path(name: &str) -> PathBuf {
@@ -79,6 +93,13 @@ impl Picture {
         let rgb = rgba.chunks_exact(4).map(|p| [0, 1, 2].map(|c| f32::from(linear_to_srgb8(p[c])) / 255.0)).collect();
         let mask = rgba.chunks_exact(4).map(|p| p[3] > 0.0).collect();
         Picture { width: width as usize, height: height as usize, rgb, mask }
+    }
+
+    /// The mean of the three sRGB channels over the pixels of `mask`.
+    fn mean_over_mask(&self, mask: &[bool]) -> f32 {
+        let values: Vec<f32> =
+            self.rgb.iter().zip(mask).filter(|(_, &c)| c).map(|(p, _)| (p[0] + p[1] + p[2]) / 3.0).collect();
+        values.iter().sum::<f32>() / values.len().max(1) as f32
     }
 
     /// The masked region's bounding box, resampled to N x N cells (mean colour per cell).
@@ -144,13 +165,30 @@ fn render_model_with(m: &Model, width: u32, height: u32, shadows: ShadowFilter) 
     }
     let settings = Settings { width, height, shadows, ..Settings::default() };
     let frame = common::render(&scene, &settings);
-    let picture = Picture::from_frame(&frame.rgba, width, height);
+    let mut picture = Picture::from_frame(&frame.rgba, width, height);
+    // The sky of the studio a metal scene gets covers the background: the model is what a
+    // render without it covers.
+    let mut without_studio = None;
+    if scene.environment.as_ref().is_some_and(|e| e.added_because.is_some()) {
+        scene.environment = None;
+        let bare = Picture::from_frame(&common::render(&scene, &settings).rgba, width, height);
+        picture.mask = bare.mask.clone();
+        without_studio = Some(bare);
+    }
     let covered = picture.mask.iter().filter(|&&c| c).count();
     assert!(covered * 50 > picture.mask.len(), "{}: the model covers only {covered} pixels", m.name);
-    let lit: Vec<f32> =
-        picture.rgb.iter().zip(&picture.mask).filter(|(_, &c)| c).map(|(p, _)| p[0] + p[1] + p[2]).collect();
-    let mean = lit.iter().sum::<f32>() / lit.len() as f32;
-    assert!(mean > 0.05, "{}: the model is black (mean {mean})", m.name);
+    let mean = picture.mean_over_mask(&picture.mask);
+    // Not black: every model measures 0.27 or more in sRGB units (cargo test --test
+    // gltf_samples -- --nocapture prints them).
+    println!("{}: mean {mean:.3}", m.name);
+    assert!(mean > 0.1, "{}: the model is black (mean {mean})", m.name);
+    if let Some(bare) = without_studio.filter(|_| m.name == "Suzanne") {
+        // Suzanne is all metal: the studio is what lights it, and without it the same pixels
+        // are far darker (the issue that added the studio measured it almost black).
+        let bare_mean = bare.mean_over_mask(&picture.mask);
+        println!("{}: mean {bare_mean:.3} without the studio", m.name);
+        assert!(mean > 2.0 * bare_mean, "{}: {mean} with the studio, {bare_mean} without", m.name);
+    }
     picture
 }
 

@@ -325,3 +325,30 @@ fn the_renderer_makes_exactly_the_images_the_plan_describes() {
     }
     common::assert_validation_clean(ctx);
 }
+
+/// A file without a camera is framed from the front and above, and a file whose metals have
+/// nothing to reflect gets blinn's neutral studio: `blinn plan` says both, with why, and
+/// `--env none` leaves the studio out.
+#[test]
+fn blinn_plan_says_when_it_framed_the_view_and_added_the_studio() {
+    let suzanne = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/gltf-samples/Suzanne/glTF/Suzanne.gltf");
+    let run = common::blinn(&["plan", suzanne]);
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        text.contains("the scene has no camera: this one frames its bounds from the front, 25 degrees above"),
+        "{text}"
+    );
+    assert!(text.contains("environment: blinn's neutral studio, added: 1 metallic material(s)"), "{text}");
+    assert!(text.contains("skybox:"), "the studio is drawn as the sky: {text}");
+    let run = common::blinn(&["plan", suzanne, "--env", "none", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).expect("JSON");
+    assert_eq!(v["environment_added"], serde_json::Value::Null);
+    assert_eq!(v["view"]["framed"], true);
+    let kinds: Vec<&str> = v["passes"].as_array().unwrap().iter().map(|p| p["kind"].as_str().unwrap()).collect();
+    assert!(!kinds.contains(&"skybox"), "{kinds:?}");
+    // A dielectric file (the Duck, which has a camera) gets neither.
+    let duck = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/gltf-samples/Duck/glTF/Duck.gltf");
+    let v: serde_json::Value = serde_json::from_slice(&common::blinn(&["plan", duck, "--json"]).stdout).unwrap();
+    assert_eq!((v["environment_added"].clone(), v["view"]["framed"].clone()), (serde_json::Value::Null, false.into()));
+}

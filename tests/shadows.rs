@@ -359,8 +359,13 @@ fn default_bias_holds_on_the_default_scene_and_the_lamp_sample() {
     use blinn::scene::gltf::{load, LoadOptions};
     let lamp = "assets/gltf-samples/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf";
     let mut lamp = load(std::path::Path::new(lamp), &LoadOptions::default()).unwrap().scene;
-    lamp.camera = Some(lamp.camera_or_default());
-    // The lamp fills little of its default view: four times the pixels.
+    // Seen from the front, level with the lamp's centre, as these bounds were measured (the
+    // default view now looks from 25 degrees above).
+    let (lo, hi) = lamp.bounds().unwrap();
+    let (centre, radius) = ((lo + hi) * 0.5, (hi - lo).length() * 0.5);
+    let distance = radius / 22.5f32.to_radians().sin();
+    lamp.camera = Some(Camera::look_at(centre + Vec3::Z * distance, centre, 45.0, distance - radius));
+    // The lamp fills little of that view: four times the pixels.
     for (scene, (w, h)) in [(builtin::default_scene(), (W, H)), (lamp, (4 * W, 4 * H))] {
         for light in 0..scene.lights.len() {
             let settings =

@@ -5,7 +5,8 @@
 //!
 //! JSON schema `blinn-plan/1`:
 //! `{schema, scene, settings: {width, height, shading, shadows, shadow_res, shadow_depth,
-//! env_map}, view: {eye, target, up, yfov_degrees, aspect}, once: [pass], passes: [pass],
+//! env_map}, view: {eye, target, up, yfov_degrees, aspect, framed}, environment_added: why
+//! blinn added its neutral studio (null: it did not), once: [pass], passes: [pass],
 //! skipped: [{effect, reason}], pipelines: [{name, pass, specialization}], resources: [{name,
 //! kind, extent, format, bytes, used_by, usage}]}` with `pass = {name, kind, reason, inputs,
 //! outputs}`. `once` runs when the renderer is made, `passes` every frame, in order. Only what
@@ -168,7 +169,9 @@ pub fn to_json(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Value {
             "up": plan.view.camera.up.to_array(),
             "yfov_degrees": plan.view.camera.yfov_degrees,
             "aspect": plan.view.aspect,
+            "framed": plan.view.framed,
         },
+        "environment_added": scene.environment.as_ref().and_then(|e| e.added_because.clone()),
         "once": plan.once.iter().map(pass_json).collect::<Vec<_>>(),
         "passes": plan.passes.iter().map(pass_json).collect::<Vec<_>>(),
         "skipped": plan.skipped.iter().map(|s| json!({"effect": s.effect, "reason": s.reason})).collect::<Vec<_>>(),
@@ -204,6 +207,15 @@ pub fn to_text(plan: &FramePlan, scene: &Scene, settings: &Settings) -> String {
         "view: eye {}, target {}, up {}, {} degrees high, aspect {}\n",
         c.eye, c.target, c.up, c.yfov_degrees, plan.view.aspect
     ));
+    if plan.view.framed {
+        out.push_str(&format!(
+            "  the scene has no camera: this one frames its bounds from the front, {} degrees above\n",
+            crate::scene::DEFAULT_VIEW_ELEVATION_DEGREES
+        ));
+    }
+    if let Some(why) = scene.environment.as_ref().and_then(|e| e.added_because.as_ref()) {
+        out.push_str(&format!("environment: blinn's neutral studio, added: {why}\n"));
+    }
     let list = |out: &mut String, title: &str, passes: &[PlannedPass]| {
         out.push_str(&format!("{title}:\n"));
         if passes.is_empty() {

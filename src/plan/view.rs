@@ -14,6 +14,9 @@ pub struct FrameView {
     pub height: u32,
     /// Width over height: the projection's aspect ratio.
     pub aspect: f32,
+    /// Neither the flags nor the scene give a camera: it frames the scene's bounds
+    /// (Scene::camera_or_default).
+    pub framed: bool,
 }
 
 impl FrameView {
@@ -33,7 +36,8 @@ pub fn resolve(scene: &Scene, settings: &Settings) -> Result<FrameView> {
     let camera = settings.camera.unwrap_or_else(|| scene.camera_or_default());
     check_camera(&camera)?;
     let (width, height) = (settings.width, settings.height);
-    Ok(FrameView { camera, width, height, aspect: width as f32 / height as f32 })
+    let framed = settings.camera.is_none() && scene.camera.is_none();
+    Ok(FrameView { camera, width, height, aspect: width as f32 / height as f32, framed })
 }
 
 /// A camera the projection can use.

@@ -32,6 +32,9 @@ pub struct Environment {
     /// GPU samples these as they are, and the f32 texels above, decoded from them, serve the
     /// CPU side.
     pub rgba8: Option<Rgba8Levels>,
+    /// Why blinn added it to a scene that had none (scene::neutral_environment); None for the
+    /// scene's own or `--env`'s.
+    pub added_because: Option<String>,
 }
 
 /// Every level of an 8-bit environment as stored, RGBA with alpha 255, level after level
@@ -115,6 +118,7 @@ impl Environment {
                 source: EnvSource::LatLong { width, height, texels },
                 own_mips: Vec::new(),
                 rgba8: None,
+                added_because: None,
             },
             repairs,
         ))
@@ -131,7 +135,7 @@ impl Environment {
             sanitise(f, &mut repairs);
         }
         let source = EnvSource::Faces { size, faces };
-        Ok((Environment { name: name.into(), source, own_mips: Vec::new(), rgba8: None }, repairs))
+        Ok((Environment { name: name.into(), source, own_mips: Vec::new(), rgba8: None, added_because: None }, repairs))
     }
 
     /// How many mip levels the file carries, the base included.

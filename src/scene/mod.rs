@@ -12,6 +12,7 @@ pub mod gltf;
 pub mod marble;
 pub mod material;
 pub mod mips;
+pub mod neutral_environment;
 pub mod noise_table;
 pub mod normals;
 pub mod peers;
@@ -159,6 +160,9 @@ pub struct MeshInstance {
 /// covered.
 pub const DEFAULT_BACKGROUND: [f32; 4] = [0.018, 0.022, 0.032, 0.0];
 
+/// How far above the front a scene without a camera is seen from (Scene::camera_or_default).
+pub const DEFAULT_VIEW_ELEVATION_DEGREES: f32 = 25.0;
+
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
     pub name: String,
@@ -198,7 +202,9 @@ impl Scene {
         self.instances.iter().map(|i| self.meshes[i.mesh].triangle_count()).sum()
     }
 
-    /// The scene's camera, or one that frames its bounding box from the front.
+    /// The scene's camera, or one that frames its bounding box from the front (+Z) and
+    /// DEFAULT_VIEW_ELEVATION_DEGREES above, so that a plane lying at y = 0 is seen, not
+    /// edge-on.
     pub fn camera_or_default(&self) -> Camera {
         self.camera.unwrap_or_else(|| {
             let (lo, hi) = self.bounds().unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
@@ -206,8 +212,9 @@ impl Scene {
             let radius = ((hi - lo).length() * 0.5).max(1e-3);
             let yfov = 45.0f32;
             let distance = radius / (yfov.to_radians() * 0.5).sin();
+            let elevation = DEFAULT_VIEW_ELEVATION_DEGREES.to_radians();
             Camera::look_at(
-                center + Vec3::new(0.0, 0.0, distance),
+                center + Vec3::new(0.0, elevation.sin(), elevation.cos()) * distance,
                 center,
                 yfov,
                 (distance - radius).max(distance * 1e-3),

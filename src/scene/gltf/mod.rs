@@ -103,6 +103,12 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
         warnings.extend(warning);
         scene.environment = Some(env);
     }
+    // As with the default light: a file whose metals would render black gets something to
+    // reflect (`--env` replaces it, `--env none` drops it).
+    if let Some(reason) = crate::scene::neutral_environment::reason_to_add(&scene) {
+        warnings.push(format!("added blinn's neutral studio environment: {reason}"));
+        scene.environment = Some(crate::scene::neutral_environment::studio(reason));
+    }
     Ok(Loaded { scene, warnings, timings: LoadTimings { parse_ms, geometry_ms, decode_ms } })
 }
 
