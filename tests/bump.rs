@@ -440,7 +440,7 @@ fn plane_glb_without_tangents(image: &ImageData, c: f32, mode: &str) -> Vec<u8> 
         ],
         "images": [{ "bufferView": 4, "mimeType": "image/png" }],
         "textures": [{ "source": 0 }],
-        "materials": [{ "name": "bumped", "extras": { "blinn_phong": {
+        "materials": [{ "name": "bumped", "pbrMetallicRoughness": { "metallicFactor": 0.0 }, "extras": { "blinn_phong": {
             "height": { "texture": { "index": 0 }, "scale": c, "mode": mode, "difference": "central" }
         } } }],
         "meshes": [{ "primitives": [{
