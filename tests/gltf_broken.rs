@@ -412,7 +412,7 @@ fn cases() -> Vec<Case> {
                 base.write_gltf(dir)
             },
             element: "images[0]",
-            reason: "not a PNG, JPEG or KTX2 image",
+            reason: "not a PNG, JPEG, WebP or KTX2 image",
         },
         Case {
             name: "undecodable image: a PNG signature, then random bytes",
@@ -451,15 +451,15 @@ fn cases() -> Vec<Case> {
             name: "required extension whose accessors have no data without it",
             build: |dir| {
                 with_json(dir, |j| {
-                    j["extensionsUsed"] = json!(["KHR_draco_mesh_compression", "EXT_texture_webp"]);
-                    j["extensionsRequired"] = json!(["KHR_draco_mesh_compression", "EXT_texture_webp"]);
+                    j["extensionsUsed"] = json!(["KHR_draco_mesh_compression", "EXT_texture_avif"]);
+                    j["extensionsRequired"] = json!(["KHR_draco_mesh_compression", "EXT_texture_avif"]);
                     for accessor in j["accessors"].as_array_mut().unwrap() {
                         accessor.as_object_mut().unwrap().remove("bufferView");
                     }
                 })
             },
             element: "extensionsRequired",
-            reason: "the file requires these extensions, and blinn does not read them: KHR_draco_mesh_compression, EXT_texture_webp",
+            reason: "the file requires these extensions, and blinn does not read them: KHR_draco_mesh_compression, EXT_texture_avif",
         },
         Case {
             name: "node hierarchy with a cycle below the scene's root",

@@ -13,6 +13,7 @@ pub const READ: &[&str] = &[
     "KHR_texture_basisu",
     "KHR_texture_transform",
     "EXT_meshopt_compression",
+    "EXT_texture_webp",
 ];
 
 /// What a file loses when blinn skips an extension it uses (the file stays readable
@@ -20,7 +21,7 @@ pub const READ: &[&str] = &[
 fn what_is_lost(extension: &str) -> String {
     match extension {
         "KHR_draco_mesh_compression" => "its compressed meshes; the uncompressed fallback data is drawn".into(),
-        "EXT_texture_webp" | "MSFT_texture_dds" | "EXT_texture_avif" => {
+        "MSFT_texture_dds" | "EXT_texture_avif" => {
             "its images in that format; each texture's fallback image is used".into()
         }
         "EXT_mesh_gpu_instancing" => "the instances: each mesh is drawn once, at its node".into(),
@@ -82,10 +83,10 @@ mod tests {
     fn every_unread_required_extension_is_named_and_read_ones_pass() {
         let required = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         assert_eq!(refusal(&required(&["KHR_mesh_quantization", "KHR_texture_basisu"])), None);
-        let message = refusal(&required(&["KHR_draco_mesh_compression", "KHR_texture_transform", "EXT_texture_webp"]))
+        let message = refusal(&required(&["KHR_draco_mesh_compression", "KHR_texture_transform", "EXT_texture_avif"]))
             .expect("two unread extensions");
         assert!(message.starts_with("extensionsRequired:"), "{message}");
-        assert!(message.contains("KHR_draco_mesh_compression, EXT_texture_webp"), "{message}");
+        assert!(message.contains("KHR_draco_mesh_compression, EXT_texture_avif"), "{message}");
     }
 
     #[test]

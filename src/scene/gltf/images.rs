@@ -18,7 +18,7 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<ImageData, String> {
         .with_guessed_format()
         .map_err(|e| format!("cannot read the image data: {e}"))?;
     if reader.format().is_none() {
-        return Err("not a PNG, JPEG or KTX2 image (unknown format)".into());
+        return Err("not a PNG, JPEG, WebP or KTX2 image (unknown format)".into());
     }
     let (w, h) = reader.into_dimensions().map_err(|e| format!("cannot decode the image header: {e}"))?;
     if w == 0 || h == 0 || w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE || u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {

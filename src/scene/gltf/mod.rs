@@ -90,6 +90,13 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
     scene.camera = scene.cameras.first().copied();
     scene.lights = flat.lights;
     let mut warnings = extensions::warnings(&document);
+    let webp = source::webp_over_fallback(&document);
+    if webp > 0 {
+        warnings.push(format!(
+            "{}: {webp} texture(s) read from their WebP image; their PNG/JPEG fallback is not read",
+            source::TEXTURE_WEBP
+        ));
+    }
     warnings.extend(notes_to_warnings(&notes));
     if scene.lights.is_empty() {
         scene.lights.push(default_light(&scene));

@@ -31,24 +31,42 @@ fn read_file(path: &Path) -> Result<Vec<u8>, String> {
 
 pub const MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
 pub const TEXTURE_BASISU: &str = "KHR_texture_basisu";
+pub const TEXTURE_WEBP: &str = "EXT_texture_webp";
 
 /// The image a texture samples: its KHR_texture_basisu source (a KTX2) where it has one,
-/// which blinn prefers, else its plain `source` (usually the PNG or JPEG fallback).
-/// `extensions`: the texture's extension objects gltf does not read itself.
+/// else its EXT_texture_webp source, else its plain `source` (usually the PNG or JPEG
+/// fallback of either). `extensions`: the texture's extension objects gltf does not read
+/// itself.
 pub fn texture_image(
     extensions: Option<&serde_json::Map<String, serde_json::Value>>,
     source: Option<usize>,
 ) -> Option<usize> {
-    let basisu = extensions.and_then(|e| e.get(TEXTURE_BASISU));
-    match basisu.and_then(|b| b.get("source")).and_then(|s| s.as_u64()) {
-        Some(index) => usize::try_from(index).ok(),
-        None => source,
-    }
+    extension_source(extensions, TEXTURE_BASISU).or_else(|| extension_source(extensions, TEXTURE_WEBP)).or(source)
+}
+
+/// The `source` image of a texture's extension object `name`.
+fn extension_source(extensions: Option<&serde_json::Map<String, serde_json::Value>>, name: &str) -> Option<usize> {
+    let source = extensions?.get(name)?.get("source")?.as_u64()?;
+    usize::try_from(source).ok()
+}
+
+/// How many of the document's textures sample their EXT_texture_webp image though they also
+/// have a plain `source` (a PNG or JPEG fallback that is then not read).
+pub fn webp_over_fallback(document: &gltf::Document) -> usize {
+    document
+        .textures()
+        .filter(|t| {
+            let extensions = t.extensions();
+            extension_source(extensions, TEXTURE_BASISU).is_none()
+                && extension_source(extensions, TEXTURE_WEBP).is_some()
+                && t.source().is_some()
+        })
+        .count()
 }
 
 /// Required extensions blinn implements itself (the attribute types of scene::gltf::geometry,
 /// the buffer views of scene::gltf::meshopt).
-const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION, super::meshopt::EXTENSION];
+const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION, super::meshopt::EXTENSION, TEXTURE_WEBP];
 
 /// Parses the file (JSON or GLB). Errors are the whole-file kind: unreadable, truncated,
 /// not JSON, or invalid glTF with the paths the validator reports.
