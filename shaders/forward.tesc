@@ -49,6 +49,7 @@ void main() {
     out_slot_uv[gl_InvocationID] = in_slot_uv[gl_InvocationID];
     out_object_pos[gl_InvocationID] = in_object_pos[gl_InvocationID];
     out_vertex_ao[gl_InvocationID] = in_vertex_ao[gl_InvocationID];
+    out_draw[gl_InvocationID] = in_draw[gl_InvocationID];
     if (gl_InvocationID == 0) {
         // Outer level i belongs to the edge opposite corner i.
         float e0 = edge_level(in_world_pos[1], in_world_pos[2]);

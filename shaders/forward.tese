@@ -46,6 +46,7 @@ void main() {
     // The undisplaced point: a solid texture stays where the material is.
     out_object_pos = LERP3(in_object_pos);
     out_vertex_ao = LERP3(in_vertex_ao);
+    out_draw = in_draw[0];
     for (int i = 0; i < 3; i++) {
         out_slot_uv[i] = LERP3(vec4[3](in_slot_uv[0][i], in_slot_uv[1][i], in_slot_uv[2][i]));
     }

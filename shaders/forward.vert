@@ -34,6 +34,7 @@ layout(location = VARYING_SLOT_UV) out vec4 out_slot_uv[3];
 // The vertex in the object's own coordinates, where solid textures are evaluated.
 layout(location = VARYING_OBJECT_POS) out vec3 out_object_pos;
 layout(location = VARYING_VERTEX_AO) out float out_vertex_ao;
+layout(location = VARYING_DRAW) flat out uint out_draw;
 
 vec3 to_world(Draw d, vec3 p) {
     return (d.model * vec4(p, 1.0)).xyz;
@@ -44,7 +45,11 @@ vec3 normal_to_world(Draw d, vec3 n) {
 }
 
 void main() {
-    Draw d = draws[push.draw_index];
+    // Instance k of an instanced draw reads the draw constants k after the first's; the
+    // fragment shader is told which (solid textures need its normal matrix).
+    uint draw = push.draw_index + uint(gl_InstanceIndex);
+    Draw d = draws[draw];
+    out_draw = draw;
     Material m = material;
     bool two_sided = m.flags.z != 0u;
     float shininess = factor_coefficients(m).ks_shininess.w;

@@ -12,7 +12,8 @@ layout(push_constant) uniform OverdrawPush {
 } push;
 
 void main() {
-    Draw d = draws[push.draw_index];
+    // Instance k of an instanced draw reads the draw constants k after the first's.
+    Draw d = draws[push.draw_index + uint(gl_InstanceIndex)];
     vec3 p = vertices[gl_VertexIndex].position.xyz;
     gl_Position = frame.view_proj * vec4((d.model * vec4(p, 1.0)).xyz, 1.0);
 }

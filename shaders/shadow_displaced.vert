@@ -17,7 +17,10 @@ layout(push_constant) uniform ShadowPush {
 TESS_VARYINGS(out, out_, )
 
 void main() {
-    Draw d = draws[push.draw_index];
+    // Instance k of an instanced draw reads the draw constants k after the first's.
+    uint draw = push.draw_index + uint(gl_InstanceIndex);
+    Draw d = draws[draw];
+    out_draw = draw;
     Material m = material;
     Vertex vtx = vertices[gl_VertexIndex];
     vec3 world = (d.model * vec4(vtx.position.xyz, 1.0)).xyz;

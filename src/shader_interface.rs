@@ -183,6 +183,8 @@ constants! {
         Int VARYING_SLOT_UV = 14;
         Int VARYING_OBJECT_POS = 17;
         Int VARYING_VERTEX_AO = 18;
+        /// The draw constants' index of the instance (instanced draws), not interpolated.
+        Int VARYING_DRAW = 19;
         Int VARYING_SKY_RAY = 0;
         Int OUTPUT_COLOR = 0;
     }

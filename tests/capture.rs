@@ -103,7 +103,12 @@ fn the_manifest_agrees_with_the_plan_and_every_image_it_names_decodes() {
     let shadows: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("builtin-shadows/manifest.json")).unwrap()).unwrap();
     let lamp = shadows["passes"].as_array().unwrap().iter().find(|p| p["name"] == "shadow: light 2").unwrap();
-    assert_eq!(lamp["draws"].as_array().unwrap().len(), 6 * 4, "four casters (not the ground) on each of six faces");
+    // Four casters (not the ground) on each of six faces, in three draws a face: two of
+    // them are copies of one mesh and material, one instanced draw.
+    let draws = lamp["draws"].as_array().unwrap();
+    assert_eq!(draws.len(), 6 * 3, "three draws on each of six faces");
+    let instances: u64 = draws.iter().map(|d| d["instances"].as_u64().unwrap()).sum();
+    assert_eq!(instances, 6 * 4, "four casters (not the ground) on each of six faces");
     let checker: Value =
         serde_json::from_str(&std::fs::read_to_string(root.join("builtin-checkerboard/manifest.json")).unwrap())
             .unwrap();
@@ -220,13 +225,14 @@ fn renderdoc_replays_the_frame_with_its_labelled_passes_and_blinn_s_pixels() {
         .collect();
     // builtin:shadows: four shadow passes (the lamp's six faces) of the four instances that
     // can cast (the flat ground under everything is left out), the forward pass with all
-    // five instances, then the readback copy.
+    // five instances, then the readback copy. Two of the casters are copies of one mesh
+    // and material, one instanced draw: three draws per shadow tile, four in the forward pass.
     let want = [
-        ("shadow: light 0", 4),
-        ("shadow: light 1", 4),
-        ("shadow: light 2", 24),
-        ("shadow: light 3", 4),
-        ("forward", 5),
+        ("shadow: light 0", 3),
+        ("shadow: light 1", 3),
+        ("shadow: light 2", 18),
+        ("shadow: light 3", 3),
+        ("forward", 4),
         ("readback", 0),
     ];
     let want: Vec<(String, u64)> = want.iter().map(|(n, d)| (n.to_string(), *d)).collect();

@@ -46,6 +46,8 @@ layout(location = VARYING_SLOT_UV) in vec4 in_slot_uv[3];
 layout(location = VARYING_OBJECT_POS) in vec3 in_object_pos;
 // Baked per-vertex ambient occlusion (the mesh's _AO attribute; 1 where it has none).
 layout(location = VARYING_VERTEX_AO) in float in_vertex_ao;
+// Which draw constants this fragment's instance has (forward.vert).
+layout(location = VARYING_DRAW) flat in uint in_draw;
 
 layout(location = OUTPUT_COLOR) out vec4 out_color;
 
@@ -199,7 +201,7 @@ void main() {
     Surface s = evaluate_surface(m, uvs, VERTEX_COLORS ? in_color : vec4(1.0));
     if (SOLID && m.solid_info.x != 0u) {
         vec4 solid = solid_value(m, in_object_pos, object_footprint * abs(m.solid_noise.x));
-        apply_solid(m, solid, mat3(draws[push.draw_index].normal_matrix), s);
+        apply_solid(m, solid, mat3(draws[in_draw].normal_matrix), s);
     }
     if (ALPHA_TEST && m.flags.y == ALPHA_MASK && s.alpha < m.params.w) {
         discard;

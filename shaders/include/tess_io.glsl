@@ -13,6 +13,7 @@
     layout(location = VARYING_BARYCENTRIC) DIR vec3 PREFIX##barycentric ARRAY;   \
     layout(location = VARYING_SLOT_UV) DIR vec4 PREFIX##slot_uv ARRAY[3];    \
     layout(location = VARYING_OBJECT_POS) DIR vec3 PREFIX##object_pos ARRAY;     \
-    layout(location = VARYING_VERTEX_AO) DIR float PREFIX##vertex_ao ARRAY;
+    layout(location = VARYING_VERTEX_AO) DIR float PREFIX##vertex_ao ARRAY;     \
+    layout(location = VARYING_DRAW) flat DIR uint PREFIX##draw ARRAY;
 
 #endif

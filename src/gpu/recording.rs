@@ -186,15 +186,24 @@ impl<'a> Recorder<'a> {
         unsafe { self.ctx.device().cmd_bind_index_buffer(self.cmd, indices.raw(), 0, vk::IndexType::UINT32) }
     }
 
-    /// `count` vertices, without an index buffer.
+    /// `count` vertices, without an index buffer, once.
     pub fn draw(&self, count: u32) {
-        // SAFETY: Recorder::new's contract.
-        unsafe { self.ctx.device().cmd_draw(self.cmd, count, 1, 0, 0) }
+        self.draw_instances(count, 0..1);
     }
 
-    pub fn draw_indexed(&self, count: u32, first_index: u32, base_vertex: i32) {
+    /// `count` vertices, without an index buffer, for each of `instances` (gl_InstanceIndex
+    /// runs over the range itself).
+    pub fn draw_instances(&self, count: u32, instances: std::ops::Range<u32>) {
+        let n = instances.end.saturating_sub(instances.start);
         // SAFETY: Recorder::new's contract.
-        unsafe { self.ctx.device().cmd_draw_indexed(self.cmd, count, 1, first_index, base_vertex, 0) }
+        unsafe { self.ctx.device().cmd_draw(self.cmd, count, n, 0, instances.start) }
+    }
+
+    /// `count` indices from `first_index`, for each of `instances`.
+    pub fn draw_indexed(&self, count: u32, first_index: u32, base_vertex: i32, instances: std::ops::Range<u32>) {
+        let n = instances.end.saturating_sub(instances.start);
+        // SAFETY: Recorder::new's contract.
+        unsafe { self.ctx.device().cmd_draw_indexed(self.cmd, count, n, first_index, base_vertex, instances.start) }
     }
 }
 

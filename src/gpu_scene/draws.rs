@@ -1,15 +1,20 @@
 //! The scene's geometry in the shared buffers: every mesh's vertices and indices one after
-//! another, and a draw range per instance, in drawing order: opaque instances in the scene's
-//! order, then blended ones back to front.
+//! another, and the draw ranges in drawing order: opaque instances in the scene's order, then
+//! blended ones back to front. A batch of instances (scene::draw_batches) is one
+//! instanced draw: instance k reads its constants at `draw_index + k` (gl_InstanceIndex).
 
 use super::layout::{GpuDraw, GpuVertex};
+use crate::scene::draw_batches::draw_batches;
 use crate::scene::{AlphaMode, Camera, Mesh, Scene};
 use glam::{DMat4, DVec3, Vec2, Vec3, Vec4};
 
-/// Where one mesh instance lives in the shared buffers.
+/// One draw: where its mesh lives in the shared buffers, and its instances' constants.
 #[derive(Clone, Copy, Debug)]
 pub struct DrawRange {
+    /// The first instance's draw constants; instance k's are at `draw_index + k`.
     pub draw_index: u32,
+    /// How many instances the draw makes, at least 1.
+    pub instance_count: u32,
     pub first_index: u32,
     pub index_count: u32,
     pub base_vertex: i32,
@@ -57,20 +62,29 @@ pub fn geometry(scene: &Scene) -> Geometry {
 
 /// Each instance's draw constants (in scene order, indexed by `draw_index`), its model
 /// matrix taking it to positions relative to `origin` (composed in f64), and the draw ranges
-/// in drawing order. Blended instances are sorted back to front by the depth of their
-/// bounds' centre along the camera's view direction.
+/// in drawing order: one per batch of scene::draw_batches. Blended instances are
+/// sorted back to front by the depth of their bounds' centre along the camera's view
+/// direction.
 pub fn draws(scene: &Scene, meshes: &[MeshRange], camera: &Camera, origin: DVec3) -> (Vec<GpuDraw>, Vec<DrawRange>) {
-    let mut draws = Vec::new();
+    let draws = scene
+        .instances
+        .iter()
+        .map(|inst| {
+            let relative = DMat4::from_translation(-origin) * inst.transform.as_dmat4();
+            GpuDraw::new(relative.as_mat4(), inst.material as u32)
+        })
+        .collect();
     let mut ranges = Vec::new();
     let forward = (camera.target - camera.eye).normalize_or_zero();
     let mut depths = Vec::new();
-    for (i, inst) in scene.instances.iter().enumerate() {
-        let relative = DMat4::from_translation(-origin) * inst.transform.as_dmat4();
-        draws.push(GpuDraw::new(relative.as_mat4(), inst.material as u32));
+    for batch in draw_batches(scene) {
+        let i = batch.start;
+        let inst = &scene.instances[i];
         let MeshRange { first_index, index_count, base_vertex } = meshes[inst.mesh];
         let material = &scene.materials[inst.material];
         ranges.push(DrawRange {
             draw_index: i as u32,
+            instance_count: batch.len() as u32,
             first_index,
             index_count,
             base_vertex,

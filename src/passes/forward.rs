@@ -167,9 +167,9 @@ impl ForwardPass {
         rec.push(&self.layout, bytemuck::bytes_of(&push));
         if self.pulls_triangles {
             // The vertex shader fetches whole triangles itself: a non-indexed draw.
-            rec.draw(range.index_count);
+            rec.draw_instances(range.index_count, 0..range.instance_count);
         } else {
-            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex);
+            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex, 0..range.instance_count);
         }
     }
 
@@ -200,7 +200,7 @@ impl Pass for ForwardPass {
                     material: scene.names.material(range.material),
                     pipeline: pipeline.name.clone(),
                     count: range.index_count,
-                    instances: 1,
+                    instances: range.instance_count,
                     indexed: !self.pulls_triangles,
                 })
             })

@@ -81,7 +81,7 @@ impl Pass for OverdrawPass {
             material: scene.names.material(range.material),
             pipeline: self.pipeline.name.clone(),
             count: range.index_count,
-            instances: 1,
+            instances: range.instance_count,
             indexed: true,
         };
         scene.ranges.iter().map(record).collect()
@@ -110,7 +110,7 @@ impl Pass for OverdrawPass {
             let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
             rec.set_faces(cull, front);
             rec.push(&self.layout, bytemuck::bytes_of(&range.draw_index));
-            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex);
+            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex, 0..range.instance_count);
         }
         rec.end_rendering();
     }

@@ -25,6 +25,7 @@ use crate::shaders;
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
+use std::ops::Range;
 use std::rc::Rc;
 
 #[repr(C)]
@@ -116,11 +117,15 @@ impl ShadowPass {
         ShadowPass { pipeline, light, map, casting }
     }
 
-    /// The ranges this pass draws: opaque and masked casters. Blended (transparent)
-    /// surfaces cast no shadow: a shadow map cannot say how much light they let through,
-    /// and a full shadow behind glass is the worse error.
-    fn drawn<'a>(&'a self, scene: &'a GpuScene) -> impl Iterator<Item = &'a DrawRange> + 'a {
-        scene.ranges.iter().filter(|r| !r.blend && self.casting.get(r.draw_index as usize).copied().unwrap_or(true))
+    /// The draws this pass makes: each opaque or masked range with the runs of its instances
+    /// that cast (an instanced range may hold a flat copy that shadows nothing). Blended
+    /// (transparent) surfaces cast no shadow: a shadow map cannot say how much light they
+    /// let through, and a full shadow behind glass is the worse error.
+    fn drawn<'a>(&'a self, scene: &'a GpuScene) -> impl Iterator<Item = (&'a DrawRange, Range<u32>)> + 'a {
+        scene.ranges.iter().filter(|r| !r.blend).flat_map(move |range| {
+            let casts = |k: u32| self.casting.get((range.draw_index + k) as usize).copied().unwrap_or(true);
+            casting_runs(range.instance_count, casts).into_iter().map(move |run| (range, run))
+        })
     }
 }
 
@@ -132,12 +137,12 @@ impl Pass for ShadowPass {
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
         let scene = frame.scene;
         let tiles = frame.shadows.maps.get(self.map).map_or(0, |m| m.views.len());
-        let per_tile = self.drawn(scene).map(|range| DrawRecord {
+        let per_tile = self.drawn(scene).map(|(range, run)| DrawRecord {
             mesh: scene.names.mesh(range.mesh),
             material: scene.names.material(range.material),
             pipeline: self.pipeline.for_material(range.material).name.clone(),
             count: range.index_count,
-            instances: 1,
+            instances: run.len() as u32,
             indexed: true,
         });
         let per_tile: Vec<DrawRecord> = per_tile.collect();
@@ -167,7 +172,7 @@ impl ShadowPass {
         rec.bind_index_buffer(&scene.indices);
         rec.set_faces(vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
         let (mut bound_pipeline, mut bound_material) = (None, None);
-        for range in self.drawn(scene) {
+        for (range, run) in self.drawn(scene) {
             let pipeline = self.pipeline.for_material(range.material);
             if bound_pipeline != Some(pipeline.raw) {
                 rec.bind_pipeline(pipeline);
@@ -182,8 +187,34 @@ impl ShadowPass {
             let push =
                 ShadowPush { view_proj: view_proj.to_cols_array_2d(), draw_index: range.draw_index, pad: [0; 3] };
             rec.push(layout, bytemuck::bytes_of(&push));
-            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex);
+            rec.draw_indexed(range.index_count, range.first_index, range.base_vertex, run);
         }
         rec.end_rendering();
+    }
+}
+
+/// The runs of consecutive instances among `0..count` for which `casts` holds.
+fn casting_runs(count: u32, casts: impl Fn(u32) -> bool) -> Vec<Range<u32>> {
+    let mut runs: Vec<Range<u32>> = Vec::new();
+    for k in (0..count).filter(|&k| casts(k)) {
+        match runs.last_mut() {
+            Some(run) if run.end == k => run.end += 1,
+            _ => runs.push(k..k + 1),
+        }
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::casting_runs;
+
+    #[test]
+    fn an_instanced_draw_leaves_out_the_copies_that_cast_nothing() {
+        let casting = [true, true, false, true, false, false, true];
+        let runs = casting_runs(casting.len() as u32, |k| casting[k as usize]);
+        assert_eq!(runs, [0..2, 3..4, 6..7]);
+        assert!(casting_runs(3, |_| false).is_empty());
+        assert_eq!(casting_runs(3, |_| true), vec![0..3_u32]);
     }
 }

@@ -163,8 +163,8 @@ pub fn forward_pass(
         "clears the colour target: the scene has no meshes".to_string()
     } else {
         format!(
-            "shades {} mesh instance(s), {} triangles, under {} light(s) with {} shading",
-            scene.instances.len(),
+            "shades {}, {} triangles, under {} light(s) with {} shading",
+            crate::scene::draw_batches::DrawCount::of(scene),
             scene.triangle_count(),
             scene.lights.len(),
             settings.shading.name()

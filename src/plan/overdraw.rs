@@ -38,8 +38,8 @@ pub fn passes(scene: &Scene, settings: &Settings, view: &FrameView, images: &mut
     let count = PlannedPass::new(
         PassKind::Overdraw,
         format!(
-            "counts the fragments of {} mesh instance(s), {} triangles, in each pixel (additive, no depth test)",
-            scene.instances.len(),
+            "counts the fragments of {}, {} triangles, in each pixel (additive, no depth test)",
+            crate::scene::draw_batches::DrawCount::of(scene),
             scene.triangle_count()
         ),
         vec![

@@ -6,7 +6,9 @@
 //! JSON schema `blinn-plan/1`:
 //! `{schema, scene, settings: {width, height, shading, shadows, shadow_res, shadow_depth,
 //! env_map}, view: {eye, target, up, yfov_degrees, aspect, framed}, environment_added: why
-//! blinn added its neutral studio (null: it did not), once: [pass], passes: [pass],
+//! blinn added its neutral studio (null: it did not), draws: {instances, draws, instanced}
+//! (the mesh instances, the draws they take, and how many of those are instanced), once:
+//! [pass], passes: [pass],
 //! skipped: [{effect, reason}], pipelines: [{name, pass, specialization}], resources: [{name,
 //! kind, extent, format, bytes, used_by, usage}]}` with `pass = {name, kind, reason, inputs,
 //! outputs}`. `once` runs when the renderer is made, `passes` every frame, in order. Only what
@@ -151,6 +153,7 @@ fn pass_json(p: &PlannedPass) -> Value {
 }
 
 pub fn to_json(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Value {
+    let draws = crate::scene::draw_batches::DrawCount::of(scene);
     json!({
         "schema": "blinn-plan/1",
         "scene": scene.name,
@@ -172,6 +175,11 @@ pub fn to_json(plan: &FramePlan, scene: &Scene, settings: &Settings) -> Value {
             "framed": plan.view.framed,
         },
         "environment_added": scene.environment.as_ref().and_then(|e| e.added_because.clone()),
+        "draws": {
+            "instances": draws.instances,
+            "draws": draws.draws,
+            "instanced": draws.instanced,
+        },
         "once": plan.once.iter().map(pass_json).collect::<Vec<_>>(),
         "passes": plan.passes.iter().map(pass_json).collect::<Vec<_>>(),
         "skipped": plan.skipped.iter().map(|s| json!({"effect": s.effect, "reason": s.reason})).collect::<Vec<_>>(),

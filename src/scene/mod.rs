@@ -5,6 +5,7 @@ pub mod ao_scene;
 pub mod basis;
 pub mod builtin;
 pub mod bumps;
+pub mod draw_batches;
 pub mod environment;
 pub mod environment_files;
 pub mod environment_ktx2;
