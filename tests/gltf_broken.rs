@@ -438,28 +438,30 @@ fn cases() -> Vec<Case> {
             name: "unsupported entry in extensionsRequired",
             build: |dir| {
                 with_json(dir, |j| {
-                    j["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
-                    j["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+                    j["extensionsUsed"] = json!(["MSFT_texture_dds"]);
+                    j["extensionsRequired"] = json!(["MSFT_texture_dds"]);
                 })
             },
             element: "extensionsRequired",
-            reason: "the file requires this extension, and blinn does not read it: KHR_draco_mesh_compression",
+            reason: "the file requires this extension, and blinn does not read it: MSFT_texture_dds",
         },
         Case {
-            // As gltf-transform draco writes it: the accessors have no bufferView, the
-            // extension holds the data. The extension is the problem, and is said first.
+            // As a compression extension blinn does not read would write it: the accessors
+            // have no bufferView, the extension holds the data. The extension is the
+            // problem, and is said first.
             name: "required extension whose accessors have no data without it",
             build: |dir| {
                 with_json(dir, |j| {
-                    j["extensionsUsed"] = json!(["KHR_draco_mesh_compression", "EXT_texture_avif"]);
-                    j["extensionsRequired"] = json!(["KHR_draco_mesh_compression", "EXT_texture_avif"]);
+                    j["extensionsUsed"] = json!(["EXT_texture_avif", "MSFT_texture_dds"]);
+                    j["extensionsRequired"] = json!(["EXT_texture_avif", "MSFT_texture_dds"]);
                     for accessor in j["accessors"].as_array_mut().unwrap() {
                         accessor.as_object_mut().unwrap().remove("bufferView");
                     }
                 })
             },
             element: "extensionsRequired",
-            reason: "the file requires these extensions, and blinn does not read them: KHR_draco_mesh_compression, EXT_texture_avif",
+            reason:
+                "the file requires these extensions, and blinn does not read them: EXT_texture_avif, MSFT_texture_dds",
         },
         Case {
             name: "node hierarchy with a cycle below the scene's root",

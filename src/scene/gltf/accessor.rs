@@ -14,6 +14,7 @@ pub const MAX_UNBACKED_ELEMENTS: usize = 1 << 22;
 
 /// The scalars of an accessor, `components` per element, as f32 (normalized integers mapped
 /// to [0, 1] or [-1, 1] as glTF defines; other integers converted as they are).
+#[derive(Clone)]
 pub struct Floats {
     pub values: Vec<f32>,
     pub components: usize,
@@ -31,7 +32,7 @@ impl Floats {
     }
 }
 
-fn components(d: Dimensions) -> usize {
+pub fn components(d: Dimensions) -> usize {
     match d {
         Dimensions::Scalar => 1,
         Dimensions::Vec2 => 2,
@@ -76,7 +77,7 @@ fn read_index(bytes: &[u8], size: usize) -> u32 {
 }
 
 /// The bytes of buffer view `view`, checked against its buffer.
-fn view_bytes<'b>(view: &gltf::buffer::View, buffers: &'b [Vec<u8>]) -> Result<&'b [u8], String> {
+pub fn view_bytes<'b>(view: &gltf::buffer::View, buffers: &'b [Vec<u8>]) -> Result<&'b [u8], String> {
     let buffer = buffers
         .get(view.buffer().index())
         .ok_or_else(|| format!("bufferViews[{}] names a missing buffer", view.index()))?;

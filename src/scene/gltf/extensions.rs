@@ -6,12 +6,14 @@
 
 /// The extensions blinn reads in full.
 pub const READ: &[&str] = &[
+    "KHR_draco_mesh_compression",
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",
     "KHR_mesh_quantization",
     "KHR_texture_basisu",
     "KHR_texture_transform",
+    "EXT_mesh_gpu_instancing",
     "EXT_meshopt_compression",
     "EXT_texture_webp",
 ];
@@ -20,11 +22,9 @@ pub const READ: &[&str] = &[
 /// without it: the extension is not required).
 fn what_is_lost(extension: &str) -> String {
     match extension {
-        "KHR_draco_mesh_compression" => "its compressed meshes; the uncompressed fallback data is drawn".into(),
         "MSFT_texture_dds" | "EXT_texture_avif" => {
             "its images in that format; each texture's fallback image is used".into()
         }
-        "EXT_mesh_gpu_instancing" => "the instances: each mesh is drawn once, at its node".into(),
         "KHR_materials_variants" => "the variants: every material is its default".into(),
         "KHR_xmp_json_ld" => "its metadata (nothing it carries is drawn)".into(),
         "KHR_animation_pointer" => "the animated properties (animations are not played)".into(),
@@ -83,16 +83,15 @@ mod tests {
     fn every_unread_required_extension_is_named_and_read_ones_pass() {
         let required = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         assert_eq!(refusal(&required(&["KHR_mesh_quantization", "KHR_texture_basisu"])), None);
-        let message = refusal(&required(&["KHR_draco_mesh_compression", "KHR_texture_transform", "EXT_texture_avif"]))
+        let message = refusal(&required(&["MSFT_texture_dds", "KHR_texture_transform", "EXT_texture_avif"]))
             .expect("two unread extensions");
         assert!(message.starts_with("extensionsRequired:"), "{message}");
-        assert!(message.contains("KHR_draco_mesh_compression, EXT_texture_avif"), "{message}");
+        assert!(message.contains("MSFT_texture_dds, EXT_texture_avif"), "{message}");
     }
 
     #[test]
     fn material_extensions_say_the_material_is_rendered_without_them() {
         assert!(what_is_lost("KHR_materials_clearcoat").contains("rendered without it"));
-        assert!(what_is_lost("EXT_mesh_gpu_instancing").contains("drawn once"));
         assert!(what_is_lost("VENDOR_something").contains("not rendered"));
     }
 }

@@ -3,6 +3,7 @@
 //! generated where the file has none.
 
 use super::accessor::{read_floats, read_indices, Floats};
+use super::draco;
 use super::element::ElementError;
 use crate::scene::normals::{vertex_normals_weighted, NormalWeighting};
 use crate::scene::tangents::generate_tangents;
@@ -26,26 +27,32 @@ pub struct Primitive {
     pub material: Option<usize>,
 }
 
-/// Where one primitive's attributes come from: its buffers, whether the file declares
-/// KHR_mesh_quantization, and its path for error messages.
+/// Where one primitive's attributes come from: the document and its buffers, and whether the
+/// file declares KHR_mesh_quantization.
 #[derive(Clone, Copy)]
 pub struct Source<'a> {
+    pub document: &'a gltf::Document,
     pub buffers: &'a [Vec<u8>],
     pub quantized: bool,
 }
 
+/// Attribute `semantic` of `prim`, from its Draco stream where that carries it, else from its
+/// accessor; checked to have `vertex_count` elements where that is given.
 fn attribute(
     prim: &gltf::Primitive,
     semantic: gltf::Semantic,
     source: Source,
+    draco: Option<&draco::Decoded>,
     element: &str,
     vertex_count: Option<usize>,
 ) -> Result<Option<Floats>, ElementError> {
-    let buffers = source.buffers;
     let Some(accessor) = prim.get(&semantic) else { return Ok(None) };
     let name = format!("{element}.attributes.{}", semantic.to_string());
     check_component_type(&semantic, &accessor, source.quantized).map_err(|e| (name.clone(), e))?;
-    let floats = read_floats(&accessor, buffers).map_err(|e| (name.clone(), e))?;
+    let floats = match draco.and_then(|d| d.attribute(&semantic.to_string())) {
+        Some(decoded) => decoded.clone(),
+        None => read_floats(&accessor, source.buffers).map_err(|e| (name.clone(), e))?,
+    };
     if let Some(n) = vertex_count {
         if floats.count() != n {
             return Err((name, format!("has {} elements but POSITION has {n}", floats.count())));
@@ -134,14 +141,21 @@ pub fn convert_primitive(
     if skips_mode(prim.mode(), notes) {
         return Ok(None);
     }
-    let positions = read_positions(prim, source, &element)?;
+    let draco = draco::decode(source.document, prim, source.buffers, &element)?;
+    let positions = read_positions(prim, source, draco.as_ref(), &element)?;
     let n = positions.len();
-    let raw_indices = read_vertex_indices(prim, source.buffers, &element, n)?;
-    let triangles = triangulate(prim.mode(), &raw_indices).unwrap_or_default();
+    let triangles = match &draco {
+        // A Draco stream decodes to a triangle list, whatever the primitive's mode.
+        Some(decoded) => decoded.indices.clone(),
+        None => {
+            let raw_indices = read_vertex_indices(prim, source.buffers, &element, n)?;
+            triangulate(prim.mode(), &raw_indices).unwrap_or_default()
+        }
+    };
     let indices = drop_nonfinite_triangles(triangles, &positions, notes);
     let positions: Vec<Vec3> = finite_or(positions, |p| p.is_finite(), Vec3::ZERO);
 
-    let attributes = VertexAttributes { prim, source, element: &element, count: n };
+    let attributes = VertexAttributes { prim, source, draco: draco.as_ref(), element: &element, count: n };
     let normals = match attributes.normals()? {
         Some(normals) => normals,
         None => {
@@ -181,8 +195,13 @@ fn skips_mode(mode: Mode, notes: &mut GeometryNotes) -> bool {
 }
 
 /// The POSITION attribute, which every drawn primitive has, as it is (NaN and Inf included).
-fn read_positions(prim: &gltf::Primitive, source: Source, element: &str) -> Result<Vec<Vec3>, ElementError> {
-    let positions = attribute(prim, gltf::Semantic::Positions, source, element, None)?
+fn read_positions(
+    prim: &gltf::Primitive,
+    source: Source,
+    draco: Option<&draco::Decoded>,
+    element: &str,
+) -> Result<Vec<Vec3>, ElementError> {
+    let positions = attribute(prim, gltf::Semantic::Positions, source, draco, element, None)?
         .ok_or_else(|| (element.to_string(), "has no POSITION attribute".to_string()))?;
     if positions.components != 3 {
         return Err((format!("{element}.attributes.POSITION"), "must be VEC3".into()));
@@ -224,13 +243,14 @@ fn drop_nonfinite_triangles(indices: Vec<u32>, positions: &[Vec3], notes: &mut G
 struct VertexAttributes<'a> {
     prim: &'a gltf::Primitive<'a>,
     source: Source<'a>,
+    draco: Option<&'a draco::Decoded>,
     element: &'a str,
     count: usize,
 }
 
 impl VertexAttributes<'_> {
     fn get(&self, semantic: gltf::Semantic) -> Result<Option<Floats>, ElementError> {
-        attribute(self.prim, semantic, self.source, self.element, Some(self.count))
+        attribute(self.prim, semantic, self.source, self.draco, self.element, Some(self.count))
     }
 
     /// `None` where the file has no usable normals (then they are generated).

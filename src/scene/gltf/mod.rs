@@ -3,10 +3,12 @@
 //! where it is broken.
 
 mod accessor;
+mod draco;
 mod element;
 pub mod extensions;
 mod geometry;
 mod images;
+mod instancing;
 mod materials;
 mod meshopt;
 mod nodes;
@@ -66,7 +68,9 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded> {
     let start = Instant::now();
     let gltf_scene = chosen_scene(&document, path, options)?;
     let scene_element = format!("scenes[{}]", gltf_scene.as_ref().map_or(0, |s| s.index()));
-    let flat = nodes::flatten(&document, &root_nodes(&document, gltf_scene.as_ref())).map_err(bad)?;
+    let quantized = document.extensions_used().any(|e| e == source::MESH_QUANTIZATION);
+    let instance_data = nodes::InstanceData { buffers: &buffers, quantized };
+    let flat = nodes::flatten(&document, &root_nodes(&document, gltf_scene.as_ref()), &instance_data).map_err(bad)?;
     let mut table = materials::TextureTable::default();
     let scene_materials = convert_materials(&document, &mut table).map_err(bad)?;
     let colour =
@@ -171,6 +175,7 @@ fn add_meshes(
     materials: Vec<Material>,
 ) -> std::result::Result<geometry::GeometryNotes, ElementError> {
     let mut meshes = MeshTable {
+        document,
         buffers,
         quantized: document.extensions_used().any(|e| e == source::MESH_QUANTIZATION),
         weighting,
@@ -231,6 +236,7 @@ type Part = (usize, usize, usize);
 /// Converts each glTF mesh once, however many nodes use it; `converted` maps a glTF mesh
 /// index to its parts.
 struct MeshTable<'a> {
+    document: &'a gltf::Document,
     buffers: &'a [Vec<u8>],
     /// The file declares KHR_mesh_quantization: integer attributes are allowed.
     quantized: bool,
@@ -259,7 +265,7 @@ impl MeshTable<'_> {
                 .index()
                 .and_then(|i| self.materials.get(i))
                 .is_some_and(|m| m.normal_texture.is_some() || m.height.is_some());
-            let source = geometry::Source { buffers: self.buffers, quantized: self.quantized };
+            let source = geometry::Source { document: self.document, buffers: self.buffers, quantized: self.quantized };
             let converted =
                 geometry::convert_primitive(mesh, &prim, source, self.weighting, needs_tangents, &mut self.notes)?;
             let Some(p) = converted else { continue };

@@ -1,7 +1,9 @@
-//! The node hierarchy: world transforms (TRS or matrix), mesh instances, cameras and
-//! KHR_lights_punctual lights, with cycles refused instead of followed forever.
+//! The node hierarchy: world transforms (TRS or matrix), mesh instances (EXT_mesh_gpu_instancing
+//! included), cameras and KHR_lights_punctual lights, with cycles refused instead of followed
+//! forever.
 
 use super::element::ElementError;
+use super::instancing;
 use crate::scene::{Attenuation, Camera, Light, LightKind, LightShadow};
 use glam::{Mat4, Vec2, Vec3};
 
@@ -21,8 +23,19 @@ pub struct Flattened {
 
 const MAX_VISITS: usize = 4_000_000;
 
+/// Where the instancing extension's accessors are read from.
+pub struct InstanceData<'a> {
+    pub buffers: &'a [Vec<u8>],
+    /// The file declares KHR_mesh_quantization: integer translations and scales are allowed.
+    pub quantized: bool,
+}
+
 /// Walks the hierarchy below `roots` depth first.
-pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flattened, ElementError> {
+pub fn flatten(
+    document: &gltf::Document,
+    roots: &[gltf::Node],
+    data: &InstanceData,
+) -> Result<Flattened, ElementError> {
     // Every node, not only those below `roots`: a cycle no scene reaches still makes the file
     // invalid (glTF nodes are disjoint trees), and in a file without scenes the nodes of a
     // cycle are nobody's root, so the walk below would silently skip them.
@@ -62,7 +75,19 @@ pub fn flatten(document: &gltf::Document, roots: &[gltf::Node]) -> Result<Flatte
         }
         let world = parent * local;
         if let Some(mesh) = node.mesh() {
-            out.meshes.push(MeshNode { node: i, mesh: mesh.index(), transform: world });
+            match instancing::transforms(document, &node, data.buffers, data.quantized)? {
+                Some(instances) => {
+                    if out.meshes.len() + instances.len() > instancing::MAX_INSTANCES {
+                        return Err((
+                            format!("nodes[{i}]"),
+                            format!("the file draws more than {} mesh instances", instancing::MAX_INSTANCES),
+                        ));
+                    }
+                    let at = |instance: Mat4| MeshNode { node: i, mesh: mesh.index(), transform: world * instance };
+                    out.meshes.extend(instances.into_iter().map(at));
+                }
+                None => out.meshes.push(MeshNode { node: i, mesh: mesh.index(), transform: world }),
+            }
         }
         if let Some(camera) = node.camera() {
             out.cameras.push(camera_at(&camera, world));

@@ -66,7 +66,13 @@ pub fn webp_over_fallback(document: &gltf::Document) -> usize {
 
 /// Required extensions blinn implements itself (the attribute types of scene::gltf::geometry,
 /// the buffer views of scene::gltf::meshopt).
-const HANDLED_BY_BLINN: &[&str] = &[MESH_QUANTIZATION, super::meshopt::EXTENSION, TEXTURE_WEBP];
+const HANDLED_BY_BLINN: &[&str] = &[
+    MESH_QUANTIZATION,
+    super::meshopt::EXTENSION,
+    super::draco::EXTENSION,
+    super::instancing::EXTENSION,
+    TEXTURE_WEBP,
+];
 
 /// Parses the file (JSON or GLB). Errors are the whole-file kind: unreadable, truncated,
 /// not JSON, or invalid glTF with the paths the validator reports.
@@ -89,8 +95,36 @@ pub fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), String> {
     // gltf 1.4 does not know these; blinn reads them itself, so gltf's check that it
     // supports every required extension must not see them.
     root.extensions_required.retain(|e| !HANDLED_BY_BLINN.contains(&e.as_str()));
-    let document = gltf::Document::from_json(root).map_err(describe_gltf_error)?;
-    Ok((document, gltf.blob))
+    validate(&root).map_err(describe_gltf_error)?;
+    Ok((gltf::Document::from_json_without_validation(root), gltf.blob))
+}
+
+/// gltf's own validation, less its one rule that does not hold for Draco: the accessors of a
+/// KHR_draco_mesh_compression primitive have no bufferView (their data is in the stream).
+fn validate(root: &gltf::json::Root) -> Result<(), gltf::Error> {
+    use gltf::json::validation::Validate;
+    let draco_accessors: std::collections::HashSet<usize> = root
+        .meshes
+        .iter()
+        .flat_map(|m| &m.primitives)
+        .filter(|p| p.extensions.as_ref().is_some_and(|e| e.others.contains_key(super::draco::EXTENSION)))
+        .flat_map(|p| p.attributes.values().map(|a| a.value()).chain(p.indices.map(|i| i.value())))
+        .collect();
+    let exempt: std::collections::HashSet<String> =
+        draco_accessors.iter().map(|i| format!("accessors[{i}].bufferView")).collect();
+    let mut errors = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| {
+        let path = path();
+        let draco_data = matches!(error, gltf::json::validation::Error::Missing) && exempt.contains(path.as_str());
+        if !draco_data {
+            errors.push((path, error));
+        }
+    });
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(gltf::Error::Validation(errors))
+    }
 }
 
 /// What gltf 1.4.1 assumes without checking, each a panic on a file its validation accepts
