@@ -14,18 +14,6 @@ fn gltfpack() -> PathBuf {
     path
 }
 
-/// A copy of sample `name`'s glTF folder in `dir` (gltfpack writes beside its input, and
-/// the images stay where the output names them).
-fn copy_sample(name: &str, dir: &Path) -> PathBuf {
-    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/gltf-samples").join(name).join("glTF");
-    let to = dir.join(name);
-    std::fs::create_dir_all(&to).unwrap();
-    for entry in std::fs::read_dir(&from).unwrap().flatten() {
-        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
-    }
-    to.join(format!("{name}.gltf"))
-}
-
 fn pack(input: &Path, output: &Path, flags: &[&str]) {
     let run = Command::new(gltfpack()).arg("-i").arg(input).arg("-o").arg(output).args(flags).output().unwrap();
     assert!(run.status.success(), "gltfpack {flags:?}: {}", String::from_utf8_lossy(&run.stderr));
@@ -43,7 +31,7 @@ fn render(file: &Path, png: &Path) -> std::process::Output {
 fn packed_samples_render_like_the_originals() {
     let dir = common::scratch_dir("gltf-packed");
     for name in ["Duck", "BoxTextured", "NormalTangentMirrorTest", "DamagedHelmet"] {
-        let original = copy_sample(name, &dir);
+        let original = common::copy_sample(name, &dir);
         let a = dir.join(format!("{name}.png"));
         let run = render(&original, &a);
         assert!(run.status.success(), "{name}: {}", String::from_utf8_lossy(&run.stderr));

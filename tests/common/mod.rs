@@ -188,3 +188,16 @@ pub fn gltf_validate(file: &std::path::Path) -> (u64, u64, String) {
     let json: serde_json::Value = serde_json::from_str(&report).expect("the validator's report is JSON");
     (json["numErrors"].as_u64().unwrap(), json["numWarnings"].as_u64().unwrap(), report)
 }
+
+/// A copy of sample `name`'s glTF folder (assets/gltf-samples/NAME/glTF) in `dir`, so that
+/// a tool can write beside it and the images stay where its output names them; the path of
+/// the copied NAME.gltf.
+pub fn copy_sample(name: &str, dir: &std::path::Path) -> PathBuf {
+    let from = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/gltf-samples").join(name).join("glTF");
+    let to = dir.join(name);
+    std::fs::create_dir_all(&to).unwrap();
+    for entry in std::fs::read_dir(&from).unwrap().flatten() {
+        std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
+    }
+    to.join(format!("{name}.gltf"))
+}
