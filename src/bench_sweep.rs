@@ -78,14 +78,17 @@ fn lights_scene(lights: usize) -> Scene {
 
 fn draws_scene(draws: usize) -> Scene {
     let mut scene = base(&format!("{draws} cubes"));
+    // Two copies of the cube, alternating: consecutive instances of one mesh would be one
+    // instanced draw (scene::draw_batches), and this sweep measures draws.
     scene.meshes.push(unit_cube("cube"));
+    scene.meshes.push(unit_cube("cube copy"));
     let side = (draws as f64).sqrt().ceil() as usize;
     let spacing = 4.0 / side as f32;
     for i in 0..draws {
         let (x, z) = ((i % side) as f32, (i / side) as f32);
         let t = Vec3::new((x - 0.5 * side as f32) * spacing, 0.0, (z - 0.5 * side as f32) * spacing);
         scene.instances.push(MeshInstance {
-            mesh: 0,
+            mesh: i % 2,
             material: 0,
             transform: Mat4::from_translation(t) * Mat4::from_scale(Vec3::splat(0.3 * spacing)),
         });
@@ -172,6 +175,7 @@ mod tests {
         assert!((3_600_000..4_400_000).contains(&t), "{t} triangles");
         assert_eq!(lights_scene(64).lights.len(), 64);
         assert_eq!(draws_scene(10_000).instances.len(), 10_000);
+        assert_eq!(crate::scene::draw_batches::draw_batches(&draws_scene(10_000)).len(), 10_000, "one draw each");
         assert!("colours".parse::<Sweep>().is_err());
     }
 }

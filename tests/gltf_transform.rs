@@ -520,3 +520,64 @@ fn broken_instance_accessors_are_refused() {
         assert_refused(&file, &words);
     }
 }
+
+/// ROTATION as the extension also allows it, normalized SHORT and BYTE (glTF-Transform
+/// writes FLOAT): the quaternions are read back to their integers' precision and normalized,
+/// and the ducks render as with FLOAT rotations. Mean FLIP measured: SHORT 0.00023, BYTE
+/// 0.0087 (a byte's 1/127 steps turn each duck by up to about half a degree, a pixel at
+/// its edges); the bounds are about three times those. A sign or scale read wrongly turns
+/// the ducks by tens of degrees.
+#[test]
+fn normalized_integer_instance_rotations_render_like_float_ones() {
+    let dir = common::scratch_dir("gltf-transform-instance-rotations");
+    let nodes = duck_grid(&dir, Grid::Shared);
+    let instanced = output_beside(&nodes, "-instanced");
+    transform("instance", &nodes, &instanced, &[]);
+    let reference = instanced.with_extension("png");
+    render(&instanced, &reference);
+    let json: Value = serde_json::from_slice(&std::fs::read(&instanced).unwrap()).unwrap();
+    let node =
+        json["nodes"].as_array().unwrap().iter().find(|n| n["extensions"]["EXT_mesh_gpu_instancing"].is_object());
+    let rotation =
+        node.unwrap()["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["ROTATION"].as_u64().unwrap() as usize;
+    let accessor = &json["accessors"][rotation];
+    assert_eq!((accessor["componentType"].as_u64(), accessor["type"].as_str()), (Some(5126), Some("VEC4")));
+    let view = &json["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+    let start =
+        view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let bin_name = json["buffers"][0]["uri"].as_str().unwrap().to_string();
+    let bin = std::fs::read(instanced.with_file_name(&bin_name)).unwrap();
+    let count = accessor["count"].as_u64().unwrap() as usize;
+    let floats: Vec<f32> =
+        (0..count * 4).map(|k| f32::from_le_bytes(bin[start + 4 * k..start + 4 * k + 4].try_into().unwrap())).collect();
+    for (name, component_type, size, max, bound) in
+        [("short", 5122, 2usize, 32767.0f32, 0.001), ("byte", 5120, 1, 127.0, 0.025)]
+    {
+        // The integers in a buffer of their own, appended to the file.
+        let mut ints = Vec::new();
+        for q in &floats {
+            let v = (q * max).round() as i32;
+            if size == 2 {
+                ints.extend_from_slice(&(v as i16).to_le_bytes());
+            } else {
+                ints.push(v as i8 as u8);
+            }
+        }
+        let mut changed = json.clone();
+        let buffer = changed["buffers"].as_array().unwrap().len();
+        let file_name = format!("rotations-{name}.bin");
+        std::fs::write(instanced.with_file_name(&file_name), &ints).unwrap();
+        changed["buffers"].as_array_mut().unwrap().push(json!({"uri": file_name, "byteLength": ints.len()}));
+        let view = changed["bufferViews"].as_array().unwrap().len();
+        changed["bufferViews"].as_array_mut().unwrap().push(json!({"buffer": buffer, "byteLength": ints.len()}));
+        changed["accessors"][rotation] = json!({"bufferView": view, "componentType": component_type, "normalized": true, "count": count, "type": "VEC4"});
+        let file = instanced.with_file_name(format!("rotations-{name}.gltf"));
+        std::fs::write(&file, serde_json::to_vec(&changed).unwrap()).unwrap();
+        assert_valid(&file);
+        let png = file.with_extension("png");
+        render(&file, &png);
+        let error = common::png_flip(&reference, &png);
+        println!("normalized {name} rotations: FLIP {error:.5} against FLOAT");
+        assert!(error < bound, "normalized {name} rotations render unlike FLOAT ones: FLIP {error}");
+    }
+}
