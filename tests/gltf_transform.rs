@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn gltf_transform() -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(".cache/npm-gltf-transform/node_modules/.bin/gltf-transform");
+    // install-deps's launcher: the CLI with a Node.js new enough for it.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(".cache/npm-gltf-transform/gltf-transform");
     assert!(path.is_file(), "this test needs glTF-Transform's CLI: install it with `scripts/install-deps test`");
     path
 }
