@@ -112,6 +112,17 @@ fn every_gltf_transform_command_renders_like_the_original() {
             assert!(error < FLIP_BOUND, "{sample} {command} {args:?}: FLIP {error} against the original");
         }
     }
+    // Draco with TANGENT among its attributes (the samples above have none).
+    let original = common::copy_sample("NormalTangentMirrorTest", &dir);
+    let (reference, png) = (dir.join("NormalTangentMirrorTest.png"), dir.join("NormalTangentMirrorTest-draco.png"));
+    let output = original.with_file_name("NormalTangentMirrorTest-draco.glb");
+    transform("draco", &original, &output, &[]);
+    assert_valid(&output);
+    render(&original, &reference);
+    render(&output, &png);
+    let error = common::png_flip(&reference, &png);
+    println!("NormalTangentMirrorTest draco (tangents): FLIP {error:.5}");
+    assert!(error < FLIP_BOUND, "NormalTangentMirrorTest draco: FLIP {error} against the original");
     println!("worst: {} FLIP {:.5}", worst.1, worst.0);
 }
 
