@@ -539,7 +539,17 @@ fn damaged_ktx2_files_are_errors_not_panics() {
             }
         }
     }
-    let Some(bytes) = transcoder_gave_up else { panic!("seed {seed}: no case made the transcoder give up") };
+    let Some(bytes) = transcoder_gave_up else {
+        // basisu 0.1's panic is an integer overflow (src/scene/basis.rs), which only a build
+        // with overflow checks raises: the dev profile, which CI runs. Built with --release,
+        // the same cases come back as errors or pixels, and the loop above has checked that
+        // none of them panics.
+        if cfg!(debug_assertions) {
+            panic!("seed {seed}: no case made the transcoder give up");
+        }
+        println!("seed {seed}: built without overflow checks, no case made the transcoder give up");
+        return;
+    };
     let file = basisu_copy("BoxTextured", &dir, Codec::Etc1s, false);
     std::fs::write(file.with_file_name("image0.ktx2"), bytes).unwrap();
     let out = file.with_file_name("out.png");
