@@ -8,6 +8,7 @@ mod common;
 
 use blinn::reference::bump::bump_normal;
 use blinn::reference::raycast::pixel_ray;
+use blinn::scene::gltf::packed::PackedGltf;
 use blinn::scene::material::{HeightDifference, HeightMap, HeightMode};
 use blinn::scene::texture::{ImageData, SamplerDesc, Texture, TextureRef};
 use blinn::scene::{shapes, Camera, Material, MeshInstance, Scene};
@@ -417,21 +418,10 @@ fn plane_glb_without_tangents(image: &ImageData, c: f32, mode: &str) -> Vec<u8> 
         plane.indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
         png,
     ];
-    let mut bin = Vec::new();
-    let mut views = Vec::new();
-    for part in &parts {
-        views.push(serde_json::json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": part.len() }));
-        bin.extend(part);
-        while bin.len() % 4 != 0 {
-            bin.push(0);
-        }
-    }
     let n = plane.positions.len();
     let (lo, hi) = plane.positions.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let doc = serde_json::json!({
         "asset": { "version": "2.0" },
-        "buffers": [{ "byteLength": bin.len() }],
-        "bufferViews": views,
         "accessors": [
             { "bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3", "min": lo.to_array(), "max": hi.to_array() },
             { "bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3" },
@@ -450,20 +440,12 @@ fn plane_glb_without_tangents(image: &ImageData, c: f32, mode: &str) -> Vec<u8> 
         "scenes": [{ "nodes": [0] }],
         "scene": 0
     });
-    let mut json = serde_json::to_vec(&doc).unwrap();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
+    // The project's own GLB writer: the parts become buffer views 0..4, in order.
+    let mut glb = PackedGltf { json: doc, bin: Vec::new() };
+    for part in &parts {
+        glb.push_view(part, None);
     }
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(json);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(bin);
-    out
+    glb.to_glb()
 }
 
 /// A glTF mesh without TANGENT still bumps: the importer generates the tangent frame for a

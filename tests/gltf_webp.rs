@@ -6,6 +6,7 @@
 
 mod common;
 
+use blinn::scene::gltf::packed::PackedGltf;
 use blinn::scene::gltf::{load, LoadOptions};
 use serde_json::{json, Value};
 use std::io::Cursor;
@@ -37,23 +38,12 @@ fn quad_glb(images: &[(Vec<u8>, &str)], texture: Value, required: bool) -> Vec<u
         [0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()).collect(),
     ];
     parts.extend(images.iter().map(|(bytes, _)| bytes.clone()));
-    let mut bin = Vec::new();
-    let mut views = Vec::new();
-    for part in &parts {
-        views.push(json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": part.len() }));
-        bin.extend(part);
-        while bin.len() % 4 != 0 {
-            bin.push(0);
-        }
-    }
     let mut extensions = vec!["KHR_materials_unlit", "EXT_texture_webp"];
     extensions.sort();
     let doc = json!({
         "asset": { "version": "2.0" },
         "extensionsUsed": extensions,
         "extensionsRequired": if required { json!(["EXT_texture_webp"]) } else { json!([]) },
-        "buffers": [{ "byteLength": bin.len() }],
-        "bufferViews": views,
         "accessors": [
             { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] },
             { "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" },
@@ -76,20 +66,12 @@ fn quad_glb(images: &[(Vec<u8>, &str)], texture: Value, required: bool) -> Vec<u
     if !required {
         doc.as_object_mut().unwrap().remove("extensionsRequired");
     }
-    let mut json = serde_json::to_vec(&doc).unwrap();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
+    // The project's own GLB writer: the parts become buffer views 0.., in order.
+    let mut glb = PackedGltf { json: doc, bin: Vec::new() };
+    for part in &parts {
+        glb.push_view(part, None);
     }
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(json);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(bin);
-    out
+    glb.to_glb()
 }
 
 fn write_valid(dir: &Path, name: &str, glb: &[u8]) -> PathBuf {

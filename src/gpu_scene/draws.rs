@@ -6,6 +6,7 @@
 use super::layout::{GpuDraw, GpuVertex};
 use crate::scene::draw_batches::draw_batches;
 use crate::scene::{AlphaMode, Camera, Mesh, Scene};
+use ash::vk;
 use glam::{DMat4, DVec3, Vec2, Vec3, Vec4};
 
 /// One draw: where its mesh lives in the shared buffers, and its instances' constants.
@@ -28,6 +29,17 @@ pub struct DrawRange {
     pub mirrored: bool,
     /// Alpha-blended: drawn after the opaque ranges, back to front.
     pub blend: bool,
+}
+
+impl DrawRange {
+    /// The cull mode and front face the range is drawn with. glTF: a transform with a
+    /// negative determinant makes the front faces clockwise. Counter-clockwise stays
+    /// counter-clockwise in Vulkan's framebuffer because the projection flips Y.
+    pub fn faces(&self) -> (vk::CullModeFlags, vk::FrontFace) {
+        let cull = if self.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
+        let front = if self.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+        (cull, front)
+    }
 }
 
 /// Where one mesh lies in the shared buffers.

@@ -143,11 +143,6 @@ impl ForwardPass {
         if self.role == ForwardRole::AoPrepass && range.blend {
             return;
         }
-        let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
-        // glTF: a transform with a negative determinant makes the front faces clockwise.
-        // Counter-clockwise stays counter-clockwise in Vulkan's framebuffer because the
-        // projection flips Y.
-        let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
         let push = PushConstants {
             draw_index: range.draw_index,
             first_index: range.first_index,
@@ -163,6 +158,7 @@ impl ForwardPass {
             rec.bind_set(vk::PipelineBindPoint::GRAPHICS, &self.layout, SET_MATERIAL, &scene.material_set, &offset);
             bound.material = Some(range.material);
         }
+        let (cull, front) = range.faces();
         rec.set_faces(cull, front);
         rec.push(&self.layout, bytemuck::bytes_of(&push));
         if self.pulls_triangles {
@@ -196,12 +192,8 @@ impl Pass for ForwardPass {
             .filter_map(|range| {
                 let pipeline = self.pipelines.get(*self.material_pipeline.get(range.material)?)?;
                 Some(DrawRecord {
-                    mesh: scene.names.mesh(range.mesh),
-                    material: scene.names.material(range.material),
-                    pipeline: pipeline.name.clone(),
-                    count: range.index_count,
-                    instances: range.instance_count,
                     indexed: !self.pulls_triangles,
+                    ..DrawRecord::of_range(scene, range, &pipeline.name)
                 })
             })
             .collect()

@@ -76,15 +76,7 @@ impl Pass for OverdrawPass {
 
     fn draws(&self, frame: &FrameResources) -> Vec<DrawRecord> {
         let scene = frame.scene;
-        let record = |range: &crate::gpu_scene::DrawRange| DrawRecord {
-            mesh: scene.names.mesh(range.mesh),
-            material: scene.names.material(range.material),
-            pipeline: self.pipeline.name.clone(),
-            count: range.index_count,
-            instances: range.instance_count,
-            indexed: true,
-        };
-        scene.ranges.iter().map(record).collect()
+        scene.ranges.iter().map(|range| DrawRecord::of_range(scene, range, &self.pipeline.name)).collect()
     }
 
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {
@@ -106,8 +98,7 @@ impl Pass for OverdrawPass {
         rec.bind_index_buffer(&scene.indices);
         for range in &scene.ranges {
             // The forward pass's culling: a face it would not draw is not counted.
-            let cull = if range.double_sided { vk::CullModeFlags::NONE } else { vk::CullModeFlags::BACK };
-            let front = if range.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+            let (cull, front) = range.faces();
             rec.set_faces(cull, front);
             rec.push(&self.layout, bytemuck::bytes_of(&range.draw_index));
             rec.draw_indexed(range.index_count, range.first_index, range.base_vertex, 0..range.instance_count);
@@ -150,14 +141,7 @@ impl Pass for OverdrawHeatPass {
     }
 
     fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
-        vec![DrawRecord {
-            mesh: "full-screen triangle".into(),
-            material: "overdraw counts".into(),
-            pipeline: self.pipeline.name.clone(),
-            count: 3,
-            instances: 1,
-            indexed: false,
-        }]
+        vec![DrawRecord::full_screen_triangle("overdraw counts", &self.pipeline.name)]
     }
 
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {

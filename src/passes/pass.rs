@@ -6,7 +6,7 @@ use crate::gpu::recording::Recorder;
 use crate::gpu::{Image, ImageUse};
 use crate::gpu_scene::images::FrameImages;
 use crate::gpu_scene::shadow_maps::ShadowMaps;
-use crate::gpu_scene::GpuScene;
+use crate::gpu_scene::{DrawRange, GpuScene};
 use crate::plan::PassKind;
 use crate::shader_interface::{SET_MATERIAL, SET_SCENE};
 
@@ -72,4 +72,30 @@ pub struct DrawRecord {
     pub count: u32,
     pub instances: u32,
     pub indexed: bool,
+}
+
+impl DrawRecord {
+    /// An indexed draw of `range`, all its instances, with `pipeline`.
+    pub fn of_range(scene: &GpuScene, range: &DrawRange, pipeline: &str) -> DrawRecord {
+        DrawRecord {
+            mesh: scene.names.mesh(range.mesh),
+            material: scene.names.material(range.material),
+            pipeline: pipeline.to_string(),
+            count: range.index_count,
+            instances: range.instance_count,
+            indexed: true,
+        }
+    }
+
+    /// The full-screen triangle a pass fills the target with, reading `material`.
+    pub fn full_screen_triangle(material: &str, pipeline: &str) -> DrawRecord {
+        DrawRecord {
+            mesh: "full-screen triangle".into(),
+            material: material.into(),
+            pipeline: pipeline.to_string(),
+            count: 3,
+            instances: 1,
+            indexed: false,
+        }
+    }
 }

@@ -138,12 +138,8 @@ impl Pass for ShadowPass {
         let scene = frame.scene;
         let tiles = frame.shadows.maps.get(self.map).map_or(0, |m| m.views.len());
         let per_tile = self.drawn(scene).map(|(range, run)| DrawRecord {
-            mesh: scene.names.mesh(range.mesh),
-            material: scene.names.material(range.material),
-            pipeline: self.pipeline.for_material(range.material).name.clone(),
-            count: range.index_count,
             instances: run.len() as u32,
-            indexed: true,
+            ..DrawRecord::of_range(scene, range, &self.pipeline.for_material(range.material).name)
         });
         let per_tile: Vec<DrawRecord> = per_tile.collect();
         (0..tiles).flat_map(|_| per_tile.iter().cloned()).collect()

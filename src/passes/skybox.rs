@@ -70,15 +70,7 @@ impl Pass for SkyboxPass {
     }
 
     fn draws(&self, _frame: &FrameResources) -> Vec<DrawRecord> {
-        // One full-screen triangle.
-        vec![DrawRecord {
-            mesh: "full-screen triangle".into(),
-            material: "environment".into(),
-            pipeline: self.pipeline.name.clone(),
-            count: 3,
-            instances: 1,
-            indexed: false,
-        }]
+        vec![DrawRecord::full_screen_triangle("environment", &self.pipeline.name)]
     }
 
     fn record(&self, _step: u32, rec: &Recorder, frame: &FrameResources) {

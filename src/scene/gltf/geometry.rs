@@ -141,12 +141,12 @@ pub fn convert_primitive(
     if skips_mode(prim.mode(), notes) {
         return Ok(None);
     }
-    let draco = draco::decode(source.document, prim, source.buffers, &element)?;
+    let mut draco = draco::decode(source.document, prim, source.buffers, &element)?;
     let positions = read_positions(prim, source, draco.as_ref(), &element)?;
     let n = positions.len();
-    let triangles = match &draco {
+    let triangles = match draco.as_mut() {
         // A Draco stream decodes to a triangle list, whatever the primitive's mode.
-        Some(decoded) => decoded.indices.clone(),
+        Some(decoded) => std::mem::take(&mut decoded.indices),
         None => {
             let raw_indices = read_vertex_indices(prim, source.buffers, &element, n)?;
             triangulate(prim.mode(), &raw_indices).unwrap_or_default()
