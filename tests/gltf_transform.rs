@@ -533,6 +533,66 @@ fn broken_instance_accessors_are_refused() {
     }
 }
 
+/// The instanced Duck grid (a .gltf with its buffer beside it), its JSON, and its PNG.
+fn instanced_grid(test: &str) -> (PathBuf, Value, PathBuf) {
+    let dir = common::scratch_dir(test);
+    let nodes = duck_grid(&dir, Grid::Shared);
+    let instanced = output_beside(&nodes, "-instanced");
+    transform("instance", &nodes, &instanced, &[]);
+    let reference = instanced.with_extension("png");
+    render(&instanced, &reference);
+    let json: Value = serde_json::from_slice(&std::fs::read(&instanced).unwrap()).unwrap();
+    (instanced, json, reference)
+}
+
+/// The FLOAT values of instance attribute `name` of `file` (as instanced_grid wrote it), and
+/// the index of its accessor.
+fn instance_floats(file: &Path, json: &Value, name: &str) -> (usize, Vec<f32>) {
+    let node =
+        json["nodes"].as_array().unwrap().iter().find(|n| n["extensions"]["EXT_mesh_gpu_instancing"].is_object());
+    let index = node.unwrap()["extensions"]["EXT_mesh_gpu_instancing"]["attributes"][name].as_u64().unwrap() as usize;
+    let accessor = &json["accessors"][index];
+    assert_eq!(accessor["componentType"].as_u64(), Some(5126), "glTF-Transform writes FLOAT {name}");
+    let components = if accessor["type"] == "VEC4" { 4 } else { 3 };
+    let view = &json["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+    let start =
+        view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let bin = std::fs::read(file.with_file_name(json["buffers"][0]["uri"].as_str().unwrap())).unwrap();
+    let count = accessor["count"].as_u64().unwrap() as usize;
+    let floats = (0..count * components)
+        .map(|k| f32::from_le_bytes(bin[start + 4 * k..start + 4 * k + 4].try_into().unwrap()))
+        .collect();
+    (index, floats)
+}
+
+/// A copy of `json` (beside `file`, as `stem`.gltf) whose accessor `index` is replaced by
+/// `bytes` in a buffer of their own, as `component_type` (normalized or not) of `kind`.
+fn with_accessor(
+    file: &Path,
+    json: &Value,
+    stem: &str,
+    index: usize,
+    bytes: &[u8],
+    (component_type, normalized, kind): (u32, bool, &str),
+) -> PathBuf {
+    let count = json["accessors"][index]["count"].clone();
+    let mut changed = json.clone();
+    let buffer = changed["buffers"].as_array().unwrap().len();
+    let bin_name = format!("{stem}.bin");
+    std::fs::write(file.with_file_name(&bin_name), bytes).unwrap();
+    changed["buffers"].as_array_mut().unwrap().push(json!({"uri": bin_name, "byteLength": bytes.len()}));
+    let view = changed["bufferViews"].as_array().unwrap().len();
+    changed["bufferViews"].as_array_mut().unwrap().push(json!({"buffer": buffer, "byteLength": bytes.len()}));
+    let mut accessor = json!({"bufferView": view, "componentType": component_type, "count": count, "type": kind});
+    if normalized {
+        accessor["normalized"] = json!(true);
+    }
+    changed["accessors"][index] = accessor;
+    let out = file.with_file_name(format!("{stem}.gltf"));
+    std::fs::write(&out, serde_json::to_vec(&changed).unwrap()).unwrap();
+    out
+}
+
 /// ROTATION as the extension also allows it, normalized SHORT and BYTE (glTF-Transform
 /// writes FLOAT): the quaternions are read back to their integers' precision and normalized,
 /// and the ducks render as with FLOAT rotations. Mean FLIP measured: SHORT 0.00023, BYTE
@@ -541,31 +601,11 @@ fn broken_instance_accessors_are_refused() {
 /// the ducks by tens of degrees.
 #[test]
 fn normalized_integer_instance_rotations_render_like_float_ones() {
-    let dir = common::scratch_dir("gltf-transform-instance-rotations");
-    let nodes = duck_grid(&dir, Grid::Shared);
-    let instanced = output_beside(&nodes, "-instanced");
-    transform("instance", &nodes, &instanced, &[]);
-    let reference = instanced.with_extension("png");
-    render(&instanced, &reference);
-    let json: Value = serde_json::from_slice(&std::fs::read(&instanced).unwrap()).unwrap();
-    let node =
-        json["nodes"].as_array().unwrap().iter().find(|n| n["extensions"]["EXT_mesh_gpu_instancing"].is_object());
-    let rotation =
-        node.unwrap()["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["ROTATION"].as_u64().unwrap() as usize;
-    let accessor = &json["accessors"][rotation];
-    assert_eq!((accessor["componentType"].as_u64(), accessor["type"].as_str()), (Some(5126), Some("VEC4")));
-    let view = &json["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
-    let start =
-        view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
-    let bin_name = json["buffers"][0]["uri"].as_str().unwrap().to_string();
-    let bin = std::fs::read(instanced.with_file_name(&bin_name)).unwrap();
-    let count = accessor["count"].as_u64().unwrap() as usize;
-    let floats: Vec<f32> =
-        (0..count * 4).map(|k| f32::from_le_bytes(bin[start + 4 * k..start + 4 * k + 4].try_into().unwrap())).collect();
+    let (instanced, json, reference) = instanced_grid("gltf-transform-instance-rotations");
+    let (rotation, floats) = instance_floats(&instanced, &json, "ROTATION");
     for (name, component_type, size, max, bound) in
         [("short", 5122, 2usize, 32767.0f32, 0.001), ("byte", 5120, 1, 127.0, 0.025)]
     {
-        // The integers in a buffer of their own, appended to the file.
         let mut ints = Vec::new();
         for q in &floats {
             let v = (q * max).round() as i32;
@@ -575,16 +615,14 @@ fn normalized_integer_instance_rotations_render_like_float_ones() {
                 ints.push(v as i8 as u8);
             }
         }
-        let mut changed = json.clone();
-        let buffer = changed["buffers"].as_array().unwrap().len();
-        let file_name = format!("rotations-{name}.bin");
-        std::fs::write(instanced.with_file_name(&file_name), &ints).unwrap();
-        changed["buffers"].as_array_mut().unwrap().push(json!({"uri": file_name, "byteLength": ints.len()}));
-        let view = changed["bufferViews"].as_array().unwrap().len();
-        changed["bufferViews"].as_array_mut().unwrap().push(json!({"buffer": buffer, "byteLength": ints.len()}));
-        changed["accessors"][rotation] = json!({"bufferView": view, "componentType": component_type, "normalized": true, "count": count, "type": "VEC4"});
-        let file = instanced.with_file_name(format!("rotations-{name}.gltf"));
-        std::fs::write(&file, serde_json::to_vec(&changed).unwrap()).unwrap();
+        let file = with_accessor(
+            &instanced,
+            &json,
+            &format!("rotations-{name}"),
+            rotation,
+            &ints,
+            (component_type, true, "VEC4"),
+        );
         assert_valid(&file);
         let png = file.with_extension("png");
         render(&file, &png);
@@ -592,4 +630,40 @@ fn normalized_integer_instance_rotations_render_like_float_ones() {
         println!("normalized {name} rotations: FLIP {error:.5} against FLOAT");
         assert!(error < bound, "normalized {name} rotations render unlike FLOAT ones: FLIP {error}");
     }
+}
+
+/// TRANSLATION as SHORT, which the extension allows with KHR_mesh_quantization: the same
+/// whole numbers as FLOAT render the same (measured FLIP 0); without the quantization
+/// extension declared, the file is refused naming the attribute.
+#[test]
+fn short_instance_translations_need_and_follow_mesh_quantization() {
+    let (instanced, json, _) = instanced_grid("gltf-transform-instance-translations");
+    let (translation, floats) = instance_floats(&instanced, &json, "TRANSLATION");
+    let whole: Vec<f32> = floats.iter().map(|t| t.round()).collect();
+    let float_bytes: Vec<u8> = whole.iter().flat_map(|t| t.to_le_bytes()).collect();
+    let short_bytes: Vec<u8> = whole.iter().flat_map(|&t| (t as i16).to_le_bytes()).collect();
+    let rounded =
+        with_accessor(&instanced, &json, "translations-float", translation, &float_bytes, (5126, false, "VEC3"));
+    let mut quantized_json = json.clone();
+    quantized_json["extensionsUsed"].as_array_mut().unwrap().push(json!("KHR_mesh_quantization"));
+    quantized_json["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+    let short = with_accessor(
+        &instanced,
+        &quantized_json,
+        "translations-short",
+        translation,
+        &short_bytes,
+        (5122, false, "VEC3"),
+    );
+    assert_valid(&short);
+    let (a, b) = (rounded.with_extension("png"), short.with_extension("png"));
+    render(&rounded, &a);
+    render(&short, &b);
+    let error = common::png_flip(&a, &b);
+    println!("SHORT translations: FLIP {error:.5} against the same values as FLOAT");
+    assert!(error < 0.001, "SHORT translations render unlike FLOAT ones: FLIP {error}");
+
+    let undeclared =
+        with_accessor(&instanced, &json, "translations-undeclared", translation, &short_bytes, (5122, false, "VEC3"));
+    assert_refused(&undeclared, &["EXT_mesh_gpu_instancing.attributes.TRANSLATION", "KHR_mesh_quantization"]);
 }
